@@ -1,0 +1,38 @@
+"""The exceptions cx4_suite raises for bad input and failed episodes.
+
+Every error derives from `Cx4Error`, and also from the built-in type a caller
+would catch without knowing this package (`ValueError`, `TypeError`,
+`RuntimeError`), so `except ValueError` keeps working.
+"""
+
+
+class Cx4Error(Exception):
+  """Base class of every error raised by cx4_suite."""
+
+
+class UnknownNameError(Cx4Error, ValueError):
+  """A domain, task, camera or other name that does not exist."""
+
+
+class UnknownParameterError(Cx4Error, TypeError):
+  """A keyword argument that a task does not take."""
+
+
+class InvalidParameterError(Cx4Error, ValueError):
+  """A parameter value outside its allowed range, of the wrong type, or not finite."""
+
+
+class InfeasibleGraspError(Cx4Error, ValueError):
+  """An object that the gripper cannot hold with the requested grasp."""
+
+
+class UnreachableTargetError(Cx4Error, ValueError):
+  """A target the arm cannot reach with the requested tool orientation."""
+
+
+class InvalidActionError(Cx4Error, ValueError):
+  """An agent's action of the wrong shape, not finite, or outside the action spec."""
+
+
+class SimulationDivergedError(Cx4Error, RuntimeError):
+  """The physics became unstable (NaN or inf state, or MuJoCo's own warnings)."""

@@ -1,0 +1,246 @@
+"""Damped-least-squares inverse kinematics for the arm's tool point.
+
+The chapter's algorithm: the Jacobian from `mj_jacSite`, damping lambda, a step
+size, and secondary objectives (a weak pull to the joint centres and a push away
+from joint limits) projected into the Jacobian's null space so they never fight
+the task error. It solves either for position alone (3 DOF) or for position and
+tool axis (6 DOF, e.g. top-down with axis (0, 0, -1)).
+
+Written for the per-step path: the scratch `MjData` and every work array are made
+once; an iteration runs only the kinematics the Jacobian needs (`mj_kinematics`
+and `mj_comPos`, not a full `mj_forward`) and allocates no arrays.
+"""
+
+import math
+from typing import NamedTuple
+
+import mujoco
+import numpy as np
+
+from cx4_suite import errors
+from cx4_suite import validation
+
+DAMPING = 0.02  # lambda of the damped pseudo-inverse
+STEP_SIZE = 0.6  # fraction of the damped Newton step taken per iteration
+MAX_ITERATIONS = 300
+POSITION_TOLERANCE = 1e-4  # m
+AXIS_TOLERANCE = 5e-3  # |tool axis x target axis|, about 0.3 degrees
+CENTER_WEIGHT = 0.01  # pull towards the joint centres, per rad of offset
+LIMIT_WEIGHT = 0.3  # push away from a joint limit, at the limit itself
+LIMIT_MARGIN = 0.15  # fraction of a joint's range near each limit where the push acts
+
+
+class IkResult(NamedTuple):
+  """Outcome of one IK solve."""
+  joint_positions: np.ndarray  # rad, the solution (or the best iterate if not converged)
+  converged: bool
+  position_error: float  # m, remaining distance to the target
+  axis_error: float  # |tool axis x target axis|, 0 for position-only solves
+  iterations: int
+
+
+class DlsIkSolver:
+  """Solves IK for one site of a model on a scratch `MjData` that it owns.
+
+  The simulation's own data is never touched: callers pass joint angles in and
+  get joint angles out.
+  """
+
+  def __init__(self, mj_model, site_id, qpos_adr, dof_adr, joint_range,
+               damping=DAMPING, step_size=STEP_SIZE, max_iterations=MAX_ITERATIONS,
+               position_tolerance=POSITION_TOLERANCE, axis_tolerance=AXIS_TOLERANCE):
+    """Builds a solver for the joints at `qpos_adr`/`dof_adr`, limited to `joint_range`.
+
+    Args:
+      mj_model: a `mujoco.MjModel`.
+      site_id: id of the site whose position (and -X axis) is controlled.
+      qpos_adr: the controlled joints' qpos addresses, contiguous.
+      dof_adr: the controlled joints' dof addresses, contiguous.
+      joint_range: (n, 2) array of joint limits (rad).
+      damping, step_size, max_iterations, position_tolerance, axis_tolerance: see
+        the module constants.
+    """
+    self._damping = validation.positive('damping', damping)
+    self._step_size = validation.number_in_range('step_size', step_size, 0.0, 1.0)
+    self._max_iterations = int(validation.positive('max_iterations', max_iterations))
+    self.position_tolerance = validation.positive('position_tolerance', position_tolerance)
+    self.axis_tolerance = validation.positive('axis_tolerance', axis_tolerance)
+    qpos_adr, dof_adr = np.asarray(qpos_adr), np.asarray(dof_adr)
+    n = len(qpos_adr)
+    if np.any(np.diff(qpos_adr) != 1) or np.any(np.diff(dof_adr) != 1):
+      raise ValueError(f'IK joints must be contiguous, got qpos {qpos_adr}, dofs {dof_adr}')
+    self._model = mj_model
+    self._data = mujoco.MjData(mj_model)
+    self._site_id = site_id
+    self.n_joints = n
+    self.lower = np.array(joint_range[:, 0], dtype=float)
+    self.upper = np.array(joint_range[:, 1], dtype=float)
+    self._centers = (self.lower + self.upper) / 2
+    self._lower_values = self.lower.tolist()
+    self._span_values = (self.upper - self.lower).tolist()
+
+    # Views into the scratch data, made once: each attribute access on MjData
+    # builds a new array object, which the loop below would otherwise pay for.
+    self._qpos = self._data.qpos[qpos_adr[0]:qpos_adr[0] + n]
+    self._site_position = self._data.site_xpos[site_id]
+    self._site_x_axis = self._data.site_xmat[site_id].reshape(3, 3)[:, 0]
+
+    nv = mj_model.nv
+    self._jacp = np.zeros((3, nv))
+    self._jacr = np.zeros((3, nv))
+    dofs = slice(dof_adr[0], dof_adr[0] + n)
+    self._jacp_arm = self._jacp[:, dofs]
+    self._jacr_arm = self._jacr[:, dofs]
+    self._jacobian = np.zeros((6, n))
+    self._error = np.zeros(6)
+    self._target = np.zeros(3)
+    self._target_axis_values = [0.0, 0.0, -1.0]
+    self._work = {rows: _Workspace(rows, self._damping) for rows in (3, 6)}
+    self._bias = np.zeros(n)
+    self._scratch = np.zeros(n)
+    self._step = np.zeros(n)
+
+  def solve(self, initial_joints, target_position, target_axis=None):
+    """Returns the joint angles that put the site at `target_position`.
+
+    Args:
+      initial_joints: the start of the iteration (rad), e.g. the previous solution.
+      target_position: world position (m) for the site.
+      target_axis: optional world direction for the tool axis (the site's -X);
+        None solves for position only.
+
+    Returns:
+      An `IkResult`; `converged` is False when the target was not reached within
+      the tolerances (unreachable, singular, or the iteration diverged), and the
+      errors then say by how much.
+    """
+    np.copyto(self._target, target_position)
+    with_axis = target_axis is not None
+    if with_axis:
+      axis = np.asarray(target_axis, dtype=float)
+      self._target_axis_values = (axis / np.linalg.norm(axis)).tolist()
+    work = self._work[6 if with_axis else 3]
+    jacobian = self._jacobian[:work.rows]
+    error = self._error[:work.rows]
+    np.copyto(self._qpos, initial_joints)
+
+    model, data = self._model, self._data
+    position_error = axis_error = math.inf
+    iterations = 0
+    while True:
+      mujoco.mj_kinematics(model, data)
+      mujoco.mj_comPos(model, data)
+      position_error, axis_error = self._compute_error(with_axis)
+      converged = (position_error < self.position_tolerance
+                   and axis_error < self.axis_tolerance)
+      if converged or iterations == self._max_iterations:
+        break
+      mujoco.mj_jacSite(model, data, self._jacp, self._jacr, self._site_id)
+      jacobian[:3] = self._jacp_arm
+      if with_axis:
+        jacobian[3:] = self._jacr_arm
+      if not self._take_step(jacobian, error, work):
+        break
+      iterations += 1
+    return IkResult(self._qpos.copy(), converged, position_error, axis_error, iterations)
+
+  def _compute_error(self, with_axis):
+    """Fills the error vector; returns (position error, axis error) norms."""
+    # Plain-float arithmetic: numpy scalar indexing costs more than the maths here.
+    error = self._error
+    np.subtract(self._target, self._site_position, out=error[:3])
+    ex, ey, ez = error[:3].tolist()
+    position_error = math.sqrt(ex * ex + ey * ey + ez * ez)
+    if not with_axis:
+      return position_error, 0.0
+    # Tool axis a = -x_site; the rotation that turns a towards b is a x b = b x x_site.
+    bx, by, bz = self._target_axis_values
+    xx, xy, xz = self._site_x_axis.tolist()
+    error[3:] = (by * xz - bz * xy, bz * xx - bx * xz, bx * xy - by * xx)
+    ax, ay, az = error[3:].tolist()
+    return position_error, math.sqrt(ax * ax + ay * ay + az * az)
+
+  def _take_step(self, jacobian, error, work):
+    """Moves the scratch joints one damped step; returns False if it went non-finite."""
+    step, bias, scratch = self._step, self._bias, self._scratch
+    # dq = step_size * J^T (J J^T + lambda^2 I)^-1 e
+    work.factor(jacobian)
+    work.solve(error)
+    np.matmul(jacobian.T, work.solution, out=step)
+    step *= self._step_size
+
+    # Secondary objectives, then their projection (I - J^+ J) b = b - J^T (JJ^T + l^2)^-1 J b.
+    q = self._qpos
+    np.subtract(self._centers, q, out=bias)
+    bias *= CENTER_WEIGHT
+    self._add_limit_push(bias)
+    np.matmul(jacobian, bias, out=work.rhs)
+    work.solve(work.rhs)
+    np.matmul(jacobian.T, work.solution, out=scratch)
+    bias -= scratch
+    step += bias
+
+    step += q
+    if not math.isfinite(step.sum()):
+      return False
+    np.clip(step, self.lower, self.upper, out=q)
+    return True
+
+  def _add_limit_push(self, bias):
+    """Adds a push away from whichever limit a joint is within LIMIT_MARGIN of."""
+    for i, (q, low, span) in enumerate(zip(self._qpos.tolist(), self._lower_values,
+                                           self._span_values)):
+      normalised = (q - low) / span
+      if normalised < LIMIT_MARGIN:
+        bias[i] += LIMIT_WEIGHT * ((LIMIT_MARGIN - normalised) / LIMIT_MARGIN) ** 2
+      elif normalised > 1.0 - LIMIT_MARGIN:
+        bias[i] -= LIMIT_WEIGHT * ((normalised - 1.0 + LIMIT_MARGIN) / LIMIT_MARGIN) ** 2
+
+
+class _Workspace:
+  """Preallocated arrays for one task-space size (3 or 6 rows) of the damped solve."""
+
+  def __init__(self, rows, damping):
+    self.rows = rows
+    self.damped = np.zeros((rows, rows))
+    self.damping_diagonal = damping ** 2 * np.eye(rows)
+    self.solution = np.zeros(rows)
+    self.rhs = np.zeros(rows)
+
+  def factor(self, jacobian):
+    """Cholesky-factors J J^T + lambda^2 I in place."""
+    np.matmul(jacobian, jacobian.T, out=self.damped)
+    self.damped += self.damping_diagonal
+    mujoco.mju_cholFactor(self.damped, 0.0)
+
+  def solve(self, vector):
+    """Sets `solution` to (J J^T + lambda^2 I)^-1 vector, using the last factorisation."""
+    mujoco.mju_cholSolve(self.solution, self.damped, vector)
+
+
+def check_reachable(solver, initial_joints, targets, target_axis=None):
+  """Raises `UnreachableTargetError` unless every named target can be reached.
+
+  Args:
+    solver: a `DlsIkSolver`.
+    initial_joints: where the first solve starts (rad); each later one starts
+      from the previous solution, as a trajectory through the targets would.
+    targets: sequence of (name, position) pairs.
+    target_axis: the tool axis required at every target, or None.
+  """
+  joints = np.asarray(initial_joints, dtype=float)
+  for name, position in targets:
+    result = solver.solve(joints, position, target_axis)
+    if not result.converged:
+      raise errors.UnreachableTargetError(
+          f'{name} target {np.round(position, 4).tolist()} m is unreachable'
+          f' with tool axis {target_axis}: remaining position error'
+          f' {result.position_error:.4f} m (allowed {solver.position_tolerance:g}),'
+          f' axis error {result.axis_error:.4f} (allowed {solver.axis_tolerance:g})')
+    joints = result.joint_positions
+
+
+def arm_solver(physics, **options):
+  """Returns a `DlsIkSolver` for the arm's six joints and tool point of a cx4 `Physics`."""
+  return DlsIkSolver(physics.model.ptr, physics.end_effector_id, physics.arm_qpos_adr,
+                     physics.arm_dof_adr, physics.arm_joint_range, **options)

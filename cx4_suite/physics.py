@@ -1,0 +1,169 @@
+"""The `Physics` of the cx4 domain: named accessors over the CX4 A601C scene.
+
+Names are resolved to ids and addresses once, when the physics is (re)loaded,
+so the accessors are cheap enough for the per-step path.
+"""
+
+import numpy as np
+
+import mujoco
+from dm_control import mujoco as dm_mujoco
+
+from cx4_suite import composers as composers_lib
+from cx4_suite import model
+
+
+class Physics(dm_mujoco.Physics):
+  """CX4 A601C scene physics with accessors named after the model's parts."""
+
+  def _reload_from_data(self, data):
+    super()._reload_from_data(data)
+    raw = self.model.ptr
+    obj = mujoco.mjtObj
+
+    def id_of(kind, name):
+      return mujoco.mj_name2id(raw, kind, name)
+
+    self.end_effector_id = id_of(obj.mjOBJ_SITE, model.END_EFFECTOR_SITE)
+    self.object_site_id = id_of(obj.mjOBJ_SITE, model.OBJECT_SITE)
+    self.goal_site_id = id_of(obj.mjOBJ_SITE, model.GOAL_SITE)
+    self.object_body_id = id_of(obj.mjOBJ_BODY, model.OBJECT_BODY)
+    self.gripper_body_id = id_of(obj.mjOBJ_BODY, model.GRIPPER_BODY)
+    self.finger_body_ids = [id_of(obj.mjOBJ_BODY, n) for n in model.FINGER_BODIES]
+    self.finger_geom_ids = [id_of(obj.mjOBJ_GEOM, n) for n in model.FINGER_GEOMS]
+    self.object_geom_id = id_of(obj.mjOBJ_GEOM, model.OBJECT_GEOM)
+    arm_joints = [id_of(obj.mjOBJ_JOINT, n) for n in model.ARM_JOINTS]
+    finger_joints = [id_of(obj.mjOBJ_JOINT, n) for n in model.FINGER_JOINTS]
+    self.arm_qpos_adr = np.array([raw.jnt_qposadr[j] for j in arm_joints])
+    self.arm_dof_adr = np.array([raw.jnt_dofadr[j] for j in arm_joints])
+    self.finger_qpos_adr = np.array([raw.jnt_qposadr[j] for j in finger_joints])
+    self.arm_joint_range = raw.jnt_range[arm_joints].copy()
+    self.finger_joint_range = raw.jnt_range[finger_joints].copy()
+    self.arm_actuator_ids = [id_of(obj.mjOBJ_ACTUATOR, n) for n in model.ARM_ACTUATORS]
+    self.finger_actuator_ids = [id_of(obj.mjOBJ_ACTUATOR, n) for n in model.FINGER_ACTUATORS]
+    # The finger pads' extent along the tool axis, in the gripper frame: a finger
+    # body sits directly in gripper_mount, its pad geom centred on it.
+    left_body, left_geom = self.finger_body_ids[0], self.finger_geom_ids[0]
+    pad_centre = raw.body_pos[left_body][0] + raw.geom_pos[left_geom][0]
+    pad_half_length = raw.geom_size[left_geom][0]
+    self.pad_span = (pad_centre - pad_half_length, pad_centre + pad_half_length)
+    self.pad_half_width = float(raw.geom_size[left_geom][1])
+
+  def arm_joint_positions(self):
+    """Returns the six arm joint angles (rad)."""
+    return self.data.qpos[self.arm_qpos_adr]
+
+  def arm_joint_velocities(self):
+    """Returns the six arm joint velocities (rad/s)."""
+    return self.data.qvel[self.arm_dof_adr]
+
+  def finger_positions(self):
+    """Returns the left and right finger openings (m), 0 when closed."""
+    return self.data.qpos[self.finger_qpos_adr]
+
+  def finger_opening(self):
+    """Returns the mean opening of the two fingers (m)."""
+    return float(np.mean(self.finger_positions()))
+
+  def finger_gap(self):
+    """Returns the net gap between the finger pads (m), measured from the finger bodies."""
+    left, right = self.finger_body_ids
+    gripper_rotation = self.data.xmat[self.gripper_body_id].reshape(3, 3)
+    separation = gripper_rotation.T @ (self.data.xpos[left] - self.data.xpos[right])
+    return float(abs(separation[2]) - 2 * model.FINGER_HALF_THICKNESS)
+
+  def object_in_gripper_frame(self):
+    """Returns the object centre's position in the gripper_mount frame (m)."""
+    rotation = self.data.xmat[self.gripper_body_id].reshape(3, 3)
+    return rotation.T @ (self.object_position() - self.data.xpos[self.gripper_body_id])
+
+  def object_between_fingers(self):
+    """Returns whether the object centre lies between the two finger pads."""
+    x, y, z = self.object_in_gripper_frame()
+    low, high = self.pad_span
+    return bool(low <= x <= high and abs(y) <= self.pad_half_width
+                and abs(z) <= self.finger_gap() / 2)
+
+  def end_effector_position(self):
+    """Returns the tool point's world position (m)."""
+    return self.data.site_xpos[self.end_effector_id].copy()
+
+  def end_effector_rotation(self):
+    """Returns the tool frame's 3x3 rotation matrix in world coordinates."""
+    return self.data.site_xmat[self.end_effector_id].reshape(3, 3).copy()
+
+  def tool_axis(self):
+    """Returns the world direction the tool points along (the site's -X axis)."""
+    return -self.data.site_xmat[self.end_effector_id].reshape(3, 3)[:, 0]
+
+  def object_position(self):
+    """Returns the object centre's world position (m)."""
+    return self.data.site_xpos[self.object_site_id].copy()
+
+  def object_quaternion(self):
+    """Returns the object's orientation as a unit quaternion (w, x, y, z)."""
+    return self.data.xquat[self.object_body_id].copy()
+
+  def goal_position(self):
+    """Returns the goal's world position (m)."""
+    return self.data.site_xpos[self.goal_site_id].copy()
+
+  def object_to_goal(self):
+    """Returns the vector from the object centre to the goal (m)."""
+    return self.goal_position() - self.object_position()
+
+  def object_goal_distance(self):
+    """Returns the distance from the object centre to the goal (m)."""
+    return float(np.linalg.norm(self.object_to_goal()))
+
+  def object_half_size(self):
+    """Returns the object cube's half-size (m)."""
+    return float(self.model.geom_size[self.object_geom_id][0])
+
+  def weld_active(self):
+    """Returns whether the grasp weld (equality 0) is on."""
+    return bool(self.data.eq_active[model.WELD_ID])
+
+  def activate_weld(self):
+    """Welds the object to the gripper in their current relative pose.
+
+    Writes the weld's relpose (eq_data[3:10]: position, then quaternion, of the
+    gripper in the object's frame) from the poses at this moment, so switching the
+    weld on does not pull the object.
+    """
+    data = self.data
+    object_rotation = data.xmat[self.object_body_id].reshape(3, 3)
+    gripper_rotation = data.xmat[self.gripper_body_id].reshape(3, 3)
+    relative_position = object_rotation.T @ (
+        data.xpos[self.gripper_body_id] - data.xpos[self.object_body_id])
+    relative_quaternion = np.empty(4)
+    mujoco.mju_mat2Quat(relative_quaternion,
+                        (object_rotation.T @ gripper_rotation).ravel())
+    weld = self.model.eq_data[model.WELD_ID]
+    weld[3:6] = relative_position
+    weld[6:10] = relative_quaternion
+    data.eq_active[model.WELD_ID] = 1
+
+  def release_weld(self):
+    """Switches the grasp weld off."""
+    self.data.eq_active[model.WELD_ID] = 0
+
+  def set_arm_targets(self, joint_targets):
+    """Sets the six arm servos' target angles (rad)."""
+    self.data.ctrl[self.arm_actuator_ids] = joint_targets
+
+  def set_gripper_opening(self, opening):
+    """Sets both fingers' target opening (m)."""
+    self.data.ctrl[self.finger_actuator_ids] = opening
+
+  def is_diverged(self):
+    """Returns whether the state holds NaN or inf."""
+    data = self.data
+    return not (np.all(np.isfinite(data.qpos)) and np.all(np.isfinite(data.qvel))
+                and np.all(np.isfinite(data.qacc)))
+
+
+def build_physics(composers=()):
+  """Returns `Physics` of the base scene changed by `composers`, applied in order."""
+  root = composers_lib.compose(model.load_scene(), composers)
+  return Physics.from_xml_string(root.to_xml_string(), root.get_assets())
