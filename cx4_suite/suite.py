@@ -1,0 +1,100 @@
+"""The cx4 domain, loaded the dm_control way.
+
+    from cx4_suite import suite
+    env = suite.load('cx4', 'pick_place', task_kwargs={'v_max': 0.1})
+
+`load` has `dm_control.suite.load`'s signature and semantics. `register()` adds
+the domain to dm_control's own domain table, so that research code calling
+`dm_control.suite.load('cx4', ...)` reaches it too; importing this module does
+not do that by itself.
+"""
+
+import functools
+import inspect
+import sys
+
+from dm_control.utils import containers
+
+from cx4_suite import errors
+from cx4_suite.tasks import hold
+from cx4_suite.tasks import pick_place
+
+DOMAIN = 'cx4'
+
+SUITE = containers.TaggedTasks()
+
+
+def _add(factory, *tags):
+  """Registers `factory` under its own name, rejecting unknown kwargs with their list."""
+  parameters = inspect.signature(factory).parameters
+
+  @functools.wraps(factory)
+  def checked(**kwargs):
+    unknown = sorted(set(kwargs) - set(parameters))
+    if unknown:
+      raise errors.UnknownParameterError(
+          f'task {factory.__name__!r} has no parameter {", ".join(map(repr, unknown))};'
+          f' valid parameters: {", ".join(parameters)}')
+    return factory(**kwargs)
+
+  SUITE.add(*tags)(checked)
+
+
+_add(pick_place.pick_place, 'benchmarking', 'scripted')
+_add(hold.hold, 'benchmarking')
+
+_DOMAINS = {DOMAIN: sys.modules[__name__]}
+
+
+def _tasks(tag=None):
+  """Returns (domain, task) pairs, all of them or those with `tag`."""
+  names = SUITE.keys() if tag is None else SUITE.tagged(tag).keys()
+  return tuple((DOMAIN, name) for name in names)
+
+
+ALL_TASKS = _tasks()
+BENCHMARKING = _tasks('benchmarking')
+TASKS_BY_DOMAIN = {DOMAIN: tuple(name for _, name in ALL_TASKS)}
+
+
+def load(domain_name, task_name, task_kwargs=None, environment_kwargs=None,
+         visualize_reward=False):
+  """Returns an environment from a domain name, task name and optional settings.
+
+  Args:
+    domain_name: 'cx4'.
+    task_name: a task of the domain, see `ALL_TASKS`.
+    task_kwargs: optional dict of keyword arguments for the task.
+    environment_kwargs: optional dict of keyword arguments for
+      `control.Environment` (for example `flat_observation=True`).
+    visualize_reward: if True, the arm's and the goal's colours follow the reward.
+
+  Raises:
+    UnknownNameError: for a domain or task that does not exist (a ValueError).
+    UnknownParameterError: for a task keyword argument the task does not take.
+    InvalidParameterError: for a task keyword argument out of its range.
+  """
+  if domain_name not in _DOMAINS:
+    raise errors.UnknownNameError(
+        f'domain {domain_name!r} does not exist; available: {", ".join(_DOMAINS)}')
+  if task_name not in SUITE:
+    raise errors.UnknownNameError(
+        f'task {task_name!r} does not exist in domain {domain_name!r};'
+        f' available: {", ".join(SUITE.keys())}')
+  task_kwargs = dict(task_kwargs or {})
+  if environment_kwargs is not None:
+    task_kwargs['environment_kwargs'] = environment_kwargs
+  env = SUITE[task_name](**task_kwargs)
+  env.task.visualize_reward = visualize_reward
+  return env
+
+
+def register():
+  """Adds the cx4 domain to `dm_control.suite`'s domain table (idempotent).
+
+  dm_control has no public registry: this writes `dm_control.suite._DOMAINS`,
+  which `dm_control.suite.load` reads. Its ALL_TASKS and other task tuples,
+  computed when dm_control was imported, are left as they are.
+  """
+  from dm_control import suite as dm_suite  # pylint: disable=import-outside-toplevel
+  dm_suite._DOMAINS[DOMAIN] = sys.modules[__name__]  # pylint: disable=protected-access

@@ -1,0 +1,202 @@
+"""`pick_place`: the chapter's complete pick-and-place (21.5) as a dm_control task.
+
+Scripted (the default), `before_step` runs the fourteen-state machine and the
+action spec is empty. With `controller='agent'` the action is six joint targets
+and one finger opening, and the weld grasp closes when the closed gripper holds
+the object between its fingers and opens when the gripper opens.
+"""
+
+import collections
+
+import numpy as np
+from dm_control.rl import control
+from dm_control.suite import base
+from dm_control.utils import rewards
+from dm_env import specs
+
+from cx4_suite import composers
+from cx4_suite import fsm
+from cx4_suite import ik
+from cx4_suite import model
+from cx4_suite import physics as physics_lib
+from cx4_suite import validation
+from cx4_suite.tasks import common
+
+TIME_LIMIT = 30.0  # s
+SETTLE_TIME = 3.0  # s after DONE before success is judged (the chapter's 150 steps)
+REWARD_MARGIN = 0.3  # m beyond SUCCESS_DISTANCE over which the reward falls off
+AGENT_CLOSED_FRACTION = 0.2  # opening below this fraction of the travel counts as closed
+AGENT_OPEN_FRACTION = 0.5  # opening above this fraction of the travel releases the weld
+CONTROLLERS = ('scripted', 'agent')
+
+
+def pick_place(object_half=0.0075, object_xy=(0.18, 0.30), goal=(0.18, 0.0, 0.0),
+               finger_travel=0.012, kp=3200.0, v_max=0.07, a_max=0.9,
+               approach_height=0.055, grasp_height=0.015, lift_height=0.12,
+               carry_height=0.12, dwell=0.5, grip_time=0.6, controller='scripted',
+               settle_time=SETTLE_TIME, time_limit=TIME_LIMIT, random=None,
+               environment_kwargs=None):
+  """Returns the chapter's pick-and-place: a 1.5 cm cube carried 0.30 m with a weld grasp.
+
+  Args:
+    object_half: the cube's half-size (m).
+    object_xy: the cube's start on the floor (m).
+    goal: the goal position (m).
+    finger_travel: travel of each finger (m), also the opening used to approach.
+    kp: position gain of the six arm servos (N m/rad).
+    v_max, a_max: cruise speed (m/s) and acceleration (m/s^2) of every motion.
+    approach_height, grasp_height, lift_height, carry_height: the state machine's
+      heights (m), see `fsm.PickPlaceParams`.
+    dwell: length of each dwell (s). grip_time: to close or open the gripper (s).
+    controller: 'scripted' (the state machine drives the arm) or 'agent'.
+    settle_time: time after DONE before the episode ends and success is judged (s).
+    time_limit: episode length limit (s).
+    random: seed or `numpy.random.RandomState`.
+    environment_kwargs: passed to `control.Environment`.
+  """
+  validation.choice('controller', controller, CONTROLLERS)
+  physics = physics_lib.build_physics([
+      composers.resize_object(object_half), composers.place_object(object_xy),
+      composers.place_goal(goal), composers.limit_finger_travel(finger_travel),
+      composers.set_arm_kp(kp)])
+  params = fsm.PickPlaceParams(
+      v_max=v_max, a_max=a_max, approach_height=approach_height,
+      grasp_height=grasp_height, lift_height=lift_height, carry_height=carry_height,
+      dwell=dwell, grip_time=grip_time, open_width=finger_travel)
+  settle_time = validation.number_in_range('settle_time', settle_time, 0.0, 60.0, True)
+  time_limit = validation.positive('time_limit', time_limit)
+  task = PickPlace(params, controller=controller, settle_time=settle_time, random=random)
+  return control.Environment(physics, task, control_timestep=common.CONTROL_TIMESTEP,
+                             time_limit=time_limit, **(environment_kwargs or {}))
+
+
+class PickPlace(base.Task):
+  """Carry the object to the goal and set it down there."""
+
+  def __init__(self, params, controller='scripted', settle_time=SETTLE_TIME, random=None):
+    """Args: params, a `fsm.PickPlaceParams`; controller, 'scripted' or 'agent';
+    settle_time (s); random, a seed or `numpy.random.RandomState`."""
+    super().__init__(random=random)
+    self.params = params
+    self.controller = validation.choice('controller', controller, CONTROLLERS)
+    self._settle_steps = int(round(settle_time / common.CONTROL_TIMESTEP))
+    self._ik = None
+    self._machine = None
+    self._weld_data = None
+    self._settled = 0
+
+  @property
+  def scripted(self):
+    return self.controller == 'scripted'
+
+  @property
+  def state(self):
+    """The state machine's current state, or 'AGENT' when an agent drives the arm."""
+    return self._machine.state if self.scripted else 'AGENT'
+
+  @property
+  def commanded_position(self):
+    """The tool-point position (m) last commanded by the state machine (None for agents)."""
+    return self._machine.commanded_position if self.scripted else None
+
+  @property
+  def machine(self):
+    """The `fsm.PickPlaceMachine` of a scripted task (None until the first episode)."""
+    return self._machine
+
+  def initialize_episode(self, physics):
+    if self._ik is None:
+      self._ik = ik.arm_solver(physics)
+      self._machine = fsm.PickPlaceMachine(self.params, self._ik)
+      self._weld_data = physics.model.eq_data[model.WELD_ID].copy()
+    physics.model.eq_data[model.WELD_ID] = self._weld_data
+    physics.release_weld()
+    common.start_arm(physics, model.START_POSE, self.params.open_width)
+    physics.forward()
+    ik.check_reachable(self._ik, model.START_POSE, fsm.waypoints(self.params, physics),
+                       self.params.tool_axis)
+    self._machine.reset(physics)
+    self._settled = 0
+    super().initialize_episode(physics)
+
+  def action_spec(self, physics):
+    if self.scripted:
+      return specs.BoundedArray((0,), float, np.zeros(0), np.zeros(0), name='none')
+    ranges = np.vstack([physics.model.actuator_ctrlrange[physics.arm_actuator_ids],
+                        physics.model.actuator_ctrlrange[physics.finger_actuator_ids[:1]]])
+    names = '\t'.join(model.ARM_ACTUATORS + ('gripper_opening',))
+    return specs.BoundedArray((7,), float, ranges[:, 0], ranges[:, 1], name=names)
+
+  def before_step(self, action, physics):
+    if self.scripted:
+      command = self._machine.step(physics)
+      physics.set_arm_targets(command.arm_targets)
+      physics.set_gripper_opening(command.gripper_opening)
+      if command.activate_weld:
+        physics.activate_weld()
+      if command.release_weld:
+        physics.release_weld()
+    else:
+      action = common.check_action(action, self.action_spec(physics))
+      physics.set_arm_targets(action[:6])
+      physics.set_gripper_opening(action[6])
+      self._agent_weld(physics, action[6])
+
+  def _agent_weld(self, physics, opening):
+    travel = self.params.open_width
+    if physics.weld_active():
+      if opening > AGENT_OPEN_FRACTION * travel:
+        physics.release_weld()
+    elif opening < AGENT_CLOSED_FRACTION * travel and physics.object_between_fingers():
+      physics.activate_weld()
+
+  def after_step(self, physics):
+    if self.scripted and self._machine.done:
+      self._settled += 1
+    super().after_step(physics)
+
+  def get_observation(self, physics):
+    obs = collections.OrderedDict()
+    obs['joint_positions'] = physics.data.qpos[:8].copy()
+    obs['joint_velocities'] = physics.data.qvel[:8].copy()
+    obs['end_effector_position'] = physics.end_effector_position()
+    obs['finger_opening'] = np.array([physics.finger_opening()])
+    obs['object_position'] = physics.object_position()
+    obs['object_orientation'] = physics.object_quaternion()
+    obs['goal_position'] = physics.goal_position()
+    obs['object_to_goal'] = physics.object_to_goal()
+    state = fsm.STATE_INDEX[self._machine.state] if self.scripted else -1
+    obs['state'] = np.array([float(state)])
+    obs['weld_active'] = np.array([float(physics.weld_active())])
+    return obs
+
+  def get_reward(self, physics):
+    return float(rewards.tolerance(physics.object_goal_distance(),
+                                   bounds=(0.0, common.SUCCESS_DISTANCE),
+                                   margin=REWARD_MARGIN, sigmoid='gaussian'))
+
+  def get_termination(self, physics):
+    if self.scripted and self._machine.done and self._settled >= self._settle_steps:
+      return 0.0
+    return None
+
+  def success(self, physics):
+    """Whether the object rests within SUCCESS_DISTANCE of the goal, released."""
+    placed = physics.object_goal_distance() < common.SUCCESS_DISTANCE
+    if self.scripted:
+      return placed and self._machine.done and self._settled >= self._settle_steps
+    return placed and not physics.weld_active()
+
+  def episode_metrics(self, physics):
+    """Returns the episode's results as plain numbers and strings."""
+    metrics = {
+        'success': bool(self.success(physics)),
+        'final_distance': physics.object_goal_distance(),
+    }
+    if self.scripted:
+      metrics.update(
+          final_state=self._machine.state,
+          states=','.join(self._machine.visited),
+          ik_failures=int(self._machine.ik_failures),
+          worst_ik_error_mm=1000.0 * self._machine.worst_ik_error)
+    return metrics
