@@ -17,7 +17,9 @@ from dm_control.utils import containers
 
 from cx4_suite import errors
 from cx4_suite.tasks import hold
+from cx4_suite.tasks import move
 from cx4_suite.tasks import pick_place
+from cx4_suite.tasks import track
 
 DOMAIN = 'cx4'
 
@@ -41,6 +43,11 @@ def _add(factory, *tags):
 
 
 _add(pick_place.pick_place, 'benchmarking', 'scripted')
+_add(move.move, 'scripted')
+_add(move.move_step, 'scripted')
+_add(move.move_linear, 'scripted')
+_add(move.move_trapezoid, 'scripted')
+_add(track.track, 'scripted')
 _add(hold.hold, 'benchmarking')
 
 _DOMAINS = {DOMAIN: sys.modules[__name__]}
