@@ -169,15 +169,19 @@ class DlsIkSolver:
     np.matmul(jacobian.T, work.solution, out=step)
     step *= self._step_size
 
-    # Secondary objectives, then their projection (I - J^+ J) b = b - J^T (JJ^T + l^2)^-1 J b.
+    # Secondary objectives, projected into the null space with the damped projector
+    # P b = b - J^T (JJ^T + l^2)^-1 J b. P leaks l^2 / (s^2 + l^2) of b into the task
+    # space along a singular direction s; near a singularity that leak stalls the
+    # solve short of the tolerance, so P is applied twice, which squares the leak.
     q = self._qpos
     np.subtract(self._centers, q, out=bias)
     bias *= CENTER_WEIGHT
     self._add_limit_push(bias)
-    np.matmul(jacobian, bias, out=work.rhs)
-    work.solve(work.rhs)
-    np.matmul(jacobian.T, work.solution, out=scratch)
-    bias -= scratch
+    for _ in range(2):
+      np.matmul(jacobian, bias, out=work.rhs)
+      work.solve(work.rhs)
+      np.matmul(jacobian.T, work.solution, out=scratch)
+      bias -= scratch
     step += bias
 
     step += q

@@ -1,8 +1,10 @@
 """The CX4 A601C model files and the facts about them that code relies on."""
 
 import importlib.resources
+import math
 import pathlib
 
+import numpy as np
 from dm_control import mjcf
 
 ROBOT_XML = 'cx4_a601c.xml'
@@ -32,6 +34,14 @@ FLOOR_HALF_EXTENT = 1.5  # m, the floor plane spans [-1.5, 1.5] in x and y
 TOOL_AXIS_LOCAL = (-1.0, 0.0, 0.0)  # the tool axis in the end_effector site's frame
 TOP_DOWN_AXIS = (0.0, 0.0, -1.0)  # the world direction of a top-down tool
 
+# Where a top-down tool reaches from the floor up to 0.16 m, starting the IK from
+# START_POSE: a ring sector around the base axis, in front of the arm (-X). Nearer
+# the base the forearm stands vertical over the tool and the wrist is singular
+# (joint_j5 = 0); farther out the floor is out of reach.
+BASE_XY = (0.48, 0.15)  # m, the pedestal's axis
+WORKSPACE_RADIUS = (0.30, 0.37)  # m from the base axis
+WORKSPACE_ANGLE = 1.0  # rad either side of -X
+
 
 def data_dir(name):
   """Returns the directory of the package's data folder `name` ('xml', 'viewer_configs').
@@ -50,6 +60,11 @@ def data_dir(name):
 def xml_path(filename=SCENE_XML):
   """Returns the path of one of the model files."""
   return str(data_dir('xml') / filename)
+
+
+def workspace_point(radius, angle, z):
+  """Returns the world point at `radius` (m) and `angle` (rad, from -X towards +Y) from the base axis, at height z (m)."""
+  return np.array([BASE_XY[0] - radius * math.cos(angle), BASE_XY[1] + radius * math.sin(angle), z])
 
 
 def get_model_and_assets():

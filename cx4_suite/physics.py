@@ -78,10 +78,15 @@ class Physics(dm_mujoco.Physics):
     return rotation.T @ (self.object_position() - self.data.xpos[self.gripper_body_id])
 
   def object_between_fingers(self):
-    """Returns whether the object centre lies between the two finger pads."""
+    """Returns whether the object overlaps the space between the finger pads.
+
+    True when the object's centre lies between the pads' planes and the cube
+    overlaps the pads' extent along the tool axis and across it.
+    """
     x, y, z = self.object_in_gripper_frame()
     low, high = self.pad_span
-    return bool(low <= x <= high and abs(y) <= self.pad_half_width
+    half = self.object_half_size()
+    return bool(low - half <= x <= high + half and abs(y) <= self.pad_half_width + half
                 and abs(z) <= self.finger_gap() / 2)
 
   def end_effector_position(self):

@@ -43,12 +43,12 @@ def _add(factory, *tags):
 
 
 _add(pick_place.pick_place, 'benchmarking', 'scripted')
-_add(move.move, 'scripted')
+_add(move.move, 'benchmarking', 'scripted')
 _add(move.move_step, 'scripted')
 _add(move.move_linear, 'scripted')
 _add(move.move_trapezoid, 'scripted')
-_add(track.track, 'scripted')
-_add(hold.hold, 'benchmarking')
+_add(track.track, 'benchmarking', 'scripted')
+_add(hold.hold, 'agent')
 
 _DOMAINS = {DOMAIN: sys.modules[__name__]}
 

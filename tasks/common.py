@@ -43,6 +43,6 @@ def check_action(action, spec):
   if np.any(outside):
     i = int(np.argmax(outside))
     raise errors.InvalidActionError(
-        f'action[{i}] = {array[i]!r} is outside its range'
+        f'action[{i}] = {float(array[i])!r} is outside its range'
         f' [{spec.minimum[i]:g}, {spec.maximum[i]:g}]')
   return array

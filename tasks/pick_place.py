@@ -66,6 +66,7 @@ def pick_place(object_half=0.0075, object_xy=(0.18, 0.30), goal=(0.18, 0.0, 0.0)
   settle_time = validation.number_in_range('settle_time', settle_time, 0.0, 60.0, True)
   time_limit = validation.positive('time_limit', time_limit)
   task = PickPlace(params, controller=controller, settle_time=settle_time, random=random)
+  task.check_reachable(physics)
   return control.Environment(physics, task, control_timestep=common.CONTROL_TIMESTEP,
                              time_limit=time_limit, **(environment_kwargs or {}))
 
@@ -91,8 +92,10 @@ class PickPlace(base.Task):
 
   @property
   def state(self):
-    """The state machine's current state, or 'AGENT' when an agent drives the arm."""
-    return self._machine.state if self.scripted else 'AGENT'
+    """The state machine's state ('APPROACH' before the first episode), or 'AGENT'."""
+    if not self.scripted:
+      return 'AGENT'
+    return self._machine.state if self._machine else fsm.APPROACH
 
   @property
   def commanded_position(self):
@@ -104,20 +107,29 @@ class PickPlace(base.Task):
     """The `fsm.PickPlaceMachine` of a scripted task (None until the first episode)."""
     return self._machine
 
-  def initialize_episode(self, physics):
+  def check_reachable(self, physics):
+    """Raises `UnreachableTargetError` unless every waypoint of the scene is reachable."""
+    self._set_up(physics)
+    ik.check_reachable(self._ik, model.START_POSE, fsm.waypoints(self.params, physics),
+                       self.params.tool_axis)
+
+  def _set_up(self, physics):
+    """Builds the IK solver and the machine, and keeps the model's pristine weld data."""
     if self._ik is None:
       self._ik = ik.arm_solver(physics)
       self._machine = fsm.PickPlaceMachine(self.params, self._ik)
       self._weld_data = physics.model.eq_data[model.WELD_ID].copy()
+
+  def initialize_episode(self, physics):
+    self._set_up(physics)
     physics.model.eq_data[model.WELD_ID] = self._weld_data
     physics.release_weld()
     common.start_arm(physics, model.START_POSE, self.params.open_width)
     physics.forward()
-    ik.check_reachable(self._ik, model.START_POSE, fsm.waypoints(self.params, physics),
-                       self.params.tool_axis)
+    self.check_reachable(physics)
     self._machine.reset(physics)
-    self._settled = 0
     super().initialize_episode(physics)
+    self._settled = 0  # after the base class, whose colour update runs `after_step` once
 
   def action_spec(self, physics):
     if self.scripted:
@@ -165,8 +177,7 @@ class PickPlace(base.Task):
     obs['object_orientation'] = physics.object_quaternion()
     obs['goal_position'] = physics.goal_position()
     obs['object_to_goal'] = physics.object_to_goal()
-    state = fsm.STATE_INDEX[self._machine.state] if self.scripted else -1
-    obs['state'] = np.array([float(state)])
+    obs['state'] = np.array([float(fsm.STATE_INDEX.get(self.state, -1))])
     obs['weld_active'] = np.array([float(physics.weld_active())])
     return obs
 

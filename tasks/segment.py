@@ -1,8 +1,11 @@
 """Following one straight Cartesian segment through position-only IK (21.1, 21.6).
 
 The chapter's experiments start the arm at rest in a given pose, command the
-tool point along a segment with a chosen timing, solve IK from the measured joint
-angles every control step, and keep commanding the end point for a while after.
+tool point along a segment with a chosen timing, solve IK every control step, and
+keep commanding the end point for a while after. Each IK solve starts from the
+previous solution (the chapter starts from the measured joints: on our model that
+lets the null-space pull drift behind the servo's lag and leaves 2.1 mm of final
+error after a step command; see REPRODUCTION.md).
 """
 
 import collections
@@ -42,9 +45,10 @@ class SegmentTask(base.Task):
     self.total_steps = move_steps + hold_steps
     self._ik_iterations = ik_iterations
     self._ik = None
-    self.start_position = None
-    self.end_position = None
-    self.commanded_position = None
+    self.start_position = np.zeros(3)  # m, set when an episode starts
+    self.end_position = np.zeros(3)
+    self.commanded_position = np.zeros(3)
+    self._joint_targets = self._start_pose.copy()
     self._step = 0
     self._positions = []
     self._joint_speeds = []
@@ -63,11 +67,13 @@ class SegmentTask(base.Task):
     self.start_position = physics.end_effector_position()
     self.end_position = self.start_position + self._offset
     self.commanded_position = self.start_position.copy()
+    self._joint_targets = self._start_pose.copy()
+    super().initialize_episode(physics)
+    # After the base class, whose colour update runs `after_step` once.
     self._step = 0
     self._positions = [self.start_position]
     self._joint_speeds = []
     self._tracking_errors = []
-    super().initialize_episode(physics)
 
   def action_spec(self, physics):
     return specs.BoundedArray((0,), float, np.zeros(0), np.zeros(0), name='none')
@@ -75,8 +81,9 @@ class SegmentTask(base.Task):
   def before_step(self, action, physics):
     progress = self._fraction(self._step)
     self.commanded_position = self.start_position + progress * self._offset
-    result = self._ik.solve(physics.arm_joint_positions(), self.commanded_position)
-    physics.set_arm_targets(result.joint_positions)
+    result = self._ik.solve(self._joint_targets, self.commanded_position)
+    self._joint_targets = result.joint_positions
+    physics.set_arm_targets(self._joint_targets)
 
   def after_step(self, physics):
     position = physics.end_effector_position()

@@ -66,7 +66,7 @@
           <geom name="upper_arm_geom" class="visual" fromto="0 0 0 -0.27 0 0" size="0.04"/>
           <body name="link3" pos="-0.27 0 0" gravcomp="1">
             <inertial pos="-0.06 0 0" mass="0.9" diaginertia="0.0006 0.0015 0.0015"/>
-            <joint name="joint_j3" class="large_joint" axis="0 -1 0" range="-2.3562 2.3562"/>
+            <joint name="joint_j3" class="large_joint" axis="0 -1 0" range="-1.0472 2.7925"/>
             <geom name="elbow_geom" class="visual" type="cylinder" fromto="0 0.045 0 0 -0.045 0" size="0.04"/>
             <geom name="forearm_geom" class="visual" fromto="0 0 0 -0.12 0 0" size="0.033"/>
             <body name="link4" pos="-0.12 0 0" gravcomp="1">
@@ -109,7 +109,7 @@
   <actuator>
     <position name="pos_j1" class="large_joint" joint="joint_j1" ctrlrange="-2.9671 2.9671"/>
     <position name="pos_j2" class="large_joint" joint="joint_j2" ctrlrange="-1.5708 2.0944"/>
-    <position name="pos_j3" class="large_joint" joint="joint_j3" ctrlrange="-2.3562 2.3562"/>
+    <position name="pos_j3" class="large_joint" joint="joint_j3" ctrlrange="-1.0472 2.7925"/>
     <position name="pos_j4" class="small_joint" joint="joint_j4" ctrlrange="-2.9671 2.9671"/>
     <position name="pos_j5" class="small_joint" joint="joint_j5" ctrlrange="-2.0944 2.0944"/>
     <position name="pos_j6" class="small_joint" joint="joint_j6" ctrlrange="-3.1416 3.1416"/>

@@ -1,0 +1,94 @@
+"""Can the gripper physically hold the object? The chapter's 21.4 check.
+
+The net gap between the finger pads is measured on the compiled model (finger
+body positions, less the pad thicknesses) rather than computed from a formula,
+and set against the object's width: a friction grasp needs the object wider than
+the fully closed gap (so the fingers can squeeze it) and narrower than the gap
+the gripper approaches with (so the fingers pass around it), each by a margin.
+"""
+
+from typing import NamedTuple
+
+import mujoco
+
+from cx4_suite import errors
+from cx4_suite import model
+
+DEFAULT_MARGIN = 0.002  # m required on each side of the comparison
+
+
+class GraspCheck(NamedTuple):
+  """Object width against the gripper's gaps, all in m."""
+  object_width: float
+  closed_gap: float  # at opening 0
+  open_gap: float  # at the opening the gripper approaches with
+  squeeze: float  # object_width - closed_gap: how far the fingers can press in
+  clearance: float  # open_gap - object_width: room on the way down
+  margin: float  # required for both squeeze and clearance
+
+  @property
+  def friction_feasible(self):
+    """Whether a friction grasp has the margin on both sides."""
+    return self.squeeze >= self.margin and self.clearance >= self.margin
+
+  def verdict(self):
+    """Returns a one-line verdict in the chapter's terms."""
+    numbers = (f'object {self.object_width * 1000:.1f} mm, closed gap'
+               f' {self.closed_gap * 1000:.1f} mm, open gap {self.open_gap * 1000:.1f} mm,'
+               f' squeeze {self.squeeze * 1000:+.1f} mm, clearance'
+               f' {self.clearance * 1000:+.1f} mm, margin required {self.margin * 1000:.1f} mm')
+    if self.friction_feasible:
+      return f'friction grasp feasible: {numbers}'
+    if abs(self.squeeze) < 1e-6:
+      return (f'zero squeeze margin, the limit case: a friction grasp cannot hold in'
+              f' practice (use a weld): {numbers}')
+    if self.squeeze < self.margin:
+      return f'object too narrow for the fingers to squeeze: {numbers}'
+    return f'object too wide to pass between the open fingers: {numbers}'
+
+
+def finger_gap(physics, opening):
+  """Returns the net gap (m) between the pads with both fingers at `opening` (m).
+
+  Measured on a scratch copy of the state, in the gripper's frame, so the
+  simulation is not touched and the arm's pose does not matter.
+  """
+  raw_model = physics.model.ptr
+  data = mujoco.MjData(raw_model)
+  data.qpos[:] = physics.data.qpos
+  data.qpos[physics.finger_qpos_adr] = opening
+  mujoco.mj_kinematics(raw_model, data)
+  left, right = physics.finger_body_ids
+  rotation = data.xmat[physics.gripper_body_id].reshape(3, 3)
+  separation = rotation.T @ (data.xpos[left] - data.xpos[right])
+  # Rounded to a nanometre so that an exact fit reads as a zero margin, not -0.0.
+  return round(float(abs(separation[2]) - 2 * model.FINGER_HALF_THICKNESS), 9)
+
+
+def check_grasp(physics, open_opening=None, margin=DEFAULT_MARGIN):
+  """Returns the `GraspCheck` of the physics' object against its gripper.
+
+  Args:
+    physics: a cx4 `Physics`.
+    open_opening: the finger opening (m) the gripper approaches with; by default
+      the fingers' full travel.
+    margin: required squeeze and clearance (m).
+  """
+  if open_opening is None:
+    open_opening = float(physics.finger_joint_range[0][1])
+  width = 2 * physics.object_half_size()
+  closed = finger_gap(physics, 0.0)
+  opened = finger_gap(physics, open_opening)
+  return GraspCheck(width, closed, opened, width - closed, opened - width, margin)
+
+
+def require_friction_grasp(physics, open_opening=None, margin=DEFAULT_MARGIN):
+  """Returns the `GraspCheck` if a friction grasp is feasible, else raises.
+
+  Raises:
+    InfeasibleGraspError: naming the object size, the gaps and the margins.
+  """
+  check = check_grasp(physics, open_opening, margin)
+  if not check.friction_feasible:
+    raise errors.InfeasibleGraspError(check.verdict())
+  return check
