@@ -14,6 +14,11 @@ from cx4_suite import validation
 
 MAX_OBJECT_HALF = 0.05  # m: a 10 cm cube, the widest gap of the fully open gripper
 MAX_ARM_KP = 50000.0  # N m/rad: beyond this the explicit servo spring destabilises the 2 ms step
+MAX_FINGER_KP = 5000.0  # N/m
+MAX_FRICTION = 5.0
+CONDIMS = (3, 4, 6)  # sliding; + torsional; + rolling friction
+CONES = ('pyramidal', 'elliptic')
+MAX_IMPRATIO = 100.0
 WORKSPACE_HEIGHT_MAX = 1.0  # m, highest goal a composer accepts
 
 
@@ -66,6 +71,59 @@ def set_arm_kp(kp):
   def composer(root):
     for actuator in model.ARM_ACTUATORS:
       root.find('actuator', actuator).kp = kp
+    return root
+  return composer
+
+
+def set_finger_kp(kp):
+  """Sets the position gain kp (N/m) of both finger servos: the squeeze force per m of
+  commanded closing past the object."""
+  kp = validation.positive('finger kp', kp, MAX_FINGER_KP)
+
+  def composer(root):
+    for actuator in model.FINGER_ACTUATORS:
+      root.find('actuator', actuator).kp = kp
+    return root
+  return composer
+
+
+def set_grasp_contacts(friction, torsional_friction, condim):
+  """Sets sliding and torsional friction and condim of the finger pads and the object.
+
+  Args:
+    friction: sliding friction coefficient, in (0, 5].
+    torsional_friction: torsional coefficient (m), in [0, 0.1]; it resists the
+      object turning about the pads' normal, which condim 4 or 6 enables.
+    condim: 3, 4 or 6.
+  """
+  friction = validation.positive('friction', friction, MAX_FRICTION)
+  torsional_friction = validation.number_in_range('torsional friction', torsional_friction,
+                                                  0.0, 0.1, low_inclusive=True)
+  condim = validation.choice('condim', condim, CONDIMS)
+
+  def composer(root):
+    for geom in model.FINGER_GEOMS + (model.OBJECT_GEOM,):
+      element = root.find('geom', geom)
+      rolling = element.friction[2] if element.friction is not None else 0.0001
+      element.friction = [friction, torsional_friction, rolling]
+      element.condim = condim
+    return root
+  return composer
+
+
+def set_contact_solver(cone, impratio):
+  """Sets the friction cone ('pyramidal' or 'elliptic') and impratio, in [1, 100].
+
+  An elliptic cone with a high impratio (the ratio of frictional to normal
+  constraint impedance) makes friction stiff enough that a squeezed object does
+  not creep out of the grasp.
+  """
+  cone = validation.choice('cone', cone, CONES)
+  impratio = validation.number_in_range('impratio', impratio, 1.0, MAX_IMPRATIO, True)
+
+  def composer(root):
+    root.option.cone = cone
+    root.option.impratio = impratio
     return root
   return composer
 

@@ -35,7 +35,7 @@ class IkResult(NamedTuple):
   joint_positions: np.ndarray  # rad, the solution (or the best iterate if not converged)
   converged: bool
   position_error: float  # m, remaining distance to the target
-  axis_error: float  # |tool axis x target axis|, 0 for position-only solves
+  axis_error: float  # largest |axis x target axis| (tool, finger); 0 for position-only
   iterations: int
 
 
@@ -84,6 +84,7 @@ class DlsIkSolver:
     self._qpos = self._data.qpos[qpos_adr[0]:qpos_adr[0] + n]
     self._site_position = self._data.site_xpos[site_id]
     self._site_x_axis = self._data.site_xmat[site_id].reshape(3, 3)[:, 0]
+    self._site_z_axis = self._data.site_xmat[site_id].reshape(3, 3)[:, 2]
 
     nv = mj_model.nv
     self._jacp = np.zeros((3, nv))
@@ -95,12 +96,13 @@ class DlsIkSolver:
     self._error = np.zeros(6)
     self._target = np.zeros(3)
     self._target_axis_values = [0.0, 0.0, -1.0]
+    self._finger_axis_values = None
     self._work = {rows: _Workspace(rows, self._damping) for rows in (3, 6)}
     self._bias = np.zeros(n)
     self._scratch = np.zeros(n)
     self._step = np.zeros(n)
 
-  def solve(self, initial_joints, target_position, target_axis=None):
+  def solve(self, initial_joints, target_position, target_axis=None, finger_axis=None):
     """Returns the joint angles that put the site at `target_position`.
 
     Args:
@@ -108,6 +110,9 @@ class DlsIkSolver:
       target_position: world position (m) for the site.
       target_axis: optional world direction for the tool axis (the site's -X);
         None solves for position only.
+      finger_axis: optional world direction, perpendicular to `target_axis`, for
+        the site's Z axis (along which the fingers separate); with it the
+        orientation is fully given. Needs `target_axis`.
 
     Returns:
       An `IkResult`; `converged` is False when the target was not reached within
@@ -119,6 +124,11 @@ class DlsIkSolver:
     if with_axis:
       axis = np.asarray(target_axis, dtype=float)
       self._target_axis_values = (axis / np.linalg.norm(axis)).tolist()
+    if finger_axis is None:
+      self._finger_axis_values = None
+    else:
+      axis = np.asarray(finger_axis, dtype=float)
+      self._finger_axis_values = (axis / np.linalg.norm(axis)).tolist()
     work = self._work[6 if with_axis else 3]
     jacobian = self._jacobian[:work.rows]
     error = self._error[:work.rows]
@@ -156,9 +166,17 @@ class DlsIkSolver:
     # Tool axis a = -x_site; the rotation that turns a towards b is a x b = b x x_site.
     bx, by, bz = self._target_axis_values
     xx, xy, xz = self._site_x_axis.tolist()
-    error[3:] = (by * xz - bz * xy, bz * xx - bx * xz, bx * xy - by * xx)
-    ax, ay, az = error[3:].tolist()
-    return position_error, math.sqrt(ax * ax + ay * ay + az * az)
+    ex, ey, ez = by * xz - bz * xy, bz * xx - bx * xz, bx * xy - by * xx
+    axis_error = math.sqrt(ex * ex + ey * ey + ez * ez)
+    if self._finger_axis_values is not None:
+      # The finger axis c = z_site turns towards d by the rotation c x d.
+      dx, dy, dz = self._finger_axis_values
+      zx, zy, zz = self._site_z_axis.tolist()
+      fx, fy, fz = zy * dz - zz * dy, zz * dx - zx * dz, zx * dy - zy * dx
+      axis_error = max(axis_error, math.sqrt(fx * fx + fy * fy + fz * fz))
+      ex, ey, ez = ex + fx, ey + fy, ez + fz
+    error[3:] = (ex, ey, ez)
+    return position_error, axis_error
 
   def _take_step(self, jacobian, error, work):
     """Moves the scratch joints one damped step; returns False if it went non-finite."""

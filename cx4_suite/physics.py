@@ -37,6 +37,8 @@ class Physics(dm_mujoco.Physics):
     self.arm_qpos_adr = np.array([raw.jnt_qposadr[j] for j in arm_joints])
     self.arm_dof_adr = np.array([raw.jnt_dofadr[j] for j in arm_joints])
     self.finger_qpos_adr = np.array([raw.jnt_qposadr[j] for j in finger_joints])
+    object_joint = raw.body_jntadr[self.object_body_id]
+    self.object_qpos_adr = int(raw.jnt_qposadr[object_joint])
     self.arm_joint_range = raw.jnt_range[arm_joints].copy()
     self.finger_joint_range = raw.jnt_range[finger_joints].copy()
     self.arm_actuator_ids = [id_of(obj.mjOBJ_ACTUATOR, n) for n in model.ARM_ACTUATORS]
@@ -89,6 +91,25 @@ class Physics(dm_mujoco.Physics):
     return bool(low - half <= x <= high + half and abs(y) <= self.pad_half_width + half
                 and abs(z) <= self.finger_gap() / 2)
 
+  def finger_contacts(self):
+    """Returns (left, right): whether each finger pad touches the object now."""
+    contacts = self.data.ptr.contact
+    pairs = contacts.geom[:self.data.ptr.ncon]
+    touching = []
+    for finger in self.finger_geom_ids:
+      with_finger = (pairs[:, 0] == finger) | (pairs[:, 1] == finger)
+      with_object = (pairs[:, 0] == self.object_geom_id) | (pairs[:, 1] == self.object_geom_id)
+      touching.append(bool(np.any(with_finger & with_object)))
+    return tuple(touching)
+
+  def finger_axis(self):
+    """Returns the world direction along which the fingers separate (the site's Z axis)."""
+    return self.data.site_xmat[self.end_effector_id].reshape(3, 3)[:, 2].copy()
+
+  def object_rotation(self):
+    """Returns the object's 3x3 rotation matrix in world coordinates."""
+    return self.data.xmat[self.object_body_id].reshape(3, 3).copy()
+
   def end_effector_position(self):
     """Returns the tool point's world position (m)."""
     return self.data.site_xpos[self.end_effector_id].copy()
@@ -124,6 +145,16 @@ class Physics(dm_mujoco.Physics):
   def object_half_size(self):
     """Returns the object cube's half-size (m)."""
     return float(self.model.geom_size[self.object_geom_id][0])
+
+  def set_object_pose(self, position, yaw):
+    """Puts the object at `position` (m), turned by `yaw` (rad) about the vertical."""
+    adr = self.object_qpos_adr
+    self.data.qpos[adr:adr + 3] = position
+    self.data.qpos[adr + 3:adr + 7] = [np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)]
+
+  def set_goal_position(self, position):
+    """Moves the goal site to `position` (m) (a model change: it lasts until set again)."""
+    self.model.site_pos[self.goal_site_id] = position
 
   def weld_active(self):
     """Returns whether the grasp weld (equality 0) is on."""

@@ -43,6 +43,7 @@ def _add(factory, *tags):
 
 
 _add(pick_place.pick_place, 'benchmarking', 'scripted')
+_add(pick_place.pick_place_friction, 'scripted')
 _add(move.move, 'benchmarking', 'scripted')
 _add(move.move_step, 'scripted')
 _add(move.move_linear, 'scripted')

@@ -1,5 +1,7 @@
 """Pieces shared by the cx4 tasks: timing, the start of an episode, action checks."""
 
+import inspect
+
 import numpy as np
 
 from cx4_suite import errors
@@ -46,3 +48,27 @@ def check_action(action, spec):
         f'action[{i}] = {float(array[i])!r} is outside its range'
         f' [{spec.minimum[i]:g}, {spec.maximum[i]:g}]')
   return array
+
+
+def variant(factory, name, doc, fixed=(), **defaults):
+  """Returns `factory` under another name, with some kwargs fixed and others re-defaulted.
+
+  Args:
+    factory: a task factory.
+    name: the variant's task name.
+    doc: its one-line description.
+    fixed: kwarg names whose values in `defaults` cannot be overridden; they are
+      left out of the variant's signature.
+    **defaults: new default values.
+  """
+  signature = inspect.signature(factory)
+  parameters = [parameter.replace(default=defaults.get(key, parameter.default))
+                for key, parameter in signature.parameters.items() if key not in fixed]
+
+  def build(**kwargs):
+    return factory(**{**defaults, **kwargs})
+
+  build.__signature__ = signature.replace(parameters=parameters)
+  build.__name__ = build.__qualname__ = name
+  build.__doc__ = doc
+  return build

@@ -6,7 +6,6 @@ along a trapezoidal velocity profile; the move lasts as long as the trapezoid
 takes, and the end point is held for 250 control steps (5 s) after.
 """
 
-import inspect
 import math
 
 from dm_control.rl import control
@@ -59,21 +58,14 @@ def _fraction_function(profile, timing, move_steps):
   return lambda step: trajectory.trapezoid_sample(timing, step * dt)[0]
 
 
-def _with_profile(profile):
-  """Returns `move` with its profile fixed, registered as move_<profile>."""
-  def factory(**kwargs):
-    return move(profile=profile, **kwargs)
-  signature = inspect.signature(move)
-  factory.__signature__ = signature.replace(
-      parameters=[p for name, p in signature.parameters.items() if name != 'profile'])
-  factory.__name__ = factory.__qualname__ = f'move_{profile}'
-  factory.__doc__ = f'Returns the 21.1 move with a {profile} command.'
-  return factory
-
-
-move_step = _with_profile('step')
-move_linear = _with_profile('linear')
-move_trapezoid = _with_profile('trapezoid')
+move_step = common.variant(move, 'move_step', 'Returns the 21.1 move with a step command.',
+                           fixed=('profile',), profile='step')
+move_linear = common.variant(move, 'move_linear',
+                             'Returns the 21.1 move with a linear command.',
+                             fixed=('profile',), profile='linear')
+move_trapezoid = common.variant(move, 'move_trapezoid',
+                                'Returns the 21.1 move with a trapezoid command.',
+                                fixed=('profile',), profile='trapezoid')
 
 
 class Move(segment.SegmentTask):

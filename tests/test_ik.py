@@ -113,3 +113,13 @@ def test_check_reachable_names_the_unreachable_waypoint(solver):
                            r' position error \d+\.\d+ m'):
     ik.check_reachable(solver, model.START_POSE,
                        [('A', [0.2, 0.2, 0.06]), ('far', [1.5, 1.5, 0.1])], DOWN)
+
+
+def test_finger_axis_fixes_the_gripper_yaw(base_physics, solver):
+  finger = np.array([np.cos(0.5), np.sin(0.5), 0.0])
+  result = solver.solve(model.START_POSE, [0.2, 0.25, 0.05], DOWN, finger)
+  assert result.converged
+  base_physics.data.qpos[:6] = result.joint_positions
+  base_physics.forward()
+  assert np.dot(base_physics.finger_axis(), finger) > 1 - 1e-4
+  assert np.dot(base_physics.tool_axis(), DOWN) > 1 - 1e-4

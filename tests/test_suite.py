@@ -31,8 +31,8 @@ def _trajectory(task, seed, episodes=2):
 
 
 def test_task_tables():
-  assert set(TASKS) == {'pick_place', 'move', 'move_step', 'move_linear', 'move_trapezoid',
-                        'track', 'hold'}
+  assert set(TASKS) == {'pick_place', 'pick_place_friction', 'move', 'move_step', 'move_linear',
+                        'move_trapezoid', 'track', 'hold'}
   assert set(suite.BENCHMARKING) <= set(suite.ALL_TASKS)
   assert ('cx4', 'pick_place') in suite.BENCHMARKING
   assert suite.TASKS_BY_DOMAIN['cx4'] == tuple(TASKS)
@@ -44,7 +44,7 @@ def test_unknown_domain_lists_the_available_ones():
 
 
 def test_unknown_task_lists_the_available_ones():
-  with pytest.raises(ValueError, match="'pick'.*available: pick_place, move"):
+  with pytest.raises(ValueError, match="'pick'.*available: pick_place, pick_place_friction, move"):
     suite.load('cx4', 'pick')
 
 
