@@ -19,6 +19,7 @@ from typing import NamedTuple
 import numpy as np
 
 from cx4_suite import errors
+from cx4_suite import ik
 from cx4_suite import trajectory
 from cx4_suite import validation
 
@@ -127,7 +128,7 @@ class PickPlaceMachine:
 
   def __init__(self, params, ik_solver):
     self.params = params
-    self._ik = ik_solver
+    self._ik = ik.TrackingSolver(ik_solver, predict=params.tool_axis is not None)
     self._dwell_steps = params.steps(params.dwell) if params.dwell > 0 else 0
     self._grip_steps = params.steps(params.grip_time)
     self._hold_timeout_steps = params.steps(HOLD_TIMEOUT)
@@ -138,7 +139,6 @@ class PickPlaceMachine:
     self.worst_ik_error = 0.0
     self.failure_reason = None
     self.commanded_position = None
-    self._targets = np.zeros(ik_solver.n_joints)
     self._gripper = params.open_width
     self._segment = None
     self._counter = 0
@@ -155,7 +155,7 @@ class PickPlaceMachine:
     self.worst_ik_error = 0.0
     self.failure_reason = None
     self.commanded_position = physics.end_effector_position()
-    self._targets = physics.arm_joint_positions().copy()
+    self._ik.reset(physics.arm_joint_positions())
     self._gripper = self.params.open_width
     self._segment = None
     self._counter = 0
@@ -196,7 +196,7 @@ class PickPlaceMachine:
         self._enter(DONE)
     if self.state in _CARRYING:
       self._check_carrying(physics)
-    return Command(self._targets.copy(), self._gripper, activate, release)
+    return Command(self._ik.joints.copy(), self._gripper, activate, release)
 
   def _grasp(self, physics):
     """Closes the gripper; returns True on the step the weld should switch on.
@@ -276,6 +276,7 @@ class PickPlaceMachine:
   def _start_segment(self, physics, target):
     self._segment = _Segment(physics.end_effector_position(), target,
                              self.params.v_max, self.params.a_max)
+    self._ik.settle()
     self._counter = 0
     if self._segment.profile.distance < MIN_SEGMENT:
       self._counter = self._segment.n_steps
@@ -286,12 +287,10 @@ class PickPlaceMachine:
     if self._counter < segment.n_steps:
       self._counter += 1
       self.commanded_position = segment.position(self._counter)
-      result = self._ik.solve(self._targets, self.commanded_position, self.params.tool_axis,
-                              self._finger_axis)
+      result = self._ik.solve(self.commanded_position, self.params.tool_axis, self._finger_axis)
       if not result.converged:
         self.ik_failures += 1
       self.worst_ik_error = max(self.worst_ik_error, result.position_error)
-      self._targets = result.joint_positions
     return self._counter >= segment.n_steps
 
 

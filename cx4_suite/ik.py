@@ -132,7 +132,8 @@ class DlsIkSolver:
     work = self._work[6 if with_axis else 3]
     jacobian = self._jacobian[:work.rows]
     error = self._error[:work.rows]
-    np.copyto(self._qpos, initial_joints)
+    np.maximum(initial_joints, self.lower, out=self._qpos)
+    np.minimum(self._qpos, self.upper, out=self._qpos)
 
     model, data = self._model, self._data
     position_error = axis_error = math.inf
@@ -205,7 +206,9 @@ class DlsIkSolver:
     step += q
     if not math.isfinite(step.sum()):
       return False
-    np.clip(step, self.lower, self.upper, out=q)
+    # np.maximum/np.minimum: np.clip's Python wrapper costs more than both together.
+    np.maximum(step, self.lower, out=q)
+    np.minimum(q, self.upper, out=q)
     return True
 
   def _add_limit_push(self, bias):
@@ -238,6 +241,44 @@ class _Workspace:
   def solve(self, vector):
     """Sets `solution` to (J J^T + lambda^2 I)^-1 vector, using the last factorisation."""
     mujoco.mju_cholSolve(self.solution, self.damped, vector)
+
+
+class TrackingSolver:
+  """Follows a target that moves a little every control step.
+
+  Each solve starts from the previous solution, and with `predict` from the
+  previous solution plus its change, a first-order prediction: along a smooth
+  Cartesian path it leaves the iteration a fraction of the step's motion to
+  correct, so most solves take no iteration or one (benchmarks/run_benchmarks.py
+  counts them). Predict only fully constrained solves (position and tool axis):
+  in a redundant one the change also carries the null-space pull, which the
+  prediction would repeat and grow into a drift.
+  """
+
+  def __init__(self, solver, predict=True):
+    self.solver = solver
+    self.predict = predict
+    self.joints = np.zeros(solver.n_joints)
+    self._change = np.zeros(solver.n_joints)
+    self._guess = np.zeros(solver.n_joints)
+
+  def reset(self, joints):
+    """Starts over from `joints` (rad) with no predicted motion."""
+    np.copyto(self.joints, joints)
+    self._change[:] = 0.0
+
+  def settle(self):
+    """Forgets the predicted motion, e.g. at the start of a new segment."""
+    self._change[:] = 0.0
+
+  def solve(self, target_position, target_axis=None, finger_axis=None):
+    """Returns the `IkResult` for this step's target and keeps its solution."""
+    np.add(self.joints, self._change, out=self._guess)
+    result = self.solver.solve(self._guess, target_position, target_axis, finger_axis)
+    if self.predict:
+      np.subtract(result.joint_positions, self.joints, out=self._change)
+    np.copyto(self.joints, result.joint_positions)
+    return result
 
 
 def check_reachable(solver, initial_joints, targets, target_axis=None):

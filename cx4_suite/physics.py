@@ -1,7 +1,10 @@
 """The `Physics` of the cx4 domain: named accessors over the CX4 A601C scene.
 
 Names are resolved to ids and addresses once, when the physics is (re)loaded,
-so the accessors are cheap enough for the per-step path.
+and the accessors read through numpy views of MuJoCo's own arrays made at the
+same time: dm_control's named indexing and its `physics.data` attribute lookups
+cost microseconds each, and the accessors run several times per control step.
+Every accessor returns a copy, never a view.
 """
 
 import numpy as np
@@ -50,34 +53,70 @@ class Physics(dm_mujoco.Physics):
     pad_half_length = raw.geom_size[left_geom][0]
     self.pad_span = (pad_centre - pad_half_length, pad_centre + pad_half_length)
     self.pad_half_width = float(raw.geom_size[left_geom][1])
+    self._cache_views()
+
+  def _cache_views(self):
+    """Keeps views of the arrays the accessors read; valid until the next reload."""
+    raw_data = self.data.ptr
+    arm, fingers = self.arm_qpos_adr, self.finger_qpos_adr
+    robot = np.concatenate([arm, fingers])
+    actuators = self.arm_actuator_ids + self.finger_actuator_ids
+    if (robot.tolist() != list(range(len(robot))) or np.any(np.diff(self.arm_dof_adr) != 1)
+        or actuators != list(range(actuators[0], actuators[0] + len(actuators)))):
+      raise ValueError(f'the arm and finger joints must lead qpos and qvel, and their'
+                       f' actuators be contiguous; got qpos {robot}, actuators {actuators}')
+    self._arm_qpos = raw_data.qpos[arm[0]:arm[-1] + 1]
+    self._arm_qvel = raw_data.qvel[self.arm_dof_adr[0]:self.arm_dof_adr[-1] + 1]
+    self._finger_qpos = raw_data.qpos[fingers[0]:fingers[-1] + 1]
+    self._site_xpos = raw_data.site_xpos
+    self._site_xmat = raw_data.site_xmat
+    self._xpos = raw_data.xpos
+    self._xmat = raw_data.xmat
+    self._xquat = raw_data.xquat
+    self._eq_active = raw_data.eq_active
+    self._joint_qpos = raw_data.qpos[:len(arm) + len(fingers)]
+    self._joint_qvel = raw_data.qvel[:len(arm) + len(fingers)]
+    self._arm_ctrl = raw_data.ctrl[self.arm_actuator_ids[0]:self.arm_actuator_ids[-1] + 1]
+    self._finger_ctrl = raw_data.ctrl[
+        self.finger_actuator_ids[0]:self.finger_actuator_ids[-1] + 1]
+    self._goal = raw_data.site_xpos[self.goal_site_id]
+
+  def joint_positions(self):
+    """Returns the eight robot joint positions: six arm angles (rad), two fingers (m)."""
+    return self._joint_qpos.copy()
+
+  def joint_velocities(self):
+    """Returns the eight robot joint velocities (rad/s, m/s)."""
+    return self._joint_qvel.copy()
 
   def arm_joint_positions(self):
     """Returns the six arm joint angles (rad)."""
-    return self.data.qpos[self.arm_qpos_adr]
+    return self._arm_qpos.copy()
 
   def arm_joint_velocities(self):
     """Returns the six arm joint velocities (rad/s)."""
-    return self.data.qvel[self.arm_dof_adr]
+    return self._arm_qvel.copy()
 
   def finger_positions(self):
     """Returns the left and right finger openings (m), 0 when closed."""
-    return self.data.qpos[self.finger_qpos_adr]
+    return self._finger_qpos.copy()
 
   def finger_opening(self):
     """Returns the mean opening of the two fingers (m)."""
-    return float(np.mean(self.finger_positions()))
+    left, right = self._finger_qpos.tolist()
+    return (left + right) / 2
 
   def finger_gap(self):
     """Returns the net gap between the finger pads (m), measured from the finger bodies."""
     left, right = self.finger_body_ids
-    gripper_rotation = self.data.xmat[self.gripper_body_id].reshape(3, 3)
-    separation = gripper_rotation.T @ (self.data.xpos[left] - self.data.xpos[right])
+    gripper_rotation = self._xmat[self.gripper_body_id].reshape(3, 3)
+    separation = gripper_rotation.T @ (self._xpos[left] - self._xpos[right])
     return float(abs(separation[2]) - 2 * model.FINGER_HALF_THICKNESS)
 
   def object_in_gripper_frame(self):
     """Returns the object centre's position in the gripper_mount frame (m)."""
-    rotation = self.data.xmat[self.gripper_body_id].reshape(3, 3)
-    return rotation.T @ (self.object_position() - self.data.xpos[self.gripper_body_id])
+    rotation = self._xmat[self.gripper_body_id].reshape(3, 3)
+    return rotation.T @ (self._site_xpos[self.object_site_id] - self._xpos[self.gripper_body_id])
 
   def object_between_fingers(self):
     """Returns whether the object overlaps the space between the finger pads.
@@ -93,54 +132,55 @@ class Physics(dm_mujoco.Physics):
 
   def finger_contacts(self):
     """Returns (left, right): whether each finger pad touches the object now."""
-    contacts = self.data.ptr.contact
-    pairs = contacts.geom[:self.data.ptr.ncon]
+    raw_data = self.data.ptr
+    pairs = raw_data.contact.geom[:raw_data.ncon]
+    with_object = (pairs[:, 0] == self.object_geom_id) | (pairs[:, 1] == self.object_geom_id)
     touching = []
     for finger in self.finger_geom_ids:
       with_finger = (pairs[:, 0] == finger) | (pairs[:, 1] == finger)
-      with_object = (pairs[:, 0] == self.object_geom_id) | (pairs[:, 1] == self.object_geom_id)
       touching.append(bool(np.any(with_finger & with_object)))
     return tuple(touching)
 
   def finger_axis(self):
     """Returns the world direction along which the fingers separate (the site's Z axis)."""
-    return self.data.site_xmat[self.end_effector_id].reshape(3, 3)[:, 2].copy()
+    return self._site_xmat[self.end_effector_id][2::3].copy()
 
   def object_rotation(self):
     """Returns the object's 3x3 rotation matrix in world coordinates."""
-    return self.data.xmat[self.object_body_id].reshape(3, 3).copy()
+    return self._xmat[self.object_body_id].reshape(3, 3).copy()
 
   def end_effector_position(self):
     """Returns the tool point's world position (m)."""
-    return self.data.site_xpos[self.end_effector_id].copy()
+    return self._site_xpos[self.end_effector_id].copy()
 
   def end_effector_rotation(self):
     """Returns the tool frame's 3x3 rotation matrix in world coordinates."""
-    return self.data.site_xmat[self.end_effector_id].reshape(3, 3).copy()
+    return self._site_xmat[self.end_effector_id].reshape(3, 3).copy()
 
   def tool_axis(self):
     """Returns the world direction the tool points along (the site's -X axis)."""
-    return -self.data.site_xmat[self.end_effector_id].reshape(3, 3)[:, 0]
+    return -self._site_xmat[self.end_effector_id][0::3]
 
   def object_position(self):
     """Returns the object centre's world position (m)."""
-    return self.data.site_xpos[self.object_site_id].copy()
+    return self._site_xpos[self.object_site_id].copy()
 
   def object_quaternion(self):
     """Returns the object's orientation as a unit quaternion (w, x, y, z)."""
-    return self.data.xquat[self.object_body_id].copy()
+    return self._xquat[self.object_body_id].copy()
 
   def goal_position(self):
     """Returns the goal's world position (m)."""
-    return self.data.site_xpos[self.goal_site_id].copy()
+    return self._goal.copy()
 
   def object_to_goal(self):
     """Returns the vector from the object centre to the goal (m)."""
-    return self.goal_position() - self.object_position()
+    return self._goal - self._site_xpos[self.object_site_id]
 
   def object_goal_distance(self):
     """Returns the distance from the object centre to the goal (m)."""
-    return float(np.linalg.norm(self.object_to_goal()))
+    dx, dy, dz = (self._goal - self._site_xpos[self.object_site_id]).tolist()
+    return (dx * dx + dy * dy + dz * dz) ** 0.5
 
   def object_half_size(self):
     """Returns the object cube's half-size (m)."""
@@ -153,12 +193,15 @@ class Physics(dm_mujoco.Physics):
     self.data.qpos[adr + 3:adr + 7] = [np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)]
 
   def set_goal_position(self, position):
-    """Moves the goal site to `position` (m) (a model change: it lasts until set again)."""
+    """Moves the goal site to `position` (m) (a model change: it lasts until set again).
+
+    The site's world position follows at the next kinematics update.
+    """
     self.model.site_pos[self.goal_site_id] = position
 
   def weld_active(self):
     """Returns whether the grasp weld (equality 0) is on."""
-    return bool(self.data.eq_active[model.WELD_ID])
+    return bool(self._eq_active[model.WELD_ID])
 
   def activate_weld(self):
     """Welds the object to the gripper in their current relative pose.
@@ -167,30 +210,29 @@ class Physics(dm_mujoco.Physics):
     gripper in the object's frame) from the poses at this moment, so switching the
     weld on does not pull the object.
     """
-    data = self.data
-    object_rotation = data.xmat[self.object_body_id].reshape(3, 3)
-    gripper_rotation = data.xmat[self.gripper_body_id].reshape(3, 3)
+    object_rotation = self._xmat[self.object_body_id].reshape(3, 3)
+    gripper_rotation = self._xmat[self.gripper_body_id].reshape(3, 3)
     relative_position = object_rotation.T @ (
-        data.xpos[self.gripper_body_id] - data.xpos[self.object_body_id])
+        self._xpos[self.gripper_body_id] - self._xpos[self.object_body_id])
     relative_quaternion = np.empty(4)
     mujoco.mju_mat2Quat(relative_quaternion,
                         (object_rotation.T @ gripper_rotation).ravel())
     weld = self.model.eq_data[model.WELD_ID]
     weld[3:6] = relative_position
     weld[6:10] = relative_quaternion
-    data.eq_active[model.WELD_ID] = 1
+    self._eq_active[model.WELD_ID] = 1
 
   def release_weld(self):
     """Switches the grasp weld off."""
-    self.data.eq_active[model.WELD_ID] = 0
+    self._eq_active[model.WELD_ID] = 0
 
   def set_arm_targets(self, joint_targets):
     """Sets the six arm servos' target angles (rad)."""
-    self.data.ctrl[self.arm_actuator_ids] = joint_targets
+    self._arm_ctrl[:] = joint_targets
 
   def set_gripper_opening(self, opening):
     """Sets both fingers' target opening (m)."""
-    self.data.ctrl[self.finger_actuator_ids] = opening
+    self._finger_ctrl[:] = opening
 
   def is_diverged(self):
     """Returns whether the state holds NaN or inf."""

@@ -1,6 +1,7 @@
 """Pieces shared by the cx4 tasks: timing, the start of an episode, action checks."""
 
 import inspect
+import math
 
 import numpy as np
 
@@ -9,6 +10,8 @@ from cx4_suite import fsm
 
 CONTROL_TIMESTEP = fsm.CONTROL_TIMESTEP  # s, one action every 10 physics steps
 SUCCESS_DISTANCE = 0.03  # m, object centre to goal, the chapter's threshold
+VALUE_AT_MARGIN = 0.1  # reward at `margin` beyond the bounds, as dm_control's default
+_GAUSSIAN_SCALE = math.sqrt(-2 * math.log(VALUE_AT_MARGIN))
 
 
 def start_arm(physics, joint_positions, finger_opening):
@@ -72,3 +75,16 @@ def variant(factory, name, doc, fixed=(), **defaults):
   build.__name__ = build.__qualname__ = name
   build.__doc__ = doc
   return build
+
+
+def gaussian_tolerance(x, upper, margin):
+  """Returns dm_control's `rewards.tolerance(x, (0, upper), margin, 'gaussian')` for x >= 0.
+
+  The library function handles arrays and checks its arguments on every call,
+  about 30 us a control step; this is the same formula for one number (a test
+  compares the two).
+  """
+  if x <= upper:
+    return 1.0
+  distance = (x - upper) / margin * _GAUSSIAN_SCALE
+  return math.exp(-0.5 * distance * distance)

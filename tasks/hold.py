@@ -4,12 +4,12 @@ import collections
 
 import numpy as np
 from dm_control.rl import control
-from dm_control.suite import base
 
 from cx4_suite import composers
 from cx4_suite import model
 from cx4_suite import physics as physics_lib
 from cx4_suite import validation
+from cx4_suite.tasks import base
 from cx4_suite.tasks import common
 
 TIME_LIMIT = 5.0  # s
@@ -44,8 +44,8 @@ class Hold(base.Task):
 
   def get_observation(self, physics):
     obs = collections.OrderedDict()
-    obs['joint_positions'] = physics.data.qpos[:8].copy()
-    obs['joint_velocities'] = physics.data.qvel[:8].copy()
+    obs['joint_positions'] = physics.joint_positions()
+    obs['joint_velocities'] = physics.joint_velocities()
     obs['end_effector_position'] = physics.end_effector_position()
     return obs
 

@@ -45,7 +45,7 @@ def move(profile='trapezoid', v_max=0.18, a_max=0.9, random=None, environment_kw
               IK_ITERATIONS, random=random)
   return control.Environment(physics_lib.build_physics(), task,
                              control_timestep=common.CONTROL_TIMESTEP,
-                             time_limit=float('inf'), **(environment_kwargs or {}))
+                             time_limit=task.time_limit(), **(environment_kwargs or {}))
 
 
 def _fraction_function(profile, timing, move_steps):

@@ -10,8 +10,6 @@ import collections
 
 import numpy as np
 from dm_control.rl import control
-from dm_control.suite import base
-from dm_control.utils import rewards
 from dm_env import specs
 
 from cx4_suite import composers
@@ -21,6 +19,7 @@ from cx4_suite import ik
 from cx4_suite import model
 from cx4_suite import physics as physics_lib
 from cx4_suite import validation
+from cx4_suite.tasks import base
 from cx4_suite.tasks import common
 
 TIME_LIMIT = 30.0  # s
@@ -241,8 +240,8 @@ class PickPlace(base.Task):
 
   def get_observation(self, physics):
     obs = collections.OrderedDict()
-    obs['joint_positions'] = physics.data.qpos[:8].copy()
-    obs['joint_velocities'] = physics.data.qvel[:8].copy()
+    obs['joint_positions'] = physics.joint_positions()
+    obs['joint_velocities'] = physics.joint_velocities()
     obs['end_effector_position'] = physics.end_effector_position()
     obs['finger_opening'] = np.array([physics.finger_opening()])
     obs['object_position'] = physics.object_position()
@@ -254,9 +253,8 @@ class PickPlace(base.Task):
     return obs
 
   def get_reward(self, physics):
-    return float(rewards.tolerance(physics.object_goal_distance(),
-                                   bounds=(0.0, common.SUCCESS_DISTANCE),
-                                   margin=REWARD_MARGIN, sigmoid='gaussian'))
+    return common.gaussian_tolerance(physics.object_goal_distance(), common.SUCCESS_DISTANCE,
+                                     REWARD_MARGIN)
 
   def get_termination(self, physics):
     if self.scripted and (self._machine.failed or (

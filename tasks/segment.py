@@ -11,11 +11,10 @@ error after a step command; see REPRODUCTION.md).
 import collections
 
 import numpy as np
-from dm_control.suite import base
-from dm_control.utils import rewards
 from dm_env import specs
 
 from cx4_suite import ik
+from cx4_suite.tasks import base
 from cx4_suite.tasks import common
 
 TRACKING_TOLERANCE = 0.002  # m, tool point to commanded point for full reward
@@ -48,7 +47,6 @@ class SegmentTask(base.Task):
     self.start_position = np.zeros(3)  # m, set when an episode starts
     self.end_position = np.zeros(3)
     self.commanded_position = np.zeros(3)
-    self._joint_targets = self._start_pose.copy()
     self._step = 0
     self._positions = []
     self._joint_speeds = []
@@ -61,13 +59,14 @@ class SegmentTask(base.Task):
 
   def initialize_episode(self, physics):
     if self._ik is None:
-      self._ik = ik.arm_solver(physics, max_iterations=self._ik_iterations)
+      self._ik = ik.TrackingSolver(ik.arm_solver(physics, max_iterations=self._ik_iterations),
+                                   predict=False)
     common.start_arm(physics, self._start_pose, 0.0)
     physics.forward()
     self.start_position = physics.end_effector_position()
     self.end_position = self.start_position + self._offset
     self.commanded_position = self.start_position.copy()
-    self._joint_targets = self._start_pose.copy()
+    self._ik.reset(self._start_pose)
     super().initialize_episode(physics)
     # After the base class, whose colour update runs `after_step` once.
     self._step = 0
@@ -81,9 +80,7 @@ class SegmentTask(base.Task):
   def before_step(self, action, physics):
     progress = self._fraction(self._step)
     self.commanded_position = self.start_position + progress * self._offset
-    result = self._ik.solve(self._joint_targets, self.commanded_position)
-    self._joint_targets = result.joint_positions
-    physics.set_arm_targets(self._joint_targets)
+    physics.set_arm_targets(self._ik.solve(self.commanded_position).joint_positions)
 
   def after_step(self, physics):
     position = physics.end_effector_position()
@@ -104,9 +101,13 @@ class SegmentTask(base.Task):
     return obs
 
   def get_reward(self, physics):
-    error = np.linalg.norm(physics.end_effector_position() - self.commanded_position)
-    return float(rewards.tolerance(error, bounds=(0.0, TRACKING_TOLERANCE),
-                                   margin=TRACKING_MARGIN, sigmoid='gaussian'))
+    error = float(np.linalg.norm(physics.end_effector_position() - self.commanded_position))
+    return common.gaussian_tolerance(error, TRACKING_TOLERANCE, TRACKING_MARGIN)
+
+  def time_limit(self):
+    """Returns a time limit (s) one control step past the planned end: a safety net,
+    since the episode ends through `get_termination` after `total_steps`."""
+    return (self.total_steps + 1) * common.CONTROL_TIMESTEP
 
   def get_termination(self, physics):
     if self._step >= self.total_steps:

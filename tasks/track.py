@@ -44,7 +44,7 @@ def track(kp=800.0, v_max=0.07, random=None, environment_kwargs=None):
   task = Track(model.START_POSE, OFFSET, fraction, move_steps, HOLD_STEPS,
                MAX_ITERATIONS, random=random)
   return control.Environment(physics, task, control_timestep=common.CONTROL_TIMESTEP,
-                             time_limit=float('inf'), **(environment_kwargs or {}))
+                             time_limit=task.time_limit(), **(environment_kwargs or {}))
 
 
 class Track(segment.SegmentTask):

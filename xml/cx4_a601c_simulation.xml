@@ -25,6 +25,11 @@
 
   <option timestep="0.002" integrator="implicitfast" cone="pyramidal"/>
 
+  <!-- The arena holds each step's contacts and constraints: a friction grasp uses
+       40 KB at most (MjData.maxuse_arena). 2 MiB leaves fifty times that, where
+       MuJoCo's default sizing would give every MjData, scratch ones included, 14 MiB. -->
+  <size memory="2M"/>
+
   <visual>
     <quality shadowsize="1024"/>
     <global offwidth="1280" offheight="720" azimuth="150" elevation="-25"/>

@@ -1,0 +1,175 @@
+"""Where the time goes in a scripted pick_place, measured side by side in one run.
+
+    .venv/bin/python benchmarks/run_benchmarks.py [--repeats 5]    (or: make benchmark)
+
+1. physics only: as many `mj_step` calls as one scripted pick_place episode takes;
+2. one scripted pick_place episode through `suite.load` and `env.step`;
+3. the chapter's own algorithm on the same model (benchmarks/chapter_baseline.py);
+4. IK alone, timed per call over one episode, and its iterations;
+5. a sweep of 8 `track` runs on 1 and on 2 local workers;
+6. memory: one environment's resident set, and its growth over many episodes.
+Each timing is repeated; medians are printed with the ratios between them.
+"""
+
+import argparse
+import os
+import pathlib
+import platform
+import resource
+import statistics
+import subprocess
+import sys
+import time
+import tracemalloc
+
+import mujoco
+import numpy as np
+
+from cx4_suite import suite
+from cx4_suite.sweep import local_executor
+from cx4_suite.sweep import sweep
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+import chapter_baseline  # pylint: disable=wrong-import-position
+
+SWEEP_GRID = {'kp': [800, 1600, 3200, 6400], 'v_max': [0.07, 0.12]}  # 8 track runs
+MEMORY_EPISODES = 20
+NO_ACTION = np.zeros(0)
+
+
+def run_episode(env):
+  """Runs one episode; returns its control steps."""
+  time_step = env.reset()
+  steps = 0
+  while not time_step.last():
+    time_step = env.step(NO_ACTION)
+    steps += 1
+  return steps
+
+
+def timed(function, repeats):
+  """Returns the median wall time of `function()` over `repeats` calls, and its last result."""
+  times, result = [], None
+  for _ in range(repeats):
+    start = time.perf_counter()
+    result = function()
+    times.append(time.perf_counter() - start)
+  return statistics.median(times), result
+
+
+def physics_only(model_ptr, physics_steps):
+  data = mujoco.MjData(model_ptr)
+  for _ in range(physics_steps):
+    mujoco.mj_step(model_ptr, data)
+
+
+def ik_profile(env):
+  """Times every IK solve of one episode; returns (microseconds, iterations) arrays."""
+  tracker = env.task.machine._ik  # pylint: disable=protected-access
+  solver = tracker.solver
+  original = solver.solve
+  micros, iterations = [], []
+
+  def timed_solve(*args, **kwargs):
+    start = time.perf_counter()
+    result = original(*args, **kwargs)
+    micros.append((time.perf_counter() - start) * 1e6)
+    iterations.append(result.iterations)
+    return result
+
+  solver.solve = timed_solve
+  try:
+    run_episode(env)
+  finally:
+    del solver.solve
+  return np.array(micros), np.array(iterations)
+
+
+def ik_bytes_per_call(env):
+  """Returns the bytes allocated by one warm IK solve (tracemalloc's peak)."""
+  solver = env.task.machine._ik.solver  # pylint: disable=protected-access
+  target = env.physics.end_effector_position()
+  joints = env.physics.arm_joint_positions()
+  solver.solve(joints, target, (0.0, 0.0, -1.0))
+  tracemalloc.start()
+  solver.solve(joints, target + [0.001, 0.0, 0.0], (0.0, 0.0, -1.0))
+  peak = tracemalloc.get_traced_memory()[1]
+  tracemalloc.stop()
+  return peak
+
+
+def sweep_time(workers):
+  """Returns the wall time of the 8-run sweep on a pool whose workers have started."""
+  with local_executor(workers) as pool:
+    list(pool.map(abs, range(workers)))  # start the workers before the clock
+    start = time.perf_counter()
+    records = sweep('track', SWEEP_GRID, executor=pool)
+    elapsed = time.perf_counter() - start
+  assert not any(record['error'] for record in records)
+  return elapsed
+
+
+MEMORY_SCRIPT = """
+import resource, numpy as np
+from cx4_suite import suite
+def rss_mb():
+  return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+def episode():
+  env = suite.load('cx4', 'pick_place')
+  time_step = env.reset()
+  while not time_step.last():
+    time_step = env.step(np.zeros(0))
+episode()
+first = rss_mb()
+for _ in range({episodes}):
+  episode()
+print(first, rss_mb())
+"""
+
+
+def memory():
+  """Returns (peak RSS after one episode, after MEMORY_EPISODES more), in MB, of a fresh process."""
+  output = subprocess.run([sys.executable, '-c', MEMORY_SCRIPT.format(episodes=MEMORY_EPISODES)],
+                          check=True, capture_output=True, text=True).stdout
+  first, last = map(float, output.split())
+  return first, last
+
+
+def main():
+  parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+  parser.add_argument('--repeats', type=int, default=5)
+  args = parser.parse_args()
+
+  env = suite.load('cx4', 'pick_place')
+  steps = run_episode(env)
+  physics_steps = steps * 10
+  episode_s, _ = timed(lambda: run_episode(env), args.repeats)
+  physics_s, _ = timed(lambda: physics_only(env.physics.model.ptr, physics_steps), args.repeats)
+  chapter_s, chapter = timed(chapter_baseline.run_episode, max(args.repeats // 2, 1))
+  metrics = env.task.episode_metrics(env.physics)
+  micros, iterations = ik_profile(env)
+  ik_bytes = ik_bytes_per_call(env)
+  sweep_1 = sweep_time(1)
+  sweep_2 = sweep_time(2)
+  rss_first, rss_last = memory()
+
+  print(f'machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores,'
+        f' Python {platform.python_version()}, MuJoCo {mujoco.__version__}')
+  print(f'episode: {steps} control steps, {physics_steps} physics steps; ours success='
+        f'{metrics["success"]} ({metrics["final_distance"]:.4f} m), chapter success='
+        f'{chapter[2]} ({chapter[1]:.4f} m, {chapter[0]} control steps)')
+  print(f'medians of {args.repeats} runs (chapter: {max(args.repeats // 2, 1)})')
+  print(f'  physics only          {physics_s * 1000:8.1f} ms')
+  print(f'  pick_place episode    {episode_s * 1000:8.1f} ms   {episode_s / physics_s:5.2f} x physics only')
+  print(f'  chapter algorithm     {chapter_s * 1000:8.1f} ms   {chapter_s / episode_s:5.2f} x ours')
+  print(f'IK: {len(micros)} solves, {micros.mean():.1f} us mean, {micros.max():.1f} us worst;'
+        f' {iterations.mean():.2f} iterations mean, {iterations.max()} worst;'
+        f' {micros.sum() / steps:.1f} us per control step; {ik_bytes} bytes allocated per solve')
+  print(f'sweep of 8 track runs: 1 worker {sweep_1:.2f} s, 2 workers {sweep_2:.2f} s,'
+        f' ratio {sweep_2 / sweep_1:.2f}')
+  print(f'memory: {rss_first:.0f} MB resident after one episode,'
+        f' {rss_last:.0f} MB after {MEMORY_EPISODES} more')
+
+
+if __name__ == '__main__':
+  main()
