@@ -1,0 +1,25 @@
+"""cx4_suite: a dm_control suite domain for a six-joint arm doing pick-and-place.
+
+    import cx4_suite
+    env = cx4_suite.suite.load('cx4', 'pick_place')
+    result = cx4_suite.run_episode(env)
+    results = cx4_suite.evaluate('pick_place', {'v_max': 0.1}, episodes=3)
+    records = cx4_suite.sweep('pick_place', {'v_max': [0.05, 0.1]}, out='runs.jsonl')
+
+Importing registers nothing with dm_control or Gymnasium (see `register` and
+`cx4_suite.gym.register_gym_envs`); on a Linux machine without a display it
+sets MUJOCO_GL to a headless backend if unset (see `cx4_suite._gl`).
+
+`cx4_suite.sweep` is the function; `from cx4_suite.sweep import ...` still
+reaches the module's other names.
+"""
+
+from cx4_suite import _gl  # pylint: disable=unused-import  # first: sets MUJOCO_GL
+from cx4_suite import suite
+from cx4_suite.evaluation import EpisodeResult
+from cx4_suite.evaluation import evaluate
+from cx4_suite.evaluation import run_episode
+from cx4_suite.suite import register
+from cx4_suite.sweep import sweep
+
+__all__ = ['EpisodeResult', 'evaluate', 'register', 'run_episode', 'suite', 'sweep']

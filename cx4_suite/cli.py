@@ -1,0 +1,337 @@
+"""The `cx4-suite` command: list the tasks, evaluate one, sweep its parameters.
+
+    cx4-suite list
+    cx4-suite eval pick_place --episodes 3 --set v_max=0.1
+    cx4-suite sweep pick_place --grid v_max=0.05,0.1 --out runs.jsonl
+
+Values after `=` parse as Python literals (numbers, tuples, strings in quotes);
+anything that is not a literal is taken as a string (`--set controller=agent`).
+A user's mistake prints one line on stderr and exits with a non-zero status.
+"""
+
+import argparse
+import ast
+import functools
+import importlib
+import json
+import math
+import os
+import sys
+import textwrap
+
+import tqdm
+
+from cx4_suite import errors
+from cx4_suite import evaluation
+from cx4_suite import suite
+from cx4_suite.sweep import dask_executor
+from cx4_suite.sweep import local_executor
+from cx4_suite.sweep import sweep
+
+PROG = 'cx4-suite'
+EXIT_ERROR = 1  # the command could not do its job
+EXIT_USAGE = 2  # the command line itself is wrong
+EXIT_INTERRUPTED = 130  # Ctrl-C, as a shell reports SIGINT
+PROGRESS_DELAY = 2.0  # s a sweep runs before its progress bar appears
+LIST_WIDTH = 100  # characters per line of `list`
+COLUMN_GAP = '  '  # between the columns of every table
+USER_ERRORS = (errors.Cx4Error, OSError, ImportError)
+BRACKETS = {'(': ')', '[': ']', '{': '}'}
+QUOTES = ('"', "'")
+STATS = ('mean', 'worst')  # the summary's statistics of each metric
+
+
+class _Parser(argparse.ArgumentParser):
+  """An ArgumentParser whose usage errors are one line."""
+
+  def error(self, message):
+    self.exit(EXIT_USAGE, f'{self.prog}: error: {message} (see {self.prog} --help)\n')
+
+
+def main(argv=None):
+  """Runs the command line `argv` (default: sys.argv[1:]) and returns the exit status."""
+  try:
+    args = build_parser().parse_args(argv)
+  except SystemExit as exit_request:
+    return exit_request.code
+  try:
+    return args.run(args)
+  except BrokenPipeError:  # stdout closed early, as by `| head`: stop quietly
+    os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+    return EXIT_ERROR
+  except USER_ERRORS as error:
+    print(f'{PROG}: error: {_one_line(error)}', file=sys.stderr)
+    return EXIT_ERROR
+  except KeyboardInterrupt:
+    print(f'{PROG}: interrupted', file=sys.stderr)
+    return EXIT_INTERRUPTED
+
+
+def build_parser():
+  """Returns the parser of every subcommand."""
+  parser = _Parser(prog=PROG, description='Viewer-free evaluation of the cx4 tasks.')
+  commands = parser.add_subparsers(title='commands', metavar='COMMAND', required=True)
+
+  listing = commands.add_parser('list', help='the tasks and their tunable parameters')
+  listing.set_defaults(run=_list)
+
+  evaluating = commands.add_parser('eval', help='run episodes of one task')
+  evaluating.add_argument('task', metavar='TASK')
+  _add_episode_options(evaluating)
+  evaluating.add_argument('--set', dest='settings', action='append', default=[],
+                          metavar='KEY=VALUE', help='a task parameter (repeatable)')
+  evaluating.add_argument('--out', metavar='FILE', help='also write the results as JSON')
+  evaluating.set_defaults(run=_eval)
+
+  sweeping = commands.add_parser('sweep', help='run a grid of task parameters')
+  sweeping.add_argument('task', metavar='TASK')
+  sweeping.add_argument('--grid', action='append', default=[], metavar='KEY=V1,V2,...',
+                        help='values of one task parameter (repeatable)')
+  _add_episode_options(sweeping)
+  where = sweeping.add_mutually_exclusive_group()
+  where.add_argument('--workers', type=_positive_int, metavar='N',
+                     help='local worker processes (default: one per core)')
+  where.add_argument('--scheduler', metavar='ADDRESS',
+                     help='run on the Dask scheduler at ADDRESS (cx4_suite[dask])')
+  sweeping.add_argument('--out', required=True, metavar='FILE.jsonl',
+                        help='results, one JSON line per finished run')
+  sweeping.add_argument('--resume', action='store_true',
+                        help='run only the runs missing from --out')
+  sweeping.set_defaults(run=_sweep)
+  return parser
+
+
+def _add_episode_options(parser):
+  parser.add_argument('--episodes', type=_positive_int, default=1, metavar='N',
+                      help='episodes (seeds) per setting (default: 1)')
+  parser.add_argument('--seed', type=_natural_int, default=0, metavar='S',
+                      help='seed of the first episode (default: 0)')
+  parser.add_argument('--policy', metavar='MODULE:NAME',
+                      help='policy(time_step) -> action for agent tasks, importable'
+                           ' (by the workers too, e.g. through PYTHONPATH)')
+
+
+def _list(args):
+  del args  # `list` takes no options
+  names = list(suite.SUITE.keys())
+  width = max(len(name) for name in names)
+  indent = ' ' * (width + len(COLUMN_GAP))
+  for name in names:
+    print(f'{name.ljust(width)}{COLUMN_GAP}{evaluation.task_description(name)}')
+    defaults = ' '.join(f'{key}={value!r}'
+                        for key, value in evaluation.tunable_parameters(name).items())
+    print(textwrap.fill(defaults, LIST_WIDTH, initial_indent=indent, subsequent_indent=indent,
+                        break_on_hyphens=False))
+  return 0
+
+
+def _eval(args):
+  task_kwargs = _assignments(args.settings, '--set')
+  policy = _policy(args.policy)
+  if args.out is not None:
+    _check_writable(args.out)
+  results = evaluation.evaluate(args.task, task_kwargs, episodes=args.episodes, seed=args.seed,
+                                policy=policy)
+  records = [dict(result.to_dict(), seed=seed)
+             for seed, result in zip(evaluation.seeds(args.seed, args.episodes), results)]
+  summary = evaluation.summarize(records)[0]
+  _print_episodes(records)
+  print()
+  _print_summary(summary)
+  if args.out is not None:
+    with open(args.out, 'w', encoding='utf-8') as out:
+      json.dump({'task': args.task, 'task_kwargs': task_kwargs, 'episodes': records,
+                 'summary': summary}, out, indent=2)
+      out.write('\n')
+    print(f'\nresults written to {args.out}')
+  return 0
+
+
+def _check_writable(path):
+  """Fails before any episode if `path` cannot be written (its folder missing or read-only)."""
+  folder = os.path.dirname(os.path.abspath(path))
+  if os.path.isdir(path) or not os.access(folder, os.W_OK):
+    raise errors.InvalidParameterError(
+        f'--out {path}: cannot write there (a folder, or in a folder that is missing'
+        ' or read-only)')
+
+
+def _sweep(args):
+  grid = {key: _split_values(key, text) for key, text in _pairs(args.grid, '--grid')}
+  policy = _policy(args.policy)
+  if args.scheduler:
+    executor = dask_executor(args.scheduler)
+  else:
+    executor = local_executor(args.workers)
+  progress = functools.partial(tqdm.tqdm, desc=args.task, unit='run', delay=PROGRESS_DELAY,
+                               disable=None)
+  with executor as pool:
+    records = sweep(args.task, grid, episodes=args.episodes, seed=args.seed, executor=pool,
+                    out=args.out, resume=args.resume, policy=policy,
+                    progress=progress)
+  errored = sum(1 for record in records if record['error'] is not None)
+  print(f'{len(records)} runs ({errored} with an error) in {args.out}\n')
+  _print_groups(list(grid), evaluation.summarize(records, list(grid)))
+  return 0
+
+
+def _print_episodes(records):
+  names = _metric_names(record['metrics'] for record in records)
+  headers = ['seed', 'success', 'steps', 'sim_time_s', 'wall_time_s'] + names + ['error']
+  rows = [[r['seed'], r['success'], r['steps'], r['sim_time'], r['wall_time']]
+          + [r['metrics'].get(name) for name in names] + [r['error']] for r in records]
+  _print_table(headers, rows)
+
+
+def _print_summary(summary):
+  print(f'success rate {summary["success_rate"]:.0%}'
+        f' ({summary["successes"]} of {summary["runs"]}), {summary["errors"]} with an error')
+  _print_table(['metric', 'mean', 'worst'],
+               [[name, stats['mean'], stats['worst']]
+                for name, stats in summary['metrics'].items()])
+
+
+def _print_groups(keys, summaries):
+  names = list(dict.fromkeys(name for summary in summaries for name in summary['metrics']))
+  headers = list(keys) + ['runs', 'errors', 'success'] + [
+      f'{name} {stat}' for name in names for stat in STATS]
+  rows = []
+  for summary in summaries:
+    stats = [summary['metrics'].get(name, {}).get(stat) for name in names for stat in STATS]
+    rows.append([summary['params'][key] for key in keys]
+                + [summary['runs'], summary['errors'], f'{summary["success_rate"]:.0%}']
+                + stats)
+  _print_table(headers, rows)
+
+
+def _metric_names(metric_dicts):
+  """Returns the numeric metric names (not 'success') in order of first appearance."""
+  return list(dict.fromkeys(
+      name for metrics in metric_dicts for name, value in metrics.items()
+      if name != 'success' and evaluation.is_numeric(value)))
+
+
+def _print_table(headers, rows):
+  cells = [headers] + [[_cell(value) for value in row] for row in rows]
+  widths = [max(len(row[i]) for row in cells) for i in range(len(headers))]
+  for row in cells:
+    print(COLUMN_GAP.join(cell.ljust(width) for cell, width in zip(row, widths)).rstrip())
+
+
+def _cell(value):
+  if value is None:
+    return '-'
+  if isinstance(value, bool):
+    return 'yes' if value else 'no'
+  if isinstance(value, float):
+    return 'nan' if math.isnan(value) else f'{value:.4g}'
+  return str(value)
+
+
+def _assignments(texts, option):
+  """Returns {key: value} of KEY=VALUE texts, values parsed as literals."""
+  return {key: parse_value(text, f'{option} {key}') for key, text in _pairs(texts, option)}
+
+
+def _pairs(texts, option):
+  """Returns (key, value text) of KEY=VALUE texts, rejecting a key given twice."""
+  pairs = {}
+  for text in texts:
+    key, equals, value = text.partition('=')
+    key = key.strip()
+    if not equals or not key.isidentifier():
+      raise errors.InvalidParameterError(f'{option} expects KEY=VALUE, got {text!r}')
+    if key in pairs:
+      raise errors.InvalidParameterError(f'{option} gives {key!r} more than once')
+    pairs[key] = value
+  return list(pairs.items())
+
+
+def _split_values(key, text):
+  """Returns the list of values of one --grid, split at top-level commas."""
+  return [parse_value(item, f'--grid {key}') for item in split_top_level(text)]
+
+
+def split_top_level(text):
+  """Splits `text` at the commas outside brackets and quotes: '(1,2),3' -> ['(1,2)', '3']."""
+  items, current, closers, quote = [], [], [], None
+  for char in text:
+    if quote:
+      quote = None if char == quote else quote
+    elif char in QUOTES:
+      quote = char
+    elif char in BRACKETS:
+      closers.append(BRACKETS[char])
+    elif closers and char == closers[-1]:
+      closers.pop()
+    elif char == ',' and not closers:
+      items.append(''.join(current))
+      current = []
+      continue
+    current.append(char)
+  items.append(''.join(current))
+  return items
+
+
+def parse_value(text, where):
+  """Returns `text` as a Python literal, or as the string itself if it is not one.
+
+  Raises:
+    InvalidParameterError: for an empty value.
+  """
+  text = text.strip()
+  if not text:
+    raise errors.InvalidParameterError(f'{where}: empty value')
+  try:
+    return ast.literal_eval(text)
+  except (ValueError, SyntaxError, TypeError, MemoryError, RecursionError):
+    return text
+
+
+def _policy(spec):
+  """Returns the callable named by MODULE:NAME, or None for no policy."""
+  if spec is None:
+    return None
+  module_name, colon, name = spec.partition(':')
+  if not colon or not module_name or not name:
+    raise errors.InvalidParameterError(f'--policy expects MODULE:NAME, got {spec!r}')
+  try:
+    policy = getattr(importlib.import_module(module_name), name)
+  except ImportError as missing:
+    raise errors.InvalidParameterError(
+        f'--policy {spec}: cannot import {module_name!r} ({missing})') from None
+  except AttributeError:
+    raise errors.InvalidParameterError(
+        f'--policy {spec}: module {module_name!r} has no {name!r}') from None
+  if not callable(policy):
+    raise errors.InvalidParameterError(f'--policy {spec}: {policy!r} is not callable')
+  return policy
+
+
+def _positive_int(text):
+  value = _int(text)
+  if value < 1:
+    raise argparse.ArgumentTypeError(f'must be an integer >= 1, got {text!r}')
+  return value
+
+
+def _natural_int(text):
+  value = _int(text)
+  if value < 0:
+    raise argparse.ArgumentTypeError(f'must be an integer >= 0, got {text!r}')
+  return value
+
+
+def _int(text):
+  try:
+    return int(text)
+  except ValueError:
+    raise argparse.ArgumentTypeError(f'must be an integer, got {text!r}') from None
+
+
+def _one_line(error):
+  return ' '.join(str(error).split()) or type(error).__name__
+
+
+if __name__ == '__main__':
+  sys.exit(main())

@@ -1,0 +1,284 @@
+"""Viewer-free episodes of cx4 tasks: one loaded environment, or a task name and seeds.
+
+    from cx4_suite import evaluation
+    results = evaluation.evaluate('pick_place', {'v_max': 0.1}, episodes=3)
+    evaluation.summarize([r.to_dict() for r in results])
+
+An episode that fails inside the simulation - the physics diverges (MuJoCo's
+warnings, NaN or inf in the state, `dm_control.rl.control.PhysicsError`), or
+the task raises one of cx4_suite's errors during reset or a step (for example
+an unreachable target, or an agent's out-of-range action) - ends as a failure
+whose `error` names the reason; every other exception propagates.
+"""
+
+import dataclasses
+import inspect
+import json
+import math
+import numbers
+import time
+from typing import Optional
+
+import numpy as np
+from dm_control.rl import control
+
+from cx4_suite import errors
+from cx4_suite import suite
+
+SEED_LIMIT = 2 ** 32  # exclusive upper bound of a numpy RandomState seed
+NOT_TUNABLE = ('random', 'environment_kwargs')  # task kwargs that are not task settings
+DIVERGENCE = (control.PhysicsError, errors.SimulationDivergedError)
+EPISODE_FAILURES = DIVERGENCE + (errors.Cx4Error,)
+
+
+@dataclasses.dataclass(frozen=True)
+class EpisodeResult:
+  """The outcome of one episode.
+
+  Attributes:
+    success: whether the task judged the episode a success (never with an error).
+    metrics: the task's `episode_metrics` as plain bools, ints, floats and strings;
+      only `{'success': False}` when the episode ended with an error.
+    steps: control steps completed (a step that fails does not count).
+    sim_time: simulated time at the last completed step (s).
+    wall_time: wall-clock time of the reset and all steps (s).
+    error: None, or the reason the episode failed, as 'ErrorType: message'.
+  """
+  success: bool
+  metrics: dict
+  steps: int
+  sim_time: float
+  wall_time: float
+  error: Optional[str] = None
+
+  def to_dict(self):
+    """Returns the result as a JSON-ready dict; a non-finite float metric becomes None."""
+    return {'success': self.success, 'metrics': json_ready(self.metrics),
+            'steps': self.steps, 'sim_time': self.sim_time,
+            'wall_time': self.wall_time, 'error': self.error}
+
+
+def run_episode(env, policy=None):
+  """Runs one episode of a loaded environment to its end and returns an `EpisodeResult`.
+
+  Args:
+    env: a cx4 `control.Environment`, for example from `suite.load`.
+    policy: `policy(time_step) -> action` for a task that takes actions; None for
+      a scripted task (empty action spec), which is stepped with an empty action.
+
+  Raises:
+    InvalidParameterError: for a policy missing on an agent task, or given to a
+      scripted task.
+  """
+  act = _actor(env, policy)
+  steps, sim_time, error = 0, 0.0, None
+  start = time.perf_counter()
+  try:
+    time_step = env.reset()
+    _check_finite(env.physics)
+    while not time_step.last():
+      time_step = env.step(act(time_step))
+      _check_finite(env.physics)
+      steps += 1
+      sim_time = float(env.physics.data.time)
+  except EPISODE_FAILURES as failure:
+    error = f'{type(failure).__name__}: {failure}'
+  wall_time = time.perf_counter() - start
+  if error is None:
+    metrics = plain_metrics(env.task.episode_metrics(env.physics))
+  else:
+    metrics = {'success': False}
+  return EpisodeResult(success=metrics['success'] is True, metrics=metrics, steps=steps,
+                       sim_time=sim_time, wall_time=wall_time, error=error)
+
+
+def evaluate(task_name, task_kwargs=None, episodes=1, seed=0, policy=None):
+  """Runs `episodes` episodes of a task, seeds `seed .. seed + episodes - 1`.
+
+  Each episode loads its own environment with `random` set to its seed, so an
+  episode's result depends only on the task, its kwargs and its seed.
+
+  Args:
+    task_name: a task of the cx4 domain.
+    task_kwargs: optional dict of the task's keyword arguments, without `random`.
+    episodes: number of episodes, at least 1.
+    seed: seed of the first episode.
+    policy: as in `run_episode`.
+
+  Returns:
+    A list of `EpisodeResult`, in seed order.
+
+  Raises:
+    UnknownNameError, UnknownParameterError, InvalidParameterError: for a task,
+      keyword argument or value the task does not accept, or bad `episodes`/`seed`.
+  """
+  task_kwargs = dict(task_kwargs or {})
+  if 'random' in task_kwargs:
+    raise errors.InvalidParameterError(
+        f'task_kwargs must not set random (got {task_kwargs["random"]!r}):'
+        ' episodes are seeded from seed')
+  results = []
+  for episode_seed in seeds(seed, episodes):
+    env = load(task_name, task_kwargs, episode_seed)
+    check_policy(env, policy, task_name)
+    results.append(run_episode(env, policy))
+  return results
+
+
+def load(task_name, task_kwargs, seed):
+  """Returns the cx4 environment of `task_name` with `task_kwargs`, seeded with `seed`."""
+  return suite.load(suite.DOMAIN, task_name, task_kwargs={**task_kwargs, 'random': seed})
+
+
+def seeds(seed, episodes):
+  """Returns the seeds `seed .. seed + episodes - 1` after checking both arguments."""
+  if isinstance(episodes, bool) or not isinstance(episodes, numbers.Integral) or episodes < 1:
+    raise errors.InvalidParameterError(
+        f'episodes must be an integer >= 1, got {episodes!r}')
+  if (isinstance(seed, bool) or not isinstance(seed, numbers.Integral)
+      or not 0 <= seed <= SEED_LIMIT - episodes):
+    raise errors.InvalidParameterError(
+        f'seed must be an integer in [0, {SEED_LIMIT - episodes}] for {episodes}'
+        f' episode(s), got {seed!r}')
+  return list(range(int(seed), int(seed) + int(episodes)))
+
+
+def tunable_parameters(task_name):
+  """Returns the task's user-settable keyword arguments and their defaults, in order.
+
+  Raises:
+    UnknownNameError: for a task that does not exist.
+  """
+  parameters = inspect.signature(_factory(task_name)).parameters
+  return {name: p.default for name, p in parameters.items() if name not in NOT_TUNABLE}
+
+
+def task_description(task_name):
+  """Returns the first line of the task factory's docstring ('' without one).
+
+  Raises:
+    UnknownNameError: for a task that does not exist.
+  """
+  return (inspect.getdoc(_factory(task_name)) or '').partition('\n')[0]
+
+
+def _factory(task_name):
+  if task_name not in suite.SUITE:
+    raise errors.UnknownNameError(
+        f'task {task_name!r} does not exist in domain {suite.DOMAIN!r};'
+        f' available: {", ".join(suite.SUITE.keys())}')
+  return suite.SUITE[task_name]
+
+
+def needs_policy(env):
+  """Returns whether the environment takes actions (a non-empty action spec)."""
+  return int(np.prod(env.action_spec().shape)) > 0
+
+
+def check_policy(env, policy, task_name=None):
+  """Checks that `policy` is given exactly when the environment takes actions.
+
+  Raises:
+    InvalidParameterError: for a missing policy on an agent task, or a policy
+      given to a scripted task.
+  """
+  task = 'this task' if task_name is None else f'task {task_name!r}'
+  if needs_policy(env) and policy is None:
+    raise errors.InvalidParameterError(
+        f'{task} takes an action of shape {env.action_spec().shape} every step:'
+        ' pass policy(time_step) -> action, got policy=None')
+  if not needs_policy(env) and policy is not None:
+    raise errors.InvalidParameterError(
+        f'{task} is scripted (its action spec is empty): it takes no policy, got {policy!r}')
+
+
+def plain_metrics(metrics):
+  """Returns `metrics` with numpy scalars turned into Python bools, ints and floats.
+
+  Raises:
+    TypeError: for a metric that is not a bool, number or string (a task's bug).
+  """
+  plain = {}
+  for name, value in metrics.items():
+    if isinstance(value, (bool, np.bool_)):
+      plain[name] = bool(value)
+    elif isinstance(value, numbers.Integral):
+      plain[name] = int(value)
+    elif isinstance(value, numbers.Real):
+      plain[name] = float(value)
+    elif isinstance(value, str):
+      plain[name] = value
+    else:
+      raise TypeError(f'metric {name!r} must be a bool, number or string,'
+                      f' got {type(value).__name__} {value!r}')
+  return plain
+
+
+def json_ready(metrics):
+  """Returns plain metrics with each non-finite float replaced by None (JSON has no NaN)."""
+  return {name: None if isinstance(value, float) and not math.isfinite(value) else value
+          for name, value in metrics.items()}
+
+
+def is_numeric(value):
+  """Returns whether a plain metric value is a number (not a bool) or None (not finite)."""
+  return value is None or (isinstance(value, numbers.Real) and not isinstance(value, bool))
+
+
+def summarize(records, keys=()):
+  """Aggregates run records into one summary per combination of `keys`' values.
+
+  Args:
+    records: dicts with 'metrics' (a dict holding 'success'), 'error' (None or a
+      string) and, when `keys` is not empty, 'params' (a dict holding `keys`).
+    keys: the parameter names to group by, in the order the summary lists them.
+
+  Returns:
+    A list, in order of each group's first record, of dicts with 'params' (the
+    group's values of `keys`), 'runs', 'errors', 'successes', 'success_rate'
+    (successes / runs) and 'metrics': for every numeric metric other than 'success', its
+    'mean' and 'worst' (the largest value: the cx4 tasks' numeric metrics are
+    errors and failure counts) over the group's runs that report it. A metric
+    stored as None (not finite) makes both NaN.
+  """
+  groups = {}
+  for record in records:
+    params = {key: record['params'][key] for key in keys}
+    groups.setdefault(json.dumps(params, sort_keys=True), (params, []))[1].append(record)
+  return [_summarize_group(params, members) for params, members in groups.values()]
+
+
+def _summarize_group(params, records):
+  successes = sum(1 for r in records if r['error'] is None and r['metrics'].get('success') is True)
+  values = {}
+  for record in records:
+    for name, value in record['metrics'].items():
+      if name != 'success' and is_numeric(value):
+        values.setdefault(name, []).append(math.nan if value is None else float(value))
+  metrics = {name: {'mean': sum(v) / len(v), 'worst': _worst(v)} for name, v in values.items()}
+  return {'params': params, 'runs': len(records),
+          'errors': sum(1 for r in records if r['error'] is not None),
+          'successes': successes, 'success_rate': successes / len(records), 'metrics': metrics}
+
+
+def _worst(values):
+  return math.nan if any(math.isnan(v) for v in values) else max(values)
+
+
+def _actor(env, policy):
+  """Returns `act(time_step) -> action` for the environment, checking `policy` fits it."""
+  check_policy(env, policy)
+  if policy is not None:
+    return policy
+  empty = np.zeros(0)
+  return lambda time_step: empty
+
+
+def _check_finite(physics):
+  """Raises SimulationDivergedError if qpos, qvel or qacc holds NaN or inf."""
+  data = physics.data
+  for name in ('qpos', 'qvel', 'qacc'):
+    bad = np.flatnonzero(~np.isfinite(getattr(data, name)))
+    if bad.size:
+      raise errors.SimulationDivergedError(
+          f'{name}[{bad[0]}] = {getattr(data, name)[bad[0]]} at t = {data.time:.4f} s')

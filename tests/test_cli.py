@@ -1,0 +1,213 @@
+"""The cx4-suite command line: its output, its files, and one-line errors for user mistakes."""
+
+import json
+import subprocess
+import sys
+import textwrap
+
+import pytest
+
+from cx4_suite import cli
+from cx4_suite import evaluation
+from cx4_suite import suite
+from cx4_suite.sweep import read_records
+
+POLICY_MODULE = textwrap.dedent('''
+    import numpy as np
+    from cx4_suite import model
+
+    ACTION = np.array(model.START_POSE + (0.0, 0.0))
+    NOT_CALLABLE = 3
+
+
+    def hold(time_step):
+      return ACTION
+''')
+
+
+def _run(capsys, *argv):
+  status = cli.main(list(argv))
+  out, err = capsys.readouterr()
+  return status, out, err
+
+
+def _rows(out, first_cell):
+  """Returns the table rows of `out` whose first cell is `first_cell`, split into cells."""
+  return [line.split() for line in out.splitlines() if line.split()[:1] == [first_cell]]
+
+
+@pytest.fixture
+def policy_module(tmp_path, monkeypatch):
+  (tmp_path / 'cli_policy.py').write_text(POLICY_MODULE)
+  monkeypatch.syspath_prepend(str(tmp_path))
+  return 'cli_policy'
+
+
+def test_list_shows_every_task_with_description_and_defaults(capsys):
+  status, out, err = _run(capsys, 'list')
+  assert status == 0 and err == ''
+  lines = out.splitlines()
+  for name in suite.SUITE.keys():
+    line, = [line for line in lines if line.split()[0] == name]
+    assert evaluation.task_description(name) in line
+  assert 'kp=800.0 time_limit=5.0' in out
+  assert "object_xy=(0.18, 0.3)" in out and "controller='scripted'" in out
+  assert 'random=' not in out and 'environment_kwargs=' not in out
+
+
+def test_eval_prints_episodes_and_summary_and_writes_json(capsys, tmp_path):
+  out_file = tmp_path / 'eval.json'
+  status, out, err = _run(capsys, 'eval', 'pick_place', '--episodes', '2', '--seed', '3',
+                          '--set', 'time_limit=1.0', '--set', 'v_max=0.1',
+                          '--out', str(out_file))
+  assert status == 0 and err == ''
+  expected = evaluation.evaluate('pick_place', {'time_limit': 1.0, 'v_max': 0.1}, episodes=2,
+                                 seed=3)
+  assert [row[:3] for row in _rows(out, '3') + _rows(out, '4')] == [
+      ['3', 'no', '50'], ['4', 'no', '50']]
+  assert 'success rate 0% (0 of 2), 0 with an error' in out
+  distance = expected[0].metrics['final_distance']
+  assert _rows(out, 'final_distance') == [['final_distance', f'{distance:.4g}', f'{distance:.4g}']]
+  written = json.loads(out_file.read_text())
+  assert written['task'] == 'pick_place'
+  assert written['task_kwargs'] == {'time_limit': 1.0, 'v_max': 0.1}
+  assert [e['seed'] for e in written['episodes']] == [3, 4]
+  assert [e['metrics'] for e in written['episodes']] == [r.metrics for r in expected]
+  assert written['summary']['runs'] == 2
+
+
+def test_eval_of_the_default_pick_place_succeeds(capsys):
+  status, out, _ = _run(capsys, 'eval', 'pick_place')
+  assert status == 0
+  assert 'success rate 100% (1 of 1), 0 with an error' in out
+
+
+@pytest.mark.parametrize('task_name', sorted(set(suite.SUITE.tagged('scripted')) - {'pick_place'}))
+def test_eval_runs_every_other_scripted_task(task_name, capsys):
+  status, out, err = _run(capsys, 'eval', task_name)
+  assert status == 0, err
+  assert ', 0 with an error' in out
+
+
+def test_eval_of_an_agent_task_with_a_policy(capsys, policy_module):
+  status, out, err = _run(capsys, 'eval', 'hold', '--set', 'time_limit=0.5',
+                          '--policy', f'{policy_module}:hold')
+  assert status == 0, err
+  assert _rows(out, '0')[0][:3] == ['0', 'yes', '25']
+
+
+def test_sweep_prints_a_summary_grouped_by_the_grid(capsys, tmp_path):
+  out_file = tmp_path / 'runs.jsonl'
+  status, out, err = _run(capsys, 'sweep', 'pick_place', '--grid', 'v_max=0.07,0.1',
+                          '--grid', 'object_xy=(0.18,0.3),(0.2,0.28)', '--grid',
+                          'time_limit=1.0', '--episodes', '2', '--workers', '1',
+                          '--out', str(out_file))
+  assert status == 0, err
+  records = read_records(str(out_file))
+  assert len(records) == 8
+  assert '8 runs (0 with an error)' in out
+  header = out.splitlines()[2].split()
+  assert header[:6] == ['v_max', 'object_xy', 'time_limit', 'runs', 'errors', 'success']
+  summaries = evaluation.summarize(records, ['v_max', 'object_xy', 'time_limit'])
+  rows = _rows(out, '0.07') + _rows(out, '0.1')
+  assert len(rows) == len(summaries) == 4
+  for row, summary in zip(rows, summaries):
+    assert row[-9:-6] == ['2', '0', '0%']  # then 3 metrics x (mean, worst)
+    assert row[-1] == f'{summary["metrics"]["worst_ik_error_mm"]["worst"]:.4g}'
+
+
+def test_sweep_resume_reports_the_whole_sweep(capsys, tmp_path):
+  out_file = tmp_path / 'runs.jsonl'
+  argv = ['sweep', 'pick_place', '--grid', 'time_limit=0.2', '--workers', '1',
+          '--out', str(out_file)]
+  assert _run(capsys, *argv, '--episodes', '1')[0] == 0
+  status, out, _ = _run(capsys, *argv, '--episodes', '3', '--resume')
+  assert status == 0
+  assert '3 runs (0 with an error)' in out
+  assert [r['seed'] for r in read_records(str(out_file))] == [0, 1, 2]
+
+
+@pytest.mark.parametrize('text, values', [
+    ('0.05,0.1', [0.05, 0.1]),
+    ('(0.1, 0.2),(0.3,0.4)', [(0.1, 0.2), (0.3, 0.4)]),
+    ('(0.1,0.2)', [(0.1, 0.2)]),
+    ("agent,'scripted'", ['agent', 'scripted']),
+    ("'a,b',[1,(2,3)]", ['a,b', [1, (2, 3)]]),
+    ('2,1e-3,True,None', [2, 0.001, True, None]),
+])
+def test_grid_values_split_at_top_level_commas_and_parse_as_literals(text, values):
+  items = cli.split_top_level(text)
+  assert [cli.parse_value(item, 'test') for item in items] == values
+
+
+@pytest.mark.parametrize('argv, message', [
+    ([], 'the following arguments are required: COMMAND'),
+    (['frobnicate'], "invalid choice: 'frobnicate'"),
+    (['eval'], 'the following arguments are required: TASK'),
+    (['eval', 'pick'], "task 'pick' does not exist in domain 'cx4'; available: pick_place"),
+    (['eval', 'pick_place', '--set', 'speed=1'], "no parameter 'speed'"),
+    (['eval', 'pick_place', '--set', 'v_max=5'], r'v_max must be a finite number in (0, 2]'),
+    (['eval', 'pick_place', '--set', 'v_max'], "--set expects KEY=VALUE, got 'v_max'"),
+    (['eval', 'pick_place', '--set', 'v_max='], '--set v_max: empty value'),
+    (['eval', 'pick_place', '--set', 'v_max=1', '--set', 'v_max=2'], "gives 'v_max' more"),
+    (['eval', 'pick_place', '--set', 'random=3'], 'must not set random'),
+    (['eval', 'pick_place', '--episodes', '0'], "must be an integer >= 1, got '0'"),
+    (['eval', 'pick_place', '--episodes', 'two'], "must be an integer, got 'two'"),
+    (['eval', 'pick_place', '--seed', '-1'], "must be an integer >= 0, got '-1'"),
+    (['eval', 'hold'], "'hold' takes an action of shape (8,)"),
+    (['eval', 'hold', '--policy', 'nowhere_at_all:hold'], "cannot import 'nowhere_at_all'"),
+    (['eval', 'hold', '--policy', 'json'], "--policy expects MODULE:NAME, got 'json'"),
+    (['eval', 'hold', '--policy', 'json:nothing'], "module 'json' has no 'nothing'"),
+    (['eval', 'pick_place', '--policy', 'json:dumps'], "'pick_place' is scripted"),
+    (['eval', 'pick_place', '--out', '/nonexistent/dir/x.json', '--set', 'time_limit=0.1'],
+     '--out /nonexistent/dir/x.json: cannot write there'),
+    (['sweep', 'pick_place', '--grid', 'v_max=0.1'], 'the following arguments are required: --out'),
+    (['sweep', 'pick_place', '--grid', 'v_max=0.1,', '--out', 'x.jsonl'], 'empty value'),
+    (['sweep', 'pick_place', '--grid', 'v_max=0.1,0.1', '--out', 'x.jsonl'], 'more than once'),
+    (['sweep', 'pick_place', '--grid', 'v_max=0.1', '--grid', 'v_max=0.2', '--out', 'x.jsonl'],
+     "--grid gives 'v_max' more than once"),
+    (['sweep', 'pick_place', '--grid', 'seed=1,2', '--out', 'x.jsonl'], "no parameter 'seed'"),
+    (['sweep', 'pick_place', '--grid', 'random=1,2', '--out', 'x.jsonl'], 'cannot be a grid key'),
+    (['sweep', 'pick_place', '--workers', '0', '--out', 'x.jsonl'], "got '0'"),
+    (['sweep', 'pick_place', '--workers', '2', '--scheduler', 'tcp://127.0.0.1:1',
+      '--out', 'x.jsonl'], 'not allowed with argument'),
+    (['sweep', 'pick_place', '--out', 'x.jsonl', '--resume', '--grid', 'kp=-1'],
+     'kp must be'),
+])
+def test_user_errors_print_one_line_and_exit_non_zero(argv, message, capsys, tmp_path,
+                                                      monkeypatch):
+  monkeypatch.chdir(tmp_path)
+  status, out, err = _run(capsys, *argv)
+  assert status != 0
+  assert out == ''
+  assert err.count('\n') == 1 and err.endswith('\n')
+  assert err.startswith('cx4-suite')
+  assert message in err
+  assert not (tmp_path / 'x.jsonl').exists()
+
+
+def test_policy_that_is_not_callable(capsys, policy_module):
+  status, _, err = _run(capsys, 'eval', 'hold', '--policy', f'{policy_module}:NOT_CALLABLE')
+  assert status == 1
+  assert err == f'cx4-suite: error: --policy {policy_module}:NOT_CALLABLE: 3 is not callable\n'
+
+
+def test_sweep_into_an_existing_file_needs_resume(capsys, tmp_path):
+  out_file = tmp_path / 'runs.jsonl'
+  argv = ['sweep', 'pick_place', '--grid', 'time_limit=0.1', '--workers', '1',
+          '--out', str(out_file)]
+  assert _run(capsys, *argv)[0] == 0
+  status, out, err = _run(capsys, *argv)
+  assert status == 1 and out == ''
+  assert err == (f'cx4-suite: error: {out_file} already holds results: resume that sweep'
+                 ' (resume=True, --resume) or choose a new file\n')
+
+
+def test_the_installed_command_prints_one_line_without_traceback(tmp_path):
+  result = subprocess.run([sys.executable, '-m', 'cx4_suite.cli', 'eval', 'pick_place',
+                           '--set', 'goal=(0.18,0.0)'], cwd=tmp_path, capture_output=True,
+                          text=True, timeout=60, check=False)
+  assert result.returncode == 1
+  assert result.stdout == ''
+  assert result.stderr.count('\n') == 1, result.stderr
+  assert 'goal position must be 3 numbers' in result.stderr
