@@ -12,6 +12,7 @@ Each timing is repeated; medians are printed with the ratios between them.
 """
 
 import argparse
+import importlib
 import os
 import pathlib
 import platform
@@ -98,15 +99,26 @@ def ik_bytes_per_call(env):
   return peak
 
 
+def warm_worker(delay):
+  """Imports the package in a worker (done once per process) and returns its pid."""
+  importlib.import_module('cx4_suite.sweep')
+  time.sleep(delay)
+  return os.getpid()
+
+
 def sweep_time(workers):
-  """Returns the wall time of the 8-run sweep on a pool whose workers have started."""
+  """Returns (seconds to start the pool and import cx4_suite in every worker,
+  seconds of the 8-run sweep on that warm pool)."""
+  start = time.perf_counter()
   with local_executor(workers) as pool:
-    list(pool.map(abs, range(workers)))  # start the workers before the clock
-    start = time.perf_counter()
+    pids = set()
+    while len(pids) < workers:  # a short sleep per task spreads them over the workers
+      pids.update(pool.map(warm_worker, [0.05] * workers))
+    warm = time.perf_counter()
     records = sweep('track', SWEEP_GRID, executor=pool)
-    elapsed = time.perf_counter() - start
+    done = time.perf_counter()
   assert not any(record['error'] for record in records)
-  return elapsed
+  return warm - start, done - warm
 
 
 MEMORY_SCRIPT = """
@@ -149,8 +161,7 @@ def main():
   metrics = env.task.episode_metrics(env.physics)
   micros, iterations = ik_profile(env)
   ik_bytes = ik_bytes_per_call(env)
-  sweep_1 = sweep_time(1)
-  sweep_2 = sweep_time(2)
+  (start_1, sweep_1), (start_2, sweep_2) = sweep_time(1), sweep_time(2)
   rss_first, rss_last = memory()
 
   print(f'machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores,'
@@ -166,7 +177,8 @@ def main():
         f' {iterations.mean():.2f} iterations mean, {iterations.max()} worst;'
         f' {micros.sum() / steps:.1f} us per control step; {ik_bytes} bytes allocated per solve')
   print(f'sweep of 8 track runs: 1 worker {sweep_1:.2f} s, 2 workers {sweep_2:.2f} s,'
-        f' ratio {sweep_2 / sweep_1:.2f}')
+        f' ratio {sweep_2 / sweep_1:.2f} (pools started and cx4_suite imported first, in'
+        f' {start_1:.2f} s and {start_2:.2f} s)')
   print(f'memory: {rss_first:.0f} MB resident after one episode,'
         f' {rss_last:.0f} MB after {MEMORY_EPISODES} more')
 

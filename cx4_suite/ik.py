@@ -95,8 +95,9 @@ class DlsIkSolver:
     self._jacobian = np.zeros((6, n))
     self._error = np.zeros(6)
     self._target = np.zeros(3)
-    self._target_axis_values = [0.0, 0.0, -1.0]
+    self._target_axis_values = (0.0, 0.0, -1.0)
     self._finger_axis_values = None
+    self._recent_units = []
     self._work = {rows: _Workspace(rows, self._damping) for rows in (3, 6)}
     self._bias = np.zeros(n)
     self._scratch = np.zeros(n)
@@ -122,13 +123,8 @@ class DlsIkSolver:
     np.copyto(self._target, target_position)
     with_axis = target_axis is not None
     if with_axis:
-      axis = np.asarray(target_axis, dtype=float)
-      self._target_axis_values = (axis / np.linalg.norm(axis)).tolist()
-    if finger_axis is None:
-      self._finger_axis_values = None
-    else:
-      axis = np.asarray(finger_axis, dtype=float)
-      self._finger_axis_values = (axis / np.linalg.norm(axis)).tolist()
+      self._target_axis_values = self._unit(target_axis)
+    self._finger_axis_values = None if finger_axis is None else self._unit(finger_axis)
     work = self._work[6 if with_axis else 3]
     jacobian = self._jacobian[:work.rows]
     error = self._error[:work.rows]
@@ -140,12 +136,12 @@ class DlsIkSolver:
     iterations = 0
     while True:
       mujoco.mj_kinematics(model, data)
-      mujoco.mj_comPos(model, data)
       position_error, axis_error = self._compute_error(with_axis)
       converged = (position_error < self.position_tolerance
                    and axis_error < self.axis_tolerance)
       if converged or iterations == self._max_iterations:
         break
+      mujoco.mj_comPos(model, data)  # the Jacobian's dof axes; the error needs none
       mujoco.mj_jacSite(model, data, self._jacp, self._jacr, self._site_id)
       jacobian[:3] = self._jacp_arm
       if with_axis:
@@ -154,6 +150,21 @@ class DlsIkSolver:
         break
       iterations += 1
     return IkResult(self._qpos.copy(), converged, position_error, axis_error, iterations)
+
+  def _unit(self, direction):
+    """Returns `direction` normalised, as a tuple of floats.
+
+    The last two directions are remembered: the callers pass the same tool and
+    finger axes every control step, and normalising costs more than comparing.
+    """
+    direction = tuple(direction)
+    for known, unit in self._recent_units:
+      if known == direction:
+        return unit
+    norm = math.sqrt(sum(float(v) * float(v) for v in direction))
+    unit = tuple(float(v) / norm for v in direction)
+    self._recent_units = [(direction, unit)] + self._recent_units[:1]
+    return unit
 
   def _compute_error(self, with_axis):
     """Fills the error vector; returns (position error, axis error) norms."""

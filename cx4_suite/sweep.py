@@ -82,24 +82,26 @@ def sweep(task_name, grid, episodes=1, seed=0, executor=None, out=None, resume=F
       before any run starts.
     SweepInterruptedError: if a worker died; the finished runs are in `out`.
   """
-  runs = plan(task_name, grid, episodes, seed, policy)
-  finished = _existing_records(out, task_name, resume)
-  missing = [run for run in runs if run.key not in finished]
-  if missing:
-    with _writer(out) as write, _executor_or_local(executor) as pool:
-      for record in _run_all(pool, task_name, missing, policy, progress):
-        write(record)
-        finished[run_key(record['params'], record['seed'])] = record
+  with _executor_or_local(executor) as pool:
+    runs = plan(task_name, grid, episodes, seed, policy, executor=pool)
+    finished = _existing_records(out, task_name, resume)
+    missing = [run for run in runs if run.key not in finished]
+    if missing:
+      with _writer(out) as write:
+        for record in _run_all(pool, task_name, missing, policy, progress):
+          write(record)
+          finished[run_key(record['params'], record['seed'])] = record
   return [finished[run.key] for run in runs]
 
 
-def plan(task_name, grid, episodes=1, seed=0, policy=None):
+def plan(task_name, grid, episodes=1, seed=0, policy=None, executor=None):
   """Returns the sweep's runs after checking the grid, seeds and policy.
 
   Every value is tried by loading and resetting the task with that value alone,
   the other kwargs at their defaults, so the task's own error reports it; a
   combination of accepted values that the task rejects is recorded as its
-  run's error.
+  run's error. With an `executor` the tries run on it, in parallel: each costs
+  an environment build, and serially they would hold back every worker.
 
   Raises:
     UnknownNameError, UnknownParameterError, InvalidParameterError: as in `sweep`.
@@ -107,9 +109,11 @@ def plan(task_name, grid, episodes=1, seed=0, policy=None):
   seed_list = evaluation.seeds(seed, episodes)
   _check_grid_shape(task_name, grid)
   evaluation.check_policy(evaluation.load(task_name, {}, seed_list[0]), policy, task_name)
-  for key, values in grid.items():
-    for value in values:
-      _check_value(task_name, key, value, seed_list[0])
+  pairs = [(key, value) for key, values in grid.items() for value in values]
+  apply = executor.map if executor is not None else map
+  for _ in apply(_check_value, [task_name] * len(pairs), [key for key, _ in pairs],
+                 [value for _, value in pairs], [seed_list[0]] * len(pairs)):
+    pass
   combinations = itertools.product(*grid.values())
   return [Run(params=dict(zip(grid, values)), seed=s)
           for values in combinations for s in seed_list]

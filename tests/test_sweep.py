@@ -21,6 +21,7 @@ from cx4_suite.sweep import local_executor
 from cx4_suite.sweep import plan
 from cx4_suite.sweep import read_records
 from cx4_suite.sweep import run_key
+from cx4_suite.sweep import run_one
 from cx4_suite.sweep import sweep
 
 # Short pick_place episodes whose metrics differ between the grid's points.
@@ -47,21 +48,29 @@ def _keys(records):
 
 
 class RefusingExecutor(concurrent.futures.Executor):
-  """An executor for sweeps that must not start any run."""
+  """An executor for sweeps that must not start any run; it does run the grid's checks."""
 
   def submit(self, fn, *args, **kwargs):
-    raise AssertionError(f'a run was submitted: {args}')
+    if fn is run_one:
+      raise AssertionError(f'a run was submitted: {args}')
+    future = concurrent.futures.Future()
+    try:
+      future.set_result(fn(*args, **kwargs))
+    except Exception as failure:  # pylint: disable=broad-except
+      future.set_exception(failure)
+    return future
 
 
 class CountingExecutor(concurrent.futures.ThreadPoolExecutor):
-  """A one-thread executor that counts the runs submitted to it."""
+  """A one-thread executor that counts the runs (not the grid's checks) submitted to it."""
 
   def __init__(self):
     super().__init__(max_workers=1)
     self.submitted = []
 
   def submit(self, fn, *args, **kwargs):
-    self.submitted.append(args)
+    if fn is run_one:
+      self.submitted.append(args)
     return super().submit(fn, *args, **kwargs)
 
 
