@@ -1,8 +1,11 @@
-"""The `cx4-suite` command: list the tasks, evaluate one, sweep its parameters.
+"""The `cx4-suite` command: list, evaluate, sweep, render, plot and view the tasks.
 
     cx4-suite list
     cx4-suite eval pick_place --episodes 3 --set v_max=0.1
     cx4-suite sweep pick_place --grid v_max=0.05,0.1 --out runs.jsonl
+    cx4-suite render pick_place --camera perspective --out pick_place.mp4
+    cx4-suite plot runs.jsonl --x v_max --y final_distance --out v_max.png
+    cx4-suite view pick_place
 
 Values after `=` parse as Python literals (numbers, tuples, strings in quotes);
 anything that is not a literal is taken as a string (`--set controller=agent`).
@@ -98,6 +101,42 @@ def build_parser():
   sweeping.add_argument('--resume', action='store_true',
                         help='run only the runs missing from --out')
   sweeping.set_defaults(run=_sweep)
+
+  rendering = commands.add_parser('render', help='record an episode: .mp4, .gif, or .png'
+                                                 ' (its last frame)')
+  rendering.add_argument('task', metavar='TASK')
+  rendering.add_argument('--camera', default='front', metavar='NAME',
+                         help='camera preset, or a preset .json file (default: front)')
+  rendering.add_argument('--set', dest='settings', action='append', default=[],
+                         metavar='KEY=VALUE', help='a task parameter (repeatable)')
+  rendering.add_argument('--width', type=_positive_int, metavar='PIXELS',
+                         help="default: the preset's")
+  rendering.add_argument('--height', type=_positive_int, metavar='PIXELS',
+                         help="default: the preset's")
+  rendering.add_argument('--fps', type=float, metavar='N', help="default: the preset's")
+  rendering.add_argument('--seed', type=_natural_int, default=0, metavar='S')
+  rendering.add_argument('--policy', metavar='MODULE:NAME',
+                         help='policy(time_step) -> action for agent tasks')
+  rendering.add_argument('--no-overlay', dest='overlay', action='store_false',
+                         help='leave out the state, distance and time captions')
+  rendering.add_argument('--out', required=True, metavar='FILE',
+                         help='.mp4 or .gif (cx4_suite[video]), or .png for the last frame')
+  rendering.set_defaults(run=_render)
+
+  plotting = commands.add_parser('plot', help="plot a sweep's metric against a parameter")
+  plotting.add_argument('file', metavar='FILE.jsonl')
+  plotting.add_argument('--x', required=True, metavar='KEY', help='a task parameter, or seed')
+  plotting.add_argument('--y', required=True, metavar='METRIC')
+  plotting.add_argument('--hue', metavar='KEY', help='one curve per value of this parameter')
+  plotting.add_argument('--out', required=True, metavar='FILE.png')
+  plotting.set_defaults(run=_plot)
+
+  viewing = commands.add_parser('view', help="dm_control's interactive viewer (needs a display)")
+  viewing.add_argument('task', metavar='TASK')
+  viewing.add_argument('--camera', metavar='NAME', help='camera preset to start from')
+  viewing.add_argument('--set', dest='settings', action='append', default=[],
+                       metavar='KEY=VALUE', help='a task parameter (repeatable)')
+  viewing.set_defaults(run=_view)
   return parser
 
 
@@ -172,6 +211,30 @@ def _sweep(args):
   errored = sum(1 for record in records if record['error'] is not None)
   print(f'{len(records)} runs ({errored} with an error) in {args.out}\n')
   _print_groups(list(grid), evaluation.summarize(records, list(grid)))
+  return 0
+
+
+def _render(args):
+  from cx4_suite import render  # pylint: disable=import-outside-toplevel
+  task_kwargs = dict(_assignments(args.settings, '--set'), random=args.seed)
+  env = suite.load('cx4', args.task, task_kwargs=task_kwargs)
+  path = render.render_episode(env, camera=args.camera, out=args.out, width=args.width,
+                               height=args.height, fps=args.fps, policy=_policy(args.policy),
+                               overlay=args.overlay, progress=True)
+  print(f'written to {path}')
+  return 0
+
+
+def _plot(args):
+  from cx4_suite import plots  # pylint: disable=import-outside-toplevel
+  plots.sweep_figure(args.file, x=args.x, y=args.y, hue=args.hue, out=args.out)
+  print(f'written to {args.out}')
+  return 0
+
+
+def _view(args):
+  from cx4_suite import viewer  # pylint: disable=import-outside-toplevel
+  viewer.view(args.task, _assignments(args.settings, '--set'), camera=args.camera)
   return 0
 
 

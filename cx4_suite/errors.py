@@ -36,3 +36,19 @@ class InvalidActionError(Cx4Error, ValueError):
 
 class SimulationDivergedError(Cx4Error, RuntimeError):
   """The physics became unstable (NaN or inf state, or MuJoCo's own warnings)."""
+
+
+class MissingExtraError(Cx4Error, ImportError):
+  """An optional dependency (an extra such as cx4_suite[plot]) is not installed."""
+
+
+class GLUnavailableError(Cx4Error, RuntimeError):
+  """No OpenGL backend can render here; the message names the packages to install."""
+
+
+class SweepInterruptedError(Cx4Error, RuntimeError):
+  """A worker died or the executor stopped before every run finished."""
+
+
+class DisplayUnavailableError(Cx4Error, RuntimeError):
+  """The interactive viewer cannot open a window here."""

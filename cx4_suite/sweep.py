@@ -30,9 +30,6 @@ NEWLINE = b'\n'
 FILE_MODE = 0o644  # permissions of a new results file
 
 
-class SweepInterruptedError(errors.Cx4Error, RuntimeError):
-  """A worker died or the executor stopped before every run finished."""
-
 
 @dataclasses.dataclass(frozen=True)
 class Run:
@@ -80,7 +77,7 @@ def sweep(task_name, grid, episodes=1, seed=0, executor=None, out=None, resume=F
     UnknownNameError, UnknownParameterError, InvalidParameterError: for a bad task,
       grid, value, episodes, seed or policy, or an `out` that cannot be used,
       before any run starts.
-    SweepInterruptedError: if a worker died; the finished runs are in `out`.
+    errors.SweepInterruptedError: if a worker died; the finished runs are in `out`.
   """
   with _executor_or_local(executor) as pool:
     runs = plan(task_name, grid, episodes, seed, policy, executor=pool)
@@ -302,7 +299,7 @@ def _run_all(pool, task_name, runs, policy, progress):
   """Yields each run's record as it finishes.
 
   A run whose worker died is skipped, and once every other run has finished,
-  SweepInterruptedError reports it. Any other exception from a run propagates
+  errors.SweepInterruptedError reports it. Any other exception from a run propagates
   at once, and the runs not started are cancelled.
   """
   futures = [pool.submit(run_one, task_name, run.params, run.seed, policy) for run in runs]
@@ -324,7 +321,7 @@ def _run_all(pool, task_name, runs, policy, progress):
     if bar is not None:
       bar.close()
   if lost:
-    raise SweepInterruptedError(
+    raise errors.SweepInterruptedError(
         f'{len(lost)} of {len(runs)} runs lost their worker'
         f' ({type(lost[0]).__name__}: {lost[0] or "no reason given"});'
         ' the finished runs are saved: resume the sweep to run the others')

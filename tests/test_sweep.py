@@ -15,7 +15,6 @@ from cx4_suite import cli
 from cx4_suite import errors
 from cx4_suite import evaluation
 from cx4_suite import model
-from cx4_suite.sweep import SweepInterruptedError
 from cx4_suite.sweep import dask_executor
 from cx4_suite.sweep import local_executor
 from cx4_suite.sweep import plan
@@ -296,7 +295,7 @@ def test_a_dead_worker_interrupts_the_sweep_and_resume_finishes_it(tmp_path):
   policy = DieOnEpisode(str(tmp_path / 'episodes'), fatal=3)
   grid = {'kp': [500.0, 600.0, 700.0], 'time_limit': [0.1]}
   with local_executor(1) as executor:
-    with pytest.raises(SweepInterruptedError, match='4 of 6 runs lost their worker'):
+    with pytest.raises(errors.SweepInterruptedError, match='4 of 6 runs lost their worker'):
       sweep('hold', grid, episodes=2, executor=executor, out=str(out), policy=policy)
   assert len(_lines(out)) == 2
   with local_executor(1) as executor:

@@ -35,7 +35,7 @@
         <geom type="capsule" contype="0" conaffinity="0" group="2" material="self"/>
       </default>
       <default class="pad">
-        <geom type="box" group="3" condim="3" friction="1 0.005 0.0001" material="effector"/>
+        <geom type="box" group="2" condim="3" friction="1 0.005 0.0001" material="effector"/>
       </default>
       <default class="large_joint">
         <joint damping="0.5" armature="0.05"/>
@@ -85,7 +85,7 @@
                     <inertial pos="-0.0075 0 0" mass="0.3" diaginertia="0.0004 0.0003 0.0002"/>
                     <geom name="palm_geom" class="pad" size="0.0075 0.02 0.065" pos="-0.0075 0 0" material="self"/>
                     <site name="end_effector" pos="-0.045 0 0" size="0.004" rgba="1 0.2 0.2 0.6" group="4"/>
-                    <camera name="gripper" pos="0.03 0.06 0" xyaxes="0.4 1 0 0 0 1" fovy="75"/>
+                    <camera name="gripper" pos="0.01 0.07 0" xyaxes="0 0 1 0.5 -1 0" fovy="75"/>
                     <body name="left_finger" pos="-0.0375 0 0.026" gravcomp="1">
                       <inertial pos="0 0 0" mass="0.03" diaginertia="1.4e-6 5.4e-6 6.1e-6"/>
                       <joint name="joint_left_finger" class="finger" axis="0 0 1"/>

@@ -42,7 +42,8 @@
   <asset>
     <texture name="skybox" type="skybox" builtin="gradient" rgb1="0.4 0.6 0.8" rgb2="0 0 0" width="512" height="512"/>
     <texture name="grid" type="2d" builtin="checker" rgb1="0.1 0.2 0.3" rgb2="0.2 0.3 0.4" width="300" height="300" mark="edge" markrgb="0.2 0.3 0.4"/>
-    <material name="grid" texture="grid" texrepeat="8 8" texuniform="false" reflectance="0.2"/>
+    <!-- No reflectance: mirror images cost a second scene pass, 1.5x the render time on a CPU. -->
+    <material name="grid" texture="grid" texrepeat="8 8" texuniform="false" reflectance="0"/>
     <material name="self" rgba="0.7 0.5 0.3 1"/>
     <material name="self_default" rgba="0.7 0.5 0.3 1"/>
     <material name="self_highlight" rgba="0 0.5 0.3 1"/>
@@ -60,10 +61,10 @@
     <light name="fill" pos="-0.8 -0.6 1.2" dir="0.6 0.45 -0.65" castshadow="false" diffuse="0.3 0.3 0.3"/>
     <geom name="floor" type="plane" size="1.5 1.5 0.05" material="grid" condim="3"/>
 
-    <camera name="front" pos="-0.55 0.15 0.55" xyaxes="0 -1 0 0.531 0 0.847"/>
-    <camera name="side" pos="0.2 -0.75 0.45" xyaxes="1 0 0 0 0.362 0.932"/>
-    <camera name="top" pos="0.2 0.15 1.3" xyaxes="1 0 0 0 1 0"/>
-    <camera name="perspective" pos="-0.45 -0.55 0.6" xyaxes="0.733 -0.680 0 0.316 0.340 0.886"/>
+    <camera name="front" pos="-0.495 0.591 0.649" xyaxes="-0.5 -0.866 0 0.407 -0.235 0.883"/>
+    <camera name="side" pos="0.3 -0.801 0.509" xyaxes="1 0 0 0 0.309 0.951"/>
+    <camera name="top" pos="0.3 0.15 0.95" xyaxes="1 0 0 0 1 0"/>
+    <camera name="perspective" pos="-0.339 -0.371 0.623" xyaxes="0.643 -0.766 0 0.36 0.302 0.883"/>
 
     <site name="goal_position" pos="0.18 0.00 0" size="0.03 0.001" type="cylinder" material="target"/>
 

@@ -1,0 +1,386 @@
+"""Plots of episodes, of sweeps, and the chapter's 21.1 and 21.2 figures.
+
+    from cx4_suite import plots, suite
+    trace = plots.record_episode(suite.load('cx4', 'pick_place'))
+    plots.episode_figure(trace, out='episode.png')
+    plots.sweep_figure('runs.jsonl', x='v_max', y='final_distance', out='sweep.png')
+    plots.profile_figure(out='trapezoid_profile.png')
+
+Figures are matplotlib `Figure` objects made without pyplot (so no global
+backend is switched and nothing is kept open), written with the Agg renderer.
+matplotlib comes with the `plot` extra: `pip install cx4_suite[plot]`.
+"""
+
+import dataclasses
+import json
+import math
+import numbers
+import pathlib
+from typing import Optional
+
+import numpy as np
+
+from cx4_suite import errors
+from cx4_suite import fsm
+from cx4_suite import trajectory
+
+FIGURE_WIDTH = 8.0  # inches
+PANEL_HEIGHT = 2.0  # inches per stacked panel
+TIMELINE_ROW_HEIGHT = 0.22  # inches per state row
+DPI = 120  # dots per inch of written files
+FIGURE_SUFFIXES = ('.png', '.pdf', '.svg')
+WELD_ROW = 'weld on'
+SWEEP_KEYS = ('task', 'params', 'seed', 'metrics')
+SECTION_NAMES = {'params': 'parameter', 'metrics': 'metric'}
+MOVE_PROFILES = ('step', 'linear', 'trapezoid')
+# The 21.2 figure's limits are those of the 21.1 move; the triangle's distance
+# is below v_max^2 / a_max (0.036 m), so it never reaches v_max.
+PROFILE_V_MAX = 0.18  # m/s
+PROFILE_A_MAX = 0.9  # m/s^2
+TRAPEZOID_DISTANCE = 0.2915  # m, the 21.1 move
+TRIANGLE_DISTANCE = 0.02  # m
+PROFILE_SAMPLES = 600  # samples per profile curve
+PROFILE_MARGIN = 0.1  # fraction of the duration shown at rest before and after
+
+
+
+@dataclasses.dataclass(frozen=True)
+class Trace:
+  """What happened in one episode, sampled after the reset and after every control step.
+
+  Attributes:
+    time: (n,) s.
+    position: (n, 3) end-effector position, m.
+    commanded: (n, 3) the task's commanded position, m (NaN rows where it had
+      none), or None for a task that never commands one.
+    states: n state names, or None for a task without a state.
+    weld: (n,) whether the grasp weld was on.
+    label: a name for legends.
+  """
+  time: np.ndarray
+  position: np.ndarray
+  commanded: Optional[np.ndarray]
+  states: Optional[tuple]
+  weld: np.ndarray
+  label: str = ''
+
+
+def record_episode(env, policy=None, label=''):
+  """Runs one episode of `env` and returns its `Trace`.
+
+  `policy(time_step) -> action` defaults to zeros of the action spec (what a
+  scripted task takes).
+  """
+  spec = env.action_spec()
+  policy = policy or (lambda time_step: np.zeros(spec.shape, dtype=spec.dtype))
+  samples = []
+  time_step = env.reset()
+  samples.append(_sample(env))
+  while not time_step.last():
+    time_step = env.step(policy(time_step))
+    samples.append(_sample(env))
+  return _trace(samples, label)
+
+
+def _sample(env):
+  task, physics = env.task, env.physics
+  commanded = getattr(task, 'commanded_position', None)
+  state = getattr(task, 'state', None)
+  return (physics.data.time, physics.end_effector_position(),
+          None if commanded is None else np.array(commanded, dtype=float),
+          None if state is None else str(state), physics.weld_active())
+
+
+def _trace(samples, label):
+  times, positions, commanded, states, weld = zip(*samples)
+  has_command = any(c is not None for c in commanded)
+  return Trace(
+      time=np.array(times),
+      position=np.array(positions),
+      commanded=np.array([np.full(3, np.nan) if c is None else c for c in commanded])
+      if has_command else None,
+      states=tuple(states) if any(s is not None for s in states) else None,
+      weld=np.array(weld, dtype=bool),
+      label=label)
+
+
+def speed(trace):
+  """Returns (t, v): the end effector's speed (m/s) from one sample to the next, at the
+  later sample's time (s)."""
+  steps = np.diff(trace.time)
+  return trace.time[1:], np.linalg.norm(np.diff(trace.position, axis=0), axis=1) / steps
+
+
+def acceleration(trace):
+  """Returns (t, a): the rate of change of `speed` (m/s^2), at the later time (s)."""
+  t, v = speed(trace)
+  return t[1:], np.diff(v) / np.diff(t)
+
+
+def tracking_error(trace):
+  """Returns (t, e): the distance (m) from the end effector to the commanded position, or
+  None for a trace without one."""
+  if trace.commanded is None:
+    return None
+  return trace.time, np.linalg.norm(trace.position - trace.commanded, axis=1)
+
+
+def intervals(times, flags):
+  """Returns [(start, end)] (s) of the runs where `flags` is true; a sample lasts until the next."""
+  flags = np.asarray(flags, dtype=bool)
+  edges = np.flatnonzero(np.diff(np.concatenate([[False], flags, [False]]).astype(int)))
+  ends = np.append(times[1:], times[-1])
+  return [(float(times[start]), float(ends[stop - 1]))
+          for start, stop in zip(edges[::2], edges[1::2])]
+
+
+def state_intervals(trace):
+  """Returns {state: [(start, end)]} (s) in order of first visit; {} for a task without states."""
+  if trace.states is None:
+    return {}
+  names = np.array(trace.states)
+  return {state: intervals(trace.time, names == state) for state in dict.fromkeys(trace.states)}
+
+
+def episode_figure(trace, out=None):
+  """Returns a figure of one episode: speed, acceleration, tracking error (where the task
+  commands a position) and a timeline of the states and the weld; written to `out` if given."""
+  figure_class = _figure_class()
+  error = tracking_error(trace)
+  rows = list(state_intervals(trace)) + [WELD_ROW]
+  panels = 3 if error is None else 4
+  timeline_height = max(TIMELINE_ROW_HEIGHT * (len(rows) + 1), 1.0)
+  figure = figure_class(figsize=(FIGURE_WIDTH, PANEL_HEIGHT * (panels - 1) + timeline_height),
+                        layout='constrained')
+  axes = figure.subplots(panels, 1, sharex=True, gridspec_kw={
+      'height_ratios': [PANEL_HEIGHT] * (panels - 1) + [timeline_height]})
+  _line(axes[0], *speed(trace), 'speed (m/s)')
+  _line(axes[1], *acceleration(trace), 'acceleration (m/s²)')
+  if error is not None:
+    _line(axes[2], *error, 'tracking error (m)')
+  _timeline(axes[-1], trace, rows)
+  axes[-1].set_xlabel('time (s)')
+  figure.suptitle(trace.label or 'episode')
+  return _save(figure, out)
+
+
+def _line(axis, x, y, ylabel, label=None):
+  axis.plot(x, y, label=label)
+  axis.set_ylabel(ylabel)
+  axis.grid(True, alpha=0.3)
+
+
+def _timeline(axis, trace, rows):
+  """Draws one bar row per state, in order of first visit, and one for the weld."""
+  spans = state_intervals(trace)
+  spans[WELD_ROW] = intervals(trace.time, trace.weld)
+  colours = _state_colours(rows)
+  for row, name in enumerate(rows):
+    bars = [(start, end - start) for start, end in spans[name]]
+    axis.broken_barh(bars, (row - 0.4, 0.8), color=colours[name])
+  axis.set_yticks(range(len(rows)), rows)
+  axis.set_ylim(len(rows) - 0.5, -0.5)
+  axis.grid(True, axis='x', alpha=0.3)
+
+
+def _state_colours(rows):
+  """Returns a colour per row: the pick-and-place states keep theirs across figures."""
+  from matplotlib import colormaps  # pylint: disable=import-outside-toplevel
+  palette = colormaps['tab20'].colors
+  colours = {}
+  for i, name in enumerate(rows):
+    index = fsm.STATE_INDEX.get(name, len(fsm.STATES) + i)
+    colours[name] = 'black' if name == WELD_ROW else palette[index % len(palette)]
+  return colours
+
+
+def read_sweep(path):
+  """Returns the records of a sweep's JSON Lines file (blank lines skipped).
+
+  Raises:
+    InvalidParameterError: for a line that is not a JSON object with task,
+      params, seed and metrics; the message names the file and line.
+  """
+  records = []
+  with open(path, encoding='utf-8') as lines:
+    for number, line in enumerate(lines, 1):
+      if not line.strip():
+        continue
+      try:
+        record = json.loads(line)
+      except json.JSONDecodeError as error:
+        raise errors.InvalidParameterError(f'{path}:{number} is not JSON: {error}') from None
+      if not isinstance(record, dict) or any(key not in record for key in SWEEP_KEYS):
+        raise errors.InvalidParameterError(
+            f'{path}:{number} is not a sweep record (an object with {", ".join(SWEEP_KEYS)})')
+      records.append(record)
+  return records
+
+
+def sweep_figure(records, x, y, hue=None, out=None):
+  """Returns a figure of metric `y` against parameter `x`, one line per value of parameter `hue`.
+
+  Each point is the mean over the runs (seeds) with those values, with bars
+  from the smallest to the largest; a boolean metric's mean is a rate. Runs
+  that ended with an error are left out, and counted in the title.
+
+  Args:
+    records: a sweep's records, or the path of its JSON Lines file.
+    x: a key of the records' params, or 'seed'.
+    y: a key of the records' metrics.
+    hue: None, or a key of the records' params.
+    out: None, or the file to write.
+
+  Raises:
+    UnknownNameError: for a key no record has; the message lists those there are.
+  """
+  if isinstance(records, (str, pathlib.Path)):
+    records = read_sweep(records)
+  usable = [r for r in records if r.get('error') is None]
+  _check_key('x', x, records, 'params', extra=('seed',))
+  _check_key('y', y, records, 'metrics')
+  if hue is not None:
+    _check_key('hue', hue, records, 'params', extra=('seed',))
+  groups = _group(usable, x, y, hue)
+  rate = all(isinstance(r['metrics'].get(y), bool) for r in usable if y in r['metrics'])
+  numeric_x = all(_is_number(key[1]) for key in groups)
+  categories = sorted({key[1] for key in groups}, key=_order)
+  positions = {value: value if numeric_x else categories.index(value) for value in categories}
+  figure = _figure_class()(figsize=(FIGURE_WIDTH, 2.5 * PANEL_HEIGHT), layout='constrained')
+  axis = figure.subplots()
+  for hue_value in sorted({key[0] for key in groups}, key=_order):
+    keys = sorted((k for k in groups if k[0] == hue_value), key=lambda k: _order(k[1]))
+    values = [np.asarray(groups[k], dtype=float) for k in keys]
+    means = np.array([v.mean() for v in values])
+    spread = None if rate else np.array([means - [v.min() for v in values],
+                                         [v.max() for v in values] - means])
+    label = None if hue is None else f'{hue}={_label(hue_value)}'
+    axis.errorbar(np.array([positions[k[1]] for k in keys], dtype=float), means, yerr=spread,
+                  marker='o', capsize=3, label=label)
+  if not numeric_x:
+    axis.set_xticks(range(len(categories)), [_label(c) for c in categories])
+  axis.set_xlabel(x)
+  axis.set_ylabel(f'{y} (rate)' if rate else f'{y} (mean, min to max)')
+  if rate:
+    axis.set_ylim(-0.05, 1.05)
+  axis.grid(True, alpha=0.3)
+  if hue is not None:
+    axis.legend()
+  left_out = len(records) - len(usable)
+  task = ', '.join(sorted({str(r['task']) for r in records}))
+  axis.set_title(f'{task}: {y} against {x}' + (f' ({left_out} run(s) with an error left out)'
+                                                if left_out else ''))
+  return _save(figure, out)
+
+
+def _record_value(record, key, section):
+  return record['seed'] if key == 'seed' and section == 'params' else record[section].get(key)
+
+
+def _check_key(role, key, records, section, extra=()):
+  known = sorted({name for r in records for name in r[section]} | set(extra))
+  if key not in known:
+    raise errors.UnknownNameError(
+        f'{role} {key!r} is not a {SECTION_NAMES[section]} of these runs;'
+        f' available: {", ".join(known) or "none"}')
+
+
+def _group(records, x, y, hue):
+  """Returns {(hue value, x value): [y values]} of the records that have all three."""
+  groups = {}
+  for record in records:
+    x_value = _record_value(record, x, 'params')
+    y_value = record['metrics'].get(y)
+    hue_value = None if hue is None else _record_value(record, hue, 'params')
+    if x_value is None or not _is_number(y_value, allow_bool=True):
+      continue
+    key = (_hashable(hue_value), _hashable(x_value))
+    groups.setdefault(key, []).append(float(y_value))
+  return groups
+
+
+def _hashable(value):
+  return tuple(_hashable(v) for v in value) if isinstance(value, list) else value
+
+
+def _is_number(value, allow_bool=False):
+  if isinstance(value, bool):
+    return allow_bool
+  return isinstance(value, numbers.Real) and math.isfinite(value)
+
+
+def _order(value):
+  """Sort key: numbers by value, before everything else by its label."""
+  return (0, value, '') if _is_number(value) else (1, 0, _label(value))
+
+
+def _label(value):
+  return str(value) if not isinstance(value, tuple) else f'({", ".join(map(_label, value))})'
+
+
+def record_move_comparison(profiles=MOVE_PROFILES, task_kwargs=None):
+  """Returns one `Trace` of the 21.1 `move` task per profile, labelled with the profile."""
+  from cx4_suite import suite  # pylint: disable=import-outside-toplevel
+  return [record_episode(suite.load('cx4', 'move',
+                                    task_kwargs=dict(task_kwargs or {}, profile=profile)),
+                         label=profile)
+          for profile in profiles]
+
+
+def comparison_figure(traces, out=None):
+  """Returns the 21.1 comparison: the end effector's speed over time, one curve per trace."""
+  figure = _figure_class()(figsize=(FIGURE_WIDTH, 2 * PANEL_HEIGHT), layout='constrained')
+  axis = figure.subplots()
+  for trace in traces:
+    _line(axis, *speed(trace), 'speed (m/s)', label=trace.label)
+  axis.set_xlabel('time (s)')
+  axis.legend()
+  axis.set_title('End-effector speed by command profile')
+  return _save(figure, out)
+
+
+def profile_figure(out=None, v_max=PROFILE_V_MAX, a_max=PROFILE_A_MAX,
+                   trapezoid_distance=TRAPEZOID_DISTANCE, triangle_distance=TRIANGLE_DISTANCE):
+  """Returns the 21.2 figure: position, velocity and acceleration of a trapezoidal profile
+  and of a triangular one (a distance too short to reach `v_max`), side by side."""
+  columns = [trajectory.trapezoid_profile(trapezoid_distance, v_max, a_max),
+             trajectory.trapezoid_profile(triangle_distance, v_max, a_max)]
+  figure = _figure_class()(figsize=(FIGURE_WIDTH, 3 * PANEL_HEIGHT), layout='constrained')
+  axes = figure.subplots(3, 2, sharex='col')
+  for column, profile in enumerate(columns):
+    margin = PROFILE_MARGIN * profile.duration
+    t = np.linspace(-margin, profile.duration + margin, PROFILE_SAMPLES)
+    fraction, velocity, accel = trajectory.trapezoid_sample(profile, t)
+    kind = 'triangle' if profile.is_triangle else 'trapezoid'
+    axes[0, column].set_title(f'{kind}, {profile.distance:g} m, {profile.duration:.2f} s')
+    for row, (values, ylabel) in enumerate([(fraction * profile.distance, 'position (m)'),
+                                            (velocity, 'velocity (m/s)'),
+                                            (accel, 'acceleration (m/s²)')]):
+      _line(axes[row, column], t, values, ylabel)
+      for boundary in (profile.t_acc, profile.t_acc + profile.t_cruise):
+        axes[row, column].axvline(boundary, color='grey', linestyle=':', linewidth=0.8)
+    axes[1, column].axhline(v_max, color='red', linestyle='--', linewidth=0.8)
+    axes[2, column].set_xlabel('time (s)')
+  figure.suptitle(
+      f'Trapezoidal velocity profile: v_max {v_max:g} m/s (dashed), a_max {a_max:g} m/s²')
+  return _save(figure, out)
+
+
+def _figure_class():
+  """Returns matplotlib's `Figure`, or raises `errors.MissingExtraError`."""
+  try:
+    from matplotlib import figure  # pylint: disable=import-outside-toplevel
+  except ImportError:
+    raise errors.MissingExtraError('plots need the plot extra: pip install cx4_suite[plot]') from None
+  return figure.Figure
+
+
+def _save(figure, out):
+  """Writes `figure` to `out` if given (by its suffix) and returns the figure."""
+  if out is not None:
+    suffix = pathlib.Path(out).suffix.lower()
+    if suffix not in FIGURE_SUFFIXES:
+      raise errors.InvalidParameterError(
+          f'a figure file must end in one of {", ".join(FIGURE_SUFFIXES)}, got {str(out)!r}')
+    figure.savefig(out, dpi=DPI)
+  return figure

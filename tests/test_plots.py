@@ -1,0 +1,175 @@
+"""Episode traces and the figures made from them, from sweeps, and from the motion profiles."""
+
+import json
+import sys
+
+import numpy as np
+import pytest
+
+from cx4_suite import errors
+from cx4_suite import fsm
+from cx4_suite import plots
+from cx4_suite import suite
+
+PNG_SIGNATURE = b'\x89PNG\r\n\x1a\n'
+MIN_PNG_BYTES = 10_000  # a blank figure is smaller than this
+GRASPED = 6.0  # s: past the scripted grasp (the weld closes at about 5 s)
+APPROACH_CRUISE = (1.0, 2.0)  # s, inside APPROACH's cruise at v_max
+V_MAX = 0.07  # m/s, pick_place's default cruise speed
+SPEED_TOLERANCE = 0.1  # relative
+
+
+@pytest.fixture(scope='module')
+def pick_place_trace():
+  env = suite.load('cx4', 'pick_place', task_kwargs={'time_limit': GRASPED})
+  return plots.record_episode(env, label='pick_place')
+
+
+@pytest.fixture(scope='module')
+def hold_trace():
+  return plots.record_episode(suite.load('cx4', 'hold', task_kwargs={'time_limit': 0.5}))
+
+
+def _assert_png(path):
+  data = path.read_bytes()
+  assert data.startswith(PNG_SIGNATURE)
+  assert len(data) > MIN_PNG_BYTES
+
+
+def _write_sweep(path, records):
+  path.write_text(''.join(json.dumps(record) + '\n' for record in records))
+  return path
+
+
+def _record(params, seed, metrics, error=None):
+  return {'task': 'pick_place', 'params': params, 'seed': seed, 'metrics': metrics,
+          'wall_time': 1.0, 'error': error}
+
+
+def test_trace_samples_the_reset_and_every_step(pick_place_trace):
+  trace = pick_place_trace
+  steps = int(round(GRASPED / fsm.CONTROL_TIMESTEP))
+  assert trace.time.shape == (steps + 1,) and trace.time[0] == 0.0
+  np.testing.assert_allclose(np.diff(trace.time), fsm.CONTROL_TIMESTEP)
+  assert trace.position.shape == trace.commanded.shape == (steps + 1, 3)
+  assert trace.states[0] == 'APPROACH' and trace.states[-1] == 'LIFT'
+  assert not trace.weld[0] and trace.weld[-1]
+
+
+def test_speed_cruises_at_v_max_while_approaching(pick_place_trace):
+  t, v = plots.speed(pick_place_trace)
+  cruising = (t > APPROACH_CRUISE[0]) & (t < APPROACH_CRUISE[1])
+  assert np.median(v[cruising]) == pytest.approx(V_MAX, rel=SPEED_TOLERANCE)
+  t_a, a = plots.acceleration(pick_place_trace)
+  assert len(t_a) == len(a) == len(t) - 1
+  assert np.abs(np.median(a[cruising[1:]])) < 0.1
+
+
+def test_tracking_error_is_small_and_absent_without_a_command(pick_place_trace, hold_trace):
+  t, error = plots.tracking_error(pick_place_trace)
+  assert len(t) == len(error) and error.max() < 0.01
+  assert hold_trace.commanded is None and plots.tracking_error(hold_trace) is None
+  assert hold_trace.states is None
+
+
+def test_state_intervals_follow_the_state_machine(pick_place_trace):
+  spans = plots.state_intervals(pick_place_trace)
+  assert list(spans) == list(fsm.STATES[:len(spans)])
+  ends = [intervals[0] for intervals in spans.values()]
+  for (_, end), (start, _) in zip(ends, ends[1:]):
+    assert end == start
+  weld = plots.intervals(pick_place_trace.time, pick_place_trace.weld)
+  assert len(weld) == 1 and weld[0][0] == pytest.approx(spans['DWELL_C'][0][0])
+
+
+def test_intervals_of_flags():
+  times = np.array([0.0, 1.0, 2.0, 3.0, 4.0])
+  assert plots.intervals(times, [False, True, True, False, True]) == [(1.0, 3.0), (4.0, 4.0)]
+  assert plots.intervals(times, [False] * 5) == []
+
+
+def test_episode_figure_is_written(pick_place_trace, hold_trace, tmp_path):
+  figure = plots.episode_figure(pick_place_trace, out=tmp_path / 'episode.png')
+  _assert_png(tmp_path / 'episode.png')
+  assert len(figure.axes) == 4
+  timeline = [label.get_text() for label in figure.axes[-1].get_yticklabels()]
+  assert timeline == list(fsm.STATES[:7]) + [plots.WELD_ROW]
+  assert len(plots.episode_figure(hold_trace).axes) == 3
+
+
+def test_sweep_figure_plots_the_mean_per_value(tmp_path):
+  records = [_record({'v_max': v, 'kp': kp}, seed,
+                     {'final_distance': v + seed, 'success': seed > 0})
+             for v in (0.2, 0.05, 0.1) for kp in (800, 3200) for seed in (0, 1)]
+  records.append(_record({'v_max': 0.3, 'kp': 800}, 0, {'success': False}, error='X: failed'))
+  path = _write_sweep(tmp_path / 'runs.jsonl', records)
+  figure = plots.sweep_figure(path, x='v_max', y='final_distance', hue='kp',
+                              out=tmp_path / 'sweep.png')
+  _assert_png(tmp_path / 'sweep.png')
+  axis = figure.axes[0]
+  assert [curve.get_label() for curve in axis.containers] == ['kp=800', 'kp=3200']
+  for curve in axis.containers:
+    line = curve.lines[0]
+    np.testing.assert_allclose(line.get_xdata(), [0.05, 0.1, 0.2])
+    np.testing.assert_allclose(line.get_ydata(), [0.55, 0.6, 0.7])  # mean over seeds 0 and 1
+  assert '1 run(s) with an error left out' in axis.get_title()
+  rate = plots.sweep_figure(records, x='kp', y='success').axes[0]
+  np.testing.assert_allclose(rate.containers[0].lines[0].get_ydata(), [0.5, 0.5])
+
+
+def test_sweep_figure_with_categorical_values(tmp_path):
+  records = [_record({'object_xy': xy}, 0, {'final_distance': i})
+             for i, xy in enumerate([[0.2, 0.3], [0.1, 0.3]])]
+  axis = plots.sweep_figure(records, x='object_xy', y='final_distance').axes[0]
+  assert [label.get_text() for label in axis.get_xticklabels()] == ['(0.1, 0.3)', '(0.2, 0.3)']
+  np.testing.assert_allclose(axis.containers[0].lines[0].get_ydata(), [1, 0])
+
+
+def test_sweep_keys_and_lines_are_checked(tmp_path):
+  records = [_record({'v_max': 0.1}, 0, {'final_distance': 0.01})]
+  with pytest.raises(errors.UnknownNameError, match="'speed'.*available: seed, v_max"):
+    plots.sweep_figure(records, x='speed', y='final_distance')
+  with pytest.raises(errors.UnknownNameError, match="'distance'.*available: final_distance"):
+    plots.sweep_figure(records, x='v_max', y='distance')
+  path = tmp_path / 'torn.jsonl'
+  path.write_text(json.dumps(records[0]) + '\n{"task": "pick')
+  with pytest.raises(errors.InvalidParameterError, match='torn.jsonl:2 is not JSON'):
+    plots.read_sweep(path)
+  path.write_text('{"task": "pick_place"}\n')
+  with pytest.raises(errors.InvalidParameterError, match='torn.jsonl:1 is not a sweep record'):
+    plots.read_sweep(path)
+
+
+def test_move_comparison_shows_three_speed_curves(tmp_path):
+  traces = plots.record_move_comparison()
+  assert [trace.label for trace in traces] == list(plots.MOVE_PROFILES)
+  peaks = {trace.label: plots.speed(trace)[1].max() for trace in traces}
+  assert peaks['step'] > 2 * peaks['trapezoid']
+  figure = plots.comparison_figure(traces, out=tmp_path / 'comparison.png')
+  _assert_png(tmp_path / 'comparison.png')
+  axis = figure.axes[0]
+  assert [line.get_label() for line in axis.get_lines()] == list(plots.MOVE_PROFILES)
+
+
+def test_profile_figure_shows_a_trapezoid_and_a_triangle(tmp_path):
+  figure = plots.profile_figure(out=tmp_path / 'profile.png')
+  _assert_png(tmp_path / 'profile.png')
+  axes = np.array(figure.axes).reshape(3, 2)
+  trapezoid_speed = axes[1, 0].get_lines()[0].get_ydata()
+  triangle_speed = axes[1, 1].get_lines()[0].get_ydata()
+  assert trapezoid_speed.max() == pytest.approx(plots.PROFILE_V_MAX)
+  assert triangle_speed.max() < 0.8 * plots.PROFILE_V_MAX
+  assert axes[0, 0].get_lines()[0].get_ydata()[-1] == pytest.approx(plots.TRAPEZOID_DISTANCE)
+  assert axes[0, 1].get_lines()[0].get_ydata()[-1] == pytest.approx(plots.TRIANGLE_DISTANCE)
+  assert axes[2, 1].get_lines()[0].get_ydata().max() == pytest.approx(plots.PROFILE_A_MAX)
+
+
+def test_bad_figure_suffix_is_named(hold_trace):
+  with pytest.raises(errors.InvalidParameterError, match=r'\.png, \.pdf, \.svg.*episode\.jpg'):
+    plots.episode_figure(hold_trace, out='episode.jpg')
+
+
+def test_plots_without_the_plot_extra_name_it(monkeypatch):
+  monkeypatch.setitem(sys.modules, 'matplotlib', None)
+  with pytest.raises(errors.MissingExtraError, match=r'pip install cx4_suite\[plot\]'):
+    plots.profile_figure()
