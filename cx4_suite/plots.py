@@ -37,8 +37,8 @@ MOVE_PROFILES = ('step', 'linear', 'trapezoid')
 # is below v_max^2 / a_max (0.036 m), so it never reaches v_max.
 PROFILE_V_MAX = 0.18  # m/s
 PROFILE_A_MAX = 0.9  # m/s^2
-TRAPEZOID_DISTANCE = 0.2915  # m, the 21.1 move
-TRIANGLE_DISTANCE = 0.02  # m
+TRAPEZOID_DISTANCE = 0.30  # m, the chapter's 21.2 trapezoid (1.867 s)
+TRIANGLE_DISTANCE = 0.03  # m, the chapter's 21.2 triangle (0.365 s)
 PROFILE_SAMPLES = 600  # samples per profile curve
 PROFILE_MARGIN = 0.1  # fraction of the duration shown at rest before and after
 
@@ -352,7 +352,7 @@ def profile_figure(out=None, v_max=PROFILE_V_MAX, a_max=PROFILE_A_MAX,
     t = np.linspace(-margin, profile.duration + margin, PROFILE_SAMPLES)
     fraction, velocity, accel = trajectory.trapezoid_sample(profile, t)
     kind = 'triangle' if profile.is_triangle else 'trapezoid'
-    axes[0, column].set_title(f'{kind}, {profile.distance:g} m, {profile.duration:.2f} s')
+    axes[0, column].set_title(f'{kind}, {profile.distance:g} m, {profile.duration:.3f} s')
     for row, (values, ylabel) in enumerate([(fraction * profile.distance, 'position (m)'),
                                             (velocity, 'velocity (m/s)'),
                                             (accel, 'acceleration (m/s²)')]):

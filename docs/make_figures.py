@@ -1,6 +1,11 @@
-"""Writes the README's figures, docs/pick_place.png and docs/trapezoid_profile.png.
+"""Writes the README's figures into docs/.
 
-    .venv/bin/python docs/make_figures.py
+    .venv/bin/python docs/make_figures.py      (or: make figures)
+
+pick_place.png, a frame mid-carry; pick_place_episode.png, the scripted
+episode's speed, acceleration, tracking error and state timeline;
+move_comparison.png, the 21.1 step / linear / trapezoid speeds; and
+trapezoid_profile.png, the 21.2 profiles.
 
 The first is the same as
 
@@ -19,12 +24,16 @@ FRAME_CAMERA = 'free_perspective'  # 640 x 360
 
 
 def main():
-  """Renders the pick-and-place frame and draws the 21.2 profile figure."""
+  """Renders the pick-and-place frame and draws the figures."""
   env = suite.load('cx4', 'pick_place', task_kwargs={'time_limit': FRAME_TIME})
   print(render.render_episode(env, camera=FRAME_CAMERA, out=DOCS / 'pick_place.png'))
-  figure = DOCS / 'trapezoid_profile.png'
-  plots.profile_figure(out=figure)
-  print(figure)
+  trace = plots.record_episode(suite.load('cx4', 'pick_place'), label='pick_place')
+  for name, draw in [('pick_place_episode.png', lambda out: plots.episode_figure(trace, out)),
+                     ('move_comparison.png', lambda out: plots.comparison_figure(
+                         plots.record_move_comparison(), out)),
+                     ('trapezoid_profile.png', lambda out: plots.profile_figure(out=out))]:
+    draw(DOCS / name)
+    print(DOCS / name)
 
 
 if __name__ == '__main__':

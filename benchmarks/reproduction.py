@@ -1,0 +1,211 @@
+"""Writes REPRODUCTION.md: our model's numbers beside chapter 21's, and why they differ.
+
+    .venv/bin/python benchmarks/reproduction.py --out REPRODUCTION.md   (or: make reproduction)
+
+Runs the 21.1 moves, the 21.2 profiles, the 21.5 pick-and-place (ours and the
+chapter's own algorithm on our model), the 21.6 tracking table, and the
+success rates of randomised weld and friction pick-and-place.
+"""
+
+import argparse
+import collections
+import datetime
+import pathlib
+import sys
+
+import mujoco
+import numpy as np
+
+from cx4_suite import evaluation
+from cx4_suite import ik
+from cx4_suite import suite
+from cx4_suite import trajectory
+from cx4_suite.sweep import local_executor
+from cx4_suite.sweep import sweep
+from cx4_suite.tasks import move
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+import chapter_baseline  # pylint: disable=wrong-import-position
+
+# The chapter's published numbers (measured on the author's model).
+CHAPTER_21_1 = {'step': (1.9060, 43.641, 9.4739), 'linear': (0.9987, 34.956, 8.9246),
+                'trapezoid': (0.9484, 39.154, 8.4181)}
+CHAPTER_21_2_DURATIONS = {0.30: ('trapezoid', 1.867), 0.10: ('trapezoid', 0.756),
+                          0.03: ('triangle', 0.365)}
+CHAPTER_21_2_FRACTIONS = {0.0: 0.0, 0.1: 0.0523, 0.2: 0.1640, 0.3: 0.2760, 0.5: 0.5000,
+                          0.8: 0.8360, 0.9: 0.9477, 1.0: 1.0}
+CHAPTER_21_6 = {(800, 0.12): '11.2 (upper end of 6.7-11.2)', (800, 0.07): '6.7 (lower end)',
+                (1600, 0.07): 'not stated', (3200, 0.12): 'not stated',
+                (3200, 0.07): '~1.5 (final ~0.6)'}
+TRACK_SETTINGS = [(800, 0.12), (800, 0.07), (1600, 0.07), (3200, 0.12), (3200, 0.07)]
+SUCCESS_SEEDS = 50
+
+
+def metrics_of(task, **kwargs):
+  result = evaluation.run_episode(suite.load('cx4', task, task_kwargs=kwargs))
+  return result.metrics, result.steps
+
+
+def section_21_1():
+  rows = ['| command | peak speed (m/s) | peak acceleration (m/s²) | peak joint speed (rad/s) |'
+          ' final error (mm) |', '|---|---|---|---|---|']
+  for profile, chapter in CHAPTER_21_1.items():
+    ours, _ = metrics_of('move', profile=profile)
+    rows.append(f'| {profile} | {ours["peak_speed"]:.4f} ({chapter[0]}) |'
+                f' {ours["peak_acceleration"]:.3f} ({chapter[1]}) |'
+                f' {ours["peak_joint_speed"]:.4f} ({chapter[2]}) |'
+                f' {ours["final_error"] * 1000:.3f} |')
+  return rows
+
+
+class MeasuredStart:
+  """An IK that starts every solve from the measured joints, as the chapter's does."""
+
+  def __init__(self, physics, max_iterations):
+    self._solver = ik.arm_solver(physics, max_iterations=max_iterations)
+    self._physics = physics
+
+  def reset(self, joints):
+    del joints  # each solve starts from the measured joints instead
+
+  def solve(self, target_position):
+    return self._solver.solve(self._physics.arm_joint_positions(), target_position)
+
+
+def measured_start_final_error():
+  """Returns the step move's final error (mm) when the IK starts from the measured joints."""
+  env = suite.load('cx4', 'move_step')
+  env.task._ik = MeasuredStart(env.physics, move.IK_ITERATIONS)  # pylint: disable=protected-access
+  evaluation.run_episode(env)
+  return 1000 * env.task.motion_summary()['final_error']
+
+
+def section_21_2():
+  rows = ['| distance (m) | profile, chapter | duration, chapter (s) | profile, ours |'
+          ' duration, ours (s) |', '|---|---|---|---|---|']
+  for distance, (kind, duration) in CHAPTER_21_2_DURATIONS.items():
+    profile = trajectory.trapezoid_profile(distance, 0.18, 0.9)
+    ours = 'triangle' if profile.is_triangle else 'trapezoid'
+    rows.append(f'| {distance:.2f} | {kind} | {duration:.3f} | {ours} | {profile.duration:.3f} |')
+  rows += ['', '0.30 m at 0.18 m/s and 0.9 m/s², fraction of the distance covered:', '',
+           '| progress | chapter | ours |', '|---|---|---|']
+  profile = trajectory.trapezoid_profile(0.30, 0.18, 0.9)
+  for progress, chapter in CHAPTER_21_2_FRACTIONS.items():
+    fraction = trajectory.trapezoid_sample(profile, progress * profile.duration)[0]
+    rows.append(f'| {progress:.1f} | {chapter:.4f} | {fraction:.4f} |')
+  return rows
+
+
+def section_21_5():
+  ours, steps = metrics_of('pick_place')
+  chapter_steps, chapter_distance, chapter_success, _ = chapter_baseline.run_episode()
+  return [
+      '| | control steps (with 150 settling) | final distance (m) | success (< 0.03 m) |',
+      '|---|---|---|---|',
+      f'| ours (`pick_place`) | {steps} | {ours["final_distance"]:.4f} | {ours["success"]} |',
+      f'| the chapter\'s algorithm on our model | {chapter_steps} | {chapter_distance:.4f} |'
+      f' {chapter_success} |', '',
+      f'States visited: {ours["states"].replace(",", " > ")}; IK steps that did not converge:'
+      f' {ours["ik_failures"]}.']
+
+
+def section_21_6():
+  rows = ['| kp | v_max (m/s) | worst tracking error, ours (mm) | final error, ours (mm) |'
+          ' chapter (mm) |', '|---|---|---|---|---|']
+  for kp, v_max in TRACK_SETTINGS:
+    ours, _ = metrics_of('track', kp=kp, v_max=v_max)
+    rows.append(f'| {kp} | {v_max:.2f} | {ours["max_tracking_error_mm"]:.2f} |'
+                f' {ours["final_error_mm"]:.3f} | {CHAPTER_21_6[(kp, v_max)]} |')
+  return rows
+
+
+def section_success(seeds):
+  rows = ['| grasp | task | seeds | success rate | failures (reason) |', '|---|---|---|---|---|']
+  with local_executor() as pool:
+    for grasp, task in (('weld', 'pick_place'), ('friction', 'pick_place_friction')):
+      records = sweep(task, {'randomize': [True]}, episodes=seeds, executor=pool)
+      failed = [r for r in records if not r['metrics'].get('success')]
+      reasons = collections.Counter(r['error'] or r['metrics'].get('failure_reason')
+                                    or 'not within 0.03 m' for r in failed)
+      reason_text = '; '.join(f'{n} x {reason}' for reason, n in reasons.items()) or 'none'
+      rate = (len(records) - len(failed)) / len(records)
+      rows.append(f'| {grasp} | `{task}` randomize=True | {len(records)} | {rate:.0%} |'
+                  f' {reason_text} |')
+  return rows
+
+
+DIFFERENCES = '''\
+## Our model and controller against the author's
+
+- **The model is ours**, designed from the chapter's facts (names, joint order, start
+  pose, 0.040 m closed gap, kp 800 / kv 80 servos) with a pedestal-mounted arm, explicit
+  inertias, joint damping and armature, and gravity compensated through the actuators
+  (`gravcomp` with `actuatorgravcomp`), as a real arm's controller does.
+- **Dwells keep the last commanded joint targets.** The chapter holds with
+  `ctrl = qpos`, which creeps under gravity on an uncompensated arm; with gravity
+  compensation both hold, and the last targets make the hold exact.
+- **IK starts from the previous solution**, not from the measured joints. On our model
+  the chapter's choice lets the null-space pull to the joint centres chase the servo's
+  lag: after the 21.1 step command the arm then settles {measured:.2f} mm off the target,
+  against {previous:.2f} mm when starting from the previous solution. In the pick-and-place the IK also
+  constrains the tool axis to point straight down (the chapter solves position only),
+  and predicts the next solution from the last change of the previous one.
+- **The fingers start open** (at the finger travel), so GRASP closes them smoothly;
+  the chapter starts them closed and jumps them open at the start of GRASP.
+- **The place height** is the goal plus the object's half-size plus the tool-to-object
+  offset measured when the weld closed, so the object just touches down (the chapter's
+  comment and formula disagree in sign; its minus signs were lost in copying).
+- **Segments are sampled in real time** (t = k * 0.02 s up to the profile's duration);
+  the chapter stretches each profile over ceil(T / 0.02) steps and never commands the
+  end point itself.
+'''
+
+CLAIMS = '''\
+## Which of the chapter's claims hold on our model
+
+- 21.1: the step command is by far the most violent (peak speed, acceleration and joint
+  speed all highest), and the trapezoid bounds the acceleration: its measured peak stays
+  near its 0.9 m/s² limit, the lowest of the three. **The chapter's claim that the
+  trapezoid also has the lowest peak joint speed does not hold here**: at equal
+  duration a trapezoid must cruise faster than the linear command (0.18 against
+  0.16 m/s), and our overdamped servos (kv 80) filter out the linear command's jump in
+  speed instead of overshooting on it. The chapter's own numbers (peak speeds near
+  1 m/s for a 0.18 m/s command, 35-44 m/s² for a 0.9 m/s² profile) show its arm
+  thrashing under every command, and its 6% joint-speed difference lies within that.
+- 21.2: the durations and the fraction table are the closed form and match exactly.
+- 21.5: the complete pick-and-place succeeds through all fourteen states, on our
+  controller and with the chapter's own algorithm on our model.
+- 21.6: kp 800 lags clearly more than kp 3200 at the same speed, the lag grows with
+  speed, and at 0.07 m/s with kp 3200 the worst tracking error is a few mm with a final
+  error under 1 mm.
+'''
+
+
+def main():
+  parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+  parser.add_argument('--out', default='REPRODUCTION.md')
+  parser.add_argument('--seeds', type=int, default=SUCCESS_SEEDS)
+  args = parser.parse_args()
+  lines = [
+      '# Chapter 21 on our model',
+      '',
+      f'Generated by `make reproduction` (`benchmarks/reproduction.py`) on'
+      f' {datetime.date.today().isoformat()} with MuJoCo {mujoco.__version__}. Chapter'
+      ' values are in parentheses or in their own column; they were measured on the'
+      ' author\'s model, which is not available.',
+      '', DIFFERENCES.format(measured=measured_start_final_error(),
+                             previous=1000 * metrics_of('move_step')[0]['final_error']),
+      '## 21.1 Step, linear and trapezoid commands (0.2915 m, v_max 0.18, a_max 0.9)', '',
+      *section_21_1(), '',
+      '## 21.2 Trapezoidal profile and its triangular degeneration', '', *section_21_2(), '',
+      '## 21.5 The complete pick-and-place (weld grasp)', '', *section_21_5(), '',
+      '## 21.6 Tracking error against kp and speed (0.3 m along +X)', '', *section_21_6(), '',
+      CLAIMS,
+      f'## Beyond the chapter: randomised scenes, weld and friction grasps', '',
+      *section_success(args.seeds), '']
+  pathlib.Path(args.out).write_text('\n'.join(lines))
+  print('\n'.join(lines))
+
+
+if __name__ == '__main__':
+  main()
