@@ -2,7 +2,8 @@
 
     .venv/bin/python benchmarks/run_benchmarks.py [--repeats 5]    (or: make benchmark)
 
-1. physics only: as many `mj_step` calls as one scripted pick_place episode takes;
+1. physics only: one scripted pick_place episode's `mj_step` calls, replaying its
+   recorded controls and weld switches with no controller;
 2. one scripted pick_place episode through `suite.load` and `env.step`;
 3. the chapter's own algorithm on the same model (benchmarks/chapter_baseline.py);
 4. IK alone, timed per call over one episode, and its iterations;
@@ -35,6 +36,7 @@ import chapter_baseline  # pylint: disable=wrong-import-position
 
 SWEEP_GRID = {'kp': [800, 1600, 3200, 6400], 'v_max': [0.07, 0.12]}  # 8 track runs
 MEMORY_EPISODES = 20
+SWEEP_REPEATS = 3
 NO_ACTION = np.zeros(0)
 
 
@@ -58,10 +60,35 @@ def timed(function, repeats):
   return statistics.median(times), result
 
 
-def physics_only(model_ptr, physics_steps):
-  data = mujoco.MjData(model_ptr)
-  for _ in range(physics_steps):
-    mujoco.mj_step(model_ptr, data)
+def record_inputs(env):
+  """Runs one episode; returns its start state and each control step's ctrl and eq_active.
+
+  Replaying them steps exactly the episode's physics (contacts, weld and all)
+  with no controller, task or dm_control bookkeeping.
+  """
+  env.reset()
+  raw_model, raw_data = env.physics.model.ptr, env.physics.data.ptr
+  state_spec = mujoco.mjtState.mjSTATE_INTEGRATION
+  start = np.empty(mujoco.mj_stateSize(raw_model, state_spec))
+  mujoco.mj_getState(raw_model, raw_data, start, state_spec)
+  inputs = []
+  time_step = env.step(NO_ACTION)
+  inputs.append((raw_data.ctrl.copy(), raw_data.eq_active.copy()))
+  while not time_step.last():
+    time_step = env.step(NO_ACTION)
+    inputs.append((raw_data.ctrl.copy(), raw_data.eq_active.copy()))
+  return start, inputs
+
+
+def physics_only(raw_model, start, inputs, substeps):
+  """Steps the recorded episode's physics alone."""
+  data = mujoco.MjData(raw_model)
+  mujoco.mj_setState(raw_model, data, start, mujoco.mjtState.mjSTATE_INTEGRATION)
+  for ctrl, eq_active in inputs:
+    data.ctrl[:] = ctrl
+    data.eq_active[:] = eq_active
+    mujoco.mj_step(raw_model, data, substeps)
+  return data
 
 
 def ik_profile(env):
@@ -153,15 +180,33 @@ def main():
   args = parser.parse_args()
 
   env = suite.load('cx4', 'pick_place')
-  steps = run_episode(env)
-  physics_steps = steps * 10
-  episode_s, _ = timed(lambda: run_episode(env), args.repeats)
-  physics_s, _ = timed(lambda: physics_only(env.physics.model.ptr, physics_steps), args.repeats)
-  chapter_s, chapter = timed(chapter_baseline.run_episode, max(args.repeats // 2, 1))
+  start, inputs = record_inputs(env)
+  steps, substeps = len(inputs), 10
+  physics_steps = steps * substeps
+  replayed = physics_only(env.physics.model.ptr, start, inputs, substeps)
+  replay_gap = np.linalg.norm(replayed.site_xpos[env.physics.object_site_id]
+                              - env.physics.object_position())
+  # Interleaved, so that a change in the machine's load falls on all three alike.
+  times = {'physics': [], 'episode': [], 'chapter': []}
+  chapter = None
+  for repeat in range(args.repeats):
+    times['physics'].append(
+        timed(lambda: physics_only(env.physics.model.ptr, start, inputs, substeps), 1)[0])
+    times['episode'].append(timed(lambda: run_episode(env), 1)[0])
+    if repeat % 2 == 0:
+      chapter_time, chapter = timed(chapter_baseline.run_episode, 1)
+      times['chapter'].append(chapter_time)
+  physics_s, episode_s, chapter_s = (statistics.median(times[k])
+                                     for k in ('physics', 'episode', 'chapter'))
   metrics = env.task.episode_metrics(env.physics)
   micros, iterations = ik_profile(env)
   ik_bytes = ik_bytes_per_call(env)
-  (start_1, sweep_1), (start_2, sweep_2) = sweep_time(1), sweep_time(2)
+  sweeps = {1: [], 2: []}
+  for _ in range(SWEEP_REPEATS):
+    for workers in (1, 2):
+      sweeps[workers].append(sweep_time(workers))
+  (start_1, sweep_1), (start_2, sweep_2) = (
+      [statistics.median(column) for column in zip(*sweeps[workers])] for workers in (1, 2))
   rss_first, rss_last = memory()
 
   print(f'machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores,'
@@ -169,16 +214,17 @@ def main():
   print(f'episode: {steps} control steps, {physics_steps} physics steps; ours success='
         f'{metrics["success"]} ({metrics["final_distance"]:.4f} m), chapter success='
         f'{chapter[2]} ({chapter[1]:.4f} m, {chapter[0]} control steps)')
-  print(f'medians of {args.repeats} runs (chapter: {max(args.repeats // 2, 1)})')
-  print(f'  physics only          {physics_s * 1000:8.1f} ms')
+  print(f'medians of {args.repeats} interleaved runs (chapter: {len(times["chapter"])})')
+  print(f'  physics only          {physics_s * 1000:8.1f} ms   (the episode\'s own controls'
+        f' replayed; its object ends {replay_gap * 1000:.3f} mm from the episode\'s)')
   print(f'  pick_place episode    {episode_s * 1000:8.1f} ms   {episode_s / physics_s:5.2f} x physics only')
   print(f'  chapter algorithm     {chapter_s * 1000:8.1f} ms   {chapter_s / episode_s:5.2f} x ours')
   print(f'IK: {len(micros)} solves, {micros.mean():.1f} us mean, {micros.max():.1f} us worst;'
         f' {iterations.mean():.2f} iterations mean, {iterations.max()} worst;'
         f' {micros.sum() / steps:.1f} us per control step; {ik_bytes} bytes allocated per solve')
-  print(f'sweep of 8 track runs: 1 worker {sweep_1:.2f} s, 2 workers {sweep_2:.2f} s,'
-        f' ratio {sweep_2 / sweep_1:.2f} (pools started and cx4_suite imported first, in'
-        f' {start_1:.2f} s and {start_2:.2f} s)')
+  print(f'sweep of 8 track runs, median of {SWEEP_REPEATS}: 1 worker {sweep_1:.2f} s,'
+        f' 2 workers {sweep_2:.2f} s, ratio {sweep_2 / sweep_1:.2f} (pools started and'
+        f' cx4_suite imported first, in {start_1:.2f} s and {start_2:.2f} s)')
   print(f'memory: {rss_first:.0f} MB resident after one episode,'
         f' {rss_last:.0f} MB after {MEMORY_EPISODES} more')
 

@@ -94,7 +94,8 @@ class DlsIkSolver:
     self._jacr_arm = self._jacr[:, dofs]
     self._jacobian = np.zeros((6, n))
     self._error = np.zeros(6)
-    self._target = np.zeros(3)
+    self._target_values = [0.0, 0.0, 0.0]
+    self._error_values = (0.0,) * 6
     self._target_axis_values = (0.0, 0.0, -1.0)
     self._finger_axis_values = None
     self._recent_units = []
@@ -120,7 +121,7 @@ class DlsIkSolver:
       the tolerances (unreachable, singular, or the iteration diverged), and the
       errors then say by how much.
     """
-    np.copyto(self._target, target_position)
+    self._target_values = np.asarray(target_position, dtype=float).tolist()
     with_axis = target_axis is not None
     if with_axis:
       self._target_axis_values = self._unit(target_axis)
@@ -141,6 +142,7 @@ class DlsIkSolver:
                    and axis_error < self.axis_tolerance)
       if converged or iterations == self._max_iterations:
         break
+      error[:] = self._error_values[:work.rows]
       mujoco.mj_comPos(model, data)  # the Jacobian's dof axes; the error needs none
       mujoco.mj_jacSite(model, data, self._jacp, self._jacr, self._site_id)
       jacobian[:3] = self._jacp_arm
@@ -167,27 +169,30 @@ class DlsIkSolver:
     return unit
 
   def _compute_error(self, with_axis):
-    """Fills the error vector; returns (position error, axis error) norms."""
-    # Plain-float arithmetic: numpy scalar indexing costs more than the maths here.
-    error = self._error
-    np.subtract(self._target, self._site_position, out=error[:3])
-    ex, ey, ez = error[:3].tolist()
+    """Returns (position error, axis error) norms; keeps the error vector's entries.
+
+    Plain-float arithmetic: numpy's per-call overhead costs more than the maths here.
+    """
+    tx, ty, tz = self._target_values
+    sx, sy, sz = self._site_position.tolist()
+    ex, ey, ez = tx - sx, ty - sy, tz - sz
     position_error = math.sqrt(ex * ex + ey * ey + ez * ez)
     if not with_axis:
+      self._error_values = (ex, ey, ez)
       return position_error, 0.0
     # Tool axis a = -x_site; the rotation that turns a towards b is a x b = b x x_site.
     bx, by, bz = self._target_axis_values
     xx, xy, xz = self._site_x_axis.tolist()
-    ex, ey, ez = by * xz - bz * xy, bz * xx - bx * xz, bx * xy - by * xx
-    axis_error = math.sqrt(ex * ex + ey * ey + ez * ez)
+    ax, ay, az = by * xz - bz * xy, bz * xx - bx * xz, bx * xy - by * xx
+    axis_error = math.sqrt(ax * ax + ay * ay + az * az)
     if self._finger_axis_values is not None:
       # The finger axis c = z_site turns towards d by the rotation c x d.
       dx, dy, dz = self._finger_axis_values
       zx, zy, zz = self._site_z_axis.tolist()
       fx, fy, fz = zy * dz - zz * dy, zz * dx - zx * dz, zx * dy - zy * dx
       axis_error = max(axis_error, math.sqrt(fx * fx + fy * fy + fz * fz))
-      ex, ey, ez = ex + fx, ey + fy, ez + fz
-    error[3:] = (ex, ey, ez)
+      ax, ay, az = ax + fx, ay + fy, az + fz
+    self._error_values = (ex, ey, ez, ax, ay, az)
     return position_error, axis_error
 
   def _take_step(self, jacobian, error, work):

@@ -105,11 +105,11 @@ def plan(task_name, grid, episodes=1, seed=0, policy=None, executor=None):
   """
   seed_list = evaluation.seeds(seed, episodes)
   _check_grid_shape(task_name, grid)
-  evaluation.check_policy(evaluation.load(task_name, {}, seed_list[0]), policy, task_name)
-  pairs = [(key, value) for key, values in grid.items() for value in values]
+  settings = [{key: value} for key, values in grid.items() for value in values] or [{}]
+  count = len(settings)
   apply = executor.map if executor is not None else map
-  for _ in apply(_check_value, [task_name] * len(pairs), [key for key, _ in pairs],
-                 [value for _, value in pairs], [seed_list[0]] * len(pairs)):
+  for _ in apply(_check_setting, [task_name] * count, settings, [seed_list[0]] * count,
+                 [policy] * count):
     pass
   combinations = itertools.product(*grid.values())
   return [Run(params=dict(zip(grid, values)), seed=s)
@@ -196,9 +196,13 @@ def _check_grid_shape(task_name, grid):
     _check_distinct(key, values)
 
 
-def _check_value(task_name, key, value, seed):
-  """Loads and resets the task with `key=value`; a divergence is left to the run to record."""
-  env = evaluation.load(task_name, {key: value}, seed)
+def _check_setting(task_name, setting, seed, policy):
+  """Loads and resets the task with `setting` and checks the policy against it.
+
+  A divergence is left to the run to record.
+  """
+  env = evaluation.load(task_name, setting, seed)
+  evaluation.check_policy(env, policy, task_name)
   try:
     env.reset()
   except evaluation.DIVERGENCE:
