@@ -14,7 +14,6 @@ import pathlib
 import sys
 
 import mujoco
-import numpy as np
 
 from cx4_suite import evaluation
 from cx4_suite import ik
@@ -201,7 +200,7 @@ def main():
       '## 21.5 The complete pick-and-place (weld grasp)', '', *section_21_5(), '',
       '## 21.6 Tracking error against kp and speed (0.3 m along +X)', '', *section_21_6(), '',
       CLAIMS,
-      f'## Beyond the chapter: randomised scenes, weld and friction grasps', '',
+      '## Beyond the chapter: randomised scenes, weld and friction grasps', '',
       *section_success(args.seeds), '']
   pathlib.Path(args.out).write_text('\n'.join(lines))
   print('\n'.join(lines))

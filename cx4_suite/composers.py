@@ -7,8 +7,6 @@ before any model is built:
     root = compose(model.load_scene(), [shrink_object(0.0075), set_arm_kp(3200)])
 """
 
-import numpy as np
-
 from cx4_suite import model
 from cx4_suite import validation
 
@@ -66,22 +64,19 @@ def set_arm_kp(kp):
   MJCF's `kp` attribute sets both the gain and the matching bias term
   (gainprm[0] = kp, biasprm[1] = -kp), so the servo stays a true position servo.
   """
-  kp = validation.positive('kp', kp, MAX_ARM_KP)
-
-  def composer(root):
-    for actuator in model.ARM_ACTUATORS:
-      root.find('actuator', actuator).kp = kp
-    return root
-  return composer
+  return _set_kp(model.ARM_ACTUATORS, validation.positive('kp', kp, MAX_ARM_KP))
 
 
 def set_finger_kp(kp):
   """Sets the position gain kp (N/m) of both finger servos: the squeeze force per m of
   commanded closing past the object."""
-  kp = validation.positive('finger kp', kp, MAX_FINGER_KP)
+  return _set_kp(model.FINGER_ACTUATORS, validation.positive('finger kp', kp, MAX_FINGER_KP))
 
+
+def _set_kp(actuators, kp):
+  """Returns a composer that sets the position actuators' kp."""
   def composer(root):
-    for actuator in model.FINGER_ACTUATORS:
+    for actuator in actuators:
       root.find('actuator', actuator).kp = kp
     return root
   return composer
@@ -157,7 +152,3 @@ def chapter_pick_place():
   return [shrink_object(0.0075), place_object((0.18, 0.30)),
           limit_finger_travel(0.012), set_arm_kp(3200)]
 
-
-def object_half_size(root):
-  """Returns the object cube's half-size (m) in `root`."""
-  return float(np.asarray(root.find('geom', model.OBJECT_GEOM).size)[0])

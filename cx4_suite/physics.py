@@ -234,12 +234,6 @@ class Physics(dm_mujoco.Physics):
     """Sets both fingers' target opening (m)."""
     self._finger_ctrl[:] = opening
 
-  def is_diverged(self):
-    """Returns whether the state holds NaN or inf."""
-    data = self.data
-    return not (np.all(np.isfinite(data.qpos)) and np.all(np.isfinite(data.qvel))
-                and np.all(np.isfinite(data.qacc)))
-
 
 def build_physics(composers=()):
   """Returns `Physics` of the base scene changed by `composers`, applied in order."""
