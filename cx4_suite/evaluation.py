@@ -24,8 +24,8 @@ from dm_control.rl import control
 
 from cx4_suite import errors
 from cx4_suite import suite
+from cx4_suite.tasks.base import SEED_LIMIT
 
-SEED_LIMIT = 2 ** 32  # exclusive upper bound of a numpy RandomState seed
 NOT_TUNABLE = ('random', 'environment_kwargs')  # task kwargs that are not task settings
 DIVERGENCE = (control.PhysicsError, errors.SimulationDivergedError)
 EPISODE_FAILURES = DIVERGENCE + (errors.Cx4Error,)

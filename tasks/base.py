@@ -12,7 +12,10 @@ import numpy as np
 from dm_control.mujoco import engine
 from dm_control.rl import control
 
+from cx4_suite import errors
+
 _MATERIALS = ('self', 'effector', 'target')
+SEED_LIMIT = 2 ** 32  # numpy.random.RandomState takes seeds below this
 
 
 class Task(control.Task):
@@ -21,6 +24,11 @@ class Task(control.Task):
   def __init__(self, random=None):
     """Args: random, an integer seed, a `numpy.random.RandomState`, or None."""
     if not isinstance(random, np.random.RandomState):
+      if random is not None and (isinstance(random, bool) or not isinstance(random, int)
+                                 or not 0 <= random < SEED_LIMIT):
+        raise errors.InvalidParameterError(
+            f'random must be None, an integer seed in [0, 2**32) or a'
+            f' numpy.random.RandomState, got {random!r}')
       random = np.random.RandomState(random)
     self._random = random
     self._visualize_reward = False

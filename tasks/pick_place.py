@@ -72,7 +72,8 @@ def pick_place(object_half=0.0075, object_xy=(0.18, 0.30), goal=(0.18, 0.0, 0.0)
     friction: sliding friction of the finger pads and the object.
     controller: 'scripted' (the state machine drives the arm) or 'agent'.
     randomize: sample the object's start (and yaw) and the goal every episode
-      from the ring sector SCENE_RADIUS x SCENE_ANGLE, with `random`.
+      from the ring sector SCENE_RADIUS x SCENE_ANGLE, with `random`; they then
+      replace `object_xy` and `goal`.
     settle_time: time after DONE before the episode ends and success is judged (s).
     time_limit: episode length limit (s).
     random: seed or `numpy.random.RandomState`.

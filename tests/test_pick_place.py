@@ -114,6 +114,10 @@ def test_reset_mid_grasp_restores_weld_and_replays_the_fresh_episode():
     ({'object_xy': (0.1, float('inf'))}, 'object position must be finite'),
     ({'controller': 'human'}, r"controller must be one of \['agent', 'scripted'\]"),
     ({'lift_height': 0.0}, 'lift_height'),
+    ({'random': 'seven'}, r"random must be None, an integer seed .* got 'seven'"),
+    ({'random': -1}, 'random must be None'),
+    ({'goal': (0.18, float('nan'), 0.0)}, 'goal position must be finite'),
+    ({'randomize': 'yes'}, r'randomize must be one of \[False, True\]'),
 ])
 def test_out_of_range_kwargs_raise_naming_the_value(kwargs, message):
   with pytest.raises(errors.InvalidParameterError, match=message):
