@@ -133,35 +133,29 @@ class PickPlaceMachine:
     self._grip_steps = params.steps(params.grip_time)
     self._hold_timeout_steps = params.steps(HOLD_TIMEOUT)
     self._friction = params.grasp == 'friction'
+    self._clear()
+
+  def reset(self, physics):
+    """Starts a new episode from the current physics state."""
+    self._clear()
+    self.commanded_position = physics.end_effector_position()
+    self._ik.reset(physics.arm_joint_positions())
+    self._finger_axis = _face_direction(physics) if self._friction else None
+
+  def _clear(self):
+    """Sets the per-episode state to that of an episode not yet begun."""
     self.state = APPROACH
     self.visited = [APPROACH]
     self.ik_failures = 0
     self.worst_ik_error = 0.0
     self.failure_reason = None
     self.commanded_position = None
-    self._gripper = params.open_width
-    self._segment = None
-    self._counter = 0
-    self._grasp_offset = None
-    self._grasp_heights = None
-    self._finger_axis = None
-    self._last_opening = None
-
-  def reset(self, physics):
-    """Starts a new episode from the current physics state."""
-    self.state = APPROACH
-    self.visited = [APPROACH]
-    self.ik_failures = 0
-    self.worst_ik_error = 0.0
-    self.failure_reason = None
-    self.commanded_position = physics.end_effector_position()
-    self._ik.reset(physics.arm_joint_positions())
     self._gripper = self.params.open_width
     self._segment = None
     self._counter = 0
     self._grasp_offset = None
     self._grasp_heights = None
-    self._finger_axis = _face_direction(physics) if self._friction else None
+    self._finger_axis = None
     self._last_opening = None
 
   @property
