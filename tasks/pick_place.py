@@ -148,6 +148,7 @@ class PickPlace(base.Task):
     self._ik = None
     self._machine = None
     self._weld_data = None
+    self._action_spec = None
     self._settled = 0
 
   @property
@@ -204,10 +205,13 @@ class PickPlace(base.Task):
   def action_spec(self, physics):
     if self.scripted:
       return specs.BoundedArray((0,), float, np.zeros(0), np.zeros(0), name='none')
-    ranges = np.vstack([physics.model.actuator_ctrlrange[physics.arm_actuator_ids],
-                        physics.model.actuator_ctrlrange[physics.finger_actuator_ids[:1]]])
-    names = '\t'.join(model.ARM_ACTUATORS + ('gripper_opening',))
-    return specs.BoundedArray((7,), float, ranges[:, 0], ranges[:, 1], name=names)
+    if self._action_spec is None:  # built once: an agent's every step is checked against it
+      ranges = np.vstack([physics.model.actuator_ctrlrange[physics.arm_actuator_ids],
+                          physics.model.actuator_ctrlrange[physics.finger_actuator_ids[:1]]])
+      names = '\t'.join(model.ARM_ACTUATORS + ('gripper_opening',))
+      self._action_spec = specs.BoundedArray((7,), float, ranges[:, 0], ranges[:, 1],
+                                             name=names)
+    return self._action_spec
 
   def before_step(self, action, physics):
     if self.scripted:
