@@ -265,13 +265,16 @@ def _worst(values):
   return math.nan if any(math.isnan(v) for v in values) else max(values)
 
 
+def zeros_policy(action_spec):
+  """Returns a policy that always acts with zeros of `action_spec` (what a scripted task takes)."""
+  action = np.zeros(action_spec.shape, dtype=action_spec.dtype)
+  return lambda time_step: action
+
+
 def _actor(env, policy):
   """Returns `act(time_step) -> action` for the environment, checking `policy` fits it."""
   check_policy(env, policy)
-  if policy is not None:
-    return policy
-  empty = np.zeros(0)
-  return lambda time_step: empty
+  return policy if policy is not None else zeros_policy(env.action_spec())
 
 
 def _check_finite(physics):

@@ -153,10 +153,6 @@ class Physics(dm_mujoco.Physics):
     """Returns the tool point's world position (m)."""
     return self._site_xpos[self.end_effector_id].copy()
 
-  def end_effector_rotation(self):
-    """Returns the tool frame's 3x3 rotation matrix in world coordinates."""
-    return self._site_xmat[self.end_effector_id].reshape(3, 3).copy()
-
   def tool_axis(self):
     """Returns the world direction the tool points along (the site's -X axis)."""
     return -self._site_xmat[self.end_effector_id][0::3]

@@ -21,6 +21,7 @@ from typing import Optional
 import numpy as np
 
 from cx4_suite import errors
+from cx4_suite import evaluation
 from cx4_suite import fsm
 from cx4_suite import trajectory
 
@@ -71,8 +72,7 @@ def record_episode(env, policy=None, label=''):
   `policy(time_step) -> action` defaults to zeros of the action spec (what a
   scripted task takes).
   """
-  spec = env.action_spec()
-  policy = policy or (lambda time_step: np.zeros(spec.shape, dtype=spec.dtype))
+  policy = policy or evaluation.zeros_policy(env.action_spec())
   samples = []
   time_step = env.reset()
   samples.append(_sample(env))

@@ -22,6 +22,7 @@ from dm_control import mujoco as dm_mujoco
 from cx4_suite import _gl
 from cx4_suite import cameras
 from cx4_suite import errors
+from cx4_suite import evaluation
 from cx4_suite import validation
 
 VIDEO_SUFFIXES = ('.mp4', '.gif')
@@ -38,7 +39,6 @@ TIME_POSITION = 'bottom right'
 # backend), mujoco.FatalError (GLFW without a display), AttributeError or
 # ImportError (PyOpenGL without its platform library).
 GL_FAILURES = (RuntimeError, ImportError, AttributeError, mujoco.FatalError)
-
 
 
 def render_episode(env, camera='front', out=None, width=None, height=None, fps=None,
@@ -76,7 +76,7 @@ def render_episode(env, camera='front', out=None, width=None, height=None, fps=N
   fps = _frame_rate(env, preset.fps if fps is None else fps)
   suffix = _output_suffix(out, width, height)
   _check_can_render(env.physics, width, height, suffix)
-  policy = policy or zeros_policy(env.action_spec())
+  policy = policy or evaluation.zeros_policy(env.action_spec())
   if suffix in IMAGE_SUFFIXES:
     _run_episode(env, policy, progress)
     _imageio().imwrite(out, render_frame(env, preset, width, height, overlay))
@@ -96,12 +96,6 @@ def render_frame(env, camera='front', width=None, height=None, overlay=True):
   preset = cameras.get(camera)
   width, height = _size(preset, width, height)
   return _Recorder(env, preset, width, height, overlay).frame()
-
-
-def zeros_policy(action_spec):
-  """Returns a policy that always acts with zeros of `action_spec`."""
-  action = np.zeros(action_spec.shape, dtype=action_spec.dtype)
-  return lambda time_step: action
 
 
 def overlay_text(env):

@@ -163,3 +163,18 @@ def test_editing_one_physics_leaves_another_alone():
 def test_base_axis_constant_matches_the_model(base_physics):
   np.testing.assert_allclose(base_physics.model.ptr.body('base_link').pos[:2], model.BASE_XY)
   np.testing.assert_allclose(model.workspace_point(0.3, 0.0, 0.1), [0.18, 0.15, 0.1])
+
+
+def test_dm_control_style_model_and_assets_compile_to_the_scene():
+  xml, assets = model.get_model_and_assets()
+  physics = physics_lib.Physics.from_xml_string(xml, assets)
+  assert physics.model.ptr.nq == 15
+  np.testing.assert_allclose(physics.object_position(), [0.18, 0.30, 0.02])
+
+
+def test_finger_accessors_follow_the_finger_joints(base_physics):
+  base_physics.data.qpos[6:8] = [0.004, 0.010]
+  base_physics.forward()
+  np.testing.assert_allclose(base_physics.finger_positions(), [0.004, 0.010])
+  assert base_physics.finger_opening() == pytest.approx(0.007)
+  assert base_physics.finger_gap() == pytest.approx(0.040 + 0.014, abs=1e-9)
