@@ -12,7 +12,6 @@ matplotlib comes with the `plot` extra: `pip install cx4_suite[plot]`.
 """
 
 import dataclasses
-import json
 import math
 import numbers
 import pathlib
@@ -24,6 +23,7 @@ from cx4_suite import errors
 from cx4_suite import evaluation
 from cx4_suite import fsm
 from cx4_suite import trajectory
+from cx4_suite.sweep import read_records
 
 FIGURE_WIDTH = 8.0  # inches
 PANEL_HEIGHT = 2.0  # inches per stacked panel
@@ -31,7 +31,6 @@ TIMELINE_ROW_HEIGHT = 0.22  # inches per state row
 DPI = 120  # dots per inch of written files
 FIGURE_SUFFIXES = ('.png', '.pdf', '.svg')
 WELD_ROW = 'weld on'
-SWEEP_KEYS = ('task', 'params', 'seed', 'metrics')
 SECTION_NAMES = {'params': 'parameter', 'metrics': 'metric'}
 MOVE_PROFILES = ('step', 'linear', 'trapezoid')
 # The 21.2 figure's limits are those of the 21.1 move; the triangle's distance
@@ -194,29 +193,6 @@ def _state_colours(rows):
   return colours
 
 
-def read_sweep(path):
-  """Returns the records of a sweep's JSON Lines file (blank lines skipped).
-
-  Raises:
-    InvalidParameterError: for a line that is not a JSON object with task,
-      params, seed and metrics; the message names the file and line.
-  """
-  records = []
-  with open(path, encoding='utf-8') as lines:
-    for number, line in enumerate(lines, 1):
-      if not line.strip():
-        continue
-      try:
-        record = json.loads(line)
-      except json.JSONDecodeError as error:
-        raise errors.InvalidParameterError(f'{path}:{number} is not JSON: {error}') from None
-      if not isinstance(record, dict) or any(key not in record for key in SWEEP_KEYS):
-        raise errors.InvalidParameterError(
-            f'{path}:{number} is not a sweep record (an object with {", ".join(SWEEP_KEYS)})')
-      records.append(record)
-  return records
-
-
 def sweep_figure(records, x, y, hue=None, out=None):
   """Returns a figure of metric `y` against parameter `x`, one line per value of parameter `hue`.
 
@@ -235,7 +211,7 @@ def sweep_figure(records, x, y, hue=None, out=None):
     UnknownNameError: for a key no record has; the message lists those there are.
   """
   if isinstance(records, (str, pathlib.Path)):
-    records = read_sweep(records)
+    records = read_records(records)
   usable = [r for r in records if r.get('error') is None]
   _check_key('x', x, records, 'params', extra=('seed',))
   _check_key('y', y, records, 'metrics')

@@ -27,6 +27,7 @@ from cx4_suite import errors
 from cx4_suite import evaluation
 
 NEWLINE = b'\n'
+RECORD_KEYS = {'task', 'params', 'seed', 'metrics'}  # every run record has these
 FILE_MODE = 0o644  # permissions of a new results file
 
 
@@ -263,7 +264,7 @@ def _parse_line(path, number, line):
     record = json.loads(line)
   except ValueError:
     record = None
-  if not isinstance(record, dict) or not {'task', 'params', 'seed'} <= set(record):
+  if not isinstance(record, dict) or not RECORD_KEYS <= set(record):
     raise errors.InvalidParameterError(
         f'{path}, line {number}: not a sweep run record: {line[:80]!r}')
   return record

@@ -131,13 +131,19 @@ def test_sweep_keys_and_lines_are_checked(tmp_path):
     plots.sweep_figure(records, x='speed', y='final_distance')
   with pytest.raises(errors.UnknownNameError, match="'distance'.*available: final_distance"):
     plots.sweep_figure(records, x='v_max', y='distance')
+  path = tmp_path / 'runs.jsonl'
+  path.write_text('{"task": "pick_place"}\n')
+  with pytest.raises(errors.InvalidParameterError, match='runs.jsonl, line 1: not a sweep run'):
+    plots.sweep_figure(str(path), x='v_max', y='final_distance')
+
+
+def test_sweep_figure_reads_a_killed_sweep_like_resume_does(tmp_path):
+  """A torn last line (a writer killed mid-line) is left out, as `resume` drops it."""
+  records = [_record({'v_max': 0.1}, 0, {'final_distance': 0.01})]
   path = tmp_path / 'torn.jsonl'
   path.write_text(json.dumps(records[0]) + '\n{"task": "pick')
-  with pytest.raises(errors.InvalidParameterError, match='torn.jsonl:2 is not JSON'):
-    plots.read_sweep(path)
-  path.write_text('{"task": "pick_place"}\n')
-  with pytest.raises(errors.InvalidParameterError, match='torn.jsonl:1 is not a sweep record'):
-    plots.read_sweep(path)
+  figure = plots.sweep_figure(str(path), x='v_max', y='final_distance')
+  np.testing.assert_allclose(figure.axes[0].containers[0].lines[0].get_ydata(), [0.01])
 
 
 def test_move_comparison_shows_three_speed_curves(tmp_path):
