@@ -17,6 +17,7 @@ DT = 0.02  # s, control period
 STEPS_PER_CONTROL = 10
 SETTLE_STEPS = 150
 MAX_STEPS = 1500
+CHAPTER_START = (0.0, 0.52, 0.26, 0.0, 0.79, 0.0)  # rad, the chapter's d.qpos[:6]
 
 
 def smoothstep(x):
@@ -216,7 +217,7 @@ def run_episode():
   m = physics.model.ptr
   d = mujoco.MjData(m)
   mujoco.mj_resetData(m, d)
-  d.qpos[:6] = model.START_POSE
+  d.qpos[:6] = CHAPTER_START
   d.ctrl[:6] = d.qpos[:6]
   d.ctrl[6:8] = 0.0
   mujoco.mj_forward(m, d)

@@ -10,13 +10,18 @@ success rates of randomised weld and friction pick-and-place.
 import argparse
 import collections
 import datetime
+import math
 import pathlib
 import sys
 
 import mujoco
+import numpy as np
 
+from cx4_suite import episodes
 from cx4_suite import evaluation
+from cx4_suite import fsm
 from cx4_suite import ik
+from cx4_suite import motion
 from cx4_suite import suite
 from cx4_suite import trajectory
 from cx4_suite.sweep import local_executor
@@ -118,11 +123,64 @@ def section_21_6():
   return rows
 
 
+PROFILE_ORDER = ('trapezoid', 'scurve', 'quintic', 'smoothstep', 'linear', 'step')
+CARRYING = (fsm.LIFT, fsm.MOVE, fsm.PLACE)
+
+
+def tool_motion(task, **kwargs):
+  """Runs one episode; returns its metrics and the tool point's peak acceleration and jerk
+  (m/s^2, m/s^3) while it carries the object (LIFT, MOVE, PLACE): finite differences of its
+  position sampled every control step, each counted where all the samples it uses are in
+  those states."""
+  env = suite.load('cx4', task, task_kwargs=kwargs)
+  samples = [(env.physics.end_effector_position(), env.task.state in CARRYING)
+             for _ in episodes.steps(env)]
+  positions = np.array([position for position, _ in samples])
+  moving = np.array([flag for _, flag in samples])
+  dt = env.control_timestep()
+  acceleration = np.diff(positions, n=2, axis=0) / dt ** 2
+  jerk = np.diff(positions, n=3, axis=0) / dt ** 3
+  in_motion = [np.all(np.lib.stride_tricks.sliding_window_view(moving, n), axis=1)
+               for n in (3, 4)]
+  metrics = env.task.episode_metrics(env.physics)
+  return (metrics, _largest(acceleration[in_motion[0]]), _largest(jerk[in_motion[1]]))
+
+
+def _largest(vectors):
+  """The largest norm of `vectors`, NaN for none."""
+  return float(np.linalg.norm(vectors, axis=1).max()) if len(vectors) else math.nan
+
+
+def section_profiles():
+  """pick_place with every profile at the chapter's limits."""
+  rows = ['| profile | planned peak acceleration (m/s²) | planned peak jerk (m/s³) |'
+          ' success | cycle time (s) | peak acceleration carrying (m/s²) |'
+          ' peak jerk carrying (m/s³) | worst tracking error (mm) | final distance (m) |',
+          '|---|---|---|---|---|---|---|---|---|']
+  limits = (0.07, 0.9, motion.J_MAX)
+  for profile in PROFILE_ORDER:
+    planned = trajectory.make_profile(profile, 0.3, *limits)
+    metrics, acceleration, jerk = tool_motion('pick_place', profile=profile)
+    rows.append(
+        f'| {profile} | {_peak(planned.peak_acceleration)} | {_peak(planned.peak_jerk)} |'
+        f' {metrics["success"]} | {metrics["cycle_time"]:.2f} | {acceleration:.3f} |'
+        f' {jerk:.1f} | {metrics["worst_tracking_error_mm"]:.2f} |'
+        f' {metrics["final_distance"]:.4f} |')
+  return rows
+
+
+def _peak(value):
+  return 'unbounded' if math.isinf(value) else f'{value:.3g}'
+
+
 def section_success(seeds):
   rows = ['| grasp | task | seeds | success rate | failures (reason) |', '|---|---|---|---|---|']
   with local_executor() as pool:
-    for grasp, task in (('weld', 'pick_place'), ('friction', 'pick_place_friction')):
-      records = sweep(task, {'randomize': [True]}, episodes=seeds, executor=pool)
+    for grasp, task, grid in (('weld', 'pick_place', {}),
+                              ('friction', 'pick_place_friction', {}),
+                              ('weld', 'stack', {}),
+                              ('friction', 'stack', {'grasp': ['friction']})):
+      records = sweep(task, {'randomize': [True], **grid}, episodes=seeds, executor=pool)
       failed = [r for r in records if not r['metrics'].get('success')]
       reasons = collections.Counter(r['error'] or r['metrics'].get('failure_reason')
                                     or 'not within 0.03 m' for r in failed)

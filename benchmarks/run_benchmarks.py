@@ -26,6 +26,7 @@ import tracemalloc
 import mujoco
 import numpy as np
 
+from cx4_suite import episodes
 from cx4_suite import suite
 from cx4_suite.sweep import local_executor
 from cx4_suite.sweep import sweep
@@ -41,12 +42,7 @@ NO_ACTION = np.zeros(0)
 
 def run_episode(env):
   """Runs one episode; returns its control steps."""
-  time_step = env.reset()
-  steps = 0
-  while not time_step.last():
-    time_step = env.step(NO_ACTION)
-    steps += 1
-  return steps
+  return sum(1 for _ in episodes.steps(env)) - 1
 
 
 def timed(function, repeats):
@@ -92,8 +88,7 @@ def physics_only(raw_model, start, inputs, substeps):
 
 def ik_profile(env):
   """Times every IK solve of one episode; returns (microseconds, iterations) arrays."""
-  tracker = env.task.machine._ik  # pylint: disable=protected-access
-  solver = tracker.solver
+  solver = env.task.solver
   original = solver.solve
   micros, iterations = [], []
 
@@ -114,7 +109,7 @@ def ik_profile(env):
 
 def ik_bytes_per_call(env):
   """Returns the bytes allocated by one warm IK solve (tracemalloc's peak)."""
-  solver = env.task.machine._ik.solver  # pylint: disable=protected-access
+  solver = env.task.solver
   target = env.physics.end_effector_position()
   joints = env.physics.arm_joint_positions()
   solver.solve(joints, target, (0.0, 0.0, -1.0))
@@ -149,6 +144,7 @@ def sweep_time(workers):
 
 MEMORY_SCRIPT = """
 import resource, numpy as np
+from cx4_suite import episodes
 from cx4_suite import suite
 def rss_mb():
   return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024

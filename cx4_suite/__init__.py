@@ -4,6 +4,8 @@
     env = cx4_suite.suite.load('cx4', 'pick_place')
     result = cx4_suite.run_episode(env)
     results = cx4_suite.evaluate('pick_place', {'v_max': 0.1}, episodes=3)
+    agent = cx4_suite.suite.load('cx4', 'pick_place', task_kwargs={'controller': 'agent'})
+    result = cx4_suite.run_episode(agent, cx4_suite.expert_policy(agent))
     records = cx4_suite.sweep('pick_place', {'v_max': [0.05, 0.1]}, out='runs.jsonl')
 
 Importing registers nothing with dm_control or Gymnasium (see `register` and
@@ -16,10 +18,12 @@ reaches the module's other names.
 
 from cx4_suite import _gl  # pylint: disable=unused-import  # first: sets MUJOCO_GL
 from cx4_suite import suite
+from cx4_suite.episodes import expert_policy
 from cx4_suite.evaluation import EpisodeResult
 from cx4_suite.evaluation import evaluate
 from cx4_suite.evaluation import run_episode
 from cx4_suite.suite import register
 from cx4_suite.sweep import sweep
 
-__all__ = ['EpisodeResult', 'evaluate', 'register', 'run_episode', 'suite', 'sweep']
+__all__ = ['EpisodeResult', 'evaluate', 'expert_policy', 'register', 'run_episode', 'suite',
+           'sweep']

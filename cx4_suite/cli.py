@@ -9,11 +9,16 @@
 
 Values after `=` parse as Python literals (numbers, tuples, strings in quotes);
 anything that is not a literal is taken as a string (`--set controller=agent`).
+A scene is a list of composer calls with literal arguments, or of composer dicts:
+
+    cx4-suite eval pick_place --set "scene=[set_object_mass(0.05), set_joint_damping(2.0)]"
+    cx4-suite sweep pick_place --grid "scene=[set_object_mass(0.02)],[set_object_mass(0.2)]" ...
 A user's mistake prints one line on stderr and exits with a non-zero status.
 """
 
 import argparse
 import ast
+import contextlib
 import functools
 import importlib
 import json
@@ -24,8 +29,10 @@ import textwrap
 
 import tqdm
 
+from cx4_suite import composers
 from cx4_suite import errors
 from cx4_suite import evaluation
+from cx4_suite import results as results_lib
 from cx4_suite import suite
 from cx4_suite.sweep import dask_executor
 from cx4_suite.sweep import local_executor
@@ -41,6 +48,7 @@ COLUMN_GAP = '  '  # between the columns of every table
 USER_ERRORS = (errors.Cx4Error, OSError, ImportError)
 BRACKETS = {'(': ')', '[': ']', '{': '}'}
 QUOTES = ('"', "'")
+OUT_MODE = 0o644  # permissions of a new `eval --out` file
 STATS = ('mean', 'worst')  # the summary's statistics of each metric
 
 
@@ -167,32 +175,57 @@ def _list(args):
 def _eval(args):
   task_kwargs = _assignments(args.settings, '--set')
   policy = _policy(args.policy)
-  if args.out is not None:
-    _check_writable(args.out)
-  results = evaluation.evaluate(args.task, task_kwargs, episodes=args.episodes, seed=args.seed,
-                                policy=policy)
-  records = [dict(result.to_dict(), seed=seed)
-             for seed, result in zip(evaluation.seeds(args.seed, args.episodes), results)]
-  summary = evaluation.summarize(records)[0]
-  _print_episodes(records)
-  print()
-  _print_summary(summary)
-  if args.out is not None:
-    with open(args.out, 'w', encoding='utf-8') as out:
-      json.dump({'task': args.task, 'task_kwargs': task_kwargs, 'episodes': records,
+  with _new_output(args.out) as out:
+    results = evaluation.evaluate(args.task, task_kwargs, episodes=args.episodes,
+                                  seed=args.seed, policy=policy)
+    records = [dict(result.to_dict(), seed=seed)
+               for seed, result in zip(evaluation.seeds(args.seed, args.episodes), results)]
+    summary = evaluation.summarize(records)[0]
+    _print_episodes(records)
+    print()
+    _print_summary(summary)
+    if out is not None:
+      json.dump({'task': args.task, 'task_kwargs': results_lib.json_form(task_kwargs),
+                 'episodes': records,
                  'summary': summary}, out, indent=2)
       out.write('\n')
+  if args.out is not None:
     print(f'\nresults written to {args.out}')
   return 0
 
 
-def _check_writable(path):
-  """Fails before any episode if `path` cannot be written (its folder missing or read-only)."""
-  folder = os.path.dirname(os.path.abspath(path))
-  if os.path.isdir(path) or not os.access(folder, os.W_OK):
+@contextlib.contextmanager
+def _new_output(path):
+  """Yields `path` opened to write text (None for no path), refusing one that holds anything.
+
+  A file created here is removed if the block fails, so a refused command leaves none.
+
+  Raises:
+    InvalidParameterError: for a file that is not empty, or a path that cannot be
+      written (a folder, or in a folder that is missing or read-only).
+  """
+  if path is None:
+    yield None
+    return
+  try:
+    try:
+      descriptor, created = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL, OUT_MODE), True
+    except FileExistsError:
+      descriptor, created = os.open(path, os.O_WRONLY), False
+  except OSError as failure:
     raise errors.InvalidParameterError(
-        f'--out {path}: cannot write there (a folder, or in a folder that is missing'
-        ' or read-only)')
+        f'--out {path}: cannot write there ({failure.strerror}): expected a file in an'
+        ' existing, writable folder') from None
+  with os.fdopen(descriptor, 'w', encoding='utf-8') as out:
+    if os.fstat(descriptor).st_size:
+      raise errors.InvalidParameterError(
+          f'--out {path} already holds results: choose a new file')
+    try:
+      yield out
+    except BaseException:
+      if created:
+        os.unlink(path)
+      raise
 
 
 def _sweep(args):
@@ -339,16 +372,47 @@ def split_top_level(text):
 def parse_value(text, where):
   """Returns `text` as a Python literal, or as the string itself if it is not one.
 
+  Literals may hold composer calls with literal arguments, as a scene is
+  written: `[set_object_mass(0.05), set_joint_damping(2.0, joints=('joint_j5',))]`.
+
   Raises:
-    InvalidParameterError: for an empty value.
+    InvalidParameterError: for an empty value, or a composer call that is not one.
   """
   text = text.strip()
   if not text:
     raise errors.InvalidParameterError(f'{where}: empty value')
   try:
-    return ast.literal_eval(text)
-  except (ValueError, SyntaxError, TypeError, MemoryError, RecursionError):
+    tree = ast.parse(text, mode='eval').body
+  except (SyntaxError, ValueError, MemoryError, RecursionError):
     return text
+  try:
+    return _literal(tree)
+  except _NotALiteral:
+    return text
+
+
+class _NotALiteral(Exception):
+  """An expression that is neither a literal nor a composer call."""
+
+
+def _literal(node):
+  """Returns the value of a literal expression in which composer calls may appear."""
+  if isinstance(node, ast.Call):
+    name = node.func.id if isinstance(node.func, ast.Name) else None
+    if name not in composers.available():
+      raise _NotALiteral()
+    return composers.factory(name)(*[_literal(argument) for argument in node.args],
+                                   **{keyword.arg: _literal(keyword.value)
+                                      for keyword in node.keywords})
+  if isinstance(node, (ast.List, ast.Tuple)):
+    values = [_literal(element) for element in node.elts]
+    return values if isinstance(node, ast.List) else tuple(values)
+  if isinstance(node, ast.Dict):
+    return {_literal(key): _literal(value) for key, value in zip(node.keys, node.values)}
+  try:
+    return ast.literal_eval(node)
+  except (ValueError, TypeError, SyntaxError, MemoryError, RecursionError):
+    raise _NotALiteral() from None
 
 
 def _policy(spec):

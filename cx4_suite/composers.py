@@ -1,23 +1,54 @@
-"""Validated MJCF edits ("composers") that turn the base scene into a task's model.
+"""MJCF composers: small immutable values that each change the scene's model.
 
-A composer is a function from an `mjcf.RootElement` to the changed root. Each
-factory here checks its arguments when it is called, so a bad value fails
-before any model is built:
+A composer is a frozen dataclass. Called on an `mjcf.RootElement` it edits the
+element in place and returns it; it has a readable repr, compares by value, and
+round-trips through plain JSON:
 
-    root = compose(model.load_scene(), [shrink_object(0.0075), set_arm_kp(3200)])
+    scene = (resize_object(0.01), set_object_mass(0.05), set_joint_damping(2.0))
+    root = compose(model.load_scene(), scene)
+    assert from_dict(scene[1].to_dict()) == scene[1]
+    # {'composer': 'set_object_mass', 'mass': 0.05}
+
+Arguments are checked when a composer is made, so a bad value fails before
+any model is built, with an error naming the composer and the argument. Every
+task takes a sequence of composers (or their dicts) as `scene=`, applied after
+the task's own edits and before its feasibility and reachability checks.
 """
 
+import dataclasses
+import typing
+
+from cx4_suite import errors
 from cx4_suite import model
 from cx4_suite import validation
 
+MIN_OBJECT_HALF = 0.005  # m: a 1 cm cube; smaller ones have inertias MuJoCo rounds to zero
 MAX_OBJECT_HALF = 0.05  # m: a 10 cm cube, the widest gap of the fully open gripper
+MIN_OBJECT_MASS = 0.001  # kg
+MAX_OBJECT_MASS = 5.0  # kg
 MAX_ARM_KP = 50000.0  # N m/rad: beyond this the explicit servo spring destabilises the 2 ms step
 MAX_FINGER_KP = 5000.0  # N/m
 MAX_FRICTION = 5.0
+MAX_TORSIONAL_FRICTION = 0.1  # m
+MAX_ROLLING_FRICTION = 0.01  # m
+MAX_DAMPING = 100.0  # N m s/rad (hinges) or N s/m (fingers)
+MAX_FORCE_LIMIT = 1000.0  # N m
 CONDIMS = (3, 4, 6)  # sliding; + torsional; + rolling friction
 CONES = ('pyramidal', 'elliptic')
 MAX_IMPRATIO = 100.0
-WORKSPACE_HEIGHT_MAX = 1.0  # m, highest goal a composer accepts
+WORKSPACE_HEIGHT_MAX = 1.0  # m, highest goal or obstacle centre a composer accepts
+MAX_OBSTACLE_HALF = 0.5  # m
+DEFAULT_DENSITY = 500.0  # kg/m^3, the scene object's
+ADDED_OBJECT_RGBA = (0.85, 0.45, 0.15, 1.0)
+OBSTACLE_RGBA = (0.45, 0.45, 0.5, 1.0)
+
+# The chapter's 21.5 composition.
+CHAPTER_OBJECT_HALF = 0.0075  # m, a 1.5 cm cube
+CHAPTER_OBJECT_XY = (0.18, 0.30)  # m
+CHAPTER_FINGER_TRAVEL = 0.012  # m
+CHAPTER_ARM_KP = 3200.0  # N m/rad, 21.6's conclusion
+
+_COMPOSERS = {}  # name -> class, filled by @_register
 
 
 def compose(root, composers):
@@ -27,62 +58,279 @@ def compose(root, composers):
   return root
 
 
-def resize_object(half_size):
+def from_dict(data):
+  """Returns the composer that `data` (a `Composer.to_dict()` result) describes.
+
+  Raises:
+    UnknownNameError: for a composer name that does not exist.
+    UnknownParameterError: for an argument the composer does not take.
+    InvalidParameterError: for a malformed dict or a bad argument.
+  """
+  if not isinstance(data, dict) or not isinstance(data.get('composer'), str):
+    raise errors.InvalidParameterError(
+        f"a composer dict must be {{'composer': NAME, ...arguments}}, got {data!r}")
+  name = data['composer']
+  cls = factory(name)
+  arguments = {key: value for key, value in data.items() if key != 'composer'}
+  fields = [field.name for field in dataclasses.fields(cls)]
+  unknown = sorted(set(arguments) - set(fields))
+  if unknown:
+    raise errors.UnknownParameterError(
+        f'composer {name!r} has no argument {", ".join(map(repr, unknown))};'
+        f' its arguments: {", ".join(fields)}')
+  try:
+    return cls(**arguments)
+  except TypeError as missing:
+    raise errors.InvalidParameterError(f'composer {name!r}: {missing}') from None
+
+
+def resolve(scene, name='scene'):
+  """Returns `scene`, a sequence of composers or their dicts, as a tuple of composers.
+
+  Raises:
+    InvalidParameterError, UnknownNameError, UnknownParameterError: naming the
+      entry (`scene[2]`) that is not a composer or describes a bad one.
+  """
+  if isinstance(scene, (str, bytes, dict)) or not isinstance(scene, typing.Sequence):
+    raise errors.InvalidParameterError(
+        f'{name} must be a list of composers or composer dicts, got {scene!r}')
+  resolved = []
+  for index, entry in enumerate(scene):
+    if isinstance(entry, Composer):
+      resolved.append(entry)
+      continue
+    if not isinstance(entry, dict):
+      raise errors.InvalidParameterError(
+          f'{name}[{index}] must be a composer or a composer dict, got {entry!r}')
+    try:
+      resolved.append(from_dict(entry))
+    except errors.Cx4Error as error:
+      raise type(error)(f'{name}[{index}]: {error}') from None
+  return tuple(resolved)
+
+
+def available():
+  """Returns the names of every composer, sorted."""
+  return sorted(_COMPOSERS)
+
+
+def factory(name):
+  """Returns the composer class of `name` (as in `to_dict()['composer']`).
+
+  Raises:
+    UnknownNameError: for a name that is not a composer's.
+  """
+  if name not in _COMPOSERS:
+    raise errors.UnknownNameError(
+        f'composer {name!r} does not exist; available: {", ".join(sorted(_COMPOSERS))}')
+  return _COMPOSERS[name]
+
+
+def _register(cls):
+  _COMPOSERS[cls.name] = cls
+  return cls
+
+
+@dataclasses.dataclass(frozen=True)
+class Composer:
+  """A validated MJCF edit: `composer(root)` changes `root` and returns it."""
+
+  name: typing.ClassVar[str] = ''
+
+  def __call__(self, root):
+    self.apply(root)
+    return root
+
+  def apply(self, root):
+    """Edits `root` in place."""
+    raise NotImplementedError
+
+  def to_dict(self):
+    """Returns a JSON-ready dict naming the composer and its arguments."""
+    return {'composer': self.name,
+            **{field.name: _json_value(getattr(self, field.name))
+               for field in dataclasses.fields(self)}}
+
+  def _set(self, field, value):
+    """Stores the checked form of a field (the dataclass is frozen)."""
+    object.__setattr__(self, field, value)
+
+  def _argument(self, field):
+    """Returns the name an error gives the argument: '<composer> <argument>'."""
+    return f'{self.name} {field}'
+
+
+def _json_value(value):
+  if isinstance(value, tuple):
+    return [_json_value(entry) for entry in value]
+  return value
+
+
+@_register
+@dataclasses.dataclass(frozen=True)
+class ResizeObject(Composer):
   """Sets the object cube's half-size (m), keeping it resting on the floor."""
-  half_size = validation.positive('object half-size', half_size, MAX_OBJECT_HALF)
+  name: typing.ClassVar[str] = 'resize_object'
+  half_size: float
 
-  def composer(root):
-    root.find('geom', model.OBJECT_GEOM).size = [half_size] * 3
+  def __post_init__(self):
+    self._set('half_size', validation.number_in_range(
+        self._argument('half_size'), self.half_size, MIN_OBJECT_HALF, MAX_OBJECT_HALF,
+        low_inclusive=True))
+
+  def apply(self, root):
+    root.find('geom', model.OBJECT_GEOM).size = [self.half_size] * 3
     body = root.find('body', model.OBJECT_BODY)
-    body.pos = [body.pos[0], body.pos[1], half_size]
-    return root
-  return composer
+    body.pos = [body.pos[0], body.pos[1], self.half_size]
 
 
-def shrink_object(half_size):
-  """Makes the object cube smaller: half-size (m) up to the default 0.02."""
-  validation.positive('object half-size', half_size, model.DEFAULT_OBJECT_HALF)
-  return resize_object(half_size)
+@_register
+@dataclasses.dataclass(frozen=True)
+class ShrinkObject(ResizeObject):
+  """Makes the object cube smaller than the model's: half-size (m) up to its 0.02."""
+  name: typing.ClassVar[str] = 'shrink_object'
+
+  def __post_init__(self):
+    self._set('half_size', validation.number_in_range(
+        self._argument('half_size'), self.half_size, MIN_OBJECT_HALF,
+        model.default_object_half(), low_inclusive=True))
 
 
-def limit_finger_travel(max_opening):
+@_register
+@dataclasses.dataclass(frozen=True)
+class SetObjectMass(Composer):
+  """Sets the object's mass (kg), in place of the mass its density gives."""
+  name: typing.ClassVar[str] = 'set_object_mass'
+  mass: float
+
+  def __post_init__(self):
+    self._set('mass', validation.number_in_range(
+        self._argument('mass'), self.mass, MIN_OBJECT_MASS, MAX_OBJECT_MASS,
+        low_inclusive=True))
+
+  def apply(self, root):
+    root.find('geom', model.OBJECT_GEOM).mass = self.mass
+
+
+@_register
+@dataclasses.dataclass(frozen=True)
+class SetObjectFriction(Composer):
+  """Sets the object's sliding, torsional (m) and rolling (m) friction coefficients."""
+  name: typing.ClassVar[str] = 'set_object_friction'
+  sliding: float
+  torsional: float = 0.005
+  rolling: float = 0.0001
+
+  def __post_init__(self):
+    self._set('sliding', validation.positive(self._argument('sliding'), self.sliding,
+                                             MAX_FRICTION))
+    self._set('torsional', validation.number_in_range(
+        self._argument('torsional'), self.torsional, 0.0, MAX_TORSIONAL_FRICTION, True))
+    self._set('rolling', validation.number_in_range(
+        self._argument('rolling'), self.rolling, 0.0, MAX_ROLLING_FRICTION, True))
+
+  def apply(self, root):
+    root.find('geom', model.OBJECT_GEOM).friction = [self.sliding, self.torsional, self.rolling]
+
+
+@_register
+@dataclasses.dataclass(frozen=True)
+class LimitFingerTravel(Composer):
   """Limits each finger's travel (joint range and actuator ctrlrange) to [0, max_opening] m."""
-  max_opening = validation.positive('finger travel', max_opening, model.FINGER_TRAVEL_MAX)
+  name: typing.ClassVar[str] = 'limit_finger_travel'
+  max_opening: float
 
-  def composer(root):
+  def __post_init__(self):
+    self._set('max_opening', validation.positive(
+        self._argument('max_opening'), self.max_opening, model.finger_travel_max()))
+
+  def apply(self, root):
     for joint in model.FINGER_JOINTS:
-      root.find('joint', joint).range = [0.0, max_opening]
+      root.find('joint', joint).range = [0.0, self.max_opening]
     for actuator in model.FINGER_ACTUATORS:
-      root.find('actuator', actuator).ctrlrange = [0.0, max_opening]
-    return root
-  return composer
+      root.find('actuator', actuator).ctrlrange = [0.0, self.max_opening]
 
 
-def set_arm_kp(kp):
+@_register
+@dataclasses.dataclass(frozen=True)
+class SetArmKp(Composer):
   """Sets the position gain kp (N m/rad) of all six arm servos.
 
   MJCF's `kp` attribute sets both the gain and the matching bias term
   (gainprm[0] = kp, biasprm[1] = -kp), so the servo stays a true position servo.
   """
-  return _set_kp(model.ARM_ACTUATORS, validation.positive('kp', kp, MAX_ARM_KP))
+  name: typing.ClassVar[str] = 'set_arm_kp'
+  kp: float
+
+  def __post_init__(self):
+    self._set('kp', validation.positive(self._argument('kp'), self.kp, MAX_ARM_KP))
+
+  def apply(self, root):
+    for actuator in model.ARM_ACTUATORS:
+      root.find('actuator', actuator).kp = self.kp
 
 
-def set_finger_kp(kp):
+@_register
+@dataclasses.dataclass(frozen=True)
+class SetFingerKp(Composer):
   """Sets the position gain kp (N/m) of both finger servos: the squeeze force per m of
   commanded closing past the object."""
-  return _set_kp(model.FINGER_ACTUATORS, validation.positive('finger kp', kp, MAX_FINGER_KP))
+  name: typing.ClassVar[str] = 'set_finger_kp'
+  kp: float
+
+  def __post_init__(self):
+    self._set('kp', validation.positive(self._argument('kp'), self.kp, MAX_FINGER_KP))
+
+  def apply(self, root):
+    for actuator in model.FINGER_ACTUATORS:
+      root.find('actuator', actuator).kp = self.kp
 
 
-def _set_kp(actuators, kp):
-  """Returns a composer that sets the position actuators' kp."""
-  def composer(root):
-    for actuator in actuators:
-      root.find('actuator', actuator).kp = kp
-    return root
-  return composer
+@_register
+@dataclasses.dataclass(frozen=True)
+class SetJointDamping(Composer):
+  """Sets the damping of the named joints (default: the six arm joints).
+
+  N m s/rad for the arm's hinges, N s/m for the fingers' slides.
+  """
+  name: typing.ClassVar[str] = 'set_joint_damping'
+  damping: float
+  joints: tuple = model.ARM_JOINTS
+
+  def __post_init__(self):
+    self._set('damping', validation.number_in_range(
+        self._argument('damping'), self.damping, 0.0, MAX_DAMPING, True))
+    self._set('joints', _names(self._argument('joints'), self.joints,
+                               model.ARM_JOINTS + model.FINGER_JOINTS))
+
+  def apply(self, root):
+    for joint in self.joints:
+      root.find('joint', joint).damping = self.damping
 
 
-def set_grasp_contacts(friction, torsional_friction, condim):
+@_register
+@dataclasses.dataclass(frozen=True)
+class SetArmForceLimits(Composer):
+  """Limits the torque (N m) of the named arm servos (default: all six) to [-limit, limit]."""
+  name: typing.ClassVar[str] = 'set_arm_force_limits'
+  limit: float
+  actuators: tuple = model.ARM_ACTUATORS
+
+  def __post_init__(self):
+    self._set('limit', validation.positive(self._argument('limit'), self.limit, MAX_FORCE_LIMIT))
+    self._set('actuators', _names(self._argument('actuators'), self.actuators,
+                                  model.ARM_ACTUATORS))
+
+  def apply(self, root):
+    for name in self.actuators:
+      actuator = root.find('actuator', name)
+      actuator.forcelimited = True
+      actuator.forcerange = [-self.limit, self.limit]
+
+
+@_register
+@dataclasses.dataclass(frozen=True)
+class SetGraspContacts(Composer):
   """Sets sliding and torsional friction and condim of the finger pads and the object.
 
   Args:
@@ -91,64 +339,184 @@ def set_grasp_contacts(friction, torsional_friction, condim):
       object turning about the pads' normal, which condim 4 or 6 enables.
     condim: 3, 4 or 6.
   """
-  friction = validation.positive('friction', friction, MAX_FRICTION)
-  torsional_friction = validation.number_in_range('torsional friction', torsional_friction,
-                                                  0.0, 0.1, low_inclusive=True)
-  condim = validation.choice('condim', condim, CONDIMS)
+  name: typing.ClassVar[str] = 'set_grasp_contacts'
+  friction: float
+  torsional_friction: float
+  condim: int
 
-  def composer(root):
+  def __post_init__(self):
+    self._set('friction', validation.positive(self._argument('friction'), self.friction,
+                                              MAX_FRICTION))
+    self._set('torsional_friction', validation.number_in_range(
+        self._argument('torsional_friction'), self.torsional_friction, 0.0,
+        MAX_TORSIONAL_FRICTION, True))
+    if isinstance(self.condim, bool) or self.condim not in CONDIMS:
+      raise validation.invalid(self._argument('condim'),
+                               f'must be one of {", ".join(map(str, CONDIMS))}', self.condim)
+    self._set('condim', int(self.condim))
+
+  def apply(self, root):
     for geom in model.FINGER_GEOMS + (model.OBJECT_GEOM,):
       element = root.find('geom', geom)
       rolling = element.friction[2] if element.friction is not None else 0.0001
-      element.friction = [friction, torsional_friction, rolling]
-      element.condim = condim
-    return root
-  return composer
+      element.friction = [self.friction, self.torsional_friction, rolling]
+      element.condim = self.condim
 
 
-def set_contact_solver(cone, impratio):
+@_register
+@dataclasses.dataclass(frozen=True)
+class SetContactSolver(Composer):
   """Sets the friction cone ('pyramidal' or 'elliptic') and impratio, in [1, 100].
 
   An elliptic cone with a high impratio (the ratio of frictional to normal
   constraint impedance) makes friction stiff enough that a squeezed object does
   not creep out of the grasp.
   """
-  cone = validation.choice('cone', cone, CONES)
-  impratio = validation.number_in_range('impratio', impratio, 1.0, MAX_IMPRATIO, True)
+  name: typing.ClassVar[str] = 'set_contact_solver'
+  cone: str
+  impratio: float
 
-  def composer(root):
-    root.option.cone = cone
-    root.option.impratio = impratio
-    return root
-  return composer
+  def __post_init__(self):
+    validation.choice(self._argument('cone'), self.cone, CONES)
+    self._set('impratio', validation.number_in_range(
+        self._argument('impratio'), self.impratio, 1.0, MAX_IMPRATIO, True))
+
+  def apply(self, root):
+    root.option.cone = self.cone
+    root.option.impratio = self.impratio
 
 
-def place_object(xy):
+@_register
+@dataclasses.dataclass(frozen=True)
+class PlaceObject(Composer):
   """Moves the object's resting position to floor coordinates `xy` (m)."""
-  xy = validation.vector('object position', xy, 2,
-                         -model.FLOOR_HALF_EXTENT, model.FLOOR_HALF_EXTENT)
+  name: typing.ClassVar[str] = 'place_object'
+  xy: tuple
 
-  def composer(root):
+  def __post_init__(self):
+    extent = model.FLOOR_HALF_EXTENT
+    self._set('xy', _floats(validation.vector(self._argument('xy'), self.xy, 2, -extent,
+                                              extent)))
+
+  def apply(self, root):
     body = root.find('body', model.OBJECT_BODY)
-    body.pos = [xy[0], xy[1], body.pos[2]]
-    return root
-  return composer
+    body.pos = [self.xy[0], self.xy[1], body.pos[2]]
 
 
-def place_goal(xyz):
+@_register
+@dataclasses.dataclass(frozen=True)
+class PlaceGoal(Composer):
   """Moves the goal site to `xyz` (m), on or above the floor."""
-  extent = model.FLOOR_HALF_EXTENT
-  xyz = validation.vector('goal position', xyz, 3,
-                          [-extent, -extent, 0.0], [extent, extent, WORKSPACE_HEIGHT_MAX])
+  name: typing.ClassVar[str] = 'place_goal'
+  xyz: tuple
 
-  def composer(root):
-    root.find('site', model.GOAL_SITE).pos = list(xyz)
-    return root
-  return composer
+  def __post_init__(self):
+    extent = model.FLOOR_HALF_EXTENT
+    self._set('xyz', _floats(validation.vector(
+        self._argument('xyz'), self.xyz, 3, [-extent, -extent, 0.0],
+        [extent, extent, WORKSPACE_HEIGHT_MAX])))
+
+  def apply(self, root):
+    root.find('site', model.GOAL_SITE).pos = list(self.xyz)
+
+
+@_register
+@dataclasses.dataclass(frozen=True)
+class AddObject(Composer):
+  """Adds a second free cube, `name`, resting on the floor at `xy` (m).
+
+  Its geom is `<name>_geom` and its centre site `<name>_center`; its free
+  joint follows every joint of the scene in qpos.
+  """
+  name: typing.ClassVar[str] = 'add_object'
+  body: str
+  half_size: float
+  xy: tuple
+  density: float = DEFAULT_DENSITY
+
+  def __post_init__(self):
+    _check_new_name(self._argument('body'), self.body)
+    self._set('half_size', validation.number_in_range(
+        self._argument('half_size'), self.half_size, MIN_OBJECT_HALF, MAX_OBJECT_HALF,
+        low_inclusive=True))
+    extent = model.FLOOR_HALF_EXTENT
+    self._set('xy', _floats(validation.vector(self._argument('xy'), self.xy, 2, -extent,
+                                              extent)))
+    self._set('density', validation.positive(self._argument('density'), self.density, 20000.0))
+
+  def apply(self, root):
+    body = root.worldbody.add('body', name=self.body,
+                              pos=[self.xy[0], self.xy[1], self.half_size])
+    body.add('freejoint', name=f'{self.body}_joint')
+    body.add('geom', name=f'{self.body}_geom', type='box', size=[self.half_size] * 3,
+             density=self.density, condim=3, friction=[1.0, 0.005, 0.0001],
+             rgba=list(ADDED_OBJECT_RGBA))
+    body.add('site', name=f'{self.body}_center', size=[0.004], group=4)
+
+
+@_register
+@dataclasses.dataclass(frozen=True)
+class AddObstacle(Composer):
+  """Adds a static box `name` of half-extents `half_size` (m) centred at `pos` (m)."""
+  name: typing.ClassVar[str] = 'add_obstacle'
+  geom: str
+  half_size: tuple
+  pos: tuple
+
+  def __post_init__(self):
+    _check_new_name(self._argument('geom'), self.geom)
+    self._set('half_size', _floats(validation.vector(
+        self._argument('half_size'), self.half_size, 3, 1e-3, MAX_OBSTACLE_HALF)))
+    extent = model.FLOOR_HALF_EXTENT
+    self._set('pos', _floats(validation.vector(
+        self._argument('pos'), self.pos, 3, [-extent, -extent, 0.0],
+        [extent, extent, WORKSPACE_HEIGHT_MAX])))
+
+  def apply(self, root):
+    root.worldbody.add('geom', name=self.geom, type='box', size=list(self.half_size),
+                       pos=list(self.pos), rgba=list(OBSTACLE_RGBA))
+
+
+def _floats(array):
+  return tuple(float(value) for value in array)
+
+
+def _names(argument, names, allowed):
+  """Returns `names` as a tuple of distinct strings from `allowed`."""
+  requirement = f'must be a non-empty list of distinct names from {", ".join(allowed)}'
+  if isinstance(names, str) or not isinstance(names, typing.Sequence):
+    raise validation.invalid(argument, requirement, names)
+  names = tuple(names)
+  if not names or len(set(names)) != len(names) or not all(n in allowed for n in names):
+    raise validation.invalid(argument, requirement, list(names))
+  return names
+
+
+def _check_new_name(argument, name):
+  if not isinstance(name, str) or not name.isidentifier() or name in model.scene_names():
+    raise validation.invalid(
+        argument, 'must be an identifier that names nothing in the scene yet'
+        f' (not one of {", ".join(sorted(model.scene_names()))})', name)
+
+
+resize_object = ResizeObject
+shrink_object = ShrinkObject
+set_object_mass = SetObjectMass
+set_object_friction = SetObjectFriction
+limit_finger_travel = LimitFingerTravel
+set_arm_kp = SetArmKp
+set_finger_kp = SetFingerKp
+set_joint_damping = SetJointDamping
+set_arm_force_limits = SetArmForceLimits
+set_grasp_contacts = SetGraspContacts
+set_contact_solver = SetContactSolver
+place_object = PlaceObject
+place_goal = PlaceGoal
+add_object = AddObject
+add_obstacle = AddObstacle
 
 
 def chapter_pick_place():
   """The chapter's 21.5 setup: a 1.5 cm cube at (0.18, 0.30), 12 mm finger travel, kp 3200."""
-  return [shrink_object(0.0075), place_object((0.18, 0.30)),
-          limit_finger_travel(0.012), set_arm_kp(3200)]
-
+  return (shrink_object(CHAPTER_OBJECT_HALF), place_object(CHAPTER_OBJECT_XY),
+          limit_finger_travel(CHAPTER_FINGER_TRAVEL), set_arm_kp(CHAPTER_ARM_KP))

@@ -19,7 +19,22 @@ class UnknownParameterError(Cx4Error, TypeError):
 
 
 class InvalidParameterError(Cx4Error, ValueError):
-  """A parameter value outside its allowed range, of the wrong type, or not finite."""
+  """A parameter value outside its allowed range, of the wrong type, or not finite.
+
+  Attributes:
+    parameter: the parameter's name as the user typed it, where one is known.
+    requirement: what the value must be ('must be a finite number in (0, 1]'), or None.
+    value: the value refused.
+  """
+
+  def __init__(self, message, parameter=None, requirement=None, value=None):
+    super().__init__(message)
+    self.parameter = parameter
+    self.requirement = requirement
+    self.value = value
+
+  def __reduce__(self):
+    return (type(self), (str(self), self.parameter, self.requirement, self.value))
 
 
 class InfeasibleGraspError(Cx4Error, ValueError):

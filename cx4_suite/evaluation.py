@@ -22,6 +22,7 @@ from typing import Optional
 import numpy as np
 from dm_control.rl import control
 
+from cx4_suite import episodes as episodes_lib
 from cx4_suite import errors
 from cx4_suite import suite
 from cx4_suite.tasks.base import SEED_LIMIT
@@ -42,6 +43,7 @@ class EpisodeResult:
     steps: control steps completed (a step that fails does not count).
     sim_time: simulated time at the last completed step (s).
     wall_time: wall-clock time of the reset and all steps (s).
+    episode_return: the sum of the rewards of the completed steps.
     error: None, or the reason the episode failed, as 'ErrorType: message'.
   """
   success: bool
@@ -49,13 +51,14 @@ class EpisodeResult:
   steps: int
   sim_time: float
   wall_time: float
+  episode_return: float = 0.0
   error: Optional[str] = None
 
   def to_dict(self):
     """Returns the result as a JSON-ready dict; a non-finite float metric becomes None."""
     return {'success': self.success, 'metrics': json_ready(self.metrics),
-            'steps': self.steps, 'sim_time': self.sim_time,
-            'wall_time': self.wall_time, 'error': self.error}
+            'steps': self.steps, 'sim_time': self.sim_time, 'wall_time': self.wall_time,
+            'episode_return': self.episode_return, 'error': self.error}
 
 
 def run_episode(env, policy=None):
@@ -63,24 +66,23 @@ def run_episode(env, policy=None):
 
   Args:
     env: a cx4 `control.Environment`, for example from `suite.load`.
-    policy: `policy(time_step) -> action` for a task that takes actions; None for
-      a scripted task (empty action spec), which is stepped with an empty action.
+    policy: `policy(time_step) -> action` for a task that takes actions, or
+      'expert' for the task's packaged expert; None for a scripted task (empty
+      action spec), which is stepped with an empty action.
 
   Raises:
     InvalidParameterError: for a policy missing on an agent task, or given to a
       scripted task.
   """
-  act = _actor(env, policy)
-  steps, sim_time, error = 0, 0.0, None
+  episode = episodes_lib.steps(env, policy)
+  steps, sim_time, total, error = -1, 0.0, 0.0, None
   start = time.perf_counter()
   try:
-    time_step = env.reset()
-    _check_finite(env.physics)
-    while not time_step.last():
-      time_step = env.step(act(time_step))
+    for time_step in episode:
       _check_finite(env.physics)
       steps += 1
       sim_time = float(env.physics.data.time)
+      total += time_step.reward or 0.0
   except EPISODE_FAILURES as failure:
     error = f'{type(failure).__name__}: {failure}'
   wall_time = time.perf_counter() - start
@@ -88,8 +90,9 @@ def run_episode(env, policy=None):
     metrics = plain_metrics(env.task.episode_metrics(env.physics))
   else:
     metrics = {'success': False}
-  return EpisodeResult(success=metrics['success'] is True, metrics=metrics, steps=steps,
-                       sim_time=sim_time, wall_time=wall_time, error=error)
+  return EpisodeResult(success=metrics['success'] is True, metrics=metrics,
+                       steps=max(steps, 0), sim_time=sim_time if steps > 0 else 0.0,
+                       wall_time=wall_time, episode_return=float(total), error=error)
 
 
 def evaluate(task_name, task_kwargs=None, episodes=1, seed=0, policy=None):
@@ -120,7 +123,7 @@ def evaluate(task_name, task_kwargs=None, episodes=1, seed=0, policy=None):
   results = []
   for episode_seed in seeds(seed, episodes):
     env = load(task_name, task_kwargs, episode_seed)
-    check_policy(env, policy, task_name)
+    episodes_lib.check_policy(env, policy, task_name)
     results.append(run_episode(env, policy))
   return results
 
@@ -168,28 +171,6 @@ def _factory(task_name):
         f'task {task_name!r} does not exist in domain {suite.DOMAIN!r};'
         f' available: {", ".join(suite.SUITE.keys())}')
   return suite.SUITE[task_name]
-
-
-def needs_policy(env):
-  """Returns whether the environment takes actions (a non-empty action spec)."""
-  return int(np.prod(env.action_spec().shape)) > 0
-
-
-def check_policy(env, policy, task_name=None):
-  """Checks that `policy` is given exactly when the environment takes actions.
-
-  Raises:
-    InvalidParameterError: for a missing policy on an agent task, or a policy
-      given to a scripted task.
-  """
-  task = 'this task' if task_name is None else f'task {task_name!r}'
-  if needs_policy(env) and policy is None:
-    raise errors.InvalidParameterError(
-        f'{task} takes an action of shape {env.action_spec().shape} every step:'
-        ' pass policy(time_step) -> action, got policy=None')
-  if not needs_policy(env) and policy is not None:
-    raise errors.InvalidParameterError(
-        f'{task} is scripted (its action spec is empty): it takes no policy, got {policy!r}')
 
 
 def plain_metrics(metrics):
@@ -263,18 +244,6 @@ def _summarize_group(params, records):
 
 def _worst(values):
   return math.nan if any(math.isnan(v) for v in values) else max(values)
-
-
-def zeros_policy(action_spec):
-  """Returns a policy that always acts with zeros of `action_spec` (what a scripted task takes)."""
-  action = np.zeros(action_spec.shape, dtype=action_spec.dtype)
-  return lambda time_step: action
-
-
-def _actor(env, policy):
-  """Returns `act(time_step) -> action` for the environment, checking `policy` fits it."""
-  check_policy(env, policy)
-  return policy if policy is not None else zeros_policy(env.action_spec())
 
 
 def _check_finite(physics):

@@ -1,10 +1,13 @@
-"""Can the gripper physically hold the object? The chapter's 21.4 check.
+"""Can the gripper physically hold the object, and can a plan succeed? The chapter's 21.4 check.
 
 The net gap between the finger pads is measured on the compiled model (finger
 body positions, less the pad thicknesses) rather than computed from a formula,
-and set against the object's width: a friction grasp needs the object wider than
-the fully closed gap (so the fingers can squeeze it) and narrower than the gap
-the gripper approaches with (so the fingers pass around it), each by a margin.
+and set against the object's width. Every grasp needs the object narrower than
+the gap the gripper approaches with, by a margin, so the fingers pass around it
+(a 50 mm cube cannot be welded between fingers 42 mm apart); a friction grasp
+also needs it wider than the fully closed gap, by a margin, so the fingers can
+squeeze it. The clearances of a top-down grasp (finger tips above the floor,
+palm above the object) are measured on the compiled model too.
 """
 
 from typing import NamedTuple
@@ -12,9 +15,9 @@ from typing import NamedTuple
 import mujoco
 
 from cx4_suite import errors
-from cx4_suite import model
 
 DEFAULT_MARGIN = 0.002  # m required on each side of the comparison
+GRASP_MODES = ('weld', 'friction')
 
 
 class GraspCheck(NamedTuple):
@@ -31,20 +34,29 @@ class GraspCheck(NamedTuple):
     """Whether a friction grasp has the margin on both sides."""
     return self.squeeze >= self.margin and self.clearance >= self.margin
 
-  def verdict(self):
-    """Returns a one-line verdict in the chapter's terms."""
+  @property
+  def weld_feasible(self):
+    """Whether the open fingers pass around the object with the margin, as a weld grasp needs."""
+    return self.clearance >= self.margin
+
+  def feasible(self, grasp):
+    """Whether a grasp of mode `grasp` ('weld' or 'friction') can close on the object."""
+    return self.friction_feasible if grasp == 'friction' else self.weld_feasible
+
+  def verdict(self, grasp='friction'):
+    """Returns a one-line verdict in the chapter's terms for a grasp of mode `grasp`."""
     numbers = (f'object {self.object_width * 1000:.1f} mm, closed gap'
                f' {self.closed_gap * 1000:.1f} mm, open gap {self.open_gap * 1000:.1f} mm,'
                f' squeeze {self.squeeze * 1000:+.1f} mm, clearance'
                f' {self.clearance * 1000:+.1f} mm, margin required {self.margin * 1000:.1f} mm')
-    if self.friction_feasible:
-      return f'friction grasp feasible: {numbers}'
+    if self.feasible(grasp):
+      return f'{grasp} grasp feasible: {numbers}'
+    if self.clearance < self.margin:
+      return f'object too wide to pass between the open fingers: {numbers}'
     if abs(self.squeeze) < 1e-6:
       return (f'zero squeeze margin, the limit case: a friction grasp cannot hold in'
               f' practice (use a weld): {numbers}')
-    if self.squeeze < self.margin:
-      return f'object too narrow for the fingers to squeeze: {numbers}'
-    return f'object too wide to pass between the open fingers: {numbers}'
+    return f'object too narrow for the fingers to squeeze: {numbers}'
 
 
 def finger_gap(physics, opening):
@@ -62,7 +74,7 @@ def finger_gap(physics, opening):
   rotation = data.xmat[physics.gripper_body_id].reshape(3, 3)
   separation = rotation.T @ (data.xpos[left] - data.xpos[right])
   # Rounded to a nanometre so that an exact fit reads as a zero margin, not -0.0.
-  return round(float(abs(separation[2]) - 2 * model.FINGER_HALF_THICKNESS), 9)
+  return round(float(abs(separation[2]) - 2 * physics.pad_half_thickness), 9)
 
 
 def check_grasp(physics, open_opening=None, margin=DEFAULT_MARGIN):
@@ -82,13 +94,37 @@ def check_grasp(physics, open_opening=None, margin=DEFAULT_MARGIN):
   return GraspCheck(width, closed, opened, width - closed, opened - width, margin)
 
 
-def require_friction_grasp(physics, open_opening=None, margin=DEFAULT_MARGIN):
-  """Returns the `GraspCheck` if a friction grasp is feasible, else raises.
+def require_grasp(physics, grasp, open_opening=None, margin=DEFAULT_MARGIN):
+  """Returns the `GraspCheck` if a grasp of mode `grasp` can close on the object, else raises.
 
   Raises:
     InfeasibleGraspError: naming the object size, the gaps and the margins.
   """
   check = check_grasp(physics, open_opening, margin)
-  if not check.friction_feasible:
-    raise errors.InfeasibleGraspError(check.verdict())
+  if not check.feasible(grasp):
+    raise errors.InfeasibleGraspError(f'{grasp} grasp: {check.verdict(grasp)}')
   return check
+
+
+def require_friction_grasp(physics, open_opening=None, margin=DEFAULT_MARGIN):
+  """Returns the `GraspCheck` if a friction grasp is feasible, else raises."""
+  return require_grasp(physics, 'friction', open_opening, margin)
+
+
+class ToolReach(NamedTuple):
+  """How far the gripper's parts reach along a top-down tool axis, from the tool point (m)."""
+  finger_tips: float  # below the tool point
+  palm: float  # the palm's face towards the object, above the tool point
+
+
+def tool_reach(physics):
+  """Returns the `ToolReach` of the compiled gripper (the tool axis is the site's -X)."""
+  raw = physics.model.ptr
+  site_x = float(raw.site_pos[physics.end_effector_id][0])
+  pad_x = float(raw.body_pos[physics.finger_body_ids[0]][0]
+                + raw.geom_pos[physics.finger_geom_ids[0]][0])
+  pad_half = float(raw.geom_size[physics.finger_geom_ids[0]][0])
+  palm_x = float(raw.geom_pos[physics.palm_geom_id][0])
+  palm_half = float(raw.geom_size[physics.palm_geom_id][0])
+  # The tool axis is -X: the pads' far end lies beyond the site, the palm's face before it.
+  return ToolReach(finger_tips=site_x - (pad_x - pad_half), palm=(palm_x - palm_half) - site_x)

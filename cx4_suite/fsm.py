@@ -1,30 +1,31 @@
 """The chapter's pick-and-place state machine: what to do next, and where to move.
 
-Fourteen states: seven motions (APPROACH, DESCEND, LIFT, MOVE, PLACE) and gripper
-actions (GRASP, RELEASE), six dwells (DWELL_A .. DWELL_F) between them, and DONE.
-Each motion is a straight Cartesian segment timed by a trapezoidal velocity
-profile and followed through damped-least-squares IK once per control step; a
-dwell keeps the last commanded joint targets; the gripper closes and opens along
-a smoothstep. The weld grasp switches on at the end of GRASP and off at the
-start of RELEASE.
+Fourteen states: seven motions and gripper actions (APPROACH, DESCEND, GRASP,
+LIFT, MOVE, PLACE, RELEASE), six dwells (DWELL_A .. DWELL_F) between them, and
+DONE; FAILED ends an episode whose grasp did not hold or whose object was lost.
+Each motion is a straight Cartesian `motion.Segment` timed by a profile of
+`trajectory.PROFILES` (the chapter's trapezoid by default); a dwell holds the
+last joint targets; the gripper closes and opens along a smoothstep. How the
+object is held (the chapter's weld, or friction) is a strategy of
+`cx4_suite.grasp`.
 
-The machine reads the physics and returns a `Command`; it writes nothing, so it
-serves as the scripted task's controller and as an expert policy alike.
+The machine reads the physics and returns a Cartesian `Command` each control
+step; it writes nothing. `IkFollower` turns commands into joint targets, so the
+machine serves the scripted tasks, and as an expert policy, agents acting in
+joint space or in Cartesian steps alike.
 """
 
 import dataclasses
-import math
-from typing import NamedTuple
+from typing import NamedTuple, Optional
 
 import numpy as np
 
 from cx4_suite import errors
+from cx4_suite import grasp as grasp_lib
 from cx4_suite import ik
+from cx4_suite import motion
 from cx4_suite import trajectory
 from cx4_suite import validation
-
-CONTROL_TIMESTEP = 0.02  # s
-MIN_SEGMENT = 1e-5  # m: a shorter segment is treated as already travelled
 
 APPROACH, DWELL_A, DESCEND, DWELL_B, GRASP, DWELL_C, LIFT = (
     'APPROACH', 'DWELL_A', 'DESCEND', 'DWELL_B', 'GRASP', 'DWELL_C', 'LIFT')
@@ -34,15 +35,12 @@ STATES = (APPROACH, DWELL_A, DESCEND, DWELL_B, GRASP, DWELL_C, LIFT,
           DWELL_D, MOVE, DWELL_E, PLACE, DWELL_F, RELEASE, DONE)
 FAILED = 'FAILED'  # a grasp that did not hold or an object that was lost; see failure_reason
 STATE_INDEX = {name: i for i, name in enumerate(STATES + (FAILED,))}
-GRASPS = ('weld', 'friction')
+MOTIONS = (APPROACH, DESCEND, LIFT, MOVE, PLACE)
 
-HOLD_TIMEOUT = 0.5  # s a friction GRASP may wait, after closing, for the fingers to hold
-STALL_SPEED = 1e-3  # m/s: fingers slower than this have stalled
-MIN_HOLD_OPENING = 5e-4  # m: fingers stalled wider than this are blocked by the object
 LIFT_FOLLOW_FRACTION = 0.5  # of the gripper's rise the object must share by the end of LIFT
+UP = np.array([0.0, 0.0, 1.0])
 # While the object is carried, the states in which it must stay in the grasp.
 _CARRYING = (DWELL_C, LIFT, DWELL_D, MOVE, DWELL_E, PLACE, DWELL_F)
-
 # Each dwell, and the state that follows it.
 _AFTER_DWELL = {DWELL_A: DESCEND, DWELL_B: GRASP, DWELL_C: LIFT, DWELL_D: MOVE,
                 DWELL_E: PLACE, DWELL_F: RELEASE}
@@ -53,30 +51,33 @@ _AFTER_MOTION = {APPROACH: DWELL_A, DESCEND: DWELL_B, LIFT: DWELL_D, MOVE: DWELL
 
 @dataclasses.dataclass(frozen=True)
 class PickPlaceParams:
-  """Parameters of the scripted pick-and-place; defaults are the chapter's (21.5)."""
+  """Parameters of the scripted pick-and-place; defaults are the chapter's (21.5).
+
+  Durations are checked against the control step by the tasks, which know it.
+  """
+  profile: str = 'trapezoid'  # of every motion, a name of trajectory.PROFILES
   v_max: float = 0.07  # m/s, cruise speed of every motion
   a_max: float = 0.9  # m/s^2
+  j_max: float = motion.J_MAX  # m/s^3, for the profiles that limit jerk
   approach_height: float = 0.055  # m, tool point above the object centre after APPROACH
   grasp_height: float = 0.015  # m, tool point above the object centre when grasping
   lift_height: float = 0.12  # m, straight up after the grasp
   carry_height: float = 0.12  # m, tool point above the goal at the end of MOVE
   dwell: float = 0.5  # s, length of each dwell
   grip_time: float = 0.6  # s, to close or open the gripper
-  open_width: float = 0.012  # m, finger opening before the grasp and after release
-  tool_axis: tuple = (0.0, 0.0, -1.0)  # world direction of the tool; None: position-only IK
+  tool_axis: Optional[tuple] = (0.0, 0.0, -1.0)  # world direction of the tool; None: any
   grasp: str = 'weld'  # 'weld' (the chapter's) or 'friction': the fingers squeeze the object
 
   def __post_init__(self):
-    validation.positive('v_max', self.v_max, 2.0)
-    validation.positive('a_max', self.a_max, 50.0)
+    motion.check_profile(self.profile)
+    motion.check_limits(self.v_max, self.a_max, self.j_max)
     validation.number_in_range('approach_height', self.approach_height, 0.0, 0.5, True)
     validation.number_in_range('grasp_height', self.grasp_height, -0.1, 0.2, True)
     validation.number_in_range('lift_height', self.lift_height, 0.0, 0.5)
     validation.number_in_range('carry_height', self.carry_height, 0.0, 0.5)
     validation.number_in_range('dwell', self.dwell, 0.0, 10.0, True)
     validation.positive('grip_time', self.grip_time, 10.0)
-    validation.positive('open_width', self.open_width)
-    validation.choice('grasp', self.grasp, GRASPS)
+    validation.choice('grasp', self.grasp, tuple(grasp_lib.GRASPS))
     if self.grasp == 'friction' and self.tool_axis is None:
       raise errors.InvalidParameterError('a friction grasp needs a tool_axis, got None')
     if self.tool_axis is not None:
@@ -84,33 +85,20 @@ class PickPlaceParams:
       if np.linalg.norm(axis) < 1e-9:
         raise errors.InvalidParameterError(f'tool_axis must be non-zero, got {self.tool_axis!r}')
 
-  def steps(self, seconds):
-    """Returns the number of control steps that `seconds` last (at least 1)."""
-    return max(int(round(seconds / CONTROL_TIMESTEP)), 1)
+  @property
+  def limits(self):
+    return (self.v_max, self.a_max, self.j_max)
 
 
 class Command(NamedTuple):
   """What the machine asks of the arm for the next control step."""
-  arm_targets: np.ndarray  # rad, the six servo targets
+  position: np.ndarray  # m, the tool point's target (the last one through dwells and grips)
+  solve: bool  # a new target this step: follow it through IK; else hold the joint targets
+  new_segment: bool  # the first step of a motion: forget the predicted joint motion
+  finger_axis: Optional[np.ndarray]  # world direction for the fingers to separate along
   gripper_opening: float  # m, target of both fingers
   activate_weld: bool  # switch the grasp weld on now, in the current relative pose
   release_weld: bool  # switch the grasp weld off now
-
-
-class _Segment:
-  """One straight Cartesian motion: start, end and its trapezoidal timing."""
-
-  def __init__(self, start, end, v_max, a_max):
-    self.start = start
-    self.delta = end - start
-    self.profile = trajectory.trapezoid_profile(float(np.linalg.norm(self.delta)), v_max, a_max)
-    self.n_steps = max(math.ceil(self.profile.duration / CONTROL_TIMESTEP), 1)
-
-  def position(self, step):
-    """Returns the commanded position `step` control steps (1-based) into the motion."""
-    t = min(step * CONTROL_TIMESTEP, self.profile.duration)
-    fraction = trajectory.trapezoid_sample(self.profile, t)[0]
-    return self.start + fraction * self.delta
 
 
 class PickPlaceMachine:
@@ -121,42 +109,40 @@ class PickPlaceMachine:
     visited: the states entered so far, in order.
     commanded_position: the tool-point position (m) the last motion step asked
       for; it stays at the end of the last segment through dwells and grips.
-    ik_failures: motion steps whose IK did not converge.
-    worst_ik_error: the largest remaining IK position error (m).
-    failure_reason: why the machine entered FAILED, else None.
+    failure_reason: why the machine entered FAILED ('kind: detail'), else None.
   """
 
-  def __init__(self, params, ik_solver):
+  def __init__(self, params, control_timestep):
     self.params = params
-    self._ik = ik.TrackingSolver(ik_solver, predict=params.tool_axis is not None)
-    self._dwell_steps = params.steps(params.dwell) if params.dwell > 0 else 0
-    self._grip_steps = params.steps(params.grip_time)
-    self._hold_timeout_steps = params.steps(HOLD_TIMEOUT)
-    self._friction = params.grasp == 'friction'
+    self.grasp = grasp_lib.make(params.grasp)
+    self._dt = control_timestep
+    self._dwell_steps = motion.steps_of(params.dwell, control_timestep)
+    self._grip_steps = max(motion.steps_of(params.grip_time, control_timestep), 1)
+    self._hold_timeout_steps = motion.steps_of(self.grasp.hold_timeout, control_timestep)
+    self._open_width = 0.0
     self._clear()
 
-  def reset(self, physics):
-    """Starts a new episode from the current physics state."""
+  def reset(self, physics, open_width):
+    """Starts a new episode from the current physics state, the fingers open at `open_width` (m)."""
     self._clear()
+    self._open_width = open_width
+    self._gripper = open_width
     self.commanded_position = physics.end_effector_position()
-    self._ik.reset(physics.arm_joint_positions())
-    self._finger_axis = _face_direction(physics) if self._friction else None
+    self.grasp.reset(physics)
+    self._finger_axis = self.grasp.finger_axis(physics)
 
   def _clear(self):
     """Sets the per-episode state to that of an episode not yet begun."""
     self.state = APPROACH
     self.visited = [APPROACH]
-    self.ik_failures = 0
-    self.worst_ik_error = 0.0
     self.failure_reason = None
     self.commanded_position = None
-    self._gripper = self.params.open_width
+    self._gripper = self._open_width
     self._segment = None
     self._counter = 0
     self._grasp_offset = None
     self._grasp_heights = None
     self._finger_axis = None
-    self._last_opening = None
 
   @property
   def done(self):
@@ -166,13 +152,20 @@ class PickPlaceMachine:
   def failed(self):
     return self.state == FAILED
 
+  @property
+  def finger_axis(self):
+    """The world direction the fingers are kept along this episode, or None."""
+    return self._finger_axis
+
   def step(self, physics):
     """Advances the machine by one control step and returns the `Command` for it."""
-    activate = release = False
+    activate = release = solve = new_segment = False
     state = self.state
     if state in _AFTER_MOTION:
       if self._segment is None:
         self._start_segment(physics, self._motion_target(physics, state))
+        new_segment = True
+      solve = self._counter < self._segment.n_steps
       if self._follow_segment() and (state != LIFT or self._object_came_along(physics)):
         self._enter(_AFTER_MOTION[state])
     elif state in _AFTER_DWELL:
@@ -182,44 +175,39 @@ class PickPlaceMachine:
     elif state == GRASP:
       activate = self._grasp(physics)
     elif state == RELEASE:
-      release = self._counter == 0
+      release = self._counter == 0 and self.grasp.welds
       self._counter += 1
       fraction = self._counter / self._grip_steps
-      self._gripper = self.params.open_width * trajectory.smoothstep(fraction)
+      self._gripper = self._open_width * trajectory.smoothstep(fraction)
       if fraction >= 1.0:
         self._enter(DONE)
     if self.state in _CARRYING:
-      self._check_carrying(physics)
-    return Command(self._ik.joints.copy(), self._gripper, activate, release)
+      lost = self.grasp.lost(physics)
+      if lost is not None:
+        self._fail(f'{lost} in {self.state}')
+    return Command(self.commanded_position, solve, new_segment, self._finger_axis,
+                   self._gripper, activate, release)
 
   def _grasp(self, physics):
     """Closes the gripper; returns True on the step the weld should switch on.
 
-    A weld grasp closes for grip_time and welds. A friction grasp closes for
-    grip_time, then waits until the fingers hold: both pads touch the object, or
-    the fingers stalled short of closing. It fails after HOLD_TIMEOUT without.
+    The grasp holds once the fingers have closed for grip_time and the strategy
+    says they hold; it fails if they do not within the strategy's hold timeout.
     """
     self._counter += 1
     fraction = min(self._counter / self._grip_steps, 1.0)
-    self._gripper = self.params.open_width * (1.0 - trajectory.smoothstep(fraction))
-    opening = physics.finger_opening()
-    stalled = (self._last_opening is not None and abs(opening - self._last_opening)
-               < STALL_SPEED * CONTROL_TIMESTEP)
-    self._last_opening = opening
+    self._gripper = self._open_width * (1.0 - trajectory.smoothstep(fraction))
+    holding = self.grasp.holding(physics, self._dt)
     if fraction < 1.0:
       return False
-    if self._friction:
-      left, right = physics.finger_contacts()
-      if not ((left and right) or (stalled and opening > MIN_HOLD_OPENING)):
-        if self._counter >= self._grip_steps + self._hold_timeout_steps:
-          self._fail(f'GRASP: the fingers do not hold the object after'
-                     f' {self._counter * CONTROL_TIMESTEP:.2f} s (opening'
-                     f' {opening * 1000:.1f} mm, contact left {left}, right {right})')
-        return False
+    if not holding:
+      if self._counter >= self._grip_steps + self._hold_timeout_steps:
+        self._fail(f'{self.grasp.missed(physics)} after {self._counter * self._dt:.2f} s')
+      return False
     self._grasp_offset = physics.end_effector_position() - physics.object_position()
     self._grasp_heights = (physics.end_effector_position()[2], physics.object_position()[2])
     self._enter(DWELL_C)
-    return not self._friction
+    return self.grasp.welds
 
   def _object_came_along(self, physics):
     """At the end of LIFT: True if the object rose with the gripper, else fails."""
@@ -227,15 +215,9 @@ class PickPlaceMachine:
     object_rise = physics.object_position()[2] - self._grasp_heights[1]
     if object_rise >= LIFT_FOLLOW_FRACTION * tool_rise:
       return True
-    self._fail(f'LIFT: the object rose {object_rise * 1000:.1f} mm of the gripper\'s'
-               f' {tool_rise * 1000:.1f} mm')
+    self._fail(f'not_lifted: the object rose {object_rise * 1000:.1f} mm of the gripper\'s'
+               f' {tool_rise * 1000:.1f} mm in LIFT')
     return False
-
-  def _check_carrying(self, physics):
-    """Fails a friction episode if the object left the grasp."""
-    if self._friction and not physics.object_between_fingers():
-      self._fail(f'{self.state}: the object left the grasp at'
-                 f' {np.round(physics.object_position(), 4).tolist()} m')
 
   def _fail(self, reason):
     self.failure_reason = reason
@@ -254,26 +236,23 @@ class PickPlaceMachine:
   def _motion_target(self, physics, state):
     """Returns where the tool point should be at the end of motion `state`."""
     p = self.params
-    up = np.array([0.0, 0.0, 1.0])
     if state == APPROACH:
-      return physics.object_position() + p.approach_height * up
+      return physics.object_position() + p.approach_height * UP
     if state == DESCEND:
-      return physics.object_position() + p.grasp_height * up
+      return physics.object_position() + p.grasp_height * UP
     if state == LIFT:
-      return physics.end_effector_position() + p.lift_height * up
+      return physics.end_effector_position() + p.lift_height * UP
     if state == MOVE:
-      return physics.goal_position() + p.carry_height * up
+      return physics.goal_position() + p.carry_height * UP
     # PLACE: lower the object until its bottom face reaches the goal's height.
     object_half = physics.object_half_size()
-    return physics.goal_position() + object_half * up + self._grasp_offset
+    return physics.goal_position() + object_half * UP + self._grasp_offset
 
   def _start_segment(self, physics, target):
-    self._segment = _Segment(physics.end_effector_position(), target,
-                             self.params.v_max, self.params.a_max)
-    self._ik.settle()
-    self._counter = 0
-    if self._segment.profile.distance < MIN_SEGMENT:
-      self._counter = self._segment.n_steps
+    start = physics.end_effector_position()
+    self._segment = motion.Segment(start, target - start, self.params.profile,
+                                   self.params.limits, self._dt)
+    self._counter = self._segment.n_steps if self._segment.travelled else 0
 
   def _follow_segment(self):
     """Commands the next point of the current segment; returns True when it is finished."""
@@ -281,37 +260,73 @@ class PickPlaceMachine:
     if self._counter < segment.n_steps:
       self._counter += 1
       self.commanded_position = segment.position(self._counter)
-      result = self._ik.solve(self.commanded_position, self.params.tool_axis, self._finger_axis)
-      if not result.converged:
-        self.ik_failures += 1
-      self.worst_ik_error = max(self.worst_ik_error, result.position_error)
     return self._counter >= segment.n_steps
 
 
-def waypoints(params, physics):
-  """Returns the motion end points (state, tool position) of an episode from this scene.
+class IkFollower:
+  """Turns the machine's commands into the arm's joint targets through DLS IK.
+
+  Attributes:
+    joints: the current joint targets (rad).
+    ik_failures: solves that did not converge.
+    worst_ik_error: the largest remaining IK position error (m).
+  """
+
+  def __init__(self, solver, tool_axis):
+    """Args: solver, an `ik.DlsIkSolver` of the arm; tool_axis, the world tool direction
+    every solve keeps (None: position only)."""
+    self._tool_axis = tool_axis
+    self._tracker = ik.TrackingSolver(solver, predict=tool_axis is not None)
+    self.joints = self._tracker.joints
+    self.ik_failures = 0
+    self.worst_ik_error = 0.0
+
+  def reset(self, joints):
+    """Starts an episode at `joints` (rad)."""
+    self._tracker.reset(joints)
+    self.ik_failures = 0
+    self.worst_ik_error = 0.0
+
+  def follow(self, command):
+    """Returns the joint targets (rad, a view kept up to date) for `command`."""
+    if command.new_segment:
+      self._tracker.settle()
+    if command.solve:
+      result = self._tracker.solve(command.position, self._tool_axis, command.finger_axis)
+      if not result.converged:
+        self.ik_failures += 1
+      self.worst_ik_error = max(self.worst_ik_error, result.position_error)
+    return self.joints
+
+
+def waypoints(params, object_position, goal_position, object_half):
+  """Returns the motion end points (state, tool position, m) of an episode through a scene.
 
   The grasp offset is taken as `grasp_height` straight up, as planned; the machine
-  itself uses the offset measured when the weld closes.
+  itself uses the offset measured when the grasp closes.
   """
-  up = np.array([0.0, 0.0, 1.0])
-  obj, goal = physics.object_position(), physics.goal_position()
-  grasp = obj + params.grasp_height * up
-  return [(APPROACH, obj + params.approach_height * up),
+  obj, goal = np.asarray(object_position, float), np.asarray(goal_position, float)
+  grasp = obj + params.grasp_height * UP
+  return [(APPROACH, obj + params.approach_height * UP),
           (DESCEND, grasp),
-          (LIFT, grasp + params.lift_height * up),
-          (MOVE, goal + params.carry_height * up),
-          (PLACE, goal + (physics.object_half_size() + params.grasp_height) * up)]
+          (LIFT, grasp + params.lift_height * UP),
+          (MOVE, goal + params.carry_height * UP),
+          (PLACE, goal + (object_half + params.grasp_height) * UP)]
 
 
-def _face_direction(physics):
-  """Returns the object's horizontal face normal closest to the current finger axis.
+def planned_steps(params, start, points, control_timestep, settle_time=0.0):
+  """Returns the control steps an episode takes from tool position `start` through `points`.
 
-  Squeezing along it puts the finger pads flat on two opposite faces of the cube.
+  Counts each segment's steps as the machine times them, the six dwells, the two
+  grips and `settle_time` (s); a friction grasp's wait for the fingers to hold is
+  not counted.
   """
-  finger = physics.finger_axis()
-  rotation = physics.object_rotation()
-  candidates = [sign * rotation[:, i] for i in (0, 1) for sign in (1.0, -1.0)]
-  best = max(candidates, key=lambda axis: float(np.dot(axis, finger)))
-  best = best - np.dot(best, [0.0, 0.0, 1.0]) * np.array([0.0, 0.0, 1.0])
-  return best / np.linalg.norm(best)
+  steps = 0
+  previous = np.asarray(start, dtype=float)
+  for _, point in points:
+    steps += motion.Segment(previous, point - previous, params.profile, params.limits,
+                            control_timestep).n_steps
+    previous = point
+  steps += 6 * motion.steps_of(params.dwell, control_timestep)
+  steps += 2 * max(motion.steps_of(params.grip_time, control_timestep), 1)
+  return steps + motion.steps_of(settle_time, control_timestep)

@@ -1,5 +1,11 @@
-"""The CX4 A601C model files and the facts about them that code relies on."""
+"""The CX4 A601C model files, the names code relies on, and the facts read from them.
 
+Numbers that the XML states (the home pose, the finger travel, the pad sizes)
+are read from it, not copied here; what is here is names, and the workspace
+that the model's kinematics give a top-down tool.
+"""
+
+import functools
 import importlib.resources
 import math
 import pathlib
@@ -16,6 +22,7 @@ FINGER_JOINTS = ('joint_left_finger', 'joint_right_finger')
 FINGER_ACTUATORS = ('pos_gripper_left', 'pos_gripper_right')
 FINGER_BODIES = ('left_finger', 'right_finger')
 FINGER_GEOMS = ('left_finger_geom', 'right_finger_geom')
+PALM_GEOM = 'palm_geom'
 
 END_EFFECTOR_SITE = 'end_effector'
 GRIPPER_BODY = 'gripper_mount'
@@ -23,24 +30,22 @@ OBJECT_BODY = 'target_object'
 OBJECT_GEOM = 'object_geom'
 OBJECT_SITE = 'object_center'
 GOAL_SITE = 'goal_position'
-WELD_ID = 0
+FLOOR_GEOM = 'floor'
+WELD = 'grasp'  # the equality constraint that welds the object to the gripper
+HOME_KEY = 'home'  # the keyframe of the chapter's start pose
 
-START_POSE = (0.0, 0.52, 0.26, 0.0, 0.79, 0.0)  # rad, the chapter's start pose
-FINGER_TRAVEL_MAX = 0.03  # m, mechanical travel of each finger
-FINGER_HALF_THICKNESS = 0.006  # m
-CLOSED_GAP = 0.040  # m, net gap between the finger pads at opening 0
-DEFAULT_OBJECT_HALF = 0.02  # m
 FLOOR_HALF_EXTENT = 1.5  # m, the floor plane spans [-1.5, 1.5] in x and y
 TOOL_AXIS_LOCAL = (-1.0, 0.0, 0.0)  # the tool axis in the end_effector site's frame
 TOP_DOWN_AXIS = (0.0, 0.0, -1.0)  # the world direction of a top-down tool
 
 # Where a top-down tool reaches from the floor up to 0.16 m, starting the IK from
-# START_POSE: a ring sector around the base axis, in front of the arm (-X). Nearer
+# the home pose: a ring sector around the base axis, in front of the arm (-X). Nearer
 # the base the forearm stands vertical over the tool and the wrist is singular
 # (joint_j5 = 0); farther out the floor is out of reach.
 BASE_XY = (0.48, 0.15)  # m, the pedestal's axis
 WORKSPACE_RADIUS = (0.30, 0.37)  # m from the base axis
 WORKSPACE_ANGLE = 1.0  # rad either side of -X
+WORKSPACE_HEIGHT = (0.02, 0.16)  # m, tool point above the floor
 
 
 def data_dir(name):
@@ -67,6 +72,13 @@ def workspace_point(radius, angle, z):
   return np.array([BASE_XY[0] - radius * math.cos(angle), BASE_XY[1] + radius * math.sin(angle), z])
 
 
+def workspace_text():
+  """Returns a one-line description of the top-down workspace, for error messages."""
+  return (f'{WORKSPACE_RADIUS[0]:g}-{WORKSPACE_RADIUS[1]:g} m from the base axis at'
+          f' ({BASE_XY[0]:g}, {BASE_XY[1]:g}), within {WORKSPACE_ANGLE:g} rad of -X,'
+          f' tool point {WORKSPACE_HEIGHT[0]:g}-{WORKSPACE_HEIGHT[1]:g} m above the floor')
+
+
 def get_model_and_assets():
   """Returns the scene's MJCF (robot included) as one XML string, and its assets."""
   root = load_scene()
@@ -76,3 +88,27 @@ def get_model_and_assets():
 def load_scene():
   """Returns a fresh, editable `mjcf.RootElement` of the scene."""
   return mjcf.from_path(xml_path(SCENE_XML))
+
+
+@functools.lru_cache(maxsize=None)
+def _scene():
+  """The scene as parsed once, for reading facts; never edited."""
+  return load_scene()
+
+
+def default_object_half():
+  """Returns the scene object's half-size (m) as the XML gives it."""
+  return float(_scene().find('geom', OBJECT_GEOM).size[0])
+
+
+def finger_travel_max():
+  """Returns each finger's mechanical travel (m): the upper end of its joint range."""
+  return float(_scene().find('joint', FINGER_JOINTS[0]).dclass.joint.range[1])
+
+
+@functools.lru_cache(maxsize=None)
+def scene_names():
+  """Returns every name of the scene's bodies, geoms, sites, joints and cameras."""
+  root = _scene()
+  return frozenset(element.name for kind in ('body', 'geom', 'site', 'joint', 'camera')
+                   for element in root.find_all(kind) if element.name)

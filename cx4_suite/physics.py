@@ -13,6 +13,7 @@ import mujoco
 from dm_control import mujoco as dm_mujoco
 
 from cx4_suite import composers as composers_lib
+from cx4_suite import errors
 from cx4_suite import model
 
 
@@ -34,7 +35,10 @@ class Physics(dm_mujoco.Physics):
     self.gripper_body_id = id_of(obj.mjOBJ_BODY, model.GRIPPER_BODY)
     self.finger_body_ids = [id_of(obj.mjOBJ_BODY, n) for n in model.FINGER_BODIES]
     self.finger_geom_ids = [id_of(obj.mjOBJ_GEOM, n) for n in model.FINGER_GEOMS]
+    self.palm_geom_id = id_of(obj.mjOBJ_GEOM, model.PALM_GEOM)
     self.object_geom_id = id_of(obj.mjOBJ_GEOM, model.OBJECT_GEOM)
+    self.weld_id = id_of(obj.mjOBJ_EQUALITY, model.WELD)
+    self.home_key_id = id_of(obj.mjOBJ_KEY, model.HOME_KEY)
     arm_joints = [id_of(obj.mjOBJ_JOINT, n) for n in model.ARM_JOINTS]
     finger_joints = [id_of(obj.mjOBJ_JOINT, n) for n in model.FINGER_JOINTS]
     self.arm_qpos_adr = np.array([raw.jnt_qposadr[j] for j in arm_joints])
@@ -42,6 +46,7 @@ class Physics(dm_mujoco.Physics):
     self.finger_qpos_adr = np.array([raw.jnt_qposadr[j] for j in finger_joints])
     object_joint = raw.body_jntadr[self.object_body_id]
     self.object_qpos_adr = int(raw.jnt_qposadr[object_joint])
+    self.object_dof_adr = int(raw.jnt_dofadr[object_joint])
     self.arm_joint_range = raw.jnt_range[arm_joints].copy()
     self.finger_joint_range = raw.jnt_range[finger_joints].copy()
     self.arm_actuator_ids = [id_of(obj.mjOBJ_ACTUATOR, n) for n in model.ARM_ACTUATORS]
@@ -53,6 +58,8 @@ class Physics(dm_mujoco.Physics):
     pad_half_length = raw.geom_size[left_geom][0]
     self.pad_span = (pad_centre - pad_half_length, pad_centre + pad_half_length)
     self.pad_half_width = float(raw.geom_size[left_geom][1])
+    self.pad_half_thickness = float(raw.geom_size[left_geom][2])
+    self._body_ids = {}
     self._cache_views()
 
   def _cache_views(self):
@@ -74,6 +81,7 @@ class Physics(dm_mujoco.Physics):
     self._xmat = raw_data.xmat
     self._xquat = raw_data.xquat
     self._eq_active = raw_data.eq_active
+    self._object_velocity = raw_data.qvel[self.object_dof_adr:self.object_dof_adr + 3]
     self._joint_qpos = raw_data.qpos[:len(arm) + len(fingers)]
     self._joint_qvel = raw_data.qvel[:len(arm) + len(fingers)]
     self._arm_ctrl = raw_data.ctrl[self.arm_actuator_ids[0]:self.arm_actuator_ids[-1] + 1]
@@ -111,7 +119,7 @@ class Physics(dm_mujoco.Physics):
     left, right = self.finger_body_ids
     gripper_rotation = self._xmat[self.gripper_body_id].reshape(3, 3)
     separation = gripper_rotation.T @ (self._xpos[left] - self._xpos[right])
-    return float(abs(separation[2]) - 2 * model.FINGER_HALF_THICKNESS)
+    return float(abs(separation[2]) - 2 * self.pad_half_thickness)
 
   def object_in_gripper_frame(self):
     """Returns the object centre's position in the gripper_mount frame (m)."""
@@ -140,6 +148,18 @@ class Physics(dm_mujoco.Physics):
       with_finger = (pairs[:, 0] == finger) | (pairs[:, 1] == finger)
       touching.append(bool(np.any(with_finger & with_object)))
     return tuple(touching)
+
+  def finger_penetration(self):
+    """Returns how deep (m) a finger pad has sunk into the object: 0 without contact."""
+    raw_data = self.data.ptr
+    count = raw_data.ncon
+    if not count:
+      return 0.0
+    pairs = raw_data.contact.geom[:count]
+    with_object = (pairs[:, 0] == self.object_geom_id) | (pairs[:, 1] == self.object_geom_id)
+    with_pad = np.isin(pairs, self.finger_geom_ids).any(axis=1)
+    depths = -raw_data.contact.dist[:count][with_object & with_pad]
+    return float(max(depths.max(initial=0.0), 0.0))
 
   def finger_axis(self):
     """Returns the world direction along which the fingers separate (the site's Z axis)."""
@@ -184,9 +204,7 @@ class Physics(dm_mujoco.Physics):
 
   def set_object_pose(self, position, yaw):
     """Puts the object at `position` (m), turned by `yaw` (rad) about the vertical."""
-    adr = self.object_qpos_adr
-    self.data.qpos[adr:adr + 3] = position
-    self.data.qpos[adr + 3:adr + 7] = [np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)]
+    self.set_body_pose(model.OBJECT_BODY, position, yaw)
 
   def set_goal_position(self, position):
     """Moves the goal site to `position` (m) (a model change: it lasts until set again).
@@ -195,9 +213,42 @@ class Physics(dm_mujoco.Physics):
     """
     self.model.site_pos[self.goal_site_id] = position
 
+  def object_speed(self):
+    """Returns the object's linear speed (m/s)."""
+    vx, vy, vz = self._object_velocity.tolist()
+    return (vx * vx + vy * vy + vz * vz) ** 0.5
+
+  def home_arm_pose(self):
+    """Returns the six arm joint angles (rad) of the model's "home" keyframe."""
+    return self.model.key_qpos[self.home_key_id][self.arm_qpos_adr].copy()
+
+  def body_position(self, name):
+    """Returns the world position (m) of body `name`'s frame."""
+    return self._xpos[self._body_id(name)].copy()
+
+  def body_speed(self, name):
+    """Returns the linear speed (m/s) of the free body `name`."""
+    body = self._body_id(name)
+    adr = self.model.jnt_dofadr[self.model.body_jntadr[body]]
+    return float(np.linalg.norm(self.data.qvel[adr:adr + 3]))
+
+  def set_body_pose(self, name, position, yaw):
+    """Puts the free body `name` at `position` (m), turned by `yaw` (rad) about the vertical."""
+    adr = self.model.jnt_qposadr[self.model.body_jntadr[self._body_id(name)]]
+    self.data.qpos[adr:adr + 3] = position
+    self.data.qpos[adr + 3:adr + 7] = [np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)]
+
+  def _body_id(self, name):
+    if name not in self._body_ids:
+      body = mujoco.mj_name2id(self.model.ptr, mujoco.mjtObj.mjOBJ_BODY, name)
+      if body < 0:
+        raise KeyError(f'the scene has no body {name!r}')
+      self._body_ids[name] = body
+    return self._body_ids[name]
+
   def weld_active(self):
-    """Returns whether the grasp weld (equality 0) is on."""
-    return bool(self._eq_active[model.WELD_ID])
+    """Returns whether the grasp weld is on."""
+    return bool(self._eq_active[self.weld_id])
 
   def activate_weld(self):
     """Welds the object to the gripper in their current relative pose.
@@ -213,14 +264,14 @@ class Physics(dm_mujoco.Physics):
     relative_quaternion = np.empty(4)
     mujoco.mju_mat2Quat(relative_quaternion,
                         (object_rotation.T @ gripper_rotation).ravel())
-    weld = self.model.eq_data[model.WELD_ID]
+    weld = self.model.eq_data[self.weld_id]
     weld[3:6] = relative_position
     weld[6:10] = relative_quaternion
-    self._eq_active[model.WELD_ID] = 1
+    self._eq_active[self.weld_id] = 1
 
   def release_weld(self):
     """Switches the grasp weld off."""
-    self._eq_active[model.WELD_ID] = 0
+    self._eq_active[self.weld_id] = 0
 
   def set_arm_targets(self, joint_targets):
     """Sets the six arm servos' target angles (rad)."""
@@ -232,6 +283,17 @@ class Physics(dm_mujoco.Physics):
 
 
 def build_physics(composers=()):
-  """Returns `Physics` of the base scene changed by `composers`, applied in order."""
-  root = composers_lib.compose(model.load_scene(), composers)
-  return Physics.from_xml_string(root.to_xml_string(), root.get_assets())
+  """Returns `Physics` of the base scene changed by `composers`, applied in order.
+
+  Raises:
+    InvalidParameterError: if the composed scene does not compile (MuJoCo's reason
+      and the composers are named).
+  """
+  try:
+    root = composers_lib.compose(model.load_scene(), composers)
+    return Physics.from_xml_string(root.to_xml_string(), root.get_assets())
+  except ValueError as error:
+    message = ' '.join(str(error).split())
+    raise errors.InvalidParameterError(
+        f'the scene does not compile ({message}); its composers:'
+        f' {", ".join(map(repr, composers)) or "none"}') from None

@@ -20,10 +20,10 @@ from typing import Optional
 import numpy as np
 
 from cx4_suite import errors
-from cx4_suite import evaluation
+from cx4_suite import episodes
 from cx4_suite import fsm
 from cx4_suite import trajectory
-from cx4_suite.sweep import read_records
+from cx4_suite.results import read_records
 
 FIGURE_WIDTH = 8.0  # inches
 PANEL_HEIGHT = 2.0  # inches per stacked panel
@@ -68,23 +68,15 @@ class Trace:
 def record_episode(env, policy=None, label=''):
   """Runs one episode of `env` and returns its `Trace`.
 
-  `policy(time_step) -> action` defaults to zeros of the action spec (what a
-  scripted task takes).
+  `policy` is as for `episodes.steps`: None for a scripted task, a callable
+  `policy(time_step) -> action`, or 'expert'.
   """
-  policy = policy or evaluation.zeros_policy(env.action_spec())
-  samples = []
-  time_step = env.reset()
-  samples.append(_sample(env))
-  while not time_step.last():
-    time_step = env.step(policy(time_step))
-    samples.append(_sample(env))
-  return _trace(samples, label)
+  return _trace([_sample(env) for _ in episodes.steps(env, policy)], label)
 
 
 def _sample(env):
   task, physics = env.task, env.physics
-  commanded = getattr(task, 'commanded_position', None)
-  state = getattr(task, 'state', None)
+  commanded, state = task.commanded_position, task.state
   return (physics.data.time, physics.end_effector_position(),
           None if commanded is None else np.array(commanded, dtype=float),
           None if state is None else str(state), physics.weld_active())

@@ -22,7 +22,7 @@ from dm_control import mujoco as dm_mujoco
 from cx4_suite import _gl
 from cx4_suite import cameras
 from cx4_suite import errors
-from cx4_suite import evaluation
+from cx4_suite import episodes
 from cx4_suite import validation
 
 VIDEO_SUFFIXES = ('.mp4', '.gif')
@@ -55,8 +55,8 @@ def render_episode(env, camera='front', out=None, width=None, height=None, fps=N
       of the episode; a path ending in .png for its last frame.
     width, height: image size in pixels (default: the preset's).
     fps: frames per second (default: the preset's), at most one per control step.
-    policy: `policy(time_step) -> action`; default: zeros of the action spec,
-      which is what a scripted task takes.
+    policy: as for `episodes.steps`: None for a scripted task, a callable
+      `policy(time_step) -> action`, or 'expert'.
     overlay: whether to write the state-machine state, the object-to-goal
       distance and the time into the frames (see `overlay_text`).
     progress: whether to show a progress bar of the episode's steps.
@@ -76,7 +76,6 @@ def render_episode(env, camera='front', out=None, width=None, height=None, fps=N
   fps = _frame_rate(env, preset.fps if fps is None else fps)
   suffix = _output_suffix(out, width, height)
   _check_can_render(env.physics, width, height, suffix)
-  policy = policy or evaluation.zeros_policy(env.action_spec())
   if suffix in IMAGE_SUFFIXES:
     _run_episode(env, policy, progress)
     _imageio().imwrite(out, render_frame(env, preset, width, height, overlay))
@@ -101,7 +100,7 @@ def render_frame(env, camera='front', width=None, height=None, overlay=True):
 def overlay_text(env):
   """Returns the overlay's (state, distance, time) texts: the task's state ('' for a task
   without one), the object-to-goal distance and the simulated time."""
-  state = getattr(env.task, 'state', None)
+  state = env.task.state
   return ('' if state is None else str(state),
           f'to goal {env.physics.object_goal_distance():.3f} m',
           f't {env.physics.data.time:.2f} s')
@@ -140,29 +139,22 @@ class _Recorder:
 
 def _record(env, policy, fps, progress, preset, width, height, overlay, sink):
   """Runs one episode, passing each frame due (see `render_episode`) to `sink`."""
-  time_step = env.reset()
-  recorder = _Recorder(env, preset, width, height, overlay)
   dt = env.control_timestep()
-  frames, steps = 0, 0
+  frames, recorder = 0, None
   with _progress_bar(env, progress) as bar:
-    while True:
+    for steps, _ in enumerate(episodes.steps(env, policy)):
+      recorder = recorder or _Recorder(env, preset, width, height, overlay)
       if frames <= math.floor(steps * dt * fps + TIME_TOLERANCE):
         sink(recorder.frame())
         frames += 1
-      if time_step.last():
-        return
-      time_step = env.step(policy(time_step))
-      steps += 1
-      bar.update()
+      bar.update(1 if steps else 0)
 
 
 def _run_episode(env, policy, progress):
   """Runs one episode without rendering."""
-  time_step = env.reset()
   with _progress_bar(env, progress) as bar:
-    while not time_step.last():
-      time_step = env.step(policy(time_step))
-      bar.update()
+    for steps, _ in enumerate(episodes.steps(env, policy)):
+      bar.update(1 if steps else 0)
 
 
 @contextlib.contextmanager

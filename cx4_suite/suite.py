@@ -19,6 +19,8 @@ from cx4_suite import errors
 from cx4_suite.tasks import hold
 from cx4_suite.tasks import move
 from cx4_suite.tasks import pick_place
+from cx4_suite.tasks import reach
+from cx4_suite.tasks import stack
 from cx4_suite.tasks import track
 
 DOMAIN = 'cx4'
@@ -44,12 +46,14 @@ def _add(factory, *tags):
 
 _add(pick_place.pick_place, 'benchmarking', 'scripted')
 _add(pick_place.pick_place_friction, 'scripted')
+_add(stack.stack, 'scripted')
 _add(move.move, 'benchmarking', 'scripted')
 _add(move.move_step, 'scripted')
 _add(move.move_linear, 'scripted')
 _add(move.move_trapezoid, 'scripted')
 _add(track.track, 'benchmarking', 'scripted')
 _add(hold.hold, 'agent')
+_add(reach.reach, 'agent')
 
 _DOMAINS = {DOMAIN: sys.modules[__name__]}
 
@@ -82,13 +86,19 @@ def load(domain_name, task_name, task_kwargs=None, environment_kwargs=None,
     UnknownParameterError: for a task keyword argument the task does not take.
     InvalidParameterError: for a task keyword argument out of its range.
   """
-  if domain_name not in _DOMAINS:
+  if not isinstance(domain_name, str) or domain_name not in _DOMAINS:
     raise errors.UnknownNameError(
         f'domain {domain_name!r} does not exist; available: {", ".join(_DOMAINS)}')
-  if task_name not in SUITE:
+  if not isinstance(task_name, str) or task_name not in SUITE:
     raise errors.UnknownNameError(
         f'task {task_name!r} does not exist in domain {domain_name!r};'
         f' available: {", ".join(SUITE.keys())}')
+  if task_kwargs is not None and not isinstance(task_kwargs, dict):
+    raise errors.InvalidParameterError(
+        f'task_kwargs must be a dict of the task\'s parameters, got {task_kwargs!r}')
+  if not isinstance(visualize_reward, bool):
+    raise errors.InvalidParameterError(
+        f'visualize_reward must be True or False, got {visualize_reward!r}')
   task_kwargs = dict(task_kwargs or {})
   if environment_kwargs is not None:
     task_kwargs['environment_kwargs'] = environment_kwargs
@@ -98,11 +108,20 @@ def load(domain_name, task_name, task_kwargs=None, environment_kwargs=None,
 
 
 def register():
-  """Adds the cx4 domain to `dm_control.suite`'s domain table (idempotent).
+  """Adds the cx4 domain to `dm_control.suite` where research code looks (idempotent).
 
   dm_control has no public registry: this writes `dm_control.suite._DOMAINS`,
-  which `dm_control.suite.load` reads. Its ALL_TASKS and other task tuples,
-  computed when dm_control was imported, are left as they are.
+  which `dm_control.suite.load` reads, and appends the cx4 tasks to its
+  `ALL_TASKS`, `TASKS_BY_DOMAIN` and, for the benchmarking tag, `BENCHMARKING`,
+  which code often checks before loading.
   """
   from dm_control import suite as dm_suite  # pylint: disable=import-outside-toplevel
   dm_suite._DOMAINS[DOMAIN] = sys.modules[__name__]  # pylint: disable=protected-access
+  dm_suite.ALL_TASKS = _with(dm_suite.ALL_TASKS, ALL_TASKS)
+  dm_suite.BENCHMARKING = _with(dm_suite.BENCHMARKING, BENCHMARKING)
+  dm_suite.TASKS_BY_DOMAIN[DOMAIN] = TASKS_BY_DOMAIN[DOMAIN]
+
+
+def _with(tasks, more):
+  """Returns the tuple `tasks` followed by those of `more` it does not hold yet."""
+  return tuple(tasks) + tuple(task for task in more if task not in tasks)

@@ -4,11 +4,16 @@
     records = sweep('pick_place', {'v_max': [0.05, 0.1]}, episodes=3, out='runs.jsonl')
 
 A sweep runs every combination of the grid's values, each with every seed, one
-environment per run, in the worker that runs it. Each finished run is appended
-to `out` as one JSON object on its own line, written by the calling process
-with a single `os.write` to a file opened with O_APPEND, then fsynced, so
-a killed sweep leaves only whole lines (at worst a torn last line, which
-`resume=True` drops) and resuming runs exactly the runs that are missing.
+environment per run, in the worker that runs it. The calling process appends
+each finished run to `out` as one line (a `results.Writer`, which locks the
+file for the whole sweep), so a killed sweep leaves only whole lines (at worst
+a torn last line, which `resume=True` drops) and resuming runs exactly the
+runs that are missing.
+
+A run is identified by its params and seed as the records store them, with
+every number compared as a float: 800 and 800.0 are one value, True and 1 are
+two. Grid values that have a `to_dict()` method (composers) are stored as
+their dicts.
 
 Results do not depend on the executor or on the number of workers: a run's
 record depends only on the task, its params and its seed (wall_time aside).
@@ -16,20 +21,27 @@ record depends only on the task, its params and its seed (wall_time aside).
 
 import concurrent.futures
 import contextlib
+import ctypes
 import dataclasses
 import itertools
 import json
 import multiprocessing
+import numbers
 import os
+import signal
 import sys
+import threading
+import time
 
+
+from cx4_suite import episodes
 from cx4_suite import errors
 from cx4_suite import evaluation
+from cx4_suite import results
 
-NEWLINE = b'\n'
-RECORD_KEYS = {'task', 'params', 'seed', 'metrics'}  # every run record has these
-FILE_MODE = 0o644  # permissions of a new results file
-
+PR_SET_PDEATHSIG = 1  # Linux prctl option: the signal a process gets when its parent dies
+PARENT_POLL_INTERVAL = 1.0  # s between a worker's checks that its parent is alive
+ORPHAN_EXIT_STATUS = 1  # a worker's exit status when its parent has died
 
 
 @dataclasses.dataclass(frozen=True)
@@ -45,8 +57,13 @@ class Run:
 
 
 def run_key(params, seed):
-  """Returns the hashable identity of a run; JSON makes tuples and lists the same."""
-  return json.dumps(params, sort_keys=True), seed
+  """Returns the hashable identity of a run, the same for its live params and its record.
+
+  Raises:
+    TypeError: for a value that a record cannot store (see `results.json_form`).
+    ValueError, OverflowError: for a number that is not finite, or too large for a float.
+  """
+  return _value_key(params), _value_key(seed)
 
 
 def sweep(task_name, grid, episodes=1, seed=0, executor=None, out=None, resume=False,
@@ -76,19 +93,22 @@ def sweep(task_name, grid, episodes=1, seed=0, executor=None, out=None, resume=F
 
   Raises:
     UnknownNameError, UnknownParameterError, InvalidParameterError: for a bad task,
-      grid, value, episodes, seed or policy, or an `out` that cannot be used,
-      before any run starts.
+      grid, value, episodes, seed or policy, or an `out` that cannot be used (in
+      a missing or read-only folder, a folder, in use by another sweep, or
+      holding anything but runs of this task), before any run starts.
     errors.SweepInterruptedError: if a worker died; the finished runs are in `out`.
   """
-  with _executor_or_local(executor) as pool:
+  with _results_file(out, task_name, resume) as (existing, write), \
+      _executor_or_local(executor) as pool:
     runs = plan(task_name, grid, episodes, seed, policy, executor=pool)
-    finished = _existing_records(out, task_name, resume)
+    finished = {}
+    for record in existing:
+      finished.setdefault(run_key(record['params'], record['seed']), record)
     missing = [run for run in runs if run.key not in finished]
     if missing:
-      with _writer(out) as write:
-        for record in _run_all(pool, task_name, missing, policy, progress):
-          write(record)
-          finished[run_key(record['params'], record['seed'])] = record
+      for record in _run_all(pool, task_name, missing, policy, progress):
+        write(record)
+        finished[run_key(record['params'], record['seed'])] = record
   return [finished[run.key] for run in runs]
 
 
@@ -96,21 +116,24 @@ def plan(task_name, grid, episodes=1, seed=0, policy=None, executor=None):
   """Returns the sweep's runs after checking the grid, seeds and policy.
 
   Every value is tried by loading and resetting the task with that value alone,
-  the other kwargs at their defaults, so the task's own error reports it; a
-  combination of accepted values that the task rejects is recorded as its
-  run's error. With an `executor` the tries run on it, in parallel: each costs
-  an environment build, and serially they would hold back every worker.
+  the other kwargs at their defaults, so the task's own error reports it. A
+  value refused alone is tried with the grid's combinations of the other keys'
+  values, and accepted if one of them loads (a time_limit too short for the
+  default speed may suit a faster v_max of the grid); a combination that the
+  task rejects is recorded as its run's error. With an `executor` the tries run
+  on it, in parallel: each costs an environment build, and serially they would
+  hold back every worker.
 
   Raises:
     UnknownNameError, UnknownParameterError, InvalidParameterError: as in `sweep`.
   """
   seed_list = evaluation.seeds(seed, episodes)
   _check_grid_shape(task_name, grid)
-  settings = [{key: value} for key, values in grid.items() for value in values] or [{}]
+  settings = [(key, value) for key, values in grid.items() for value in values] or [(None, None)]
   count = len(settings)
   apply = executor.map if executor is not None else map
-  for _ in apply(_check_setting, [task_name] * count, settings, [seed_list[0]] * count,
-                 [policy] * count):
+  for _ in apply(_check_setting, [task_name] * count, settings, [grid] * count,
+                 [seed_list[0]] * count, [policy] * count):
     pass
   combinations = itertools.product(*grid.values())
   return [Run(params=dict(zip(grid, values)), seed=s)
@@ -133,30 +156,22 @@ def run_one(task_name, params, seed, policy=None):
                  result.wall_time, result.error)
 
 
-def read_records(path):
-  """Returns the records of a JSON Lines results file, ignoring a torn last line.
-
-  Raises:
-    InvalidParameterError: for a complete line that is not a run record.
-  """
-  with open(path, 'rb') as results:
-    content = results.read()
-  return [_parse_line(path, number, line)
-          for number, line in enumerate(_whole_lines(content), start=1)]
-
-
 def local_executor(workers=None):
   """Returns a process pool of `workers` processes (default: one per core).
 
   Workers are started with 'spawn', so no state of the calling process (threads,
-  locks, a loaded simulation) is shared with them.
+  locks, a loaded simulation) is shared with them. A worker exits when the
+  process that made the pool dies, even by SIGKILL (within about a second; at
+  once on Linux, where it also exits when the thread that started it ends:
+  submit from a thread that outlives the pool).
   """
-  if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
-                              or workers < 1):
+  if workers is not None and (isinstance(workers, bool)
+                              or not isinstance(workers, numbers.Integral) or workers < 1):
     raise errors.InvalidParameterError(f'workers must be an integer >= 1, got {workers!r}')
   return concurrent.futures.ProcessPoolExecutor(
-      max_workers=workers or os.cpu_count(),
-      mp_context=multiprocessing.get_context('spawn'))
+      max_workers=int(workers or os.cpu_count()),
+      mp_context=multiprocessing.get_context('spawn'),
+      initializer=_exit_with_parent, initargs=(os.getpid(),))
 
 
 @contextlib.contextmanager
@@ -197,13 +212,32 @@ def _check_grid_shape(task_name, grid):
     _check_distinct(key, values)
 
 
-def _check_setting(task_name, setting, seed, policy):
-  """Loads and resets the task with `setting` and checks the policy against it.
+def _check_setting(task_name, setting, grid, seed, policy):
+  """Checks that the grid value `setting` (key, value) loads alone or in one of the grid's
+  combinations, and the policy against it; raises the error of the value alone if none does."""
+  key, value = setting
+  if key is None:
+    return _try(task_name, {}, seed, policy)
+  try:
+    _try(task_name, {key: value}, seed, policy)
+  except errors.Cx4Error:
+    others = {name: values for name, values in grid.items() if name != key}
+    for values in itertools.product(*others.values()):
+      try:
+        return _try(task_name, {key: value, **dict(zip(others, values))}, seed, policy)
+      except errors.Cx4Error:
+        continue
+    raise
+  return None
+
+
+def _try(task_name, params, seed, policy):
+  """Loads and resets the task with `params` and checks the policy against it.
 
   A divergence is left to the run to record.
   """
-  env = evaluation.load(task_name, setting, seed)
-  evaluation.check_policy(env, policy, task_name)
+  env = evaluation.load(task_name, params, seed)
+  episodes.check_policy(env, policy, task_name)
   try:
     env.reset()
   except evaluation.DIVERGENCE:
@@ -214,60 +248,47 @@ def _check_distinct(key, values):
   seen = set()
   for value in values:
     try:
-      text = json.dumps(value, sort_keys=True, allow_nan=False)
-    except (TypeError, ValueError):
+      text = _value_key(value)
+    except (TypeError, ValueError, OverflowError):
       raise errors.InvalidParameterError(
           f'grid[{key!r}] value {value!r} must be a finite number, string, bool,'
-          ' None, or a list or tuple of them') from None
+          ' None, composer (an object with to_dict()), or a list, tuple or dict of'
+          ' them') from None
     if text in seen:
       raise errors.InvalidParameterError(f'grid[{key!r}] lists {value!r} more than once')
     seen.add(text)
 
 
-def _existing_records(out, task_name, resume):
-  """Returns {run key: record} of the runs already in `out` (empty for a new sweep)."""
+def _value_key(value):
+  """Returns the canonical JSON text of a value: numbers as floats, bools kept, keys sorted.
+
+  Raises:
+    TypeError, ValueError, OverflowError: as `run_key`.
+  """
+  return json.dumps(_canonical(results.json_form(value)), sort_keys=True, allow_nan=False)
+
+
+def _canonical(value):
+  """Returns a JSON form with every number a float, so that 800 and 800.0 compare equal."""
+  if isinstance(value, (int, float)) and not isinstance(value, bool):
+    return float(value)
+  if isinstance(value, list):
+    return [_canonical(item) for item in value]
+  if isinstance(value, dict):
+    return {key: _canonical(item) for key, item in value.items()}
+  return value
+
+
+@contextlib.contextmanager
+def _results_file(out, task_name, resume):
+  """Yields (the records already in `out`, `write(record)`), both empty without `out`."""
   if out is None:
     if resume:
       raise errors.InvalidParameterError('resume=True needs an out file, got out=None')
-    return {}
-  if not os.path.exists(out) or os.path.getsize(out) == 0:
-    return {}
-  if not resume:
-    raise errors.InvalidParameterError(
-        f'{out} already holds results: resume that sweep (resume=True, --resume)'
-        ' or choose a new file')
-  _drop_torn_tail(out)
-  finished = {}
-  for record in read_records(out):
-    if record['task'] != task_name:
-      raise errors.InvalidParameterError(
-          f'{out} holds runs of task {record["task"]!r}, not {task_name!r}')
-    finished.setdefault(run_key(record['params'], record['seed']), record)
-  return finished
-
-
-def _drop_torn_tail(path):
-  """Truncates the file after its last newline: a torn line is the end of a killed write."""
-  with open(path, 'rb+') as results:
-    content = results.read()
-    if not content.endswith(NEWLINE):
-      results.truncate(content.rfind(NEWLINE) + 1)
-
-
-def _whole_lines(content):
-  """Returns the newline-terminated lines of `content`, without their newlines."""
-  return content.split(NEWLINE)[:-1]
-
-
-def _parse_line(path, number, line):
-  try:
-    record = json.loads(line)
-  except ValueError:
-    record = None
-  if not isinstance(record, dict) or not RECORD_KEYS <= set(record):
-    raise errors.InvalidParameterError(
-        f'{path}, line {number}: not a sweep run record: {line[:80]!r}')
-  return record
+    yield [], lambda record: None
+    return
+  with results.Writer(out, task_name, resume) as writer:
+    yield writer.records, writer.write
 
 
 @contextlib.contextmanager
@@ -277,27 +298,6 @@ def _executor_or_local(executor):
     return
   with local_executor() as pool:
     yield pool
-
-
-@contextlib.contextmanager
-def _writer(out):
-  """Yields `write(record)`, appending one whole line per record to `out` (or nothing)."""
-  if out is None:
-    yield lambda record: None
-    return
-  descriptor = os.open(out, os.O_WRONLY | os.O_APPEND | os.O_CREAT, FILE_MODE)
-  try:
-    yield lambda record: _append(descriptor, out, record)
-  finally:
-    os.close(descriptor)
-
-
-def _append(descriptor, out, record):
-  line = json.dumps(record, allow_nan=False).encode() + NEWLINE
-  written = os.write(descriptor, line)
-  if written != len(line):
-    raise OSError(f'{out}: wrote {written} of {len(line)} bytes of a result line')
-  os.fsync(descriptor)
 
 
 def _run_all(pool, task_name, runs, policy, progress):
@@ -341,6 +341,21 @@ def _worker_lost_errors():
 
 
 def _record(task_name, params, seed, metrics, wall_time, error):
-  """Returns a run's record, its params in their JSON form (tuples as lists), as stored."""
-  return {'task': task_name, 'params': json.loads(json.dumps(params)), 'seed': seed,
+  """Returns a run's record, its params and seed in their JSON form, as stored."""
+  return {'task': task_name, 'params': results.json_form(params), 'seed': results.json_form(seed),
           'metrics': metrics, 'wall_time': wall_time, 'error': error}
+
+
+def _exit_with_parent(parent_pid):
+  """Makes this worker process exit when its parent, `parent_pid`, dies."""
+  if sys.platform.startswith('linux'):
+    ctypes.CDLL(None).prctl(PR_SET_PDEATHSIG, ctypes.c_ulong(signal.SIGKILL))
+  threading.Thread(target=_watch_parent, args=(parent_pid,), name='parent-watch',
+                   daemon=True).start()
+
+
+def _watch_parent(parent_pid):
+  """Exits this process once its parent is no longer `parent_pid`: the parent has died."""
+  while os.getppid() == parent_pid:
+    time.sleep(PARENT_POLL_INTERVAL)
+  os._exit(ORPHAN_EXIT_STATUS)  # pylint: disable=protected-access

@@ -1,5 +1,13 @@
-"""Argument checks shared by composers and tasks: each names the bad value and what is allowed."""
+"""Argument checks shared by composers and tasks: each names the bad value and what is allowed.
 
+Every check raises `errors.InvalidParameterError` with the parameter's name,
+the requirement and the value, so that `renamed` can report a composer's
+argument under the task keyword a user typed (`object_half`, not `half_size`).
+Numbers are Python or numpy reals; bools, strings and complex numbers are not
+numbers here, even where Python would convert them.
+"""
+
+import contextlib
 import math
 import numbers
 
@@ -7,13 +15,38 @@ import numpy as np
 
 from cx4_suite import errors
 
+_REAL_KINDS = 'iuf'  # numpy dtype kinds of real numbers: signed, unsigned, floating
+
+
+def invalid(name, requirement, value):
+  """Returns the error for parameter `name`: '<name> <requirement>, got <value>'."""
+  return errors.InvalidParameterError(
+      f'{name} {requirement}, got {value!r}', parameter=name, requirement=requirement,
+      value=value)
+
+
+@contextlib.contextmanager
+def renamed(name):
+  """Reports a check's failure inside the block under the parameter name `name`."""
+  try:
+    yield
+  except errors.InvalidParameterError as error:
+    if error.requirement is None:
+      raise
+    raise invalid(name, error.requirement, error.value) from None
+
+
+def is_real(value):
+  """Whether `value` is a real number: not a bool, string or complex number."""
+  return (isinstance(value, numbers.Real) and not isinstance(value, (bool, np.bool_)))
+
 
 def number_in_range(name, value, low, high, low_inclusive=False, high_inclusive=True):
   """Returns `value` as a float if it is a finite real number in the given interval.
 
   Args:
     name: The parameter's name, used in the error message.
-    value: The value to check. Booleans are rejected.
+    value: The value to check.
     low: Lower bound, or None for no bound.
     high: Upper bound, or None for no bound.
     low_inclusive: Whether `low` itself is allowed.
@@ -22,17 +55,15 @@ def number_in_range(name, value, low, high, low_inclusive=False, high_inclusive=
   Raises:
     InvalidParameterError: if the value is not a finite number in range.
   """
-  allowed = _interval_text(low, high, low_inclusive, high_inclusive)
-  if isinstance(value, bool) or not isinstance(value, numbers.Real):
-    raise errors.InvalidParameterError(
-        f'{name} must be a number in {allowed}, got {value!r}')
-  value = float(value)
-  too_low = low is not None and (value < low or (value == low and not low_inclusive))
-  too_high = high is not None and (value > high or (value == high and not high_inclusive))
-  if not math.isfinite(value) or too_low or too_high:
-    raise errors.InvalidParameterError(
-        f'{name} must be a finite number in {allowed}, got {value!r}')
-  return value
+  requirement = f'must be a finite number in {_interval_text(low, high, low_inclusive, high_inclusive)}'
+  if not is_real(value):
+    raise invalid(name, requirement, value)
+  number = float(value)
+  too_low = low is not None and (number < low or (number == low and not low_inclusive))
+  too_high = high is not None and (number > high or (number == high and not high_inclusive))
+  if not math.isfinite(number) or too_low or too_high:
+    raise invalid(name, requirement, value)
+  return number
 
 
 def positive(name, value, high=None):
@@ -40,39 +71,71 @@ def positive(name, value, high=None):
   return number_in_range(name, value, 0.0, high)
 
 
+def integer(name, value, low, high=None):
+  """Returns `value` as an int if it is an integer (Python or numpy, not a bool) in [low, high]."""
+  bounds = f'in [{low}, {high}]' if high is not None else f'>= {low}'
+  if (isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral)
+      or value < low or (high is not None and value > high)):
+    raise invalid(name, f'must be an integer {bounds}', value)
+  return int(value)
+
+
+def boolean(name, value):
+  """Returns `value` as a bool if it is one (Python or numpy); 1, 1.0 and 'yes' are not."""
+  if not isinstance(value, (bool, np.bool_)):
+    raise invalid(name, 'must be True or False', value)
+  return bool(value)
+
+
 def vector(name, value, size, low=None, high=None):
-  """Returns `value` as a float array of `size` finite entries, each within [low, high].
+  """Returns `value` as a float array of `size` finite real entries, each within [low, high].
 
   Raises:
-    InvalidParameterError: on a wrong length, a non-number, NaN, inf or a value out of bounds.
+    InvalidParameterError: on a wrong length, a string, bool or complex entry, NaN,
+      inf or a value out of bounds.
   """
-  try:
-    array = np.asarray(value, dtype=float)
-  except (TypeError, ValueError):
-    raise errors.InvalidParameterError(
-        f'{name} must be {size} numbers, got {value!r}') from None
-  if array.shape != (size,):
-    raise errors.InvalidParameterError(
-        f'{name} must be {size} numbers, got {value!r}')
-  if not np.all(np.isfinite(array)):
-    raise errors.InvalidParameterError(
-        f'{name} must be finite, got {value!r}')
+  requirement = f'must be {size} finite real numbers'
+  if isinstance(value, (str, bytes, dict)) or np.ndim(value) != 1:
+    raise invalid(name, requirement, value)
+  if isinstance(value, np.ndarray):
+    if value.dtype.kind not in _REAL_KINDS:
+      raise invalid(name, requirement, value)
+  elif not all(is_real(entry) for entry in value):
+    raise invalid(name, requirement, value)
+  array = np.array(value, dtype=float)
+  if array.shape != (size,) or not np.all(np.isfinite(array)):
+    raise invalid(name, requirement, value)
   low_array = np.broadcast_to(-np.inf if low is None else low, (size,))
   high_array = np.broadcast_to(np.inf if high is None else high, (size,))
   if np.any(array < low_array) or np.any(array > high_array):
-    bounds = ', '.join(
-        f'[{lo:g}, {hi:g}]' for lo, hi in zip(low_array, high_array))
-    raise errors.InvalidParameterError(
-        f'{name} must lie within {bounds} per entry, got {value!r}')
+    bounds = ', '.join(f'[{lo:g}, {hi:g}]' for lo, hi in zip(low_array, high_array))
+    raise invalid(name, f'must lie within {bounds} per entry', value)
   return array
 
 
 def choice(name, value, allowed):
-  """Returns `value` if it is one of `allowed`."""
-  if value not in allowed:
-    raise errors.InvalidParameterError(
-        f'{name} must be one of {sorted(allowed)}, got {value!r}')
+  """Returns `value` if it is one of the strings `allowed`."""
+  if not isinstance(value, str) or value not in allowed:
+    raise invalid(name, f'must be one of {", ".join(map(repr, allowed))}', value)
   return value
+
+
+def duration(name, value, step, high, allow_zero=False):
+  """Returns `value` (s) if it is a whole number of `step`-long control steps up to `high`.
+
+  A duration of a fraction of a step, or between two whole numbers of steps,
+  would be rounded by the controller; it is refused instead, naming the
+  nearest durations that are allowed.
+  """
+  smallest = 0.0 if allow_zero else step
+  seconds = number_in_range(name, value, smallest, high, low_inclusive=True)
+  steps = seconds / step
+  if abs(steps - round(steps)) > 1e-6:
+    below, above = math.floor(steps) * step, math.ceil(steps) * step
+    nearest = ' or '.join(f'{t:g}' for t in (below, above) if (t > 0 or allow_zero) and t <= high)
+    raise invalid(name, f'must be a whole number of {step:g} s control steps'
+                        f' (for example {nearest})', value)
+  return seconds
 
 
 def _interval_text(low, high, low_inclusive, high_inclusive):

@@ -15,7 +15,7 @@ from dm_control import _render
 from cx4_suite import _gl
 from cx4_suite import cameras
 from cx4_suite import errors
-from cx4_suite import evaluation
+from cx4_suite import episodes
 from cx4_suite import suite
 
 VIEWER_BACKEND = 'glfw'
@@ -44,7 +44,7 @@ def view(task_name, task_kwargs=None, camera=None):
   check_display()
   preset = None if camera is None else cameras.get(camera)
   loader = functools.partial(load_environment, task_name, task_kwargs, preset)
-  policy = evaluation.zeros_policy(loader().action_spec())
+  policy = episodes.zeros_policy(loader().action_spec())
   from dm_control import viewer  # pylint: disable=import-outside-toplevel
   viewer.launch(loader, policy=policy)
 

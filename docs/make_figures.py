@@ -7,13 +7,14 @@ episode's speed, acceleration, tracking error and state timeline;
 move_comparison.png, the 21.1 step / linear / trapezoid speeds; and
 trapezoid_profile.png, the 21.2 profiles.
 
-The first is the same as
-
-    cx4-suite render pick_place --camera free_perspective --set time_limit=10 --out docs/pick_place.png
+The first is the scripted episode's view at 10 s, mid-carry.
 """
 
 import pathlib
 
+import imageio.v2 as imageio
+
+from cx4_suite import episodes
 from cx4_suite import plots
 from cx4_suite import render
 from cx4_suite import suite
@@ -25,8 +26,12 @@ FRAME_CAMERA = 'free_perspective'  # 640 x 360
 
 def main():
   """Renders the pick-and-place frame and draws the figures."""
-  env = suite.load('cx4', 'pick_place', task_kwargs={'time_limit': FRAME_TIME})
-  print(render.render_episode(env, camera=FRAME_CAMERA, out=DOCS / 'pick_place.png'))
+  env = suite.load('cx4', 'pick_place')
+  for time_step in episodes.steps(env):
+    if env.physics.data.time >= FRAME_TIME - 1e-9 or time_step.last():
+      break
+  imageio.imwrite(DOCS / 'pick_place.png', render.render_frame(env, FRAME_CAMERA))
+  print(DOCS / 'pick_place.png')
   trace = plots.record_episode(suite.load('cx4', 'pick_place'), label='pick_place')
   for name, draw in [('pick_place_episode.png', lambda out: plots.episode_figure(trace, out)),
                      ('move_comparison.png', lambda out: plots.comparison_figure(

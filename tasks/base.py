@@ -1,12 +1,18 @@
-"""The base of the cx4 tasks: dm_control.suite's `base.Task` contract, without its import.
+"""The base of the cx4 tasks: dm_control.suite's `base.Task` contract, and the interface
+that evaluation, sweeps, rendering and plots rely on.
 
 Importing `dm_control.suite` imports every domain of dm_control's own suite
 (scipy among them): about 60 MB and 0.9 s in every process, sweep workers
-included. This class keeps the same contract: `random`, `visualize_reward`
-(the self/effector/target materials blend towards their _highlight variants
-as the reward rises, reward ** 4, as in dm_control), the action spec of the
-physics' actuators, and `before_step` writing the action to the controls.
+included. This class keeps the same contract without that import: `random`,
+`visualize_reward` (the self/effector/target materials blend towards their
+_highlight variants as the reward rises, reward ** 4, as in dm_control), the
+action spec of the physics' actuators, and `before_step` writing the action to
+the controls. On top of it every cx4 task has `state`, `commanded_position`,
+`success`, `failure_reason`, `episode_metrics` and `expert_policy`, with the
+defaults below.
 """
+
+import numbers
 
 import numpy as np
 from dm_control.mujoco import engine
@@ -18,20 +24,28 @@ _MATERIALS = ('self', 'effector', 'target')
 SEED_LIMIT = 2 ** 32  # numpy.random.RandomState takes seeds below this
 
 
+def random_state(random):
+  """Returns a `numpy.random.RandomState` from `random`: None, an integer seed (Python or
+  numpy) in [0, 2**32), or a RandomState."""
+  if isinstance(random, np.random.RandomState):
+    return random
+  if random is not None and (isinstance(random, (bool, np.bool_))
+                             or not isinstance(random, numbers.Integral)
+                             or not 0 <= random < SEED_LIMIT):
+    raise errors.InvalidParameterError(
+        f'random must be None, an integer seed in [0, 2**32) or a'
+        f' numpy.random.RandomState, got {random!r}', parameter='random', value=random)
+  return np.random.RandomState(None if random is None else int(random))
+
+
 class Task(control.Task):
-  """A dm_control task with a seeded random state and reward-coloured materials."""
+  """A cx4 task: a seeded random state, reward-coloured materials, and the episode interface."""
 
   def __init__(self, random=None):
     """Args: random, an integer seed, a `numpy.random.RandomState`, or None."""
-    if not isinstance(random, np.random.RandomState):
-      if random is not None and (isinstance(random, bool) or not isinstance(random, int)
-                                 or not 0 <= random < SEED_LIMIT):
-        raise errors.InvalidParameterError(
-            f'random must be None, an integer seed in [0, 2**32) or a'
-            f' numpy.random.RandomState, got {random!r}')
-      random = np.random.RandomState(random)
-    self._random = random
+    self._random = random_state(random)
     self._visualize_reward = False
+    self._episode_index = -1
 
   @property
   def random(self):
@@ -44,15 +58,58 @@ class Task(control.Task):
 
   @visualize_reward.setter
   def visualize_reward(self, value):
-    if not isinstance(value, bool):
-      raise ValueError(f'visualize_reward must be a bool, got {value!r}')
-    self._visualize_reward = value
+    if not isinstance(value, (bool, np.bool_)):
+      raise errors.InvalidParameterError(
+          f'visualize_reward must be True or False, got {value!r}',
+          parameter='visualize_reward', value=value)
+    self._visualize_reward = bool(value)
+
+  @property
+  def episode_index(self):
+    """How many episodes began before the current one (-1 before the first)."""
+    return self._episode_index
+
+  @property
+  def state(self):
+    """The name of the task's current state (a state machine's), or None for a task without."""
+    return None
+
+  @property
+  def commanded_position(self):
+    """The tool-point position (m) the task commands now, or None for a task that commands none."""
+    return None
+
+  def success(self, physics):
+    """Whether the episode so far has achieved the task."""
+    del physics
+    return False
+
+  def failure_reason(self, physics):
+    """Why the episode has not succeeded, as 'kind: detail' ('' once it has)."""
+    del physics
+    return ''
+
+  def episode_metrics(self, physics):
+    """Returns the episode's results as plain numbers and strings, with a bool 'success'."""
+    return {'success': bool(self.success(physics))}
+
+  def expert_policy(self, physics):
+    """Returns the task's packaged expert, `policy(time_step) -> action`, acting on `physics`.
+
+    Raises:
+      UnknownNameError: for a task without an expert (the scripted tasks act alone).
+    """
+    del physics
+    raise errors.UnknownNameError(
+        f'{type(self).__name__} has no expert policy: the agent variants of pick_place,'
+        ' pick_place_friction and stack, and reach, have one')
 
   def action_spec(self, physics):
     return engine.action_spec(physics)
 
   def initialize_episode(self, physics):
-    """Subclasses call this last: it sets the colours for the first observation."""
+    """Subclasses call this last: it counts the episode and sets the first colours."""
+    self._episode_index += 1
     self.after_step(physics)
 
   def before_step(self, action, physics):

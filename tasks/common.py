@@ -1,17 +1,84 @@
-"""Pieces shared by the cx4 tasks: timing, the start of an episode, action checks."""
+"""Pieces shared by the cx4 tasks: the control step, the start of an episode, argument checks."""
 
 import inspect
 import math
 
 import numpy as np
+from dm_control.rl import control
+from dm_env import specs
 
+from cx4_suite import composers
 from cx4_suite import errors
-from cx4_suite import fsm
+from cx4_suite import physics as physics_lib
+from cx4_suite import validation
 
-CONTROL_TIMESTEP = fsm.CONTROL_TIMESTEP  # s, one action every 10 physics steps
-SUCCESS_DISTANCE = 0.03  # m, object centre to goal, the chapter's threshold
+CONTROL_TIMESTEP = 0.02  # s, one action every 10 physics steps of 2 ms (the chapter's)
+MAX_TIME_LIMIT = 600.0  # s of simulated time an episode may last
 VALUE_AT_MARGIN = 0.1  # reward at `margin` beyond the bounds, as dm_control's default
 _GAUSSIAN_SCALE = math.sqrt(-2 * math.log(VALUE_AT_MARGIN))
+NO_ACTION = specs.BoundedArray((0,), float, np.zeros(0), np.zeros(0), name='none')  # scripted
+# control.Environment's keyword arguments a user may set; the tasks set the others.
+ENVIRONMENT_KWARGS = ('flat_observation', 'legacy_step')
+_TASK_SET = {
+    'time_limit': "pass it as a task parameter: task_kwargs={'time_limit': ...}",
+    'control_timestep': f'the cx4 tasks act every {CONTROL_TIMESTEP:g} s, the chapter\'s'
+                        ' control step, which their timing is built on',
+    'n_sub_steps': f'the cx4 tasks act every {CONTROL_TIMESTEP:g} s (10 physics steps)',
+}
+
+
+def build_physics(edits, scene):
+  """Returns the physics of the base scene changed by the task's `edits`, then the user's `scene`.
+
+  Args:
+    edits: the task's own composers.
+    scene: the user's composers or composer dicts (the task's `scene=` argument).
+  """
+  return physics_lib.build_physics(tuple(edits) + composers.resolve(scene))
+
+
+def environment(physics, task, time_limit, environment_kwargs):
+  """Returns the `control.Environment` of a cx4 task, after checking `environment_kwargs`.
+
+  Raises:
+    InvalidParameterError: for environment kwargs that are not a dict, name a
+      setting the task fixes (time_limit, control_timestep, n_sub_steps), or
+      have a value of the wrong type.
+    UnknownParameterError: for a name `control.Environment` does not take.
+  """
+  kwargs = check_environment_kwargs(environment_kwargs)
+  return control.Environment(physics, task, control_timestep=CONTROL_TIMESTEP,
+                             time_limit=time_limit, **kwargs)
+
+
+def check_environment_kwargs(environment_kwargs):
+  """Returns `environment_kwargs` (None: {}) as a dict of settings a user may give."""
+  if environment_kwargs is None:
+    return {}
+  if not isinstance(environment_kwargs, dict):
+    raise errors.InvalidParameterError(
+        f'environment_kwargs must be a dict (of {", ".join(ENVIRONMENT_KWARGS)}),'
+        f' got {environment_kwargs!r}')
+  for key, value in environment_kwargs.items():
+    if key in _TASK_SET:
+      raise errors.InvalidParameterError(
+          f'environment_kwargs cannot set {key!r} ({value!r}): {_TASK_SET[key]}')
+    if key not in ENVIRONMENT_KWARGS:
+      raise errors.UnknownParameterError(
+          f'environment_kwargs has no setting {key!r}; valid settings:'
+          f' {", ".join(ENVIRONMENT_KWARGS)}')
+    validation.boolean(f'environment_kwargs[{key!r}]', value)
+  return dict(environment_kwargs)
+
+
+def time_limit(value):
+  """Returns the episode length `value` (s) if it is a whole number of control steps."""
+  return validation.duration('time_limit', value, CONTROL_TIMESTEP, MAX_TIME_LIMIT)
+
+
+def duration(name, value, high, allow_zero=False):
+  """Returns `value` (s) if it is a whole number of control steps in [0 or one step, high]."""
+  return validation.duration(name, value, CONTROL_TIMESTEP, high, allow_zero)
 
 
 def start_arm(physics, joint_positions, finger_opening):
@@ -30,15 +97,29 @@ def start_arm(physics, joint_positions, finger_opening):
 def check_action(action, spec):
   """Returns `action` as a float array if it matches `spec` exactly.
 
+  Python and numpy real numbers are accepted in any float or integer precision,
+  and a value at a bound is inside it; strings, bools and complex numbers are not.
+
   Raises:
-    InvalidActionError: on a wrong shape, a non-finite entry, or an entry outside
-      the spec's bounds (actions are never clipped).
+    InvalidActionError: on a wrong type or shape, a non-finite entry, or an entry
+      outside the spec's bounds (actions are never clipped).
   """
-  try:
+  if (isinstance(action, np.ndarray) and action.dtype.kind in 'iuf'
+      and action.shape == spec.shape):
+    # The per-step path: one comparison each way (NaN fails both, for the checks below).
+    array = action.astype(float, copy=False)
+    if (array >= spec.minimum).all() and (array <= spec.maximum).all():
+      return array
+  allowed = f'action must be {spec.shape[0]} real numbers within the action spec'
+  if isinstance(action, np.ndarray):
+    if action.dtype.kind not in 'iuf':
+      raise errors.InvalidActionError(f'{allowed}, got an array of dtype {action.dtype}')
+    array = action.astype(float)
+  else:
+    if isinstance(action, (str, bytes)) or not all(
+        validation.is_real(entry) for entry in np.ravel(np.asarray(action, dtype=object))):
+      raise errors.InvalidActionError(f'{allowed}, got {action!r}')
     array = np.asarray(action, dtype=float)
-  except (TypeError, ValueError):
-    raise errors.InvalidActionError(
-        f'action must be {spec.shape[0]} numbers, got {action!r}') from None
   if array.shape != spec.shape:
     raise errors.InvalidActionError(
         f'action must have shape {spec.shape}, got shape {array.shape}')

@@ -1,46 +1,67 @@
-"""`hold`: keep the arm at its start pose; the action is the eight servo targets."""
+"""`hold`: keep the arm at its home pose; an agent task in either action mode."""
 
 import collections
 
 import numpy as np
-from dm_control.rl import control
 
 from cx4_suite import composers
-from cx4_suite import model
-from cx4_suite import physics as physics_lib
 from cx4_suite import validation
+from cx4_suite.tasks import actions as actions_lib
 from cx4_suite.tasks import base
 from cx4_suite.tasks import common
 
 TIME_LIMIT = 5.0  # s
 ERROR_SCALE = 0.5  # rad: a mean joint error this large or larger gives reward 0
+SUCCESS_ERROR = 0.01  # rad, mean joint error at the end of a successful episode
 
 
-def hold(kp=800.0, time_limit=TIME_LIMIT, random=None, environment_kwargs=None):
+def hold(kp=800.0, action='joint', time_limit=TIME_LIMIT, scene=(), random=None,
+         environment_kwargs=None):
   """Returns the hold task: reward = 1 - mean arm joint error / 0.5 rad, floored at 0.
 
   Args:
-    kp: position gain of the six arm servos (N m/rad).
-    time_limit: episode length (s).
+    kp: position gain of the six arm servos (N m/rad): `set_arm_kp(kp)`.
+    action: 'joint' or 'ee_delta' (see `tasks.actions`).
+    time_limit: episode length (s), a whole number of 0.02 s control steps.
+    scene: composers (or their dicts) applied after `set_arm_kp(kp)`.
     random: seed or `numpy.random.RandomState`.
     environment_kwargs: passed to `control.Environment`.
   """
-  physics = physics_lib.build_physics([composers.set_arm_kp(kp)])
-  time_limit = validation.positive('time_limit', time_limit)
-  return control.Environment(physics, Hold(random=random),
-                             control_timestep=common.CONTROL_TIMESTEP,
-                             time_limit=time_limit, **(environment_kwargs or {}))
+  with validation.renamed('kp'):
+    edits = [composers.set_arm_kp(kp)]
+  validation.choice('action', action, actions_lib.MODES)
+  physics = common.build_physics(edits, scene)
+  return common.environment(physics, Hold(action, random=random), common.time_limit(time_limit),
+                            environment_kwargs)
 
 
 class Hold(base.Task):
-  """Hold the chapter's start pose."""
+  """Hold the home pose, the fingers closed."""
+
+  def __init__(self, action='joint', random=None):
+    super().__init__(random=random)
+    self.action = action
+    self._actions = None
+    self._home = None
+
+  def _set_up(self, physics):
+    if self._actions is None:
+      self._actions = actions_lib.make(self.action, physics)
+      self._home = physics.home_arm_pose()
 
   def initialize_episode(self, physics):
-    common.start_arm(physics, model.START_POSE, 0.0)
+    self._set_up(physics)
+    common.start_arm(physics, self._home, 0.0)
+    physics.forward()
+    self._actions.reset(physics)
     super().initialize_episode(physics)
 
+  def action_spec(self, physics):
+    self._set_up(physics)
+    return self._actions.spec
+
   def before_step(self, action, physics):
-    super().before_step(common.check_action(action, self.action_spec(physics)), physics)
+    self._actions.apply(common.check_action(action, self._actions.spec), physics)
 
   def get_observation(self, physics):
     obs = collections.OrderedDict()
@@ -50,12 +71,21 @@ class Hold(base.Task):
     return obs
 
   def joint_error(self, physics):
-    """Returns the mean absolute arm joint error from the start pose (rad)."""
-    return float(np.mean(np.abs(physics.arm_joint_positions() - model.START_POSE)))
+    """Returns the mean absolute arm joint error from the home pose (rad)."""
+    return float(np.mean(np.abs(physics.arm_joint_positions() - self._home)))
 
   def get_reward(self, physics):
     return max(0.0, 1.0 - self.joint_error(physics) / ERROR_SCALE)
 
+  def success(self, physics):
+    return self.joint_error(physics) < SUCCESS_ERROR
+
+  def failure_reason(self, physics):
+    if self.success(physics):
+      return ''
+    return (f'off_goal: the arm ends {self.joint_error(physics):.4f} rad from the home pose on'
+            f' average (allowed {SUCCESS_ERROR:g})')
+
   def episode_metrics(self, physics):
-    """Returns the episode's results as plain numbers."""
-    return {'joint_error': self.joint_error(physics), 'success': self.joint_error(physics) < 0.01}
+    """Returns the mean joint error (rad) and success (under 0.01 rad)."""
+    return {'joint_error': self.joint_error(physics), 'success': self.success(physics)}

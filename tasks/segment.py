@@ -11,9 +11,9 @@ error after a step command; see REPRODUCTION.md).
 import collections
 
 import numpy as np
-from dm_env import specs
 
 from cx4_suite import ik
+from cx4_suite import motion
 from cx4_suite.tasks import base
 from cx4_suite.tasks import common
 
@@ -25,32 +25,44 @@ MOVING, HOLDING = 'MOVE', 'HOLD'
 class SegmentTask(base.Task):
   """Move the tool point from its start to `start + offset` along a timed segment."""
 
-  def __init__(self, start_pose, offset, fraction, move_steps, hold_steps,
+  def __init__(self, start_pose, offset, profile, limits, duration, move_steps, hold_steps,
                ik_iterations, random=None):
     """Args:
-      start_pose: the six arm joint angles at rest at the start (rad).
+      start_pose: the six arm joint angles at rest at the start (rad), or None for
+        the model's home pose.
       offset: the segment's vector from the start tool position (m).
-      fraction: function of the control step index (0-based) -> progress in [0, 1].
-      move_steps: control steps the motion is planned to take.
+      profile: a name of `trajectory.PROFILES`.
+      limits: (v_max, a_max, j_max) of the profile.
+      duration: None for the profile's shortest duration within the limits, or its
+        duration (s).
+      move_steps: control steps the motion phase lasts (at least the profile's).
       hold_steps: control steps after the motion, commanding the end point.
       ik_iterations: the IK's iteration limit per control step.
       random: seed or `numpy.random.RandomState`.
     """
     super().__init__(random=random)
-    self._start_pose = np.asarray(start_pose, dtype=float)
+    self._start_pose = None if start_pose is None else np.asarray(start_pose, dtype=float)
     self._offset = np.asarray(offset, dtype=float)
-    self._fraction = fraction
+    self._profile = profile
+    self._limits = limits
+    self._duration = duration
     self.move_steps = move_steps
     self.total_steps = move_steps + hold_steps
     self._ik_iterations = ik_iterations
     self._ik = None
+    self._segment = None
     self.start_position = np.zeros(3)  # m, set when an episode starts
     self.end_position = np.zeros(3)
-    self.commanded_position = np.zeros(3)
+    self._commanded = np.zeros(3)
     self._step = 0
     self._positions = []
     self._joint_speeds = []
     self._tracking_errors = []
+
+  @property
+  def commanded_position(self):
+    """The tool-point position (m) commanded at the last step."""
+    return self._commanded
 
   @property
   def state(self):
@@ -61,12 +73,15 @@ class SegmentTask(base.Task):
     if self._ik is None:
       self._ik = ik.TrackingSolver(ik.arm_solver(physics, max_iterations=self._ik_iterations),
                                    predict=False)
-    common.start_arm(physics, self._start_pose, 0.0)
+    pose = physics.home_arm_pose() if self._start_pose is None else self._start_pose
+    common.start_arm(physics, pose, 0.0)
     physics.forward()
     self.start_position = physics.end_effector_position()
     self.end_position = self.start_position + self._offset
-    self.commanded_position = self.start_position.copy()
-    self._ik.reset(self._start_pose)
+    self._commanded = self.start_position.copy()
+    self._segment = motion.Segment(self.start_position, self._offset, self._profile,
+                                   self._limits, common.CONTROL_TIMESTEP, self._duration)
+    self._ik.reset(pose)
     super().initialize_episode(physics)
     # After the base class, whose colour update runs `after_step` once.
     self._step = 0
@@ -75,19 +90,19 @@ class SegmentTask(base.Task):
     self._tracking_errors = []
 
   def action_spec(self, physics):
-    return specs.BoundedArray((0,), float, np.zeros(0), np.zeros(0), name='none')
+    return common.NO_ACTION
 
   def before_step(self, action, physics):
-    progress = self._fraction(self._step)
-    self.commanded_position = self.start_position + progress * self._offset
-    physics.set_arm_targets(self._ik.solve(self.commanded_position).joint_positions)
+    common.check_action(action, common.NO_ACTION)
+    self._commanded = self._segment.position(self._step)
+    physics.set_arm_targets(self._ik.solve(self._commanded).joint_positions)
 
   def after_step(self, physics):
     position = physics.end_effector_position()
     self._positions.append(position)
     self._joint_speeds.append(float(np.max(np.abs(physics.arm_joint_velocities()))))
     if self._step <= self.move_steps:
-      self._tracking_errors.append(float(np.linalg.norm(position - self.commanded_position)))
+      self._tracking_errors.append(float(np.linalg.norm(position - self._commanded)))
     self._step += 1
     super().after_step(physics)
 
@@ -96,12 +111,12 @@ class SegmentTask(base.Task):
     obs['joint_positions'] = physics.arm_joint_positions().copy()
     obs['joint_velocities'] = physics.arm_joint_velocities().copy()
     obs['end_effector_position'] = physics.end_effector_position()
-    obs['commanded_position'] = self.commanded_position.copy()
+    obs['commanded_position'] = self._commanded.copy()
     obs['end_position'] = self.end_position.copy()
     return obs
 
   def get_reward(self, physics):
-    error = float(np.linalg.norm(physics.end_effector_position() - self.commanded_position))
+    error = float(np.linalg.norm(physics.end_effector_position() - self._commanded))
     return common.gaussian_tolerance(error, TRACKING_TOLERANCE, TRACKING_MARGIN)
 
   def time_limit(self):

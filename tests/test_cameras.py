@@ -80,7 +80,7 @@ def test_preset_from_a_file_and_from_a_folder(tmp_path):
     (dict(SIZE, height=True, camera='front'), 'height must be a whole number'),
     (dict(SIZE, fps=0, camera='front'), 'fps'),
     (dict(SIZE, free={'lookat': [0, 0], 'distance': 1, 'azimuth': 0, 'elevation': 0}),
-     'lookat must be 3 numbers'),
+     'lookat must be 3 finite real numbers'),
     (dict(SIZE, free={'lookat': [0, 0, 0], 'distance': -1, 'azimuth': 0, 'elevation': 0}),
      'distance'),
     (dict(SIZE, free={'lookat': [0, 0, 0], 'distance': 1, 'azimuth': 0, 'elevation': 95}),

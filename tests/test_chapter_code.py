@@ -12,6 +12,7 @@ from cx4_suite import model
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent.parent / 'benchmarks'))
 import chapter_baseline  # pylint: disable=wrong-import-position
+import conftest  # pylint: disable=wrong-import-order
 
 
 def test_chapter_21_5_model_edits_by_name():
@@ -36,7 +37,7 @@ def test_chapter_21_5_model_edits_by_name():
   assert m.actuator_gainprm[0, 0] == 3200 and m.actuator_biasprm[0, 1] == -3200
   lo = np.array([m.jnt_range[m.jnt_dofadr[i]][0] for i in range(6)])
   hi = np.array([m.jnt_range[m.jnt_dofadr[i]][1] for i in range(6)])
-  assert np.all(lo < model.START_POSE) and np.all(np.array(model.START_POSE) < hi)
+  assert np.all(lo < conftest.HOME_POSE) and np.all(np.array(conftest.HOME_POSE) < hi)
 
 
 def test_chapter_21_5_algorithm_completes_the_pick_and_place_on_our_model():

@@ -10,13 +10,16 @@ import pytest
 from cx4_suite import cli
 from cx4_suite import evaluation
 from cx4_suite import suite
-from cx4_suite.sweep import read_records
+from cx4_suite.results import read_records
+import conftest  # pylint: disable=wrong-import-order
 
 POLICY_MODULE = textwrap.dedent('''
     import numpy as np
-    from cx4_suite import model
+    from cx4_suite import physics
 
-    ACTION = np.array(model.START_POSE + (0.0, 0.0))
+    _PHYSICS = physics.build_physics()
+    _LOW, _HIGH = _PHYSICS.model.actuator_ctrlrange[:6].T
+    ACTION = np.append(2 * (_PHYSICS.home_arm_pose() - _LOW) / (_HIGH - _LOW) - 1, -1.0)
     NOT_CALLABLE = 3
 
 
@@ -50,7 +53,7 @@ def test_list_shows_every_task_with_description_and_defaults(capsys):
   for name in suite.SUITE.keys():
     line, = [line for line in lines if line.split()[0] == name]
     assert evaluation.task_description(name) in line
-  assert 'kp=800.0 time_limit=5.0' in out
+  assert "kp=800.0 action='joint' time_limit=5.0 scene=()" in out
   assert "object_xy=(0.18, 0.3)" in out and "controller='scripted'" in out
   assert 'random=' not in out and 'environment_kwargs=' not in out
 
@@ -58,19 +61,18 @@ def test_list_shows_every_task_with_description_and_defaults(capsys):
 def test_eval_prints_episodes_and_summary_and_writes_json(capsys, tmp_path):
   out_file = tmp_path / 'eval.json'
   status, out, err = _run(capsys, 'eval', 'pick_place', '--episodes', '2', '--seed', '3',
-                          '--set', 'time_limit=1.0', '--set', 'v_max=0.1',
-                          '--out', str(out_file))
+                          *conftest.settings(conftest.FAST_PICK_PLACE), '--out', str(out_file))
   assert status == 0 and err == ''
-  expected = evaluation.evaluate('pick_place', {'time_limit': 1.0, 'v_max': 0.1}, episodes=2,
-                                 seed=3)
+  expected = evaluation.evaluate('pick_place', conftest.FAST_PICK_PLACE, episodes=2, seed=3)
+  steps = str(conftest.FAST_STEPS)
   assert [row[:3] for row in _rows(out, '3') + _rows(out, '4')] == [
-      ['3', 'no', '50'], ['4', 'no', '50']]
-  assert 'success rate 0% (0 of 2), 0 with an error' in out
+      ['3', 'yes', steps], ['4', 'yes', steps]]
+  assert 'success rate 100% (2 of 2), 0 with an error' in out
   distance = expected[0].metrics['final_distance']
   assert _rows(out, 'final_distance') == [['final_distance', f'{distance:.4g}', f'{distance:.4g}']]
   written = json.loads(out_file.read_text())
   assert written['task'] == 'pick_place'
-  assert written['task_kwargs'] == {'time_limit': 1.0, 'v_max': 0.1}
+  assert written['task_kwargs'] == conftest.FAST_PICK_PLACE
   assert [e['seed'] for e in written['episodes']] == [3, 4]
   assert [e['metrics'] for e in written['episodes']] == [r.metrics for r in expected]
   assert written['summary']['runs'] == 2
@@ -98,28 +100,31 @@ def test_eval_of_an_agent_task_with_a_policy(capsys, policy_module):
 
 def test_sweep_prints_a_summary_grouped_by_the_grid(capsys, tmp_path):
   out_file = tmp_path / 'runs.jsonl'
-  status, out, err = _run(capsys, 'sweep', 'pick_place', '--grid', 'v_max=0.07,0.1',
-                          '--grid', 'object_xy=(0.18,0.3),(0.2,0.28)', '--grid',
-                          'time_limit=1.0', '--episodes', '2', '--workers', '1',
-                          '--out', str(out_file))
+  fixed = dict(conftest.FAST_PICK_PLACE)
+  del fixed['v_max']
+  status, out, err = _run(capsys, 'sweep', 'pick_place', '--grid', 'v_max=0.5,0.6',
+                          '--grid', 'object_xy=(0.18,0.3),(0.2,0.28)', *[
+                              item for key, value in fixed.items()
+                              for item in ('--grid', f'{key}={value!r}')],
+                          '--episodes', '2', '--workers', '1', '--out', str(out_file))
   assert status == 0, err
   records = read_records(str(out_file))
   assert len(records) == 8
   assert '8 runs (0 with an error)' in out
+  keys = ['v_max', 'object_xy', *fixed]
   header = out.splitlines()[2].split()
-  assert header[:6] == ['v_max', 'object_xy', 'time_limit', 'runs', 'errors', 'success']
-  summaries = evaluation.summarize(records, ['v_max', 'object_xy', 'time_limit'])
-  rows = _rows(out, '0.07') + _rows(out, '0.1')
+  assert header[:len(keys) + 3] == keys + ['runs', 'errors', 'success']
+  summaries = evaluation.summarize(records, keys)
+  rows = _rows(out, '0.5') + _rows(out, '0.6')
   assert len(rows) == len(summaries) == 4
   for row, summary in zip(rows, summaries):
-    assert row[-9:-6] == ['2', '0', '0%']  # then 3 metrics x (mean, worst)
-    assert row[-1] == f'{summary["metrics"]["worst_ik_error_mm"]["worst"]:.4g}'
+    assert row[-13:-10] == ['2', '0', '100%']  # then 5 metrics x (mean, worst)
+    assert row[-1] == f'{summary["metrics"]["cycle_time"]["worst"]:.4g}'
 
 
 def test_sweep_resume_reports_the_whole_sweep(capsys, tmp_path):
   out_file = tmp_path / 'runs.jsonl'
-  argv = ['sweep', 'pick_place', '--grid', 'time_limit=0.2', '--workers', '1',
-          '--out', str(out_file)]
+  argv = ['sweep', 'track', '--grid', 'kp=1600', '--workers', '1', '--out', str(out_file)]
   assert _run(capsys, *argv, '--episodes', '1')[0] == 0
   status, out, _ = _run(capsys, *argv, '--episodes', '3', '--resume')
   assert status == 0
@@ -146,7 +151,7 @@ def test_grid_values_split_at_top_level_commas_and_parse_as_literals(text, value
     (['eval'], 'the following arguments are required: TASK'),
     (['eval', 'pick'], "task 'pick' does not exist in domain 'cx4'; available: pick_place"),
     (['eval', 'pick_place', '--set', 'speed=1'], "no parameter 'speed'"),
-    (['eval', 'pick_place', '--set', 'v_max=5'], r'v_max must be a finite number in (0, 2]'),
+    (['eval', 'pick_place', '--set', 'v_max=5'], r'v_max must be a finite number in [0.01, 2]'),
     (['eval', 'pick_place', '--set', 'v_max'], "--set expects KEY=VALUE, got 'v_max'"),
     (['eval', 'pick_place', '--set', 'v_max='], '--set v_max: empty value'),
     (['eval', 'pick_place', '--set', 'v_max=1', '--set', 'v_max=2'], "gives 'v_max' more"),
@@ -154,12 +159,12 @@ def test_grid_values_split_at_top_level_commas_and_parse_as_literals(text, value
     (['eval', 'pick_place', '--episodes', '0'], "must be an integer >= 1, got '0'"),
     (['eval', 'pick_place', '--episodes', 'two'], "must be an integer, got 'two'"),
     (['eval', 'pick_place', '--seed', '-1'], "must be an integer >= 0, got '-1'"),
-    (['eval', 'hold'], "'hold' takes an action of shape (8,)"),
+    (['eval', 'hold'], "'hold' takes an action of shape (7,)"),
     (['eval', 'hold', '--policy', 'nowhere_at_all:hold'], "cannot import 'nowhere_at_all'"),
     (['eval', 'hold', '--policy', 'json'], "--policy expects MODULE:NAME, got 'json'"),
     (['eval', 'hold', '--policy', 'json:nothing'], "module 'json' has no 'nothing'"),
     (['eval', 'pick_place', '--policy', 'json:dumps'], "'pick_place' is scripted"),
-    (['eval', 'pick_place', '--out', '/nonexistent/dir/x.json', '--set', 'time_limit=0.1'],
+    (['eval', 'pick_place', '--out', '/nonexistent/dir/x.json'],
      '--out /nonexistent/dir/x.json: cannot write there'),
     (['sweep', 'pick_place', '--grid', 'v_max=0.1'], 'the following arguments are required: --out'),
     (['sweep', 'pick_place', '--grid', 'v_max=0.1,', '--out', 'x.jsonl'], 'empty value'),
@@ -194,8 +199,7 @@ def test_policy_that_is_not_callable(capsys, policy_module):
 
 def test_sweep_into_an_existing_file_needs_resume(capsys, tmp_path):
   out_file = tmp_path / 'runs.jsonl'
-  argv = ['sweep', 'pick_place', '--grid', 'time_limit=0.1', '--workers', '1',
-          '--out', str(out_file)]
+  argv = ['sweep', 'track', '--grid', 'kp=1600', '--workers', '1', '--out', str(out_file)]
   assert _run(capsys, *argv)[0] == 0
   status, out, err = _run(capsys, *argv)
   assert status == 1 and out == ''
@@ -210,4 +214,4 @@ def test_the_installed_command_prints_one_line_without_traceback(tmp_path):
   assert result.returncode == 1
   assert result.stdout == ''
   assert result.stderr.count('\n') == 1, result.stderr
-  assert 'goal position must be 3 numbers' in result.stderr
+  assert 'goal must be 3 finite real numbers' in result.stderr

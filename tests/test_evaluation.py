@@ -10,11 +10,12 @@ from cx4_suite import errors
 from cx4_suite import evaluation
 from cx4_suite import model
 from cx4_suite import suite
+import conftest  # pylint: disable=wrong-import-order
 
 CONTROL_TIMESTEP = 0.02  # s, the cx4 tasks' control step
 SHORT = 0.5  # s, an episode length that keeps tests fast
 SHORT_STEPS = 25  # control steps in SHORT
-HOLD_ACTION = np.array(model.START_POSE + (0.0, 0.0))  # the start pose, fingers closed
+HOLD_ACTION = conftest.HOME_ACTION  # the home pose, fingers closed
 HUGE_VELOCITY = 1e10  # rad/s, far past what MuJoCo accepts
 
 
@@ -38,17 +39,19 @@ def _after_reset(env, change):
   env.task.initialize_episode = initialize_then_change
 
 
-def test_scripted_episode_runs_to_its_time_limit():
-  env = suite.load('cx4', 'pick_place', task_kwargs={'time_limit': SHORT, 'random': 0})
-  result = evaluation.run_episode(env)
+def test_an_agent_episode_runs_to_its_time_limit_and_says_why_it_failed():
+  env = suite.load('cx4', 'pick_place', task_kwargs={'controller': 'agent', 'time_limit': SHORT,
+                                                     'random': 0})
+  result = evaluation.run_episode(env, lambda time_step: np.zeros(7))
   assert result.error is None
   assert result.steps == SHORT_STEPS
   assert result.sim_time == pytest.approx(SHORT)
   assert result.wall_time > 0
-  assert result.success is False  # half a second is too short to place the cube
+  assert result.success is False  # half a second of mid-range targets places nothing
   assert result.metrics['success'] is False
-  assert result.metrics['final_state'] == 'APPROACH'
+  assert result.metrics['failure_reason'].startswith('off_goal: the object rests 0.3')
   assert result.metrics['final_distance'] == pytest.approx(0.30, abs=0.01)
+  assert 0.0 < result.episode_return < SHORT_STEPS * 0.3
 
 
 def test_full_pick_place_succeeds_with_plain_metrics():
@@ -71,12 +74,12 @@ def test_agent_episode_follows_its_policy():
 
 
 def test_agent_task_without_policy_is_rejected():
-  with pytest.raises(errors.InvalidParameterError, match=r'shape \(8,\).*policy=None'):
+  with pytest.raises(errors.InvalidParameterError, match=r'shape \(7,\).*policy=None'):
     evaluation.run_episode(_hold())
 
 
 def test_scripted_task_rejects_a_policy():
-  env = suite.load('cx4', 'pick_place', task_kwargs={'time_limit': SHORT})
+  env = suite.load('cx4', 'pick_place')
   with pytest.raises(errors.InvalidParameterError, match='scripted.*takes no policy'):
     evaluation.run_episode(env, hold_start_pose)
 
@@ -139,12 +142,14 @@ def test_other_exceptions_propagate():
 
 
 def test_evaluate_seeds_each_episode_and_matches_single_episodes():
-  results = evaluation.evaluate('pick_place', {'time_limit': 1.0}, episodes=3, seed=7)
+  results = evaluation.evaluate('reach', episodes=3, seed=7, policy='expert')
   assert len(results) == 3
+  assert len({result.metrics['final_distance'] for result in results}) == 3  # seeds differ
   for seed, result in zip((7, 8, 9), results):
-    single, = evaluation.evaluate('pick_place', {'time_limit': 1.0}, seed=seed)
+    single, = evaluation.evaluate('reach', seed=np.int64(seed), policy='expert')
     assert single.metrics == result.metrics
     assert single.steps == result.steps
+    assert single.success
 
 
 def test_evaluate_records_a_divergence_and_goes_on(monkeypatch):
@@ -172,7 +177,9 @@ def test_evaluate_records_a_divergence_and_goes_on(monkeypatch):
     ({'seed': True}, errors.InvalidParameterError, 'got True'),
     ({'task_kwargs': {'random': 3}}, errors.InvalidParameterError, 'must not set random'),
     ({'task_kwargs': {'speed': 3}}, errors.UnknownParameterError, "no parameter 'speed'"),
-    ({'task_kwargs': {'v_max': -1}}, errors.InvalidParameterError, r'v_max .*\(0, 2\]'),
+    ({'task_kwargs': {'v_max': -1}}, errors.InvalidParameterError, r'v_max .*\[0.01, 2\]'),
+    ({'task_kwargs': {'time_limit': 10.0}}, errors.InvalidParameterError,
+     r'time_limit = 10 s is shorter than the plan, which needs 18.28 s'),
 ])
 def test_evaluate_rejects_bad_arguments(kwargs, error, message):
   with pytest.raises(error, match=message):
@@ -185,7 +192,8 @@ def test_evaluate_rejects_an_unknown_task():
 
 
 def test_tunable_parameters_and_description():
-  assert evaluation.tunable_parameters('hold') == {'kp': 800.0, 'time_limit': 5.0}
+  assert evaluation.tunable_parameters('hold') == {'kp': 800.0, 'action': 'joint',
+                                                   'time_limit': 5.0, 'scene': ()}
   assert evaluation.task_description('hold').startswith('Returns the hold task')
   with pytest.raises(errors.UnknownNameError, match="'nope'"):
     evaluation.tunable_parameters('nope')

@@ -6,7 +6,7 @@ import pytest
 from cx4_suite import errors
 from cx4_suite import fsm
 from cx4_suite import suite
-from cx4_suite.tasks import pick_place
+from cx4_suite.tasks import manipulation
 
 NO_ACTION = np.zeros(0)
 
@@ -71,13 +71,14 @@ def test_slippery_fingers_fail_with_a_reason_not_done():
   metrics = _run(suite.load('cx4', 'pick_place_friction', task_kwargs={'friction': 0.05}))
   assert metrics['final_state'] == 'FAILED'
   assert not metrics['success']
-  assert metrics['failure_reason'].startswith('LIFT: the object left the grasp')
+  assert metrics['failure_reason'].startswith('dropped: the object left the grasp')
+  assert metrics['failure_reason'].endswith('in LIFT')
 
 
 def test_weak_fingers_fail_the_grasp_with_a_reason():
   metrics = _run(suite.load('cx4', 'pick_place_friction', task_kwargs={'finger_kp': 5.0}))
   assert metrics['final_state'] == 'FAILED'
-  assert 'GRASP: the fingers do not hold the object' in metrics['failure_reason']
+  assert metrics['failure_reason'].startswith('grasp_missed: the fingers do not hold the object')
 
 
 def _scene(env):
@@ -99,14 +100,14 @@ def test_random_scenes_stay_in_the_documented_region():
   random = np.random.RandomState(0)
   base = np.array([0.48, 0.15])
   for _ in range(200):
-    object_xy, yaw, goal_xy = pick_place.sample_scene(random)
+    object_xy, yaw, goal_xy = manipulation.sample_scene(random)
     for xy in (object_xy, goal_xy):
       radius = np.linalg.norm(xy - base)
       angle = np.arctan2(xy[1] - base[1], base[0] - xy[0])
-      assert pick_place.SCENE_RADIUS[0] <= radius <= pick_place.SCENE_RADIUS[1]
-      assert abs(angle) <= pick_place.SCENE_ANGLE
-    assert abs(yaw) <= pick_place.SCENE_YAW
-    assert np.linalg.norm(goal_xy - object_xy) >= pick_place.MIN_SEPARATION
+      assert manipulation.SCENE_RADIUS[0] <= radius <= manipulation.SCENE_RADIUS[1]
+      assert abs(angle) <= manipulation.SCENE_ANGLE
+    assert abs(yaw) <= manipulation.SCENE_YAW
+    assert np.linalg.norm(goal_xy - object_xy) >= manipulation.MIN_SEPARATION
 
 
 def test_unrandomised_scene_ignores_the_seed():

@@ -15,10 +15,11 @@ from gymnasium.utils import env_checker
 from cx4_suite import gym as cx4_gym
 from cx4_suite import model
 from cx4_suite import suite
+import conftest  # pylint: disable=wrong-import-order
 
 SHORT = 0.5  # s
 SHORT_STEPS = 25  # control steps in SHORT
-HOLD_ACTION = np.array(model.START_POSE + (0.0, 0.0))
+HOLD_ACTION = conftest.HOME_ACTION  # the home pose, fingers closed
 HOLD_OBSERVATIONS = {'joint_positions': 8, 'joint_velocities': 8, 'end_effector_position': 3}
 # The checker's expected advice: dm_control observations are unbounded, actions are joint
 # ranges, and the flattened environment is checked through its wrapper on purpose.
@@ -28,7 +29,7 @@ pytestmark = [pytest.mark.filterwarnings('ignore:.*infinity:UserWarning'),
 
 
 @pytest.mark.parametrize('task_name, task_kwargs', [
-    ('pick_place', {'time_limit': SHORT}),
+    ('pick_place', conftest.FAST_PICK_PLACE),
     ('pick_place', {'time_limit': SHORT, 'controller': 'agent'}),
     ('hold', {'time_limit': SHORT}),
     ('track', {}),
@@ -43,14 +44,14 @@ def test_every_kind_of_task_passes_the_env_checker(task_name, task_kwargs, flatt
 
 
 def test_scripted_task_has_an_empty_action_space_and_steps_with_an_empty_action():
-  env = cx4_gym.make_gym_env('pick_place', {'time_limit': SHORT})
+  env = cx4_gym.make_gym_env('pick_place', conftest.FAST_PICK_PLACE)
   assert env.action_space.shape == (0,)
   env.reset(seed=0)
   steps, truncated, terminated = 0, False, False
   while not (truncated or terminated):
     _, reward, terminated, truncated, _ = env.step(np.zeros(0))
     steps += 1
-  assert (steps, truncated, terminated) == (SHORT_STEPS, True, False)
+  assert (steps, truncated, terminated) == (conftest.FAST_STEPS, False, True)
   assert 0.0 <= reward <= 1.0
 
 
@@ -92,7 +93,7 @@ def test_registered_ids_make_environments_that_truncate_at_the_time_limit():
 
 
 def test_bad_task_kwargs_raise_the_task_error():
-  with pytest.raises(ValueError, match=r'v_max must be a finite number in \(0, 2\]'):
+  with pytest.raises(ValueError, match=r'v_max must be a finite number in \[0.01, 2\]'):
     cx4_gym.make_gym_env('pick_place', {'v_max': 9.0})
 
 

@@ -10,6 +10,7 @@ from cx4_suite import errors
 from cx4_suite import ik
 from cx4_suite import model
 from cx4_suite import physics as physics_lib
+import conftest  # pylint: disable=wrong-import-order
 
 DOWN = model.TOP_DOWN_AXIS
 
@@ -27,7 +28,7 @@ def _tool_point(physics, joints):
 
 def test_position_only_solution_puts_the_tool_point_on_target(base_physics, solver):
   target = np.array([0.2, 0.1, 0.15])
-  result = solver.solve(model.START_POSE, target)
+  result = solver.solve(conftest.HOME_POSE, target)
   assert result.converged and result.axis_error == 0.0
   position, _ = _tool_point(base_physics, result.joint_positions)
   assert np.linalg.norm(position - target) < ik.POSITION_TOLERANCE
@@ -35,7 +36,7 @@ def test_position_only_solution_puts_the_tool_point_on_target(base_physics, solv
 
 def test_top_down_solution_points_the_tool_down(base_physics, solver):
   target = np.array([0.18, 0.30, 0.0225])
-  result = solver.solve(model.START_POSE, target, DOWN)
+  result = solver.solve(conftest.HOME_POSE, target, DOWN)
   assert result.converged
   position, axis = _tool_point(base_physics, result.joint_positions)
   assert np.linalg.norm(position - target) < ik.POSITION_TOLERANCE
@@ -53,41 +54,41 @@ _SOLVER = ik.arm_solver(_PHYSICS)
        z=st.floats(0.02, 0.16))
 def test_documented_workspace_is_reachable_top_down(radius, angle, z):
   target = model.workspace_point(radius, angle, z)
-  result = _SOLVER.solve(model.START_POSE, target, DOWN)
+  result = _SOLVER.solve(conftest.HOME_POSE, target, DOWN)
   assert result.converged, result
   lower, upper = _PHYSICS.arm_joint_range.T
   assert np.all(result.joint_positions >= lower) and np.all(result.joint_positions <= upper)
 
 
 def test_unreachable_target_is_reported_not_accepted(solver):
-  result = solver.solve(model.START_POSE, [1.5, 1.5, 0.1], DOWN)
+  result = solver.solve(conftest.HOME_POSE, [1.5, 1.5, 0.1], DOWN)
   assert not result.converged
   assert result.position_error > 0.5
   assert result.iterations == ik.MAX_ITERATIONS
 
 
 def test_solution_respects_joint_limits(base_physics, solver):
-  result = solver.solve(model.START_POSE, [0.48, 0.15, 1.2])  # straight above the base
+  result = solver.solve(conftest.HOME_POSE, [0.48, 0.15, 1.2])  # straight above the base
   lower, upper = base_physics.arm_joint_range.T
   assert np.all(result.joint_positions >= lower) and np.all(result.joint_positions <= upper)
   assert not result.converged
 
 
 def test_nan_target_stops_without_nan(solver):
-  result = solver.solve(model.START_POSE, [np.nan, 0.0, 0.1])
+  result = solver.solve(conftest.HOME_POSE, [np.nan, 0.0, 0.1])
   assert not result.converged
   assert np.all(np.isfinite(result.joint_positions))
 
 
 def test_simulation_data_is_never_touched(base_physics, solver):
   before = base_physics.data.qpos.copy(), base_physics.data.site_xpos.copy()
-  solver.solve(model.START_POSE, [0.2, 0.2, 0.1], DOWN)
+  solver.solve(conftest.HOME_POSE, [0.2, 0.2, 0.1], DOWN)
   np.testing.assert_array_equal(base_physics.data.qpos, before[0])
   np.testing.assert_array_equal(base_physics.data.site_xpos, before[1])
 
 
 def test_warm_start_converges_in_a_few_iterations(solver):
-  first = solver.solve(model.START_POSE, [0.2, 0.2, 0.06], DOWN)
+  first = solver.solve(conftest.HOME_POSE, [0.2, 0.2, 0.06], DOWN)
   nearby = solver.solve(first.joint_positions, [0.2014, 0.2, 0.06], DOWN)
   assert nearby.converged and nearby.iterations <= 5
   assert first.iterations > nearby.iterations
@@ -95,9 +96,9 @@ def test_warm_start_converges_in_a_few_iterations(solver):
 
 def test_memory_per_solve_does_not_grow_with_iterations(solver):
   def peak(target):
-    solver.solve(model.START_POSE, target, DOWN)  # warm up any lazy allocation
+    solver.solve(conftest.HOME_POSE, target, DOWN)  # warm up any lazy allocation
     tracemalloc.start()
-    solver.solve(model.START_POSE, target, DOWN)
+    solver.solve(conftest.HOME_POSE, target, DOWN)
     size = tracemalloc.get_traced_memory()[1]
     tracemalloc.stop()
     return size
@@ -107,17 +108,17 @@ def test_memory_per_solve_does_not_grow_with_iterations(solver):
 
 
 def test_check_reachable_names_the_unreachable_waypoint(solver):
-  ik.check_reachable(solver, model.START_POSE, [('A', [0.2, 0.2, 0.06])], DOWN)
+  ik.check_reachable(solver, conftest.HOME_POSE, [('A', [0.2, 0.2, 0.06])], DOWN)
   with pytest.raises(errors.UnreachableTargetError,
                      match=r'far target \[1.5, 1.5, 0.1\] m is unreachable.*remaining'
                            r' position error \d+\.\d+ m'):
-    ik.check_reachable(solver, model.START_POSE,
+    ik.check_reachable(solver, conftest.HOME_POSE,
                        [('A', [0.2, 0.2, 0.06]), ('far', [1.5, 1.5, 0.1])], DOWN)
 
 
 def test_finger_axis_fixes_the_gripper_yaw(base_physics, solver):
   finger = np.array([np.cos(0.5), np.sin(0.5), 0.0])
-  result = solver.solve(model.START_POSE, [0.2, 0.25, 0.05], DOWN, finger)
+  result = solver.solve(conftest.HOME_POSE, [0.2, 0.25, 0.05], DOWN, finger)
   assert result.converged
   base_physics.data.qpos[:6] = result.joint_positions
   base_physics.forward()

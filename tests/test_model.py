@@ -10,6 +10,7 @@ from dm_control import mjcf
 from cx4_suite import ik
 from cx4_suite import model
 from cx4_suite import physics as physics_lib
+import conftest  # pylint: disable=wrong-import-order
 
 
 def _names(raw, kind, count):
@@ -87,11 +88,29 @@ def test_zero_pose_stretches_along_minus_x_with_fingers_along_z(base_physics):
 
 
 def test_chapter_start_pose_points_the_tool_straight_down(base_physics):
-  assert sum(model.START_POSE[i] for i in (1, 2, 4)) == pytest.approx(math.pi / 2, abs=1e-3)
-  base_physics.data.qpos[:6] = model.START_POSE
+  assert sum(conftest.HOME_POSE[i] for i in (1, 2, 4)) == pytest.approx(math.pi / 2, abs=1e-3)
+  base_physics.data.qpos[:6] = conftest.HOME_POSE
   base_physics.forward()
   np.testing.assert_allclose(base_physics.tool_axis(), [0, 0, -1], atol=1e-3)
   assert base_physics.end_effector_position()[2] > 0.05  # above the floor
+
+
+def test_home_keyframe_is_the_chapter_start_pose_under_both_loaders(base_physics):
+  np.testing.assert_array_equal(base_physics.home_arm_pose(), conftest.HOME_POSE)
+  raw = mujoco.MjModel.from_xml_path(model.xml_path())
+  key = raw.key(model.HOME_KEY)
+  np.testing.assert_array_equal(key.qpos[:6], conftest.HOME_POSE)
+  np.testing.assert_array_equal(key.ctrl[:6], conftest.HOME_POSE)
+  # Only the robot's eight values are listed: the object's come from its body.
+  np.testing.assert_array_equal(key.qpos[8:11], raw.body('target_object').pos)
+
+
+def test_facts_are_read_from_the_compiled_model(base_physics):
+  raw = base_physics.model.ptr
+  assert base_physics.weld_id == raw.equality(model.WELD).id
+  assert base_physics.pad_half_thickness == raw.geom('left_finger_geom').size[2] == 0.006
+  assert model.finger_travel_max() == raw.joint('joint_left_finger').range[1] == 0.03
+  assert model.default_object_half() == raw.geom('object_geom').size[0] == 0.02
 
 
 @pytest.mark.parametrize('opening', [0.0, 0.01, 0.02, 0.03])
@@ -138,14 +157,14 @@ def test_object_and_goal_reachable_top_down(base_physics, chapter_physics, compo
   grasp_height = 0.015
   for point in (physics.object_position() + [0, 0, grasp_height],
                 physics.goal_position() + [0, 0, physics.object_half_size() + grasp_height]):
-    result = solver.solve(model.START_POSE, point, model.TOP_DOWN_AXIS)
+    result = solver.solve(conftest.HOME_POSE, point, model.TOP_DOWN_AXIS)
     assert result.converged, result
 
 
 def test_gravity_is_compensated_at_rest(base_physics):
   """With the servos holding the start pose, the arm does not sag over 2 s."""
-  base_physics.data.qpos[:6] = model.START_POSE
-  base_physics.data.ctrl[:6] = model.START_POSE
+  base_physics.data.qpos[:6] = conftest.HOME_POSE
+  base_physics.data.ctrl[:6] = conftest.HOME_POSE
   base_physics.forward()
   start = base_physics.end_effector_position()
   base_physics.step(1000)

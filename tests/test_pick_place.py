@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+import cx4_suite
 from cx4_suite import errors
 from cx4_suite import fsm
 from cx4_suite import suite
@@ -104,20 +105,25 @@ def test_reset_mid_grasp_restores_weld_and_replays_the_fresh_episode():
 
 
 @pytest.mark.parametrize('kwargs, message', [
-    ({'v_max': 0}, r'v_max .*\(0, 2\].*0'),
+    ({'v_max': 0}, r'v_max .*\[0.01, 2\].*0'),
+    ({'v_max': 1e-6}, r'v_max .*\[0.01, 2\].*1e-06'),
     ({'a_max': -1}, 'a_max'),
     ({'dwell': -0.5}, r'dwell .*\[0, 10\]'),
     ({'grip_time': float('nan')}, 'grip_time'),
     ({'kp': 0}, 'kp'),
-    ({'finger_travel': 0.05}, r'finger travel .*\(0, 0.03\]'),
-    ({'object_half': 0.0}, 'object half-size'),
-    ({'object_xy': (0.1, float('inf'))}, 'object position must be finite'),
-    ({'controller': 'human'}, r"controller must be one of \['agent', 'scripted'\]"),
+    ({'finger_travel': 0.05}, r'^finger_travel .*\(0, 0.03\]'),
+    ({'object_half': 0.0}, r'^object_half must be a finite number in \[0.005, 0.05\], got 0.0'),
+    ({'object_half': 1e-4}, r'^object_half must be .*got 0.0001'),
+    ({'object_xy': (0.1, float('inf'))}, '^object_xy must be 2 finite real numbers'),
+    ({'object_xy': (True, False)}, '^object_xy must be 2 finite real numbers'),
+    ({'goal': ['0.18', '0', '0']}, '^goal must be 3 finite real numbers'),
+    ({'controller': 'human'}, r"controller must be one of 'scripted', 'agent', got 'human'"),
     ({'lift_height': 0.0}, 'lift_height'),
     ({'random': 'seven'}, r"random must be None, an integer seed .* got 'seven'"),
     ({'random': -1}, 'random must be None'),
-    ({'goal': (0.18, float('nan'), 0.0)}, 'goal position must be finite'),
-    ({'randomize': 'yes'}, r'randomize must be one of \[False, True\]'),
+    ({'goal': (0.18, float('nan'), 0.0)}, '^goal must be 3 finite real numbers'),
+    ({'randomize': 'yes'}, r'randomize must be True or False'),
+    ({'randomize': 1.0}, r'randomize must be True or False, got 1.0'),
 ])
 def test_out_of_range_kwargs_raise_naming_the_value(kwargs, message):
   with pytest.raises(errors.InvalidParameterError, match=message):
@@ -125,12 +131,15 @@ def test_out_of_range_kwargs_raise_naming_the_value(kwargs, message):
 
 
 def test_unreachable_goal_is_reported_before_the_episode():
-  with pytest.raises(errors.UnreachableTargetError, match=r'MOVE target .* unreachable'):
+  with pytest.raises(errors.UnreachableTargetError,
+                     match=r'^goal: the MOVE waypoint .* cannot be reached .* the arm reaches'
+                           r' 0.3-0.37 m from the base axis'):
     suite.load('cx4', 'pick_place', task_kwargs={'goal': (-0.6, 0.15, 0.0)})
 
 
 def test_unreachable_object_is_reported_before_the_episode():
-  with pytest.raises(errors.UnreachableTargetError, match='APPROACH target'):
+  with pytest.raises(errors.UnreachableTargetError,
+                     match=r'^object_xy: the APPROACH waypoint .* 0.720 m from the base axis'):
     suite.load('cx4', 'pick_place', task_kwargs={'object_xy': (1.2, 0.15)})
 
 
@@ -138,33 +147,46 @@ def test_agent_action_spec_and_bad_actions():
   env = suite.load('cx4', 'pick_place', task_kwargs={'controller': 'agent'})
   spec = env.action_spec()
   assert spec.shape == (7,)
-  np.testing.assert_allclose(spec.minimum[6:], [0.0])
-  np.testing.assert_allclose(spec.maximum[6:], [0.012])
+  np.testing.assert_array_equal(spec.minimum, -1.0)
+  np.testing.assert_array_equal(spec.maximum, 1.0)
   env.reset()
-  good = np.append(env.physics.arm_joint_positions(), 0.012)
+  good = np.zeros(7)
   env.step(good)
+  env.step(np.ones(7, dtype=np.float32))  # at the bounds, in float32
   with pytest.raises(errors.InvalidActionError, match=r'shape \(7,\), got shape \(6,\)'):
     env.step(good[:6])
   with pytest.raises(errors.InvalidActionError, match='finite'):
     env.step(np.where(np.arange(7) == 2, np.nan, good))
-  with pytest.raises(errors.InvalidActionError, match=r'action\[6\] = 0.02 is outside .*0, 0.012'):
-    env.step(np.append(good[:6], 0.02))
+  with pytest.raises(errors.InvalidActionError, match=r'action\[6\] = 1.02 is outside .*-1, 1'):
+    env.step(np.append(good[:6], 1.02))
+  with pytest.raises(errors.InvalidActionError, match='dtype <U3'):
+    env.step(np.array(['0.1'] * 7))
+  with pytest.raises(errors.InvalidActionError, match='dtype complex128'):
+    env.step(np.zeros(7) + 5j)
+
+
+def test_scripted_task_refuses_any_action_but_an_empty_one():
+  env = suite.load('cx4', 'pick_place')
+  env.reset()
+  env.step(np.zeros(0, dtype=np.float32))
+  with pytest.raises(errors.InvalidActionError):
+    env.step('garbage')
+  with pytest.raises(errors.InvalidActionError, match=r'shape \(0,\), got shape \(7,\)'):
+    env.step(np.zeros(7))
 
 
 @pytest.mark.slow
-def test_state_machine_as_an_expert_policy_drives_the_agent_task():
-  env = suite.load('cx4', 'pick_place', task_kwargs={'controller': 'agent', 'time_limit': 17})
-  env.reset()
-  from cx4_suite import ik  # pylint: disable=import-outside-toplevel
-  machine = fsm.PickPlaceMachine(env.task.params, ik.arm_solver(env.physics))
-  machine.reset(env.physics)
+@pytest.mark.parametrize('action', ['joint', 'ee_delta'])
+def test_the_packaged_expert_drives_the_agent_task(action):
+  env = suite.load('cx4', 'pick_place', task_kwargs={'controller': 'agent', 'action': action})
+  expert = cx4_suite.expert_policy(env)
   welded = []
   time_step = env.reset()
   while not time_step.last():
-    command = machine.step(env.physics)
-    time_step = env.step(np.append(command.arm_targets, command.gripper_opening))
+    time_step = env.step(expert(time_step))
     welded.append(env.physics.weld_active())
-  assert machine.done
+  assert expert.machine.state in (fsm.RELEASE, fsm.DONE)  # it succeeds as the fingers open
   assert any(welded) and not welded[-1]
+  assert time_step.discount == 0.0  # ended on success, not truncated
   metrics = env.task.episode_metrics(env.physics)
   assert metrics['success'], metrics

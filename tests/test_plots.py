@@ -10,10 +10,12 @@ from cx4_suite import errors
 from cx4_suite import fsm
 from cx4_suite import plots
 from cx4_suite import suite
+from cx4_suite.tasks.common import CONTROL_TIMESTEP
+import conftest  # pylint: disable=wrong-import-order
 
 PNG_SIGNATURE = b'\x89PNG\r\n\x1a\n'
 MIN_PNG_BYTES = 10_000  # a blank figure is smaller than this
-GRASPED = 6.0  # s: past the scripted grasp (the weld closes at about 5 s)
+SCRIPTED_STEPS = 913  # control steps of the scripted pick_place episode
 APPROACH_CRUISE = (1.0, 2.0)  # s, inside APPROACH's cruise at v_max
 V_MAX = 0.07  # m/s, pick_place's default cruise speed
 SPEED_TOLERANCE = 0.1  # relative
@@ -21,13 +23,14 @@ SPEED_TOLERANCE = 0.1  # relative
 
 @pytest.fixture(scope='module')
 def pick_place_trace():
-  env = suite.load('cx4', 'pick_place', task_kwargs={'time_limit': GRASPED})
+  env = suite.load('cx4', 'pick_place')
   return plots.record_episode(env, label='pick_place')
 
 
 @pytest.fixture(scope='module')
 def hold_trace():
-  return plots.record_episode(suite.load('cx4', 'hold', task_kwargs={'time_limit': 0.5}))
+  return plots.record_episode(suite.load('cx4', 'hold', task_kwargs={'time_limit': 0.5}),
+                              policy=lambda time_step: conftest.HOME_ACTION)
 
 
 def _assert_png(path):
@@ -48,12 +51,11 @@ def _record(params, seed, metrics, error=None):
 
 def test_trace_samples_the_reset_and_every_step(pick_place_trace):
   trace = pick_place_trace
-  steps = int(round(GRASPED / fsm.CONTROL_TIMESTEP))
-  assert trace.time.shape == (steps + 1,) and trace.time[0] == 0.0
-  np.testing.assert_allclose(np.diff(trace.time), fsm.CONTROL_TIMESTEP)
-  assert trace.position.shape == trace.commanded.shape == (steps + 1, 3)
-  assert trace.states[0] == 'APPROACH' and trace.states[-1] == 'LIFT'
-  assert not trace.weld[0] and trace.weld[-1]
+  assert trace.time.shape == (SCRIPTED_STEPS + 1,) and trace.time[0] == 0.0
+  np.testing.assert_allclose(np.diff(trace.time), CONTROL_TIMESTEP)
+  assert trace.position.shape == trace.commanded.shape == (SCRIPTED_STEPS + 1, 3)
+  assert trace.states[0] == 'APPROACH' and trace.states[-1] == 'DONE'
+  assert not trace.weld[0] and trace.weld.any() and not trace.weld[-1]
 
 
 def test_speed_cruises_at_v_max_while_approaching(pick_place_trace):
@@ -93,7 +95,7 @@ def test_episode_figure_is_written(pick_place_trace, hold_trace, tmp_path):
   _assert_png(tmp_path / 'episode.png')
   assert len(figure.axes) == 4
   timeline = [label.get_text() for label in figure.axes[-1].get_yticklabels()]
-  assert timeline == list(fsm.STATES[:7]) + [plots.WELD_ROW]
+  assert timeline == list(fsm.STATES) + [plots.WELD_ROW]
   assert len(plots.episode_figure(hold_trace).axes) == 3
 
 

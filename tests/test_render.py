@@ -16,21 +16,31 @@ from cx4_suite import errors
 from cx4_suite import render
 from cx4_suite import suite
 from cx4_suite import viewer
+import conftest  # pylint: disable=wrong-import-order
 
 WIDTH, HEIGHT = 160, 120  # pixels, small to keep the tests fast
 BLANK_STD = 10.0  # pixel standard deviation (of 255) below which a frame counts as blank
 PRESET_DIFFERENCE = 10.0  # per-channel mean or std difference between two views
-SHORT = {'time_limit': 0.4}  # s: 20 control steps
+SHORT = 0.4  # s: 20 control steps of the hold task
 SHORT_FRAMES_AT_25_FPS = 11  # frames at t = 0, 0.04, ..., 0.4 s
 # A 4 cm cube for pixel tests: at 160 x 120 the default 1.5 cm cube covers a few pixels.
 BIG_OBJECT = {'object_half': 0.02, 'finger_travel': 0.03}
-PLACED = 20.0  # s, past the end of the scripted pick-and-place (about 18 s)
 MIN_OBJECT_PIXELS = 10
 MIN_OBJECT_SHIFT = 10.0  # pixels between the object's first and last centroid
 
 
 def _pick_place(**kwargs):
   return suite.load('cx4', 'pick_place', task_kwargs=kwargs)
+
+
+def _short(time_limit=SHORT):
+  """A short episode: the hold task, driven by `_hold`."""
+  return suite.load('cx4', 'hold', task_kwargs={'time_limit': time_limit})
+
+
+def _hold(time_step):
+  del time_step
+  return conftest.HOME_ACTION
 
 
 def _object_mask(frame):
@@ -72,7 +82,7 @@ def test_two_presets_give_different_pictures():
 
 
 def test_the_object_moves_between_the_first_and_the_last_frame():
-  env = _pick_place(time_limit=PLACED, **BIG_OBJECT)
+  env = _pick_place(**BIG_OBJECT)
   frames = render.render_episode(env, 'side', width=WIDTH, height=HEIGHT, fps=0.5,
                                  overlay=False)
   assert env.task.success(env.physics)
@@ -82,24 +92,26 @@ def test_the_object_moves_between_the_first_and_the_last_frame():
 
 
 def test_frames_follow_the_frame_rate():
-  env = _pick_place(**SHORT)
-  frames = render.render_episode(env, 'front', width=WIDTH, height=HEIGHT, fps=25)
+  env = _short()
+  frames = render.render_episode(env, 'front', width=WIDTH, height=HEIGHT, fps=25, policy=_hold)
   assert frames.shape == (SHORT_FRAMES_AT_25_FPS, HEIGHT, WIDTH, 3)
-  every_step = render.render_episode(env, 'front', width=WIDTH, height=HEIGHT, fps=50)
+  every_step = render.render_episode(env, 'front', width=WIDTH, height=HEIGHT, fps=50,
+                                     policy=_hold)
   assert len(every_step) == 21
-  assert len(render.render_episode(env, 'front', width=WIDTH, height=HEIGHT, fps=3)) == 2
+  assert len(render.render_episode(env, 'front', width=WIDTH, height=HEIGHT, fps=3,
+                                   policy=_hold)) == 2
 
 
 def test_frame_size_and_rate_default_to_the_preset():
-  env = _pick_place(time_limit=0.2)
-  frames = render.render_episode(env, 'gripper', overlay=False)
+  env = _short(0.2)
+  frames = render.render_episode(env, 'gripper', overlay=False, policy=_hold)
   assert frames.shape == (6, 360, 640, 3)  # 25 frames/s over 0.2 s
 
 
 def test_mp4_has_the_expected_frame_count_and_size(tmp_path):
-  env = _pick_place(**SHORT)
+  env = _short()
   path = render.render_episode(env, 'front', out=tmp_path / 'episode.mp4', width=WIDTH,
-                               height=HEIGHT, fps=25)
+                               height=HEIGHT, fps=25, policy=_hold)
   reader = imageio.get_reader(path)
   try:
     assert reader.count_frames() == SHORT_FRAMES_AT_25_FPS
@@ -111,13 +123,14 @@ def test_mp4_has_the_expected_frame_count_and_size(tmp_path):
 
 
 def test_gif_and_png_are_written(tmp_path):
-  env = _pick_place(**SHORT)
+  env = _short()
   gif = render.render_episode(env, 'side', out=tmp_path / 'episode.gif', width=WIDTH,
-                              height=HEIGHT, fps=25)
+                              height=HEIGHT, fps=25, policy=_hold)
   frames = imageio.mimread(gif)
   assert len(frames) == SHORT_FRAMES_AT_25_FPS
   assert frames[0].shape[:2] == (HEIGHT, WIDTH)
-  png = render.render_episode(env, 'side', out=tmp_path / 'last.png', width=WIDTH, height=HEIGHT)
+  png = render.render_episode(env, 'side', out=tmp_path / 'last.png', width=WIDTH, height=HEIGHT,
+                              policy=_hold)
   image = imageio.imread(png)
   assert image.shape == (HEIGHT, WIDTH, 3) and image.std() > BLANK_STD
   # The .png is the episode's last frame.
@@ -140,9 +153,9 @@ def test_overlay_names_the_state_and_the_distance():
 
 
 def test_a_task_without_a_state_renders_without_one():
-  env = suite.load('cx4', 'hold', task_kwargs={'time_limit': 0.1})
+  env = _short(0.1)
   assert render.overlay_text(env)[0] == ''
-  frames = render.render_episode(env, 'side', width=WIDTH, height=HEIGHT, fps=25)
+  frames = render.render_episode(env, 'side', width=WIDTH, height=HEIGHT, fps=25, policy=_hold)
   assert len(frames) == 3
 
 
@@ -166,8 +179,8 @@ def test_an_agent_policy_drives_the_episode():
     ({'width': 2000}, errors.InvalidParameterError, '2000x120 exceeds.*1280x720'),
 ])
 def test_bad_arguments_are_named(kwargs, error, message):
-  env = _pick_place(**SHORT)
-  arguments = dict({'width': WIDTH, 'height': HEIGHT}, **kwargs)
+  env = _short()
+  arguments = dict({'width': WIDTH, 'height': HEIGHT, 'policy': _hold}, **kwargs)
   with pytest.raises(error, match=message):
     render.render_episode(env, **arguments)
 
@@ -180,11 +193,11 @@ def test_writing_without_the_video_extra_names_it_before_the_episode(monkeypatch
                                                                      missing, out):
   for module in missing:
     monkeypatch.setitem(sys.modules, module, None)
-  env = _pick_place(**SHORT)
+  env = _short()
   steps = []
   with pytest.raises(errors.MissingExtraError, match=rf'{missing[0]}.*pip install cx4_suite\[video\]'):
     render.render_episode(env, out=tmp_path / out, width=WIDTH, height=HEIGHT,
-                          policy=lambda time_step: steps.append(1) or np.zeros(0))
+                          policy=lambda time_step: steps.append(1) or conftest.HOME_ACTION)
   assert not steps and not (tmp_path / out).exists()
 
 

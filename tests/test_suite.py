@@ -9,6 +9,7 @@ from dm_control.rl import control
 
 from cx4_suite import errors
 from cx4_suite import suite
+import conftest  # pylint: disable=wrong-import-order
 
 TASKS = [name for _, name in suite.ALL_TASKS]
 STEPS = 10
@@ -31,8 +32,8 @@ def _trajectory(task, seed, episodes=2):
 
 
 def test_task_tables():
-  assert set(TASKS) == {'pick_place', 'pick_place_friction', 'move', 'move_step', 'move_linear',
-                        'move_trapezoid', 'track', 'hold'}
+  assert set(TASKS) == {'pick_place', 'pick_place_friction', 'stack', 'move', 'move_step',
+                        'move_linear', 'move_trapezoid', 'track', 'hold', 'reach'}
   assert set(suite.BENCHMARKING) <= set(suite.ALL_TASKS)
   assert ('cx4', 'pick_place') in suite.BENCHMARKING
   assert suite.TASKS_BY_DOMAIN['cx4'] == tuple(TASKS)
@@ -44,7 +45,7 @@ def test_unknown_domain_lists_the_available_ones():
 
 
 def test_unknown_task_lists_the_available_ones():
-  with pytest.raises(ValueError, match="'pick'.*available: pick_place, pick_place_friction, move"):
+  with pytest.raises(ValueError, match="'pick'.*available: pick_place, pick_place_friction, stack, move"):
     suite.load('cx4', 'pick')
 
 
@@ -104,15 +105,18 @@ def test_environment_kwargs_are_passed_through(task):
 def test_observations_do_not_share_memory(task):
   env = suite.load('cx4', task)
   first = env.reset()
-  second = env.step(np.zeros(env.action_spec().shape)
-                    if env.action_spec().shape == (0,) else _start_action(env))
+  second = env.step(_start_action(env))
   for name, array in first.observation.items():
     assert not np.may_share_memory(array, second.observation[name]), name
 
 
 def _start_action(env):
-  spec = env.action_spec()
-  return np.clip(env.physics.data.ctrl[:spec.shape[0]], spec.minimum, spec.maximum)
+  """An action for any task: empty for a scripted one, holding the home pose for hold."""
+  if env.action_spec().shape == (0,):
+    return np.zeros(0)
+  if env.task.action == 'joint':
+    return conftest.home_action(env.physics)
+  return np.zeros(env.action_spec().shape)
 
 
 def _assert_colours(physics, reward):
@@ -132,17 +136,17 @@ def test_visualize_reward_colours_follow_the_reward(task):
     env.reset()
     _assert_colours(env.physics, 0.0)
     get_reward.return_value = 0.5
-    env.step(_start_action(env) if task == 'hold' else np.zeros(0))
+    env.step(_start_action(env))
     _assert_colours(env.physics, 0.5)
     get_reward.return_value = 2.0
-    env.step(_start_action(env) if task == 'hold' else np.zeros(0))
+    env.step(_start_action(env))
     _assert_colours(env.physics, 1.0)
 
 
 def test_hold_task_rewards_holding_the_start_pose():
   env = suite.load('cx4', 'hold', task_kwargs={'time_limit': 1.0})
   time_step = env.reset()
-  action = env.physics.data.ctrl.copy()
+  action = conftest.home_action(env.physics)
   rewards = []
   while not time_step.last():
     time_step = env.step(action)
@@ -152,7 +156,7 @@ def test_hold_task_rewards_holding_the_start_pose():
   assert env.task.episode_metrics(env.physics)['success']
   env.reset()
   turned = action.copy()
-  turned[0] += 0.3  # yaw only: a mean error of 0.05 rad once the servo has moved
+  turned[0] += 0.3 / 2.9671  # yaw 0.3 rad only: a mean error of 0.05 rad once the servo has moved
   for _ in range(50):
     time_step = env.step(turned)
   assert time_step.reward == pytest.approx(1 - 0.05 / 0.5, abs=0.005)
@@ -161,14 +165,25 @@ def test_hold_task_rewards_holding_the_start_pose():
 
 def test_register_makes_dm_control_load_reach_the_domain():
   assert 'cx4' not in dm_suite._DOMAINS  # pylint: disable=protected-access
+  tables = dm_suite.ALL_TASKS, dm_suite.BENCHMARKING, dict(dm_suite.TASKS_BY_DOMAIN)
   suite.register()
   try:
+    suite.register()  # idempotent
     env = dm_suite.load('cx4', 'track', task_kwargs={'kp': 1600})
     assert env.physics.model.actuator_gainprm[0, 0] == 1600
     with pytest.raises(errors.UnknownParameterError):
       dm_suite.load('cx4', 'track', task_kwargs={'gain': 1})
+    assert ('cx4', 'pick_place') in dm_suite.ALL_TASKS
+    assert ('cx4', 'pick_place') in dm_suite.BENCHMARKING
+    assert ('cx4', 'hold') not in dm_suite.BENCHMARKING
+    assert dm_suite.TASKS_BY_DOMAIN['cx4'] == tuple(TASKS)
+    assert len(dm_suite.ALL_TASKS) == len(tables[0]) + len(TASKS)
+    assert dm_suite.ALL_TASKS[:len(tables[0])] == tables[0]
   finally:
     del dm_suite._DOMAINS['cx4']  # pylint: disable=protected-access
+    dm_suite.ALL_TASKS, dm_suite.BENCHMARKING = tables[:2]
+    dm_suite.TASKS_BY_DOMAIN.clear()
+    dm_suite.TASKS_BY_DOMAIN.update(tables[2])
 
 
 def test_scalar_tolerance_equals_dm_control_rewards_tolerance():

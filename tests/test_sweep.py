@@ -1,8 +1,12 @@
-"""Sweeps: grid checks, identical results on any executor, atomic results files, kill and resume."""
+"""Sweeps: grid checks, run identity, identical results on any executor, results files,
+kill and resume."""
 
 import concurrent.futures
+import contextlib
+import dataclasses
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -15,22 +19,27 @@ from cx4_suite import cli
 from cx4_suite import errors
 from cx4_suite import evaluation
 from cx4_suite import model
+from cx4_suite.results import read_records
 from cx4_suite.sweep import dask_executor
 from cx4_suite.sweep import local_executor
 from cx4_suite.sweep import plan
-from cx4_suite.sweep import read_records
 from cx4_suite.sweep import run_key
 from cx4_suite.sweep import run_one
 from cx4_suite.sweep import sweep
+import conftest  # pylint: disable=wrong-import-order
 
-# Short pick_place episodes whose metrics differ between the grid's points.
-GRID = {'v_max': [0.07, 0.1], 'time_limit': [2.0, 4.0]}
+# Short track episodes whose metrics differ between the grid's points.
+GRID = {'kp': [800.0, 1600.0], 'v_max': [0.07, 0.12]}
 EPISODES = 2
 RUNS = 8  # 2 x 2 combinations x 2 seeds
 FIELDS = {'task', 'params', 'seed', 'metrics', 'wall_time', 'error'}
-HOLD_ACTION = np.array(model.START_POSE + (0.0, 0.0))
+HOLD_ACTION = conftest.HOME_ACTION  # the home pose, fingers closed
 KILL_AFTER_LINES = 3  # results written before the sweep subprocess is killed
 SUBPROCESS_TIMEOUT = 120.0  # s
+ORPHAN_TIMEOUT = 5.0  # s for a killed sweep's workers and resource tracker to exit
+# 40 `track` runs, a few seconds' work: still running when a test acts on it.
+LONG_TRACK_GRID = 'kp=400,500,600,700,800,900,1000,1100'
+LONG_TRACK_EPISODES = '5'
 
 
 def _without_wall_time(records):
@@ -44,6 +53,22 @@ def _lines(path):
 
 def _keys(records):
   return [run_key(record['params'], record['seed']) for record in records]
+
+
+def _track_record(kp, seed):
+  """A `track` run record as a sweep writes it, its metrics made up."""
+  return {'task': 'track', 'params': {'kp': kp}, 'seed': seed,
+          'metrics': {'success': True}, 'wall_time': 0.1, 'error': None}
+
+
+def _untouched(path):
+  """Returns what must not change about a file that is refused: its bytes and mtime."""
+  return path.read_bytes(), path.stat().st_mtime_ns
+
+
+def _age(path):
+  """Sets an old mtime on `path`, so that any write to it would change its mtime."""
+  os.utime(path, ns=(10**18, 10**18))
 
 
 class RefusingExecutor(concurrent.futures.Executor):
@@ -73,6 +98,15 @@ class CountingExecutor(concurrent.futures.ThreadPoolExecutor):
     return super().submit(fn, *args, **kwargs)
 
 
+@dataclasses.dataclass(frozen=True)
+class Gain:
+  """A stand-in for a composer: a frozen value with to_dict(), here the arm's kp."""
+  kp: float
+
+  def to_dict(self):
+    return {'composer': 'set_arm_kp', 'kp': self.kp}
+
+
 def hold_start_pose(time_step):
   """A policy for `hold` that commands the start pose."""
   del time_step
@@ -99,14 +133,14 @@ class DieOnEpisode:
 def reference():
   """The grid's records computed in this process, one run at a time."""
   with concurrent.futures.ThreadPoolExecutor(max_workers=1) as executor:
-    return sweep('pick_place', GRID, episodes=EPISODES, executor=executor)
+    return sweep('track', GRID, episodes=EPISODES, executor=executor)
 
 
 def test_plan_is_the_cartesian_product_times_seeds():
-  runs = plan('pick_place', GRID, episodes=EPISODES, seed=5)
+  runs = plan('track', GRID, episodes=EPISODES, seed=5)
   assert [(run.params, run.seed) for run in runs] == [
-      ({'v_max': v, 'time_limit': t}, s)
-      for v in (0.07, 0.1) for t in (2.0, 4.0) for s in (5, 6)]
+      ({'kp': k, 'v_max': v}, s)
+      for k in (800.0, 1600.0) for v in (0.07, 0.12) for s in (5, 6)]
 
 
 def test_records_match_evaluate_and_have_the_documented_fields(reference):
@@ -114,24 +148,25 @@ def test_records_match_evaluate_and_have_the_documented_fields(reference):
   assert len({json.dumps(r['metrics'], sort_keys=True) for r in reference}) > 1
   for record in reference:
     assert set(record) == FIELDS
-    assert record['task'] == 'pick_place'
+    assert record['task'] == 'track'
     assert record['error'] is None
-    result, = evaluation.evaluate('pick_place', record['params'], seed=record['seed'])
+    result, = evaluation.evaluate('track', record['params'], seed=record['seed'])
     assert record['metrics'] == result.metrics
 
 
 def test_tuple_values_are_stored_as_lists():
   with concurrent.futures.ThreadPoolExecutor(max_workers=1) as executor:
-    record, = sweep('pick_place', {'object_xy': [(0.2, 0.28)], 'time_limit': [0.1]},
-                    executor=executor)
-  assert record['params'] == {'object_xy': [0.2, 0.28], 'time_limit': 0.1}
+    grid = {'object_xy': [(0.2, 0.28)], **{k: [v] for k, v in conftest.FAST_PICK_PLACE.items()}}
+    record, = sweep('pick_place', grid, executor=executor)
+  assert record['params'] == {'object_xy': [0.2, 0.28], **conftest.FAST_PICK_PLACE}
+  assert record['error'] is None and record['metrics']['success']
 
 
 @pytest.mark.parametrize('workers', [1, 2])
 def test_local_workers_give_the_same_records_as_one_process(reference, workers, tmp_path):
   out = tmp_path / 'runs.jsonl'
   with local_executor(workers) as executor:
-    records = sweep('pick_place', GRID, episodes=EPISODES, executor=executor, out=str(out))
+    records = sweep('track', GRID, episodes=EPISODES, executor=executor, out=str(out))
   assert _without_wall_time(records) == _without_wall_time(reference)
   stored = read_records(str(out))
   assert sorted(_keys(stored)) == sorted(_keys(reference))
@@ -146,11 +181,11 @@ def test_dask_local_cluster_gives_the_same_records(reference, tmp_path, capsys):
   with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                 host='127.0.0.1', dashboard_address=None) as cluster:
     with distributed.Client(cluster) as client:
-      records = sweep('pick_place', GRID, episodes=EPISODES, executor=client.get_executor(),
+      records = sweep('track', GRID, episodes=EPISODES, executor=client.get_executor(),
                       out=str(out))
     with dask_executor(cluster.scheduler_address) as executor:
-      again = sweep('pick_place', GRID, episodes=EPISODES, executor=executor)
-    status = cli.main(['sweep', 'pick_place', '--grid', 'time_limit=1.0', '--episodes', '2',
+      again = sweep('track', GRID, episodes=EPISODES, executor=executor)
+    status = cli.main(['sweep', 'track', '--grid', 'kp=1600', '--episodes', '2',
                        '--scheduler', cluster.scheduler_address,
                        '--out', str(tmp_path / 'cli.jsonl')])
   assert _without_wall_time(records) == _without_wall_time(reference)
@@ -163,7 +198,7 @@ def test_dask_local_cluster_gives_the_same_records(reference, tmp_path, capsys):
 
 @pytest.mark.parametrize('grid, error, message', [
     ({'speed': [1.0]}, errors.UnknownParameterError,
-     r"no parameter 'speed'; tunable parameters: object_half, object_xy"),
+     r"no parameter 'speed'; tunable parameters: profile, grasp, controller"),
     ({'random': [1, 2]}, errors.InvalidParameterError, "'random' cannot be a grid key"),
     ({'environment_kwargs': [{}]}, errors.InvalidParameterError, 'cannot be a grid key'),
     ({'v_max': []}, errors.InvalidParameterError, r"grid\['v_max'\] must be a non-empty list"),
@@ -171,10 +206,12 @@ def test_dask_local_cluster_gives_the_same_records(reference, tmp_path, capsys):
     ({'v_max': [0.1, 0.1]}, errors.InvalidParameterError, 'lists 0.1 more than once'),
     ({'v_max': [0.1, float('nan')]}, errors.InvalidParameterError, 'must be a finite number'),
     ({'v_max': [0.1, 5.0]}, errors.InvalidParameterError,
-     r'v_max must be a finite number in \(0, 2\], got 5.0'),
+     r'v_max must be a finite number in \[0.01, 2\], got 5.0'),
     ({'kp': [100.0, -1.0]}, errors.InvalidParameterError, 'kp must be .* got -1.0'),
     ({'controller': ['scripted', 'magic']}, errors.InvalidParameterError,
-     r"controller must be one of \['agent', 'scripted'\], got 'magic'"),
+     r"controller must be one of 'scripted', 'agent', got 'magic'"),
+    ({'time_limit': [10.0]}, errors.InvalidParameterError,
+     'time_limit = 10 s is shorter than the plan'),
     ({'goal': [(3.0, 0.0, 0.0)]}, ValueError, 'goal'),
     (['v_max'], errors.InvalidParameterError, 'grid must be a dict'),
 ])
@@ -221,7 +258,7 @@ def test_resume_runs_only_the_missing_runs_and_drops_a_torn_line(reference, tmp_
   out.write_bytes(kept + json.dumps(reference[3]).encode()[:25])  # a killed writer's torn line
   executor = CountingExecutor()
   with executor:
-    records = sweep('pick_place', GRID, episodes=EPISODES, executor=executor, out=str(out),
+    records = sweep('track', GRID, episodes=EPISODES, executor=executor, out=str(out),
                     resume=True)
   assert len(executor.submitted) == RUNS - 3
   assert _without_wall_time(records) == _without_wall_time(reference)
@@ -234,36 +271,122 @@ def test_resume_runs_only_the_missing_runs_and_drops_a_torn_line(reference, tmp_
 def test_resume_of_a_finished_sweep_runs_nothing(reference, tmp_path):
   out = tmp_path / 'runs.jsonl'
   out.write_text(''.join(json.dumps(r) + '\n' for r in reference))
-  records = sweep('pick_place', GRID, episodes=EPISODES, executor=RefusingExecutor(),
+  records = sweep('track', GRID, episodes=EPISODES, executor=RefusingExecutor(),
                   out=str(out), resume=True)
   assert records == reference
-
-
-def test_read_records_ignores_a_torn_last_line(reference, tmp_path):
-  out = tmp_path / 'runs.jsonl'
-  out.write_text(json.dumps(reference[0]) + '\n' + '{"task": "pick_pl')
-  assert read_records(str(out)) == [reference[0]]
 
 
 def test_existing_results_need_resume(reference, tmp_path):
   out = tmp_path / 'runs.jsonl'
   out.write_text(json.dumps(reference[0]) + '\n')
   with pytest.raises(errors.InvalidParameterError, match='already holds results'):
-    sweep('pick_place', GRID, executor=RefusingExecutor(), out=str(out))
+    sweep('track', GRID, executor=RefusingExecutor(), out=str(out))
 
 
-def test_resume_refuses_a_file_of_another_task(reference, tmp_path):
+def test_resume_refuses_a_file_of_another_task_and_leaves_it(reference, tmp_path):
   out = tmp_path / 'runs.jsonl'
   out.write_text(json.dumps(dict(reference[0], task='hold')) + '\n')
-  with pytest.raises(errors.InvalidParameterError, match="runs of task 'hold', not 'pick_place'"):
-    sweep('pick_place', GRID, executor=RefusingExecutor(), out=str(out), resume=True)
+  _age(out)
+  before = _untouched(out)
+  with pytest.raises(errors.InvalidParameterError,
+                     match="line 1: a run of task 'hold': expected only runs of task"
+                           " 'track'"):
+    sweep('track', GRID, executor=RefusingExecutor(), out=str(out), resume=True)
+  assert _untouched(out) == before
 
 
-def test_resume_refuses_a_line_that_is_not_a_record(reference, tmp_path):
+def test_resume_refuses_a_line_that_is_not_a_record_and_leaves_the_file(reference, tmp_path):
   out = tmp_path / 'runs.jsonl'
-  out.write_text(json.dumps(reference[0]) + '\n[1, 2]\n')
+  out.write_text(json.dumps(reference[0]) + '\n[1, 2]\n' + json.dumps(reference[1])[:20])
+  _age(out)
+  before = _untouched(out)
   with pytest.raises(errors.InvalidParameterError, match='line 2: not a sweep run record'):
-    sweep('pick_place', GRID, executor=RefusingExecutor(), out=str(out), resume=True)
+    sweep('track', GRID, executor=RefusingExecutor(), out=str(out), resume=True)
+  assert _untouched(out) == before
+
+
+def test_resume_keeps_a_last_record_without_its_newline_exactly_once(tmp_path):
+  out = tmp_path / 'runs.jsonl'
+  first, second = (json.dumps(_track_record(800.0, seed)).encode() for seed in (0, 1))
+  out.write_bytes(first + b'\n' + second)  # killed between the line and its fsync's report
+  executor = CountingExecutor()
+  with executor:
+    records = sweep('track', {'kp': [800.0]}, episodes=3, executor=executor, out=str(out),
+                    resume=True)
+  assert [args[2] for args in executor.submitted] == [2]
+  assert [r['seed'] for r in records] == [0, 1, 2]
+  lines = _lines(out)
+  assert lines[:2] == [first + b'\n', second + b'\n'] and len(lines) == 3
+  assert lines[2].endswith(b'\n')
+  assert [r['seed'] for r in read_records(str(out))] == [0, 1, 2]
+
+
+@pytest.mark.parametrize('values', [[1600, 1600.0], [np.int64(800), 800.0, np.float64(900)],
+                                    [[1, (2.0, 3)], [1.0, [2, 3.0]]],
+                                    [Gain(800), {'composer': 'set_arm_kp', 'kp': 800.0}]])
+def test_a_grid_listing_one_number_as_int_and_float_is_refused(values):
+  with pytest.raises(errors.InvalidParameterError, match=r"grid\['kp'\] lists .* more than once"):
+    sweep('track', {'kp': values}, executor=RefusingExecutor())
+
+
+def test_run_keys_compare_numbers_as_floats_but_not_bools():
+  params = {'kp': np.int64(800), 'xy': (1, np.float32(0.5)), 'scene': [Gain(2)],
+            'nested': {'b': 1, 'a': [True]}}
+  same = {'nested': {'a': [True], 'b': 1.0}, 'scene': [{'kp': 2.0, 'composer': 'set_arm_kp'}],
+          'xy': [1.0, 0.5], 'kp': 800.0}
+  assert run_key(params, np.int64(3)) == run_key(same, 3) == run_key(same, 3.0)
+  assert run_key({'kp': True}, 0) != run_key({'kp': 1}, 0)
+  assert run_key({'kp': [False]}, 0) != run_key({'kp': [0.0]}, 0)
+  assert run_key({'kp': 800}, 0) != run_key({'kp': 800}, 1)
+
+
+def test_resume_finds_a_run_whatever_the_type_of_its_numbers(tmp_path):
+  out = tmp_path / 'runs.jsonl'
+  with concurrent.futures.ThreadPoolExecutor(max_workers=1) as executor:
+    first, = sweep('track', {'kp': [800]}, executor=executor, out=str(out))
+  for value in (800.0, np.int64(800), np.float64(800)):
+    records = sweep('track', {'kp': [value]}, executor=RefusingExecutor(), out=str(out),
+                    resume=True)
+    assert records == [first]
+  assert len(_lines(out)) == 1
+
+
+def test_values_with_to_dict_are_stored_as_their_dicts(monkeypatch, tmp_path):
+  load = evaluation.load
+
+  def load_with_gains(task_name, task_kwargs, seed):
+    kwargs = {key: value.kp if isinstance(value, Gain) else value
+              for key, value in task_kwargs.items()}
+    return load(task_name, kwargs, seed)
+  monkeypatch.setattr(evaluation, 'load', load_with_gains)
+  out = tmp_path / 'runs.jsonl'
+  with concurrent.futures.ThreadPoolExecutor(max_workers=1) as executor:
+    records = sweep('track', {'kp': [Gain(800), Gain(1600.0)]}, executor=executor,
+                    out=str(out))
+  stored = [{'composer': 'set_arm_kp', 'kp': 800}, {'composer': 'set_arm_kp', 'kp': 1600.0}]
+  assert [r['params']['kp'] for r in records] == stored
+  assert [r['params']['kp'] for r in read_records(str(out))] == stored
+  assert records[0]['metrics'] != records[1]['metrics']
+  again = sweep('track', {'kp': [Gain(1600), Gain(800.0)]}, executor=RefusingExecutor(),
+                out=str(out), resume=True)
+  assert again == records[::-1]
+
+
+def test_numpy_integers_serve_as_seed_episodes_and_workers():
+  with local_executor(np.int64(1)) as executor:
+    records = sweep('track', {}, episodes=np.int64(2), seed=np.int32(3), executor=executor)
+  assert [r['seed'] for r in records] == [3, 4]
+  assert all(type(r['seed']) is int and r['error'] is None for r in records)
+
+
+@pytest.mark.parametrize('where', ['missing/runs.jsonl', '.'])
+def test_an_out_that_cannot_be_written_fails_before_any_run(where, tmp_path):
+  out = tmp_path / where
+  with pytest.raises(errors.InvalidParameterError,
+                     match=re.escape(f'{out}: cannot write results there (') + '.*'
+                           + re.escape('): expected a file in an existing, writable folder')):
+    sweep('track', {'kp': [800.0]}, executor=RefusingExecutor(), out=str(out))
+  assert not (tmp_path / 'missing').exists()
 
 
 def test_divergence_is_recorded_and_the_sweep_goes_on(monkeypatch, tmp_path):
@@ -307,9 +430,9 @@ def test_a_dead_worker_interrupts_the_sweep_and_resume_finishes_it(tmp_path):
 
 
 def _sweep_command(out, *extra):
-  return [sys.executable, '-m', 'cx4_suite.cli', 'sweep', 'pick_place',
-          '--grid', 'v_max=0.06,0.07,0.08,0.09,0.1', '--grid', 'time_limit=4.0',
-          '--episodes', '3', '--workers', '1', '--out', str(out), *extra]
+  return [sys.executable, '-m', 'cx4_suite.cli', 'sweep', 'track',
+          '--grid', 'kp=800,1000,1200,1400,1600', '--grid', 'v_max=0.07,0.12',
+          '--episodes', '2', '--workers', '1', '--out', str(out), *extra]
 
 
 def _wait_for_lines(process, out, count):
@@ -323,7 +446,7 @@ def _wait_for_lines(process, out, count):
 
 def test_a_sweep_killed_mid_run_resumes_with_every_run_exactly_once(tmp_path):
   out = tmp_path / 'runs.jsonl'
-  total = 15  # 5 values x 3 seeds
+  total = 20  # 5 x 2 values x 2 seeds
   # Its own session, so that SIGKILL to its process group also ends its workers.
   process = subprocess.Popen(_sweep_command(out), cwd=tmp_path, start_new_session=True,
                              stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
@@ -346,3 +469,90 @@ def test_a_sweep_killed_mid_run_resumes_with_every_run_exactly_once(tmp_path):
   keys = _keys(read_records(str(out)))
   assert len(keys) == total == after.count(b'\n')
   assert len(set(keys)) == total
+
+
+def _long_track_command(out, *extra):
+  return [sys.executable, '-m', 'cx4_suite.cli', 'sweep', 'track', '--grid', LONG_TRACK_GRID,
+          '--episodes', LONG_TRACK_EPISODES, '--out', str(out), *extra]
+
+
+@contextlib.contextmanager
+def _sweep_process(command, cwd):
+  """Yields the running sweep command, in its own session; kills its whole group after."""
+  process = subprocess.Popen(command, cwd=cwd, start_new_session=True,
+                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+  try:
+    yield process
+  finally:
+    with contextlib.suppress(ProcessLookupError):
+      os.killpg(process.pid, signal.SIGKILL)
+    process.wait()
+    process.stderr.close()
+
+
+def test_a_second_cli_sweep_on_the_same_file_refuses_at_once(tmp_path):
+  out = tmp_path / 'runs.jsonl'
+  with _sweep_process(_long_track_command(out, '--workers', '1'), tmp_path) as first:
+    _wait_for_lines(first, out, 1)
+    second = subprocess.run(_long_track_command(out, '--workers', '1', '--resume'),
+                            cwd=tmp_path, capture_output=True, text=True,
+                            timeout=SUBPROCESS_TIMEOUT, check=False)
+    first_running = first.poll() is None
+  assert second.returncode == 1 and second.stdout == ''
+  assert second.stderr == (f'cx4-suite: error: {out} is in use by another sweep: wait for it'
+                           ' to end, or choose another file\n')
+  assert first_running, 'the first sweep ended before the second one tried'
+  keys = _keys(read_records(str(out)))
+  assert len(set(keys)) == len(keys)
+
+
+def _children(pid):
+  """Returns {pid: command line} of the live child processes of `pid`."""
+  children = {}
+  for entry in os.listdir('/proc'):
+    if entry.isdigit() and _parent_and_state(entry)[0] == pid:
+      with contextlib.suppress(OSError):
+        with open(f'/proc/{entry}/cmdline', 'rb') as cmdline:
+          children[int(entry)] = cmdline.read().replace(b'\0', b' ').decode()
+  return children
+
+
+def _parent_and_state(pid):
+  """Returns (parent pid, state letter) of a process, or (None, None) if it is gone."""
+  try:
+    with open(f'/proc/{pid}/stat', encoding='utf-8') as stat:
+      fields = stat.read().rpartition(')')[2].split()
+  except OSError:
+    return None, None
+  return int(fields[1]), fields[0]
+
+
+def _alive(pid):
+  return _parent_and_state(pid)[1] not in (None, 'Z')  # a zombie has exited
+
+
+def _wait_for_helpers(process, workers):
+  """Returns {pid: command line} of the sweep's workers and resource tracker once all run."""
+  deadline = time.monotonic() + SUBPROCESS_TIMEOUT
+  while time.monotonic() < deadline and process.poll() is None:
+    helpers = _children(process.pid)
+    commands = list(helpers.values())
+    if (sum('spawn_main' in command for command in commands) == workers
+        and any('resource_tracker' in command for command in commands)):
+      return helpers
+    time.sleep(0.01)
+  raise AssertionError(f'the sweep ended or stalled before starting {workers} workers')
+
+
+@pytest.mark.skipif(not sys.platform.startswith('linux'), reason='lists processes in /proc')
+def test_killing_a_cli_sweep_ends_its_workers_and_resource_tracker(tmp_path):
+  out = tmp_path / 'runs.jsonl'
+  with _sweep_process(_long_track_command(out, '--workers', '2'), tmp_path) as process:
+    _wait_for_lines(process, out, 1)
+    helpers = _wait_for_helpers(process, workers=2)
+    process.kill()  # SIGKILL: the sweep cannot clean up
+    process.wait()
+    deadline = time.monotonic() + ORPHAN_TIMEOUT
+    while time.monotonic() < deadline and any(_alive(pid) for pid in helpers):
+      time.sleep(0.05)
+    assert [command for pid, command in helpers.items() if _alive(pid)] == []

@@ -13,12 +13,16 @@
   tool points down.
   The tool axis is the end_effector site's -X axis; when joint_j2 + joint_j3 +
   joint_j5 = pi/2 (and j4 = 0) it points straight down, as in the start pose
-  [0, 0.52, 0.26, 0, 0.79, 0].
+  [0, 0.52, 0.26, 0, 0.79, 0] (the "home" keyframe).
 
   Gripper: the fingers slide outward along the gripper's Z axis (world Z at the zero
   pose), 0 to 0.03 m each. Finger pads are 0.012 m thick (half-thickness 0.006 m) and
   their centres sit 0.026 m from the gripper axis, so the net gap between the pads is
   0.040 m + 2 g at an opening g.
+
+  Keyframe "home": the chapter's start pose with the fingers closed. It lists the
+  arm's and the fingers' eight values only: MuJoCo fills the rest of qpos (the
+  scene's free objects) from their bodies' own placement.
 
   Units: m, kg, s, rad. Masses and inertias are explicit and plausible for an arm of
   this size; gravity is compensated through the actuators (gravcomp with
@@ -116,4 +120,8 @@
     <position name="pos_gripper_left" class="finger" joint="joint_left_finger"/>
     <position name="pos_gripper_right" class="finger" joint="joint_right_finger"/>
   </actuator>
+
+  <keyframe>
+    <key name="home" qpos="0 0.52 0.26 0 0.79 0 0 0" ctrl="0 0.52 0.26 0 0.79 0 0 0"/>
+  </keyframe>
 </mujoco>

@@ -1,0 +1,109 @@
+"""How the gripper holds the object: the chapter's weld, or a real friction grasp.
+
+A grasp strategy answers the state machine's questions about holding: when the
+closed fingers hold the object, whether the weld should switch on, where the
+fingers should face, and whether a carried object is still held. The machine
+itself has no weld or friction branches.
+"""
+
+import numpy as np
+
+HOLD_TIMEOUT = 0.5  # s a friction GRASP may wait, after closing, for the fingers to hold
+STALL_SPEED = 1e-3  # m/s: fingers slower than this have stalled
+MIN_HOLD_OPENING = 5e-4  # m: fingers stalled wider than this are blocked by the object
+MAX_PAD_PENETRATION = 0.004  # m a pad may sink into the object before it counts as inside it
+
+
+class WeldGrasp:
+  """The chapter's grasp: close the fingers, then weld the object to the gripper."""
+
+  name = 'weld'
+  welds = True  # the weld switches on when the grasp closes and off at release
+  hold_timeout = 0.0  # s
+
+  def reset(self, physics):
+    """Starts a new episode."""
+    del physics  # a weld grasp keeps no per-episode state
+
+  def finger_axis(self, physics):
+    """Returns the world direction the fingers should separate along, or None for any."""
+    del physics
+    return None
+
+  def holding(self, physics, control_timestep):
+    """Returns whether the closed fingers hold the object; called every GRASP step."""
+    del physics, control_timestep
+    return True
+
+  def missed(self, physics):
+    """Returns why the grasp did not hold, once the hold timeout has passed."""
+    del physics
+    return 'grasp_missed: the weld grasp did not close'
+
+  def lost(self, physics):
+    """Returns why a carried object is no longer held, or None while it is."""
+    del physics
+    return None
+
+
+class FrictionGrasp(WeldGrasp):
+  """A real grasp: the pads squeeze two opposite faces of the cube; no weld anywhere.
+
+  The closed fingers hold once both pads touch the object, or once they stall
+  short of closing (the object blocks them); a carried object is lost when it
+  leaves the space between the pads or a pad sinks into it.
+  """
+
+  name = 'friction'
+  welds = False
+  hold_timeout = HOLD_TIMEOUT
+
+  def __init__(self):
+    self._last_opening = None
+
+  def reset(self, physics):
+    del physics
+    self._last_opening = None
+
+  def finger_axis(self, physics):
+    """Returns the object's horizontal face normal closest to the current finger axis.
+
+    Squeezing along it puts the finger pads flat on two opposite faces of the cube.
+    """
+    finger = physics.finger_axis()
+    rotation = physics.object_rotation()
+    candidates = [sign * rotation[:, i] for i in (0, 1) for sign in (1.0, -1.0)]
+    best = max(candidates, key=lambda axis: float(np.dot(axis, finger)))
+    best = best - np.dot(best, [0.0, 0.0, 1.0]) * np.array([0.0, 0.0, 1.0])
+    return best / np.linalg.norm(best)
+
+  def holding(self, physics, control_timestep):
+    opening = physics.finger_opening()
+    stalled = (self._last_opening is not None
+               and abs(opening - self._last_opening) < STALL_SPEED * control_timestep)
+    self._last_opening = opening
+    left, right = physics.finger_contacts()
+    return (left and right) or (stalled and opening > MIN_HOLD_OPENING)
+
+  def missed(self, physics):
+    left, right = physics.finger_contacts()
+    return (f'grasp_missed: the fingers do not hold the object (opening'
+            f' {physics.finger_opening() * 1000:.1f} mm, contact left {left}, right {right})')
+
+  def lost(self, physics):
+    if not physics.object_between_fingers():
+      return (f'dropped: the object left the grasp at'
+              f' {np.round(physics.object_position(), 4).tolist()} m')
+    depth = physics.finger_penetration()
+    if depth > MAX_PAD_PENETRATION:
+      return (f'fingers_in_object: a finger pad is {depth * 1000:.1f} mm inside the object'
+              f' (allowed {MAX_PAD_PENETRATION * 1000:g} mm)')
+    return None
+
+
+GRASPS = {strategy.name: strategy for strategy in (WeldGrasp, FrictionGrasp)}
+
+
+def make(name):
+  """Returns a new grasp strategy of the name in `GRASPS`."""
+  return GRASPS[name]()

@@ -1,0 +1,73 @@
+"""Straight Cartesian motions of the tool point, timed by a profile of `trajectory.PROFILES`.
+
+Every motion of the cx4 tasks (the state machine's segments, the 21.1 and 21.6
+moves, the reach expert) is a `Segment`: a start, an end, and a profile sampled
+once per control step.
+"""
+
+import math
+
+import numpy as np
+
+from cx4_suite import trajectory
+from cx4_suite import validation
+
+# Limits a task accepts for its motions: below these a plan would take minutes
+# of simulated time (v_max = 1e-6 m/s gave a 0.3 m move 14.6 million steps).
+V_MAX_RANGE = (0.01, 2.0)  # m/s
+A_MAX_RANGE = (0.05, 50.0)  # m/s^2
+J_MAX_RANGE = (0.5, 5000.0)  # m/s^3
+J_MAX = 5.0  # m/s^3, the default jerk limit of the S-curve: a_max 0.9 reached in 0.18 s
+MIN_SEGMENT = 1e-5  # m: a shorter segment is treated as already travelled
+
+
+def check_limits(v_max, a_max, j_max=J_MAX):
+  """Returns (v_max, a_max, j_max) as floats after checking each against its range."""
+  return (validation.number_in_range('v_max', v_max, *V_MAX_RANGE, low_inclusive=True),
+          validation.number_in_range('a_max', a_max, *A_MAX_RANGE, low_inclusive=True),
+          validation.number_in_range('j_max', j_max, *J_MAX_RANGE, low_inclusive=True))
+
+
+def check_profile(profile):
+  """Returns `profile` if it names a profile of `trajectory.PROFILES`."""
+  return validation.choice('profile', profile, tuple(trajectory.PROFILES))
+
+
+class Segment:
+  """One straight motion from `start` by `delta` (m), sampled every `control_timestep` s."""
+
+  def __init__(self, start, delta, profile, limits, control_timestep, duration=None):
+    """Args:
+      start: where the segment starts (m).
+      delta: the vector from its start to its end (m).
+      profile: a name of `trajectory.PROFILES`.
+      limits: (v_max, a_max, j_max) in m/s, m/s^2, m/s^3.
+      control_timestep: s between two samples.
+      duration: None for the profile's shortest time within the limits, or its
+        duration (s).
+    """
+    self.start = np.array(start, dtype=float)
+    self.delta = np.array(delta, dtype=float)
+    self.profile = trajectory.make_profile(profile, float(np.linalg.norm(self.delta)), *limits,
+                                           duration=duration)
+    self._dt = control_timestep
+    self.n_steps = max(math.ceil(self.profile.duration / control_timestep), 1)
+
+  @property
+  def end(self):
+    return self.start + self.delta
+
+  @property
+  def travelled(self):
+    """Whether the segment is too short to move along (under MIN_SEGMENT)."""
+    return self.profile.distance < MIN_SEGMENT
+
+  def position(self, step):
+    """Returns the commanded position `step` control steps after the start."""
+    fraction = self.profile.sample(step * self._dt)[0]
+    return self.start + fraction * self.delta
+
+
+def steps_of(seconds, control_timestep):
+  """Returns the number of whole control steps in `seconds`."""
+  return int(round(seconds / control_timestep))

@@ -1,0 +1,166 @@
+"""How an agent acts: absolute joint targets, or Cartesian steps of the tool point.
+
+Both modes take actions in [-1, 1] (float32 or float64; a value at a bound is
+inside it, a value beyond is an error, never clipped):
+
+`action='joint'`, 7 values: the six arm servo targets and the finger opening,
+  each mapped linearly from [-1, 1] onto its actuator's control range
+  (`target = low + (a + 1) / 2 * (high - low)`): -1 is the lower joint limit,
+  +1 the upper; for the fingers -1 is closed and +1 the full travel.
+
+`action='ee_delta'`, 5 values: a displacement of the tool point from where it
+  is now, `a[0:3] * MAX_STEP` m (world x, y, z); a turn of the fingers' axis
+  about the vertical, `a[3] * MAX_YAW` rad; and the finger opening as in joint
+  mode. Damped-least-squares IK underneath keeps the tool axis pointing straight
+  down and the fingers along the turned axis, as Fetch's and robosuite's
+  operational-space controllers keep their grippers' orientation.
+"""
+
+import math
+
+import numpy as np
+from dm_env import specs
+
+from cx4_suite import ik
+from cx4_suite import model
+
+MODES = ('joint', 'ee_delta')
+MAX_STEP = 0.02  # m the tool point may be moved per control step (1 m/s at 50 Hz)
+MAX_YAW = 0.1  # rad the finger axis may be turned per control step
+JOINT_NAMES = model.ARM_ACTUATORS + ('gripper_opening',)
+EE_DELTA_NAMES = ('dx', 'dy', 'dz', 'dyaw', 'gripper_opening')
+
+
+def _spec(names):
+  size = len(names)
+  return specs.BoundedArray((size,), np.float64, -np.ones(size), np.ones(size),
+                            name='\t'.join(names))
+
+
+def _to_range(action, low, high):
+  """Maps action values in [-1, 1] onto [low, high]."""
+  return low + (action + 1.0) * 0.5 * (high - low)
+
+
+def _from_range(value, low, high):
+  """Maps values in [low, high] onto [-1, 1] (the inverse of `_to_range`)."""
+  return 2.0 * (value - low) / (high - low) - 1.0
+
+
+class JointActions:
+  """action='joint': the six arm servo targets and the finger opening, normalised."""
+
+  mode = 'joint'
+
+  def __init__(self, physics):
+    ranges = physics.model.actuator_ctrlrange
+    self._low = ranges[physics.arm_actuator_ids, 0].copy()
+    self._high = ranges[physics.arm_actuator_ids, 1].copy()
+    self.travel = float(ranges[physics.finger_actuator_ids[0], 1])
+    self.spec = _spec(JOINT_NAMES)
+
+  def reset(self, physics):
+    """Starts an episode."""
+    del physics  # joint actions keep no state
+
+  def apply(self, action, physics):
+    """Writes the servo targets of a checked `action`; returns the finger opening (m)."""
+    physics.set_arm_targets(_to_range(action[:6], self._low, self._high))
+    opening = _to_range(float(action[6]), 0.0, self.travel)
+    physics.set_gripper_opening(opening)
+    return opening
+
+  def expert_action(self, joint_targets, command, physics):
+    """Returns the action that asks for `joint_targets` (rad) and the command's opening."""
+    del physics
+    action = np.empty(7)
+    action[:6] = np.clip(_from_range(joint_targets, self._low, self._high), -1.0, 1.0)
+    action[6] = _gripper_action(command.gripper_opening, self.travel)
+    return action
+
+
+class EndEffectorDeltaActions:
+  """action='ee_delta': tool-point steps and finger-axis turns through IK, tool pointing down."""
+
+  mode = 'ee_delta'
+
+  def __init__(self, physics):
+    self.travel = float(physics.model.actuator_ctrlrange[physics.finger_actuator_ids[0], 1])
+    self.spec = _spec(EE_DELTA_NAMES)
+    self._tracker = ik.TrackingSolver(ik.arm_solver(physics), predict=True)
+    self.ik_failures = 0
+    self._target = np.zeros(3)
+    self._finger = np.zeros(3)
+
+  def reset(self, physics):
+    """Starts an episode from the arm's current pose."""
+    self._tracker.reset(physics.arm_joint_positions())
+    self.ik_failures = 0
+
+  def apply(self, action, physics):
+    """Moves the IK target by a checked `action` and writes the servo targets; returns the
+    finger opening (m)."""
+    np.multiply(action[:3], MAX_STEP, out=self._target)
+    self._target += physics.end_effector_position()
+    self._finger[:] = _turned(_horizontal(physics.finger_axis()), float(action[3]) * MAX_YAW)
+    result = self._tracker.solve(self._target, model.TOP_DOWN_AXIS, self._finger)
+    if not result.converged:
+      self.ik_failures += 1
+    physics.set_arm_targets(result.joint_positions)
+    opening = _to_range(float(action[4]), 0.0, self.travel)
+    physics.set_gripper_opening(opening)
+    return opening
+
+  def expert_action(self, joint_targets, command, physics):
+    """Returns the action that moves towards the command's position and finger axis."""
+    del joint_targets
+    action = np.empty(5)
+    step = (command.position - physics.end_effector_position()) / MAX_STEP
+    action[:3] = np.clip(step, -1.0, 1.0)
+    yaw = 0.0
+    if command.finger_axis is not None:
+      yaw = _yaw_between(_horizontal(physics.finger_axis()), command.finger_axis)
+    action[3] = min(max(yaw / MAX_YAW, -1.0), 1.0)
+    action[4] = _gripper_action(command.gripper_opening, self.travel)
+    return action
+
+
+ACTIONS = {mode.mode: mode for mode in (JointActions, EndEffectorDeltaActions)}
+
+
+def make(mode, physics):
+  """Returns the action mode `mode` ('joint' or 'ee_delta') for `physics`."""
+  return ACTIONS[mode](physics)
+
+
+def _gripper_action(opening, travel):
+  return min(max(_from_range(opening, 0.0, travel), -1.0), 1.0)
+
+
+def _horizontal(direction):
+  """Returns `direction` projected onto the horizontal plane, as a unit vector."""
+  x, y = float(direction[0]), float(direction[1])
+  norm = math.hypot(x, y)
+  return np.array([x / norm, y / norm, 0.0])
+
+
+def _turned(direction, angle):
+  """Returns the horizontal `direction` turned by `angle` (rad) about the vertical."""
+  cos, sin = math.cos(angle), math.sin(angle)
+  return np.array([cos * direction[0] - sin * direction[1],
+                   sin * direction[0] + cos * direction[1], 0.0])
+
+
+def _yaw_between(direction, target):
+  """Returns the angle (rad, in [-pi, pi]) that turns `direction` onto `target` about the vertical.
+
+  The fingers are symmetric: a target axis and its opposite grip alike, so the
+  smaller of the two turns is returned.
+  """
+  angle = math.atan2(direction[0] * target[1] - direction[1] * target[0],
+                     direction[0] * target[0] + direction[1] * target[1])
+  if angle > math.pi / 2:
+    angle -= math.pi
+  elif angle < -math.pi / 2:
+    angle += math.pi
+  return angle

@@ -1,0 +1,452 @@
+"""Carry an object to a goal and set it down: the task classes behind pick_place and stack.
+
+`PickPlaceTask` holds what the scripted and the agent variants share: the scene
+(restored, or drawn at random, every episode), where the object must come to
+rest, and the judgement of success. `ScriptedPickPlace` runs the chapter's
+state machine in `before_step`; `AgentPickPlace` takes an agent's actions in
+one of `actions.MODES`, rewards them (`rewards.REWARDS`) and packages the same
+machine as its expert.
+
+Success: the object has come to rest (slower than `rewards.REST_SPEED`),
+released (no weld, no pad touching it), with its centre within the task's
+tolerance of where it rests on the goal: horizontally within `tolerance.xy`
+and vertically within `tolerance.z` of the goal plus its half-size, so the
+judgement holds for every object size the task accepts.
+"""
+
+import collections
+
+import numpy as np
+
+from cx4_suite import fsm
+from cx4_suite import ik
+from cx4_suite import model
+from cx4_suite import validation
+from cx4_suite.tasks import actions as actions_lib
+from cx4_suite.tasks import base
+from cx4_suite.tasks import checks
+from cx4_suite.tasks import common
+from cx4_suite.tasks import experts
+from cx4_suite.tasks import rewards
+
+SETTLE_TIME = 3.0  # s after DONE before success is judged (the chapter's 150 steps)
+SUCCESS_DISTANCE = 0.03  # m, object centre to goal horizontally: the chapter's threshold
+PLACE_HEIGHT_TOLERANCE = 0.005  # m, the object's bottom to the goal's height
+REWARD_MARGIN = 0.3  # m beyond SUCCESS_DISTANCE over which the scripted reward falls off
+TRACKING_LIMIT = 0.02  # m: a tool point farther than this behind its command has not kept up
+AGENT_CLOSED_FRACTION = 0.2  # opening below this fraction of the travel counts as closed
+AGENT_OPEN_FRACTION = 0.5  # opening above this fraction of the travel releases the weld
+
+# Randomised scenes: object and goal anywhere in this ring sector around the base
+# axis (inside the documented top-down workspace, model.WORKSPACE_*, with room for
+# the approach and carry heights), at least MIN_SEPARATION apart; yaw uniform.
+SCENE_RADIUS = (0.31, 0.36)  # m
+SCENE_ANGLE = 0.8  # rad either side of -X
+SCENE_YAW = np.pi / 4  # rad either side of 0
+MIN_SEPARATION = 0.15  # m between the object's start and the goal
+
+# Why an episode did not succeed: the kind before the colon of `failure_reason`.
+FAILURES = {
+    'grasp_missed': 'the closed fingers did not hold the object',
+    'not_lifted': 'the object did not rise with the gripper in LIFT',
+    'dropped': 'the object left the grasp while it was carried',
+    'fingers_in_object': 'a finger pad sank into the object',
+    'tracking': f'the tool point fell more than {TRACKING_LIMIT * 1000:g} mm behind its command',
+    'timeout': 'the time limit ended the episode (in the state named)',
+    'off_goal': 'the object came to rest off the goal (by the distance given)',
+    'not_released': 'the episode ended with the object still held',
+    'moving': 'the episode ended with the object still moving',
+}
+
+
+def sample_scene(random):
+  """Returns (object xy, object yaw, goal xy) drawn with `random` from the scene region."""
+  def point():
+    radius = random.uniform(*SCENE_RADIUS)
+    angle = random.uniform(-SCENE_ANGLE, SCENE_ANGLE)
+    return model.workspace_point(radius, angle, 0.0)[:2]
+  object_xy = point()
+  yaw = random.uniform(-SCENE_YAW, SCENE_YAW)
+  goal_xy = point()
+  while np.linalg.norm(goal_xy - object_xy) < MIN_SEPARATION:
+    goal_xy = point()
+  return object_xy, yaw, goal_xy
+
+
+def scene_corners():
+  """Returns floor points (x, y) at the corners of the randomised scenes' region."""
+  return [model.workspace_point(radius, angle, 0.0)[:2]
+          for radius in SCENE_RADIUS for angle in (-SCENE_ANGLE, 0.0, SCENE_ANGLE)]
+
+
+class PickPlaceTask(base.Task):
+  """Carry the object to the goal and set it down there."""
+
+  def __init__(self, params, tolerance, randomize=False, support=None, random=None):
+    """Args:
+      params: the `fsm.PickPlaceParams` of the motions (and of the expert).
+      tolerance: the `rewards.Tolerance` of where the object must rest.
+      randomize: whether to draw the object's start, its yaw and the goal every episode.
+      support: None when the goal lies on the floor, else the name of the free body
+        (a cube) the object is set on: it moves with a randomised goal.
+      random: seed or `numpy.random.RandomState`.
+    """
+    super().__init__(random=random)
+    self.params = params
+    self.tolerance = tolerance
+    self.randomize = randomize
+    self.support = support
+    self._ik = None
+    self._weld_data = None
+    self._goal = None
+    self._support_pose = None
+
+  def set_up(self, physics):
+    """Builds what the task needs of `physics` once; keeps the model's pristine weld and goal."""
+    if self._ik is None:
+      self._ik = ik.arm_solver(physics)
+      self._weld_data = physics.model.eq_data[physics.weld_id].copy()
+      self._goal = physics.goal_position()
+      if self.support is not None:
+        self._support_pose = physics.body_position(self.support)
+
+  @property
+  def solver(self):
+    """The arm's `ik.DlsIkSolver` (None before `set_up`)."""
+    return self._ik
+
+  def initialize_episode(self, physics):
+    self.set_up(physics)
+    physics.model.eq_data[physics.weld_id] = self._weld_data
+    physics.release_weld()
+    physics.set_goal_position(self._goal)
+    if self.randomize:
+      self._randomize(physics)
+    common.start_arm(physics, physics.home_arm_pose(), self.open_width(physics))
+    physics.forward()
+    self.start_episode(physics)
+    super().initialize_episode(physics)
+
+  def _randomize(self, physics):
+    object_xy, yaw, goal_xy = sample_scene(self.random)
+    physics.set_object_pose([*object_xy, physics.object_half_size()], yaw)
+    if self.support is not None:
+      physics.set_body_pose(self.support, [*goal_xy, self._support_pose[2]], 0.0)
+    physics.set_goal_position([*goal_xy, self._goal[2]])
+
+  def start_episode(self, physics):
+    """Subclasses start their episode here, the scene in place."""
+
+  def open_width(self, physics):
+    """Returns the finger opening (m) the gripper approaches with: the fingers' full travel."""
+    return float(physics.finger_joint_range[0][1])
+
+  def desired_position(self, physics):
+    """Returns where the object's centre rests once placed (m): the goal plus its half-size up."""
+    goal = physics.goal_position()
+    goal[2] += physics.object_half_size()
+    return goal
+
+  def placed(self, physics):
+    """Whether the object's centre lies within the tolerance of where it rests once placed."""
+    return rewards.placed(physics.object_position().tolist(),
+                          self.desired_position(physics).tolist(), self.tolerance)
+
+  def released(self, physics):
+    """Whether neither the weld nor a finger pad holds the object."""
+    return not physics.weld_active() and not any(physics.finger_contacts())
+
+  def success(self, physics):
+    return bool(self.placed(physics) and self.released(physics)
+                and physics.object_speed() < rewards.REST_SPEED)
+
+  def failure_reason(self, physics):
+    if self.success(physics):
+      return ''
+    if not self.released(physics):
+      return 'not_released: the object is still held'
+    if physics.object_speed() >= rewards.REST_SPEED:
+      return f'moving: the object still moves at {physics.object_speed():.3f} m/s'
+    d_xy, dz = rewards.offsets(physics.object_position().tolist(),
+                               self.desired_position(physics).tolist())
+    return (f'off_goal: the object rests {d_xy:.4f} m from the goal horizontally (allowed'
+            f' {self.tolerance.xy:g}) and {dz:+.4f} m from its resting height (allowed'
+            f' {self.tolerance.z:g})')
+
+  def scene_observations(self, physics):
+    """Returns the observations of the scene every variant has."""
+    obs = collections.OrderedDict()
+    obs['joint_positions'] = physics.joint_positions()
+    obs['joint_velocities'] = physics.joint_velocities()
+    obs['end_effector_position'] = physics.end_effector_position()
+    obs['finger_opening'] = np.array([physics.finger_opening()])
+    obs['object_position'] = physics.object_position()
+    obs['object_orientation'] = physics.object_quaternion()
+    obs['goal_position'] = physics.goal_position()
+    obs['object_to_goal'] = physics.object_to_goal()
+    return obs
+
+  def episode_metrics(self, physics):
+    success = bool(self.success(physics))
+    return {'success': success, 'final_distance': physics.object_goal_distance(),
+            'failure_reason': self.failure_reason(physics)}
+
+
+class ScriptedPickPlace(PickPlaceTask):
+  """The chapter's state machine carries the object; the action spec is empty."""
+
+  def __init__(self, params, tolerance, randomize=False, support=None, settle_time=SETTLE_TIME,
+               random=None):
+    super().__init__(params, tolerance, randomize, support, random)
+    self._settle_steps = int(round(settle_time / common.CONTROL_TIMESTEP))
+    self._machine = fsm.PickPlaceMachine(params, common.CONTROL_TIMESTEP)
+    self._follower = None
+    self._settled = 0
+    self._worst_tracking = 0.0
+    self._done_time = None
+
+  @property
+  def state(self):
+    """The state machine's state ('APPROACH' before the first episode)."""
+    return self._machine.state
+
+  @property
+  def commanded_position(self):
+    return self._machine.commanded_position
+
+  @property
+  def machine(self):
+    """The `fsm.PickPlaceMachine` that drives the arm."""
+    return self._machine
+
+  @property
+  def follower(self):
+    """The `fsm.IkFollower` that turns the machine's commands into joint targets."""
+    return self._follower
+
+  def set_up(self, physics):
+    super().set_up(physics)
+    if self._follower is None:
+      self._follower = fsm.IkFollower(self.solver, self.params.tool_axis)
+
+  def start_episode(self, physics):
+    checks.check_reachable(self.solver, self.params, physics, checks.Origins())
+    self._follower.reset(physics.arm_joint_positions())
+    self._machine.reset(physics, self.open_width(physics))
+    self._settled = 0
+    self._worst_tracking = 0.0
+    self._done_time = None
+
+  def action_spec(self, physics):
+    return common.NO_ACTION
+
+  def before_step(self, action, physics):
+    common.check_action(action, common.NO_ACTION)
+    command = self._machine.step(physics)
+    physics.set_arm_targets(self._follower.follow(command))
+    physics.set_gripper_opening(command.gripper_opening)
+    if command.activate_weld:
+      physics.activate_weld()
+    if command.release_weld:
+      physics.release_weld()
+
+  def after_step(self, physics):
+    machine = self._machine
+    if machine.state in fsm.MOTIONS:
+      x, y, z = (physics.end_effector_position() - machine.commanded_position).tolist()
+      self._worst_tracking = max(self._worst_tracking, (x * x + y * y + z * z) ** 0.5)
+    if machine.done:
+      if self._done_time is None:
+        self._done_time = round(float(physics.data.time), 9)
+      self._settled += 1
+    super().after_step(physics)
+
+  def get_observation(self, physics):
+    obs = self.scene_observations(physics)
+    obs['state'] = np.array([float(fsm.STATE_INDEX[self._machine.state])])
+    obs['weld_active'] = np.array([float(physics.weld_active())])
+    return obs
+
+  def get_reward(self, physics):
+    return common.gaussian_tolerance(physics.object_goal_distance(), SUCCESS_DISTANCE,
+                                     REWARD_MARGIN)
+
+  def get_termination(self, physics):
+    if self._machine.failed or (self._machine.done and self._settled >= self._settle_steps):
+      return 0.0
+    return None
+
+  def success(self, physics):
+    """Whether the machine is done, the object settled, and it rests on the goal, released."""
+    return (self._machine.done and self._settled >= self._settle_steps
+            and super().success(physics))
+
+  def failure_reason(self, physics):
+    machine = self._machine
+    if self.success(physics):
+      return ''
+    if machine.failed:
+      return machine.failure_reason
+    if self._worst_tracking > TRACKING_LIMIT:
+      return (f'tracking: the tool point fell {self._worst_tracking * 1000:.1f} mm behind its'
+              f' command (allowed {TRACKING_LIMIT * 1000:g} mm)')
+    if not (machine.done and self._settled >= self._settle_steps):
+      return f'timeout: in {machine.state} at {physics.data.time:.2f} s'
+    return super().failure_reason(physics)
+
+  def episode_metrics(self, physics):
+    metrics = super().episode_metrics(physics)
+    machine = self._machine
+    metrics.update(
+        final_state=machine.state,
+        states=','.join(machine.visited),
+        ik_failures=int(self._follower.ik_failures),
+        worst_ik_error_mm=1000.0 * self._follower.worst_ik_error,
+        worst_tracking_error_mm=1000.0 * self._worst_tracking,
+        cycle_time=self._done_time if self._done_time is not None else float('nan'))
+    return metrics
+
+
+class AgentPickPlace(PickPlaceTask):
+  """An agent carries the object: joint targets or Cartesian steps, dense or sparse reward.
+
+  With a weld grasp the weld closes when the closed gripper holds the object
+  between its fingers (opening below AGENT_CLOSED_FRACTION of the travel) and
+  opens when the gripper opens past AGENT_OPEN_FRACTION.
+  """
+
+  def __init__(self, params, tolerance, action='joint', reward='dense',
+               terminate_on_success=True, randomize=False, support=None, random=None):
+    super().__init__(params, tolerance, randomize, support, random)
+    self.action = action
+    self.reward = reward
+    self.terminate_on_success = terminate_on_success
+    self._actions = None
+    self._reward = rewards.FUNCTIONS[reward]
+
+  def set_up(self, physics):
+    super().set_up(physics)
+    if self._actions is None:
+      self._actions = actions_lib.make(self.action, physics)
+
+  def start_episode(self, physics):
+    self._actions.reset(physics)
+
+  def action_spec(self, physics):
+    self.set_up(physics)
+    return self._actions.spec
+
+  def before_step(self, action, physics):
+    action = common.check_action(action, self._actions.spec)
+    opening = self._actions.apply(action, physics)
+    if self.params.grasp == 'weld':
+      self._weld(physics, opening)
+
+  def _weld(self, physics, opening):
+    travel = self._actions.travel
+    if physics.weld_active():
+      if opening > AGENT_OPEN_FRACTION * travel:
+        physics.release_weld()
+    elif opening < AGENT_CLOSED_FRACTION * travel and physics.object_between_fingers():
+      physics.activate_weld()
+
+  def held(self, physics):
+    """Whether the gripper holds the object: the weld is on, or both pads squeeze it."""
+    if physics.weld_active():
+      return True
+    left, right = physics.finger_contacts()
+    return left and right and physics.object_between_fingers()
+
+  def reward_terms(self, physics):
+    """Returns the step's `rewards.RewardTerms`."""
+    grasp_point = physics.object_position()
+    grasp_point[2] += self.params.grasp_height
+    reach = float(np.linalg.norm(physics.end_effector_position() - grasp_point))
+    closure = 0.0
+    if physics.object_between_fingers():
+      closure = max(0.0, 1.0 - physics.finger_opening() / self._actions.travel)
+    return rewards.RewardTerms(reach_distance=reach, closure=closure, held=self.held(physics),
+                               released=self.released(physics),
+                               object_speed=physics.object_speed())
+
+  def get_observation(self, physics):
+    obs = self.scene_observations(physics)
+    obs['gripper_to_object'] = physics.object_position() - physics.end_effector_position()
+    obs['finger_contacts'] = np.array(physics.finger_contacts(), dtype=float)
+    obs['weld_active'] = np.array([float(physics.weld_active())])
+    return obs
+
+  def get_reward(self, physics):
+    return self._reward(physics.object_position().tolist(),
+                        self.desired_position(physics).tolist(), self.reward_terms(physics),
+                        self.tolerance)
+
+  def get_termination(self, physics):
+    if self.terminate_on_success and self.success(physics):
+      return 0.0
+    return None
+
+  def expert_policy(self, physics):
+    self.set_up(physics)
+    return experts.PickPlaceExpert(self, physics)
+
+  @property
+  def actions(self):
+    """The task's action mode (`actions.JointActions` or `actions.EndEffectorDeltaActions`)."""
+    return self._actions
+
+
+def build(physics, params, tolerance, names, controller, action, reward, terminate_on_success,
+          randomize, settle_time, time_limit, random, environment_kwargs, support=None):
+  """Checks the plan on `physics` and returns the pick-and-place environment.
+
+  Args:
+    physics: the task's composed physics.
+    params: the `fsm.PickPlaceParams`.
+    tolerance: the `rewards.Tolerance` of success.
+    names: the `checks.Origins` the errors name.
+    controller: 'scripted' or 'agent'.
+    action, reward, terminate_on_success: an agent's action mode, reward, and
+      whether its episodes end on success.
+    randomize: whether every episode draws its scene.
+    settle_time, time_limit: s, whole numbers of control steps.
+    random: seed or `numpy.random.RandomState`.
+    environment_kwargs: for `control.Environment`.
+    support: None when the goal lies on the floor, else the free body it lies on.
+
+  Raises:
+    InfeasibleGraspError, InvalidParameterError, UnreachableTargetError: for a
+      plan that cannot succeed (see `tasks.checks`).
+  """
+  validation.choice('action', action, actions_lib.MODES)
+  validation.choice('reward', reward, rewards.REWARDS)
+  terminate_on_success = validation.boolean('terminate_on_success', terminate_on_success)
+  randomize = validation.boolean('randomize', randomize)
+  common.check_environment_kwargs(environment_kwargs)
+  checks.check_grasp(physics, params.grasp, names)
+  checks.check_clearances(params, physics, names)
+  if support is None:
+    checks.check_goal_supported(physics, 0.0, names)
+  else:
+    top = physics.body_position(support)[2] + physics.model.geom_size[
+        physics.model.name2id(f'{support}_geom', 'geom')][2]
+    checks.check_goal_supported(physics, top, names, f'the top of {support}')
+  if controller == 'scripted':
+    task = ScriptedPickPlace(params, tolerance, randomize, support, settle_time, random)
+  else:
+    task = AgentPickPlace(params, tolerance, action, reward, terminate_on_success, randomize,
+                          support, random)
+  task.set_up(physics)
+  common.start_arm(physics, physics.home_arm_pose(), task.open_width(physics))
+  physics.forward()
+  checks.check_reachable(task.solver, params, physics, names)
+  if controller == 'scripted':
+    goal = physics.goal_position()
+    scenes = [(physics.object_position(), goal)]
+    if randomize:
+      half = physics.object_half_size()
+      scenes = [([*start, half], [*end, goal[2]]) for start in scene_corners()
+                for end in scene_corners()]
+    checks.check_plan_time(params, physics, scenes, time_limit, settle_time,
+                           common.CONTROL_TIMESTEP)
+  return common.environment(physics, task, time_limit, environment_kwargs)

@@ -1,0 +1,136 @@
+"""`reach`: bring the tool point to a target drawn in the top-down workspace (an agent task).
+
+Every episode draws the target from `random`: anywhere in the ring sector
+TARGET_RADIUS x TARGET_ANGLE around the base axis, TARGET_HEIGHT above the
+floor (inside the documented workspace, `model.WORKSPACE_*`). Success: the
+tool point within SUCCESS_DISTANCE of the target. Rewards: dense
+`1 - tanh(REACH_SCALE * distance)`, or sparse (1 on success, else 0).
+"""
+
+import collections
+import math
+
+import numpy as np
+
+from cx4_suite import model
+from cx4_suite import motion
+from cx4_suite import validation
+from cx4_suite.tasks import actions as actions_lib
+from cx4_suite.tasks import base
+from cx4_suite.tasks import common
+from cx4_suite.tasks import experts
+from cx4_suite.tasks import rewards
+
+TIME_LIMIT = 10.0  # s
+TARGET_RADIUS = (0.31, 0.36)  # m from the base axis
+TARGET_ANGLE = 0.8  # rad either side of -X
+TARGET_HEIGHT = (0.04, 0.14)  # m above the floor
+SUCCESS_DISTANCE = 0.01  # m
+REACH_SCALE = 10.0  # 1/m
+EXPERT_PROFILE = 'trapezoid'
+EXPERT_LIMITS = (0.15, 0.9, motion.J_MAX)  # m/s, m/s^2, m/s^3
+
+
+def reach(action='joint', reward='dense', terminate_on_success=True, time_limit=TIME_LIMIT,
+          scene=(), random=None, environment_kwargs=None):
+  """Returns the reach task: the tool point to a random target, tool axis down.
+
+  Args:
+    action: 'joint' or 'ee_delta' (see `tasks.actions`).
+    reward: 'dense' or 'sparse'.
+    terminate_on_success: whether the episode ends once the target is reached.
+    time_limit: episode length (s), a whole number of 0.02 s control steps.
+    scene: composers (or their dicts).
+    random: seed or `numpy.random.RandomState`.
+    environment_kwargs: passed to `control.Environment`.
+  """
+  validation.choice('action', action, actions_lib.MODES)
+  validation.choice('reward', reward, rewards.REWARDS)
+  task = Reach(action, reward, validation.boolean('terminate_on_success', terminate_on_success),
+               random=random)
+  physics = common.build_physics((), scene)
+  return common.environment(physics, task, common.time_limit(time_limit), environment_kwargs)
+
+
+class Reach(base.Task):
+  """Bring the tool point to the target."""
+
+  tool_axis = model.TOP_DOWN_AXIS
+  profile = EXPERT_PROFILE
+  limits = EXPERT_LIMITS
+
+  def __init__(self, action='joint', reward='dense', terminate_on_success=True, random=None):
+    super().__init__(random=random)
+    self.action = action
+    self.reward = reward
+    self.terminate_on_success = terminate_on_success
+    self.target = np.zeros(3)
+    self._actions = None
+
+  def _set_up(self, physics):
+    if self._actions is None:
+      self._actions = actions_lib.make(self.action, physics)
+
+  @property
+  def actions(self):
+    """The task's action mode."""
+    return self._actions
+
+  def initialize_episode(self, physics):
+    self._set_up(physics)
+    radius = self.random.uniform(*TARGET_RADIUS)
+    angle = self.random.uniform(-TARGET_ANGLE, TARGET_ANGLE)
+    self.target = model.workspace_point(radius, angle, self.random.uniform(*TARGET_HEIGHT))
+    common.start_arm(physics, physics.home_arm_pose(), 0.0)
+    physics.forward()
+    self._actions.reset(physics)
+    super().initialize_episode(physics)
+
+  def action_spec(self, physics):
+    self._set_up(physics)
+    return self._actions.spec
+
+  def before_step(self, action, physics):
+    self._actions.apply(common.check_action(action, self._actions.spec), physics)
+
+  def distance(self, physics):
+    """Returns the distance (m) from the tool point to the target."""
+    x, y, z = (physics.end_effector_position() - self.target).tolist()
+    return math.sqrt(x * x + y * y + z * z)
+
+  def get_observation(self, physics):
+    obs = collections.OrderedDict()
+    obs['joint_positions'] = physics.joint_positions()
+    obs['joint_velocities'] = physics.joint_velocities()
+    obs['end_effector_position'] = physics.end_effector_position()
+    obs['target_position'] = self.target.copy()
+    obs['end_effector_to_target'] = self.target - physics.end_effector_position()
+    return obs
+
+  def get_reward(self, physics):
+    distance = self.distance(physics)
+    if self.reward == 'sparse':
+      return 1.0 if distance < SUCCESS_DISTANCE else 0.0
+    return 1.0 - math.tanh(REACH_SCALE * distance)
+
+  def get_termination(self, physics):
+    if self.terminate_on_success and self.success(physics):
+      return 0.0
+    return None
+
+  def success(self, physics):
+    return self.distance(physics) < SUCCESS_DISTANCE
+
+  def failure_reason(self, physics):
+    if self.success(physics):
+      return ''
+    return (f'off_goal: the tool point ends {self.distance(physics):.4f} m from the target'
+            f' (allowed {SUCCESS_DISTANCE:g})')
+
+  def episode_metrics(self, physics):
+    return {'success': self.success(physics), 'final_distance': self.distance(physics),
+            'failure_reason': self.failure_reason(physics)}
+
+  def expert_policy(self, physics):
+    self._set_up(physics)
+    return experts.ReachExpert(self, physics)

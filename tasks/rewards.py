@@ -1,0 +1,116 @@
+"""The agents' rewards for carrying an object to a goal: staged and dense, or sparse.
+
+Pure functions of plain floats, one control step at a time (they run every
+step), and `batch` over many steps, so that a Gymnasium goal-conditioned
+wrapper can recompute rewards for other goals (hindsight relabelling) from the
+achieved goals, the desired goals and the steps' `RewardTerms`.
+
+`achieved` is the object's centre, `desired` where its centre rests once
+placed (the goal, plus the object's half-size up). With d_xy and dz the
+horizontal and vertical offsets from `desired` to `achieved`:
+
+  placed   = d_xy <= tolerance_xy and |dz| <= tolerance_z
+  success  = placed and released and object_speed < REST_SPEED
+  reach    = 1 - tanh(REACH_SCALE * reach_distance)      (tool point to grasp point)
+  rho      = d_xy + |dz| + 2 (CLEARANCE - dz)+ min(d_xy / NEAR_GOAL, 1)
+             (the path still to go: up to the clearance height unless over the
+              goal, across, and down)
+  transport = 1 - tanh(rho / TRANSPORT_SCALE)
+
+  dense  = 1                                             if success
+         = HOLD_BASE + TRANSPORT_WEIGHT * transport       if held or placed
+         = REACH_WEIGHT * reach + GRIP_WEIGHT * closure   otherwise
+  sparse = 1 if success else 0
+
+The stages follow the expert's episode: reaching raises `reach`; closing the
+fingers on the object raises `closure` (the fingers' closing fraction while
+the object is between them); the grasp lifts the reward above every
+unheld value (REACH_WEIGHT + GRIP_WEIGHT = HOLD_BASE); lifting lowers rho by
+the height gained (up to CLEARANCE), carrying by the distance crossed, placing
+by the height lowered, and success gives 1. Every value lies in [0, 1].
+"""
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+REWARDS = ('dense', 'sparse')
+REST_SPEED = 0.01  # m/s: an object slower than this is at rest
+REACH_SCALE = 10.0  # 1/m
+REACH_WEIGHT = 0.3
+GRIP_WEIGHT = 0.1
+HOLD_BASE = REACH_WEIGHT + GRIP_WEIGHT  # the least reward while held: no unheld value exceeds it
+TRANSPORT_WEIGHT = 0.5
+TRANSPORT_SCALE = 0.3  # m
+CLEARANCE = 0.15  # m the object is lifted above its resting height at the goal to carry it
+NEAR_GOAL = 0.05  # m: closer than this horizontally, the clearance counts for less
+
+
+class RewardTerms(NamedTuple):
+  """What a step's reward depends on besides the achieved and desired goals."""
+  reach_distance: float  # m, tool point to the grasp point
+  closure: float  # in [0, 1], how far the fingers closed on the object between them
+  held: bool  # the gripper holds the object (weld on, or both pads squeezing)
+  released: bool  # no weld and no finger pad touching the object
+  object_speed: float  # m/s
+
+
+class Tolerance(NamedTuple):
+  """How close to where it should rest the object's centre must come (m)."""
+  xy: float  # horizontally
+  z: float  # vertically
+
+
+def offsets(achieved, desired):
+  """Returns (d_xy, dz): the horizontal distance and the height of `achieved` over `desired`."""
+  ax, ay, az = achieved
+  gx, gy, gz = desired
+  return math.hypot(ax - gx, ay - gy), az - gz
+
+
+def placed(achieved, desired, tolerance):
+  """Returns whether the object's centre lies within `tolerance` of where it should rest."""
+  d_xy, dz = offsets(achieved, desired)
+  return d_xy <= tolerance.xy and abs(dz) <= tolerance.z
+
+
+def success(achieved, desired, terms, tolerance):
+  """Returns whether the object rests, released, where it should."""
+  return bool(placed(achieved, desired, tolerance) and terms.released
+              and terms.object_speed < REST_SPEED)
+
+
+def transport(achieved, desired):
+  """Returns the transport progress in [0, 1]: 1 once the object rests where it should."""
+  d_xy, dz = offsets(achieved, desired)
+  still_to_climb = max(CLEARANCE - dz, 0.0) * min(d_xy / NEAR_GOAL, 1.0)
+  return 1.0 - math.tanh((d_xy + abs(dz) + 2.0 * still_to_climb) / TRANSPORT_SCALE)
+
+
+def dense(achieved, desired, terms, tolerance):
+  """Returns the staged dense reward in [0, 1] (see the module docstring)."""
+  if success(achieved, desired, terms, tolerance):
+    return 1.0
+  if terms.held or placed(achieved, desired, tolerance):
+    return HOLD_BASE + TRANSPORT_WEIGHT * transport(achieved, desired)
+  reach = 1.0 - math.tanh(REACH_SCALE * terms.reach_distance)
+  return REACH_WEIGHT * reach + GRIP_WEIGHT * terms.closure
+
+
+def sparse(achieved, desired, terms, tolerance):
+  """Returns 1.0 where the episode has succeeded, else 0.0."""
+  return 1.0 if success(achieved, desired, terms, tolerance) else 0.0
+
+
+FUNCTIONS = {'dense': dense, 'sparse': sparse}
+
+
+def batch(function, achieved, desired, terms, tolerance):
+  """Returns `function` of each row: `achieved` and `desired` (n, 3) or (3,), `terms` one
+  `RewardTerms` or n of them. A single row gives a float, n rows an (n,) array."""
+  achieved, desired = np.asarray(achieved, dtype=float), np.asarray(desired, dtype=float)
+  if achieved.ndim == 1:
+    return function(achieved.tolist(), desired.tolist(), terms, tolerance)
+  return np.array([function(a, d, t, tolerance)
+                   for a, d, t in zip(achieved.tolist(), desired.tolist(), terms)])

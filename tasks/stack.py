@@ -1,0 +1,69 @@
+"""`stack`: pick one cube up and set it on top of a second one.
+
+Made of the public pieces only: the pick-and-place scene's composers, a second
+cube (`add_object`) at the goal with the goal on its top face (`place_goal`), a
+profile, and the chapter's state machine. Success: the top cube rests,
+released, centred on the lower cube within half the lower cube's half-size
+(its centre of mass then lies well inside the supporting face: the cubes
+overlap on at least three quarters of its width) and at its resting height
+within 3 mm.
+"""
+
+from cx4_suite import composers
+from cx4_suite import fsm
+from cx4_suite import validation
+from cx4_suite.tasks import checks
+from cx4_suite.tasks import common
+from cx4_suite.tasks import manipulation
+from cx4_suite.tasks import pick_place
+from cx4_suite.tasks import rewards
+
+BASE = 'base_cube'  # the lower cube's body
+BASE_XY = (0.18, 0.0)  # m, where the lower cube stands: the scene's goal
+HEIGHT_TOLERANCE = 0.003  # m
+# Per grasp: the top cube's and the lower cube's half-sizes (m), and the grasp's settings.
+CUBES = {'weld': (0.0075, 0.0125), 'friction': (0.023, 0.025)}
+GRASP_SETTINGS = {
+    'weld': dict(grasp_height=0.015, finger_kp=200.0, friction=1.0),
+    'friction': dict(grasp_height=0.0, finger_kp=1000.0, friction=1.5),
+}
+CARRY_HEIGHT = 0.10  # m: the lower cube raises the goal, so the carry is lower than 0.12
+
+
+def stack(profile='trapezoid', grasp='weld', controller='scripted', action='joint',
+          reward='dense', terminate_on_success=True, randomize=False, scene=(),
+          settle_time=manipulation.SETTLE_TIME, time_limit=pick_place.TIME_LIMIT, random=None,
+          environment_kwargs=None):
+  """Returns the stacking task: set one cube on top of another, weld or friction grasp.
+
+  Args:
+    profile: the profile of every motion, a name of `trajectory.PROFILES`.
+    grasp: 'weld' (a 1.5 cm cube onto a 2.5 cm one) or 'friction' (4.6 cm onto 5 cm).
+    controller, action, reward, terminate_on_success, randomize: as for `pick_place`;
+      a randomised goal carries the lower cube with it.
+    scene: composers (or their dicts) applied after the task's own.
+    settle_time, time_limit: s, whole numbers of 0.02 s control steps.
+    random: seed or `numpy.random.RandomState`.
+    environment_kwargs: passed to `control.Environment`.
+  """
+  validation.choice('grasp', grasp, tuple(CUBES))
+  top, lower = CUBES[grasp]
+  settings = GRASP_SETTINGS[grasp]
+  edits = pick_place.scene_edits(
+      grasp, top, composers.CHAPTER_OBJECT_XY, None, composers.CHAPTER_FINGER_TRAVEL,
+      composers.CHAPTER_ARM_KP, settings['finger_kp'], settings['friction'])
+  edits += [composers.add_object(BASE, lower, BASE_XY),
+            composers.place_goal((*BASE_XY, 2 * lower))]
+  user_scene = composers.resolve(scene)
+  physics = common.build_physics(edits, user_scene)
+  params = fsm.PickPlaceParams(profile=profile, grasp=grasp, carry_height=CARRY_HEIGHT,
+                               grasp_height=settings['grasp_height'])
+  tolerance = rewards.Tolerance(xy=lower / 2, z=HEIGHT_TOLERANCE)
+  return manipulation.build(
+      physics, params, tolerance, checks.origins(user_scene, goal=f'the top of {BASE}'),
+      controller=validation.choice('controller', controller, pick_place.CONTROLLERS),
+      action=action, reward=reward, terminate_on_success=terminate_on_success,
+      randomize=randomize, settle_time=common.duration(
+          'settle_time', settle_time, pick_place.MAX_SETTLE_TIME, allow_zero=True),
+      time_limit=common.time_limit(time_limit), random=random,
+      environment_kwargs=environment_kwargs, support=BASE)

@@ -1,0 +1,293 @@
+"""The pick-and-place state machine's transitions, on a kinematic stand-in for the physics.
+
+The stand-in's tool point is where the machine last commanded it, its fingers open
+as commanded at once, and a held object moves with the tool: every transition can
+be counted to the control step, without MuJoCo's dynamics in the way.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from cx4_suite import fsm
+from cx4_suite import motion
+from cx4_suite import trajectory
+
+DT = 0.02  # s
+START = np.array([0.18, 0.15, 0.20])  # m, the tool point at the start
+OBJECT = np.array([0.18, 0.30, 0.0075])  # m
+GOAL = np.array([0.18, 0.0, 0.0])  # m
+HALF = 0.0075  # m
+OPEN = 0.012  # m
+
+
+class KinematicPhysics:
+  """The accessors the machine reads, with a tool that is exactly where it was commanded."""
+
+  def __init__(self):
+    self.tool = START.copy()
+    self.object = OBJECT.copy()
+    self.goal = GOAL.copy()
+    self.opening = OPEN
+    self.contacts = (False, False)
+    self.between = True
+    self.penetration = 0.0
+    self.held = False
+    self.follows = True  # whether a held object rises with the tool
+
+  def apply(self, command):
+    offset = self.object - self.tool
+    if command.solve:
+      self.tool = np.array(command.position, dtype=float)
+    self.opening = command.gripper_opening
+    if command.activate_weld:
+      self.held = True
+    if command.release_weld:
+      self.held = False
+    squeezed = self.contacts == (True, True) and command.gripper_opening < OPEN
+    if (self.held or squeezed) and self.follows:
+      self.object = self.tool + offset
+
+  def end_effector_position(self):
+    return self.tool.copy()
+
+  def object_position(self):
+    return self.object.copy()
+
+  def goal_position(self):
+    return self.goal.copy()
+
+  def object_half_size(self):
+    return HALF
+
+  def finger_opening(self):
+    return self.opening
+
+  def finger_contacts(self):
+    return self.contacts
+
+  def object_between_fingers(self):
+    return self.between
+
+  def finger_penetration(self):
+    return self.penetration
+
+  def finger_axis(self):
+    return np.array([0.0, 1.0, 0.0])
+
+  def object_rotation(self):
+    return np.eye(3)
+
+
+def _machine(**params):
+  machine = fsm.PickPlaceMachine(fsm.PickPlaceParams(**params), DT)
+  physics = KinematicPhysics()
+  machine.reset(physics, OPEN)
+  return machine, physics
+
+
+def _run(machine, physics, limit=5000):
+  """Steps until DONE or FAILED; returns every (state before the step, command) pair."""
+  log = []
+  while not (machine.done or machine.failed) and len(log) < limit:
+    state = machine.state
+    command = machine.step(physics)
+    physics.apply(command)
+    log.append((state, command))
+  return log
+
+
+def _durations(log):
+  """Returns [(state, control steps spent in it)] in order."""
+  runs = []
+  for state, _ in log:
+    if runs and runs[-1][0] == state:
+      runs[-1][1] += 1
+    else:
+      runs.append([state, 1])
+  return [tuple(run) for run in runs]
+
+
+def _segment_steps(start, end, params):
+  return motion.Segment(start, end - start, params.profile, params.limits, DT).n_steps
+
+
+def test_the_fourteen_states_follow_each_other_each_for_its_time():
+  machine, physics = _machine()
+  params = machine.params
+  log = _run(machine, physics)
+  assert machine.visited == list(fsm.STATES)
+  durations = dict(_durations(log))
+  dwell = round(params.dwell / DT)
+  grip = round(params.grip_time / DT)
+  assert all(durations[state] == dwell for state in fsm.STATES if state.startswith('DWELL'))
+  assert durations[fsm.GRASP] == grip and durations[fsm.RELEASE] == grip
+  approach_end = OBJECT + params.approach_height * fsm.UP
+  grasp_point = OBJECT + params.grasp_height * fsm.UP
+  assert durations[fsm.APPROACH] == _segment_steps(START, approach_end, params)
+  assert durations[fsm.DESCEND] == _segment_steps(approach_end, grasp_point, params)
+  lifted = grasp_point + params.lift_height * fsm.UP
+  assert durations[fsm.LIFT] == _segment_steps(grasp_point, lifted, params)
+  carried = GOAL + params.carry_height * fsm.UP
+  assert durations[fsm.MOVE] == _segment_steps(lifted, carried, params)
+  assert len(log) == fsm.planned_steps(
+      params, START, fsm.waypoints(params, OBJECT, GOAL, HALF), DT)
+
+
+def test_commands_solve_only_while_moving_and_weld_once_each_way():
+  machine, physics = _machine()
+  log = _run(machine, physics)
+  for state, command in log:
+    assert command.solve == (state in fsm.MOTIONS)
+  starts = [i for i, (_, command) in enumerate(log) if command.new_segment]
+  assert [log[i][0] for i in starts] == list(fsm.MOTIONS)
+  activations = [state for state, command in log if command.activate_weld]
+  releases = [state for state, command in log if command.release_weld]
+  assert activations == [fsm.GRASP] and releases == [fsm.RELEASE]
+  first_release = next(i for i, (state, _) in enumerate(log) if state == fsm.RELEASE)
+  assert log[first_release][1].release_weld
+  last_grasp = max(i for i, (state, _) in enumerate(log) if state == fsm.GRASP)
+  assert log[last_grasp][1].activate_weld
+
+
+def test_the_gripper_closes_and_opens_along_a_smoothstep():
+  machine, physics = _machine()
+  log = _run(machine, physics)
+  grip = round(machine.params.grip_time / DT)
+  closing = [command.gripper_opening for state, command in log if state == fsm.GRASP]
+  opening = [command.gripper_opening for state, command in log if state == fsm.RELEASE]
+  for k, (close, open_) in enumerate(zip(closing, opening), start=1):
+    assert close == pytest.approx(OPEN * (1 - trajectory.smoothstep(k / grip)), abs=1e-15)
+    assert open_ == pytest.approx(OPEN * trajectory.smoothstep(k / grip), abs=1e-15)
+  assert closing[-1] == 0.0 and opening[-1] == OPEN
+  approach = [command.gripper_opening for state, command in log if state == fsm.APPROACH]
+  assert set(approach) == {OPEN}  # the fingers start open
+
+
+def test_motion_targets_are_the_chapter_heights_and_the_measured_grasp_offset():
+  machine, physics = _machine()
+  params = machine.params
+  log = _run(machine, physics)
+  ends = {}
+  for state, command in log:
+    if state in fsm.MOTIONS:
+      ends[state] = command.position
+  np.testing.assert_allclose(ends[fsm.APPROACH], OBJECT + [0, 0, params.approach_height])
+  np.testing.assert_allclose(ends[fsm.DESCEND], OBJECT + [0, 0, params.grasp_height])
+  np.testing.assert_allclose(ends[fsm.MOVE], GOAL + [0, 0, params.carry_height])
+  # PLACE lowers the object's bottom face onto the goal: the tool keeps its grasp offset.
+  np.testing.assert_allclose(ends[fsm.PLACE], GOAL + [0, 0, HALF + params.grasp_height],
+                             atol=1e-12)
+  np.testing.assert_allclose(physics.object, GOAL + [0, 0, HALF], atol=1e-12)
+
+
+def test_zero_dwells_are_entered_and_left_in_the_same_step():
+  machine, physics = _machine(dwell=0.0)
+  log = _run(machine, physics)
+  assert machine.visited == list(fsm.STATES)
+  assert not any(state.startswith('DWELL') for state, _ in log)
+
+
+def test_a_zero_length_segment_finishes_at_once_without_a_solve():
+  machine, physics = _machine(approach_height=0.0)
+  physics.tool = OBJECT.copy()  # already where APPROACH goes
+  machine.reset(physics, OPEN)
+  state, command = machine.state, machine.step(physics)
+  assert state == fsm.APPROACH and machine.state == fsm.DWELL_A
+  assert command.new_segment and not command.solve
+
+
+def test_an_object_left_behind_by_the_lift_fails_it():
+  machine, physics = _machine()
+  physics.follows = False
+  _run(machine, physics)
+  assert machine.failed and machine.visited[-2:] == [fsm.LIFT, fsm.FAILED]
+  assert machine.failure_reason.startswith('not_lifted: the object rose 0.0 mm')
+
+
+def test_a_friction_grasp_waits_for_both_pads_then_holds_without_a_weld():
+  machine, physics = _machine(grasp='friction')
+  grip = round(machine.params.grip_time / DT)
+  log = []
+  while machine.state != fsm.DWELL_C:
+    assert not machine.failed and len(log) < 5000
+    state = machine.state
+    if state == fsm.GRASP and sum(1 for s, _ in log if s == fsm.GRASP) == grip + 5:
+      physics.contacts = (True, True)  # the pads reach the faces 5 steps after closing
+    command = machine.step(physics)
+    physics.apply(command)
+    log.append((state, command))
+  assert sum(1 for state, _ in log if state == fsm.GRASP) == grip + 6
+  assert not any(command.activate_weld or command.release_weld for _, command in log)
+  np.testing.assert_allclose(machine.finger_axis, [0.0, 1.0, 0.0])  # a face normal
+
+
+def test_a_friction_grasp_that_never_holds_times_out_as_grasp_missed():
+  machine, physics = _machine(grasp='friction')
+  log = _run(machine, physics)
+  grip = round(machine.params.grip_time / DT)
+  assert machine.failed
+  assert sum(1 for state, _ in log if state == fsm.GRASP) == grip + round(0.5 / DT)
+  assert machine.failure_reason.startswith('grasp_missed: the fingers do not hold the object')
+  assert machine.failure_reason.endswith(f'after {(grip + 25) * DT:.2f} s')
+
+
+@pytest.mark.parametrize('change, kind', [
+    (lambda physics: setattr(physics, 'between', False), 'dropped'),
+    (lambda physics: setattr(physics, 'penetration', 0.006), 'fingers_in_object'),
+])
+def test_a_friction_object_lost_while_carried_fails_in_that_state(change, kind):
+  machine, physics = _machine(grasp='friction')
+  physics.contacts = (True, True)
+  for _ in range(5000):
+    if machine.state == fsm.MOVE or machine.failed:
+      break
+    physics.apply(machine.step(physics))
+  assert machine.state == fsm.MOVE
+  change(physics)
+  physics.apply(machine.step(physics))
+  assert machine.failed
+  assert machine.failure_reason.startswith(f'{kind}: ')
+  assert machine.failure_reason.endswith('in MOVE')
+
+
+@pytest.mark.parametrize('profile', ['trapezoid', 'quintic', 'smoothstep', 'scurve', 'linear'])
+def test_every_profile_moves_the_tool_monotonically_to_each_target(profile):
+  machine, physics = _machine(profile=profile)
+  log = _run(machine, physics)
+  assert machine.done
+  positions = [command.position for state, command in log if state == fsm.MOVE]
+  travelled = [np.linalg.norm(p - positions[0]) for p in positions]
+  assert all(b >= a - 1e-12 for a, b in zip(travelled, travelled[1:]))
+  carried = GOAL + [0, 0, machine.params.carry_height]
+  np.testing.assert_allclose(positions[-1], carried, atol=1e-12)
+
+
+def test_the_ik_follower_holds_the_joints_between_motions():
+  class CountingSolver:
+    n_joints = 6
+
+    def __init__(self):
+      self.calls = 0
+
+    def solve(self, initial, target, axis=None, finger=None):
+      self.calls += 1
+      from cx4_suite import ik  # pylint: disable=import-outside-toplevel
+      return ik.IkResult(np.full(6, float(self.calls)), self.calls % 2 == 0, 1e-3 * self.calls,
+                         0.0, 1)
+
+  solver = CountingSolver()
+  follower = fsm.IkFollower(solver, (0.0, 0.0, -1.0))
+  follower.reset(np.zeros(6))
+  machine, physics = _machine()
+  solves = 0
+  for _ in range(200):
+    command = machine.step(physics)
+    physics.apply(command)
+    joints = follower.follow(command).copy()
+    solves += command.solve
+    assert solver.calls == solves
+    np.testing.assert_array_equal(joints, np.full(6, float(solves)))
+  assert follower.ik_failures == math.ceil(solves / 2)
+  assert follower.worst_ik_error == pytest.approx(1e-3 * solves)

@@ -1,0 +1,250 @@
+"""Results files: reading them, the writer's lock and checks, and `eval --out` refusing files."""
+
+import json
+import os
+import re
+
+import pytest
+
+from cx4_suite import cli
+from cx4_suite import errors
+from cx4_suite import evaluation
+from cx4_suite import results
+
+SYSTEM_FOLDER = '/sys'  # a folder that not even root can create files in (Linux)
+
+
+def _record(seed, task='track'):
+  return {'task': task, 'params': {'kp': 800.0}, 'seed': seed, 'metrics': {'success': True},
+          'wall_time': 0.1, 'error': None}
+
+
+def _line(record):
+  return json.dumps(record).encode() + b'\n'
+
+
+def _old_file(path, content):
+  """Writes `content` to `path` with an old mtime, so that any later write shows."""
+  path.write_bytes(content)
+  os.utime(path, ns=(10**18, 10**18))
+  return path
+
+
+def _untouched(path):
+  return path.read_bytes(), path.stat().st_mtime_ns
+
+
+def test_read_records_reads_every_line_and_a_last_one_without_newline(tmp_path):
+  path = _old_file(tmp_path / 'runs.jsonl', _line(_record(0)) + _line(_record(1))[:-1])
+  assert results.read_records(path) == [_record(0), _record(1)]
+
+
+@pytest.mark.parametrize('torn', [b'{"task": "tr', b'{"ta', b'{'])
+def test_read_records_ignores_a_torn_last_line(torn, tmp_path):
+  path = _old_file(tmp_path / 'runs.jsonl', _line(_record(0)) + torn)
+  assert results.read_records(path) == [_record(0)]
+
+
+@pytest.mark.parametrize('content, number', [
+    (b'[1, 2]\n', 1), (_line(_record(0)) + b'{"task": "track"}\n', 2),
+    (_line(_record(0)) + b'hello', 2)])
+def test_read_records_refuses_a_line_that_is_not_a_record(content, number, tmp_path):
+  path = _old_file(tmp_path / 'runs.jsonl', content)
+  with pytest.raises(errors.InvalidParameterError,
+                     match=f'line {number}: not a sweep run record: expected a JSON object'
+                           ' with keys task, params, seed, metrics'):
+    results.read_records(path)
+
+
+def test_a_writer_appends_one_line_per_record_to_a_new_file(tmp_path):
+  path = tmp_path / 'runs.jsonl'
+  with results.Writer(path, 'track') as writer:
+    assert writer.records == []
+    writer.write(_record(0))
+    writer.write(dict(reversed(_record(1).items())))
+  lines = path.read_bytes().splitlines(keepends=True)
+  assert lines[0] == _line(_record(0))
+  assert lines[1].startswith(results.RECORD_START)  # 'task' first, whatever the dict's order
+  assert results.read_records(path) == [_record(0), _record(1)]
+
+
+def test_a_writer_that_writes_nothing_leaves_no_new_file(tmp_path):
+  path = tmp_path / 'runs.jsonl'
+  with results.Writer(path, 'track'):
+    pass
+  assert not path.exists()
+  with pytest.raises(KeyError):
+    with results.Writer(path, 'track', resume=True):
+      raise KeyError('refused before any record')
+  assert not path.exists()
+
+
+def test_a_writer_keeps_an_existing_empty_file(tmp_path):
+  path = _old_file(tmp_path / 'runs.jsonl', b'')
+  with results.Writer(path, 'track'):
+    pass
+  assert path.read_bytes() == b''
+
+
+def test_a_writer_refuses_a_record_of_another_task(tmp_path):
+  with results.Writer(tmp_path / 'runs.jsonl', 'track') as writer:
+    with pytest.raises(errors.InvalidParameterError, match="only append run records of task"
+                                                           " 'track'"):
+      writer.write(_record(0, task='hold'))
+
+
+def test_without_resume_a_file_with_content_is_refused_and_left_as_it_was(tmp_path):
+  path = _old_file(tmp_path / 'runs.jsonl', _line(_record(0)))
+  before = _untouched(path)
+  with pytest.raises(errors.InvalidParameterError,
+                     match=re.escape(f'{path} already holds results: resume that sweep')):
+    with results.Writer(path, 'track'):
+      pass
+  assert _untouched(path) == before
+
+
+def test_resume_keeps_a_last_record_without_its_newline_and_adds_the_newline(tmp_path):
+  kept = _line(_record(0)) + _line(_record(1))[:-1]
+  path = _old_file(tmp_path / 'runs.jsonl', kept)
+  before = _untouched(path)
+  with results.Writer(path, 'track', resume=True) as writer:
+    assert writer.records == [_record(0), _record(1)]
+  assert _untouched(path) == before  # nothing written: nothing changed
+  with results.Writer(path, 'track', resume=True) as writer:
+    writer.write(_record(2))
+  assert path.read_bytes() == kept + b'\n' + _line(_record(2))
+
+
+def test_resume_drops_a_torn_last_line_at_the_first_write(tmp_path):
+  kept = _line(_record(0))
+  path = _old_file(tmp_path / 'runs.jsonl', kept + _line(_record(1))[:30])
+  with results.Writer(path, 'track', resume=True) as writer:
+    assert writer.records == [_record(0)]
+    writer.write(_record(1))
+    writer.write(_record(2))
+  assert path.read_bytes() == kept + _line(_record(1)) + _line(_record(2))
+
+
+def test_resume_of_a_file_holding_only_a_torn_line_starts_it_afresh(tmp_path):
+  path = _old_file(tmp_path / 'runs.jsonl', _line(_record(0))[:12])
+  with results.Writer(path, 'track', resume=True) as writer:
+    assert writer.records == []
+    writer.write(_record(0))
+  assert path.read_bytes() == _line(_record(0))
+
+
+@pytest.mark.parametrize('content, message', [
+    (b'notes about the robot', 'line 1: not a sweep run record'),
+    (b'notes about the robot\n', 'line 1: not a sweep run record'),
+    (b'first\nsecond\nthird\n', 'line 1: not a sweep run record'),
+    (b'first\nsecond\nthird', 'line 1: not a sweep run record'),
+    (_line(_record(0)) + b'[1, 2]\n' + _line(_record(1)),
+     'line 2: not a sweep run record'),
+    (b'junk\n' + _line(_record(1))[:20], 'line 1: not a sweep run record'),
+    (_line(_record(0)) + b'{"task": "track"}', 'line 2: not a sweep run record'),
+    (_line(_record(0)) + _line(_record(1, task='hold')),
+     "line 2: a run of task 'hold': expected only runs of task 'track'"),
+    (_line(_record(0, task='hold'))[:-1],
+     "line 1: a run of task 'hold': expected only runs of task 'track'"),
+])
+def test_resume_refuses_other_content_and_leaves_it_byte_for_byte(content, message, tmp_path):
+  path = _old_file(tmp_path / 'notes.txt', content)
+  before = _untouched(path)
+  with pytest.raises(errors.InvalidParameterError, match=re.escape(f'{path}, {message}')):
+    with results.Writer(path, 'track', resume=True):
+      pass
+  assert _untouched(path) == before
+
+
+def test_a_second_writer_is_refused_while_the_first_holds_the_lock(tmp_path):
+  path = tmp_path / 'runs.jsonl'
+  with results.Writer(path, 'track') as first:
+    first.write(_record(0))
+    for resume in (False, True):
+      with pytest.raises(errors.InvalidParameterError,
+                         match=re.escape(f'{path} is in use by another sweep')):
+        with results.Writer(path, 'track', resume=resume):
+          pass
+    first.write(_record(1))
+  with results.Writer(path, 'track', resume=True) as again:
+    assert again.records == [_record(0), _record(1)]
+
+
+def _unwritable(kind, tmp_path):
+  """Returns a path that cannot be written: its folder missing, read-only, or a folder."""
+  if kind == 'missing folder':
+    return tmp_path / 'missing' / 'runs.jsonl'
+  if kind == 'a folder':
+    return tmp_path
+  if kind == 'read-only folder':
+    tmp_path.chmod(0o555)
+    try:
+      (tmp_path / 'probe').touch()
+    except PermissionError:
+      return tmp_path / 'runs.jsonl'
+    (tmp_path / 'probe').unlink()
+    tmp_path.chmod(0o755)
+    pytest.skip('this user writes in read-only folders (root, with CAP_DAC_OVERRIDE)')
+  if not os.path.isdir(SYSTEM_FOLDER):
+    pytest.skip(f'no {SYSTEM_FOLDER} here')
+  return SYSTEM_FOLDER + '/runs.jsonl'
+
+
+UNWRITABLE = ['missing folder', 'a folder', 'read-only folder', 'system folder']
+
+
+@pytest.mark.parametrize('kind', UNWRITABLE)
+def test_a_path_that_cannot_be_written_is_refused_naming_it(kind, tmp_path):
+  path = _unwritable(kind, tmp_path)
+  try:
+    with pytest.raises(errors.InvalidParameterError,
+                       match=re.escape(f'{path}: cannot write results there (')):
+      with results.Writer(path, 'track'):
+        pass
+  finally:
+    tmp_path.chmod(0o755)
+  assert not (tmp_path / 'missing').exists()
+
+
+def _no_episodes(*args, **kwargs):
+  raise AssertionError(f'an episode ran: {args} {kwargs}')
+
+
+def test_eval_out_refuses_a_file_that_holds_anything_before_any_episode(
+    capsys, tmp_path, monkeypatch):
+  path = _old_file(tmp_path / 'eval.json', b'{"task": "track"}\n')
+  before = _untouched(path)
+  monkeypatch.setattr(evaluation, 'evaluate', _no_episodes)
+  assert cli.main(['eval', 'track', '--out', str(path)]) == 1
+  out, err = capsys.readouterr()
+  assert out == ''
+  assert err == f'cx4-suite: error: --out {path} already holds results: choose a new file\n'
+  assert _untouched(path) == before
+
+
+@pytest.mark.parametrize('kind', UNWRITABLE)
+def test_eval_out_refuses_a_path_that_cannot_be_written_before_any_episode(
+    kind, capsys, tmp_path, monkeypatch):
+  path = _unwritable(kind, tmp_path)
+  monkeypatch.setattr(evaluation, 'evaluate', _no_episodes)
+  try:
+    assert cli.main(['eval', 'track', '--out', str(path)]) == 1
+  finally:
+    tmp_path.chmod(0o755)
+  err = capsys.readouterr().err
+  assert err.startswith(f'cx4-suite: error: --out {path}: cannot write there (')
+  assert err.endswith('): expected a file in an existing, writable folder\n')
+
+
+def test_a_refused_eval_leaves_no_out_file(capsys, tmp_path):
+  path = tmp_path / 'eval.json'
+  assert cli.main(['eval', 'track', '--set', 'kp=-1', '--out', str(path)]) == 1
+  assert 'kp must be' in capsys.readouterr().err
+  assert not path.exists()
+
+
+def test_eval_out_writes_an_existing_empty_file(capsys, tmp_path):
+  path = _old_file(tmp_path / 'eval.json', b'')
+  assert cli.main(['eval', 'track', '--out', str(path)]) == 0
+  assert f'results written to {path}' in capsys.readouterr().out
+  assert json.loads(path.read_text())['task'] == 'track'
