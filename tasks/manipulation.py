@@ -386,6 +386,29 @@ class AgentPickPlace(PickPlaceTask):
       return 0.0
     return None
 
+  def achieved_goal(self, physics):
+    """Returns the goal-conditioned form's achieved goal: the object's centre (m)."""
+    return physics.object_position()
+
+  def desired_goal(self, physics):
+    """Returns the goal-conditioned form's desired goal: where the object's centre rests once
+    placed (m)."""
+    return self.desired_position(physics)
+
+  def goal_info(self, physics):
+    """Returns the step's `rewards.RewardTerms` as a dict: what `compute_reward` needs besides
+    the goals."""
+    return self.reward_terms(physics)._asdict()
+
+  def compute_reward(self, achieved_goal, desired_goal, info):
+    """Returns the reward of achieved and desired goals, (3,) or (n, 3), with the `goal_info`
+    dict of each step (one dict, or n of them): equal to the step's reward for its own goals."""
+    infos = [info] if isinstance(info, dict) else list(info)
+    terms = [rewards.RewardTerms(**{name: entry[name] for name in rewards.RewardTerms._fields})
+             for entry in infos]
+    return rewards.batch(self._reward, achieved_goal, desired_goal,
+                         terms[0] if np.ndim(achieved_goal) == 1 else terms, self.tolerance)
+
   def expert_policy(self, physics):
     self.set_up(physics)
     return experts.PickPlaceExpert(self, physics)

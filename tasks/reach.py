@@ -108,10 +108,30 @@ class Reach(base.Task):
     return obs
 
   def get_reward(self, physics):
-    distance = self.distance(physics)
-    if self.reward == 'sparse':
-      return 1.0 if distance < SUCCESS_DISTANCE else 0.0
-    return 1.0 - math.tanh(REACH_SCALE * distance)
+    return _reward(self.reward, self.distance(physics))
+
+  def achieved_goal(self, physics):
+    """Returns the goal-conditioned form's achieved goal: the tool point (m)."""
+    return physics.end_effector_position()
+
+  def desired_goal(self, physics):
+    """Returns the goal-conditioned form's desired goal: the target (m)."""
+    del physics
+    return self.target.copy()
+
+  def goal_info(self, physics):
+    """Returns what `compute_reward` needs besides the goals: nothing."""
+    del physics
+    return {}
+
+  def compute_reward(self, achieved_goal, desired_goal, info):
+    """Returns the reward of achieved and desired goals, (3,) or (n, 3); `info` is unused."""
+    del info
+    distance = np.linalg.norm(np.asarray(achieved_goal, float) - np.asarray(desired_goal, float),
+                              axis=-1)
+    if np.ndim(distance) == 0:
+      return _reward(self.reward, float(distance))
+    return np.array([_reward(self.reward, float(d)) for d in distance])
 
   def get_termination(self, physics):
     if self.terminate_on_success and self.success(physics):
@@ -134,3 +154,10 @@ class Reach(base.Task):
   def expert_policy(self, physics):
     self._set_up(physics)
     return experts.ReachExpert(self, physics)
+
+
+def _reward(kind, distance):
+  """Returns the reach reward of kind 'dense' or 'sparse' at `distance` (m) from the target."""
+  if kind == 'sparse':
+    return 1.0 if distance < SUCCESS_DISTANCE else 0.0
+  return 1.0 - math.tanh(REACH_SCALE * distance)
