@@ -45,8 +45,11 @@
         <joint damping="0.5" armature="0.05"/>
         <position forcerange="-80 80"/>
       </default>
+      <!-- armature: the reflected inertia of the wrist's geared servos. It keeps a saturated
+           servo stable at the 2 ms step: a clamped force drops out of the implicit
+           integrator, and kv 80 then needs kv * timestep / inertia < 2 (inertia > 0.08). -->
       <default class="small_joint">
-        <joint damping="0.1" armature="0.01"/>
+        <joint damping="0.1" armature="0.1"/>
         <position forcerange="-20 20"/>
       </default>
       <default class="finger">
