@@ -11,7 +11,6 @@ import numpy as np
 HOLD_TIMEOUT = 0.5  # s a friction GRASP may wait, after closing, for the fingers to hold
 STALL_SPEED = 1e-3  # m/s: fingers slower than this have stalled
 MIN_HOLD_OPENING = 5e-4  # m: fingers stalled wider than this are blocked by the object
-MAX_PAD_PENETRATION = 0.004  # m a pad may sink into the object before it counts as inside it
 
 
 class WeldGrasp:
@@ -51,7 +50,9 @@ class FrictionGrasp(WeldGrasp):
 
   The closed fingers hold once both pads touch the object, or once they stall
   short of closing (the object blocks them); a carried object is lost when it
-  leaves the space between the pads or a pad sinks into it.
+  leaves the space between the pads or a pad sinks into it by more than half its own
+  thickness (soft contacts let a squeezing pad sink a few mm; 4 mm was seen in grasps
+  that held).
   """
 
   name = 'friction'
@@ -94,10 +95,10 @@ class FrictionGrasp(WeldGrasp):
     if not physics.object_between_fingers():
       return (f'dropped: the object left the grasp at'
               f' {np.round(physics.object_position(), 4).tolist()} m')
-    depth = physics.finger_penetration()
-    if depth > MAX_PAD_PENETRATION:
+    depth, allowed = physics.finger_penetration(), physics.pad_half_thickness
+    if depth > allowed:
       return (f'fingers_in_object: a finger pad is {depth * 1000:.1f} mm inside the object'
-              f' (allowed {MAX_PAD_PENETRATION * 1000:g} mm)')
+              f' (allowed {allowed * 1000:g} mm, half the pad\'s thickness)')
     return None
 
 

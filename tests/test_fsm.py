@@ -33,6 +33,7 @@ class KinematicPhysics:
     self.contacts = (False, False)
     self.between = True
     self.penetration = 0.0
+    self.pad_half_thickness = 0.006
     self.held = False
     self.follows = True  # whether a held object rises with the tool
 
@@ -235,7 +236,7 @@ def test_a_friction_grasp_that_never_holds_times_out_as_grasp_missed():
 
 @pytest.mark.parametrize('change, kind', [
     (lambda physics: setattr(physics, 'between', False), 'dropped'),
-    (lambda physics: setattr(physics, 'penetration', 0.006), 'fingers_in_object'),
+    (lambda physics: setattr(physics, 'penetration', 0.0065), 'fingers_in_object'),
 ])
 def test_a_friction_object_lost_while_carried_fails_in_that_state(change, kind):
   machine, physics = _machine(grasp='friction')
