@@ -8,12 +8,17 @@ inside it, a value beyond is an error, never clipped):
   (`target = low + (a + 1) / 2 * (high - low)`): -1 is the lower joint limit,
   +1 the upper; for the fingers -1 is closed and +1 the full travel.
 
-`action='ee_delta'`, 5 values: a displacement of the tool point from where it
-  is now, `a[0:3] * MAX_STEP` m (world x, y, z); a turn of the fingers' axis
+`action='ee_delta'`, 5 values: a displacement of the tool point's reference,
+  `a[0:3] * MAX_STEP` m (world x, y, z); a turn of the fingers' reference axis
   about the vertical, `a[3] * MAX_YAW` rad; and the finger opening as in joint
-  mode. Damped-least-squares IK underneath keeps the tool axis pointing straight
-  down and the fingers along the turned axis, as Fetch's and robosuite's
-  operational-space controllers keep their grippers' orientation.
+  mode. The reference starts at the tool point each episode and moves by the
+  displacement every control step (1 m/s at most); damped-least-squares IK
+  underneath turns it into servo targets that keep the tool axis pointing
+  straight down and the fingers along the reference axis, as Fetch's and
+  robosuite's operational-space controllers keep their grippers' orientation.
+  The reference never leads the tool point by more than MAX_LEAD: pushed
+  farther (into the floor, out of reach), it stays MAX_LEAD ahead, so it does
+  not wind up.
 """
 
 import math
@@ -27,6 +32,7 @@ from cx4_suite import model
 MODES = ('joint', 'ee_delta')
 MAX_STEP = 0.02  # m the tool point may be moved per control step (1 m/s at 50 Hz)
 MAX_YAW = 0.1  # rad the finger axis may be turned per control step
+MAX_LEAD = 0.05  # m the reference may lead the tool point
 JOINT_NAMES = model.ARM_ACTUATORS + ('gripper_opening',)
 EE_DELTA_NAMES = ('dx', 'dy', 'dz', 'dyaw', 'gripper_opening')
 
@@ -80,7 +86,14 @@ class JointActions:
 
 
 class EndEffectorDeltaActions:
-  """action='ee_delta': tool-point steps and finger-axis turns through IK, tool pointing down."""
+  """action='ee_delta': steps of a tool-point reference and turns of a finger-axis reference,
+  through IK, the tool pointing down.
+
+  Attributes:
+    reference: the tool point's reference (m), where the IK puts it.
+    finger_reference: the horizontal unit axis the fingers are kept along.
+    ik_failures: control steps whose IK did not converge this episode.
+  """
 
   mode = 'ee_delta'
 
@@ -89,21 +102,28 @@ class EndEffectorDeltaActions:
     self.spec = _spec(EE_DELTA_NAMES)
     self._tracker = ik.TrackingSolver(ik.arm_solver(physics), predict=True)
     self.ik_failures = 0
-    self._target = np.zeros(3)
-    self._finger = np.zeros(3)
+    self.reference = np.zeros(3)
+    self.finger_reference = np.zeros(3)
 
   def reset(self, physics):
-    """Starts an episode from the arm's current pose."""
+    """Starts an episode: the references where the tool point and the fingers' axis are."""
     self._tracker.reset(physics.arm_joint_positions())
     self.ik_failures = 0
+    self.reference[:] = physics.end_effector_position()
+    self.finger_reference[:] = _horizontal(physics.finger_axis())
 
   def apply(self, action, physics):
-    """Moves the IK target by a checked `action` and writes the servo targets; returns the
+    """Moves the references by a checked `action` and writes the servo targets; returns the
     finger opening (m)."""
-    np.multiply(action[:3], MAX_STEP, out=self._target)
-    self._target += physics.end_effector_position()
-    self._finger[:] = _turned(_horizontal(physics.finger_axis()), float(action[3]) * MAX_YAW)
-    result = self._tracker.solve(self._target, model.TOP_DOWN_AXIS, self._finger)
+    reference = self.reference
+    reference += action[:3] * MAX_STEP
+    tool = physics.end_effector_position()
+    lead = reference - tool
+    distance = math.sqrt(float(lead @ lead))
+    if distance > MAX_LEAD:
+      reference[:] = tool + lead * (MAX_LEAD / distance)
+    self.finger_reference[:] = _turned(self.finger_reference, float(action[3]) * MAX_YAW)
+    result = self._tracker.solve(reference, model.TOP_DOWN_AXIS, self.finger_reference)
     if not result.converged:
       self.ik_failures += 1
     physics.set_arm_targets(result.joint_positions)
@@ -112,14 +132,13 @@ class EndEffectorDeltaActions:
     return opening
 
   def expert_action(self, joint_targets, command, physics):
-    """Returns the action that moves towards the command's position and finger axis."""
-    del joint_targets
+    """Returns the action that moves the references onto the command's position and axis."""
+    del joint_targets, physics
     action = np.empty(5)
-    step = (command.position - physics.end_effector_position()) / MAX_STEP
-    action[:3] = np.clip(step, -1.0, 1.0)
+    action[:3] = np.clip((command.position - self.reference) / MAX_STEP, -1.0, 1.0)
     yaw = 0.0
     if command.finger_axis is not None:
-      yaw = _yaw_between(_horizontal(physics.finger_axis()), command.finger_axis)
+      yaw = _yaw_between(self.finger_reference, command.finger_axis)
     action[3] = min(max(yaw / MAX_YAW, -1.0), 1.0)
     action[4] = _gripper_action(command.gripper_opening, self.travel)
     return action

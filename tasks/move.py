@@ -24,7 +24,7 @@ IK_ITERATIONS = 200  # the chapter's limit for this experiment
 FINAL_ERROR_SUCCESS = 0.001  # m
 
 
-def move(profile='trapezoid', v_max=0.18, a_max=0.9, j_max=motion.J_MAX, random=None,
+def move(profile='trapezoid', v_max=0.18, a_max=0.9, j_max=motion.J_MAX, scene=(), random=None,
          environment_kwargs=None):
   """Returns the 21.1 move: tool point 0.29 m by a step, linear, trapezoid or other command.
 
@@ -33,6 +33,7 @@ def move(profile='trapezoid', v_max=0.18, a_max=0.9, j_max=motion.J_MAX, random=
     v_max: speed limit (m/s); with a_max it sets the trapezoid's duration.
     a_max: acceleration limit (m/s^2).
     j_max: jerk limit (m/s^3), for the profiles that limit jerk.
+    scene: composers (or their dicts) that change the model.
     random: seed or `numpy.random.RandomState`.
     environment_kwargs: passed to `control.Environment`.
   """
@@ -44,7 +45,7 @@ def move(profile='trapezoid', v_max=0.18, a_max=0.9, j_max=motion.J_MAX, random=
   move_steps = max(trapezoid.n_steps, own.n_steps)
   task = Move(profile, START_POSE, OFFSET, profile, limits, duration, move_steps, HOLD_STEPS,
               IK_ITERATIONS, random=random)
-  physics = common.build_physics((), ())
+  physics = common.build_physics((), scene)
   return common.environment(physics, task, task.time_limit(), environment_kwargs)
 
 
