@@ -1,0 +1,54 @@
+"""The README's worked examples run as written and print what the README says they print."""
+
+import contextlib
+import io
+import pathlib
+import re
+
+import pytest
+
+README = pathlib.Path(__file__).resolve().parent.parent / 'README.md'
+BLOCK = re.compile(r'```(\w*)\n(.*?)```', re.DOTALL)
+
+
+def _section(title):
+  """Returns the text of the README section headed `## title`."""
+  text = README.read_text()
+  start = text.index(f'## {title}\n')
+  end = text.find('\n## ', start + 1)
+  return text[start:end if end >= 0 else None]
+
+
+def _blocks(section):
+  """Returns the (language, code) of each fenced block of `section`, in order."""
+  return [(language, code) for language, code in BLOCK.findall(section)]
+
+
+def test_compose_your_own_task_runs_and_prints_what_it_says(tmp_path, monkeypatch):
+  blocks = _blocks(_section('Compose your own task'))
+  python = [code for language, code in blocks if language == 'python']
+  printed = [code for language, code in blocks if language == 'text']
+  assert len(python) == 2 and len(printed) == 1
+  monkeypatch.chdir(tmp_path)
+  namespace = {}
+  output = io.StringIO()
+  with contextlib.redirect_stdout(output):
+    exec(python[0], namespace)  # pylint: disable=exec-used
+  assert output.getvalue() == printed[0]
+  exec(python[1], namespace)  # pylint: disable=exec-used
+  records = namespace['records']
+  assert len(records) == 4 and all(record['error'] is None for record in records)
+  assert (tmp_path / 'scenes.jsonl').read_text().count('\n') == 4
+
+
+@pytest.mark.parametrize('line', [
+    line for line in _section('Compose your own task').splitlines()
+    if line.startswith('cx4-suite ')])
+def test_the_command_lines_of_compose_your_own_task_run(line, tmp_path, monkeypatch, capsys):
+  from cx4_suite import cli  # pylint: disable=import-outside-toplevel
+  import shlex  # pylint: disable=import-outside-toplevel
+  monkeypatch.chdir(tmp_path)
+  argv = shlex.split(line)[1:]
+  if argv[0] == 'sweep':
+    argv += ['--workers', '1']
+  assert cli.main(argv) == 0, capsys.readouterr().err
