@@ -191,6 +191,78 @@ def section_success(seeds):
   return rows
 
 
+AGENT_TASKS = (('pick_place', {}), ('pick_place_friction', {}), ('stack', {}))
+RANDOM_SEEDS = 20
+STAGES = {'reach': (fsm.APPROACH, fsm.DWELL_A, fsm.DESCEND, fsm.DWELL_B),
+          'grasp': (fsm.GRASP, fsm.DWELL_C), 'lift': (fsm.LIFT, fsm.DWELL_D),
+          'carry': (fsm.MOVE, fsm.DWELL_E),
+          'place': (fsm.PLACE, fsm.DWELL_F, fsm.RELEASE, fsm.DONE)}
+
+
+def section_experts(seeds):
+  """The packaged expert on randomised agent tasks, in both action modes."""
+  rows = ['| task | action | seeds | expert success | mean dense return | failures |',
+          '|---|---|---|---|---|---|']
+  returns = {}
+  with local_executor() as pool:
+    for task, kwargs in AGENT_TASKS:
+      for action in ('joint', 'ee_delta'):
+        grid = {'controller': ['agent'], 'action': [action], 'randomize': [True],
+                **{key: [value] for key, value in kwargs.items()}}
+        records = sweep(task, grid, episodes=seeds, executor=pool, policy='expert')
+        wins = sum(1 for r in records if r['metrics'].get('success'))
+        failures = collections.Counter(r['error'] or r['metrics'].get('failure_reason')
+                                       for r in records if not r['metrics'].get('success'))
+        returns[task, action] = [r['episode_return'] for r in records]
+        rows.append(f'| `{task}` | {action} | {len(records)} | {wins / len(records):.0%} |'
+                    f' {np.mean(returns[task, action]):.1f} |'
+                    f' {"; ".join(f"{n} x {why}" for why, n in failures.items()) or "none"} |')
+  return rows
+
+
+def section_random(seeds):
+  """A uniform random policy against the expert on the same randomised scenes."""
+  rows = ['| task | seeds | random successes | random mean dense return |'
+          ' expert mean dense return | ratio |', '|---|---|---|---|---|---|']
+  for task, kwargs in AGENT_TASKS:
+    task_kwargs = {'controller': 'agent', 'randomize': True, **kwargs}
+    random_returns, expert_returns, wins = [], [], 0
+    for seed in range(seeds):
+      random = np.random.RandomState(seed)
+      env = suite.load('cx4', task, task_kwargs={**task_kwargs, 'random': seed})
+      spec = env.action_spec()
+      result = evaluation.run_episode(
+          env, lambda time_step: random.uniform(spec.minimum, spec.maximum))
+      wins += result.success
+      random_returns.append(result.episode_return)
+      expert_returns.append(evaluation.run_episode(
+          suite.load('cx4', task, task_kwargs={**task_kwargs, 'random': seed}),
+          'expert').episode_return)
+    ratio = np.mean(random_returns) / np.mean(expert_returns)
+    rows.append(f'| `{task}` | {seeds} | {wins} | {np.mean(random_returns):.1f} |'
+                f' {np.mean(expert_returns):.1f} | {ratio:.1%} |')
+  return rows
+
+
+def section_stages():
+  """The expert's dense reward at the start and the end of each stage of its episode."""
+  rows = ['| task | ' + ' | '.join(f'{stage} (start → end)' for stage in STAGES) + ' |',
+          '|---|' + '---|' * len(STAGES)]
+  for task, kwargs in AGENT_TASKS:
+    env = suite.load('cx4', task, task_kwargs={'controller': 'agent', **kwargs})
+    expert = episodes.expert_policy(env)
+    trace = []
+    for time_step in episodes.steps(env, expert):
+      if not time_step.first():
+        trace.append((expert.machine.state, time_step.reward))
+    cells = []
+    for states in STAGES.values():
+      values = [reward for state, reward in trace if state in states]
+      cells.append(f'{values[0]:.3f} → {values[-1]:.3f}')
+    rows.append(f'| `{task}` | ' + ' | '.join(cells) + ' |')
+  return rows
+
+
 DIFFERENCES = '''\
 ## Our model and controller against the author's
 
@@ -238,6 +310,22 @@ CLAIMS = '''\
 '''
 
 
+PROFILES_TEXT = '''\
+What it shows: at the chapter's v_max, the trapezoid and the S-curve cruise at
+0.07 m/s for most of each segment and finish first; the S-curve gives up under
+a second of cycle time to bound the jerk the trapezoid leaves unbounded, and the
+tool's measured jerk while carrying falls by more than half. The quintic and the
+smoothstep peak at 1.875 and 1.5 times their mean speed, so at the same speed
+limit they must stretch every segment: their accelerations are a fifth of the
+trapezoid's, and the cycle takes half as long again. The linear command's jumps
+in speed show as the highest acceleration and jerk of the smooth-looking ones;
+the step command jumps each segment in one control step, so it has no motion to
+measure, and it still places the welded cube. Every profile succeeds; tracking
+stays within 1.4 mm and the final distance is the same 7.4 mm (the cube's centre
+sits its 7.5 mm half-size above the goal on the floor).
+'''
+
+
 def main():
   parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
   parser.add_argument('--out', default='REPRODUCTION.md')
@@ -259,7 +347,19 @@ def main():
       '## 21.6 Tracking error against kp and speed (0.3 m along +X)', '', *section_21_6(), '',
       CLAIMS,
       '## Beyond the chapter: randomised scenes, weld and friction grasps', '',
-      *section_success(args.seeds), '']
+      *section_success(args.seeds), '',
+      '## Profiles: pick_place with each, at the chapter\'s limits', '',
+      'v_max 0.07 m/s, a_max 0.9 m/s², j_max 5 m/s³ (the S-curve\'s); the planned peaks'
+      ' are those of a 0.3 m segment; the measured ones are finite differences of the tool'
+      ' point, sampled every control step, while it carries the object (LIFT, MOVE, PLACE).',
+      '', *section_profiles(), '', PROFILES_TEXT,
+      '## Agents: the packaged expert, a random policy, and the staged reward', '',
+      f'Randomised scenes (`randomize=True`), seeds 0-{args.seeds - 1}, `controller=\'agent\'`,'
+      ' dense reward, ending on success.', '', *section_experts(args.seeds), '',
+      f'A uniform random policy in joint mode on the same scenes, seeds 0-{RANDOM_SEEDS - 1}:',
+      '', *section_random(RANDOM_SEEDS), '',
+      'The expert\'s dense reward where each stage of its episode begins and ends (seed 0,'
+      ' joint mode):', '', *section_stages(), '']
   pathlib.Path(args.out).write_text('\n'.join(lines))
   print('\n'.join(lines))
 

@@ -82,14 +82,16 @@ def sweep(task_name, grid, episodes=1, seed=0, executor=None, out=None, resume=F
     out: path of the JSON Lines results file, or None to keep results in memory.
     resume: with `out`, keep the runs already in the file and run only the others;
       without it an existing non-empty `out` is an error.
-    policy: a picklable `policy(time_step) -> action` for agent tasks.
+    policy: a picklable `policy(time_step) -> action` for agent tasks, or 'expert'
+      for each run's packaged expert.
     progress: optional factory `progress(total=n)` of an object with `update(n)`
       and `close()` (for example `tqdm.tqdm`), told of each run that finishes.
 
   Returns:
     One record per run in grid order, seeds innermost: dicts with 'task',
-    'params', 'seed', 'metrics', 'wall_time' and 'error' (None or the reason the
-    episode failed), those already in `out` included.
+    'params', 'seed', 'metrics', 'episode_return' (the sum of its rewards),
+    'wall_time' and 'error' (None or the reason the episode failed), those
+    already in `out` included.
 
   Raises:
     UnknownNameError, UnknownParameterError, InvalidParameterError: for a bad task,
@@ -153,7 +155,7 @@ def run_one(task_name, params, seed, policy=None):
                    f'{type(failure).__name__}: {failure}')
   result = evaluation.run_episode(env, policy)
   return _record(task_name, params, seed, evaluation.json_ready(result.metrics),
-                 result.wall_time, result.error)
+                 result.wall_time, result.error, result.episode_return)
 
 
 def local_executor(workers=None):
@@ -340,10 +342,11 @@ def _worker_lost_errors():
   return lost
 
 
-def _record(task_name, params, seed, metrics, wall_time, error):
+def _record(task_name, params, seed, metrics, wall_time, error, episode_return=0.0):
   """Returns a run's record, its params and seed in their JSON form, as stored."""
   return {'task': task_name, 'params': results.json_form(params), 'seed': results.json_form(seed),
-          'metrics': metrics, 'wall_time': wall_time, 'error': error}
+          'metrics': metrics, 'episode_return': episode_return, 'wall_time': wall_time,
+          'error': error}
 
 
 def _exit_with_parent(parent_pid):
