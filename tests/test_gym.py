@@ -1,5 +1,9 @@
-"""The tasks as Gymnasium environments through Shimmy: env_checker, spaces, ids, episode ends."""
+"""The tasks as Gymnasium environments: env_checker, spaces, seeds, ends, info, goals, experts,
+specs, registration, vector environments and rendering."""
 
+import functools
+import importlib
+import json
 import subprocess
 import sys
 
@@ -7,62 +11,130 @@ import numpy as np
 import pytest
 
 gymnasium = pytest.importorskip('gymnasium')
-pytest.importorskip('shimmy')
 
 # pylint: disable=wrong-import-position
+from gymnasium.envs.registration import EnvSpec
 from gymnasium.utils import env_checker
 
+from cx4_suite import composers
+from cx4_suite import errors
 from cx4_suite import gym as cx4_gym
-from cx4_suite import model
 from cx4_suite import suite
 import conftest  # pylint: disable=wrong-import-order
 
 SHORT = 0.5  # s
 SHORT_STEPS = 25  # control steps in SHORT
+RANDOM_TIME = 2.0  # s of a random policy's episode
 HOLD_ACTION = conftest.HOME_ACTION  # the home pose, fingers closed
 HOLD_OBSERVATIONS = {'joint_positions': 8, 'joint_velocities': 8, 'end_effector_position': 3}
-# The checker's expected advice: dm_control observations are unbounded, actions are joint
-# ranges, and the flattened environment is checked through its wrapper on purpose.
+AGENT = {'controller': 'agent'}
+AGENT_TASKS = ('pick_place', 'pick_place_friction', 'stack', 'reach')
+TASK_KWARGS = {  # short episodes where a task takes a time limit its plan allows
+    'pick_place': conftest.FAST_PICK_PLACE,
+    'hold': {'time_limit': SHORT},
+    'reach': {'time_limit': SHORT},
+}
+FORMS = {'dict': {}, 'flat': {'flatten_observation': True}, 'goal': {'goal_conditioned': True}}
+GOAL_KEYS = ['observation', 'achieved_goal', 'desired_goal']
+PICK_PLACE_GOAL_INFO = {'reach_distance', 'closure', 'held', 'released', 'object_speed'}
+SEED = 7
+BIG_SEED = 2 ** 40 + 3  # above numpy RandomState's 32-bit seeds, as Minari's automatic ones
+# The checker's expected advice: dm_control observations are unbounded, actions are joint ranges.
 pytestmark = [pytest.mark.filterwarnings('ignore:.*infinity:UserWarning'),
-              pytest.mark.filterwarnings('ignore:.*symmetric and normalized space:UserWarning'),
-              pytest.mark.filterwarnings('ignore:.*different from the unwrapped:UserWarning')]
+              pytest.mark.filterwarnings('ignore:.*symmetric and normalized space:UserWarning')]
 
 
-@pytest.mark.parametrize('task_name, task_kwargs', [
-    ('pick_place', conftest.FAST_PICK_PLACE),
-    ('pick_place', {'time_limit': SHORT, 'controller': 'agent'}),
-    ('hold', {'time_limit': SHORT}),
-    ('track', {}),
-    ('move', {}),
-])
+def agent_kwargs(task_name, **kwargs):
+  """Returns short-episode task kwargs of an agent task."""
+  base = {'time_limit': SHORT} if task_name == 'reach' else dict(AGENT, time_limit=SHORT)
+  return dict(base, **kwargs)
+
+
+def run(env, policy, seed=SEED):
+  """Runs one episode; returns the observations after each step, rewards, infos and the end."""
+  observation, _ = env.reset(seed=seed)
+  observations, rewards, infos = [], [], []
+  terminated = truncated = False
+  while not (terminated or truncated):
+    observation, reward, terminated, truncated, info = env.step(policy(observation))
+    observations.append(observation)
+    rewards.append(reward)
+    infos.append(info)
+  return observations, np.array(rewards), infos, (terminated, truncated)
+
+
+@pytest.mark.parametrize('task_name', list(suite.SUITE.keys()))
+def test_every_task_passes_the_env_checker(task_name):
+  env = cx4_gym.make_gym_env(task_name, TASK_KWARGS.get(task_name, {}))
+  env_checker.check_env(env, skip_render_check=True, skip_close_check=True)
+  assert isinstance(env.observation_space, gymnasium.spaces.Dict)
+
+
+@pytest.mark.parametrize('form', list(FORMS))
+@pytest.mark.parametrize('reward', ['dense', 'sparse'])
+@pytest.mark.parametrize('action', ['joint', 'ee_delta'])
+@pytest.mark.parametrize('task_name', AGENT_TASKS)
+def test_every_agent_mode_passes_the_env_checker(task_name, action, reward, form):
+  env = cx4_gym.make_gym_env(task_name, agent_kwargs(task_name, action=action, reward=reward),
+                             **FORMS[form])
+  env_checker.check_env(env, skip_render_check=True, skip_close_check=True)
+  if form == 'flat':
+    assert isinstance(env.observation_space, gymnasium.spaces.Box)
+  else:
+    assert list(env.observation_space.keys())[:3] == (
+        GOAL_KEYS if form == 'goal' else list(env.dm_env.observation_spec())[:3])
+
+
+@pytest.mark.parametrize('action', ['joint', 'ee_delta'])
 @pytest.mark.parametrize('flatten', [False, True])
-def test_every_kind_of_task_passes_the_env_checker(task_name, task_kwargs, flatten):
-  env = cx4_gym.make_gym_env(task_name, task_kwargs, flatten_observation=flatten)
-  env_checker.check_env(env, skip_render_check=True)
-  assert isinstance(env.observation_space,
-                    gymnasium.spaces.Box if flatten else gymnasium.spaces.Dict)
+def test_hold_passes_the_env_checker_in_both_action_modes(action, flatten):
+  env = cx4_gym.make_gym_env('hold', {'time_limit': SHORT, 'action': action},
+                             flatten_observation=flatten)
+  env_checker.check_env(env, skip_render_check=True, skip_close_check=True)
 
 
-def test_scripted_task_has_an_empty_action_space_and_steps_with_an_empty_action():
+def test_the_env_checker_renders_and_closes_a_goal_conditioned_env():
+  env = cx4_gym.make_gym_env('reach', {'time_limit': SHORT}, goal_conditioned=True,
+                             render_mode='rgb_array', render_kwargs={'width': 64, 'height': 48})
+  env_checker.check_env(env)
+  env.close()
+
+
+def test_scripted_pick_place_terminates_and_a_step_after_the_end_needs_a_reset():
   env = cx4_gym.make_gym_env('pick_place', conftest.FAST_PICK_PLACE)
   assert env.action_space.shape == (0,)
-  env.reset(seed=0)
-  steps, truncated, terminated = 0, False, False
-  while not (truncated or terminated):
-    _, reward, terminated, truncated, _ = env.step(np.zeros(0))
-    steps += 1
-  assert (steps, truncated, terminated) == (conftest.FAST_STEPS, False, True)
-  assert 0.0 <= reward <= 1.0
+  with pytest.raises(gymnasium.error.ResetNeeded, match='call reset'):
+    env.step(np.zeros(0))
+  _, rewards, infos, end = run(env, lambda observation: np.zeros(0))
+  assert (len(rewards), end) == (conftest.FAST_STEPS, (True, False))
+  assert 0.0 <= rewards[-1] <= 1.0
+  assert infos[-1] == {'is_success': True, 'failure_reason': ''}
+  with pytest.raises(gymnasium.error.ResetNeeded, match='call reset'):
+    env.step(np.zeros(0))
 
 
-def test_agent_spaces_follow_the_dm_control_specs():
+def test_move_ends_truncated_as_its_task_ends_with_discount_one():
+  env = cx4_gym.make_gym_env('move')
+  assert env.spec.max_episode_steps is None
+  _, _, infos, end = run(env, lambda observation: np.zeros(0))
+  assert end == (False, True)
+  assert infos[-1]['is_success']
+
+
+def test_agent_spaces_follow_the_dm_control_specs_and_take_actions_at_the_bounds():
   env = cx4_gym.make_gym_env('hold', {'time_limit': SHORT})
-  dm_env = suite.load('cx4', 'hold', task_kwargs={'time_limit': SHORT})
-  spec = dm_env.action_spec()
+  spec = suite.load('cx4', 'hold', task_kwargs={'time_limit': SHORT}).action_spec()
+  assert env.action_space.dtype == np.float32
   np.testing.assert_array_equal(env.action_space.low, spec.minimum)
   np.testing.assert_array_equal(env.action_space.high, spec.maximum)
   assert {key: space.shape for key, space in env.observation_space.items()} == {
       key: (size,) for key, size in HOLD_OBSERVATIONS.items()}
+  env.reset(seed=0)
+  for bound in (env.action_space.low, env.action_space.high):
+    for action in (bound, bound.astype(np.float64)):
+      env.step(action)
+  with pytest.raises(errors.InvalidActionError, match=r'outside its range \[-1, 1\]'):
+    env.step(np.full(7, 1.001, dtype=np.float32))
   flat = cx4_gym.make_gym_env('hold', {'time_limit': SHORT}, flatten_observation=True)
   assert flat.observation_space.shape == (sum(HOLD_OBSERVATIONS.values()),)
 
@@ -74,16 +146,185 @@ def test_observations_match_dm_control_and_reset_seeds_are_reproducible():
   expected = dm_env.reset().observation
   for key, value in expected.items():
     np.testing.assert_array_equal(observation[key], value)
-  first = [env.step(HOLD_ACTION)[0]['joint_positions'] for _ in range(3)]
-  env.reset(seed=4)
-  again = [env.step(HOLD_ACTION)[0]['joint_positions'] for _ in range(3)]
-  np.testing.assert_array_equal(first, again)
+  flat = cx4_gym.make_gym_env('hold', {'time_limit': SHORT}, flatten_observation=True)
+  np.testing.assert_array_equal(flat.reset(seed=4)[0], np.concatenate(list(expected.values())))
+
+
+@pytest.mark.parametrize('seed', [SEED, BIG_SEED])
+def test_the_same_seed_gives_the_same_randomised_episode_bit_for_bit(seed):
+  env = cx4_gym.make_gym_env('pick_place', dict(AGENT, randomize=True, time_limit=SHORT),
+                             flatten_observation=True)
+  env.action_space.seed(0)
+  actions = [env.action_space.sample() for _ in range(5)]
+
+  def episode(reset_seed):
+    first, _ = env.reset(seed=reset_seed)
+    return [first] + [env.step(action)[0] for action in actions]
+
+  first = episode(seed)
+  episode(seed + 1)
+  np.testing.assert_array_equal(episode(seed), first)
+  assert not np.array_equal(episode(seed + 1)[0], first[0])
+
+
+def test_info_has_the_same_keys_at_reset_and_every_step():
+  env = cx4_gym.make_gym_env('pick_place', agent_kwargs('pick_place'), goal_conditioned=True)
+  _, info = env.reset(seed=0)
+  assert set(info) == {'is_success', 'failure_reason'} | PICK_PLACE_GOAL_INFO
+  assert info['is_success'] is False
+  assert info['failure_reason'].startswith('off_goal:')
+  _, _, infos, end = run(env, lambda observation: env.action_space.sample())
+  assert end == (False, True)
+  assert all(set(step_info) == set(info) for step_info in infos)
+  reach = cx4_gym.make_gym_env('reach', {'time_limit': SHORT}, goal_conditioned=True)
+  assert set(reach.reset(seed=0)[1]) == {'is_success', 'failure_reason'}
+
+
+@pytest.mark.parametrize('action', ['joint', 'ee_delta'])
+def test_the_gym_expert_succeeds_on_pick_place_and_a_random_policy_does_not(action):
+  env = cx4_gym.make_gym_env('pick_place', dict(AGENT, action=action, randomize=True))
+  expert = cx4_gym.expert_policy(gymnasium.wrappers.TimeLimit(env, 10 ** 6))
+  action_taken = expert(env.reset(seed=SEED)[0])
+  assert action_taken.dtype == np.float32 and env.action_space.contains(action_taken)
+  _, _, infos, end = run(env, expert)
+  assert end == (True, False)
+  assert infos[-1] == {'is_success': True, 'failure_reason': ''}
+  randomly = cx4_gym.make_gym_env('pick_place', dict(AGENT, action=action, randomize=True,
+                                                     time_limit=RANDOM_TIME))
+  randomly.action_space.seed(0)
+  _, _, infos, end = run(randomly, lambda observation: randomly.action_space.sample())
+  assert end == (False, True)
+  assert infos[-1]['is_success'] is False and infos[-1]['failure_reason']
+
+
+def test_expert_policy_names_what_it_needs():
+  with pytest.raises(errors.InvalidParameterError, match='needs a cx4 Gymnasium environment'):
+    cx4_gym.expert_policy(object())
+  with pytest.raises(errors.UnknownNameError, match='has no expert policy'):
+    cx4_gym.expert_policy(cx4_gym.make_gym_env('hold', {'time_limit': SHORT}))
+
+
+@pytest.mark.parametrize('task_name, task_kwargs', [
+    ('pick_place', dict(AGENT, reward='dense')),
+    ('pick_place', dict(AGENT, reward='sparse', action='ee_delta', randomize=True)),
+    ('stack', dict(AGENT, reward='dense')),
+    ('reach', {'reward': 'dense'}),
+])
+def test_compute_reward_equals_the_step_rewards_over_an_expert_episode(task_name, task_kwargs):
+  env = cx4_gym.make_gym_env(task_name, task_kwargs, goal_conditioned=True)
+  observations, rewards, infos, _ = run(env, cx4_gym.expert_policy(env))
+  achieved = np.array([observation['achieved_goal'] for observation in observations])
+  desired = np.array([observation['desired_goal'] for observation in observations])
+  assert infos[-1]['is_success']
+  batched = env.unwrapped.compute_reward(achieved, desired, infos)
+  assert batched.shape == rewards.shape
+  np.testing.assert_array_equal(batched, rewards)
+  singly = [env.unwrapped.compute_reward(one_achieved, one_desired, info)
+            for one_achieved, one_desired, info in zip(achieved, desired, infos)]
+  assert all(isinstance(reward, float) for reward in singly)
+  np.testing.assert_array_equal(singly, rewards)
+
+
+@pytest.mark.parametrize('task_name', ['pick_place', 'reach'])
+def test_relabelled_goals_where_the_goal_was_achieved_give_the_success_reward(task_name):
+  env = cx4_gym.make_gym_env(task_name, agent_kwargs(task_name, reward='sparse'),
+                             goal_conditioned=True)
+  env.reset(seed=0)
+  observation, reward, _, _, info = env.step(cx4_gym.expert_policy(env)(None))
+  achieved = observation['achieved_goal']
+  assert reward == 0.0
+  assert env.unwrapped.compute_reward(achieved, achieved.copy(), info) == 1.0
+  far = achieved + np.array([0.1, 0.0, 0.0])
+  np.testing.assert_array_equal(
+      env.unwrapped.compute_reward(np.stack([achieved, achieved]), np.stack([achieved, far]),
+                                   [info, info]), [1.0, 0.0])
+
+
+def test_compute_reward_takes_her_replay_buffers_call():
+  """stable-baselines3's HerReplayBuffer: float32 (n, 3) goals, an object array of info dicts."""
+  env = cx4_gym.make_gym_env('pick_place', agent_kwargs('pick_place'), goal_conditioned=True)
+  env.reset(seed=0)
+  steps = [env.step(env.action_space.sample()) for _ in range(6)]
+  achieved = np.array([step[0]['achieved_goal'] for step in steps], dtype=np.float32)
+  desired = np.roll(achieved, 1, axis=0)  # 'future'-style relabelled goals
+  infos = np.array([step[4] for step in steps])
+  assert infos.dtype == object and infos.shape == (6,)
+  rewards = env.unwrapped.compute_reward(achieved, desired, infos)
+  assert rewards.shape == (6,) and rewards.dtype == np.float64
+  assert np.all((rewards >= 0.0) & (rewards <= 1.0))
+  with pytest.raises(errors.InvalidParameterError, match="'copy_info_dict': True"):
+    env.unwrapped.compute_reward(achieved, desired, [{} for _ in steps])
+
+
+def test_goal_conditioned_refuses_tasks_without_goals_and_flattening():
+  for task_name, task_kwargs in [('pick_place', conftest.FAST_PICK_PLACE),
+                                 ('hold', {'time_limit': SHORT})]:
+    with pytest.raises(errors.InvalidParameterError,
+                       match='goal_conditioned=True needs a task with goals'):
+      cx4_gym.make_gym_env(task_name, task_kwargs, goal_conditioned=True)
+  with pytest.raises(errors.InvalidParameterError, match='flatten_observation must be False'):
+    cx4_gym.make_gym_env('reach', goal_conditioned=True, flatten_observation=True)
+
+
+def test_the_spec_rebuilds_an_equal_environment():
+  scene = [composers.set_object_mass(0.05)]
+  env = cx4_gym.make_gym_env(
+      'pick_place', dict(AGENT, time_limit=SHORT, object_xy=(0.17, 0.29), scene=scene),
+      goal_conditioned=True)
+  spec = env.spec
+  assert (spec.id, spec.entry_point, spec.max_episode_steps) == (
+      'cx4/pick_place-v0', 'cx4_suite.gym:make_gym_env', SHORT_STEPS)
+  assert spec.kwargs['task_kwargs']['scene'] == [scene[0].to_dict()]
+  json.dumps(spec.kwargs)
+  assert EnvSpec.from_json(spec.to_json()) == spec
+  remade = gymnasium.make(spec)
+  assert remade.spec == spec
+  assert remade.observation_space == env.observation_space
+  assert remade.action_space == env.action_space
+  env.action_space.seed(1)
+  actions = [env.action_space.sample() for _ in range(SHORT_STEPS)]
+  for first, second in zip(run(env, _replay(actions))[0], run(remade, _replay(actions))[0]):
+    for key in GOAL_KEYS:
+      np.testing.assert_array_equal(first[key], second[key])
+
+
+def _replay(actions):
+  """Returns a policy that plays `actions` in order."""
+  remaining = iter(actions)
+  return lambda observation: next(remaining)
+
+
+def test_arguments_without_a_json_form_are_refused():
+  with pytest.raises(errors.InvalidParameterError, match='task_kwargs must hold only numbers'):
+    cx4_gym.make_gym_env('reach', {'random': np.random.RandomState(0)})
+
+
+def test_bad_task_kwargs_and_render_settings_raise_clear_errors():
+  with pytest.raises(ValueError, match=r'v_max must be a finite number in \[0.01, 2\]'):
+    cx4_gym.make_gym_env('pick_place', {'v_max': 9.0})
+  with pytest.raises(errors.InvalidParameterError, match="render_mode must be None or one of"):
+    cx4_gym.make_gym_env('reach', render_mode='human')
+  with pytest.raises(errors.UnknownParameterError, match="no setting 'fps'; valid settings"):
+    cx4_gym.make_gym_env('reach', render_mode='rgb_array', render_kwargs={'fps': 10})
+
+
+def test_render_returns_frames_through_the_camera_preset():
+  env = cx4_gym.make_gym_env('reach', {'time_limit': SHORT}, render_mode='rgb_array',
+                             render_kwargs={'camera': 'top', 'width': 80, 'height': 60})
+  env.reset(seed=0)
+  frame = env.render()
+  assert frame.shape == (60, 80, 3) and frame.dtype == np.uint8
+  assert env.metadata['render_fps'] == 50.0
+  env.close()
+  env.close()
+  assert cx4_gym.make_gym_env('reach', {'time_limit': SHORT}).render() is None
 
 
 def test_registered_ids_make_environments_that_truncate_at_the_time_limit():
   ids = cx4_gym.register_gym_envs()
   assert ids == [f'cx4/{name}-v0' for name in suite.SUITE.keys()]
   assert cx4_gym.register_gym_envs() == ids
+  assert gymnasium.spec('cx4/reach-v0').kwargs == {'task_name': 'reach'}
   env = gymnasium.make('cx4/hold-v0', task_kwargs={'time_limit': SHORT})
   env.reset(seed=0)
   outcomes = [env.step(HOLD_ACTION)[2:4] for _ in range(SHORT_STEPS)]
@@ -92,15 +333,40 @@ def test_registered_ids_make_environments_that_truncate_at_the_time_limit():
   env.close()
 
 
-def test_bad_task_kwargs_raise_the_task_error():
-  with pytest.raises(ValueError, match=r'v_max must be a finite number in \[0.01, 2\]'):
-    cx4_gym.make_gym_env('pick_place', {'v_max': 9.0})
-
-
-def test_importing_registers_nothing():
-  code = ('import gymnasium, dm_control.suite, cx4_suite, cx4_suite.gym;'
-          ' print(any(i.startswith("cx4/") for i in gymnasium.registry),'
-          ' "cx4" in dm_control.suite._DOMAINS)')
+def test_importing_cx4_suite_gym_registers_every_task_in_a_fresh_process():
+  code = ('import gymnasium, dm_control.suite, cx4_suite;'
+          ' before = [i for i in gymnasium.registry if i.startswith("cx4/")];'
+          ' env = gymnasium.make("cx4_suite.gym:cx4/pick_place-v0",'
+          '                      task_kwargs={"controller": "agent", "time_limit": 0.5});'
+          ' env.reset(seed=0);'
+          ' print(len(before), "cx4" in dm_control.suite._DOMAINS,'
+          '       sum(i.startswith("cx4/") for i in gymnasium.registry),'
+          '       env.step(env.action_space.sample())[2:4])')
   result = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
-                          timeout=60, check=True, cwd='/')
-  assert result.stdout.split() == ['False', 'False']
+                          timeout=120, check=True, cwd='/')
+  assert result.stdout.split() == ['0', 'False', str(len(suite.SUITE.keys())), '(False,',
+                                   'False)']
+
+
+def test_async_vector_env_with_spawned_workers_steps():
+  make = functools.partial(gymnasium.make, 'cx4_suite.gym:cx4/reach-v0',
+                           task_kwargs={'time_limit': SHORT}, goal_conditioned=True)
+  envs = gymnasium.vector.AsyncVectorEnv([make, make], context='spawn')
+  try:
+    observations, infos = envs.reset(seed=[0, 1])
+    assert observations['desired_goal'].shape == (2, 3)
+    assert not np.array_equal(*observations['desired_goal'])
+    assert infos['is_success'].tolist() == [False, False]
+    envs.action_space.seed(0)
+    for _ in range(3):
+      observations, rewards, _, _, _ = envs.step(envs.action_space.sample())
+    assert observations['observation'].shape[0] == 2 and rewards.shape == (2,)
+  finally:
+    envs.close()
+
+
+def test_a_missing_gymnasium_is_a_missing_extra(monkeypatch):
+  monkeypatch.setitem(sys.modules, 'gymnasium', None)
+  monkeypatch.delitem(sys.modules, 'cx4_suite.gym')
+  with pytest.raises(errors.MissingExtraError, match=r"pip install 'cx4_suite\[gym\]'"):
+    importlib.import_module('cx4_suite.gym')

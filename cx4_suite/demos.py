@@ -1,0 +1,152 @@
+"""Expert demonstrations of the agent tasks, recorded as Minari datasets.
+
+    from cx4_suite import demos
+    recording = demos.record('pick_place', 'cx4/pick_place/expert-v0', episodes=10)
+
+    import minari
+    dataset = minari.load_dataset('cx4/pick_place/expert-v0')
+    env = dataset.recover_environment()   # the same Gymnasium environment, in any process
+
+or `cx4-suite demos pick_place --episodes 10 --out cx4/pick_place/expert-v0`.
+Needs the `cx4_suite[demos]` extra (Minari with its HDF5 storage and the jax
+its `DataCollector` needs).
+
+Each episode is the task's packaged expert acting on `cx4_suite.gym`'s
+environment, its dict observations, through Minari's `DataCollector`, infos
+recorded (`is_success`, `failure_reason`: see `cx4_suite.gym`); episode i is
+reset with seed `seed + i`. Unless `task_kwargs` say otherwise, the task runs
+with `controller='agent'` and randomised scenes (`randomize=True`) where it
+takes those parameters. Dataset ids follow Minari's `namespace/name-vVERSION`
+(the namespace optional and nestable), by convention `cx4/<task>/expert-v0`;
+datasets live under `$MINARI_DATASETS_PATH` (default `~/.minari/datasets`).
+"""
+
+import importlib
+import importlib.metadata
+import json
+import typing
+import warnings
+
+from cx4_suite import episodes as episodes_lib
+from cx4_suite import errors
+from cx4_suite import evaluation
+from cx4_suite import gym as cx4_gym
+
+ALGORITHM = 'cx4_suite expert'  # the dataset's algorithm_name
+AGENT_DEFAULTS = {'controller': 'agent', 'randomize': True}  # where the task takes them
+# What the demos extra brings: Minari, its HDF5 storage (h5py, Pillow), its DataCollector's
+# episode buffers (jax).
+EXTRA_MODULES = ('minari', 'h5py', 'PIL', 'jax')
+DATASET_ID_EXAMPLE = 'cx4/pick_place/expert-v0'
+# Minari's advice on metadata left out, which `record` leaves to its caller.
+OPTIONAL_METADATA_ADVICE = r'`(author|author_email|code_permalink)` is set to None'
+
+
+class Recording(typing.NamedTuple):
+  """What `record` wrote."""
+  dataset_id: str
+  path: str  # the dataset's folder
+  episodes: int
+  steps: int  # control steps over all episodes
+  successes: int  # episodes whose last step succeeded
+
+
+def record(task_name, dataset_id, episodes=1, seed=0, task_kwargs=None, author=None,
+           author_email=None, code_permalink=None):
+  """Records expert episodes of an agent task as a new Minari dataset and returns a `Recording`.
+
+  Args:
+    task_name: an agent task of the cx4 domain (the agent pick-and-place tasks, reach).
+    dataset_id: a new Minari dataset id, such as 'cx4/pick_place/expert-v0'.
+    episodes: how many episodes, seeds `seed` .. `seed + episodes - 1`.
+    seed: the first episode's seed.
+    task_kwargs: optional dict of the task's keyword arguments, over `AGENT_DEFAULTS`.
+    author, author_email, code_permalink: optional dataset metadata.
+
+  Raises:
+    MissingExtraError: without the demos extra.
+    UnknownNameError: for an unknown task, or one without an expert (hold).
+    InvalidParameterError: for a scripted task, a malformed or existing dataset
+      id, bad episodes or seed, or task kwargs as `suite.load` refuses them.
+  """
+  minari = _minari()
+  seeds = evaluation.seeds(seed, episodes)
+  path = _new_dataset_path(dataset_id)
+  kwargs = _task_kwargs(task_name, task_kwargs)
+  env = cx4_gym.make_gym_env(task_name, kwargs)
+  if not episodes_lib.needs_policy(env.dm_env):
+    raise errors.InvalidParameterError(
+        f'task {task_name!r} with task_kwargs {kwargs!r} is scripted (its action space is'
+        ' empty): demonstrations need an agent task, such as pick_place with'
+        " controller='agent', or reach")
+  policy = cx4_gym.expert_policy(env)
+  collector = minari.DataCollector(env, record_infos=True)
+  try:
+    steps, successes = 0, 0
+    for episode_seed in seeds:
+      observation, info = collector.reset(seed=episode_seed)
+      terminated = truncated = False
+      while not (terminated or truncated):
+        observation, _, terminated, truncated, info = collector.step(policy(observation))
+        steps += 1
+      successes += info['is_success']
+    with warnings.catch_warnings():
+      warnings.filterwarnings('ignore', message=OPTIONAL_METADATA_ADVICE, category=UserWarning)
+      collector.create_dataset(
+          dataset_id, eval_env=env.spec, algorithm_name=ALGORITHM, author=author,
+          author_email=author_email, code_permalink=code_permalink,
+          description=_description(task_name, env.spec.kwargs['task_kwargs'], seeds),
+          requirements=[f'cx4_suite[gym]=={importlib.metadata.version("cx4_suite")}'])
+  finally:
+    collector.close()
+  return Recording(dataset_id, str(path), len(seeds), steps, successes)
+
+
+def _minari():
+  """Returns the `minari` module, after checking the whole demos extra is installed."""
+  for name in EXTRA_MODULES:
+    try:
+      importlib.import_module(name)
+    except ImportError:
+      raise errors.MissingExtraError(
+          f'recording demonstrations needs the demos extra ({name} is missing):'
+          " pip install 'cx4_suite[demos]'") from None
+  return importlib.import_module('minari')
+
+
+def _new_dataset_path(dataset_id):
+  """Returns the folder of the dataset `dataset_id`, if the id is well formed and unused."""
+  # pylint: disable=import-outside-toplevel
+  from minari.dataset.minari_dataset import parse_dataset_id
+  from minari.storage import get_dataset_path
+  requirement = (f'must be a Minari dataset id, (namespace/)name-vVERSION such as'
+                 f' {DATASET_ID_EXAMPLE!r}')
+  if not isinstance(dataset_id, str):
+    raise errors.InvalidParameterError(f'dataset_id {requirement}, got {dataset_id!r}')
+  try:
+    parse_dataset_id(dataset_id)
+  except (ValueError, TypeError):  # malformed; TypeError: no version
+    raise errors.InvalidParameterError(f'dataset_id {requirement}, got {dataset_id!r}',
+                                       parameter='dataset_id', value=dataset_id) from None
+  path = get_dataset_path(dataset_id)
+  if path.exists():
+    raise errors.InvalidParameterError(
+        f'dataset_id {dataset_id!r} already exists (at {path}): choose a new name or version,'
+        ' or delete it with minari.delete_dataset', parameter='dataset_id', value=dataset_id)
+  return path
+
+
+def _task_kwargs(task_name, task_kwargs):
+  """Returns `AGENT_DEFAULTS` the task takes, updated with `task_kwargs`."""
+  if task_kwargs is not None and not isinstance(task_kwargs, dict):
+    raise errors.InvalidParameterError(
+        f"task_kwargs must be a dict of the task's parameters, got {task_kwargs!r}")
+  parameters = evaluation.tunable_parameters(task_name)
+  defaults = {key: value for key, value in AGENT_DEFAULTS.items() if key in parameters}
+  return {**defaults, **(task_kwargs or {})}
+
+
+def _description(task_name, task_kwargs, seeds):
+  return (f"{len(seeds)} episodes of cx4_suite's packaged expert (the scripted state machine"
+          f' acting through the action mode) on task {task_name!r}, task_kwargs'
+          f' {json.dumps(task_kwargs)}, reset with seeds {seeds[0]} to {seeds[-1]}')
