@@ -1,22 +1,27 @@
-"""Where the time goes in a scripted pick_place, measured side by side in one run.
+"""Where the time goes in the cx4 episodes, measured side by side in one run.
 
-    .venv/bin/python benchmarks/run_benchmarks.py [--repeats 5]    (or: make benchmark)
+    .venv/bin/python benchmarks/run_benchmarks.py [--repeats 7]    (or: make benchmark)
 
-1. physics only: one scripted pick_place episode's `mj_step` calls, replaying its
-   recorded controls and weld switches with no controller;
-2. one scripted pick_place episode through `suite.load` and `env.step`;
-3. the chapter's own algorithm on the same model (benchmarks/chapter_baseline.py);
-4. IK alone, timed per call over one episode, and its iterations;
-5. a sweep of 8 `track` runs on 1 and on 2 local workers;
-6. memory: one environment's resident set, and its growth over many episodes.
-Each timing is repeated; medians are printed with the ratios between them.
+Per task (scripted pick_place, pick_place_friction, stack, move, track, and the
+agent pick_place in ee_delta mode driven by its packaged expert), three
+timings, interleaved so that a change in the machine's load falls on all alike:
+  episode   the episode through `suite.load` and `env.step`: everything a user pays;
+  physics   its own controls and weld switches replayed through bare `mj_step`;
+  floor     the same replay through dm_control's `control.Environment` with a
+            task that only writes the recorded controls: dm_control's own cost.
+Medians are printed with the ratios episode / physics and floor / physics.
+Then: the chapter's own algorithm on the same model; a cProfile table of the
+scripted pick_place's per-step costs; the bytes our per-step code allocates
+(tracemalloc); sweep throughput on 1 and 2 workers; memory per environment.
 """
 
 import argparse
-import importlib
+import collections
+import cProfile
 import os
 import pathlib
 import platform
+import pstats
 import statistics
 import subprocess
 import sys
@@ -25,203 +30,276 @@ import tracemalloc
 
 import mujoco
 import numpy as np
+from dm_control.rl import control
 
 from cx4_suite import episodes
 from cx4_suite import suite
 from cx4_suite.sweep import local_executor
 from cx4_suite.sweep import sweep
+from cx4_suite.tasks import common
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 import chapter_baseline  # pylint: disable=wrong-import-position
 
+TASKS = [
+    ('pick_place', {}, None),
+    ('pick_place_friction', {}, None),
+    ('stack', {}, None),
+    ('move', {}, None),
+    ('track', {}, None),
+    ('pick_place', {'controller': 'agent', 'action': 'ee_delta'}, 'expert'),
+]
+SUBSTEPS = 10  # physics steps per control step
 SWEEP_GRID = {'kp': [800, 1600, 3200, 6400], 'v_max': [0.07, 0.12]}  # 8 track runs
-MEMORY_EPISODES = 20
 SWEEP_REPEATS = 3
-NO_ACTION = np.zeros(0)
+MEMORY_EPISODES = 20
+PROFILE_EPISODES = 5
+PROFILE_ROWS = 10
 
 
-def run_episode(env):
-  """Runs one episode; returns its control steps."""
-  return sum(1 for _ in episodes.steps(env)) - 1
+def label(task, kwargs):
+  return task + (' ' + ' '.join(f'{k}={v}' for k, v in kwargs.items()) if kwargs else '')
 
 
-def timed(function, repeats):
-  """Returns the median wall time of `function()` over `repeats` calls, and its last result."""
-  times, result = [], None
-  for _ in range(repeats):
-    start = time.perf_counter()
-    result = function()
-    times.append(time.perf_counter() - start)
-  return statistics.median(times), result
+class Replay:
+  """One episode's start state and every control step's ctrl and eq_active."""
+
+  def __init__(self, env, policy):
+    env.reset()
+    raw_model, raw_data = env.physics.model.ptr, env.physics.data.ptr
+    spec = mujoco.mjtState.mjSTATE_INTEGRATION
+    self.start = np.empty(mujoco.mj_stateSize(raw_model, spec))
+    mujoco.mj_getState(raw_model, raw_data, self.start, spec)
+    self.inputs = []
+    for time_step in episodes.steps(env, policy):
+      if not time_step.first():
+        self.inputs.append((raw_data.ctrl.copy(), raw_data.eq_active.copy()))
+    self.model = raw_model
+    self.final_qpos = raw_data.qpos.copy()
+
+  def physics_only(self):
+    """Steps the recorded physics through bare `mj_step`; returns the final qpos."""
+    data = mujoco.MjData(self.model)
+    mujoco.mj_setState(self.model, data, self.start, mujoco.mjtState.mjSTATE_INTEGRATION)
+    for ctrl, eq_active in self.inputs:
+      data.ctrl[:] = ctrl
+      data.eq_active[:] = eq_active
+      mujoco.mj_step(self.model, data, SUBSTEPS)
+    return data.qpos.copy()
 
 
-def record_inputs(env):
-  """Runs one episode; returns its start state and each control step's ctrl and eq_active.
+class ReplayTask(control.Task):
+  """A dm_control task that writes the recorded inputs and observes nothing."""
 
-  Replaying them steps exactly the episode's physics (contacts, weld and all)
-  with no controller, task or dm_control bookkeeping.
-  """
-  env.reset()
-  raw_model, raw_data = env.physics.model.ptr, env.physics.data.ptr
-  state_spec = mujoco.mjtState.mjSTATE_INTEGRATION
-  start = np.empty(mujoco.mj_stateSize(raw_model, state_spec))
-  mujoco.mj_getState(raw_model, raw_data, start, state_spec)
-  inputs = []
-  time_step = env.step(NO_ACTION)
-  inputs.append((raw_data.ctrl.copy(), raw_data.eq_active.copy()))
+  def __init__(self, replay):
+    self._replay = replay
+    self._step = 0
+
+  def initialize_episode(self, physics):
+    mujoco.mj_setState(physics.model.ptr, physics.data.ptr, self._replay.start,
+                       mujoco.mjtState.mjSTATE_INTEGRATION)
+    self._step = 0
+
+  def before_step(self, action, physics):
+    ctrl, eq_active = self._replay.inputs[self._step]
+    physics.data.ctrl[:] = ctrl
+    physics.data.eq_active[:] = eq_active
+    self._step += 1
+
+  def get_observation(self, physics):
+    return collections.OrderedDict()
+
+  def get_reward(self, physics):
+    return 0.0
+
+  def get_termination(self, physics):
+    return 0.0 if self._step == len(self._replay.inputs) else None
+
+  def action_spec(self, physics):
+    return common.NO_ACTION
+
+
+def floor_environment(env, replay):
+  """Returns a `control.Environment` replaying `replay` on a copy of `env`'s physics."""
+  physics = env.physics.copy(share_model=True)
+  return control.Environment(physics, ReplayTask(replay),
+                             control_timestep=common.CONTROL_TIMESTEP)
+
+
+def run_floor(env):
+  time_step = env.reset()
   while not time_step.last():
-    time_step = env.step(NO_ACTION)
-    inputs.append((raw_data.ctrl.copy(), raw_data.eq_active.copy()))
-  return start, inputs
+    time_step = env.step(common.NO_ACTION.generate_value())
+  return env.physics.data.qpos.copy()
 
 
-def physics_only(raw_model, start, inputs, substeps):
-  """Steps the recorded episode's physics alone."""
-  data = mujoco.MjData(raw_model)
-  mujoco.mj_setState(raw_model, data, start, mujoco.mjtState.mjSTATE_INTEGRATION)
-  for ctrl, eq_active in inputs:
-    data.ctrl[:] = ctrl
-    data.eq_active[:] = eq_active
-    mujoco.mj_step(raw_model, data, substeps)
-  return data
+def run(env, policy):
+  """Runs one episode; returns its control steps."""
+  return sum(1 for _ in episodes.steps(env, policy)) - 1
 
 
-def ik_profile(env):
-  """Times every IK solve of one episode; returns (microseconds, iterations) arrays."""
-  solver = env.task.solver
-  original = solver.solve
-  micros, iterations = [], []
-
-  def timed_solve(*args, **kwargs):
-    start = time.perf_counter()
-    result = original(*args, **kwargs)
-    micros.append((time.perf_counter() - start) * 1e6)
-    iterations.append(result.iterations)
-    return result
-
-  solver.solve = timed_solve
-  try:
-    run_episode(env)
-  finally:
-    del solver.solve
-  return np.array(micros), np.array(iterations)
+def timed(function):
+  start = time.perf_counter()
+  function()
+  return time.perf_counter() - start
 
 
-def ik_bytes_per_call(env):
-  """Returns the bytes allocated by one warm IK solve (tracemalloc's peak)."""
-  solver = env.task.solver
-  target = env.physics.end_effector_position()
-  joints = env.physics.arm_joint_positions()
-  solver.solve(joints, target, (0.0, 0.0, -1.0))
+def task_timings(repeats):
+  """Returns {label: (steps, episode s, physics s, floor s, replay gap m)}, interleaved."""
+  setups = []
+  for task, kwargs, policy in TASKS:
+    env = suite.load('cx4', task, task_kwargs=kwargs)
+    act = episodes.expert_policy(env) if policy == 'expert' else None
+    replay = Replay(env, act)
+    floor = floor_environment(env, replay)
+    gap = float(np.abs(replay.physics_only() - replay.final_qpos).max())
+    floor_gap = float(np.abs(run_floor(floor) - replay.final_qpos).max())
+    setups.append((label(task, kwargs), env, act, replay, floor, max(gap, floor_gap)))
+  times = {name: ([], [], []) for name, *_ in setups}
+  for _ in range(repeats):
+    for name, env, act, replay, floor, _ in setups:
+      episode, physics, floored = times[name]
+      episode.append(timed(lambda: run(env, act)))
+      physics.append(timed(replay.physics_only))
+      floored.append(timed(lambda: run_floor(floor)))
+  return {name: (len(replay.inputs), *(statistics.median(t) for t in times[name]), gap)
+          for name, env, act, replay, floor, gap in setups}
+
+
+def profile_table():
+  """Returns the top PROFILE_ROWS functions of the scripted pick_place by own time, per step."""
+  env = suite.load('cx4', 'pick_place')
+  run(env, None)
+  profiler = cProfile.Profile()
+  profiler.enable()
+  steps = sum(run(env, None) for _ in range(PROFILE_EPISODES))
+  profiler.disable()
+  stats = pstats.Stats(profiler)
+  rows = sorted(stats.stats.items(), key=lambda item: -item[1][2])[:PROFILE_ROWS]
+  table = ['| function | calls per step | own time per step (us) | with callees (us) |',
+           '|---|---|---|---|']
+  for (filename, line, name), (_, calls, own, cumulative, _) in rows:
+    where = name if filename == '~' else f'{pathlib.Path(filename).name}:{line} {name}'
+    table.append(f'| `{where}` | {calls / steps:.2f} | {own / steps * 1e6:.1f} |'
+                 f' {cumulative / steps * 1e6:.1f} |')
+  return table
+
+
+def allocations():
+  """Returns the bytes allocated at the peak of each per-step piece of the scripted pick_place,
+  averaged over an episode's steps (tracemalloc; MuJoCo's own memory is not Python's)."""
+  env = suite.load('cx4', 'pick_place')
+  run(env, None)
+  task, physics = env.task, env.physics
+  pieces = collections.OrderedDict(
+      before_step=lambda: task.before_step(common.NO_ACTION.generate_value(), physics),
+      physics_step=lambda: physics.step(SUBSTEPS),
+      after_step=lambda: task.after_step(physics),
+      get_reward=lambda: task.get_reward(physics),
+      get_termination=lambda: task.get_termination(physics),
+      get_observation=lambda: task.get_observation(physics))
+  peaks = {name: [] for name in pieces}
+  env.reset()
   tracemalloc.start()
-  solver.solve(joints, target + [0.001, 0.0, 0.0], (0.0, 0.0, -1.0))
-  peak = tracemalloc.get_traced_memory()[1]
+  for _ in range(900):
+    for name, piece in pieces.items():
+      before = tracemalloc.get_traced_memory()[0]
+      tracemalloc.reset_peak()
+      piece()
+      peaks[name].append(tracemalloc.get_traced_memory()[1] - before)
   tracemalloc.stop()
-  return peak
+  return {name: float(np.mean(values)) for name, values in peaks.items()}
 
 
 def warm_worker(delay):
   """Imports the package in a worker (done once per process) and returns its pid."""
-  importlib.import_module('cx4_suite.sweep')
+  import cx4_suite.sweep  # pylint: disable=import-outside-toplevel,unused-import
   time.sleep(delay)
   return os.getpid()
 
 
-def sweep_time(workers):
-  """Returns (seconds to start the pool and import cx4_suite in every worker,
-  seconds of the 8-run sweep on that warm pool)."""
-  start = time.perf_counter()
+def sweep_rate(workers):
+  """Returns the episodes per second of an 8-run track sweep on a warm pool of `workers`."""
   with local_executor(workers) as pool:
     pids = set()
-    while len(pids) < workers:  # a short sleep per task spreads them over the workers
+    while len(pids) < workers:
       pids.update(pool.map(warm_worker, [0.05] * workers))
-    warm = time.perf_counter()
+    start = time.perf_counter()
     records = sweep('track', SWEEP_GRID, executor=pool)
-    done = time.perf_counter()
+    elapsed = time.perf_counter() - start
   assert not any(record['error'] for record in records)
-  return warm - start, done - warm
+  return len(records) / elapsed
 
 
 MEMORY_SCRIPT = """
-import resource, numpy as np
-from cx4_suite import episodes
-from cx4_suite import suite
+import resource
+from cx4_suite import episodes, suite
 def rss_mb():
   return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-def episode():
-  env = suite.load('cx4', 'pick_place')
-  time_step = env.reset()
-  while not time_step.last():
-    time_step = env.step(np.zeros(0))
-episode()
+import cx4_suite.tasks.pick_place
+base = rss_mb()
+env = suite.load('cx4', 'pick_place')
+for _ in episodes.steps(env):
+  pass
 first = rss_mb()
 for _ in range({episodes}):
-  episode()
-print(first, rss_mb())
+  for _ in episodes.steps(suite.load('cx4', 'pick_place')):
+    pass
+print(base, first, rss_mb())
 """
 
 
 def memory():
-  """Returns (peak RSS after one episode, after MEMORY_EPISODES more), in MB, of a fresh process."""
+  """Returns (RSS with the package imported, after one episode, after MEMORY_EPISODES more
+  environments), in MB, of a fresh process."""
   output = subprocess.run([sys.executable, '-c', MEMORY_SCRIPT.format(episodes=MEMORY_EPISODES)],
                           check=True, capture_output=True, text=True).stdout
-  first, last = map(float, output.split())
-  return first, last
+  return tuple(map(float, output.split()))
 
 
 def main():
   parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-  parser.add_argument('--repeats', type=int, default=5)
+  parser.add_argument('--repeats', type=int, default=7)
   args = parser.parse_args()
-
-  env = suite.load('cx4', 'pick_place')
-  start, inputs = record_inputs(env)
-  steps, substeps = len(inputs), 10
-  physics_steps = steps * substeps
-  replayed = physics_only(env.physics.model.ptr, start, inputs, substeps)
-  replay_gap = np.linalg.norm(replayed.site_xpos[env.physics.object_site_id]
-                              - env.physics.object_position())
-  # Interleaved, so that a change in the machine's load falls on all three alike.
-  times = {'physics': [], 'episode': [], 'chapter': []}
-  chapter = None
-  for repeat in range(args.repeats):
-    times['physics'].append(
-        timed(lambda: physics_only(env.physics.model.ptr, start, inputs, substeps), 1)[0])
-    times['episode'].append(timed(lambda: run_episode(env), 1)[0])
-    if repeat % 2 == 0:
-      chapter_time, chapter = timed(chapter_baseline.run_episode, 1)
-      times['chapter'].append(chapter_time)
-  physics_s, episode_s, chapter_s = (statistics.median(times[k])
-                                     for k in ('physics', 'episode', 'chapter'))
-  metrics = env.task.episode_metrics(env.physics)
-  micros, iterations = ik_profile(env)
-  ik_bytes = ik_bytes_per_call(env)
-  sweeps = {1: [], 2: []}
-  for _ in range(SWEEP_REPEATS):
-    for workers in (1, 2):
-      sweeps[workers].append(sweep_time(workers))
-  (start_1, sweep_1), (start_2, sweep_2) = (
-      [statistics.median(column) for column in zip(*sweeps[workers])] for workers in (1, 2))
-  rss_first, rss_last = memory()
 
   print(f'machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores,'
         f' Python {platform.python_version()}, MuJoCo {mujoco.__version__}')
-  print(f'episode: {steps} control steps, {physics_steps} physics steps; ours success='
-        f'{metrics["success"]} ({metrics["final_distance"]:.4f} m), chapter success='
-        f'{chapter[2]} ({chapter[1]:.4f} m, {chapter[0]} control steps)')
-  print(f'medians of {args.repeats} interleaved runs (chapter: {len(times["chapter"])})')
-  print(f'  physics only          {physics_s * 1000:8.1f} ms   (the episode\'s own controls'
-        f' replayed; its object ends {replay_gap * 1000:.3f} mm from the episode\'s)')
-  print(f'  pick_place episode    {episode_s * 1000:8.1f} ms   {episode_s / physics_s:5.2f} x physics only')
-  print(f'  chapter algorithm     {chapter_s * 1000:8.1f} ms   {chapter_s / episode_s:5.2f} x ours')
-  print(f'IK: {len(micros)} solves, {micros.mean():.1f} us mean, {micros.max():.1f} us worst;'
-        f' {iterations.mean():.2f} iterations mean, {iterations.max()} worst;'
-        f' {micros.sum() / steps:.1f} us per control step; {ik_bytes} bytes allocated per solve')
-  print(f'sweep of 8 track runs, median of {SWEEP_REPEATS}: 1 worker {sweep_1:.2f} s,'
-        f' 2 workers {sweep_2:.2f} s, ratio {sweep_2 / sweep_1:.2f} (pools started and'
-        f' cx4_suite imported first, in {start_1:.2f} s and {start_2:.2f} s)')
-  print(f'memory: {rss_first:.0f} MB resident after one episode,'
-        f' {rss_last:.0f} MB after {MEMORY_EPISODES} more')
+  timings = task_timings(args.repeats)
+  print(f'medians of {args.repeats} interleaved runs; each replay ends within the printed'
+        ' gap (largest qpos difference) of its episode')
+  print(f'  {"task":<40} {"steps":>5} {"episode":>9} {"physics":>9} {"floor":>9}'
+        f' {"episode/physics":>16} {"floor/physics":>14} {"gap":>8}')
+  for name, (steps, episode, physics, floor, gap) in timings.items():
+    print(f'  {name:<40} {steps:>5} {episode * 1000:>7.1f}ms {physics * 1000:>7.1f}ms'
+          f' {floor * 1000:>7.1f}ms {episode / physics:>15.2f}x {floor / physics:>13.2f}x'
+          f' {gap:>8.1g}')
+
+  scripted = timings['pick_place'][1]
+  chapter_times, chapter = [], None
+  for _ in range(3):
+    start = time.perf_counter()
+    chapter = chapter_baseline.run_episode()
+    chapter_times.append(time.perf_counter() - start)
+  chapter_s = statistics.median(chapter_times)
+  print(f'chapter algorithm on the same model: {chapter_s * 1000:.1f} ms, {chapter_s / scripted:.2f}x'
+        f' ours (it succeeds={chapter[2]} at {chapter[1]:.4f} m in {chapter[0]} steps)')
+
+  print(f'cProfile of the scripted pick_place, {PROFILE_EPISODES} episodes, top {PROFILE_ROWS}'
+        ' by own time:')
+  print('\n'.join(profile_table()))
+
+  print('bytes allocated per control step, at the peak of each piece (tracemalloc):')
+  for name, value in allocations().items():
+    print(f'  {name:<16} {value:8.0f}')
+
+  rates = {workers: statistics.median(sweep_rate(workers) for _ in range(SWEEP_REPEATS))
+           for workers in (1, 2)}
+  print(f'sweep of 8 track runs, median of {SWEEP_REPEATS}: {rates[1]:.2f} episodes/s on 1'
+        f' worker, {rates[2]:.2f} on 2 ({rates[2] / rates[1]:.2f}x)')
+  base, first, last = memory()
+  print(f'memory: {base:.0f} MB with cx4_suite imported, {first:.0f} MB after one pick_place'
+        f' episode ({first - base:.0f} MB for the environment), {last:.0f} MB after'
+        f' {MEMORY_EPISODES} more environments')
 
 
 if __name__ == '__main__':

@@ -60,7 +60,12 @@ class _Parser(argparse.ArgumentParser):
 
 
 def main(argv=None):
-  """Runs the command line `argv` (default: sys.argv[1:]) and returns the exit status."""
+  """Runs the command line `argv` (default: sys.argv[1:]) and returns the exit status.
+
+  No failure prints a traceback: each is one line on stderr and a non-zero
+  status. One raised in the code of the --policy's module (in this process or
+  in a sweep's worker) is reported as the policy's.
+  """
   try:
     args = build_parser().parse_args(argv)
   except SystemExit as exit_request:
@@ -70,12 +75,33 @@ def main(argv=None):
   except BrokenPipeError:  # stdout closed early, as by `| head`: stop quietly
     os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
     return EXIT_ERROR
-  except USER_ERRORS as error:
-    print(f'{PROG}: error: {_one_line(error)}', file=sys.stderr)
-    return EXIT_ERROR
   except KeyboardInterrupt:
     print(f'{PROG}: interrupted', file=sys.stderr)
     return EXIT_INTERRUPTED
+  except Exception as error:  # pylint: disable=broad-except
+    spec = getattr(args, 'policy', None) or ''
+    source = getattr(sys.modules.get(spec.partition(':')[0]), '__file__', None)
+    chain, failure = [], error
+    while failure is not None and failure not in chain:
+      chain.append(failure)
+      failure = failure.__cause__ or failure.__context__
+    raised_by_policy = False
+    while source is not None and chain and not raised_by_policy:
+      failure = chain.pop()
+      frame = failure.__traceback__
+      while frame is not None and frame.tb_frame.f_code.co_filename != source:
+        frame = frame.tb_next
+      # A worker's traceback comes back as the text of the error's cause.
+      raised_by_policy = frame is not None or (failure is not error
+                                               and f'"{source}"' in str(failure))
+    if raised_by_policy:
+      message = f'--policy {spec} raised {type(error).__name__}: {_one_line(error)}'
+    elif isinstance(error, USER_ERRORS):
+      message = _one_line(error)
+    else:
+      message = f'{type(error).__name__}: {_one_line(error)}'
+    print(f'{PROG}: error: {message}', file=sys.stderr)
+    return EXIT_ERROR
 
 
 def build_parser():
@@ -145,6 +171,19 @@ def build_parser():
   viewing.add_argument('--set', dest='settings', action='append', default=[],
                        metavar='KEY=VALUE', help='a task parameter (repeatable)')
   viewing.set_defaults(run=_view)
+
+  recording = commands.add_parser('demos', help="record the task's expert as a Minari dataset"
+                                                ' (cx4_suite[demos])')
+  recording.add_argument('task', metavar='TASK')
+  recording.add_argument('--episodes', type=_positive_int, default=1, metavar='N',
+                         help='episodes (default: 1)')
+  recording.add_argument('--seed', type=_natural_int, default=0, metavar='S',
+                         help='seed of the first episode (default: 0)')
+  recording.add_argument('--set', dest='settings', action='append', default=[],
+                         metavar='KEY=VALUE', help='a task parameter (repeatable)')
+  recording.add_argument('--out', required=True, metavar='DATASET_ID',
+                         help='a new Minari dataset id, such as cx4/pick_place/expert-v0')
+  recording.set_defaults(run=_demos)
   return parser
 
 
@@ -268,6 +307,15 @@ def _plot(args):
 def _view(args):
   from cx4_suite import viewer  # pylint: disable=import-outside-toplevel
   viewer.view(args.task, _assignments(args.settings, '--set'), camera=args.camera)
+  return 0
+
+
+def _demos(args):
+  from cx4_suite import demos  # pylint: disable=import-outside-toplevel
+  recording = demos.record(args.task, args.out, episodes=args.episodes, seed=args.seed,
+                           task_kwargs=_assignments(args.settings, '--set'))
+  print(f'{recording.episodes} episodes, {recording.steps} steps, {recording.successes}'
+        f' successes recorded in Minari dataset {recording.dataset_id} at {recording.path}')
   return 0
 
 

@@ -30,6 +30,11 @@ LIMIT_WEIGHT = 0.3  # push away from a joint limit, at the limit itself
 LIMIT_MARGIN = 0.15  # fraction of a joint's range near each limit where the push acts
 
 
+# What `DlsIkSolver._make_scratch` makes: left out of a copy, made anew in it.
+_SCRATCH = ('_data', '_qpos', '_site_position', '_site_x_axis', '_site_z_axis', '_jacp',
+            '_jacr', '_jacp_arm', '_jacr_arm')
+
+
 class IkResult(NamedTuple):
   """Outcome of one IK solve."""
   joint_positions: np.ndarray  # rad, the solution (or the best iterate if not converged)
@@ -70,28 +75,16 @@ class DlsIkSolver:
     if np.any(np.diff(qpos_adr) != 1) or np.any(np.diff(dof_adr) != 1):
       raise ValueError(f'IK joints must be contiguous, got qpos {qpos_adr}, dofs {dof_adr}')
     self._model = mj_model
-    self._data = mujoco.MjData(mj_model)
     self._site_id = site_id
+    self._first_qpos = int(qpos_adr[0])
+    self._first_dof = int(dof_adr[0])
     self.n_joints = n
     self.lower = np.array(joint_range[:, 0], dtype=float)
     self.upper = np.array(joint_range[:, 1], dtype=float)
     self._centers = (self.lower + self.upper) / 2
     self._lower_values = self.lower.tolist()
     self._span_values = (self.upper - self.lower).tolist()
-
-    # Views into the scratch data, made once: each attribute access on MjData
-    # builds a new array object, which the loop below would otherwise pay for.
-    self._qpos = self._data.qpos[qpos_adr[0]:qpos_adr[0] + n]
-    self._site_position = self._data.site_xpos[site_id]
-    self._site_x_axis = self._data.site_xmat[site_id].reshape(3, 3)[:, 0]
-    self._site_z_axis = self._data.site_xmat[site_id].reshape(3, 3)[:, 2]
-
-    nv = mj_model.nv
-    self._jacp = np.zeros((3, nv))
-    self._jacr = np.zeros((3, nv))
-    dofs = slice(dof_adr[0], dof_adr[0] + n)
-    self._jacp_arm = self._jacp[:, dofs]
-    self._jacr_arm = self._jacr[:, dofs]
+    self._make_scratch()
     self._jacobian = np.zeros((6, n))
     self._error = np.zeros(6)
     self._target_values = [0.0, 0.0, 0.0]
@@ -103,6 +96,40 @@ class DlsIkSolver:
     self._bias = np.zeros(n)
     self._scratch = np.zeros(n)
     self._step = np.zeros(n)
+
+  def _make_scratch(self):
+    """Makes the scratch `MjData`, the Jacobian buffers, and the views into both.
+
+    Views made once: each attribute access on MjData builds a new array object,
+    which the solve loop would otherwise pay for.
+    """
+    n, site = self.n_joints, self._site_id
+    self._data = mujoco.MjData(self._model)
+    self._qpos = self._data.qpos[self._first_qpos:self._first_qpos + n]
+    self._site_position = self._data.site_xpos[site]
+    self._site_x_axis = self._data.site_xmat[site].reshape(3, 3)[:, 0]
+    self._site_z_axis = self._data.site_xmat[site].reshape(3, 3)[:, 2]
+    self._jacp = np.zeros((3, self._model.nv))
+    self._jacr = np.zeros((3, self._model.nv))
+    dofs = slice(self._first_dof, self._first_dof + n)
+    self._jacp_arm = self._jacp[:, dofs]
+    self._jacr_arm = self._jacr[:, dofs]
+
+  def __getstate__(self):
+    """Returns the solver's state without the scratch data and the views into it.
+
+    A copy (deepcopy or pickle) would otherwise hold detached arrays in place of
+    views; the scratch data carries nothing from one solve to the next (each
+    solve starts by writing the joints), so it is made anew.
+    """
+    state = self.__dict__.copy()
+    for name in _SCRATCH:
+      del state[name]
+    return state
+
+  def __setstate__(self, state):
+    self.__dict__.update(state)
+    self._make_scratch()
 
   def solve(self, initial_joints, target_position, target_axis=None, finger_axis=None):
     """Returns the joint angles that put the site at `target_position`.

@@ -7,6 +7,8 @@ cost microseconds each, and the accessors run several times per control step.
 Every accessor returns a copy, never a view.
 """
 
+import copy
+
 import numpy as np
 
 import mujoco
@@ -18,7 +20,22 @@ from cx4_suite import model
 
 
 class Physics(dm_mujoco.Physics):
-  """CX4 A601C scene physics with accessors named after the model's parts."""
+  """CX4 A601C scene physics with accessors named after the model's parts.
+
+  A copy (deepcopy or pickle) continues exactly as the original would: it keeps
+  the environment's `legacy_step` setting and every computed quantity of the
+  data, which dm_control's own unpickling recomputes with the actuators off.
+  """
+
+  def __getstate__(self):
+    return self.data, self.legacy_step
+
+  def __setstate__(self, state):
+    data, legacy_step = state
+    computed = copy.copy(data.ptr)
+    super().__setstate__(data)
+    mujoco.mj_copyData(self.data.ptr, self.model.ptr, computed)
+    self.legacy_step = legacy_step
 
   def _reload_from_data(self, data):
     super()._reload_from_data(data)

@@ -16,6 +16,7 @@ import sys
 from dm_control.utils import containers
 
 from cx4_suite import errors
+from cx4_suite import validation
 from cx4_suite.tasks import hold
 from cx4_suite.tasks import move
 from cx4_suite.tasks import pick_place
@@ -96,9 +97,7 @@ def load(domain_name, task_name, task_kwargs=None, environment_kwargs=None,
   if task_kwargs is not None and not isinstance(task_kwargs, dict):
     raise errors.InvalidParameterError(
         f'task_kwargs must be a dict of the task\'s parameters, got {task_kwargs!r}')
-  if not isinstance(visualize_reward, bool):
-    raise errors.InvalidParameterError(
-        f'visualize_reward must be True or False, got {visualize_reward!r}')
+  visualize_reward = validation.boolean('visualize_reward', visualize_reward)
   task_kwargs = dict(task_kwargs or {})
   if environment_kwargs is not None:
     task_kwargs['environment_kwargs'] = environment_kwargs

@@ -2,14 +2,16 @@
 
 A plan that cannot succeed is refused when the task is made, not discovered at
 the end of an episode: an object the gripper cannot close on, finger tips
-below the floor or a palm in the object, a goal in the air, an unreachable
-waypoint, a plan longer than the time limit. Each error names the parameter
-(`object_half`, `grasp_height`, `goal`, `time_limit`, or the `scene[i]`
-composer that set it) and the value or region that would work.
+below the floor or a palm in the object, a LIFT too short for the tool to rise
+(a step profile), a goal in the air, an unreachable waypoint, a plan longer
+than the time limit. Each error names the parameter (`object_half`,
+`grasp_height`, `profile`, `goal`, `time_limit`, or the `scene[i]` composer
+that set it) and the value or region that would work; an advised size or
+height is rounded to 0.1 mm on the side that works.
 """
 
 import math
-from typing import NamedTuple
+from typing import NamedTuple, Optional
 
 import numpy as np
 
@@ -18,19 +20,29 @@ from cx4_suite import errors
 from cx4_suite import feasibility
 from cx4_suite import fsm
 from cx4_suite import model
+from cx4_suite import motion
+from cx4_suite import trajectory
 
 SUPPORT_TOLERANCE = 0.001  # m between the goal's height and the top of what it rests on
 FLOOR_CLEARANCE = 0.001  # m the finger tips must stay above the floor
 PALM_CLEARANCE = 0.001  # m the palm must stay above the object's top
 PAD_OVERLAP = 0.002  # m of the object's side a friction grasp's pads must cover
+MIN_LIFT_STEPS = 2  # control steps LIFT must last for the tool to rise before its end is judged
+LONGEST_LIFT = 0.5  # m, the largest lift_height (fsm.PickPlaceParams)
+ADVICE_STEP = 1e-4  # m: an advised size or height is rounded to this, towards the side that works
+_SLACK = 1e-6  # of ADVICE_STEP: a limit within it of a step is taken past that step (float error)
 
 
 class Origins(NamedTuple):
-  """The user-facing name of what set each scene fact: a task parameter or a scene composer."""
+  """The user-facing name of what set each scene fact: a task parameter or a scene composer.
+
+  `grasp_height` is None for a task that fixes it: advice then names the object's size.
+  """
   object_xy: str = 'object_xy'
   goal: str = 'goal'
   object_half: str = 'object_half'
   finger_travel: str = 'finger_travel'
+  grasp_height: Optional[str] = 'grasp_height'
 
 
 _ORIGIN_OF = {composers.PlaceObject: 'object_xy', composers.PlaceGoal: 'goal',
@@ -53,22 +65,41 @@ def origins(scene, **names):
 
 
 def check_grasp(physics, grasp, names):
-  """Raises `InfeasibleGraspError` unless a grasp of mode `grasp` can close on the object."""
+  """Raises `InfeasibleGraspError` unless a grasp of mode `grasp` can close on the object.
+
+  The message advises the finger travel or object half-size (or both) that would work.
+  """
   check = feasibility.check_grasp(physics)
   if check.feasible(grasp):
     return
   half, travel = physics.object_half_size(), float(physics.finger_joint_range[0][1])
-  if check.clearance < check.margin:
-    needed = travel + (check.margin - check.clearance) / 2
-    advice = (f'{names.finger_travel} must be at least {needed:.4f} m (at most'
-              f' {model.finger_travel_max():g}), or {names.object_half} at most'
-              f' {half - (check.margin - check.clearance) / 2:.4f} m')
-  else:
-    advice = (f'{names.object_half} must be at least'
-              f' {(check.closed_gap + check.margin) / 2:.4f} m for the fingers to squeeze it')
+  travel_max = model.finger_travel_max()
+
+  def travel_for(object_half):
+    """The least travel whose open gap passes around a cube of `object_half` (m)."""
+    return _up(travel + (2 * object_half + check.margin - check.open_gap) / 2)
+
+  advice = []
+  if check.clearance < check.margin and (grasp == 'weld' or check.squeeze >= check.margin):
+    needed = travel_for(half)
+    if needed <= travel_max:
+      advice.append(f'{names.finger_travel} must be at least {needed:.4f} m (at most'
+                    f' {travel_max:g})')
+  widest = _down((check.open_gap - check.margin) / 2)  # m, half-size the open fingers pass
+  narrowest = _up((check.closed_gap + check.margin) / 2) if grasp == 'friction' else 0.0
+  if narrowest <= widest:
+    if half > widest:
+      advice.append(f'{names.object_half} must be at most {widest:.4f} m')
+    elif half < narrowest:
+      advice.append(f'{names.object_half} must be at least {narrowest:.4f} m for the fingers'
+                    ' to squeeze it')
+  if not advice:
+    advice.append(f'{names.object_half} must be at least {narrowest:.4f} m for the fingers to'
+                  f' squeeze it, with {names.finger_travel} at least'
+                  f' {travel_for(narrowest):.4f} m for them to pass around it')
   raise errors.InfeasibleGraspError(
       f'{names.object_half} = {half:g} m with {names.finger_travel} = {travel:g} m: {grasp}'
-      f' grasp: {check.verdict(grasp)}; {advice}')
+      f' grasp: {check.verdict(grasp)}; {", or ".join(advice)}')
 
 
 def check_clearances(params, physics, names):
@@ -76,24 +107,84 @@ def check_clearances(params, physics, names):
   under the place's support, the palm into the object, or (friction) the pads above it."""
   reach = feasibility.tool_reach(physics)
   half = physics.object_half_size()
+  height = params.grasp_height
   object_z = float(physics.object_position()[2])
-  tips = object_z + params.grasp_height - reach.finger_tips
-  lowest = FLOOR_CLEARANCE - object_z + reach.finger_tips
+  tips = object_z + height - reach.finger_tips
   if tips < FLOOR_CLEARANCE:
-    raise errors.InvalidParameterError(
-        f'grasp_height = {params.grasp_height:g} m puts the finger tips at z = {tips:.4f} m, below'
-        f' the floor: grasp_height must be at least {lowest:.4f} m', parameter='grasp_height')
-  palm = params.grasp_height + reach.palm - half
+    # The object rests on the floor: its centre is `half` up, so a larger one lifts the tips.
+    _refuse_grasp_height(
+        params, names, f'puts the finger tips at z = {tips:.4f} m, less than'
+        f' {FLOOR_CLEARANCE * 1000:g} mm above the floor',
+        f'at least {_up(FLOOR_CLEARANCE - object_z + reach.finger_tips):.4f}',
+        f'at least {_up(FLOOR_CLEARANCE + reach.finger_tips - height):.4f}')
+  palm = height + reach.palm - half
   if palm < PALM_CLEARANCE:
+    _refuse_grasp_height(
+        params, names, f'puts the palm {palm * 1000:+.1f} mm from the top of the'
+        f' {2 * half * 1000:.0f} mm object (it must stay {PALM_CLEARANCE * 1000:g} mm above it)',
+        f'at least {_up(half - reach.palm + PALM_CLEARANCE):.4f}',
+        f'at most {_down(height + reach.palm - PALM_CLEARANCE):.4f}')
+  if params.grasp == 'friction' and height - reach.finger_tips > half - PAD_OVERLAP:
+    _refuse_grasp_height(
+        params, names, f'leaves the finger pads less than {PAD_OVERLAP * 1000:g} mm down the'
+        ' object\'s side, too little for a friction grasp to squeeze',
+        f'at most {_down(half - PAD_OVERLAP + reach.finger_tips):.4f}',
+        f'at least {_up(height - reach.finger_tips + PAD_OVERLAP):.4f}')
+
+
+def _refuse_grasp_height(params, names, problem, height_bound, half_bound):
+  """Raises the error of a grasp height that `problem`s, with the grasp height (or, for a
+  task that fixes it, the object half-size) within its bound (m) that would work."""
+  if names.grasp_height is None:
     raise errors.InvalidParameterError(
-        f'grasp_height = {params.grasp_height:g} m puts the palm {-palm * 1000:.1f} mm into the'
-        f' {2 * half * 1000:.0f} mm object: grasp_height must be at least'
-        f' {half - reach.palm + PALM_CLEARANCE:.4f} m', parameter='grasp_height')
-  if params.grasp == 'friction' and params.grasp_height - reach.finger_tips > half - PAD_OVERLAP:
+        f'the task\'s grasp height of {params.grasp_height:g} m {problem}:'
+        f' {names.object_half} must be {half_bound} m', parameter=names.object_half)
+  raise errors.InvalidParameterError(
+      f'{names.grasp_height} = {params.grasp_height:g} m {problem}: {names.grasp_height} must be'
+      f' {height_bound} m', parameter=names.grasp_height)
+
+
+def _up(value):
+  """Returns `value` (m) rounded up to ADVICE_STEP."""
+  return math.ceil(value / ADVICE_STEP + _SLACK) * ADVICE_STEP
+
+
+def _down(value):
+  """Returns `value` (m) rounded down to ADVICE_STEP."""
+  return math.floor(value / ADVICE_STEP - _SLACK) * ADVICE_STEP
+
+
+def check_lift(params, control_timestep):
+  """Raises `InvalidParameterError` if LIFT ends before the tool can rise.
+
+  The machine judges at the end of LIFT whether the object rose with the tool:
+  a LIFT of one control step ends before the arm has moved, and the judgement
+  is then decided by noise.
+  """
+  def lift_steps(height):
+    lift = motion.Segment(np.zeros(3), height * fsm.UP, params.profile, params.limits,
+                          control_timestep)
+    return 0 if lift.travelled else lift.n_steps
+
+  steps = lift_steps(params.lift_height)
+  if steps >= MIN_LIFT_STEPS:
+    return
+  if lift_steps(LONGEST_LIFT) < MIN_LIFT_STEPS:
+    allowed = [name for name in trajectory.PROFILES if name != params.profile]
     raise errors.InvalidParameterError(
-        f'grasp_height = {params.grasp_height:g} m leaves the finger pads above the object:'
-        f' a friction grasp needs grasp_height at most'
-        f' {half - PAD_OVERLAP + reach.finger_tips:.4f} m', parameter='grasp_height')
+        f'profile = {params.profile!r} ends every motion in one control step, before the arm'
+        ' has moved, so the end of LIFT cannot see the object rise with the gripper: profile'
+        f' must be one of {", ".join(map(repr, allowed))}', parameter='profile')
+  low, high = params.lift_height, LONGEST_LIFT
+  while high - low > ADVICE_STEP * _SLACK:
+    middle = (low + high) / 2
+    low, high = (low, middle) if lift_steps(middle) >= MIN_LIFT_STEPS else (middle, high)
+  raise errors.InvalidParameterError(
+      f'lift_height = {params.lift_height:g} m is lifted in {steps} control step(s) at v_max'
+      f' {params.v_max:g} m/s and a_max {params.a_max:g} m/s^2, too few for the tool to rise'
+      f' before the end of LIFT judges whether the object rose with it (at least'
+      f' {MIN_LIFT_STEPS}): lift_height must be at least {_up(high):.4f} m',
+      parameter='lift_height')
 
 
 def check_goal_supported(physics, support_top, names, support='the floor'):

@@ -20,7 +20,8 @@ NO_ACTION = specs.BoundedArray((0,), float, np.zeros(0), np.zeros(0), name='none
 # control.Environment's keyword arguments a user may set; the tasks set the others.
 ENVIRONMENT_KWARGS = ('flat_observation', 'legacy_step')
 _TASK_SET = {
-    'time_limit': "pass it as a task parameter: task_kwargs={'time_limit': ...}",
+    'time_limit': "pass it as a task parameter, task_kwargs={'time_limit': ...}, to a task that"
+                  ' takes one; move and track end their episodes after their motion',
     'control_timestep': f'the cx4 tasks act every {CONTROL_TIMESTEP:g} s, the chapter\'s'
                         ' control step, which their timing is built on',
     'n_sub_steps': f'the cx4 tasks act every {CONTROL_TIMESTEP:g} s (10 physics steps)',

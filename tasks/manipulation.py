@@ -448,6 +448,7 @@ def build(physics, params, tolerance, names, controller, action, reward, termina
   common.check_environment_kwargs(environment_kwargs)
   checks.check_grasp(physics, params.grasp, names)
   checks.check_clearances(params, physics, names)
+  checks.check_lift(params, common.CONTROL_TIMESTEP)
   if support is None:
     checks.check_goal_supported(physics, 0.0, names)
   else:

@@ -47,7 +47,8 @@ def pick_place(profile=_PARAMS.profile, grasp=_PARAMS.grasp, controller='scripte
   """Returns the chapter's pick-and-place: a 1.5 cm cube carried 0.30 m with a weld grasp.
 
   Args:
-    profile: the profile of every motion, a name of `trajectory.PROFILES`.
+    profile: the profile of every motion, a name of `trajectory.PROFILES` other than
+      'step' (a LIFT of one control step cannot show the object rising with the gripper).
     grasp: 'weld' (the chapter's) or 'friction' (no weld: the fingers squeeze the
       object, which must then be wider than the closed gap and narrower than the
       open one by 2 mm).
@@ -68,7 +69,8 @@ def pick_place(profile=_PARAMS.profile, grasp=_PARAMS.grasp, controller='scripte
     finger_kp: position gain of the finger servos (N/m): `set_finger_kp(finger_kp)`.
     friction: sliding friction of the finger pads and the object.
     v_max, a_max, j_max: speed (m/s), acceleration (m/s^2) and jerk (m/s^3) limits
-      of every motion.
+      of every motion, within `motion.V_MAX_RANGE`, `A_MAX_RANGE` and `J_MAX_RANGE`
+      (0.01-2 m/s, 0.05-50 m/s^2, 0.5-5000 m/s^3).
     approach_height, grasp_height, lift_height, carry_height: the state machine's
       heights (m), see `fsm.PickPlaceParams`.
     dwell: length of each dwell (s). grip_time: to close or open the gripper (s).

@@ -28,6 +28,13 @@ GRASP_SETTINGS = {
     'friction': dict(grasp_height=0.0, finger_kp=1000.0, friction=1.5),
 }
 CARRY_HEIGHT = 0.10  # m: the lower cube raises the goal, so the carry is lower than 0.12
+# What the load-time checks call the scene facts the task fixes: a scene composer may change
+# them (and is then named instead); the grasp height is the task's own.
+ORIGINS = dict(object_xy="the top cube's start (place_object in scene)",
+               goal=f'the top of {BASE}',
+               object_half="the top cube's half-size (resize_object in scene)",
+               finger_travel='the finger travel (limit_finger_travel in scene)',
+               grasp_height=None)
 
 
 def stack(profile='trapezoid', grasp='weld', controller='scripted', action='joint',
@@ -37,7 +44,7 @@ def stack(profile='trapezoid', grasp='weld', controller='scripted', action='join
   """Returns the stacking task: set one cube on top of another, weld or friction grasp.
 
   Args:
-    profile: the profile of every motion, a name of `trajectory.PROFILES`.
+    profile: the profile of every motion, a name of `trajectory.PROFILES` other than 'step'.
     grasp: 'weld' (a 1.5 cm cube onto a 2.5 cm one) or 'friction' (4.6 cm onto 5 cm).
     controller, action, reward, terminate_on_success, randomize: as for `pick_place`;
       a randomised goal carries the lower cube with it.
@@ -60,7 +67,7 @@ def stack(profile='trapezoid', grasp='weld', controller='scripted', action='join
                                grasp_height=settings['grasp_height'])
   tolerance = rewards.Tolerance(xy=lower / 2, z=HEIGHT_TOLERANCE)
   return manipulation.build(
-      physics, params, tolerance, checks.origins(user_scene, goal=f'the top of {BASE}'),
+      physics, params, tolerance, checks.origins(user_scene, **ORIGINS),
       controller=validation.choice('controller', controller, pick_place.CONTROLLERS),
       action=action, reward=reward, terminate_on_success=terminate_on_success,
       randomize=randomize, settle_time=common.duration(

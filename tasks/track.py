@@ -26,9 +26,10 @@ def track(kp=800.0, v_max=0.07, profile='trapezoid', a_max=A_MAX, j_max=motion.J
 
   Args:
     kp: position gain of the six arm servos (N m/rad): `set_arm_kp(kp)`.
-    v_max: speed limit of the profile (m/s).
+    v_max: speed limit of the profile (m/s), in `motion.V_MAX_RANGE` (0.01-2).
     profile: a name of `trajectory.PROFILES`.
-    a_max: acceleration limit (m/s^2). j_max: jerk limit (m/s^3).
+    a_max: acceleration limit (m/s^2), in `motion.A_MAX_RANGE` (0.05-50). j_max: jerk limit
+      (m/s^3), in `motion.J_MAX_RANGE` (0.5-5000).
     scene: composers (or their dicts) applied after `set_arm_kp(kp)`.
     random: seed or `numpy.random.RandomState`.
     environment_kwargs: passed to `control.Environment`.

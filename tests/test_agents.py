@@ -91,7 +91,7 @@ def test_joint_actions_map_onto_the_control_ranges():
 
 
 def test_a_cartesian_step_moves_the_tool_that_far_with_the_tool_down():
-  env = _load('reach', {'action': 'ee_delta'})
+  env = _load('reach', {'action': 'ee_delta', 'terminate_on_success': False}, random=0)
   env.reset()
   start = env.physics.end_effector_position()
   action = np.array([0.25, -0.125, 0.0, 0.0, -1.0])  # 0.25 m/s: the tool keeps within MAX_LEAD
@@ -107,7 +107,7 @@ def test_a_cartesian_step_moves_the_tool_that_far_with_the_tool_down():
 
 
 def test_a_yaw_action_turns_the_fingers_about_the_vertical():
-  env = _load('reach', {'action': 'ee_delta'})
+  env = _load('reach', {'action': 'ee_delta', 'terminate_on_success': False}, random=0)
   env.reset()
   before = env.physics.finger_axis()
   for _ in range(5):
@@ -120,7 +120,7 @@ def test_a_yaw_action_turns_the_fingers_about_the_vertical():
 
 
 def test_the_reference_does_not_wind_up_past_its_lead():
-  env = _load('reach', {'action': 'ee_delta'})
+  env = _load('reach', {'action': 'ee_delta', 'terminate_on_success': False}, random=0)
   env.reset()
   for _ in range(30):
     env.step(np.array([0.0, 0.0, -1.0, 0.0, -1.0]))  # down, into the floor and beyond

@@ -12,6 +12,7 @@ from cx4_suite import evaluation
 from cx4_suite import results
 
 SYSTEM_FOLDER = '/sys'  # a folder that not even root can create files in (Linux)
+PROCESS_FOLDER = '/proc/1'  # read-only for root too: where a chmod'ed folder does not stop it
 
 
 def _record(seed, task='track'):
@@ -184,7 +185,7 @@ def _unwritable(kind, tmp_path):
       return tmp_path / 'runs.jsonl'
     (tmp_path / 'probe').unlink()
     tmp_path.chmod(0o755)
-    pytest.skip('this user writes in read-only folders (root, with CAP_DAC_OVERRIDE)')
+    return PROCESS_FOLDER + '/runs.jsonl'  # this user is root, with CAP_DAC_OVERRIDE
   if not os.path.isdir(SYSTEM_FOLDER):
     pytest.skip(f'no {SYSTEM_FOLDER} here')
   return SYSTEM_FOLDER + '/runs.jsonl'
