@@ -30,6 +30,7 @@ import textwrap
 import tqdm
 
 from cx4_suite import composers
+from cx4_suite import episodes
 from cx4_suite import errors
 from cx4_suite import evaluation
 from cx4_suite import results as results_lib
@@ -149,8 +150,8 @@ def build_parser():
                          help="default: the preset's")
   rendering.add_argument('--fps', type=float, metavar='N', help="default: the preset's")
   rendering.add_argument('--seed', type=_natural_int, default=0, metavar='S')
-  rendering.add_argument('--policy', metavar='MODULE:NAME',
-                         help='policy(time_step) -> action for agent tasks')
+  rendering.add_argument('--policy', metavar='MODULE:NAME|expert',
+                         help="policy(time_step) -> action for agent tasks, or expert")
   rendering.add_argument('--no-overlay', dest='overlay', action='store_false',
                          help='leave out the state, distance and time captions')
   rendering.add_argument('--out', required=True, metavar='FILE',
@@ -192,9 +193,10 @@ def _add_episode_options(parser):
                       help='episodes (seeds) per setting (default: 1)')
   parser.add_argument('--seed', type=_natural_int, default=0, metavar='S',
                       help='seed of the first episode (default: 0)')
-  parser.add_argument('--policy', metavar='MODULE:NAME',
+  parser.add_argument('--policy', metavar='MODULE:NAME|expert',
                       help='policy(time_step) -> action for agent tasks, importable'
-                           ' (by the workers too, e.g. through PYTHONPATH)')
+                           ' (by the workers too, e.g. through PYTHONPATH), or expert for'
+                           " the task's packaged expert")
 
 
 def _list(args):
@@ -464,12 +466,14 @@ def _literal(node):
 
 
 def _policy(spec):
-  """Returns the callable named by MODULE:NAME, or None for no policy."""
-  if spec is None:
-    return None
+  """Returns the callable named by MODULE:NAME, 'expert' for the task's packaged expert, or
+  None for no policy."""
+  if spec is None or spec == episodes.EXPERT:
+    return spec
   module_name, colon, name = spec.partition(':')
   if not colon or not module_name or not name:
-    raise errors.InvalidParameterError(f'--policy expects MODULE:NAME, got {spec!r}')
+    raise errors.InvalidParameterError(
+        f'--policy expects MODULE:NAME or {episodes.EXPERT}, got {spec!r}')
   try:
     policy = getattr(importlib.import_module(module_name), name)
   except ImportError as missing:

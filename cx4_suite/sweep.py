@@ -28,6 +28,7 @@ import json
 import multiprocessing
 import numbers
 import os
+import pickle
 import signal
 import sys
 import threading
@@ -102,6 +103,8 @@ def sweep(task_name, grid, episodes=1, seed=0, executor=None, out=None, resume=F
   """
   with _results_file(out, task_name, resume) as (existing, write), \
       _executor_or_local(executor) as pool:
+    if isinstance(pool, concurrent.futures.ProcessPoolExecutor):
+      _check_picklable(policy)
     runs = plan(task_name, grid, episodes, seed, policy, executor=pool)
     finished = {}
     for record in existing:
@@ -231,6 +234,16 @@ def _check_setting(task_name, setting, grid, seed, policy):
         continue
     raise
   return None
+
+
+def _check_picklable(policy):
+  """Raises `InvalidParameterError` unless `policy` can travel to a worker process."""
+  try:
+    pickle.dumps(policy)
+  except (pickle.PicklingError, TypeError, AttributeError) as failure:
+    raise errors.InvalidParameterError(
+        f'policy {policy!r} cannot be sent to the sweep\'s worker processes ({failure}): pass'
+        " a function defined at a module's top level, or 'expert'") from None
 
 
 def _try(task_name, params, seed, policy):

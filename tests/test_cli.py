@@ -91,6 +91,18 @@ def test_eval_runs_every_other_scripted_task(task_name, capsys):
   assert ', 0 with an error' in out
 
 
+def test_eval_and_sweep_take_the_packaged_expert(capsys, tmp_path):
+  status, out, err = _run(capsys, 'eval', 'reach', '--episodes', '2', '--policy', 'expert')
+  assert status == 0, err
+  assert 'success rate 100% (2 of 2), 0 with an error' in out
+  status, out, err = _run(capsys, 'sweep', 'reach', '--grid', "action='joint','ee_delta'",
+                          '--policy', 'expert', '--workers', '1',
+                          '--out', str(tmp_path / 'reach.jsonl'))
+  assert status == 0, err
+  assert [row[2:4] for row in _rows(out, 'joint') + _rows(out, 'ee_delta')] == [
+      ['0', '100%'], ['0', '100%']]
+
+
 def test_eval_of_an_agent_task_with_a_policy(capsys, policy_module):
   status, out, err = _run(capsys, 'eval', 'hold', '--set', 'time_limit=0.5',
                           '--policy', f'{policy_module}:hold')
@@ -161,7 +173,7 @@ def test_grid_values_split_at_top_level_commas_and_parse_as_literals(text, value
     (['eval', 'pick_place', '--seed', '-1'], "must be an integer >= 0, got '-1'"),
     (['eval', 'hold'], "'hold' takes an action of shape (7,)"),
     (['eval', 'hold', '--policy', 'nowhere_at_all:hold'], "cannot import 'nowhere_at_all'"),
-    (['eval', 'hold', '--policy', 'json'], "--policy expects MODULE:NAME, got 'json'"),
+    (['eval', 'hold', '--policy', 'json'], "--policy expects MODULE:NAME or expert, got 'json'"),
     (['eval', 'hold', '--policy', 'json:nothing'], "module 'json' has no 'nothing'"),
     (['eval', 'pick_place', '--policy', 'json:dumps'], "'pick_place' is scripted"),
     (['eval', 'pick_place', '--out', '/nonexistent/dir/x.json'],

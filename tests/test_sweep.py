@@ -556,3 +556,12 @@ def test_killing_a_cli_sweep_ends_its_workers_and_resource_tracker(tmp_path):
     while time.monotonic() < deadline and any(_alive(pid) for pid in helpers):
       time.sleep(0.05)
     assert [command for pid, command in helpers.items() if _alive(pid)] == []
+
+
+def test_a_policy_that_cannot_reach_the_workers_is_refused_before_any_run(tmp_path):
+  out = tmp_path / 'runs.jsonl'
+  with local_executor(1) as executor:
+    with pytest.raises(errors.InvalidParameterError,
+                       match="cannot be sent to the sweep's worker processes.*or 'expert'"):
+      sweep('hold', {}, executor=executor, policy=lambda time_step: HOLD_ACTION, out=str(out))
+  assert not out.exists()
