@@ -38,6 +38,7 @@ STATE_INDEX = {name: i for i, name in enumerate(STATES + (FAILED,))}
 MOTIONS = (APPROACH, DESCEND, LIFT, MOVE, PLACE)
 
 LIFT_FOLLOW_FRACTION = 0.5  # of the gripper's rise the object must share by the end of LIFT
+KNOT_SPACING = 0.01  # m between the IK knots of a motion (see IkFollower)
 UP = np.array([0.0, 0.0, 1.0])
 # While the object is carried, the states in which it must stay in the grasp.
 _CARRYING = (DWELL_C, LIFT, DWELL_D, MOVE, DWELL_E, PLACE, DWELL_F)
@@ -95,6 +96,8 @@ class Command(NamedTuple):
   position: np.ndarray  # m, the tool point's target (the last one through dwells and grips)
   solve: bool  # a new target this step: follow it through IK; else hold the joint targets
   new_segment: bool  # the first step of a motion: forget the predicted joint motion
+  segment: Optional[motion.Segment]  # the motion being followed, or None
+  step: int  # control steps into `segment` (1 on its first)
   finger_axis: Optional[np.ndarray]  # world direction for the fingers to separate along
   gripper_opening: float  # m, target of both fingers
   activate_weld: bool  # switch the grasp weld on now, in the current relative pose
@@ -160,13 +163,17 @@ class PickPlaceMachine:
   def step(self, physics):
     """Advances the machine by one control step and returns the `Command` for it."""
     activate = release = solve = new_segment = False
+    segment, step = None, 0
     state = self.state
     if state in _AFTER_MOTION:
       if self._segment is None:
         self._start_segment(physics, self._motion_target(physics, state))
         new_segment = True
-      solve = self._counter < self._segment.n_steps
-      if self._follow_segment() and (state != LIFT or self._object_came_along(physics)):
+      segment = self._segment
+      solve = self._counter < segment.n_steps
+      finished = self._follow_segment()
+      step = self._counter
+      if finished and (state != LIFT or self._object_came_along(physics)):
         self._enter(_AFTER_MOTION[state])
     elif state in _AFTER_DWELL:
       self._counter += 1
@@ -185,8 +192,8 @@ class PickPlaceMachine:
       lost = self.grasp.lost(physics)
       if lost is not None:
         self._fail(f'{lost} in {self.state}')
-    return Command(self.commanded_position, solve, new_segment, self._finger_axis,
-                   self._gripper, activate, release)
+    return Command(self.commanded_position, solve, new_segment, segment, step,
+                   self._finger_axis, self._gripper, activate, release)
 
   def _grasp(self, physics):
     """Closes the gripper; returns True on the step the weld should switch on.
@@ -266,24 +273,49 @@ class PickPlaceMachine:
 class IkFollower:
   """Turns the machine's commands into the arm's joint targets through DLS IK.
 
+  Along a motion, IK is solved at knots no more than `knot_spacing` apart on the
+  segment, one knot ahead, and the joint targets of the steps in between are
+  interpolated linearly in the segment's fraction between the knots' solutions:
+  the tool point then leaves the straight line by the chord error of the joint
+  path, which benchmarks/run_benchmarks.py measures. Every knot lands exactly,
+  the segment's end included. Each knot's solve starts from the last knot's
+  solution moved on along the joint path's slope in the fraction (with a full
+  orientation given; a position-only solve starts from the last solution, as its
+  null-space pull would otherwise be repeated). With `knot_spacing` None every
+  step is solved, from the last solution plus its change.
+
   Attributes:
     joints: the current joint targets (rad).
     ik_failures: solves that did not converge.
     worst_ik_error: the largest remaining IK position error (m).
   """
 
-  def __init__(self, solver, tool_axis):
+  def __init__(self, solver, tool_axis, knot_spacing=KNOT_SPACING):
     """Args: solver, an `ik.DlsIkSolver` of the arm; tool_axis, the world tool direction
-    every solve keeps (None: position only)."""
+    every solve keeps (None: position only); knot_spacing, m between knots, or None."""
     self._tool_axis = tool_axis
-    self._tracker = ik.TrackingSolver(solver, predict=tool_axis is not None)
-    self.joints = self._tracker.joints
+    self._spacing = knot_spacing
+    self._predict = tool_axis is not None
+    self._tracker = ik.TrackingSolver(solver, predict=self._predict)
+    self._solver = solver
+    self.joints = np.zeros(solver.n_joints)
+    self._behind = np.zeros(solver.n_joints)  # the joints at the knot behind
+    self._span = np.zeros(solver.n_joints)  # the knot ahead's joints less the one behind's
+    self._slope = np.zeros(solver.n_joints)  # of the joints in the fraction, between the last two
+    self._guess = np.zeros(solver.n_joints)
+    self._knot_step = None if tool_axis is not None else np.zeros(solver.n_joints)
+    self._segment = None
+    self._knot = 0
+    self._fractions = (0.0, 0.0)  # of the knots behind and ahead
     self.ik_failures = 0
     self.worst_ik_error = 0.0
 
   def reset(self, joints):
-    """Starts an episode at `joints` (rad)."""
+    """Starts an episode at `joints` (rad), as if none had run before."""
     self._tracker.reset(joints)
+    self._solver.forget()
+    np.copyto(self.joints, joints)
+    self._segment = None
     self.ik_failures = 0
     self.worst_ik_error = 0.0
 
@@ -291,12 +323,65 @@ class IkFollower:
     """Returns the joint targets (rad, a view kept up to date) for `command`."""
     if command.new_segment:
       self._tracker.settle()
+      self._segment = None
     if command.solve:
-      result = self._tracker.solve(command.position, self._tool_axis, command.finger_axis)
-      if not result.converged:
-        self.ik_failures += 1
-      self.worst_ik_error = max(self.worst_ik_error, result.position_error)
+      if self._spacing is None or command.segment is None:
+        result = self._tracker.solve(command.position, self._tool_axis, command.finger_axis)
+        self._count(result)
+        np.copyto(self.joints, result.joint_positions)
+      else:
+        self._interpolate(command)
     return self.joints
+
+  def _count(self, result):
+    if not result.converged:
+      self.ik_failures += 1
+    if result.position_error > self.worst_ik_error:
+      self.worst_ik_error = result.position_error
+
+  def _interpolate(self, command):
+    """Sets `joints` for the command's step of its segment, solving the next knot if due."""
+    segment, step = command.segment, command.step
+    if segment is not self._segment:
+      self._segment, self._knot = segment, 0
+      self._fractions = (0.0, 0.0)
+      self._previous_fraction = None
+      np.copyto(self._behind, self.joints)  # the segment starts from the current targets
+      self._span[:] = 0.0
+    if step > self._knot:
+      self._next_knot(segment, step, command.finger_axis)
+    behind, ahead = self._fractions
+    weight = 1.0 if ahead == behind else (segment.fraction(step) - behind) / (ahead - behind)
+    np.multiply(self._span, weight, out=self.joints)
+    self.joints += self._behind
+
+  def _next_knot(self, segment, step, finger_axis):
+    """Solves the knot after `step`: it becomes the one ahead, the last one the one behind.
+
+    The solve starts from the joints extrapolated along the last knots: a
+    quadratic in the fraction through the last three (a line through two).
+    """
+    first, behind = self._fractions
+    if self._knot:
+      self._behind += self._span
+    self._knot, ahead = segment.knot_after(step, behind, self._spacing)
+    np.copyto(self._guess, self._behind)
+    if not self._predict and self._knot_step is not None:
+      self._solver.position_step((ahead - behind) * segment.delta, self._knot_step)
+      self._guess += self._knot_step
+    elif self._predict and behind > first:
+      slope = self._span / (behind - first)
+      self._guess += slope * (ahead - behind)
+      if self._previous_fraction is not None:
+        curvature = (slope - self._slope) / (behind - self._previous_fraction)
+        self._guess += curvature * ((ahead - behind) * (ahead - first))
+      np.copyto(self._slope, slope)
+      self._previous_fraction = first
+    position = segment.start + ahead * segment.delta
+    result = self._solver.solve(self._guess, position, self._tool_axis, finger_axis)
+    self._count(result)
+    np.subtract(result.joint_positions, self._behind, out=self._span)
+    self._fractions = (behind, ahead)
 
 
 def waypoints(params, object_position, goal_position, object_half):

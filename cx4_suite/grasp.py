@@ -83,7 +83,7 @@ class FrictionGrasp(WeldGrasp):
     stalled = (self._last_opening is not None
                and abs(opening - self._last_opening) < STALL_SPEED * control_timestep)
     self._last_opening = opening
-    left, right = physics.finger_contacts()
+    left, right, _ = physics.pad_contacts()
     return (left and right) or (stalled and opening > MIN_HOLD_OPENING)
 
   def missed(self, physics):
@@ -95,7 +95,7 @@ class FrictionGrasp(WeldGrasp):
     if not physics.object_between_fingers():
       return (f'dropped: the object left the grasp at'
               f' {np.round(physics.object_position(), 4).tolist()} m')
-    depth, allowed = physics.finger_penetration(), physics.pad_half_thickness
+    depth, allowed = physics.pad_contacts()[2], physics.pad_half_thickness
     if depth > allowed:
       return (f'fingers_in_object: a finger pad is {depth * 1000:.1f} mm inside the object'
               f' (allowed {allowed * 1000:g} mm, half the pad\'s thickness)')

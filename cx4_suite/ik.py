@@ -31,8 +31,8 @@ LIMIT_MARGIN = 0.15  # fraction of a joint's range near each limit where the pus
 
 
 # What `DlsIkSolver._make_scratch` makes: left out of a copy, made anew in it.
-_SCRATCH = ('_data', '_qpos', '_site_position', '_site_x_axis', '_site_z_axis', '_jacp',
-            '_jacr', '_jacp_arm', '_jacr_arm')
+_SCRATCH = ('_data', '_qpos', '_site_position', '_site_matrix', '_jacp', '_jacr', '_jacp_arm',
+            '_jacr_arm')
 
 
 class IkResult(NamedTuple):
@@ -107,8 +107,7 @@ class DlsIkSolver:
     self._data = mujoco.MjData(self._model)
     self._qpos = self._data.qpos[self._first_qpos:self._first_qpos + n]
     self._site_position = self._data.site_xpos[site]
-    self._site_x_axis = self._data.site_xmat[site].reshape(3, 3)[:, 0]
-    self._site_z_axis = self._data.site_xmat[site].reshape(3, 3)[:, 2]
+    self._site_matrix = self._data.site_xmat[site]
     self._jacp = np.zeros((3, self._model.nv))
     self._jacr = np.zeros((3, self._model.nv))
     dofs = slice(self._first_dof, self._first_dof + n)
@@ -148,7 +147,7 @@ class DlsIkSolver:
       the tolerances (unreachable, singular, or the iteration diverged), and the
       errors then say by how much.
     """
-    self._target_values = np.asarray(target_position, dtype=float).tolist()
+    self._target_values = _floats(target_position)
     with_axis = target_axis is not None
     if with_axis:
       self._target_axis_values = self._unit(target_axis)
@@ -180,18 +179,39 @@ class DlsIkSolver:
       iterations += 1
     return IkResult(self._qpos.copy(), converged, position_error, axis_error, iterations)
 
+  def forget(self):
+    """Forgets the last Jacobian, so that `position_step` predicts nothing until the next."""
+    for work in self._work.values():
+      work.factored = False
+
+  def position_step(self, displacement, out):
+    """Writes into `out` the joint change (rad) that moves the site by `displacement` (m) to
+    first order, by the damped pseudo-inverse of the last position-only solve's Jacobian.
+
+    Only the task-space motion is extrapolated, none of the null-space pull, so a
+    redundant solve started from it does not drift. Zero before any Jacobian.
+    """
+    work = self._work[3]
+    if not work.factored:
+      out[:] = 0.0
+      return
+    np.copyto(work.rhs, displacement)
+    work.solve(work.rhs)
+    np.matmul(self._jacobian[:3].T, work.solution, out=out)
+
   def _unit(self, direction):
     """Returns `direction` normalised, as a tuple of floats.
 
     The last two directions are remembered: the callers pass the same tool and
     finger axes every control step, and normalising costs more than comparing.
     """
-    direction = tuple(direction)
+    direction = tuple(_floats(direction))
     for known, unit in self._recent_units:
       if known == direction:
         return unit
-    norm = math.sqrt(sum(float(v) * float(v) for v in direction))
-    unit = tuple(float(v) / norm for v in direction)
+    x, y, z = direction
+    norm = math.sqrt(x * x + y * y + z * z)
+    unit = (x / norm, y / norm, z / norm)
     self._recent_units = [(direction, unit)] + self._recent_units[:1]
     return unit
 
@@ -209,13 +229,14 @@ class DlsIkSolver:
       return position_error, 0.0
     # Tool axis a = -x_site; the rotation that turns a towards b is a x b = b x x_site.
     bx, by, bz = self._target_axis_values
-    xx, xy, xz = self._site_x_axis.tolist()
+    matrix = self._site_matrix.tolist()  # row-major: the site's axes are its columns
+    xx, xy, xz = matrix[0], matrix[3], matrix[6]
     ax, ay, az = by * xz - bz * xy, bz * xx - bx * xz, bx * xy - by * xx
     axis_error = math.sqrt(ax * ax + ay * ay + az * az)
     if self._finger_axis_values is not None:
       # The finger axis c = z_site turns towards d by the rotation c x d.
       dx, dy, dz = self._finger_axis_values
-      zx, zy, zz = self._site_z_axis.tolist()
+      zx, zy, zz = matrix[2], matrix[5], matrix[8]
       fx, fy, fz = zy * dz - zz * dy, zz * dx - zx * dz, zx * dy - zy * dx
       axis_error = max(axis_error, math.sqrt(fx * fx + fy * fy + fz * fz))
       ax, ay, az = ax + fx, ay + fy, az + fz
@@ -235,7 +256,12 @@ class DlsIkSolver:
     # P b = b - J^T (JJ^T + l^2)^-1 J b. P leaks l^2 / (s^2 + l^2) of b into the task
     # space along a singular direction s; near a singularity that leak stalls the
     # solve short of the tolerance, so P is applied twice, which squares the leak.
+    # A Jacobian with as many rows as joints (position and tool axis) leaves no null
+    # space: the objectives would only leak, so they are left out.
     q = self._qpos
+    if work.rows >= self.n_joints:
+      step += q
+      return self._clamp(step)
     np.subtract(self._centers, q, out=bias)
     bias *= CENTER_WEIGHT
     self._add_limit_push(bias)
@@ -245,13 +271,16 @@ class DlsIkSolver:
       np.matmul(jacobian.T, work.solution, out=scratch)
       bias -= scratch
     step += bias
-
     step += q
-    if not math.isfinite(step.sum()):
+    return self._clamp(step)
+
+  def _clamp(self, joints):
+    """Writes `joints` into the scratch joints within their limits; False if not finite."""
+    if not math.isfinite(joints.sum()):
       return False
     # np.maximum/np.minimum: np.clip's Python wrapper costs more than both together.
-    np.maximum(step, self.lower, out=q)
-    np.minimum(q, self.upper, out=q)
+    np.maximum(joints, self.lower, out=self._qpos)
+    np.minimum(self._qpos, self.upper, out=self._qpos)
     return True
 
   def _add_limit_push(self, bias):
@@ -274,16 +303,25 @@ class _Workspace:
     self.damping_diagonal = damping ** 2 * np.eye(rows)
     self.solution = np.zeros(rows)
     self.rhs = np.zeros(rows)
+    self.factored = False
 
   def factor(self, jacobian):
     """Cholesky-factors J J^T + lambda^2 I in place."""
     np.matmul(jacobian, jacobian.T, out=self.damped)
     self.damped += self.damping_diagonal
     mujoco.mju_cholFactor(self.damped, 0.0)
+    self.factored = True
 
   def solve(self, vector):
     """Sets `solution` to (J J^T + lambda^2 I)^-1 vector, using the last factorisation."""
     mujoco.mju_cholSolve(self.solution, self.damped, vector)
+
+
+def _floats(vector):
+  """Returns a numpy array's or a sequence's entries as a list of floats."""
+  if isinstance(vector, np.ndarray):
+    return vector.tolist()
+  return [float(value) for value in vector]
 
 
 class TrackingSolver:

@@ -62,10 +62,25 @@ class Segment:
     """Whether the segment is too short to move along (under MIN_SEGMENT)."""
     return self.profile.distance < MIN_SEGMENT
 
+  def fraction(self, step):
+    """Returns the fraction of the segment travelled `step` control steps after the start."""
+    return self.profile.sample(step * self._dt)[0]
+
   def position(self, step):
     """Returns the commanded position `step` control steps after the start."""
-    fraction = self.profile.sample(step * self._dt)[0]
-    return self.start + fraction * self.delta
+    return self.start + self.fraction(step) * self.delta
+
+  def knot_after(self, step, fraction, spacing):
+    """Returns the last step (from `step` on, at most `n_steps`) whose position lies within
+    `spacing` (m) along the segment of the one at `fraction`, and that step's fraction."""
+    reach = fraction + spacing / self.profile.distance if self.profile.distance else math.inf
+    knot, knot_fraction = step, self.fraction(step)
+    while knot < self.n_steps:
+      following = self.fraction(knot + 1)
+      if following > reach:
+        break
+      knot, knot_fraction = knot + 1, following
+    return knot, knot_fraction
 
 
 def steps_of(seconds, control_timestep):

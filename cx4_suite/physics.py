@@ -9,14 +9,35 @@ Every accessor returns a copy, never a view.
 
 import copy
 
+import logging
+from typing import NamedTuple
+
 import numpy as np
 
 import mujoco
 from dm_control import mujoco as dm_mujoco
+from dm_control.rl import control as dm_control_errors
 
 from cx4_suite import composers as composers_lib
 from cx4_suite import errors
 from cx4_suite import model
+
+
+class Views(NamedTuple):
+  """Live numpy views of the quantities the per-step code reads, named as the accessors.
+
+  Read them, never write them; they follow the simulation and stay valid until
+  the physics is reloaded. The accessors of `Physics` return copies of the same.
+  """
+  joint_positions: np.ndarray
+  joint_velocities: np.ndarray
+  finger_positions: np.ndarray
+  end_effector_position: np.ndarray
+  object_position: np.ndarray
+  object_quaternion: np.ndarray
+  goal_position: np.ndarray
+  arm_joint_positions: np.ndarray
+  arm_joint_velocities: np.ndarray
 
 
 class Physics(dm_mujoco.Physics):
@@ -79,9 +100,45 @@ class Physics(dm_mujoco.Physics):
     self._body_ids = {}
     self._cache_views()
 
+  def step(self, nstep=1):
+    """Advances the physics by `nstep` steps, as dm_control's `Physics.step` does.
+
+    The same MuJoCo calls in the same order (with `legacy_step`, the derived
+    quantities brought up to date after the last step), and the same
+    `PhysicsError` on a new MuJoCo warning; the warning counters are compared
+    as plain ints, which costs a fraction of dm_control's numpy check on the
+    per-step path.
+    """
+    raw_model, raw_data = self._raw_model, self._raw_data
+    before = self._warning_counts.tolist()
+    if not self.legacy_step or self._rk4:
+      mujoco.mj_step(raw_model, raw_data, nstep)
+      if self.legacy_step:
+        mujoco.mj_step1(raw_model, raw_data)
+    else:
+      mujoco.mj_step2(raw_model, raw_data)
+      if nstep > 1:
+        mujoco.mj_step(raw_model, raw_data, nstep - 1)
+      mujoco.mj_step1(raw_model, raw_data)
+    if self._warning_counts.tolist() != before:
+      self._report_warnings(before)
+
+  def _report_warnings(self, before):
+    """Raises (or logs, under `suppress_physics_errors`) the warnings new since `before`."""
+    names = list(mujoco.mjtWarning.__members__)
+    new = [name for name, old, now in zip(names, before, self._warning_counts.tolist())
+           if now > old]
+    message = f'Physics state is invalid. Warning(s) raised: {", ".join(new)}'
+    if self._warnings_cause_exception:
+      raise dm_control_errors.PhysicsError(message)
+    logging.warning(message)
+
   def _cache_views(self):
     """Keeps views of the arrays the accessors read; valid until the next reload."""
     raw_data = self.data.ptr
+    self._raw_model, self._raw_data = self.model.ptr, raw_data
+    self._warning_counts = self._warnings  # dm_control's view of MjData.warning.number
+    self._rk4 = self.model.opt.integrator == mujoco.mjtIntegrator.mjINT_RK4.value
     arm, fingers = self.arm_qpos_adr, self.finger_qpos_adr
     robot = np.concatenate([arm, fingers])
     actuators = self.arm_actuator_ids + self.finger_actuator_ids
@@ -105,6 +162,18 @@ class Physics(dm_mujoco.Physics):
     self._finger_ctrl = raw_data.ctrl[
         self.finger_actuator_ids[0]:self.finger_actuator_ids[-1] + 1]
     self._goal = raw_data.site_xpos[self.goal_site_id]
+    self._geom_size = self.model.ptr.geom_size
+    self.views = Views(
+        joint_positions=self._joint_qpos, joint_velocities=self._joint_qvel,
+        finger_positions=self._finger_qpos,
+        end_effector_position=raw_data.site_xpos[self.end_effector_id],
+        object_position=raw_data.site_xpos[self.object_site_id],
+        object_quaternion=raw_data.xquat[self.object_body_id], goal_position=self._goal,
+        arm_joint_positions=self._arm_qpos, arm_joint_velocities=self._arm_qvel)
+
+  def time(self):
+    """Returns the simulated time (s)."""
+    return self._raw_data.time
 
   def joint_positions(self):
     """Returns the eight robot joint positions: six arm angles (rad), two fingers (m)."""
@@ -133,15 +202,20 @@ class Physics(dm_mujoco.Physics):
 
   def finger_gap(self):
     """Returns the net gap between the finger pads (m), measured from the finger bodies."""
+    return self._finger_separation() - 2 * self.pad_half_thickness
+
+  def _finger_separation(self):
+    """The distance (m) between the finger bodies along the gripper's Z axis."""
     left, right = self.finger_body_ids
-    gripper_rotation = self._xmat[self.gripper_body_id].reshape(3, 3)
-    separation = gripper_rotation.T @ (self._xpos[left] - self._xpos[right])
-    return float(abs(separation[2]) - 2 * self.pad_half_thickness)
+    xpos = self._xpos
+    r = self._xmat[self.gripper_body_id].tolist()
+    dx, dy, dz = (xpos[left] - xpos[right]).tolist()
+    return abs(r[2] * dx + r[5] * dy + r[8] * dz)
 
   def object_in_gripper_frame(self):
     """Returns the object centre's position in the gripper_mount frame (m)."""
     rotation = self._xmat[self.gripper_body_id].reshape(3, 3)
-    return rotation.T @ (self._site_xpos[self.object_site_id] - self._xpos[self.gripper_body_id])
+    return rotation.T @ (self.views.object_position - self._xpos[self.gripper_body_id])
 
   def object_between_fingers(self):
     """Returns whether the object overlaps the space between the finger pads.
@@ -149,34 +223,48 @@ class Physics(dm_mujoco.Physics):
     True when the object's centre lies between the pads' planes and the cube
     overlaps the pads' extent along the tool axis and across it.
     """
-    x, y, z = self.object_in_gripper_frame()
+    r = self._xmat[self.gripper_body_id].tolist()
+    dx, dy, dz = (self.views.object_position - self._xpos[self.gripper_body_id]).tolist()
+    x = r[0] * dx + r[3] * dy + r[6] * dz  # the rotation's transpose times the offset
+    y = r[1] * dx + r[4] * dy + r[7] * dz
+    z = r[2] * dx + r[5] * dy + r[8] * dz
     low, high = self.pad_span
-    half = self.object_half_size()
+    half = float(self._geom_size[self.object_geom_id, 0])
     return bool(low - half <= x <= high + half and abs(y) <= self.pad_half_width + half
                 and abs(z) <= self.finger_gap() / 2)
 
   def finger_contacts(self):
     """Returns (left, right): whether each finger pad touches the object now."""
-    raw_data = self.data.ptr
-    pairs = raw_data.contact.geom[:raw_data.ncon]
-    with_object = (pairs[:, 0] == self.object_geom_id) | (pairs[:, 1] == self.object_geom_id)
-    touching = []
-    for finger in self.finger_geom_ids:
-      with_finger = (pairs[:, 0] == finger) | (pairs[:, 1] == finger)
-      touching.append(bool(np.any(with_finger & with_object)))
-    return tuple(touching)
+    left, right, _ = self.pad_contacts()
+    return left, right
 
   def finger_penetration(self):
     """Returns how deep (m) a finger pad has sunk into the object: 0 without contact."""
-    raw_data = self.data.ptr
+    return self.pad_contacts()[2]
+
+  def pad_contacts(self):
+    """Returns (left touches, right touches, deepest penetration in m) of the finger pads
+    against the object, in one pass over the contacts."""
+    raw_data = self._raw_data
     count = raw_data.ncon
+    left = right = False
+    depth = 0.0
     if not count:
-      return 0.0
-    pairs = raw_data.contact.geom[:count]
-    with_object = (pairs[:, 0] == self.object_geom_id) | (pairs[:, 1] == self.object_geom_id)
-    with_pad = np.isin(pairs, self.finger_geom_ids).any(axis=1)
-    depths = -raw_data.contact.dist[:count][with_object & with_pad]
-    return float(max(depths.max(initial=0.0), 0.0))
+      return left, right, depth
+    contact = raw_data.contact
+    target, (left_pad, right_pad) = self.object_geom_id, self.finger_geom_ids
+    for (first, second), distance in zip(contact.geom[:count].tolist(),
+                                         contact.dist[:count].tolist()):
+      other = second if first == target else first if second == target else None
+      if other == left_pad:
+        left = True
+      elif other == right_pad:
+        right = True
+      else:
+        continue
+      if -distance > depth:
+        depth = -distance
+    return left, right, depth
 
   def finger_axis(self):
     """Returns the world direction along which the fingers separate (the site's Z axis)."""
@@ -212,12 +300,12 @@ class Physics(dm_mujoco.Physics):
 
   def object_goal_distance(self):
     """Returns the distance from the object centre to the goal (m)."""
-    dx, dy, dz = (self._goal - self._site_xpos[self.object_site_id]).tolist()
+    dx, dy, dz = (self._goal - self.views.object_position).tolist()
     return (dx * dx + dy * dy + dz * dz) ** 0.5
 
   def object_half_size(self):
     """Returns the object cube's half-size (m)."""
-    return float(self.model.geom_size[self.object_geom_id][0])
+    return float(self._geom_size[self.object_geom_id, 0])
 
   def set_object_pose(self, position, yaw):
     """Puts the object at `position` (m), turned by `yaw` (rad) about the vertical."""

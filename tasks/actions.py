@@ -28,6 +28,7 @@ from dm_env import specs
 
 from cx4_suite import ik
 from cx4_suite import model
+from cx4_suite.tasks import common
 
 MODES = ('joint', 'ee_delta')
 MAX_STEP = 0.02  # m the tool point may be moved per control step (1 m/s at 50 Hz)
@@ -64,6 +65,7 @@ class JointActions:
     self._high = ranges[physics.arm_actuator_ids, 1].copy()
     self.travel = float(ranges[physics.finger_actuator_ids[0], 1])
     self.spec = _spec(JOINT_NAMES)
+    self.check = common.ActionCheck(self.spec)
 
   def reset(self, physics):
     """Starts an episode."""
@@ -90,8 +92,8 @@ class EndEffectorDeltaActions:
   through IK, the tool pointing down.
 
   Attributes:
-    reference: the tool point's reference (m), where the IK puts it.
-    finger_reference: the horizontal unit axis the fingers are kept along.
+    reference: the tool point's reference (m, three floats), where the IK puts it.
+    finger_reference: the horizontal unit axis (three floats) the fingers are kept along.
     ik_failures: control steps whose IK did not converge this episode.
   """
 
@@ -100,48 +102,52 @@ class EndEffectorDeltaActions:
   def __init__(self, physics):
     self.travel = float(physics.model.actuator_ctrlrange[physics.finger_actuator_ids[0], 1])
     self.spec = _spec(EE_DELTA_NAMES)
+    self.check = common.ActionCheck(self.spec)
     self._tracker = ik.TrackingSolver(ik.arm_solver(physics), predict=True)
     self.ik_failures = 0
-    self.reference = np.zeros(3)
-    self.finger_reference = np.zeros(3)
+    self.reference = [0.0, 0.0, 0.0]
+    self.finger_reference = (1.0, 0.0, 0.0)
 
   def reset(self, physics):
     """Starts an episode: the references where the tool point and the fingers' axis are."""
     self._tracker.reset(physics.arm_joint_positions())
     self.ik_failures = 0
-    self.reference[:] = physics.end_effector_position()
-    self.finger_reference[:] = _horizontal(physics.finger_axis())
+    self.reference = physics.views.end_effector_position.tolist()
+    self.finger_reference = _horizontal(physics.finger_axis())
 
   def apply(self, action, physics):
     """Moves the references by a checked `action` and writes the servo targets; returns the
     finger opening (m)."""
-    reference = self.reference
-    reference += action[:3] * MAX_STEP
-    tool = physics.end_effector_position()
-    lead = reference - tool
-    distance = math.sqrt(float(lead @ lead))
+    dx, dy, dz, turn, grip = action.tolist()
+    rx, ry, rz = self.reference
+    rx, ry, rz = rx + dx * MAX_STEP, ry + dy * MAX_STEP, rz + dz * MAX_STEP
+    tx, ty, tz = physics.views.end_effector_position.tolist()
+    lx, ly, lz = rx - tx, ry - ty, rz - tz
+    distance = math.sqrt(lx * lx + ly * ly + lz * lz)
     if distance > MAX_LEAD:
-      reference[:] = tool + lead * (MAX_LEAD / distance)
-    self.finger_reference[:] = _turned(self.finger_reference, float(action[3]) * MAX_YAW)
-    result = self._tracker.solve(reference, model.TOP_DOWN_AXIS, self.finger_reference)
+      shrink = MAX_LEAD / distance
+      rx, ry, rz = tx + lx * shrink, ty + ly * shrink, tz + lz * shrink
+    self.reference = [rx, ry, rz]
+    self.finger_reference = _turned(self.finger_reference, turn * MAX_YAW)
+    result = self._tracker.solve(self.reference, model.TOP_DOWN_AXIS, self.finger_reference)
     if not result.converged:
       self.ik_failures += 1
     physics.set_arm_targets(result.joint_positions)
-    opening = _to_range(float(action[4]), 0.0, self.travel)
+    opening = (grip + 1.0) * 0.5 * self.travel
     physics.set_gripper_opening(opening)
     return opening
 
   def expert_action(self, joint_targets, command, physics):
     """Returns the action that moves the references onto the command's position and axis."""
     del joint_targets, physics
-    action = np.empty(5)
-    action[:3] = np.clip((command.position - self.reference) / MAX_STEP, -1.0, 1.0)
+    cx, cy, cz = command.position.tolist()
+    rx, ry, rz = self.reference
     yaw = 0.0
     if command.finger_axis is not None:
-      yaw = _yaw_between(self.finger_reference, command.finger_axis)
-    action[3] = min(max(yaw / MAX_YAW, -1.0), 1.0)
-    action[4] = _gripper_action(command.gripper_opening, self.travel)
-    return action
+      yaw = _yaw_between(self.finger_reference, command.finger_axis.tolist())
+    return np.array([_unit_clip((cx - rx) / MAX_STEP), _unit_clip((cy - ry) / MAX_STEP),
+                     _unit_clip((cz - rz) / MAX_STEP), _unit_clip(yaw / MAX_YAW),
+                     _gripper_action(command.gripper_opening, self.travel)])
 
 
 ACTIONS = {mode.mode: mode for mode in (JointActions, EndEffectorDeltaActions)}
@@ -152,22 +158,29 @@ def make(mode, physics):
   return ACTIONS[mode](physics)
 
 
+def _unit_clip(value):
+  """`value` kept within [-1, 1]: the expert's actions stay within the spec."""
+  return -1.0 if value < -1.0 else 1.0 if value > 1.0 else value
+
+
 def _gripper_action(opening, travel):
-  return min(max(_from_range(opening, 0.0, travel), -1.0), 1.0)
+  return _unit_clip(_from_range(opening, 0.0, travel))
 
 
 def _horizontal(direction):
-  """Returns `direction` projected onto the horizontal plane, as a unit vector."""
+  """Returns `direction` projected onto the horizontal plane, as a unit vector (three floats)."""
   x, y = float(direction[0]), float(direction[1])
   norm = math.hypot(x, y)
-  return np.array([x / norm, y / norm, 0.0])
+  return (x / norm, y / norm, 0.0)
 
 
 def _turned(direction, angle):
   """Returns the horizontal `direction` turned by `angle` (rad) about the vertical."""
+  if not angle:
+    return direction
   cos, sin = math.cos(angle), math.sin(angle)
-  return np.array([cos * direction[0] - sin * direction[1],
-                   sin * direction[0] + cos * direction[1], 0.0])
+  x, y, _ = direction
+  return (cos * x - sin * y, sin * x + cos * y, 0.0)
 
 
 def _yaw_between(direction, target):

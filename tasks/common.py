@@ -95,8 +95,36 @@ def start_arm(physics, joint_positions, finger_opening):
   physics.set_gripper_opening(finger_opening)
 
 
+class ActionCheck:
+  """`check_action` against one spec, with a fast path for the per-step case.
+
+  A float array of the spec's shape is checked as plain floats against the
+  spec's bounds (all agent specs are [-1, 1]); anything else, and any action
+  that fails, goes through `check_action` for its error.
+  """
+
+  def __init__(self, spec):
+    self.spec = spec
+    self._empty = spec.shape == (0,)
+    low, high = spec.minimum.tolist(), spec.maximum.tolist()
+    self._bounds = (min(low), max(high)) if len(set(low)) == len(set(high)) == 1 else None
+
+  def __call__(self, action):
+    """Returns `action` as a float array if it matches the spec, else raises."""
+    if type(action) is np.ndarray and action.shape == self.spec.shape:  # pylint: disable=unidiomatic-typecheck
+      if self._empty and action.dtype.kind in 'iuf':
+        return action
+      if action.dtype.kind == 'f' and self._bounds is not None:
+        values = action.tolist()
+        low, high = self._bounds
+        # A NaN or an infinity makes the sum non-finite; min and max check the rest.
+        if math.isfinite(sum(values)) and low <= min(values) and max(values) <= high:
+          return action if action.dtype == np.float64 else action.astype(np.float64)
+    return check_action(action, self.spec)
+
+
 def check_action(action, spec):
-  """Returns `action` as a float array if it matches `spec` exactly.
+  """Returns `action` as a float array if it matches `spec` exactly (see `ActionCheck`).
 
   Python and numpy real numbers are accepted in any float or integer precision,
   and a value at a bound is inside it; strings, bools and complex numbers are not.
@@ -105,12 +133,6 @@ def check_action(action, spec):
     InvalidActionError: on a wrong type or shape, a non-finite entry, or an entry
       outside the spec's bounds (actions are never clipped).
   """
-  if (isinstance(action, np.ndarray) and action.dtype.kind in 'iuf'
-      and action.shape == spec.shape):
-    # The per-step path: one comparison each way (NaN fails both, for the checks below).
-    array = action.astype(float, copy=False)
-    if (array >= spec.minimum).all() and (array <= spec.maximum).all():
-      return array
   allowed = f'action must be {spec.shape[0]} real numbers within the action spec'
   if isinstance(action, np.ndarray):
     if action.dtype.kind not in 'iuf':
@@ -170,3 +192,6 @@ def gaussian_tolerance(x, upper, margin):
     return 1.0
   distance = (x - upper) / margin * _GAUSSIAN_SCALE
   return math.exp(-0.5 * distance * distance)
+
+
+CHECK_NO_ACTION = ActionCheck(NO_ACTION)  # a scripted task's check

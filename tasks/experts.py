@@ -70,7 +70,7 @@ class ReachExpert:
         self._follower.reset(physics.arm_joint_positions())
     self._step += 1
     moving = self._step <= self._segment.n_steps
-    command = fsm.Command(self._segment.position(self._step), moving, self._step == 1, None,
-                          0.0, False, False)
+    command = fsm.Command(self._segment.position(self._step), moving, self._step == 1,
+                          self._segment, self._step, None, 0.0, False, False)
     joints = self._follower.follow(command) if self._follower is not None else None
     return self._task.actions.expert_action(joints, command, physics)

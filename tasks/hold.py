@@ -1,7 +1,5 @@
 """`hold`: keep the arm at its home pose; an agent task in either action mode."""
 
-import collections
-
 import numpy as np
 
 from cx4_suite import composers
@@ -61,10 +59,10 @@ class Hold(base.Task):
     return self._actions.spec
 
   def before_step(self, action, physics):
-    self._actions.apply(common.check_action(action, self._actions.spec), physics)
+    self._actions.apply(self._actions.check(action), physics)
 
   def get_observation(self, physics):
-    obs = collections.OrderedDict()
+    obs = {}
     obs['joint_positions'] = physics.joint_positions()
     obs['joint_velocities'] = physics.joint_velocities()
     obs['end_effector_position'] = physics.end_effector_position()

@@ -14,7 +14,7 @@ and vertically within `tolerance.z` of the goal plus its half-size, so the
 judgement holds for every object size the task accepts.
 """
 
-import collections
+from typing import NamedTuple
 
 import numpy as np
 
@@ -57,6 +57,22 @@ FAILURES = {
     'not_released': 'the episode ended with the object still held',
     'moving': 'the episode ended with the object still moving',
 }
+
+
+class StepFacts(NamedTuple):
+  """What the judgement and the rewards of a step read, as plain values."""
+  object: list  # m, the object's centre
+  desired: list  # m, where it rests once placed
+  tool: list  # m, the tool point
+  contacts: tuple  # (left, right): whether each finger pad touches the object
+  welded: bool  # the grasp weld is on
+  speed: float  # m/s, the object's
+  between: bool  # the object lies between the finger pads
+
+
+def _released(facts):
+  """Whether neither the weld nor a finger pad holds the object."""
+  return not facts.welded and not (facts.contacts[0] or facts.contacts[1])
 
 
 def sample_scene(random):
@@ -147,18 +163,32 @@ class PickPlaceTask(base.Task):
     goal[2] += physics.object_half_size()
     return goal
 
+  def facts(self, physics):
+    """Returns the `StepFacts` of the physics now, as plain values."""
+    left, right, _ = physics.pad_contacts()
+    views = physics.views
+    desired = views.goal_position.tolist()
+    desired[2] += physics.object_half_size()
+    return StepFacts(object=views.object_position.tolist(), desired=desired,
+                     tool=views.end_effector_position.tolist(), contacts=(left, right),
+                     welded=physics.weld_active(), speed=physics.object_speed(),
+                     between=physics.object_between_fingers())
+
   def placed(self, physics):
     """Whether the object's centre lies within the tolerance of where it rests once placed."""
-    return rewards.placed(physics.object_position().tolist(),
-                          self.desired_position(physics).tolist(), self.tolerance)
+    facts = self.facts(physics)
+    return rewards.placed(facts.object, facts.desired, self.tolerance)
 
   def released(self, physics):
     """Whether neither the weld nor a finger pad holds the object."""
-    return not physics.weld_active() and not any(physics.finger_contacts())
+    return _released(self.facts(physics))
 
   def success(self, physics):
-    return bool(self.placed(physics) and self.released(physics)
-                and physics.object_speed() < rewards.REST_SPEED)
+    return self._succeeded(self.facts(physics))
+
+  def _succeeded(self, facts):
+    return bool(rewards.placed(facts.object, facts.desired, self.tolerance)
+                and _released(facts) and facts.speed < rewards.REST_SPEED)
 
   def failure_reason(self, physics):
     if self.success(physics):
@@ -174,17 +204,17 @@ class PickPlaceTask(base.Task):
             f' {self.tolerance.z:g})')
 
   def scene_observations(self, physics):
-    """Returns the observations of the scene every variant has."""
-    obs = collections.OrderedDict()
-    obs['joint_positions'] = physics.joint_positions()
-    obs['joint_velocities'] = physics.joint_velocities()
-    obs['end_effector_position'] = physics.end_effector_position()
-    obs['finger_opening'] = np.array([physics.finger_opening()])
-    obs['object_position'] = physics.object_position()
-    obs['object_orientation'] = physics.object_quaternion()
-    obs['goal_position'] = physics.goal_position()
-    obs['object_to_goal'] = physics.object_to_goal()
-    return obs
+    """Returns the observations of the scene every variant has, each a new array."""
+    views = physics.views
+    fingers = views.finger_positions
+    return {'joint_positions': views.joint_positions.copy(),
+            'joint_velocities': views.joint_velocities.copy(),
+            'end_effector_position': views.end_effector_position.copy(),
+            'finger_opening': np.array([(fingers[0] + fingers[1]) / 2]),
+            'object_position': views.object_position.copy(),
+            'object_orientation': views.object_quaternion.copy(),
+            'goal_position': views.goal_position.copy(),
+            'object_to_goal': views.goal_position - views.object_position}
 
   def episode_metrics(self, physics):
     success = bool(self.success(physics))
@@ -230,7 +260,8 @@ class ScriptedPickPlace(PickPlaceTask):
       self._follower = fsm.IkFollower(self.solver, self.params.tool_axis)
 
   def start_episode(self, physics):
-    checks.check_reachable(self.solver, self.params, physics, checks.Origins())
+    if self.randomize:  # a fixed scene was checked when the task was made
+      checks.check_reachable(self.solver, self.params, physics, checks.Origins())
     self._follower.reset(physics.arm_joint_positions())
     self._machine.reset(physics, self.open_width(physics))
     self._settled = 0
@@ -241,7 +272,7 @@ class ScriptedPickPlace(PickPlaceTask):
     return common.NO_ACTION
 
   def before_step(self, action, physics):
-    common.check_action(action, common.NO_ACTION)
+    common.CHECK_NO_ACTION(action)
     command = self._machine.step(physics)
     physics.set_arm_targets(self._follower.follow(command))
     physics.set_gripper_opening(command.gripper_opening)
@@ -253,7 +284,7 @@ class ScriptedPickPlace(PickPlaceTask):
   def after_step(self, physics):
     machine = self._machine
     if machine.state in fsm.MOTIONS:
-      x, y, z = (physics.end_effector_position() - machine.commanded_position).tolist()
+      x, y, z = (physics.views.end_effector_position - machine.commanded_position).tolist()
       self._worst_tracking = max(self._worst_tracking, (x * x + y * y + z * z) ** 0.5)
     if machine.done:
       if self._done_time is None:
@@ -263,8 +294,8 @@ class ScriptedPickPlace(PickPlaceTask):
 
   def get_observation(self, physics):
     obs = self.scene_observations(physics)
-    obs['state'] = np.array([float(fsm.STATE_INDEX[self._machine.state])])
-    obs['weld_active'] = np.array([float(physics.weld_active())])
+    obs['state'] = np.array([fsm.STATE_INDEX[self._machine.state]], dtype=float)
+    obs['weld_active'] = np.array([physics.weld_active()], dtype=float)
     return obs
 
   def get_reward(self, physics):
@@ -323,6 +354,7 @@ class AgentPickPlace(PickPlaceTask):
     self.terminate_on_success = terminate_on_success
     self._actions = None
     self._reward = rewards.FUNCTIONS[reward]
+    self._step_facts = None
 
   def set_up(self, physics):
     super().set_up(physics)
@@ -331,13 +363,14 @@ class AgentPickPlace(PickPlaceTask):
 
   def start_episode(self, physics):
     self._actions.reset(physics)
+    self._step_facts = None
 
   def action_spec(self, physics):
     self.set_up(physics)
     return self._actions.spec
 
   def before_step(self, action, physics):
-    action = common.check_action(action, self._actions.spec)
+    action = self._actions.check(action)
     opening = self._actions.apply(action, physics)
     if self.params.grasp == 'weld':
       self._weld(physics, opening)
@@ -352,37 +385,53 @@ class AgentPickPlace(PickPlaceTask):
 
   def held(self, physics):
     """Whether the gripper holds the object: the weld is on, or both pads squeeze it."""
-    if physics.weld_active():
-      return True
-    left, right = physics.finger_contacts()
-    return left and right and physics.object_between_fingers()
+    return self._held(self.facts(physics), physics)
+
+  def _held(self, facts, physics):
+    del physics
+    return facts.welded or (facts.contacts[0] and facts.contacts[1] and facts.between)
 
   def reward_terms(self, physics):
     """Returns the step's `rewards.RewardTerms`."""
-    grasp_point = physics.object_position()
-    grasp_point[2] += self.params.grasp_height
-    reach = float(np.linalg.norm(physics.end_effector_position() - grasp_point))
+    return self._terms(self.facts(physics), physics)
+
+  def _terms(self, facts, physics):
+    ox, oy, oz = facts.object
+    tx, ty, tz = facts.tool
+    dz = tz - oz - self.params.grasp_height
+    reach = ((tx - ox) ** 2 + (ty - oy) ** 2 + dz * dz) ** 0.5
     closure = 0.0
-    if physics.object_between_fingers():
+    if facts.between:
       closure = max(0.0, 1.0 - physics.finger_opening() / self._actions.travel)
-    return rewards.RewardTerms(reach_distance=reach, closure=closure, held=self.held(physics),
-                               released=self.released(physics),
-                               object_speed=physics.object_speed())
+    held = self._held(facts, physics)
+    return rewards.RewardTerms(reach_distance=reach, closure=closure, held=held,
+                               released=_released(facts), object_speed=facts.speed)
+
+  def after_step(self, physics):
+    self._step_facts = (physics.time(), self.facts(physics))
+    super().after_step(physics)
+
+  def _current(self, physics):
+    """The facts `after_step` gathered, if the physics has not stepped since; else anew."""
+    if self._step_facts is None or self._step_facts[0] != physics.time():
+      self._step_facts = (physics.time(), self.facts(physics))
+    return self._step_facts[1]
 
   def get_observation(self, physics):
     obs = self.scene_observations(physics)
-    obs['gripper_to_object'] = physics.object_position() - physics.end_effector_position()
-    obs['finger_contacts'] = np.array(physics.finger_contacts(), dtype=float)
-    obs['weld_active'] = np.array([float(physics.weld_active())])
+    views = physics.views
+    facts = self._current(physics)
+    obs['gripper_to_object'] = views.object_position - views.end_effector_position
+    obs['finger_contacts'] = np.array(facts.contacts, dtype=float)
+    obs['weld_active'] = np.array([facts.welded], dtype=float)
     return obs
 
   def get_reward(self, physics):
-    return self._reward(physics.object_position().tolist(),
-                        self.desired_position(physics).tolist(), self.reward_terms(physics),
-                        self.tolerance)
+    facts = self._current(physics)
+    return self._reward(facts.object, facts.desired, self._terms(facts, physics), self.tolerance)
 
   def get_termination(self, physics):
-    if self.terminate_on_success and self.success(physics):
+    if self.terminate_on_success and self._succeeded(self._current(physics)):
       return 0.0
     return None
 

@@ -7,7 +7,6 @@ tool point within SUCCESS_DISTANCE of the target. Rewards: dense
 `1 - tanh(REACH_SCALE * distance)`, or sparse (1 on success, else 0).
 """
 
-import collections
 import math
 
 import numpy as np
@@ -91,7 +90,7 @@ class Reach(base.Task):
     return self._actions.spec
 
   def before_step(self, action, physics):
-    self._actions.apply(common.check_action(action, self._actions.spec), physics)
+    self._actions.apply(self._actions.check(action), physics)
 
   def distance(self, physics):
     """Returns the distance (m) from the tool point to the target."""
@@ -99,7 +98,7 @@ class Reach(base.Task):
     return math.sqrt(x * x + y * y + z * z)
 
   def get_observation(self, physics):
-    obs = collections.OrderedDict()
+    obs = {}
     obs['joint_positions'] = physics.joint_positions()
     obs['joint_velocities'] = physics.joint_velocities()
     obs['end_effector_position'] = physics.end_effector_position()

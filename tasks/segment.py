@@ -1,17 +1,17 @@
 """Following one straight Cartesian segment through position-only IK (21.1, 21.6).
 
 The chapter's experiments start the arm at rest in a given pose, command the
-tool point along a segment with a chosen timing, solve IK every control step, and
-keep commanding the end point for a while after. Each IK solve starts from the
-previous solution (the chapter starts from the measured joints: on our model that
+tool point along a segment with a chosen timing, follow it through IK (solved
+at knots along the segment, the joints interpolated in between: see
+`fsm.IkFollower`), and keep commanding the end point for a while after. Each IK
+solve starts from the previous solution (the chapter starts from the measured joints: on our model that
 lets the null-space pull drift behind the servo's lag and leaves 2.1 mm of final
 error after a step command; see REPRODUCTION.md).
 """
 
-import collections
-
 import numpy as np
 
+from cx4_suite import fsm
 from cx4_suite import ik
 from cx4_suite import motion
 from cx4_suite.tasks import base
@@ -37,7 +37,7 @@ class SegmentTask(base.Task):
         duration (s).
       move_steps: control steps the motion phase lasts (at least the profile's).
       hold_steps: control steps after the motion, commanding the end point.
-      ik_iterations: the IK's iteration limit per control step.
+      ik_iterations: the IK's iteration limit per solve.
       random: seed or `numpy.random.RandomState`.
     """
     super().__init__(random=random)
@@ -49,15 +49,16 @@ class SegmentTask(base.Task):
     self.move_steps = move_steps
     self.total_steps = move_steps + hold_steps
     self._ik_iterations = ik_iterations
-    self._ik = None
+    self._follower = None
     self._segment = None
     self.start_position = np.zeros(3)  # m, set when an episode starts
     self.end_position = np.zeros(3)
     self._commanded = np.zeros(3)
     self._step = 0
-    self._positions = []
-    self._joint_speeds = []
-    self._tracking_errors = []
+    # Recorded every step, the metrics computed from them at the end.
+    self._positions = np.zeros((self.total_steps + 1, 3))  # m, after the reset and each step
+    self._commands = np.zeros((self.total_steps, 3))  # m, commanded at each step
+    self._joint_velocities = np.zeros((self.total_steps, 6))  # rad/s, after each step
 
   @property
   def commanded_position(self):
@@ -70,9 +71,9 @@ class SegmentTask(base.Task):
     return MOVING if self._step <= self.move_steps else HOLDING
 
   def initialize_episode(self, physics):
-    if self._ik is None:
-      self._ik = ik.TrackingSolver(ik.arm_solver(physics, max_iterations=self._ik_iterations),
-                                   predict=False)
+    if self._follower is None:
+      self._follower = fsm.IkFollower(
+          ik.arm_solver(physics, max_iterations=self._ik_iterations), tool_axis=None)
     pose = physics.home_arm_pose() if self._start_pose is None else self._start_pose
     common.start_arm(physics, pose, 0.0)
     physics.forward()
@@ -81,43 +82,47 @@ class SegmentTask(base.Task):
     self._commanded = self.start_position.copy()
     self._segment = motion.Segment(self.start_position, self._offset, self._profile,
                                    self._limits, common.CONTROL_TIMESTEP, self._duration)
-    self._ik.reset(pose)
+    self._follower.reset(pose)
+    self._step = 0
     super().initialize_episode(physics)
     # After the base class, whose colour update runs `after_step` once.
     self._step = 0
-    self._positions = [self.start_position]
-    self._joint_speeds = []
-    self._tracking_errors = []
+    self._positions[0] = self.start_position
 
   def action_spec(self, physics):
     return common.NO_ACTION
 
   def before_step(self, action, physics):
-    common.check_action(action, common.NO_ACTION)
-    self._commanded = self._segment.position(self._step)
-    physics.set_arm_targets(self._ik.solve(self._commanded).joint_positions)
+    common.CHECK_NO_ACTION(action)
+    step, segment = self._step, self._segment
+    self._commanded = segment.position(step)
+    moving = 1 <= step <= segment.n_steps
+    command = fsm.Command(self._commanded, moving, step == 1, segment, step, None, 0.0, False,
+                          False)
+    physics.set_arm_targets(self._follower.follow(command))
 
   def after_step(self, physics):
-    position = physics.end_effector_position()
-    self._positions.append(position)
-    self._joint_speeds.append(float(np.max(np.abs(physics.arm_joint_velocities()))))
-    if self._step <= self.move_steps:
-      self._tracking_errors.append(float(np.linalg.norm(position - self._commanded)))
-    self._step += 1
+    step = self._step
+    if step < self.total_steps:
+      views = physics.views
+      self._positions[step + 1] = views.end_effector_position
+      self._commands[step] = self._commanded
+      self._joint_velocities[step] = views.arm_joint_velocities
+    self._step = step + 1
     super().after_step(physics)
 
   def get_observation(self, physics):
-    obs = collections.OrderedDict()
-    obs['joint_positions'] = physics.arm_joint_positions().copy()
-    obs['joint_velocities'] = physics.arm_joint_velocities().copy()
-    obs['end_effector_position'] = physics.end_effector_position()
-    obs['commanded_position'] = self._commanded.copy()
-    obs['end_position'] = self.end_position.copy()
-    return obs
+    views = physics.views
+    return {'joint_positions': views.arm_joint_positions.copy(),
+            'joint_velocities': views.arm_joint_velocities.copy(),
+            'end_effector_position': views.end_effector_position.copy(),
+            'commanded_position': self._commanded.copy(),
+            'end_position': self.end_position.copy()}
 
   def get_reward(self, physics):
-    error = float(np.linalg.norm(physics.end_effector_position() - self._commanded))
-    return common.gaussian_tolerance(error, TRACKING_TOLERANCE, TRACKING_MARGIN)
+    x, y, z = (physics.views.end_effector_position - self._commanded).tolist()
+    return common.gaussian_tolerance((x * x + y * y + z * z) ** 0.5, TRACKING_TOLERANCE,
+                                     TRACKING_MARGIN)
 
   def time_limit(self):
     """Returns a time limit (s) one control step past the planned end: a safety net,
@@ -130,18 +135,23 @@ class SegmentTask(base.Task):
     return None
 
   def motion_summary(self):
-    """Returns peak speed, peak acceleration, peak joint speed, worst tracking and final error.
+    """Returns peak speed, peak acceleration, peak joint speed, worst tracking and final error
+    of the steps so far.
 
     Speeds and accelerations are finite differences of the tool point sampled
-    once per control step, as the chapter measures them.
+    once per control step, as the chapter measures them; the tracking error is
+    the tool point's distance from its command over the move phase.
     """
-    positions = np.array(self._positions)
+    steps = min(self._step, self.total_steps)
+    positions = self._positions[:steps + 1]
     speeds = np.linalg.norm(np.diff(positions, axis=0), axis=1) / common.CONTROL_TIMESTEP
     accelerations = np.abs(np.diff(speeds)) / common.CONTROL_TIMESTEP
+    moving = min(steps, self.move_steps + 1)
+    tracking = np.linalg.norm(positions[1:moving + 1] - self._commands[:moving], axis=1)
     return {
         'peak_speed': float(np.max(speeds, initial=0.0)),
         'peak_acceleration': float(np.max(accelerations, initial=0.0)),
-        'peak_joint_speed': float(max(self._joint_speeds, default=0.0)),
-        'max_tracking_error': float(max(self._tracking_errors, default=0.0)),
+        'peak_joint_speed': float(np.max(np.abs(self._joint_velocities[:steps]), initial=0.0)),
+        'max_tracking_error': float(np.max(tracking, initial=0.0)),
         'final_error': float(np.linalg.norm(positions[-1] - self.end_position)),
     }

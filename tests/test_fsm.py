@@ -71,8 +71,8 @@ class KinematicPhysics:
   def object_between_fingers(self):
     return self.between
 
-  def finger_penetration(self):
-    return self.penetration
+  def pad_contacts(self):
+    return (*self.contacts, self.penetration)
 
   def finger_axis(self):
     return np.array([0.0, 1.0, 0.0])
@@ -265,30 +265,49 @@ def test_every_profile_moves_the_tool_monotonically_to_each_target(profile):
   np.testing.assert_allclose(positions[-1], carried, atol=1e-12)
 
 
-def test_the_ik_follower_holds_the_joints_between_motions():
-  class CountingSolver:
-    n_joints = 6
+class LinearSolver:
+  """A stand-in IK whose solution is the target's coordinates: joints = (x, y, z, 0, 0, 0)."""
+  n_joints = 6
 
-    def __init__(self):
-      self.calls = 0
+  def __init__(self):
+    self.calls = 0
 
-    def solve(self, initial, target, axis=None, finger=None):
-      self.calls += 1
-      from cx4_suite import ik  # pylint: disable=import-outside-toplevel
-      return ik.IkResult(np.full(6, float(self.calls)), self.calls % 2 == 0, 1e-3 * self.calls,
-                         0.0, 1)
+  def forget(self):
+    """Nothing to forget: the stand-in keeps no Jacobian."""
 
-  solver = CountingSolver()
-  follower = fsm.IkFollower(solver, (0.0, 0.0, -1.0))
-  follower.reset(np.zeros(6))
+  def solve(self, initial, target, axis=None, finger=None):
+    del initial, axis, finger
+    self.calls += 1
+    from cx4_suite import ik  # pylint: disable=import-outside-toplevel
+    joints = np.concatenate([target, np.zeros(3)])
+    return ik.IkResult(joints, self.calls % 2 == 0, 1e-3 * self.calls, 0.0, 1)
+
+
+@pytest.mark.parametrize('spacing', [None, 0.005, 0.01, 0.05])
+def test_the_ik_follower_lands_every_step_on_the_line_and_holds_between_motions(spacing):
+  solver = LinearSolver()
+  follower = fsm.IkFollower(solver, (0.0, 0.0, -1.0), knot_spacing=spacing)
   machine, physics = _machine()
-  solves = 0
-  for _ in range(200):
+  follower.reset(np.concatenate([START, np.zeros(3)]))
+  held, solving_steps, segments = None, 0, {}
+  while not machine.done:
     command = machine.step(physics)
     physics.apply(command)
     joints = follower.follow(command).copy()
-    solves += command.solve
-    assert solver.calls == solves
-    np.testing.assert_array_equal(joints, np.full(6, float(solves)))
-  assert follower.ik_failures == math.ceil(solves / 2)
-  assert follower.worst_ik_error == pytest.approx(1e-3 * solves)
+    if command.solve:
+      # Interpolated or solved, the joints map onto the commanded point: the solver is linear.
+      np.testing.assert_allclose(joints[:3], command.position, atol=1e-12)
+      held = joints
+      solving_steps += 1
+      segments[id(command.segment)] = command.segment.profile.distance
+    elif held is not None:
+      np.testing.assert_array_equal(joints, held)  # dwells and grips keep the last targets
+  if spacing is None:
+    assert solver.calls == solving_steps
+  else:
+    # Each knot lies as far as it can within the spacing: more than half of it on, as a
+    # control step travels at most 1.4 mm (0.07 m/s).
+    assert solver.calls <= sum(math.ceil(2 * length / spacing) + 1 for length in segments.values())
+    assert solver.calls < solving_steps / 2
+  assert follower.ik_failures == (solver.calls + 1) // 2
+  assert follower.worst_ik_error == pytest.approx(1e-3 * solver.calls)

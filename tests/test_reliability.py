@@ -1,11 +1,9 @@
 """Episodes stay independent: resets replay fresh episodes bit for bit; environments share nothing.
 
-The default scripted episodes are pinned bit for bit: a change to what a task
-does with good input shows here (the digests are of this machine's build of
-MuJoCo and numpy; a new model or engine needs them recomputed, on purpose).
+The default scripted episodes are pinned, to a micrometre and a microradian at
+their end: a change to what a task does with good input shows here (a change
+made on purpose, to the model or the controller, needs them recomputed).
 """
-
-import hashlib
 
 import numpy as np
 import pytest
@@ -13,13 +11,14 @@ import pytest
 from cx4_suite import suite
 
 NO_ACTION = np.zeros(0)
-# SHA-256 of qpos after the reset and after every step of each default scripted episode.
+# Control steps, and the arm's, the fingers' and the object's final qpos, of each default
+# scripted episode (to 1e-7; 1e-6 allows for another machine's rounding).
 PINNED_EPISODES = {
-    'pick_place': '118b984c96c0990d26df72ac2fbfd8fb8123b20f1c6006d066d733110eb0e6a5',
-    'pick_place_friction': 'b905feadfc7b8f914c77307c7eb9e36ac0249b28fb5353600a3eb64a622f9268',
-    'stack': 'ad11639359cf31b2ca0fee3c3127fa4e85058ba7419a878c6d5ce09cd1cc00a9',
-    'track': '27baeeff5d7003a9e8c2df371d02ead7553f4ff80c8c502ec0da4455ec4d5ca4',
-    'move': '4fa0432e8efc4663d0d1d581e305aa760376e20e9ce9a28259ed7ff877775b70',
+    'pick_place': (913, [0.4638242, 0.4634656, 0.72264, 2.59e-05, 0.3848021, 0.4636133, 0.012, 0.012, 0.1800408, 1.59e-05, 0.0073922, 1.0, -0.0, -0.0, 0.0001854]),
+    'pick_place_friction': (924, [0.4638075, 0.4604645, 0.727532, -0.0008083, 0.381787, 0.4645009, 0.012, 0.012, 0.1800294, -0.0002126, 0.0228922, 1.0, 0.0, -0.0, 0.0002221]),
+    'stack': (899, [0.4638517, 0.3434487, 0.8972667, -0.0004355, 0.3280042, 0.4640733, 0.012, 0.012, 0.1799103, -4.77e-05, 0.0322397, 1.0, 3.5e-06, -6.5e-06, 0.0001865]),
+    'track': (279, [0.0, 0.4704088, 1.2936568, 0.0, 1.0517979, 0.0, 0.0, 0.0, 0.18, 0.3, 0.0198922, 1.0, 0.0, 0.0, -0.0]),
+    'move': (341, [-0.3934929, -0.1430473, 1.7070683, -0.0828747, 0.5520893, 0.0, 0.0, 0.0, 0.18, 0.3, 0.0198922, 1.0, -0.0, -0.0, -0.0]),
 }
 
 
@@ -75,13 +74,13 @@ def test_reset_of_a_move_task_replays_it():
 
 
 @pytest.mark.parametrize('task', sorted(PINNED_EPISODES))
-def test_the_default_scripted_episodes_are_what_they_were_bit_for_bit(task):
+def test_the_default_scripted_episodes_are_what_they_were(task):
   env = suite.load('cx4', task)
-  digest = hashlib.sha256()
-  time_step = env.reset()
-  digest.update(env.physics.data.qpos.tobytes())
+  time_step, steps = env.reset(), 0
   while not time_step.last():
     time_step = env.step(NO_ACTION)
-    digest.update(env.physics.data.qpos.tobytes())
+    steps += 1
   assert env.task.success(env.physics)
-  assert digest.hexdigest() == PINNED_EPISODES[task]
+  pinned_steps, pinned_qpos = PINNED_EPISODES[task]
+  assert steps == pinned_steps
+  np.testing.assert_allclose(env.physics.data.qpos[:15], pinned_qpos, rtol=0, atol=1e-6)

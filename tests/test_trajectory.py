@@ -19,7 +19,7 @@ from cx4_suite import trajectory
 # Any RuntimeWarning (0/0, inf * 0, overflow) inside the module is a bug.
 pytestmark = pytest.mark.filterwarnings('error')
 
-PROPERTY_SETTINGS = settings(max_examples=150, deadline=None)
+PROPERTY_SETTINGS = settings(max_examples=150, deadline=None, derandomize=True)
 
 # Reference limits, m/s and m/s^2.
 REFERENCE_V_MAX = 0.18
