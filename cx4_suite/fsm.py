@@ -156,6 +156,11 @@ class PickPlaceMachine:
     return self.state == FAILED
 
   @property
+  def moving(self):
+    """Whether the machine is in one of the motion states."""
+    return self.state in _AFTER_MOTION
+
+  @property
   def finger_axis(self):
     """The world direction the fingers are kept along this episode, or None."""
     return self._finger_axis

@@ -52,6 +52,7 @@ class Segment:
                                            duration=duration)
     self._dt = control_timestep
     self.n_steps = max(math.ceil(self.profile.duration / control_timestep), 1)
+    self._last = (None, 0.0)  # (step, fraction) of the last `fraction` asked for
 
   @property
   def end(self):
@@ -63,8 +64,13 @@ class Segment:
     return self.profile.distance < MIN_SEGMENT
 
   def fraction(self, step):
-    """Returns the fraction of the segment travelled `step` control steps after the start."""
-    return self.profile.sample(step * self._dt)[0]
+    """Returns the fraction of the segment travelled `step` control steps after the start.
+
+    The last step's fraction is kept: the machine and the IK follower both ask for it.
+    """
+    if step != self._last[0]:
+      self._last = (step, self.profile.sample(step * self._dt)[0])
+    return self._last[1]
 
   def position(self, step):
     """Returns the commanded position `step` control steps after the start."""

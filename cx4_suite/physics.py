@@ -380,7 +380,7 @@ class Physics(dm_mujoco.Physics):
 
   def set_arm_targets(self, joint_targets):
     """Sets the six arm servos' target angles (rad)."""
-    self._arm_ctrl[:] = joint_targets
+    np.copyto(self._arm_ctrl, joint_targets)
 
   def set_gripper_opening(self, opening):
     """Sets both fingers' target opening (m)."""

@@ -75,6 +75,11 @@ def _released(facts):
   return not facts.welded and not (facts.contacts[0] or facts.contacts[1])
 
 
+# The one-entry observations of each state and flag, copied into every observation.
+_STATE_VALUES = {state: np.array([float(index)]) for state, index in fsm.STATE_INDEX.items()}
+_FLAGS = {False: np.zeros(1), True: np.ones(1)}
+
+
 def sample_scene(random):
   """Returns (object xy, object yaw, goal xy) drawn with `random` from the scene region."""
   def point():
@@ -283,9 +288,11 @@ class ScriptedPickPlace(PickPlaceTask):
 
   def after_step(self, physics):
     machine = self._machine
-    if machine.state in fsm.MOTIONS:
+    if machine.moving:
       x, y, z = (physics.views.end_effector_position - machine.commanded_position).tolist()
-      self._worst_tracking = max(self._worst_tracking, (x * x + y * y + z * z) ** 0.5)
+      error = (x * x + y * y + z * z) ** 0.5
+      if error > self._worst_tracking:
+        self._worst_tracking = error
     if machine.done:
       if self._done_time is None:
         self._done_time = round(float(physics.data.time), 9)
@@ -294,8 +301,8 @@ class ScriptedPickPlace(PickPlaceTask):
 
   def get_observation(self, physics):
     obs = self.scene_observations(physics)
-    obs['state'] = np.array([fsm.STATE_INDEX[self._machine.state]], dtype=float)
-    obs['weld_active'] = np.array([physics.weld_active()], dtype=float)
+    obs['state'] = _STATE_VALUES[self._machine.state].copy()
+    obs['weld_active'] = _FLAGS[physics.weld_active()].copy()
     return obs
 
   def get_reward(self, physics):
