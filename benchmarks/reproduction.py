@@ -18,6 +18,7 @@ import mujoco
 import numpy as np
 
 from cx4_suite import episodes
+from cx4_suite import errors
 from cx4_suite import evaluation
 from cx4_suite import fsm
 from cx4_suite import ik
@@ -63,23 +64,28 @@ def section_21_1():
 
 
 class MeasuredStart:
-  """An IK that starts every solve from the measured joints, as the chapter's does."""
+  """An IK follower that solves every step from the measured joints, as the chapter does."""
 
   def __init__(self, physics, max_iterations):
     self._solver = ik.arm_solver(physics, max_iterations=max_iterations)
     self._physics = physics
+    self._joints = np.zeros(6)
 
   def reset(self, joints):
-    del joints  # each solve starts from the measured joints instead
+    self._joints = np.array(joints, dtype=float)
 
-  def solve(self, target_position):
-    return self._solver.solve(self._physics.arm_joint_positions(), target_position)
+  def follow(self, command):
+    if command.solve:
+      self._joints = self._solver.solve(self._physics.arm_joint_positions(),
+                                        command.position).joint_positions
+    return self._joints
 
 
 def measured_start_final_error():
   """Returns the step move's final error (mm) when the IK starts from the measured joints."""
   env = suite.load('cx4', 'move_step')
-  env.task._ik = MeasuredStart(env.physics, move.IK_ITERATIONS)  # pylint: disable=protected-access
+  env.reset()
+  env.task._follower = MeasuredStart(env.physics, move.IK_ITERATIONS)  # pylint: disable=protected-access
   evaluation.run_episode(env)
   return 1000 * env.task.motion_summary()['final_error']
 
@@ -152,21 +158,56 @@ def _largest(vectors):
 
 
 def section_profiles():
-  """pick_place with every profile at the chapter's limits."""
+  """pick_place with every profile at the chapter's limits, and what the numbers show."""
   rows = ['| profile | planned peak acceleration (m/s²) | planned peak jerk (m/s³) |'
           ' success | cycle time (s) | peak acceleration carrying (m/s²) |'
           ' peak jerk carrying (m/s³) | worst tracking error (mm) | final distance (m) |',
           '|---|---|---|---|---|---|---|---|---|']
   limits = (0.07, 0.9, motion.J_MAX)
+  measured, refusals = {}, {}
   for profile in PROFILE_ORDER:
     planned = trajectory.make_profile(profile, 0.3, *limits)
-    metrics, acceleration, jerk = tool_motion('pick_place', profile=profile)
+    try:
+      metrics, acceleration, jerk = tool_motion('pick_place', profile=profile)
+    except errors.InvalidParameterError as refused:
+      refusals[profile] = str(refused)
+      rows.append(f'| {profile} | {_peak(planned.peak_acceleration)} |'
+                  f' {_peak(planned.peak_jerk)} | refused at load (below) |||||')
+      continue
+    measured[profile] = (metrics, acceleration, jerk)
     rows.append(
         f'| {profile} | {_peak(planned.peak_acceleration)} | {_peak(planned.peak_jerk)} |'
         f' {metrics["success"]} | {metrics["cycle_time"]:.2f} | {acceleration:.3f} |'
         f' {jerk:.1f} | {metrics["worst_tracking_error_mm"]:.2f} |'
         f' {metrics["final_distance"]:.4f} |')
-  return rows
+  return rows + [''] + _profiles_text(measured, refusals)
+
+
+def _profiles_text(measured, refusals):
+  cycle = {name: m[0]['cycle_time'] for name, m in measured.items()}
+  acceleration = {name: m[1] for name, m in measured.items()}
+  jerk = {name: m[2] for name, m in measured.items()}
+  tracking = max(m[0]['worst_tracking_error_mm'] for m in measured.values())
+  lines = [
+      f'What it shows: at the chapter\'s v_max the trapezoid and the S-curve cruise for'
+      f' most of each segment and finish first ({cycle["trapezoid"]:.2f} and'
+      f' {cycle["scurve"]:.2f} s); the S-curve spends {cycle["scurve"] - cycle["trapezoid"]:.2f}'
+      f' s more to bound the jerk the trapezoid leaves unbounded, and the tool\'s measured'
+      f' jerk while it carries the cube falls from {jerk["trapezoid"]:.1f} to'
+      f' {jerk["scurve"]:.1f} m/s³. The quintic and the smoothstep peak at 1.875 and 1.5 times'
+      f' their mean speed, so under the same speed limit every segment stretches: the cycle'
+      f' takes {cycle["quintic"]:.2f} and {cycle["smoothstep"]:.2f} s, at'
+      f' {acceleration["quintic"] / acceleration["trapezoid"]:.0%} and'
+      f' {acceleration["smoothstep"] / acceleration["trapezoid"]:.0%} of the trapezoid\'s'
+      f' peak acceleration ({acceleration["quintic"]:.3f} and'
+      f' {acceleration["smoothstep"]:.3f} against {acceleration["trapezoid"]:.3f} m/s²). The'
+      f' linear command\'s jumps in speed show as the highest acceleration and jerk'
+      f' ({acceleration["linear"]:.3f} m/s², {jerk["linear"]:.1f} m/s³). Every profile'
+      f' places the cube at the same final distance (its centre sits its 7.5 mm half-size'
+      f' above the goal on the floor); tracking stays within {tracking:.2f} mm.']
+  for name, reason in refusals.items():
+    lines += ['', f'`{name}` is refused when the task is made: {reason}']
+  return lines
 
 
 def _peak(value):
@@ -277,8 +318,11 @@ DIFFERENCES = '''\
   the chapter's choice lets the null-space pull to the joint centres chase the servo's
   lag: after the 21.1 step command the arm then settles {measured:.2f} mm off the target,
   against {previous:.2f} mm when starting from the previous solution. In the pick-and-place the IK also
-  constrains the tool axis to point straight down (the chapter solves position only),
-  and predicts the next solution from the last change of the previous one.
+  constrains the tool axis to point straight down (the chapter solves position only).
+- **IK is solved at knots 1 cm apart** along each motion, and the joint targets of the
+  control steps between two knots are interpolated in the segment's fraction: they put
+  the tool point within 0.25 mm of the commanded line (benchmarks/run_benchmarks.py
+  measures it), where solving every step leaves up to the IK's 0.1 mm tolerance.
 - **The fingers start open** (at the finger travel), so GRASP closes them smoothly;
   the chapter starts them closed and jumps them open at the start of GRASP.
 - **The place height** is the goal plus the object's half-size plus the tool-to-object
@@ -310,20 +354,6 @@ CLAIMS = '''\
 '''
 
 
-PROFILES_TEXT = '''\
-What it shows: at the chapter's v_max, the trapezoid and the S-curve cruise at
-0.07 m/s for most of each segment and finish first; the S-curve gives up under
-a second of cycle time to bound the jerk the trapezoid leaves unbounded, and the
-tool's measured jerk while carrying falls by more than half. The quintic and the
-smoothstep peak at 1.875 and 1.5 times their mean speed, so at the same speed
-limit they must stretch every segment: their accelerations are a fifth of the
-trapezoid's, and the cycle takes half as long again. The linear command's jumps
-in speed show as the highest acceleration and jerk of the smooth-looking ones;
-the step command jumps each segment in one control step, so it has no motion to
-measure, and it still places the welded cube. Every profile succeeds; tracking
-stays within 1.4 mm and the final distance is the same 7.4 mm (the cube's centre
-sits its 7.5 mm half-size above the goal on the floor).
-'''
 
 
 def main():
@@ -352,7 +382,7 @@ def main():
       'v_max 0.07 m/s, a_max 0.9 m/s², j_max 5 m/s³ (the S-curve\'s); the planned peaks'
       ' are those of a 0.3 m segment; the measured ones are finite differences of the tool'
       ' point, sampled every control step, while it carries the object (LIFT, MOVE, PLACE).',
-      '', *section_profiles(), '', PROFILES_TEXT,
+      '', *section_profiles(), '',
       '## Agents: the packaged expert, a random policy, and the staged reward', '',
       f'Randomised scenes (`randomize=True`), seeds 0-{args.seeds - 1}, `controller=\'agent\'`,'
       ' dense reward, ending on success.', '', *section_experts(args.seeds), '',

@@ -11,8 +11,10 @@ timings, interleaved so that a change in the machine's load falls on all alike:
             task that only writes the recorded controls: dm_control's own cost.
 Medians are printed with the ratios episode / physics and floor / physics.
 Then: the chapter's own algorithm on the same model; a cProfile table of the
-scripted pick_place's per-step costs; the bytes our per-step code allocates
-(tracemalloc); sweep throughput on 1 and 2 workers; memory per environment.
+scripted pick_place's per-step costs; how far the joint targets of the IK
+knots' interpolation put the tool point from its command, per profile; the bytes
+our per-step code allocates (tracemalloc); sweep throughput on 1 and 2 workers;
+memory per environment.
 """
 
 import argparse
@@ -33,10 +35,12 @@ import numpy as np
 from dm_control.rl import control
 
 from cx4_suite import episodes
+from cx4_suite import fsm
 from cx4_suite import suite
 from cx4_suite.sweep import local_executor
 from cx4_suite.sweep import sweep
 from cx4_suite.tasks import common
+from cx4_suite.tasks import segment
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 import chapter_baseline  # pylint: disable=wrong-import-position
@@ -55,6 +59,7 @@ SWEEP_REPEATS = 3
 MEMORY_EPISODES = 20
 PROFILE_EPISODES = 5
 PROFILE_ROWS = 10
+DEVIATION_PROFILES = ('trapezoid', 'scurve', 'quintic', 'smoothstep', 'linear')
 
 
 def label(task, kwargs):
@@ -211,6 +216,38 @@ def allocations():
   return {name: float(np.mean(values)) for name, values in peaks.items()}
 
 
+def deviation(task, kwargs, spacing):
+  """Returns the largest distance (m) between the tool point that a step's joint targets put
+  the arm at (their forward kinematics) and the point commanded, over an episode's motions,
+  with IK knots `spacing` apart (None: solved every step)."""
+  env = suite.load('cx4', task, task_kwargs=kwargs)
+  env.reset()
+  follower = env.task.follower
+  follower._spacing = spacing  # pylint: disable=protected-access
+  physics = env.physics
+  data = mujoco.MjData(physics.model.ptr)
+  worst = 0.0
+  for time_step in episodes.steps(env):
+    if time_step.first() or env.task.state not in fsm.MOTIONS + (segment.MOVING,):
+      continue
+    data.qpos[:6] = physics.data.ctrl[:6]
+    mujoco.mj_kinematics(physics.model.ptr, data)
+    worst = max(worst, float(np.linalg.norm(data.site_xpos[physics.end_effector_id]
+                                            - env.task.commanded_position)))
+  return worst
+
+
+def deviations():
+  """Returns rows of (task, profile, deviation with knots, with every step solved), in m."""
+  rows = []
+  for task in ('pick_place', 'track'):
+    for profile in DEVIATION_PROFILES:
+      kwargs = {'profile': profile}
+      rows.append((task, profile, deviation(task, kwargs, fsm.KNOT_SPACING),
+                   deviation(task, kwargs, None)))
+  return rows
+
+
 def warm_worker(delay):
   """Imports the package in a worker (done once per process) and returns its pid."""
   import cx4_suite.sweep  # pylint: disable=import-outside-toplevel,unused-import
@@ -232,29 +269,35 @@ def sweep_rate(workers):
 
 
 MEMORY_SCRIPT = """
-import resource
 from cx4_suite import episodes, suite
 def rss_mb():
-  return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-import cx4_suite.tasks.pick_place
-base = rss_mb()
-env = suite.load('cx4', 'pick_place')
-for _ in episodes.steps(env):
-  pass
-first = rss_mb()
-for _ in range({episodes}):
-  for _ in episodes.steps(suite.load('cx4', 'pick_place')):
+  with open('/proc/self/status') as status:
+    return next(int(line.split()[1]) for line in status if line.startswith('VmRSS')) / 1024
+def episode(env):
+  for _ in episodes.steps(env):
     pass
-print(base, first, rss_mb())
+episode(suite.load('cx4', 'pick_place'))
+base = rss_mb()
+envs = [suite.load('cx4', 'pick_place') for _ in range({count})]
+for env in envs:
+  episode(env)
+loaded = rss_mb()
+for _ in range({episodes}):
+  for env in envs:
+    episode(env)
+print(base, loaded, rss_mb())
 """
+MEMORY_ENVIRONMENTS = 10
 
 
 def memory():
-  """Returns (RSS with the package imported, after one episode, after MEMORY_EPISODES more
-  environments), in MB, of a fresh process."""
-  output = subprocess.run([sys.executable, '-c', MEMORY_SCRIPT.format(episodes=MEMORY_EPISODES)],
-                          check=True, capture_output=True, text=True).stdout
-  return tuple(map(float, output.split()))
+  """Returns (resident MB after one episode, the MB each of MEMORY_ENVIRONMENTS more
+  environments adds, the MB they grow by over MEMORY_EPISODES more episodes each)."""
+  script = MEMORY_SCRIPT.format(count=MEMORY_ENVIRONMENTS, episodes=MEMORY_EPISODES)
+  output = subprocess.run([sys.executable, '-c', script], check=True, capture_output=True,
+                          text=True).stdout
+  base, loaded, last = map(float, output.split())
+  return base, (loaded - base) / MEMORY_ENVIRONMENTS, last - loaded
 
 
 def main():
@@ -288,6 +331,11 @@ def main():
         ' by own time:')
   print('\n'.join(profile_table()))
 
+  print(f'joint targets against the commanded line, IK knots {fsm.KNOT_SPACING * 1000:g} mm apart'
+        ' (every step solved): the largest distance of their tool point from the command')
+  for task, profile, knots, every in deviations():
+    print(f'  {task:<12} {profile:<11} {knots * 1000:.3f} mm ({every * 1000:.3f} mm)')
+
   print('bytes allocated per control step, at the peak of each piece (tracemalloc):')
   for name, value in allocations().items():
     print(f'  {name:<16} {value:8.0f}')
@@ -296,10 +344,10 @@ def main():
            for workers in (1, 2)}
   print(f'sweep of 8 track runs, median of {SWEEP_REPEATS}: {rates[1]:.2f} episodes/s on 1'
         f' worker, {rates[2]:.2f} on 2 ({rates[2] / rates[1]:.2f}x)')
-  base, first, last = memory()
-  print(f'memory: {base:.0f} MB with cx4_suite imported, {first:.0f} MB after one pick_place'
-        f' episode ({first - base:.0f} MB for the environment), {last:.0f} MB after'
-        f' {MEMORY_EPISODES} more environments')
+  base, each, growth = memory()
+  print(f'memory: {base:.0f} MB resident after one pick_place episode; each further'
+        f' environment adds {each:.1f} MB; {MEMORY_ENVIRONMENTS} of them grow by {growth:.1f} MB'
+        f' over {MEMORY_EPISODES} more episodes each')
 
 
 if __name__ == '__main__':

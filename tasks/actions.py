@@ -15,7 +15,8 @@ inside it, a value beyond is an error, never clipped):
   displacement every control step (1 m/s at most); damped-least-squares IK
   underneath turns it into servo targets that keep the tool axis pointing
   straight down and the fingers along the reference axis, as Fetch's and
-  robosuite's operational-space controllers keep their grippers' orientation.
+  robosuite's operational-space controllers keep their grippers' orientation
+  (a step that leaves both references where they were keeps the servo targets).
   The reference never leads the tool point by more than MAX_LEAD: pushed
   farther (into the floor, out of reach), it stays MAX_LEAD ahead, so it does
   not wind up.
@@ -107,6 +108,7 @@ class EndEffectorDeltaActions:
     self.ik_failures = 0
     self.reference = [0.0, 0.0, 0.0]
     self.finger_reference = (1.0, 0.0, 0.0)
+    self._unsolved = True
 
   def reset(self, physics):
     """Starts an episode: the references where the tool point and the fingers' axis are."""
@@ -114,6 +116,7 @@ class EndEffectorDeltaActions:
     self.ik_failures = 0
     self.reference = physics.views.end_effector_position.tolist()
     self.finger_reference = _horizontal(physics.finger_axis())
+    self._unsolved = True  # the first step solves, whatever its action
 
   def apply(self, action, physics):
     """Moves the references by a checked `action` and writes the servo targets; returns the
@@ -127,12 +130,17 @@ class EndEffectorDeltaActions:
     if distance > MAX_LEAD:
       shrink = MAX_LEAD / distance
       rx, ry, rz = tx + lx * shrink, ty + ly * shrink, tz + lz * shrink
-    self.reference = [rx, ry, rz]
-    self.finger_reference = _turned(self.finger_reference, turn * MAX_YAW)
-    result = self._tracker.solve(self.reference, model.TOP_DOWN_AXIS, self.finger_reference)
-    if not result.converged:
-      self.ik_failures += 1
-    physics.set_arm_targets(result.joint_positions)
+    reference = [rx, ry, rz]
+    finger = _turned(self.finger_reference, turn * MAX_YAW)
+    if reference != self.reference or finger != self.finger_reference or self._unsolved:
+      self.reference, self.finger_reference = reference, finger
+      result = self._tracker.solve(reference, model.TOP_DOWN_AXIS, finger)
+      if not result.converged:
+        self.ik_failures += 1
+      self._unsolved = False
+      physics.set_arm_targets(result.joint_positions)
+    else:  # the same target as the last step's: its solution stands, and the motion stopped
+      self._tracker.settle()
     opening = (grip + 1.0) * 0.5 * self.travel
     physics.set_gripper_opening(opening)
     return opening

@@ -66,6 +66,11 @@ class SegmentTask(base.Task):
     return self._commanded
 
   @property
+  def follower(self):
+    """The `fsm.IkFollower` that turns the commands into joint targets (None before a reset)."""
+    return self._follower
+
+  @property
   def state(self):
     """'MOVE' while the commanded point travels, 'HOLD' after."""
     return MOVING if self._step <= self.move_steps else HOLDING
