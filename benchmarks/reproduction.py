@@ -64,7 +64,8 @@ def section_21_1():
 
 
 class MeasuredStart:
-  """An IK follower that solves every step from the measured joints, as the chapter does."""
+  """An IK follower that solves every control step, holds included, from the measured joints,
+  as the chapter does."""
 
   def __init__(self, physics, max_iterations):
     self._solver = ik.arm_solver(physics, max_iterations=max_iterations)
@@ -75,9 +76,8 @@ class MeasuredStart:
     self._joints = np.array(joints, dtype=float)
 
   def follow(self, command):
-    if command.solve:
-      self._joints = self._solver.solve(self._physics.arm_joint_positions(),
-                                        command.position).joint_positions
+    self._joints = self._solver.solve(self._physics.arm_joint_positions(),
+                                      command.position).joint_positions
     return self._joints
 
 
@@ -314,11 +314,11 @@ DIFFERENCES = '''\
 - **Dwells keep the last commanded joint targets.** The chapter holds with
   `ctrl = qpos`, which creeps under gravity on an uncompensated arm; with gravity
   compensation both hold, and the last targets make the hold exact.
-- **IK starts from the previous solution**, not from the measured joints. On our model
-  the chapter's choice lets the null-space pull to the joint centres chase the servo's
-  lag: after the 21.1 step command the arm then settles {measured:.2f} mm off the target,
-  against {previous:.2f} mm when starting from the previous solution. In the pick-and-place the IK also
-  constrains the tool axis to point straight down (the chapter solves position only).
+- **IK starts from the previous solution**, not from the measured joints, so it follows
+  its own smooth path rather than the servo's lag: after the 21.1 step command the arm
+  settles {previous:.2f} mm off the target this way, {measured:.2f} mm the chapter's way.
+  In the pick-and-place the IK also constrains the tool axis to point straight down
+  (the chapter solves position only).
 - **IK is solved at knots 1 cm apart** along each motion, and the joint targets of the
   control steps between two knots are interpolated in the segment's fraction: they put
   the tool point within 0.25 mm of the commanded line (benchmarks/run_benchmarks.py
@@ -349,8 +349,8 @@ CLAIMS = '''\
 - 21.5: the complete pick-and-place succeeds through all fourteen states, on our
   controller and with the chapter's own algorithm on our model.
 - 21.6: kp 800 lags clearly more than kp 3200 at the same speed, the lag grows with
-  speed, and at 0.07 m/s with kp 3200 the worst tracking error is a few mm with a final
-  error under 1 mm.
+  speed, and at 0.07 m/s with kp 3200 the worst tracking error is about a millimetre
+  (the chapter's ~1.5 mm) with a final error under 1 mm.
 '''
 
 
@@ -388,8 +388,8 @@ def main():
       ' dense reward, ending on success.', '', *section_experts(args.seeds), '',
       f'A uniform random policy in joint mode on the same scenes, seeds 0-{RANDOM_SEEDS - 1}:',
       '', *section_random(RANDOM_SEEDS), '',
-      'The expert\'s dense reward where each stage of its episode begins and ends (seed 0,'
-      ' joint mode):', '', *section_stages(), '']
+      'The expert\'s dense reward where each stage of its episode begins and ends (the'
+      ' default scene, joint mode):', '', *section_stages(), '']
   pathlib.Path(args.out).write_text('\n'.join(lines))
   print('\n'.join(lines))
 

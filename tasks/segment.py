@@ -4,9 +4,8 @@ The chapter's experiments start the arm at rest in a given pose, command the
 tool point along a segment with a chosen timing, follow it through IK (solved
 at knots along the segment, the joints interpolated in between: see
 `fsm.IkFollower`), and keep commanding the end point for a while after. Each IK
-solve starts from the previous solution (the chapter starts from the measured joints: on our model that
-lets the null-space pull drift behind the servo's lag and leaves 2.1 mm of final
-error after a step command; see REPRODUCTION.md).
+solve starts from the previous solution, not from the measured joints as the
+chapter's does (REPRODUCTION.md compares the two).
 """
 
 import numpy as np
