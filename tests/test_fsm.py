@@ -299,7 +299,8 @@ def test_the_ik_follower_lands_every_step_on_the_line_and_holds_between_motions(
       np.testing.assert_allclose(joints[:3], command.position, atol=1e-12)
       held = joints
       solving_steps += 1
-      segments[id(command.segment)] = command.segment.profile.distance
+      # The segment is kept with its id, so that a later one cannot reuse the id.
+      segments[id(command.segment)] = (command.segment, command.segment.profile.distance)
     elif held is not None:
       np.testing.assert_array_equal(joints, held)  # dwells and grips keep the last targets
   if spacing is None:
@@ -307,7 +308,8 @@ def test_the_ik_follower_lands_every_step_on_the_line_and_holds_between_motions(
   else:
     # Each knot lies as far as it can within the spacing: more than half of it on, as a
     # control step travels at most 1.4 mm (0.07 m/s).
-    assert solver.calls <= sum(math.ceil(2 * length / spacing) + 1 for length in segments.values())
+    assert solver.calls <= sum(math.ceil(2 * length / spacing) + 1
+                               for _, length in segments.values())
     assert solver.calls < solving_steps / 2
   assert follower.ik_failures == (solver.calls + 1) // 2
   assert follower.worst_ik_error == pytest.approx(1e-3 * solver.calls)
