@@ -70,6 +70,7 @@ class Hold(base.Task):
 
   def joint_error(self, physics):
     """Returns the mean absolute arm joint error from the home pose (rad)."""
+    self._set_up(physics)  # metrics may be asked for before the first episode
     return float(np.mean(np.abs(physics.arm_joint_positions() - self._home)))
 
   def get_reward(self, physics):

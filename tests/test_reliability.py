@@ -84,3 +84,10 @@ def test_the_default_scripted_episodes_are_what_they_were(task):
   pinned_steps, pinned_qpos = PINNED_EPISODES[task]
   assert steps == pinned_steps
   np.testing.assert_allclose(env.physics.data.qpos[:15], pinned_qpos, rtol=0, atol=1e-6)
+
+
+@pytest.mark.parametrize('task', [name for _, name in suite.ALL_TASKS])
+def test_metrics_asked_for_before_the_first_episode_are_metrics_not_an_error(task):
+  env = suite.load('cx4', task)
+  metrics = env.task.episode_metrics(env.physics)
+  assert isinstance(metrics['success'], bool)
