@@ -56,6 +56,7 @@ order, so they agree exactly.
 
 import bisect
 import dataclasses
+import functools
 import math
 import numbers
 import typing
@@ -163,8 +164,9 @@ class TrapezoidProfile(typing.NamedTuple):
       # A vanishing distance stretched to a duration, as a blend in normalised time.
       return _piecewise(t, _half_ends(self.duration), _BLEND_PHASES,
                         (_triangle, self.duration, self.distance))
-    # Plain-float path for the per-step scalar call, as in `_piecewise`, with
-    # the same phases and the same tests in the same order.
+    # Plain-float path for the per-step scalar call, as in `_piecewise`, over
+    # the phases and phase ends of the array path below: comparing with each
+    # end in turn picks the phase that `_piecewise`'s bisection would.
     if _is_real_scalar(t):
       time = _scalar_real('t', t)
       if time < 0.0:
@@ -180,28 +182,42 @@ class TrapezoidProfile(typing.NamedTuple):
     return _piecewise(t, phase_ends, _TRAPEZOID_PHASES, self)
 
 
+class _ShapePeaks:
+  """The peaks of a profile that is a shape in normalised time scaled to its distance and duration.
+
+  A subclass gives `_shape_peaks`: the peaks of its shape's first, second and
+  third derivatives with respect to normalised time, `math.inf` where one jumps.
+  """
+
+  _shape_peaks: typing.ClassVar[tuple]
+
+  @property
+  def peak_velocity(self) -> float:
+    """Largest speed along the segment, m/s; `math.inf` if the position jumps."""
+    return _scaled_peak(self, 1, self._shape_peaks[0])
+
+  @property
+  def peak_acceleration(self) -> float:
+    """Largest magnitude of the acceleration, m/s^2; `math.inf` if the velocity jumps."""
+    return _scaled_peak(self, 2, self._shape_peaks[1])
+
+  @property
+  def peak_jerk(self) -> float:
+    """Largest magnitude of the jerk, m/s^3; `math.inf` if the acceleration jumps."""
+    return _scaled_peak(self, 3, self._shape_peaks[2])
+
+
 @dataclasses.dataclass(frozen=True)
-class StepProfile:
-  """An instantaneous jump at `t = 0`, the profile named `step`; see `Profile` and `step_sample`."""
+class StepProfile(_ShapePeaks):
+  """An instantaneous jump at `t = 0`, the profile named `step`; see `Profile` and `step_sample`.
+
+  Its peaks are infinite, as the position jumps, or 0 for a zero distance.
+  """
 
   name: typing.ClassVar[str] = 'step'
   duration: typing.ClassVar[float] = 0.0  # s
   distance: float  # m, >= 0
-
-  @property
-  def peak_velocity(self) -> float:
-    """Infinite: the position jumps (0 for a zero distance)."""
-    return _jump_peak(self.distance)
-
-  @property
-  def peak_acceleration(self) -> float:
-    """Infinite: the position jumps (0 for a zero distance)."""
-    return _jump_peak(self.distance)
-
-  @property
-  def peak_jerk(self) -> float:
-    """Infinite: the position jumps (0 for a zero distance)."""
-    return _jump_peak(self.distance)
+  _shape_peaks = (math.inf, math.inf, math.inf)
 
   def sample(self, t):
     """Returns the state at time `t`; see `step_sample`."""
@@ -209,7 +225,7 @@ class StepProfile:
 
 
 @dataclasses.dataclass(frozen=True)
-class _PiecewiseProfile:
+class _PiecewiseProfile(_ShapePeaks):
   """Base of the profiles sampled by `_piecewise`, with their phases worked out once."""
 
   distance: float  # m, >= 0
@@ -234,24 +250,10 @@ class LinearProfile(_PiecewiseProfile):
   """Constant speed over `duration`, the profile named `linear`; see `Profile`, `linear_sample`."""
 
   name: typing.ClassVar[str] = 'linear'
+  _shape_peaks = _LINEAR_PEAKS
 
   def __post_init__(self):
     self._set_phases((self.duration,), (_moving_linearly,), (self.duration, self.distance))
-
-  @property
-  def peak_velocity(self) -> float:
-    """`distance / duration`, m/s."""
-    return _scaled_peak(self, 1, _LINEAR_PEAKS[0])
-
-  @property
-  def peak_acceleration(self) -> float:
-    """Infinite: the velocity jumps at both ends (0 for a zero distance)."""
-    return _scaled_peak(self, 2, _LINEAR_PEAKS[1])
-
-  @property
-  def peak_jerk(self) -> float:
-    """Infinite: the velocity jumps at both ends (0 for a zero distance)."""
-    return _scaled_peak(self, 3, _LINEAR_PEAKS[2])
 
 
 @dataclasses.dataclass(frozen=True)
@@ -259,25 +261,11 @@ class QuinticProfile(_PiecewiseProfile):
   """The minimum-jerk blend over `duration`, the profile named `quintic`; see `quintic_sample`."""
 
   name: typing.ClassVar[str] = 'quintic'
+  _shape_peaks = _QUINTIC_PEAKS
 
   def __post_init__(self):
     self._set_phases(_half_ends(self.duration), _BLEND_PHASES,
                      (_quintic, self.duration, self.distance))
-
-  @property
-  def peak_velocity(self) -> float:
-    """`1.875 distance / duration`, m/s, at the midpoint."""
-    return _scaled_peak(self, 1, _QUINTIC_PEAKS[0])
-
-  @property
-  def peak_acceleration(self) -> float:
-    """`(10 / sqrt(3)) distance / duration^2`, m/s^2."""
-    return _scaled_peak(self, 2, _QUINTIC_PEAKS[1])
-
-  @property
-  def peak_jerk(self) -> float:
-    """`60 distance / duration^3`, m/s^3, at both ends."""
-    return _scaled_peak(self, 3, _QUINTIC_PEAKS[2])
 
 
 @dataclasses.dataclass(frozen=True)
@@ -285,25 +273,11 @@ class SmoothstepProfile(_PiecewiseProfile):
   """The smoothstep blend over `duration`, the profile named `smoothstep`; see `smoothstep`."""
 
   name: typing.ClassVar[str] = 'smoothstep'
+  _shape_peaks = _SMOOTHSTEP_PEAKS
 
   def __post_init__(self):
     self._set_phases(_half_ends(self.duration), _BLEND_PHASES,
                      (_smoothstep, self.duration, self.distance))
-
-  @property
-  def peak_velocity(self) -> float:
-    """`1.5 distance / duration`, m/s, at the midpoint."""
-    return _scaled_peak(self, 1, _SMOOTHSTEP_PEAKS[0])
-
-  @property
-  def peak_acceleration(self) -> float:
-    """`6 distance / duration^2`, m/s^2, at both ends."""
-    return _scaled_peak(self, 2, _SMOOTHSTEP_PEAKS[1])
-
-  @property
-  def peak_jerk(self) -> float:
-    """Infinite: the acceleration jumps at both ends (0 for a zero distance)."""
-    return _scaled_peak(self, 3, _SMOOTHSTEP_PEAKS[2])
 
 
 @dataclasses.dataclass(frozen=True)
@@ -320,31 +294,20 @@ class SCurveProfile(_PiecewiseProfile):
   t_jerk: float  # s, length of each jerk phase, > 0 unless the duration is 0
   t_accel: float  # s, length of each constant-acceleration phase, 0 when a_max is not reached
   t_cruise: float  # s, length of the cruise, 0 when v_max is not reached
-  _blend: '_CubicBlend' = dataclasses.field(init=False, repr=False, compare=False)
 
   def __post_init__(self):
     if self.duration > 0.0:
       blend = _scurve_blend(self.t_jerk / self.duration, self.t_accel / self.duration)
     else:
       blend = _scurve_blend(_VANISHING_SCURVE_JERK_PART, 0.0)
-    object.__setattr__(self, '_blend', blend)
     self._set_phases(_half_ends(self.duration), _BLEND_PHASES,
                      (blend, self.duration, self.distance))
 
   @property
-  def peak_velocity(self) -> float:
-    """The cruise speed, m/s."""
-    return _scaled_peak(self, 1, self._blend.peaks[0])
-
-  @property
-  def peak_acceleration(self) -> float:
-    """The acceleration of the constant-acceleration phases, m/s^2."""
-    return _scaled_peak(self, 2, self._blend.peaks[1])
-
-  @property
-  def peak_jerk(self) -> float:
-    """The jerk of the jerk phases, m/s^3."""
-    return _scaled_peak(self, 3, self._blend.peaks[2])
+  def _shape_peaks(self) -> tuple:
+    """The peaks of its blend, which its phase lengths set."""
+    blend, _, _ = self._parameters
+    return blend.peaks
 
 
 def make_profile(name, distance, v_max, a_max, j_max, duration=None) -> Profile:
@@ -382,12 +345,6 @@ def _make_step(distance, v_max, a_max, j_max, duration=None) -> StepProfile:
   return StepProfile(distance)
 
 
-def _make_linear(distance, v_max, a_max, j_max, duration=None) -> LinearProfile:
-  """Returns constant speed over `distance`, m, shortest within `v_max`, the one limit it keeps."""
-  distance, v_max, _, _ = _limits(distance, v_max, a_max, j_max)
-  return LinearProfile(distance, _checked_duration(duration, distance / v_max))
-
-
 def _make_trapezoid(distance, v_max, a_max, j_max, duration=None) -> TrapezoidProfile:
   """Returns the trapezoid over `distance`, m, shortest within `v_max` and `a_max`."""
   distance, v_max, a_max, _ = _limits(distance, v_max, a_max, j_max)
@@ -404,18 +361,15 @@ def _make_trapezoid(distance, v_max, a_max, j_max, duration=None) -> TrapezoidPr
                           shortest.v_peak / stretch, duration)
 
 
-def _make_quintic(distance, v_max, a_max, j_max, duration=None) -> QuinticProfile:
-  """Returns the quintic blend over `distance`, m, shortest within all three limits."""
-  distance, v_max, a_max, j_max = _limits(distance, v_max, a_max, j_max)
-  shortest = _blend_shortest(distance, (v_max, a_max, j_max), _QUINTIC_PEAKS)
-  return QuinticProfile(distance, _checked_duration(duration, shortest))
+def _make_shaped(profile_class, distance, v_max, a_max, j_max, duration=None) -> _PiecewiseProfile:
+  """Returns `profile_class` over `distance`, m, shortest within the limits its shape keeps.
 
-
-def _make_smoothstep(distance, v_max, a_max, j_max, duration=None) -> SmoothstepProfile:
-  """Returns the smoothstep blend over `distance`, m, shortest within `v_max` and `a_max`."""
+  `profile_class` is the `linear`, `quintic` or `smoothstep` profile's class;
+  its shape keeps the limits on the derivatives whose peaks are finite.
+  """
   distance, v_max, a_max, j_max = _limits(distance, v_max, a_max, j_max)
-  shortest = _blend_shortest(distance, (v_max, a_max, j_max), _SMOOTHSTEP_PEAKS)
-  return SmoothstepProfile(distance, _checked_duration(duration, shortest))
+  shortest = _blend_shortest(distance, (v_max, a_max, j_max), profile_class._shape_peaks)
+  return profile_class(distance, _checked_duration(duration, shortest))
 
 
 def _make_scurve(distance, v_max, a_max, j_max, duration=None) -> SCurveProfile:
@@ -435,10 +389,10 @@ def _make_scurve(distance, v_max, a_max, j_max, duration=None) -> SCurveProfile:
 # Profile names and their constructors, `constructor(distance, v_max, a_max, j_max, duration=None)`.
 PROFILES = {
     'step': _make_step,
-    'linear': _make_linear,
+    'linear': functools.partial(_make_shaped, LinearProfile),
     'trapezoid': _make_trapezoid,
-    'quintic': _make_quintic,
-    'smoothstep': _make_smoothstep,
+    'quintic': functools.partial(_make_shaped, QuinticProfile),
+    'smoothstep': functools.partial(_make_shaped, SmoothstepProfile),
     'scurve': _make_scurve,
 }
 
@@ -515,8 +469,8 @@ def linear_sample(t, duration, distance=1.0):
     InvalidParameterError (a ValueError): if `duration` or `distance` is out of range, or `t` is not
       real or contains NaN.
   """
-  segment = _timed_segment(duration, distance)
-  return _piecewise(t, (segment[0],), (_moving_linearly,), segment)
+  duration, distance = _timed_segment(duration, distance)
+  return LinearProfile(distance, duration).sample(t)
 
 
 def step_sample(t, distance=1.0):
@@ -558,8 +512,8 @@ def quintic_sample(t, duration, distance=1.0):
     InvalidParameterError (a ValueError): if `duration` or `distance` is out of range, or `t` is not
       real or contains NaN.
   """
-  segment = _timed_segment(duration, distance)
-  return _piecewise(t, _half_ends(segment[0]), _BLEND_PHASES, (_quintic,) + segment)
+  duration, distance = _timed_segment(duration, distance)
+  return QuinticProfile(distance, duration).sample(t)
 
 
 def quintic_interpolation(q0, qf, n_points) -> np.ndarray:
@@ -642,8 +596,8 @@ def smoothstep_sample(t, duration, distance=1.0):
     InvalidParameterError (a ValueError): if `duration` or `distance` is out of range, or `t` is not
       real or contains NaN.
   """
-  segment = _timed_segment(duration, distance)
-  return _piecewise(t, _half_ends(segment[0]), _BLEND_PHASES, (_smoothstep,) + segment)
+  duration, distance = _timed_segment(duration, distance)
+  return SmoothstepProfile(distance, duration).sample(t)
 
 
 def _piecewise(t, phase_ends, phases, parameters):

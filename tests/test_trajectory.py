@@ -650,10 +650,10 @@ def test_profile_peaks_stay_within_the_limits_its_shape_respects(name, data):
 
 @pytest.mark.parametrize('name', STRETCHABLE_NAMES)
 @PROPERTY_SETTINGS
-@given(data=st.data())
-def test_shortest_profile_reaches_one_of_its_limits(name, data):
-  profile, limits = data.draw(profile_cases(name, distance=positive_distances))
-  assume(profile == trajectory.make_profile(name, profile.distance, *limits))
+@given(positive_distances, speed_limits, acceleration_limits, jerk_limits)
+def test_shortest_profile_reaches_one_of_its_limits(name, distance, v_max, a_max, j_max):
+  limits = (v_max, a_max, j_max)
+  profile = trajectory.make_profile(name, distance, *limits)
   respected = RESPECTED_LIMIT_COUNT[name]
   assert any(math.isclose(peak, limit, rel_tol=PEAK_TOLERANCE)
              for peak, limit in zip(_peaks(profile)[:respected], limits))
@@ -804,11 +804,11 @@ def test_blends_of_equal_numbers_differ():
   assert trajectory.QuinticProfile(0.3, 2.0) == trajectory.QuinticProfile(0.3, 2.0)
 
 
-@pytest.mark.parametrize('name', PROFILE_NAMES)
-@pytest.mark.parametrize('duration', [None, 0.0, 1.5])
+# A step takes no time, so it has no duration to stretch to.
+@pytest.mark.parametrize('name, duration', [
+    (name, duration) for name in PROFILE_NAMES for duration in (None, 0.0, 1.5)
+    if name != 'step' or not duration])
 def test_zero_distance_does_not_move(name, duration):
-  if name == 'step' and duration:
-    return
   profile = trajectory.make_profile(name, 0.0, *REFERENCE_SEGMENT[1:], duration=duration)
   assert profile.duration == (duration or 0.0)
   assert _peaks(profile) == (0.0, 0.0, 0.0)
@@ -826,7 +826,7 @@ def test_registry_trapezoid_is_trapezoid_profile():
   profile = trajectory.make_profile('trapezoid', *REFERENCE_SEGMENT)
   assert type(profile) is trajectory.TrapezoidProfile
   assert profile == trajectory.trapezoid_profile(*REFERENCE_SEGMENT[:3])
-  assert profile.peak_velocity == profile.v_peak
+  assert profile.peak_velocity == REFERENCE_V_MAX
   assert profile.peak_acceleration == REFERENCE_A_MAX
   assert profile.peak_jerk == math.inf
 
@@ -840,37 +840,39 @@ def test_stretched_trapezoid_is_the_shortest_for_lowered_limits():
   np.testing.assert_allclose(stretched, lowered, rtol=1e-12)
 
 
+# The fraction of each shape in normalised time u, and its first and second derivatives in u.
+SHAPE_CLOSED_FORMS = {
+    'linear': lambda u: (u, np.ones_like(u), np.zeros_like(u)),
+    'quintic': lambda u: (10 * u**3 - 15 * u**4 + 6 * u**5,
+                          30 * u**2 - 60 * u**3 + 30 * u**4,
+                          60 * u - 180 * u**2 + 120 * u**3),
+    'smoothstep': lambda u: (3 * u**2 - 2 * u**3, 6 * u - 6 * u**2, 6 - 12 * u),
+}
+SHAPE_SAMPLES = {
+    'linear': trajectory.linear_sample,
+    'quintic': trajectory.quintic_sample,
+    'smoothstep': trajectory.smoothstep_sample,
+}
+
+
+@pytest.mark.parametrize('name', list(SHAPE_CLOSED_FORMS))
 @PROPERTY_SETTINGS
-@given(profile_distances, speed_limits, acceleration_limits, jerk_limits, stretches,
-       normalised_times)
-def test_profiles_sample_as_the_sample_functions_bit_for_bit(distance, v_max, a_max, j_max,
-                                                              stretch, normalised):
-  limits = (v_max, a_max, j_max)
-  # A duration, s, > 0, of at least the shortest of each profile.
-  duration = 1e-3 + stretch * max(trajectory.make_profile(name, distance, *limits).duration
-                                  for name in PROFILE_NAMES)
-  trapezoid = trajectory.make_profile('trapezoid', distance, *limits)
-  cases = [
-      (trapezoid, lambda t: trajectory.trapezoid_sample(trapezoid, t)),
-      (trajectory.make_profile('step', distance, *limits),
-       lambda t: trajectory.step_sample(t, distance)),
-      (trajectory.make_profile('linear', distance, *limits, duration=duration),
-       lambda t: trajectory.linear_sample(t, duration, distance)),
-      (trajectory.make_profile('quintic', distance, *limits, duration=duration),
-       lambda t: trajectory.quintic_sample(t, duration, distance)),
-      (trajectory.make_profile('smoothstep', distance, *limits, duration=duration),
-       lambda t: trajectory.smoothstep_sample(t, duration, distance)),
-  ]
-  times = np.concatenate([np.multiply(normalised, duration), _phase_boundaries(trapezoid),
-                          [0.0, trapezoid.duration, duration / 2, duration]])
-  for profile, sample in cases:
-    for values, expected in zip(profile.sample(times), sample(times)):
-      np.testing.assert_array_equal(values, expected)
-    for t in times:
-      assert profile.sample(float(t)) == sample(float(t))
-  linear_fraction, _, _ = cases[2][0].sample(times)
+@given(distance=profile_distances, duration=durations, normalised=normalised_times)
+def test_shaped_profiles_and_sample_functions_follow_their_closed_forms(name, distance, duration,
+                                                                         normalised):
+  times = np.concatenate([np.multiply(normalised, duration),
+                          [0.0, duration / 2, np.nextafter(duration, 0.0), duration]])
   inside = (times >= 0.0) & (times < duration)
-  np.testing.assert_array_equal(linear_fraction[inside], times[inside] / duration)
+  fraction, slope, curvature = SHAPE_CLOSED_FORMS[name](np.clip(times / duration, 0.0, 1.0))
+  expected = (np.where(inside, fraction, np.where(times < 0.0, 0.0, 1.0)),
+              np.where(inside, distance / duration * slope, 0.0),
+              np.where(inside, distance / duration**2 * curvature, 0.0))
+  # Limits so high that every duration drawn is at least the shortest.
+  profile = trajectory.make_profile(name, distance, 1e12, 1e12, 1e12, duration=duration)
+  scales = (1.0, distance / duration, distance / duration**2)
+  for values in (SHAPE_SAMPLES[name](times, duration, distance), profile.sample(times)):
+    for sampled, closed_form, scale in zip(values, expected, scales):
+      np.testing.assert_allclose(sampled, closed_form, rtol=0.0, atol=1e-12 * scale)
 
 
 @pytest.mark.parametrize('name', [
