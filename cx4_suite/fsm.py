@@ -283,11 +283,12 @@ class IkFollower:
   interpolated linearly in the segment's fraction between the knots' solutions:
   the tool point then leaves the straight line by the chord error of the joint
   path, which benchmarks/run_benchmarks.py measures. Every knot lands exactly,
-  the segment's end included. Each knot's solve starts from the last knot's
-  solution moved on along the joint path's slope in the fraction (with a full
-  orientation given; a position-only solve starts from the last solution, as its
-  null-space pull would otherwise be repeated). With `knot_spacing` None every
-  step is solved, from the last solution plus its change.
+  the segment's end included. Each knot's solve starts from a prediction: with
+  the tool axis kept, the joints extrapolated along the last knots; for
+  position only, the last knot's solution moved by the last Jacobian's damped
+  pseudo-inverse of the knot's displacement (extrapolating the joints would
+  repeat the null-space pull). With `knot_spacing` None every step is solved,
+  from the last solution plus its change.
 
   Attributes:
     joints: the current joint targets (rad).
@@ -308,10 +309,11 @@ class IkFollower:
     self._span = np.zeros(solver.n_joints)  # the knot ahead's joints less the one behind's
     self._slope = np.zeros(solver.n_joints)  # of the joints in the fraction, between the last two
     self._guess = np.zeros(solver.n_joints)
-    self._knot_step = None if tool_axis is not None else np.zeros(solver.n_joints)
+    self._knot_step = np.zeros(solver.n_joints)  # the position-only prediction's joint change
     self._segment = None
     self._knot = 0
     self._fractions = (0.0, 0.0)  # of the knots behind and ahead
+    self._previous_fraction = None  # of the knot before the one behind, once there is one
     self.ik_failures = 0
     self.worst_ik_error = 0.0
 
@@ -363,15 +365,16 @@ class IkFollower:
   def _next_knot(self, segment, step, finger_axis):
     """Solves the knot after `step`: it becomes the one ahead, the last one the one behind.
 
-    The solve starts from the joints extrapolated along the last knots: a
-    quadratic in the fraction through the last three (a line through two).
+    With the tool axis kept, the solve starts from the joints extrapolated along
+    the last knots: a quadratic in the fraction through the last three (a line
+    through two); for position only, from the first-order step of the last Jacobian.
     """
     first, behind = self._fractions
     if self._knot:
       self._behind += self._span
     self._knot, ahead = segment.knot_after(step, behind, self._spacing)
     np.copyto(self._guess, self._behind)
-    if not self._predict and self._knot_step is not None:
+    if not self._predict:
       self._solver.position_step((ahead - behind) * segment.delta, self._knot_step)
       self._guess += self._knot_step
     elif self._predict and behind > first:

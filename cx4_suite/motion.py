@@ -52,11 +52,7 @@ class Segment:
                                            duration=duration)
     self._dt = control_timestep
     self.n_steps = max(math.ceil(self.profile.duration / control_timestep), 1)
-    self._last = (None, 0.0)  # (step, fraction) of the last `fraction` asked for
-
-  @property
-  def end(self):
-    return self.start + self.delta
+    self._fractions = None  # of steps 0 .. n_steps, sampled at the first `fraction` asked for
 
   @property
   def travelled(self):
@@ -64,13 +60,14 @@ class Segment:
     return self.profile.distance < MIN_SEGMENT
 
   def fraction(self, step):
-    """Returns the fraction of the segment travelled `step` control steps after the start.
-
-    The last step's fraction is kept: the machine and the IK follower both ask for it.
-    """
-    if step != self._last[0]:
-      self._last = (step, self.profile.sample(step * self._dt)[0])
-    return self._last[1]
+    """Returns the fraction of the segment travelled `step` control steps after the start."""
+    if self._fractions is None:
+      # One vectorised sample of every step: the machine, the IK follower and its
+      # look-ahead for the next knot all ask for the same steps.
+      self._fractions = self.profile.sample(np.arange(self.n_steps + 1) * self._dt)[0].tolist()
+    if 0 <= step <= self.n_steps:
+      return self._fractions[step]
+    return self.profile.sample(step * self._dt)[0]
 
   def position(self, step):
     """Returns the commanded position `step` control steps after the start."""
