@@ -10,7 +10,9 @@ round-trips through plain JSON:
     # {'composer': 'set_object_mass', 'mass': 0.05}
 
 Arguments are checked when a composer is made, so a bad value fails before
-any model is built, with an error naming the composer and the argument. Every
+any model is built, with an error naming the composer and the argument. Two
+composers that clash with each other (two `add_object`s of one name) are
+caught when the scene is built, by an error giving MuJoCo's reason. Every
 task takes a sequence of composers (or their dicts) as `scene=`, applied after
 the task's own edits and before its feasibility and reachability checks.
 """
@@ -22,7 +24,9 @@ from cx4_suite import errors
 from cx4_suite import model
 from cx4_suite import validation
 
-MIN_OBJECT_HALF = 0.005  # m: a 1 cm cube; smaller ones have inertias MuJoCo rounds to zero
+# The smallest cube the tasks are tested with; MuJoCo's own limit, where the mass and
+# inertia fall below mjMINVAL, is a cube of about 0.2 mm half-size at DEFAULT_DENSITY.
+MIN_OBJECT_HALF = 0.005  # m: a 1 cm cube
 MAX_OBJECT_HALF = 0.05  # m: a 10 cm cube, the widest gap of the fully open gripper
 MIN_OBJECT_MASS = 0.001  # kg
 MAX_OBJECT_MASS = 5.0  # kg
@@ -37,8 +41,12 @@ CONDIMS = (3, 4, 6)  # sliding; + torsional; + rolling friction
 CONES = ('pyramidal', 'elliptic')
 MAX_IMPRATIO = 100.0
 WORKSPACE_HEIGHT_MAX = 1.0  # m, highest goal or obstacle centre a composer accepts
+MIN_OBSTACLE_HALF = 0.001  # m
 MAX_OBSTACLE_HALF = 0.5  # m
 DEFAULT_DENSITY = 500.0  # kg/m^3, the scene object's
+MAX_DENSITY = 20000.0  # kg/m^3, a little above tungsten's 19300
+ADDED_OBJECT_SUFFIXES = ('_joint', '_geom', '_center')  # an added object's joint, geom and site
+ADDED_OBJECT_SITE_SIZE = 0.004  # m, the centre site's radius, as the scene object's
 ADDED_OBJECT_RGBA = (0.85, 0.45, 0.15, 1.0)
 OBSTACLE_RGBA = (0.45, 0.45, 0.5, 1.0)
 
@@ -251,39 +259,42 @@ class LimitFingerTravel(Composer):
       root.find('actuator', actuator).ctrlrange = [0.0, self.max_opening]
 
 
-@_register
 @dataclasses.dataclass(frozen=True)
-class SetArmKp(Composer):
-  """Sets the position gain kp (N m/rad) of all six arm servos.
+class _SetKp(Composer):
+  """Sets the position gain kp, in (0, max_kp], of the servos `actuators`.
 
   MJCF's `kp` attribute sets both the gain and the matching bias term
   (gainprm[0] = kp, biasprm[1] = -kp), so the servo stays a true position servo.
   """
-  name: typing.ClassVar[str] = 'set_arm_kp'
+  actuators: typing.ClassVar[tuple] = ()
+  max_kp: typing.ClassVar[float] = 0.0
   kp: float
 
   def __post_init__(self):
-    self._set('kp', validation.positive(self._argument('kp'), self.kp, MAX_ARM_KP))
+    self._set('kp', validation.positive(self._argument('kp'), self.kp, self.max_kp))
 
   def apply(self, root):
-    for actuator in model.ARM_ACTUATORS:
+    for actuator in self.actuators:
       root.find('actuator', actuator).kp = self.kp
 
 
 @_register
 @dataclasses.dataclass(frozen=True)
-class SetFingerKp(Composer):
+class SetArmKp(_SetKp):
+  """Sets the position gain kp (N m/rad) of all six arm servos."""
+  name: typing.ClassVar[str] = 'set_arm_kp'
+  actuators: typing.ClassVar[tuple] = model.ARM_ACTUATORS
+  max_kp: typing.ClassVar[float] = MAX_ARM_KP
+
+
+@_register
+@dataclasses.dataclass(frozen=True)
+class SetFingerKp(_SetKp):
   """Sets the position gain kp (N/m) of both finger servos: the squeeze force per m of
   commanded closing past the object."""
   name: typing.ClassVar[str] = 'set_finger_kp'
-  kp: float
-
-  def __post_init__(self):
-    self._set('kp', validation.positive(self._argument('kp'), self.kp, MAX_FINGER_KP))
-
-  def apply(self, root):
-    for actuator in model.FINGER_ACTUATORS:
-      root.find('actuator', actuator).kp = self.kp
+  actuators: typing.ClassVar[tuple] = model.FINGER_ACTUATORS
+  max_kp: typing.ClassVar[float] = MAX_FINGER_KP
 
 
 @_register
@@ -394,9 +405,7 @@ class PlaceObject(Composer):
   xy: tuple
 
   def __post_init__(self):
-    extent = model.FLOOR_HALF_EXTENT
-    self._set('xy', _floats(validation.vector(self._argument('xy'), self.xy, 2, -extent,
-                                              extent)))
+    self._set('xy', _floor_xy(self._argument('xy'), self.xy))
 
   def apply(self, root):
     body = root.find('body', model.OBJECT_BODY)
@@ -411,10 +420,7 @@ class PlaceGoal(Composer):
   xyz: tuple
 
   def __post_init__(self):
-    extent = model.FLOOR_HALF_EXTENT
-    self._set('xyz', _floats(validation.vector(
-        self._argument('xyz'), self.xyz, 3, [-extent, -extent, 0.0],
-        [extent, extent, WORKSPACE_HEIGHT_MAX])))
+    self._set('xyz', _over_floor(self._argument('xyz'), self.xyz))
 
   def apply(self, root):
     root.find('site', model.GOAL_SITE).pos = list(self.xyz)
@@ -423,10 +429,10 @@ class PlaceGoal(Composer):
 @_register
 @dataclasses.dataclass(frozen=True)
 class AddObject(Composer):
-  """Adds a second free cube, `name`, resting on the floor at `xy` (m).
+  """Adds a second free cube, `body`, resting on the floor at `xy` (m).
 
-  Its geom is `<name>_geom` and its centre site `<name>_center`; its free
-  joint follows every joint of the scene in qpos.
+  Its free joint is `<body>_joint`, its geom `<body>_geom` and its centre site
+  `<body>_center`; the free joint follows every joint of the scene in qpos.
   """
   name: typing.ClassVar[str] = 'add_object'
   body: str
@@ -435,29 +441,29 @@ class AddObject(Composer):
   density: float = DEFAULT_DENSITY
 
   def __post_init__(self):
-    _check_new_name(self._argument('body'), self.body)
+    _check_new_name(self._argument('body'), self.body, ADDED_OBJECT_SUFFIXES)
     self._set('half_size', validation.number_in_range(
         self._argument('half_size'), self.half_size, MIN_OBJECT_HALF, MAX_OBJECT_HALF,
         low_inclusive=True))
-    extent = model.FLOOR_HALF_EXTENT
-    self._set('xy', _floats(validation.vector(self._argument('xy'), self.xy, 2, -extent,
-                                              extent)))
-    self._set('density', validation.positive(self._argument('density'), self.density, 20000.0))
+    self._set('xy', _floor_xy(self._argument('xy'), self.xy))
+    self._set('density', validation.positive(self._argument('density'), self.density,
+                                             MAX_DENSITY))
 
   def apply(self, root):
+    joint, geom, site = (self.body + suffix for suffix in ADDED_OBJECT_SUFFIXES)
     body = root.worldbody.add('body', name=self.body,
                               pos=[self.xy[0], self.xy[1], self.half_size])
-    body.add('freejoint', name=f'{self.body}_joint')
-    body.add('geom', name=f'{self.body}_geom', type='box', size=[self.half_size] * 3,
+    body.add('freejoint', name=joint)
+    body.add('geom', name=geom, type='box', size=[self.half_size] * 3,
              density=self.density, condim=3, friction=[1.0, 0.005, 0.0001],
              rgba=list(ADDED_OBJECT_RGBA))
-    body.add('site', name=f'{self.body}_center', size=[0.004], group=4)
+    body.add('site', name=site, size=[ADDED_OBJECT_SITE_SIZE], group=4)
 
 
 @_register
 @dataclasses.dataclass(frozen=True)
 class AddObstacle(Composer):
-  """Adds a static box `name` of half-extents `half_size` (m) centred at `pos` (m)."""
+  """Adds a static box geom `geom` of half-extents `half_size` (m) centred at `pos` (m)."""
   name: typing.ClassVar[str] = 'add_obstacle'
   geom: str
   half_size: tuple
@@ -466,11 +472,8 @@ class AddObstacle(Composer):
   def __post_init__(self):
     _check_new_name(self._argument('geom'), self.geom)
     self._set('half_size', _floats(validation.vector(
-        self._argument('half_size'), self.half_size, 3, 1e-3, MAX_OBSTACLE_HALF)))
-    extent = model.FLOOR_HALF_EXTENT
-    self._set('pos', _floats(validation.vector(
-        self._argument('pos'), self.pos, 3, [-extent, -extent, 0.0],
-        [extent, extent, WORKSPACE_HEIGHT_MAX])))
+        self._argument('half_size'), self.half_size, 3, MIN_OBSTACLE_HALF, MAX_OBSTACLE_HALF)))
+    self._set('pos', _over_floor(self._argument('pos'), self.pos))
 
   def apply(self, root):
     root.worldbody.add('geom', name=self.geom, type='box', size=list(self.half_size),
@@ -479,6 +482,20 @@ class AddObstacle(Composer):
 
 def _floats(array):
   return tuple(float(value) for value in array)
+
+
+def _floor_xy(argument, xy):
+  """Returns `xy` as a tuple of floats if it is a point (m) on the floor."""
+  extent = model.FLOOR_HALF_EXTENT
+  return _floats(validation.vector(argument, xy, 2, -extent, extent))
+
+
+def _over_floor(argument, xyz):
+  """Returns `xyz` as a tuple of floats if it is a point (m) over the floor, up to
+  WORKSPACE_HEIGHT_MAX."""
+  extent = model.FLOOR_HALF_EXTENT
+  return _floats(validation.vector(argument, xyz, 3, [-extent, -extent, 0.0],
+                                   [extent, extent, WORKSPACE_HEIGHT_MAX]))
 
 
 def _names(argument, names, allowed):
@@ -492,11 +509,17 @@ def _names(argument, names, allowed):
   return names
 
 
-def _check_new_name(argument, name):
-  if not isinstance(name, str) or not name.isidentifier() or name in model.scene_names():
+def _check_new_name(argument, name, suffixes=()):
+  """Raises unless `name` is an identifier that, alone or with any of `suffixes`,
+  names nothing in the scene yet."""
+  requirement = 'must be an identifier that names nothing in the scene yet'
+  if suffixes:
+    requirement += f', even with any of {", ".join(suffixes)} appended'
+  taken = model.scene_names()
+  if (not isinstance(name, str) or not name.isidentifier()
+      or any(name + suffix in taken for suffix in ('',) + suffixes)):
     raise validation.invalid(
-        argument, 'must be an identifier that names nothing in the scene yet'
-        f' (not one of {", ".join(sorted(model.scene_names()))})', name)
+        argument, f'{requirement} (not one of {", ".join(sorted(taken))})', name)
 
 
 resize_object = ResizeObject

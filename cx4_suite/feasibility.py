@@ -1,4 +1,4 @@
-"""Can the gripper physically hold the object, and can a plan succeed? The chapter's 21.4 check.
+"""Can the gripper physically hold the object? The chapter's 21.4 check.
 
 The net gap between the finger pads is measured on the compiled model (finger
 body positions, less the pad thicknesses) rather than computed from a formula,
@@ -17,7 +17,6 @@ import mujoco
 from cx4_suite import errors
 
 DEFAULT_MARGIN = 0.002  # m required on each side of the comparison
-GRASP_MODES = ('weld', 'friction')
 
 
 class GraspCheck(NamedTuple):
@@ -40,8 +39,12 @@ class GraspCheck(NamedTuple):
     return self.clearance >= self.margin
 
   def feasible(self, grasp):
-    """Whether a grasp of mode `grasp` ('weld' or 'friction') can close on the object."""
-    return self.friction_feasible if grasp == 'friction' else self.weld_feasible
+    """Whether a grasp of mode `grasp` ('weld' or 'friction') can close on the object.
+
+    Raises:
+      KeyError: for any other mode.
+    """
+    return {'weld': self.weld_feasible, 'friction': self.friction_feasible}[grasp]
 
   def verdict(self, grasp='friction'):
     """Returns a one-line verdict in the chapter's terms for a grasp of mode `grasp`."""
@@ -121,10 +124,8 @@ def tool_reach(physics):
   """Returns the `ToolReach` of the compiled gripper (the tool axis is the site's -X)."""
   raw = physics.model.ptr
   site_x = float(raw.site_pos[physics.end_effector_id][0])
-  pad_x = float(raw.body_pos[physics.finger_body_ids[0]][0]
-                + raw.geom_pos[physics.finger_geom_ids[0]][0])
-  pad_half = float(raw.geom_size[physics.finger_geom_ids[0]][0])
+  pad_tip = float(physics.pad_span[0])
   palm_x = float(raw.geom_pos[physics.palm_geom_id][0])
   palm_half = float(raw.geom_size[physics.palm_geom_id][0])
   # The tool axis is -X: the pads' far end lies beyond the site, the palm's face before it.
-  return ToolReach(finger_tips=site_x - (pad_x - pad_half), palm=(palm_x - palm_half) - site_x)
+  return ToolReach(finger_tips=site_x - pad_tip, palm=(palm_x - palm_half) - site_x)

@@ -30,7 +30,6 @@ OBJECT_BODY = 'target_object'
 OBJECT_GEOM = 'object_geom'
 OBJECT_SITE = 'object_center'
 GOAL_SITE = 'goal_position'
-FLOOR_GEOM = 'floor'
 WELD = 'grasp'  # the equality constraint that welds the object to the gripper
 HOME_KEY = 'home'  # the keyframe of the chapter's start pose
 

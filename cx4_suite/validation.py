@@ -71,15 +71,6 @@ def positive(name, value, high=None):
   return number_in_range(name, value, 0.0, high)
 
 
-def integer(name, value, low, high=None):
-  """Returns `value` as an int if it is an integer (Python or numpy, not a bool) in [low, high]."""
-  bounds = f'in [{low}, {high}]' if high is not None else f'>= {low}'
-  if (isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral)
-      or value < low or (high is not None and value > high)):
-    raise invalid(name, f'must be an integer {bounds}', value)
-  return int(value)
-
-
 def boolean(name, value):
   """Returns `value` as a bool if it is one (Python or numpy); 1, 1.0 and 'yes' are not."""
   if not isinstance(value, (bool, np.bool_)):
@@ -91,11 +82,11 @@ def vector(name, value, size, low=None, high=None):
   """Returns `value` as a float array of `size` finite real entries, each within [low, high].
 
   Raises:
-    InvalidParameterError: on a wrong length, a string, bool or complex entry, NaN,
-      inf or a value out of bounds.
+    InvalidParameterError: on a wrong length, a nested or ragged sequence, a string,
+      bool or complex entry, NaN, inf or a value out of bounds.
   """
   requirement = f'must be {size} finite real numbers'
-  if isinstance(value, (str, bytes, dict)) or np.ndim(value) != 1:
+  if isinstance(value, (str, bytes, dict)) or _ndim(value) != 1:
     raise invalid(name, requirement, value)
   if isinstance(value, np.ndarray):
     if value.dtype.kind not in _REAL_KINDS:
@@ -136,6 +127,14 @@ def duration(name, value, step, high, allow_zero=False):
     raise invalid(name, f'must be a whole number of {step:g} s control steps'
                         f' (for example {nearest})', value)
   return seconds
+
+
+def _ndim(value):
+  """Returns the number of dimensions of `value` as an array, or None if it is ragged."""
+  try:
+    return np.ndim(value)
+  except ValueError:
+    return None
 
 
 def _interval_text(low, high, low_inclusive, high_inclusive):

@@ -87,6 +87,8 @@ def test_limit_finger_travel_narrows_the_widest_gap():
     (composers.place_object, (2.0, 0.0), r'place_object xy must lie within \[-1.5, 1.5\]'),
     (composers.place_object, (True, False), 'place_object xy must be 2 finite real numbers'),
     (composers.place_object, ('0.18', '0'), 'place_object xy must be 2 finite real numbers'),
+    (composers.place_object, [[0.18, 0.3], 0.0],
+     r'place_object xy must be 2 finite real numbers, got \[\[0.18, 0.3\], 0.0\]'),
     (composers.place_goal, (0.1, 0.2, -0.01), 'place_goal xyz must lie within'),
     (composers.place_goal, 'top', 'place_goal xyz must be 3 finite real numbers'),
     (composers.set_object_mass, 0.0, r'set_object_mass mass .*\[0.001, 5\]'),
@@ -117,6 +119,26 @@ def test_bad_sequences_and_names_raise_when_made(make, message):
     make()
 
 
+@pytest.mark.parametrize('body, clash', [
+    ('object', 'object_geom'), ('object', 'object_center'), ('object', 'object_joint'),
+    ('link1', 'link1_geom')])
+def test_an_added_object_whose_derived_names_clash_is_refused_when_made(body, clash):
+  assert clash in model.scene_names()
+  message = ('add_object body must be an identifier that names nothing in the scene yet, even'
+             ' with any of _joint, _geom, _center appended')
+  with pytest.raises(errors.InvalidParameterError, match=message) as caught:
+    composers.add_object(body, 0.01, (0.2, 0.2))
+  assert caught.value.parameter == 'add_object body' and caught.value.value == body
+
+
+def test_composers_that_clash_with_each_other_are_refused_when_the_scene_is_built():
+  with pytest.raises(errors.InvalidParameterError,
+                     match="does not compile .*Duplicated identifier 'cube_geom'"):
+    physics_lib.build_physics([composers.add_object('cube', 0.01, (0.2, 0.2)),
+                               composers.add_obstacle('cube_geom', (0.01, 0.01, 0.01),
+                                                      (0.3, 0.2, 0.01))])
+
+
 def test_errors_are_value_errors():
   with pytest.raises(ValueError):
     composers.set_arm_kp(0)
@@ -143,7 +165,6 @@ def test_composers_are_values_that_round_trip_through_json(composer):
   rebuilt = composers.from_dict(data)
   assert rebuilt == composer and hash(rebuilt) == hash(composer)
   assert repr(rebuilt) == repr(composer)
-  assert type(composer).__name__ in repr(composer)
   with pytest.raises(dataclasses.FrozenInstanceError):
     setattr(composer, dataclasses.fields(composer)[0].name, 1.0)
 

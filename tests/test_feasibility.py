@@ -45,6 +45,14 @@ def test_a_wider_cube_with_room_to_pass_is_feasible():
   assert check.clearance == pytest.approx(0.019)
 
 
+@pytest.mark.parametrize('grasp, feasible', [('weld', True), ('friction', False)])
+def test_a_grasp_mode_is_weld_or_friction(chapter_physics, grasp, feasible):
+  check = feasibility.check_grasp(chapter_physics)
+  assert check.feasible(grasp) is feasible
+  with pytest.raises(KeyError, match='suction'):
+    check.feasible('suction')
+
+
 def test_a_cube_wider_than_the_open_fingers_is_rejected():
   physics = physics_lib.build_physics([composers.resize_object(0.031),
                                        composers.limit_finger_travel(0.01)])

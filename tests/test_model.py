@@ -107,7 +107,12 @@ def test_home_keyframe_is_the_chapter_start_pose_under_both_loaders(base_physics
 
 def test_facts_are_read_from_the_compiled_model(base_physics):
   raw = base_physics.model.ptr
-  assert base_physics.weld_id == raw.equality(model.WELD).id
+  weld = base_physics.weld_id
+  assert mujoco.mj_id2name(raw, mujoco.mjtObj.mjOBJ_EQUALITY, weld) == model.WELD
+  assert raw.eq_type[weld] == mujoco.mjtEq.mjEQ_WELD
+  assert [mujoco.mj_id2name(raw, mujoco.mjtObj.mjOBJ_BODY, body)
+          for body in (raw.eq_obj1id[weld], raw.eq_obj2id[weld])] == [
+              model.OBJECT_BODY, model.GRIPPER_BODY]
   assert base_physics.pad_half_thickness == raw.geom('left_finger_geom').size[2] == 0.006
   assert model.finger_travel_max() == raw.joint('joint_left_finger').range[1] == 0.03
   assert model.default_object_half() == raw.geom('object_geom').size[0] == 0.02

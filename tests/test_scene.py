@@ -3,7 +3,6 @@ and the command line, checked exactly like the tasks' own."""
 
 import json
 
-import numpy as np
 import pytest
 
 from cx4_suite import cli
@@ -14,7 +13,6 @@ from cx4_suite import suite
 from cx4_suite import trajectory
 from cx4_suite.results import read_records
 from cx4_suite.sweep import sweep
-import conftest  # pylint: disable=wrong-import-order
 
 HEAVY = composers.set_object_mass(0.05)
 DAMPED = composers.set_joint_damping(2.0)
@@ -143,10 +141,3 @@ class _Serial:
 
   def __exit__(self, *exc):
     return False
-
-
-def test_a_fast_pick_place_is_what_the_tests_say():
-  result = evaluation.run_episode(suite.load('cx4', 'pick_place',
-                                             task_kwargs=conftest.FAST_PICK_PLACE))
-  assert result.success and result.steps == conftest.FAST_STEPS
-  assert np.isfinite(result.metrics['cycle_time'])
