@@ -205,9 +205,9 @@ def _list(args):
   width = max(len(name) for name in names)
   indent = ' ' * (width + len(COLUMN_GAP))
   for name in names:
-    print(f'{name.ljust(width)}{COLUMN_GAP}{evaluation.task_description(name)}')
+    print(f'{name.ljust(width)}{COLUMN_GAP}{suite.task_description(name)}')
     defaults = ' '.join(f'{key}={value!r}'
-                        for key, value in evaluation.tunable_parameters(name).items())
+                        for key, value in suite.tunable_parameters(name).items())
     print(textwrap.fill(defaults, LIST_WIDTH, initial_indent=indent, subsequent_indent=indent,
                         break_on_hyphens=False))
   return 0

@@ -31,6 +31,7 @@ from cx4_suite import episodes as episodes_lib
 from cx4_suite import errors
 from cx4_suite import evaluation
 from cx4_suite import gym as cx4_gym
+from cx4_suite import suite
 
 ALGORITHM = 'cx4_suite expert'  # the dataset's algorithm_name
 AGENT_DEFAULTS = {'controller': 'agent', 'randomize': True}  # where the task takes them
@@ -141,7 +142,7 @@ def _task_kwargs(task_name, task_kwargs):
   if task_kwargs is not None and not isinstance(task_kwargs, dict):
     raise errors.InvalidParameterError(
         f"task_kwargs must be a dict of the task's parameters, got {task_kwargs!r}")
-  parameters = evaluation.tunable_parameters(task_name)
+  parameters = suite.tunable_parameters(task_name)
   defaults = {key: value for key, value in AGENT_DEFAULTS.items() if key in parameters}
   return {**defaults, **(task_kwargs or {})}
 

@@ -12,7 +12,6 @@ whose `error` names the reason; every other exception propagates.
 """
 
 import dataclasses
-import inspect
 import json
 import math
 import numbers
@@ -27,7 +26,9 @@ from cx4_suite import errors
 from cx4_suite import suite
 from cx4_suite.tasks.base import SEED_LIMIT
 
-NOT_TUNABLE = ('random', 'environment_kwargs')  # task kwargs that are not task settings
+# Re-exported: where the task parameters were first looked up.
+NOT_TUNABLE, tunable_parameters, task_description = (
+    suite.NOT_TUNABLE, suite.tunable_parameters, suite.task_description)
 DIVERGENCE = (control.PhysicsError, errors.SimulationDivergedError)
 EPISODE_FAILURES = DIVERGENCE + (errors.Cx4Error,)
 
@@ -144,33 +145,6 @@ def seeds(seed, episodes):
         f'seed must be an integer in [0, {SEED_LIMIT - episodes}] for {episodes}'
         f' episode(s), got {seed!r}')
   return list(range(int(seed), int(seed) + int(episodes)))
-
-
-def tunable_parameters(task_name):
-  """Returns the task's user-settable keyword arguments and their defaults, in order.
-
-  Raises:
-    UnknownNameError: for a task that does not exist.
-  """
-  parameters = inspect.signature(_factory(task_name)).parameters
-  return {name: p.default for name, p in parameters.items() if name not in NOT_TUNABLE}
-
-
-def task_description(task_name):
-  """Returns the first line of the task factory's docstring ('' without one).
-
-  Raises:
-    UnknownNameError: for a task that does not exist.
-  """
-  return (inspect.getdoc(_factory(task_name)) or '').partition('\n')[0]
-
-
-def _factory(task_name):
-  if task_name not in suite.SUITE:
-    raise errors.UnknownNameError(
-        f'task {task_name!r} does not exist in domain {suite.DOMAIN!r};'
-        f' available: {", ".join(suite.SUITE.keys())}')
-  return suite.SUITE[task_name]
 
 
 def plain_metrics(metrics):

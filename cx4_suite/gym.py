@@ -73,7 +73,6 @@ from gymnasium import spaces
 from gymnasium.envs.registration import EnvSpec
 
 from cx4_suite import episodes
-from cx4_suite import evaluation
 from cx4_suite import results
 from cx4_suite import suite
 from cx4_suite import validation
@@ -335,7 +334,7 @@ def _json_kwargs(**kwargs):
 
 def _max_episode_steps(task_name, task_kwargs, dm_env):
   """Returns the task's time limit in control steps, or None for a task without the parameter."""
-  defaults = evaluation.tunable_parameters(task_name)
+  defaults = suite.tunable_parameters(task_name)
   if 'time_limit' not in defaults:
     return None
   time_limit = (task_kwargs or {}).get('time_limit', defaults['time_limit'])

@@ -25,6 +25,7 @@ from cx4_suite.tasks import stack
 from cx4_suite.tasks import track
 
 DOMAIN = 'cx4'
+NOT_TUNABLE = ('random', 'environment_kwargs')  # task kwargs that are not task settings
 
 SUITE = containers.TaggedTasks()
 
@@ -90,10 +91,7 @@ def load(domain_name, task_name, task_kwargs=None, environment_kwargs=None,
   if not isinstance(domain_name, str) or domain_name not in _DOMAINS:
     raise errors.UnknownNameError(
         f'domain {domain_name!r} does not exist; available: {", ".join(_DOMAINS)}')
-  if not isinstance(task_name, str) or task_name not in SUITE:
-    raise errors.UnknownNameError(
-        f'task {task_name!r} does not exist in domain {domain_name!r};'
-        f' available: {", ".join(SUITE.keys())}')
+  factory = task_factory(task_name)
   if task_kwargs is not None and not isinstance(task_kwargs, dict):
     raise errors.InvalidParameterError(
         f'task_kwargs must be a dict of the task\'s parameters, got {task_kwargs!r}')
@@ -101,9 +99,41 @@ def load(domain_name, task_name, task_kwargs=None, environment_kwargs=None,
   task_kwargs = dict(task_kwargs or {})
   if environment_kwargs is not None:
     task_kwargs['environment_kwargs'] = environment_kwargs
-  env = SUITE[task_name](**task_kwargs)
+  env = factory(**task_kwargs)
   env.task.visualize_reward = visualize_reward
   return env
+
+
+def task_factory(task_name):
+  """Returns the function that makes task `task_name`.
+
+  Raises:
+    UnknownNameError: for a task that does not exist.
+  """
+  if not isinstance(task_name, str) or task_name not in SUITE:
+    raise errors.UnknownNameError(
+        f'task {task_name!r} does not exist in domain {DOMAIN!r};'
+        f' available: {", ".join(SUITE.keys())}')
+  return SUITE[task_name]
+
+
+def tunable_parameters(task_name):
+  """Returns the task's user-settable keyword arguments and their defaults, in order.
+
+  Raises:
+    UnknownNameError: for a task that does not exist.
+  """
+  parameters = inspect.signature(task_factory(task_name)).parameters
+  return {name: p.default for name, p in parameters.items() if name not in NOT_TUNABLE}
+
+
+def task_description(task_name):
+  """Returns the first line of the task factory's docstring ('' without one).
+
+  Raises:
+    UnknownNameError: for a task that does not exist.
+  """
+  return (inspect.getdoc(task_factory(task_name)) or '').partition('\n')[0]
 
 
 def register():

@@ -39,6 +39,7 @@ from cx4_suite import episodes
 from cx4_suite import errors
 from cx4_suite import evaluation
 from cx4_suite import results
+from cx4_suite import suite
 
 PR_SET_PDEATHSIG = 1  # Linux prctl option: the signal a process gets when its parent dies
 PARENT_POLL_INTERVAL = 1.0  # s between a worker's checks that its parent is alive
@@ -201,9 +202,9 @@ def _check_grid_shape(task_name, grid):
   if not isinstance(grid, dict):
     raise errors.InvalidParameterError(
         f'grid must be a dict of parameter name -> list of values, got {grid!r}')
-  tunable = evaluation.tunable_parameters(task_name)
+  tunable = suite.tunable_parameters(task_name)
   for key, values in grid.items():
-    if key in evaluation.NOT_TUNABLE:
+    if key in suite.NOT_TUNABLE:
       raise errors.InvalidParameterError(
           f'{key!r} cannot be a grid key: seeds come from seed and episodes;'
           f' tunable parameters of {task_name!r}: {", ".join(tunable)}')
