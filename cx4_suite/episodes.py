@@ -52,14 +52,9 @@ def expert_policy(env):
 
 def actor(env, policy):
   """Returns `act(time_step) -> action` for the environment, checking `policy` fits it."""
-  if isinstance(policy, str):
-    if policy != EXPERT:
-      raise errors.InvalidParameterError(
-          f'policy must be a callable policy(time_step) -> action, {EXPERT!r} or None,'
-          f' got {policy!r}')
-    check_policy(env, policy)
+  _check_fits(env, policy)
+  if isinstance(policy, str):  # 'expert', the one name `_check_fits` lets through
     return expert_policy(env)
-  check_policy(env, policy)
   return policy if policy is not None else zeros_policy(env.action_spec())
 
 
@@ -69,12 +64,25 @@ def needs_policy(env):
 
 
 def check_policy(env, policy, task_name=None):
-  """Checks that `policy` is given exactly when the environment takes actions.
+  """Checks that `policy` is given exactly when the environment takes actions, and that
+  a task asked for its expert has one.
 
   Raises:
-    InvalidParameterError: for a missing policy on an agent task, or a policy
-      given to a scripted task.
+    InvalidParameterError: for a missing policy on an agent task, a policy given
+      to a scripted task, or a name other than 'expert'.
+    UnknownNameError: for 'expert' on a task without one.
   """
+  _check_fits(env, policy, task_name)
+  if isinstance(policy, str):
+    expert_policy(env)
+
+
+def _check_fits(env, policy, task_name=None):
+  """The checks of `check_policy` that need no expert built."""
+  if isinstance(policy, str) and policy != EXPERT:
+    raise errors.InvalidParameterError(
+        f'policy must be a callable policy(time_step) -> action, {EXPERT!r} or None,'
+        f' got {policy!r}')
   task = 'this task' if task_name is None else f'task {task_name!r}'
   if needs_policy(env) and policy is None:
     raise errors.InvalidParameterError(

@@ -18,7 +18,6 @@ import pytest
 from cx4_suite import cli
 from cx4_suite import errors
 from cx4_suite import evaluation
-from cx4_suite import model
 from cx4_suite.results import read_records
 from cx4_suite.sweep import dask_executor
 from cx4_suite.sweep import local_executor
@@ -564,4 +563,22 @@ def test_a_policy_that_cannot_reach_the_workers_is_refused_before_any_run(tmp_pa
     with pytest.raises(errors.InvalidParameterError,
                        match="cannot be sent to the sweep's worker processes.*or 'expert'"):
       sweep('hold', {}, executor=executor, policy=lambda time_step: HOLD_ACTION, out=str(out))
+  assert not out.exists()
+
+
+def test_the_expert_of_a_task_without_one_is_refused_before_any_run(tmp_path):
+
+  class _Counting(concurrent.futures.ThreadPoolExecutor):
+    submitted = 0
+
+    def submit(self, function, *args, **kwargs):
+      _Counting.submitted += function is run_one
+      return super().submit(function, *args, **kwargs)
+
+  out = tmp_path / 'runs.jsonl'
+  with _Counting(1) as executor:
+    with pytest.raises(errors.UnknownNameError, match='no expert'):
+      sweep('hold', {'time_limit': [0.1, 0.2]}, executor=executor, policy='expert',
+            out=str(out))
+  assert _Counting.submitted == 0  # no run started
   assert not out.exists()
