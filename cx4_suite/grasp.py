@@ -75,7 +75,7 @@ class FrictionGrasp(WeldGrasp):
     rotation = physics.object_rotation()
     candidates = [sign * rotation[:, i] for i in (0, 1) for sign in (1.0, -1.0)]
     best = max(candidates, key=lambda axis: float(np.dot(axis, finger)))
-    best = best - np.dot(best, [0.0, 0.0, 1.0]) * np.array([0.0, 0.0, 1.0])
+    best[2] = 0.0
     return best / np.linalg.norm(best)
 
   def holding(self, physics, control_timestep):
@@ -95,7 +95,7 @@ class FrictionGrasp(WeldGrasp):
     if not physics.object_between_fingers():
       return (f'dropped: the object left the grasp at'
               f' {np.round(physics.object_position(), 4).tolist()} m')
-    depth, allowed = physics.pad_contacts()[2], physics.pad_half_thickness
+    depth, allowed = physics.finger_penetration(), physics.pad_half_thickness
     if depth > allowed:
       return (f'fingers_in_object: a finger pad is {depth * 1000:.1f} mm inside the object'
               f' (allowed {allowed * 1000:g} mm, half the pad\'s thickness)')

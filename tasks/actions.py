@@ -12,7 +12,7 @@ inside it, a value beyond is an error, never clipped):
   `a[0:3] * MAX_STEP` m (world x, y, z); a turn of the fingers' reference axis
   about the vertical, `a[3] * MAX_YAW` rad; and the finger opening as in joint
   mode. The reference starts at the tool point each episode and moves by the
-  displacement every control step (1 m/s at most); damped-least-squares IK
+  displacement every control step (at most 1 m/s along each axis); damped-least-squares IK
   underneath turns it into servo targets that keep the tool axis pointing
   straight down and the fingers along the reference axis, as Fetch's and
   robosuite's operational-space controllers keep their grippers' orientation
@@ -32,7 +32,7 @@ from cx4_suite import model
 from cx4_suite.tasks import common
 
 MODES = ('joint', 'ee_delta')
-MAX_STEP = 0.02  # m the tool point may be moved per control step (1 m/s at 50 Hz)
+MAX_STEP = 0.02  # m the tool point may be moved per control step along each axis (1 m/s at 50 Hz)
 MAX_YAW = 0.1  # rad the finger axis may be turned per control step
 MAX_LEAD = 0.05  # m the reference may lead the tool point
 JOINT_NAMES = model.ARM_ACTUATORS + ('gripper_opening',)
@@ -95,7 +95,6 @@ class EndEffectorDeltaActions:
   Attributes:
     reference: the tool point's reference (m, three floats), where the IK puts it.
     finger_reference: the horizontal unit axis (three floats) the fingers are kept along.
-    ik_failures: control steps whose IK did not converge this episode.
   """
 
   mode = 'ee_delta'
@@ -105,7 +104,6 @@ class EndEffectorDeltaActions:
     self.spec = _spec(EE_DELTA_NAMES)
     self.check = common.ActionCheck(self.spec)
     self._tracker = ik.TrackingSolver(ik.arm_solver(physics), predict=True)
-    self.ik_failures = 0
     self.reference = [0.0, 0.0, 0.0]
     self.finger_reference = (1.0, 0.0, 0.0)
     self._unsolved = True
@@ -113,7 +111,6 @@ class EndEffectorDeltaActions:
   def reset(self, physics):
     """Starts an episode: the references where the tool point and the fingers' axis are."""
     self._tracker.reset(physics.arm_joint_positions())
-    self.ik_failures = 0
     self.reference = physics.views.end_effector_position.tolist()
     self.finger_reference = _horizontal(physics.finger_axis())
     self._unsolved = True  # the first step solves, whatever its action
@@ -135,8 +132,6 @@ class EndEffectorDeltaActions:
     if reference != self.reference or finger != self.finger_reference or self._unsolved:
       self.reference, self.finger_reference = reference, finger
       result = self._tracker.solve(reference, model.TOP_DOWN_AXIS, finger)
-      if not result.converged:
-        self.ik_failures += 1
       self._unsolved = False
       physics.set_arm_targets(result.joint_positions)
     else:  # the same target as the last step's: its solution stands, and the motion stopped

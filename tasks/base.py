@@ -7,9 +7,10 @@ included. This class keeps the same contract without that import: `random`,
 `visualize_reward` (the self/effector/target materials blend towards their
 _highlight variants as the reward rises, reward ** 4, as in dm_control), the
 action spec of the physics' actuators, and `before_step` writing the action to
-the controls. On top of it every cx4 task has `state`, `commanded_position`,
-`success`, `failure_reason`, `episode_metrics` and `expert_policy`, with the
-defaults below.
+the controls. On top of it every cx4 task has `set_up`, `state`,
+`commanded_position`, `success`, `failure_reason`, `episode_metrics` and
+`expert_policy`, with the defaults below. `AgentTask` is the base of the tasks
+an agent acts in, in one of `actions.MODES`.
 """
 
 import numbers
@@ -19,6 +20,7 @@ from dm_control.mujoco import engine
 from dm_control.rl import control
 
 from cx4_suite import errors
+from cx4_suite.tasks import actions as actions_lib
 
 _MATERIALS = ('self', 'effector', 'target')
 SEED_LIMIT = 2 ** 32  # numpy.random.RandomState takes seeds below this
@@ -69,6 +71,14 @@ class Task(control.Task):
     """How many episodes began before the current one (-1 before the first)."""
     return self._episode_index
 
+  def set_up(self, physics):
+    """Derives what the task needs of the compiled model of `physics`.
+
+    `common.environment` calls it once, before any other method that is given
+    the physics; the default derives nothing.
+    """
+    del physics
+
   @property
   def state(self):
     """The name of the task's current state (a state machine's), or None for a task without."""
@@ -118,6 +128,31 @@ class Task(control.Task):
   def after_step(self, physics):
     if self._visualize_reward:
       _set_reward_colours(physics, float(np.clip(self.get_reward(physics), 0.0, 1.0)))
+
+
+class AgentTask(Task):
+  """A task an agent acts in, in the action mode its `action` attribute names.
+
+  Subclasses set `action` ('joint' or 'ee_delta') in their constructor and
+  start the action mode's episode, `actions.reset(physics)`, the arm in place.
+  """
+
+  _actions = None
+
+  @property
+  def actions(self):
+    """The task's action mode (`actions.JointActions` or `actions.EndEffectorDeltaActions`)."""
+    return self._actions
+
+  def set_up(self, physics):
+    super().set_up(physics)
+    self._actions = actions_lib.make(self.action, physics)
+
+  def action_spec(self, physics):
+    return self._actions.spec
+
+  def before_step(self, action, physics):
+    self._actions.apply(self._actions.check(action), physics)
 
 
 def _set_reward_colours(physics, reward):

@@ -41,6 +41,8 @@ def build_physics(edits, scene):
 def environment(physics, task, time_limit, environment_kwargs):
   """Returns the `control.Environment` of a cx4 task, after checking `environment_kwargs`.
 
+  The task is set up on `physics` (`Task.set_up`) first.
+
   Raises:
     InvalidParameterError: for environment kwargs that are not a dict, name a
       setting the task fixes (time_limit, control_timestep, n_sub_steps), or
@@ -48,6 +50,7 @@ def environment(physics, task, time_limit, environment_kwargs):
     UnknownParameterError: for a name `control.Environment` does not take.
   """
   kwargs = check_environment_kwargs(environment_kwargs)
+  task.set_up(physics)
   return control.Environment(physics, task, control_timestep=CONTROL_TIMESTEP,
                              time_limit=time_limit, **kwargs)
 

@@ -33,33 +33,23 @@ def hold(kp=800.0, action='joint', time_limit=TIME_LIMIT, scene=(), random=None,
                             environment_kwargs)
 
 
-class Hold(base.Task):
+class Hold(base.AgentTask):
   """Hold the home pose, the fingers closed."""
 
   def __init__(self, action='joint', random=None):
     super().__init__(random=random)
     self.action = action
-    self._actions = None
     self._home = None
 
-  def _set_up(self, physics):
-    if self._actions is None:
-      self._actions = actions_lib.make(self.action, physics)
-      self._home = physics.home_arm_pose()
+  def set_up(self, physics):
+    super().set_up(physics)
+    self._home = physics.home_arm_pose()
 
   def initialize_episode(self, physics):
-    self._set_up(physics)
     common.start_arm(physics, self._home, 0.0)
     physics.forward()
     self._actions.reset(physics)
     super().initialize_episode(physics)
-
-  def action_spec(self, physics):
-    self._set_up(physics)
-    return self._actions.spec
-
-  def before_step(self, action, physics):
-    self._actions.apply(self._actions.check(action), physics)
 
   def get_observation(self, physics):
     obs = {}
@@ -70,7 +60,6 @@ class Hold(base.Task):
 
   def joint_error(self, physics):
     """Returns the mean absolute arm joint error from the home pose (rad)."""
-    self._set_up(physics)  # metrics may be asked for before the first episode
     return float(np.mean(np.abs(physics.arm_joint_positions() - self._home)))
 
   def get_reward(self, physics):

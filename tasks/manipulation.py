@@ -21,6 +21,7 @@ import numpy as np
 from cx4_suite import fsm
 from cx4_suite import ik
 from cx4_suite import model
+from cx4_suite import motion
 from cx4_suite import validation
 from cx4_suite.tasks import actions as actions_lib
 from cx4_suite.tasks import base
@@ -75,6 +76,13 @@ def _released(facts):
   return not facts.welded and not (facts.contacts[0] or facts.contacts[1])
 
 
+def _desired(physics):
+  """Where the object's centre rests once placed (m, three floats)."""
+  desired = physics.views.goal_position.tolist()
+  desired[2] += physics.object_half_size()
+  return desired
+
+
 # The one-entry observations of each state and flag, copied into every observation.
 _STATE_VALUES = {state: np.array([float(index)]) for state, index in fsm.STATE_INDEX.items()}
 _FLAGS = {False: np.zeros(1), True: np.ones(1)}
@@ -123,13 +131,13 @@ class PickPlaceTask(base.Task):
     self._support_pose = None
 
   def set_up(self, physics):
-    """Builds what the task needs of `physics` once; keeps the model's pristine weld and goal."""
-    if self._ik is None:
-      self._ik = ik.arm_solver(physics)
-      self._weld_data = physics.model.eq_data[physics.weld_id].copy()
-      self._goal = physics.goal_position()
-      if self.support is not None:
-        self._support_pose = physics.body_position(self.support)
+    """Builds the arm's IK solver; keeps the model's pristine weld and goal."""
+    super().set_up(physics)
+    self._ik = ik.arm_solver(physics)
+    self._weld_data = physics.model.eq_data[physics.weld_id].copy()
+    self._goal = physics.goal_position()
+    if self.support is not None:
+      self._support_pose = physics.body_position(self.support)
 
   @property
   def solver(self):
@@ -137,7 +145,6 @@ class PickPlaceTask(base.Task):
     return self._ik
 
   def initialize_episode(self, physics):
-    self.set_up(physics)
     physics.model.eq_data[physics.weld_id] = self._weld_data
     physics.release_weld()
     physics.set_goal_position(self._goal)
@@ -164,17 +171,13 @@ class PickPlaceTask(base.Task):
 
   def desired_position(self, physics):
     """Returns where the object's centre rests once placed (m): the goal plus its half-size up."""
-    goal = physics.goal_position()
-    goal[2] += physics.object_half_size()
-    return goal
+    return np.array(_desired(physics))
 
   def facts(self, physics):
     """Returns the `StepFacts` of the physics now, as plain values."""
     left, right, _ = physics.pad_contacts()
     views = physics.views
-    desired = views.goal_position.tolist()
-    desired[2] += physics.object_half_size()
-    return StepFacts(object=views.object_position.tolist(), desired=desired,
+    return StepFacts(object=views.object_position.tolist(), desired=_desired(physics),
                      tool=views.end_effector_position.tolist(), contacts=(left, right),
                      welded=physics.weld_active(), speed=physics.object_speed(),
                      between=physics.object_between_fingers())
@@ -192,18 +195,21 @@ class PickPlaceTask(base.Task):
     return self._succeeded(self.facts(physics))
 
   def _succeeded(self, facts):
-    return bool(rewards.placed(facts.object, facts.desired, self.tolerance)
-                and _released(facts) and facts.speed < rewards.REST_SPEED)
+    return rewards.placed_at_rest(facts.object, facts.desired, _released(facts), facts.speed,
+                                  self.tolerance)
 
   def failure_reason(self, physics):
-    if self.success(physics):
+    return self._failure(self.facts(physics))
+
+  def _failure(self, facts):
+    """Why the object, as `facts` find it, does not rest released on the goal ('' if it does)."""
+    if self._succeeded(facts):
       return ''
-    if not self.released(physics):
+    if not _released(facts):
       return 'not_released: the object is still held'
-    if physics.object_speed() >= rewards.REST_SPEED:
-      return f'moving: the object still moves at {physics.object_speed():.3f} m/s'
-    d_xy, dz = rewards.offsets(physics.object_position().tolist(),
-                               self.desired_position(physics).tolist())
+    if facts.speed >= rewards.REST_SPEED:
+      return f'moving: the object still moves at {facts.speed:.3f} m/s'
+    d_xy, dz = rewards.offsets(facts.object, facts.desired)
     return (f'off_goal: the object rests {d_xy:.4f} m from the goal horizontally (allowed'
             f' {self.tolerance.xy:g}) and {dz:+.4f} m from its resting height (allowed'
             f' {self.tolerance.z:g})')
@@ -211,11 +217,10 @@ class PickPlaceTask(base.Task):
   def scene_observations(self, physics):
     """Returns the observations of the scene every variant has, each a new array."""
     views = physics.views
-    fingers = views.finger_positions
     return {'joint_positions': views.joint_positions.copy(),
             'joint_velocities': views.joint_velocities.copy(),
             'end_effector_position': views.end_effector_position.copy(),
-            'finger_opening': np.array([(fingers[0] + fingers[1]) / 2]),
+            'finger_opening': np.array([physics.finger_opening()]),
             'object_position': views.object_position.copy(),
             'object_orientation': views.object_quaternion.copy(),
             'goal_position': views.goal_position.copy(),
@@ -233,7 +238,7 @@ class ScriptedPickPlace(PickPlaceTask):
   def __init__(self, params, tolerance, randomize=False, support=None, settle_time=SETTLE_TIME,
                random=None):
     super().__init__(params, tolerance, randomize, support, random)
-    self._settle_steps = int(round(settle_time / common.CONTROL_TIMESTEP))
+    self._settle_steps = motion.steps_of(settle_time, common.CONTROL_TIMESTEP)
     self._machine = fsm.PickPlaceMachine(params, common.CONTROL_TIMESTEP)
     self._follower = None
     self._settled = 0
@@ -250,19 +255,18 @@ class ScriptedPickPlace(PickPlaceTask):
     return self._machine.commanded_position
 
   @property
-  def machine(self):
-    """The `fsm.PickPlaceMachine` that drives the arm."""
-    return self._machine
-
-  @property
   def follower(self):
     """The `fsm.IkFollower` that turns the machine's commands into joint targets."""
     return self._follower
 
+  @property
+  def _finished(self):
+    """Whether the machine is done and the object has had the settle time since."""
+    return self._machine.done and self._settled >= self._settle_steps
+
   def set_up(self, physics):
     super().set_up(physics)
-    if self._follower is None:
-      self._follower = fsm.IkFollower(self.solver, self.params.tool_axis)
+    self._follower = fsm.IkFollower(self.solver, self.params.tool_axis)
 
   def start_episode(self, physics):
     if self.randomize:  # a fixed scene was checked when the task was made
@@ -310,27 +314,27 @@ class ScriptedPickPlace(PickPlaceTask):
                                      REWARD_MARGIN)
 
   def get_termination(self, physics):
-    if self._machine.failed or (self._machine.done and self._settled >= self._settle_steps):
+    if self._machine.failed or self._finished:
       return 0.0
     return None
 
   def success(self, physics):
     """Whether the machine is done, the object settled, and it rests on the goal, released."""
-    return (self._machine.done and self._settled >= self._settle_steps
-            and super().success(physics))
+    return self._finished and super().success(physics)
 
   def failure_reason(self, physics):
     machine = self._machine
-    if self.success(physics):
+    facts = self.facts(physics)
+    if self._finished and self._succeeded(facts):
       return ''
     if machine.failed:
       return machine.failure_reason
     if self._worst_tracking > TRACKING_LIMIT:
       return (f'tracking: the tool point fell {self._worst_tracking * 1000:.1f} mm behind its'
               f' command (allowed {TRACKING_LIMIT * 1000:g} mm)')
-    if not (machine.done and self._settled >= self._settle_steps):
+    if not self._finished:
       return f'timeout: in {machine.state} at {physics.data.time:.2f} s'
-    return super().failure_reason(physics)
+    return self._failure(facts)
 
   def episode_metrics(self, physics):
     metrics = super().episode_metrics(physics)
@@ -345,7 +349,7 @@ class ScriptedPickPlace(PickPlaceTask):
     return metrics
 
 
-class AgentPickPlace(PickPlaceTask):
+class AgentPickPlace(PickPlaceTask, base.AgentTask):
   """An agent carries the object: joint targets or Cartesian steps, dense or sparse reward.
 
   With a weld grasp the weld closes when the closed gripper holds the object
@@ -359,22 +363,12 @@ class AgentPickPlace(PickPlaceTask):
     self.action = action
     self.reward = reward
     self.terminate_on_success = terminate_on_success
-    self._actions = None
     self._reward = rewards.FUNCTIONS[reward]
     self._step_facts = None
-
-  def set_up(self, physics):
-    super().set_up(physics)
-    if self._actions is None:
-      self._actions = actions_lib.make(self.action, physics)
 
   def start_episode(self, physics):
     self._actions.reset(physics)
     self._step_facts = None
-
-  def action_spec(self, physics):
-    self.set_up(physics)
-    return self._actions.spec
 
   def before_step(self, action, physics):
     action = self._actions.check(action)
@@ -390,12 +384,8 @@ class AgentPickPlace(PickPlaceTask):
     elif opening < AGENT_CLOSED_FRACTION * travel and physics.object_between_fingers():
       physics.activate_weld()
 
-  def held(self, physics):
+  def _held(self, facts):
     """Whether the gripper holds the object: the weld is on, or both pads squeeze it."""
-    return self._held(self.facts(physics), physics)
-
-  def _held(self, facts, physics):
-    del physics
     return facts.welded or (facts.contacts[0] and facts.contacts[1] and facts.between)
 
   def reward_terms(self, physics):
@@ -410,7 +400,7 @@ class AgentPickPlace(PickPlaceTask):
     closure = 0.0
     if facts.between:
       closure = max(0.0, 1.0 - physics.finger_opening() / self._actions.travel)
-    held = self._held(facts, physics)
+    held = self._held(facts)
     return rewards.RewardTerms(reach_distance=reach, closure=closure, held=held,
                                released=_released(facts), object_speed=facts.speed)
 
@@ -466,13 +456,7 @@ class AgentPickPlace(PickPlaceTask):
                          terms[0] if np.ndim(achieved_goal) == 1 else terms, self.tolerance)
 
   def expert_policy(self, physics):
-    self.set_up(physics)
     return experts.PickPlaceExpert(self, physics)
-
-  @property
-  def actions(self):
-    """The task's action mode (`actions.JointActions` or `actions.EndEffectorDeltaActions`)."""
-    return self._actions
 
 
 def build(physics, params, tolerance, names, controller, action, reward, terminate_on_success,
@@ -516,7 +500,7 @@ def build(physics, params, tolerance, names, controller, action, reward, termina
   else:
     task = AgentPickPlace(params, tolerance, action, reward, terminate_on_success, randomize,
                           support, random)
-  task.set_up(physics)
+  env = common.environment(physics, task, time_limit, environment_kwargs)
   common.start_arm(physics, physics.home_arm_pose(), task.open_width(physics))
   physics.forward()
   checks.check_reachable(task.solver, params, physics, names)
@@ -529,4 +513,4 @@ def build(physics, params, tolerance, names, controller, action, reward, termina
                 for end in scene_corners()]
     checks.check_plan_time(params, physics, scenes, time_limit, settle_time,
                            common.CONTROL_TIMESTEP)
-  return common.environment(physics, task, time_limit, environment_kwargs)
+  return env

@@ -51,7 +51,7 @@ def reach(action='joint', reward='dense', terminate_on_success=True, time_limit=
   return common.environment(physics, task, common.time_limit(time_limit), environment_kwargs)
 
 
-class Reach(base.Task):
+class Reach(base.AgentTask):
   """Bring the tool point to the target."""
 
   tool_axis = model.TOP_DOWN_AXIS
@@ -64,19 +64,8 @@ class Reach(base.Task):
     self.reward = reward
     self.terminate_on_success = terminate_on_success
     self.target = np.zeros(3)
-    self._actions = None
-
-  def _set_up(self, physics):
-    if self._actions is None:
-      self._actions = actions_lib.make(self.action, physics)
-
-  @property
-  def actions(self):
-    """The task's action mode."""
-    return self._actions
 
   def initialize_episode(self, physics):
-    self._set_up(physics)
     radius = self.random.uniform(*TARGET_RADIUS)
     angle = self.random.uniform(-TARGET_ANGLE, TARGET_ANGLE)
     self.target = model.workspace_point(radius, angle, self.random.uniform(*TARGET_HEIGHT))
@@ -85,16 +74,9 @@ class Reach(base.Task):
     self._actions.reset(physics)
     super().initialize_episode(physics)
 
-  def action_spec(self, physics):
-    self._set_up(physics)
-    return self._actions.spec
-
-  def before_step(self, action, physics):
-    self._actions.apply(self._actions.check(action), physics)
-
   def distance(self, physics):
     """Returns the distance (m) from the tool point to the target."""
-    x, y, z = (physics.end_effector_position() - self.target).tolist()
+    x, y, z = (physics.views.end_effector_position - self.target).tolist()
     return math.sqrt(x * x + y * y + z * z)
 
   def get_observation(self, physics):
@@ -103,7 +85,7 @@ class Reach(base.Task):
     obs['joint_velocities'] = physics.joint_velocities()
     obs['end_effector_position'] = physics.end_effector_position()
     obs['target_position'] = self.target.copy()
-    obs['end_effector_to_target'] = self.target - physics.end_effector_position()
+    obs['end_effector_to_target'] = self.target - obs['end_effector_position']
     return obs
 
   def get_reward(self, physics):
@@ -151,7 +133,6 @@ class Reach(base.Task):
             'failure_reason': self.failure_reason(physics)}
 
   def expert_policy(self, physics):
-    self._set_up(physics)
     return experts.ReachExpert(self, physics)
 
 

@@ -75,10 +75,14 @@ def placed(achieved, desired, tolerance):
   return d_xy <= tolerance.xy and abs(dz) <= tolerance.z
 
 
+def placed_at_rest(achieved, desired, released, object_speed, tolerance):
+  """Returns whether the object rests, released, where it should: the success predicate."""
+  return bool(placed(achieved, desired, tolerance) and released and object_speed < REST_SPEED)
+
+
 def success(achieved, desired, terms, tolerance):
   """Returns whether the object rests, released, where it should."""
-  return bool(placed(achieved, desired, tolerance) and terms.released
-              and terms.object_speed < REST_SPEED)
+  return placed_at_rest(achieved, desired, terms.released, terms.object_speed, tolerance)
 
 
 def transport(achieved, desired):

@@ -66,7 +66,7 @@ class SegmentTask(base.Task):
 
   @property
   def follower(self):
-    """The `fsm.IkFollower` that turns the commands into joint targets (None before a reset)."""
+    """The `fsm.IkFollower` that turns the commands into joint targets."""
     return self._follower
 
   @property
@@ -74,10 +74,12 @@ class SegmentTask(base.Task):
     """'MOVE' while the commanded point travels, 'HOLD' after."""
     return MOVING if self._step <= self.move_steps else HOLDING
 
+  def set_up(self, physics):
+    super().set_up(physics)
+    self._follower = fsm.IkFollower(
+        ik.arm_solver(physics, max_iterations=self._ik_iterations), tool_axis=None)
+
   def initialize_episode(self, physics):
-    if self._follower is None:
-      self._follower = fsm.IkFollower(
-          ik.arm_solver(physics, max_iterations=self._ik_iterations), tool_axis=None)
     pose = physics.home_arm_pose() if self._start_pose is None else self._start_pose
     common.start_arm(physics, pose, 0.0)
     physics.forward()

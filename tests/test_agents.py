@@ -13,6 +13,7 @@ from cx4_suite import evaluation
 from cx4_suite import fsm
 from cx4_suite import suite
 from cx4_suite.tasks import actions
+from cx4_suite.tasks import reach
 from cx4_suite.tasks import rewards
 
 AGENT_VARIANTS = [
@@ -233,9 +234,12 @@ def test_the_expert_follows_a_reset_environment():
   env = _load('reach', {})
   expert = cx4_suite.expert_policy(env)
   first = evaluation.run_episode(env, expert)
+  first_target = env.task.target.copy()
   second = evaluation.run_episode(env, expert)
+  # A new target, and the expert went there, not back to the first.
+  assert np.linalg.norm(env.task.target - first_target) > 2 * reach.SUCCESS_DISTANCE
   assert first.success and second.success
-  assert first.metrics != second.metrics  # a new target, and the expert went there
+  assert env.task.distance(env.physics) < reach.SUCCESS_DISTANCE
 
 
 def test_tasks_without_an_expert_say_which_have_one():

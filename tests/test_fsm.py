@@ -11,6 +11,8 @@ import numpy as np
 import pytest
 
 from cx4_suite import fsm
+from cx4_suite import grasp
+from cx4_suite import ik
 from cx4_suite import motion
 from cx4_suite import trajectory
 
@@ -73,6 +75,9 @@ class KinematicPhysics:
 
   def pad_contacts(self):
     return (*self.contacts, self.penetration)
+
+  def finger_penetration(self):
+    return self.penetration
 
   def finger_axis(self):
     return np.array([0.0, 1.0, 0.0])
@@ -228,10 +233,11 @@ def test_a_friction_grasp_that_never_holds_times_out_as_grasp_missed():
   machine, physics = _machine(grasp='friction')
   log = _run(machine, physics)
   grip = round(machine.params.grip_time / DT)
+  timeout = round(grasp.HOLD_TIMEOUT / DT)
   assert machine.failed
-  assert sum(1 for state, _ in log if state == fsm.GRASP) == grip + round(0.5 / DT)
+  assert sum(1 for state, _ in log if state == fsm.GRASP) == grip + timeout
   assert machine.failure_reason.startswith('grasp_missed: the fingers do not hold the object')
-  assert machine.failure_reason.endswith(f'after {(grip + 25) * DT:.2f} s')
+  assert machine.failure_reason.endswith(f'after {(grip + timeout) * DT:.2f} s')
 
 
 @pytest.mark.parametrize('change, kind', [
@@ -278,7 +284,6 @@ class LinearSolver:
   def solve(self, initial, target, axis=None, finger=None):
     del initial, axis, finger
     self.calls += 1
-    from cx4_suite import ik  # pylint: disable=import-outside-toplevel
     joints = np.concatenate([target, np.zeros(3)])
     return ik.IkResult(joints, self.calls % 2 == 0, 1e-3 * self.calls, 0.0, 1)
 

@@ -71,7 +71,8 @@ def test_randomised_scripted_stacks_succeed(grasp):
 def test_a_stack_is_made_of_public_composers():
   edits = stack.pick_place.scene_edits('weld', 0.0075, (0.18, 0.3), None, 0.012, 3200.0,
                                        200.0, 1.0)
-  assert all(isinstance(edit, composers.Composer) for edit in edits)
+  # Each is a registered composer that a user could have written as a dict.
+  assert all(composers.from_dict(edit.to_dict()) == edit for edit in edits)
   env = suite.load('cx4', 'stack', task_kwargs={'scene': [composers.set_object_mass(0.02)]})
   assert env.physics.model.body('target_object').mass[0] == pytest.approx(0.02)
 
