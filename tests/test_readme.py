@@ -52,3 +52,21 @@ def test_the_command_lines_of_compose_your_own_task_run(line, tmp_path, monkeypa
   if argv[0] == 'sweep':
     argv += ['--workers', '1']
   assert cli.main(argv) == 0, capsys.readouterr().err
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize('title', ['In Python', 'Agents', 'Gymnasium'])
+def test_the_python_of_each_section_runs_as_written(title, tmp_path, monkeypatch):
+  python = [code for language, code in _blocks(_section(title)) if language == 'python']
+  assert python
+  monkeypatch.chdir(tmp_path)
+  namespace = {}
+  for code in python:
+    exec(code, namespace)  # pylint: disable=exec-used
+  if title == 'In Python':
+    assert namespace['result'].success and len(namespace['results']) == 50
+    assert all(record['error'] is None for record in namespace['records'])
+  if title == 'Agents':
+    assert namespace['result'].success and all(r.success for r in namespace['results'])
+  if title == 'Gymnasium':
+    assert namespace['policy'](namespace['env'].reset(seed=0)[0]).shape == (7,)
