@@ -85,14 +85,13 @@ class DlsIkSolver:
     self._lower_values = self.lower.tolist()
     self._span_values = (self.upper - self.lower).tolist()
     self._make_scratch()
-    self._jacobian = np.zeros((6, n))
     self._error = np.zeros(6)
     self._target_values = [0.0, 0.0, 0.0]
     self._error_values = (0.0,) * 6
     self._target_axis_values = (0.0, 0.0, -1.0)
     self._finger_axis_values = None
     self._recent_units = []
-    self._work = {rows: _Workspace(rows, self._damping) for rows in (3, 6)}
+    self._work = {rows: _Workspace(rows, n, self._damping) for rows in (3, 6)}
     self._bias = np.zeros(n)
     self._scratch = np.zeros(n)
     self._step = np.zeros(n)
@@ -153,7 +152,7 @@ class DlsIkSolver:
       self._target_axis_values = self._unit(target_axis)
     self._finger_axis_values = None if finger_axis is None else self._unit(finger_axis)
     work = self._work[6 if with_axis else 3]
-    jacobian = self._jacobian[:work.rows]
+    jacobian = work.jacobian
     error = self._error[:work.rows]
     np.maximum(initial_joints, self.lower, out=self._qpos)
     np.minimum(self._qpos, self.upper, out=self._qpos)
@@ -197,7 +196,7 @@ class DlsIkSolver:
       return
     np.copyto(work.rhs, displacement)
     work.solve(work.rhs)
-    np.matmul(self._jacobian[:3].T, work.solution, out=out)
+    np.matmul(work.jacobian.T, work.solution, out=out)
 
   def _unit(self, direction):
     """Returns `direction` normalised, as a tuple of floats.
@@ -295,10 +294,12 @@ class DlsIkSolver:
 
 
 class _Workspace:
-  """Preallocated arrays for one task-space size (3 or 6 rows) of the damped solve."""
+  """Preallocated arrays for one task-space size (3 or 6 rows) of the damped solve, and the
+  Jacobian of its last factorisation."""
 
-  def __init__(self, rows, damping):
+  def __init__(self, rows, n_joints, damping):
     self.rows = rows
+    self.jacobian = np.zeros((rows, n_joints))
     self.damped = np.zeros((rows, rows))
     self.damping_diagonal = damping ** 2 * np.eye(rows)
     self.solution = np.zeros(rows)

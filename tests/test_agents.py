@@ -124,10 +124,13 @@ def test_the_reference_does_not_wind_up_past_its_lead():
   env = _load('reach', {'action': 'ee_delta', 'terminate_on_success': False}, random=0)
   env.reset()
   for _ in range(30):
+    tool = env.physics.end_effector_position()  # where the reference is held against
     env.step(np.array([0.0, 0.0, -1.0, 0.0, -1.0]))  # down, into the floor and beyond
   task_actions = env.task.actions
+  assert np.linalg.norm(task_actions.reference - tool) <= actions.MAX_LEAD + 1e-12
+  # Thirty full steps would have put it 0.6 m down; the arm barely moves against the floor.
   lead = np.linalg.norm(task_actions.reference - env.physics.end_effector_position())
-  assert lead <= actions.MAX_LEAD + 1e-12
+  assert lead == pytest.approx(actions.MAX_LEAD, abs=1e-3)
   for _ in range(10):
     env.step(np.array([0.0, 0.0, 1.0, 0.0, -1.0]))
   assert task_actions.reference[2] > env.physics.end_effector_position()[2]  # up at once

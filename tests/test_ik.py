@@ -124,3 +124,20 @@ def test_finger_axis_fixes_the_gripper_yaw(base_physics, solver):
   base_physics.forward()
   assert np.dot(base_physics.finger_axis(), finger) > 1 - 1e-4
   assert np.dot(base_physics.tool_axis(), DOWN) > 1 - 1e-4
+
+
+def test_a_position_step_uses_the_last_position_only_jacobian(base_physics, solver):
+  home = conftest.HOME_POSE
+  start, _ = _tool_point(base_physics, home)
+  solved = solver.solve(home, start + [0.0, 0.0, 0.01]).joint_positions
+  displacement = np.array([0.0, 0.005, 0.0])
+  first = np.zeros(6)
+  solver.position_step(displacement, first)
+  # A solve with the tool axis elsewhere does not change the position-only prediction.
+  solver.solve(home, start + [0.03, -0.04, 0.02], DOWN)
+  second = np.zeros(6)
+  solver.position_step(displacement, second)
+  np.testing.assert_array_equal(second, first)
+  # The prediction moves the tool point by the displacement, to first order.
+  moved, _ = _tool_point(base_physics, solved + first)
+  np.testing.assert_allclose(moved - (start + [0.0, 0.0, 0.01]), displacement, atol=3e-4)
