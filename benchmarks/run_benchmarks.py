@@ -191,8 +191,10 @@ def profile_table():
 
 
 def allocations():
-  """Returns the bytes allocated at the peak of each per-step piece of the scripted pick_place,
-  averaged over an episode's steps (tracemalloc; MuJoCo's own memory is not Python's)."""
+  """Returns (mean, median) of the bytes allocated at the peak of each per-step piece of the
+  scripted pick_place over an episode's steps (tracemalloc; MuJoCo's own memory is not
+  Python's). The mean carries what a segment allocates once, at its first step; the median
+  is a step's."""
   env = suite.load('cx4', 'pick_place')
   run(env, None)
   task, physics = env.task, env.physics
@@ -213,7 +215,8 @@ def allocations():
       piece()
       peaks[name].append(tracemalloc.get_traced_memory()[1] - before)
   tracemalloc.stop()
-  return {name: float(np.mean(values)) for name, values in peaks.items()}
+  return {name: (float(np.mean(values)), float(np.median(values)))
+          for name, values in peaks.items()}
 
 
 def deviation(task, kwargs, spacing):
@@ -337,8 +340,9 @@ def main():
     print(f'  {task:<12} {profile:<11} {knots * 1000:.3f} mm ({every * 1000:.3f} mm)')
 
   print('bytes allocated per control step, at the peak of each piece (tracemalloc):')
-  for name, value in allocations().items():
-    print(f'  {name:<16} {value:8.0f}')
+  print(f'  {"":<16} {"mean":>8} {"median":>8}')
+  for name, (mean, median) in allocations().items():
+    print(f'  {name:<16} {mean:8.0f} {median:8.0f}')
 
   rates = {workers: statistics.median(sweep_rate(workers) for _ in range(SWEEP_REPEATS))
            for workers in (1, 2)}
