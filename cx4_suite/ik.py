@@ -53,7 +53,8 @@ class DlsIkSolver:
 
   def __init__(self, mj_model, site_id, qpos_adr, dof_adr, joint_range,
                damping=DAMPING, step_size=STEP_SIZE, max_iterations=MAX_ITERATIONS,
-               position_tolerance=POSITION_TOLERANCE, axis_tolerance=AXIS_TOLERANCE):
+               position_tolerance=POSITION_TOLERANCE, axis_tolerance=AXIS_TOLERANCE,
+               stall_ratio=None):
     """Builds a solver for the joints at `qpos_adr`/`dof_adr`, limited to `joint_range`.
 
     Args:
@@ -64,12 +65,20 @@ class DlsIkSolver:
       joint_range: (n, 2) array of joint limits (rad).
       damping, step_size, max_iterations, position_tolerance, axis_tolerance: see
         the module constants.
+      stall_ratio: None, or a number in (0, 1): a solve then also stops, not
+        converged, once an iteration leaves every error still above its tolerance
+        above `stall_ratio` times its value before: the target is out of reach and
+        the iteration has come as near as it will. A reachable target's errors fall
+        by far more per iteration.
     """
     self._damping = validation.positive('damping', damping)
     self._step_size = validation.number_in_range('step_size', step_size, 0.0, 1.0)
     self._max_iterations = int(validation.positive('max_iterations', max_iterations))
     self.position_tolerance = validation.positive('position_tolerance', position_tolerance)
     self.axis_tolerance = validation.positive('axis_tolerance', axis_tolerance)
+    self._stall_ratio = (None if stall_ratio is None else
+                         validation.number_in_range('stall_ratio', stall_ratio, 0.0, 1.0,
+                                                    high_inclusive=False))
     qpos_adr, dof_adr = np.asarray(qpos_adr), np.asarray(dof_adr)
     n = len(qpos_adr)
     if np.any(np.diff(qpos_adr) != 1) or np.any(np.diff(dof_adr) != 1):
@@ -162,10 +171,13 @@ class DlsIkSolver:
     iterations = 0
     while True:
       mujoco.mj_kinematics(model, data)
+      last_errors = position_error, axis_error
       position_error, axis_error = self._compute_error(with_axis)
       converged = (position_error < self.position_tolerance
                    and axis_error < self.axis_tolerance)
-      if converged or iterations == self._max_iterations:
+      if (converged or iterations == self._max_iterations
+          or (self._stall_ratio is not None and self._stalled(last_errors, position_error,
+                                                              axis_error))):
         break
       error[:] = self._error_values[:work.rows]
       mujoco.mj_comPos(model, data)  # the Jacobian's dof axes; the error needs none
@@ -177,6 +189,14 @@ class DlsIkSolver:
         break
       iterations += 1
     return IkResult(self._qpos.copy(), converged, position_error, axis_error, iterations)
+
+  def _stalled(self, last_errors, position_error, axis_error):
+    """Whether no error above its tolerance fell below `stall_ratio` times its last value."""
+    ratio = self._stall_ratio
+    last_position, last_axis = last_errors
+    return not ((position_error >= self.position_tolerance
+                 and position_error <= ratio * last_position)
+                or (axis_error >= self.axis_tolerance and axis_error <= ratio * last_axis))
 
   def forget(self):
     """Forgets the last Jacobian, so that `position_step` predicts nothing until the next."""

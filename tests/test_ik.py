@@ -141,3 +141,37 @@ def test_a_position_step_uses_the_last_position_only_jacobian(base_physics, solv
   # The prediction moves the tool point by the displacement, to first order.
   moved, _ = _tool_point(base_physics, solved + first)
   np.testing.assert_allclose(moved - (start + [0.0, 0.0, 0.01]), displacement, atol=3e-4)
+
+
+@pytest.mark.parametrize('ratio', [0.0, 1.0, -0.5, 'high', float('nan')])
+def test_a_stall_ratio_outside_0_to_1_is_refused(base_physics, ratio):
+  with pytest.raises(errors.InvalidParameterError, match='stall_ratio'):
+    ik.arm_solver(base_physics, stall_ratio=ratio)
+
+
+@settings(max_examples=30, deadline=None)
+@given(radius=st.floats(*model.WORKSPACE_RADIUS), angle=st.floats(-model.WORKSPACE_ANGLE,
+                                                                   model.WORKSPACE_ANGLE),
+       z=st.floats(0.02, 0.16))
+def test_a_stall_ratio_leaves_a_reachable_solve_as_it_was(radius, angle, z):
+  target = model.workspace_point(radius, angle, z)
+  full = _SOLVER.solve(conftest.HOME_POSE, target, DOWN)
+  stalling = ik.arm_solver(_PHYSICS, stall_ratio=0.99).solve(conftest.HOME_POSE, target, DOWN)
+  assert full.converged and stalling.converged
+  np.testing.assert_array_equal(stalling.joint_positions, full.joint_positions)
+
+
+def test_warm_stalling_solves_stay_as_near_an_unreachable_target_as_a_full_one(base_physics):
+  # At the floor, 5 cm from the base axis: out of reach with the tool pointing down, but
+  # near, as ee_delta's references are (within 5 cm of the tool point).
+  target = [0.05, 0.02, 0.0]
+  full = ik.arm_solver(base_physics).solve(conftest.HOME_POSE, target, DOWN)
+  stalling = ik.arm_solver(base_physics, stall_ratio=0.99)
+  joints, iterations = conftest.HOME_POSE, 0
+  for _ in range(10):  # a tracker's solves, each from the last one's joints
+    result = stalling.solve(joints, target, DOWN)
+    joints, iterations = result.joint_positions, iterations + result.iterations
+    assert not result.converged
+  assert not full.converged and full.iterations == ik.MAX_ITERATIONS
+  assert iterations < ik.MAX_ITERATIONS / 5
+  assert result.position_error < full.position_error + 0.01
