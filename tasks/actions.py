@@ -19,7 +19,9 @@ inside it, a value beyond is an error, never clipped):
   (a step that leaves both references where they were keeps the servo targets).
   The reference never leads the tool point by more than MAX_LEAD: pushed
   farther (into the floor, out of reach), it stays MAX_LEAD ahead, so it does
-  not wind up.
+  not wind up. A solve towards a reference out of reach stops once its
+  iterations stall (IK_STALL_RATIO), rather than running all of a full solve's
+  iterations every step.
 """
 
 import math
@@ -35,6 +37,10 @@ MODES = ('joint', 'ee_delta')
 MAX_STEP = 0.02  # m the tool point may be moved per control step along each axis (1 m/s at 50 Hz)
 MAX_YAW = 0.1  # rad the finger axis may be turned per control step
 MAX_LEAD = 0.05  # m the reference may lead the tool point
+# A solve stops, not converged, once an iteration cuts no remaining error by 1%. An
+# unreachable reference otherwise took all 300 iterations every step, which put a random
+# policy's episode at 19x the cost of its physics.
+IK_STALL_RATIO = 0.99
 JOINT_NAMES = model.ARM_ACTUATORS + ('gripper_opening',)
 EE_DELTA_NAMES = ('dx', 'dy', 'dz', 'dyaw', 'gripper_opening')
 
@@ -103,7 +109,8 @@ class EndEffectorDeltaActions:
     self.travel = float(physics.model.actuator_ctrlrange[physics.finger_actuator_ids[0], 1])
     self.spec = _spec(EE_DELTA_NAMES)
     self.check = common.ActionCheck(self.spec)
-    self._tracker = ik.TrackingSolver(ik.arm_solver(physics), predict=True)
+    self._tracker = ik.TrackingSolver(ik.arm_solver(physics, stall_ratio=IK_STALL_RATIO),
+                                      predict=True)
     self.reference = [0.0, 0.0, 0.0]
     self.finger_reference = (1.0, 0.0, 0.0)
     self._unsolved = True

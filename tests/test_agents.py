@@ -11,6 +11,7 @@ import cx4_suite
 from cx4_suite import errors
 from cx4_suite import evaluation
 from cx4_suite import fsm
+from cx4_suite import ik
 from cx4_suite import suite
 from cx4_suite.tasks import actions
 from cx4_suite.tasks import reach
@@ -134,6 +135,37 @@ def test_the_reference_does_not_wind_up_past_its_lead():
   for _ in range(10):
     env.step(np.array([0.0, 0.0, 1.0, 0.0, -1.0]))
   assert task_actions.reference[2] > env.physics.end_effector_position()[2]  # up at once
+
+
+def _pushed_into_the_floor(steps=30):
+  """The tool point (m) after `steps` full steps down from reach's start, ee_delta mode."""
+  env = _load('reach', {'action': 'ee_delta', 'terminate_on_success': False}, random=0)
+  env.reset()
+  for _ in range(steps):
+    env.step(np.array([0.0, 0.0, -1.0, 0.0, -1.0]))
+  return env.physics.end_effector_position()
+
+
+def test_a_solve_towards_an_unreachable_reference_stops_once_it_stalls(monkeypatch):
+  iterations = []
+  solve = ik.DlsIkSolver.solve
+
+  def counting(self, *args, **kwargs):
+    result = solve(self, *args, **kwargs)
+    iterations.append((result.iterations, result.converged))
+    return result
+
+  monkeypatch.setattr(ik.DlsIkSolver, 'solve', counting)
+  stalled = _pushed_into_the_floor()
+  assert not any(converged for _, converged in iterations[-10:])  # the floor is out of reach
+  assert max(count for count, _ in iterations[-10:]) <= 5
+  # Full solves (300 iterations each) take the arm to nearly the same place, pressed on the
+  # floor (2.1 mm apart after 30 steps).
+  monkeypatch.setattr(actions, 'IK_STALL_RATIO', None)
+  iterations.clear()
+  full = _pushed_into_the_floor()
+  assert [count for count, _ in iterations[-10:]] == [ik.MAX_ITERATIONS] * 10
+  np.testing.assert_allclose(stalled, full, atol=3e-3)
 
 
 def test_agent_observations_are_documented_and_have_no_state():
