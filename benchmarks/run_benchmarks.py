@@ -3,8 +3,8 @@
     .venv/bin/python benchmarks/run_benchmarks.py [--repeats 7]    (or: make benchmark)
 
 Per task (scripted pick_place, pick_place_friction, stack, move, track, and the
-agent pick_place in ee_delta mode driven by its packaged expert), three
-timings, interleaved so that a change in the machine's load falls on all alike:
+agent pick_place in ee_delta mode driven by its packaged expert and by a uniform
+random policy, as an agent in training drives it), three timings, interleaved so that a change in the machine's load falls on all alike:
   episode   the episode through `suite.load` and `env.step`: everything a user pays;
   physics   its own controls and weld switches replayed through bare `mj_step`;
   floor     the same replay through dm_control's `control.Environment` with a
@@ -52,7 +52,9 @@ TASKS = [
     ('move', {}, None),
     ('track', {}, None),
     ('pick_place', {'controller': 'agent', 'action': 'ee_delta'}, 'expert'),
+    ('pick_place', {'controller': 'agent', 'action': 'ee_delta'}, 'random'),
 ]
+RANDOM_SEED = 0  # of the random policy, drawn anew from it every episode
 SUBSTEPS = 10  # physics steps per control step
 SWEEP_GRID = {'kp': [800, 1600, 3200, 6400], 'v_max': [0.07, 0.12]}  # 8 track runs
 SWEEP_REPEATS = 3
@@ -62,8 +64,31 @@ PROFILE_ROWS = 10
 DEVIATION_PROFILES = ('trapezoid', 'scurve', 'quintic', 'smoothstep', 'linear')
 
 
-def label(task, kwargs):
-  return task + (' ' + ' '.join(f'{k}={v}' for k, v in kwargs.items()) if kwargs else '')
+def label(task, kwargs, policy=None):
+  name = task + (' ' + ' '.join(f'{k}={v}' for k, v in kwargs.items()) if kwargs else '')
+  return name + ' (random policy)' if policy == 'random' else name
+
+
+class RandomPolicy:
+  """Uniform actions within the spec, the same ones every episode (reseeded at its start)."""
+
+  def __init__(self, spec):
+    self._spec = spec
+    self._random = np.random.RandomState(RANDOM_SEED)
+
+  def __call__(self, time_step):
+    if time_step.first():
+      self._random.seed(RANDOM_SEED)
+    return self._random.uniform(self._spec.minimum, self._spec.maximum)
+
+
+def make_policy(env, policy):
+  """Returns the policy named `policy` ('expert', 'random' or None) for `env`."""
+  if policy == 'expert':
+    return episodes.expert_policy(env)
+  if policy == 'random':
+    return RandomPolicy(env.action_spec())
+  return None
 
 
 class Replay:
@@ -154,12 +179,12 @@ def task_timings(repeats):
   setups = []
   for task, kwargs, policy in TASKS:
     env = suite.load('cx4', task, task_kwargs=kwargs)
-    act = episodes.expert_policy(env) if policy == 'expert' else None
+    act = make_policy(env, policy)
     replay = Replay(env, act)
     floor = floor_environment(env, replay)
     gap = float(np.abs(replay.physics_only() - replay.final_qpos).max())
     floor_gap = float(np.abs(run_floor(floor) - replay.final_qpos).max())
-    setups.append((label(task, kwargs), env, act, replay, floor, max(gap, floor_gap)))
+    setups.append((label(task, kwargs, policy), env, act, replay, floor, max(gap, floor_gap)))
   times = {name: ([], [], []) for name, *_ in setups}
   for _ in range(repeats):
     for name, env, act, replay, floor, _ in setups:
