@@ -159,6 +159,11 @@ class Composer:
             **{field.name: _json_value(getattr(self, field.name))
                for field in dataclasses.fields(self)}}
 
+  def _check(self, field, check, *bounds, **options):
+    """Stores the field's checked form, `check('<composer> <field>', value, *bounds,
+    **options)`: the dataclass is frozen."""
+    self._set(field, check(self._argument(field), getattr(self, field), *bounds, **options))
+
   def _set(self, field, value):
     """Stores the checked form of a field (the dataclass is frozen)."""
     object.__setattr__(self, field, value)
@@ -182,9 +187,7 @@ class ResizeObject(Composer):
   half_size: float
 
   def __post_init__(self):
-    self._set('half_size', validation.number_in_range(
-        self._argument('half_size'), self.half_size, MIN_OBJECT_HALF, MAX_OBJECT_HALF,
-        low_inclusive=True))
+    self._check('half_size', _object_half)
 
   def apply(self, root):
     root.find('geom', model.OBJECT_GEOM).size = [self.half_size] * 3
@@ -199,9 +202,7 @@ class ShrinkObject(ResizeObject):
   name: typing.ClassVar[str] = 'shrink_object'
 
   def __post_init__(self):
-    self._set('half_size', validation.number_in_range(
-        self._argument('half_size'), self.half_size, MIN_OBJECT_HALF,
-        model.default_object_half(), low_inclusive=True))
+    self._check('half_size', _object_half, model.default_object_half())
 
 
 @_register
@@ -212,9 +213,8 @@ class SetObjectMass(Composer):
   mass: float
 
   def __post_init__(self):
-    self._set('mass', validation.number_in_range(
-        self._argument('mass'), self.mass, MIN_OBJECT_MASS, MAX_OBJECT_MASS,
-        low_inclusive=True))
+    self._check('mass', validation.number_in_range, MIN_OBJECT_MASS, MAX_OBJECT_MASS,
+                low_inclusive=True)
 
   def apply(self, root):
     root.find('geom', model.OBJECT_GEOM).mass = self.mass
@@ -230,12 +230,9 @@ class SetObjectFriction(Composer):
   rolling: float = 0.0001
 
   def __post_init__(self):
-    self._set('sliding', validation.positive(self._argument('sliding'), self.sliding,
-                                             MAX_FRICTION))
-    self._set('torsional', validation.number_in_range(
-        self._argument('torsional'), self.torsional, 0.0, MAX_TORSIONAL_FRICTION, True))
-    self._set('rolling', validation.number_in_range(
-        self._argument('rolling'), self.rolling, 0.0, MAX_ROLLING_FRICTION, True))
+    self._check('sliding', validation.positive, MAX_FRICTION)
+    self._check('torsional', validation.number_in_range, 0.0, MAX_TORSIONAL_FRICTION, True)
+    self._check('rolling', validation.number_in_range, 0.0, MAX_ROLLING_FRICTION, True)
 
   def apply(self, root):
     root.find('geom', model.OBJECT_GEOM).friction = [self.sliding, self.torsional, self.rolling]
@@ -249,8 +246,7 @@ class LimitFingerTravel(Composer):
   max_opening: float
 
   def __post_init__(self):
-    self._set('max_opening', validation.positive(
-        self._argument('max_opening'), self.max_opening, model.finger_travel_max()))
+    self._check('max_opening', validation.positive, model.finger_travel_max())
 
   def apply(self, root):
     for joint in model.FINGER_JOINTS:
@@ -271,7 +267,7 @@ class _SetKp(Composer):
   kp: float
 
   def __post_init__(self):
-    self._set('kp', validation.positive(self._argument('kp'), self.kp, self.max_kp))
+    self._check('kp', validation.positive, self.max_kp)
 
   def apply(self, root):
     for actuator in self.actuators:
@@ -309,10 +305,8 @@ class SetJointDamping(Composer):
   joints: tuple = model.ARM_JOINTS
 
   def __post_init__(self):
-    self._set('damping', validation.number_in_range(
-        self._argument('damping'), self.damping, 0.0, MAX_DAMPING, True))
-    self._set('joints', _names(self._argument('joints'), self.joints,
-                               model.ARM_JOINTS + model.FINGER_JOINTS))
+    self._check('damping', validation.number_in_range, 0.0, MAX_DAMPING, True)
+    self._check('joints', _names, model.ARM_JOINTS + model.FINGER_JOINTS)
 
   def apply(self, root):
     for joint in self.joints:
@@ -328,9 +322,8 @@ class SetArmForceLimits(Composer):
   actuators: tuple = model.ARM_ACTUATORS
 
   def __post_init__(self):
-    self._set('limit', validation.positive(self._argument('limit'), self.limit, MAX_FORCE_LIMIT))
-    self._set('actuators', _names(self._argument('actuators'), self.actuators,
-                                  model.ARM_ACTUATORS))
+    self._check('limit', validation.positive, MAX_FORCE_LIMIT)
+    self._check('actuators', _names, model.ARM_ACTUATORS)
 
   def apply(self, root):
     for name in self.actuators:
@@ -356,11 +349,8 @@ class SetGraspContacts(Composer):
   condim: int
 
   def __post_init__(self):
-    self._set('friction', validation.positive(self._argument('friction'), self.friction,
-                                              MAX_FRICTION))
-    self._set('torsional_friction', validation.number_in_range(
-        self._argument('torsional_friction'), self.torsional_friction, 0.0,
-        MAX_TORSIONAL_FRICTION, True))
+    self._check('friction', validation.positive, MAX_FRICTION)
+    self._check('torsional_friction', validation.number_in_range, 0.0, MAX_TORSIONAL_FRICTION, True)
     if isinstance(self.condim, bool) or self.condim not in CONDIMS:
       raise validation.invalid(self._argument('condim'),
                                f'must be one of {", ".join(map(str, CONDIMS))}', self.condim)
@@ -389,8 +379,7 @@ class SetContactSolver(Composer):
 
   def __post_init__(self):
     validation.choice(self._argument('cone'), self.cone, CONES)
-    self._set('impratio', validation.number_in_range(
-        self._argument('impratio'), self.impratio, 1.0, MAX_IMPRATIO, True))
+    self._check('impratio', validation.number_in_range, 1.0, MAX_IMPRATIO, True)
 
   def apply(self, root):
     root.option.cone = self.cone
@@ -405,7 +394,7 @@ class PlaceObject(Composer):
   xy: tuple
 
   def __post_init__(self):
-    self._set('xy', _floor_xy(self._argument('xy'), self.xy))
+    self._check('xy', _floor_xy)
 
   def apply(self, root):
     body = root.find('body', model.OBJECT_BODY)
@@ -420,7 +409,7 @@ class PlaceGoal(Composer):
   xyz: tuple
 
   def __post_init__(self):
-    self._set('xyz', _over_floor(self._argument('xyz'), self.xyz))
+    self._check('xyz', _over_floor)
 
   def apply(self, root):
     root.find('site', model.GOAL_SITE).pos = list(self.xyz)
@@ -442,12 +431,9 @@ class AddObject(Composer):
 
   def __post_init__(self):
     _check_new_name(self._argument('body'), self.body, ADDED_OBJECT_SUFFIXES)
-    self._set('half_size', validation.number_in_range(
-        self._argument('half_size'), self.half_size, MIN_OBJECT_HALF, MAX_OBJECT_HALF,
-        low_inclusive=True))
-    self._set('xy', _floor_xy(self._argument('xy'), self.xy))
-    self._set('density', validation.positive(self._argument('density'), self.density,
-                                             MAX_DENSITY))
+    self._check('half_size', _object_half)
+    self._check('xy', _floor_xy)
+    self._check('density', validation.positive, MAX_DENSITY)
 
   def apply(self, root):
     joint, geom, site = (self.body + suffix for suffix in ADDED_OBJECT_SUFFIXES)
@@ -471,31 +457,36 @@ class AddObstacle(Composer):
 
   def __post_init__(self):
     _check_new_name(self._argument('geom'), self.geom)
-    self._set('half_size', _floats(validation.vector(
-        self._argument('half_size'), self.half_size, 3, MIN_OBSTACLE_HALF, MAX_OBSTACLE_HALF)))
-    self._set('pos', _over_floor(self._argument('pos'), self.pos))
+    self._check('half_size', _vector, 3, MIN_OBSTACLE_HALF, MAX_OBSTACLE_HALF)
+    self._check('pos', _over_floor)
 
   def apply(self, root):
     root.worldbody.add('geom', name=self.geom, type='box', size=list(self.half_size),
                        pos=list(self.pos), rgba=list(OBSTACLE_RGBA))
 
 
-def _floats(array):
-  return tuple(float(value) for value in array)
+def _vector(argument, value, size, low, high):
+  """Returns `value` as a tuple of `size` floats within [low, high] (see `validation.vector`)."""
+  return tuple(float(entry) for entry in validation.vector(argument, value, size, low, high))
+
+
+def _object_half(argument, half_size, high=MAX_OBJECT_HALF):
+  """Returns `half_size` (m) as a float if a cube of it is one the tasks take, up to `high`."""
+  return validation.number_in_range(argument, half_size, MIN_OBJECT_HALF, high,
+                                    low_inclusive=True)
 
 
 def _floor_xy(argument, xy):
   """Returns `xy` as a tuple of floats if it is a point (m) on the floor."""
   extent = model.FLOOR_HALF_EXTENT
-  return _floats(validation.vector(argument, xy, 2, -extent, extent))
+  return _vector(argument, xy, 2, -extent, extent)
 
 
 def _over_floor(argument, xyz):
   """Returns `xyz` as a tuple of floats if it is a point (m) over the floor, up to
   WORKSPACE_HEIGHT_MAX."""
   extent = model.FLOOR_HALF_EXTENT
-  return _floats(validation.vector(argument, xyz, 3, [-extent, -extent, 0.0],
-                                   [extent, extent, WORKSPACE_HEIGHT_MAX]))
+  return _vector(argument, xyz, 3, [-extent, -extent, 0.0], [extent, extent, WORKSPACE_HEIGHT_MAX])
 
 
 def _names(argument, names, allowed):

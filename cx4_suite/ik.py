@@ -171,13 +171,14 @@ class DlsIkSolver:
     iterations = 0
     while True:
       mujoco.mj_kinematics(model, data)
-      last_errors = position_error, axis_error
+      last_position, last_axis = position_error, axis_error
       position_error, axis_error = self._compute_error(with_axis)
       converged = (position_error < self.position_tolerance
                    and axis_error < self.axis_tolerance)
-      if (converged or iterations == self._max_iterations
-          or (self._stall_ratio is not None and self._stalled(last_errors, position_error,
-                                                              axis_error))):
+      if converged or iterations == self._max_iterations:
+        break
+      if self._stall_ratio is not None and self._stalled(last_position, last_axis,
+                                                         position_error, axis_error):
         break
       error[:] = self._error_values[:work.rows]
       mujoco.mj_comPos(model, data)  # the Jacobian's dof axes; the error needs none
@@ -190,10 +191,9 @@ class DlsIkSolver:
       iterations += 1
     return IkResult(self._qpos.copy(), converged, position_error, axis_error, iterations)
 
-  def _stalled(self, last_errors, position_error, axis_error):
+  def _stalled(self, last_position, last_axis, position_error, axis_error):
     """Whether no error above its tolerance fell below `stall_ratio` times its last value."""
     ratio = self._stall_ratio
-    last_position, last_axis = last_errors
     return not ((position_error >= self.position_tolerance
                  and position_error <= ratio * last_position)
                 or (axis_error >= self.axis_tolerance and axis_error <= ratio * last_axis))

@@ -364,7 +364,11 @@ def _record(task_name, params, seed, metrics, wall_time, error, episode_return=0
 
 
 def _exit_with_parent(parent_pid):
-  """Makes this worker process exit when its parent, `parent_pid`, dies."""
+  """Makes this worker process exit when its parent, `parent_pid`, dies.
+
+  On Linux the kernel kills it at once (PDEATHSIG); the poll serves the other
+  platforms, and a parent that died before the `prctl` call, which PDEATHSIG misses.
+  """
   if sys.platform.startswith('linux'):
     ctypes.CDLL(None).prctl(PR_SET_PDEATHSIG, ctypes.c_ulong(signal.SIGKILL))
   threading.Thread(target=_watch_parent, args=(parent_pid,), name='parent-watch',

@@ -85,6 +85,16 @@ def duration(name, value, high, allow_zero=False):
   return validation.duration(name, value, CONTROL_TIMESTEP, high, allow_zero)
 
 
+def robot_observations(physics):
+  """Returns the observations hold and reach begin with, each a new array: the eight robot
+  joints' positions and velocities, and the tool point (m). Pick-and-place's, on the
+  scripted tasks' per-step path, spell them out in one dict literal, which is cheaper."""
+  views = physics.views
+  return {'joint_positions': views.joint_positions.copy(),
+          'joint_velocities': views.joint_velocities.copy(),
+          'end_effector_position': views.end_effector_position.copy()}
+
+
 def start_arm(physics, joint_positions, finger_opening):
   """Puts the arm at rest at `joint_positions` with the fingers at `finger_opening`.
 

@@ -52,11 +52,7 @@ class Hold(base.AgentTask):
     super().initialize_episode(physics)
 
   def get_observation(self, physics):
-    obs = {}
-    obs['joint_positions'] = physics.joint_positions()
-    obs['joint_velocities'] = physics.joint_velocities()
-    obs['end_effector_position'] = physics.end_effector_position()
-    return obs
+    return common.robot_observations(physics)
 
   def joint_error(self, physics):
     """Returns the mean absolute arm joint error from the home pose (rad)."""

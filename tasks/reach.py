@@ -80,10 +80,7 @@ class Reach(base.AgentTask):
     return math.sqrt(x * x + y * y + z * z)
 
   def get_observation(self, physics):
-    obs = {}
-    obs['joint_positions'] = physics.joint_positions()
-    obs['joint_velocities'] = physics.joint_velocities()
-    obs['end_effector_position'] = physics.end_effector_position()
+    obs = common.robot_observations(physics)
     obs['target_position'] = self.target.copy()
     obs['end_effector_to_target'] = self.target - obs['end_effector_position']
     return obs

@@ -46,14 +46,15 @@ def test_top_down_solution_points_the_tool_down(base_physics, solver):
 
 _PHYSICS = physics_lib.build_physics()
 _SOLVER = ik.arm_solver(_PHYSICS)
+# Points of the documented workspace, 2 to 16 cm above the floor.
+WORKSPACE_TARGETS = st.builds(model.workspace_point, st.floats(*model.WORKSPACE_RADIUS),
+                              st.floats(-model.WORKSPACE_ANGLE, model.WORKSPACE_ANGLE),
+                              st.floats(0.02, 0.16))
 
 
 @settings(max_examples=60, deadline=None)
-@given(radius=st.floats(*model.WORKSPACE_RADIUS), angle=st.floats(-model.WORKSPACE_ANGLE,
-                                                                   model.WORKSPACE_ANGLE),
-       z=st.floats(0.02, 0.16))
-def test_documented_workspace_is_reachable_top_down(radius, angle, z):
-  target = model.workspace_point(radius, angle, z)
+@given(target=WORKSPACE_TARGETS)
+def test_documented_workspace_is_reachable_top_down(target):
   result = _SOLVER.solve(conftest.HOME_POSE, target, DOWN)
   assert result.converged, result
   lower, upper = _PHYSICS.arm_joint_range.T
@@ -150,11 +151,8 @@ def test_a_stall_ratio_outside_0_to_1_is_refused(base_physics, ratio):
 
 
 @settings(max_examples=30, deadline=None)
-@given(radius=st.floats(*model.WORKSPACE_RADIUS), angle=st.floats(-model.WORKSPACE_ANGLE,
-                                                                   model.WORKSPACE_ANGLE),
-       z=st.floats(0.02, 0.16))
-def test_a_stall_ratio_leaves_a_reachable_solve_as_it_was(radius, angle, z):
-  target = model.workspace_point(radius, angle, z)
+@given(target=WORKSPACE_TARGETS)
+def test_a_stall_ratio_leaves_a_reachable_solve_as_it_was(target):
   full = _SOLVER.solve(conftest.HOME_POSE, target, DOWN)
   stalling = ik.arm_solver(_PHYSICS, stall_ratio=0.99).solve(conftest.HOME_POSE, target, DOWN)
   assert full.converged and stalling.converged

@@ -124,18 +124,14 @@ def test_each_regime_reaches_the_limits_it_can(distance, v_max, a_max, j_max, a_
   assert profile.duration == pytest.approx(
       _closed_form_duration(distance, v_max, a_max, j_max), rel=1e-12)
   assert profile.peak_jerk == pytest.approx(j_max, rel=1e-12)
-  if a_reached:
-    assert profile.t_accel > 0.0
-    assert profile.peak_acceleration == pytest.approx(a_max, rel=1e-12)
-  else:
-    assert profile.t_accel == 0.0
-    assert profile.peak_acceleration < 0.99 * a_max
-  if v_reached:
-    assert profile.t_cruise > 0.0
-    assert profile.peak_velocity == pytest.approx(v_max, rel=1e-12)
-  else:
-    assert profile.t_cruise == 0.0
-    assert profile.peak_velocity < 0.99 * v_max
+  # Each limit reached has its phase (constant acceleration, cruise); one not reached has none.
+  for reached, phase, peak, limit in (
+      (a_reached, profile.t_accel, profile.peak_acceleration, a_max),
+      (v_reached, profile.t_cruise, profile.peak_velocity, v_max)):
+    if reached:
+      assert phase > 0.0 and peak == pytest.approx(limit, rel=1e-12)
+    else:
+      assert phase == 0.0 and peak < 0.99 * limit
   times = np.linspace(0.0, profile.duration, 20001)
   _, velocity, acceleration = profile.sample(times)
   assert np.max(velocity) == pytest.approx(profile.peak_velocity, rel=1e-6)
