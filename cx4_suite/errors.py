@@ -61,6 +61,14 @@ class GLUnavailableError(Cx4Error, RuntimeError):
   """No OpenGL backend can render here; the message names the packages to install."""
 
 
+class ResultsFileError(Cx4Error, OSError):
+  """A results file that failed to read or write: a full disk, an I/O error.
+
+  Attributes:
+    errno: the failed call's error number, or None.
+  """
+
+
 class SweepInterruptedError(Cx4Error, RuntimeError):
   """A worker died or the executor stopped before every run finished."""
 

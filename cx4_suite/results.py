@@ -11,12 +11,18 @@ appends each record, 'task' first, as one whole line with a single `os.write`,
 then fsyncs it, so a killed writer leaves at worst a torn last line: the
 beginning of a record (`RECORD_START`...), cut short. Readers ignore a torn
 last line; a complete last record that lacks only its newline is a record.
+A write or fsync that fails (a full disk, an I/O error) cuts the file back to
+the records before it and raises `errors.ResultsFileError`. Results live in
+regular files: a device, pipe or folder is refused before anything is read
+from it or written to it. A symbolic link is followed, and a missing target of
+one in an existing folder is created.
 """
 
 import fcntl
 import json
 import numbers
 import os
+import stat
 
 import numpy as np
 
@@ -28,17 +34,31 @@ RECORD_START = b'{"task": '  # how every written record begins
 FILE_MODE = 0o644  # permissions of a new results file
 EXCERPT_LENGTH = 80  # bytes of a refused line quoted in its error
 READ_SIZE = 1 << 20  # bytes per read of an existing file
+FILE_KINDS = ((stat.S_ISDIR, 'a folder'), (stat.S_ISCHR, 'a character device'),
+              (stat.S_ISBLK, 'a block device'), (stat.S_ISFIFO, 'a named pipe'),
+              (stat.S_ISSOCK, 'a socket'))  # what a path that is not a regular file is
 
 
 def read_records(path):
   """Returns the records of a results file, in file order, ignoring a torn last line.
 
   Raises:
-    InvalidParameterError: for a line that is not a run record (other than a torn last one).
-    OSError: if the file cannot be read.
+    InvalidParameterError: for a line that is not a run record (other than a torn last
+      one), or a path that is not a regular file that can be opened.
+    ResultsFileError: if reading the file fails.
   """
-  with open(path, 'rb') as results:
-    records, _ = _parse(path, results.read())
+  path = os.fspath(path)
+  try:
+    descriptor = os.open(path, os.O_RDONLY | os.O_NONBLOCK)
+  except OSError as failure:
+    raise errors.InvalidParameterError(
+        f'{path}: cannot read results there ({failure.strerror}): expected a results'
+        ' file') from None
+  try:
+    _check_regular(descriptor, path)
+    records, _ = _parse(path, _read_all(descriptor, path))
+  finally:
+    os.close(descriptor)
   return records
 
 
@@ -51,7 +71,7 @@ class Writer:
   a run record of `task_name`, except that a torn last line is dropped at the
   first write. A complete last record that lacks its newline is kept, the
   newline written before the next record. A file the writer created is removed
-  on exit if no record was written to it.
+  on exit if no record was written to it. A symbolic link is followed.
 
   Attributes:
     path: the results file.
@@ -68,14 +88,17 @@ class Writer:
     self._descriptor = None
     self._created = False
     self._written = 0
-    self._keep = None  # bytes kept of the file at the first write, None for all
+    self._target = os.path.realpath(self.path)  # what a symbolic link names
+    self._size = 0  # bytes in the file once the repairs due are made
+    self._keep = None  # bytes kept of the file at the next write, None for all
     self._prefix = b''  # written before the first record: a newline the file lacks
 
   def __enter__(self):
-    self._descriptor, self._created = _open(self.path)
+    self._descriptor, self._created = _open(self._target, self.path)
     try:
+      _check_regular(self._descriptor, self.path)
       _lock(self._descriptor, self.path)
-      self._check(_read_all(self._descriptor))
+      self._check(_read_all(self._descriptor, self.path))
     except BaseException:
       os.close(self._descriptor)
       raise
@@ -84,16 +107,19 @@ class Writer:
   def __exit__(self, *exception):
     try:
       if self._created and not self._written:
-        os.unlink(self.path)
+        os.unlink(self._target)
     finally:
       os.close(self._descriptor)
 
   def write(self, record):
     """Appends `record` to the file as one line and fsyncs it.
 
+    A line that fails to be written whole and synced is cut off again, so the
+    file keeps exactly the records written before it.
+
     Raises:
       InvalidParameterError: for a record that is not a run record of the writer's task.
-      OSError: if the line could not be written whole.
+      ResultsFileError: if the line could not be written whole or synced.
     """
     if not _is_record(record) or record['task'] != self.task_name:
       raise errors.InvalidParameterError(
@@ -101,17 +127,31 @@ class Writer:
           f' (dicts with keys {", ".join(RECORD_KEYS)}), got {record!r}')
     line = self._prefix + json.dumps({'task': record['task'], **record},
                                      allow_nan=False).encode() + NEWLINE
-    if self._keep is not None:
-      os.ftruncate(self._descriptor, self._keep)
-    written = os.write(self._descriptor, line)
-    if written != len(line):
-      raise OSError(f'{self.path}: wrote {written} of {len(line)} bytes of a result line')
-    os.fsync(self._descriptor)
+    try:
+      if self._keep is not None:
+        os.ftruncate(self._descriptor, self._keep)
+      written = os.write(self._descriptor, line)
+      if written != len(line):
+        raise OSError(None, f'only {written} of {len(line)} bytes of the line were written')
+      os.fsync(self._descriptor)
+    except OSError as failure:
+      self._keep = self._size  # the next write first cuts off whatever this one left
+      try:
+        os.ftruncate(self._descriptor, self._size)
+      except OSError:
+        pass  # left to the next write; a reader ignores a torn last line meanwhile
+      kept = len(self.records) + self._written
+      raise _file_error(
+          f'{self.path}: a result could not be saved', failure,
+          f'the file keeps the {kept} complete record{"" if kept == 1 else "s"} before it:'
+          ' fix the cause, then resume') from None
     self._keep, self._prefix = None, b''
+    self._size += len(line)
     self._written += 1
 
   def _check(self, content):
     """Sets `records` and the repairs due at the first write, or refuses `content`."""
+    self._size = len(content)
     if not content:
       return
     if not self.resume:
@@ -126,23 +166,35 @@ class Writer:
             f' expected only runs of task {self.task_name!r}')
     self.records = records
     if torn:
-      self._keep = len(content) - torn
+      self._keep = self._size = len(content) - torn
     elif not content.endswith(NEWLINE):
       self._prefix = NEWLINE
 
 
-def _open(path):
-  """Returns a read-write, appending descriptor of `path` and whether it was created."""
-  flags = os.O_RDWR | os.O_APPEND
+def _open(target, path):
+  """Returns a read-write, appending descriptor of `target` (`path` with its links
+  followed) and whether it was created. A pipe's opening does not wait for a writer."""
+  flags = os.O_RDWR | os.O_APPEND | os.O_NONBLOCK
   try:
     try:
-      return os.open(path, flags | os.O_CREAT | os.O_EXCL, FILE_MODE), True
+      return os.open(target, flags | os.O_CREAT | os.O_EXCL, FILE_MODE), True
     except FileExistsError:
-      return os.open(path, flags), False
+      return os.open(target, flags), False
   except OSError as failure:
     raise errors.InvalidParameterError(
         f'{path}: cannot write results there ({failure.strerror}): expected a file'
         ' in an existing, writable folder') from None
+
+
+def _check_regular(descriptor, path):
+  """Raises `InvalidParameterError` unless `descriptor` is of a regular file: a device
+  such as /dev/zero would be read forever, and /dev/null keeps nothing."""
+  mode = os.fstat(descriptor).st_mode
+  if not stat.S_ISREG(mode):
+    kind = next((name for test, name in FILE_KINDS if test(mode)), 'not a file')
+    raise errors.InvalidParameterError(
+        f'{path} is {kind}, not a regular file: results are kept in a regular file (or'
+        ' a link to one)')
 
 
 def _lock(descriptor, path):
@@ -154,12 +206,23 @@ def _lock(descriptor, path):
         ' file') from None
 
 
-def _read_all(descriptor):
+def _read_all(descriptor, path):
   chunks, offset = [], 0
-  while chunk := os.pread(descriptor, READ_SIZE, offset):
-    chunks.append(chunk)
-    offset += len(chunk)
+  try:
+    while chunk := os.pread(descriptor, READ_SIZE, offset):
+      chunks.append(chunk)
+      offset += len(chunk)
+  except OSError as failure:
+    raise _file_error(f'{path}: cannot read it', failure) from None
   return b''.join(chunks)
+
+
+def _file_error(what, failure, advice=None):
+  """Returns the `ResultsFileError` '<what> (<the failure's reason>)[; <advice>]'."""
+  error = errors.ResultsFileError(f'{what} ({failure.strerror or failure})'
+                                  + (f'; {advice}' if advice else ''))
+  error.errno = failure.errno
+  return error
 
 
 def _parse(path, content):

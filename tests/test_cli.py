@@ -1,6 +1,7 @@
 """The cx4-suite command line: its output, its files, and one-line errors for user mistakes."""
 
 import json
+import os
 import subprocess
 import sys
 import textwrap
@@ -32,6 +33,10 @@ def _run(capsys, *argv):
   status = cli.main(list(argv))
   out, err = capsys.readouterr()
   return status, out, err
+
+
+def _no_reads(descriptor, *args):
+  raise AssertionError(f'read from descriptor {descriptor}')  # /dev/zero would never end
 
 
 def _rows(out, first_cell):
@@ -227,3 +232,14 @@ def test_the_installed_command_prints_one_line_without_traceback(tmp_path):
   assert result.stdout == ''
   assert result.stderr.count('\n') == 1, result.stderr
   assert 'goal must be 3 finite real numbers' in result.stderr
+
+
+@pytest.mark.parametrize('device, extra', [('/dev/full', []), ('/dev/zero', ['--resume']),
+                                           ('/dev/null', [])])
+def test_a_sweep_into_a_device_is_refused_naming_it_before_any_read(device, extra, capsys,
+                                                                    monkeypatch):
+  monkeypatch.setattr(os, 'pread', _no_reads)
+  status, out, err = _run(capsys, 'sweep', 'track', '--grid', 'kp=800', '--out', device, *extra)
+  assert (status, out) == (1, '')
+  assert err == (f'cx4-suite: error: {device} is a character device, not a regular file:'
+                 ' results are kept in a regular file (or a link to one)\n')

@@ -1,5 +1,6 @@
 """Results files: reading them, the writer's lock and checks, and `eval --out` refusing files."""
 
+import errno
 import json
 import os
 import re
@@ -249,3 +250,197 @@ def test_eval_out_writes_an_existing_empty_file(capsys, tmp_path):
   assert cli.main(['eval', 'track', '--out', str(path)]) == 0
   assert f'results written to {path}' in capsys.readouterr().out
   assert json.loads(path.read_text())['task'] == 'track'
+
+
+DEVICES = ['/dev/null', '/dev/zero', '/dev/full']
+
+
+def _no_reads(descriptor, *args):
+  raise AssertionError(f'read from descriptor {descriptor}')  # /dev/zero would never end
+
+
+@pytest.mark.parametrize('resume', [False, True])
+@pytest.mark.parametrize('device', DEVICES)
+def test_a_device_is_refused_naming_it_before_anything_is_read_or_written(device, resume,
+                                                                          monkeypatch):
+  if not os.path.exists(device):
+    pytest.skip(f'no {device} here')
+  message = f'{device} is a character device, not a regular file: results are kept in a regular'
+  monkeypatch.setattr(os, 'pread', _no_reads)
+  with pytest.raises(errors.InvalidParameterError, match=f'^{re.escape(message)}'):
+    with results.Writer(device, 'track', resume=resume):
+      pass
+  with pytest.raises(errors.InvalidParameterError, match=f'^{re.escape(message)}'):
+    results.read_records(device)
+
+
+def test_a_named_pipe_and_a_folder_are_refused_without_waiting_for_a_writer(tmp_path,
+                                                                            monkeypatch):
+  pipe = tmp_path / 'runs.jsonl'
+  os.mkfifo(pipe)
+  monkeypatch.setattr(os, 'pread', _no_reads)
+  for resume in (False, True):
+    with pytest.raises(errors.InvalidParameterError,
+                       match=re.escape(f'{pipe} is a named pipe, not a regular file')):
+      with results.Writer(pipe, 'track', resume=resume):
+        pass
+  with pytest.raises(errors.InvalidParameterError,
+                     match=re.escape(f'{tmp_path} is a folder, not a regular file')):
+    results.read_records(tmp_path)
+
+
+def test_a_missing_results_file_is_refused_naming_it(tmp_path):
+  path = tmp_path / 'runs.jsonl'
+  with pytest.raises(errors.InvalidParameterError,
+                     match=re.escape(f'{path}: cannot read results there (No such file or'
+                                     ' directory)')):
+    results.read_records(path)
+
+
+def test_a_link_to_a_file_not_yet_made_creates_it_and_stays_a_link(tmp_path):
+  link, target = tmp_path / 'runs.jsonl', tmp_path / 'target.jsonl'
+  link.symlink_to(target.name)
+  with results.Writer(link, 'track'):
+    pass
+  assert link.is_symlink() and not target.exists()  # nothing written: nothing made
+  with results.Writer(link, 'track') as writer:
+    writer.write(_record(0))
+  assert link.is_symlink() and target.read_bytes() == _line(_record(0))
+  with results.Writer(link, 'track', resume=True) as writer:
+    assert writer.records == [_record(0)]
+    writer.write(_record(1))
+  assert results.read_records(link) == [_record(0), _record(1)]
+
+
+def test_a_link_to_a_device_is_refused_naming_the_link(tmp_path, monkeypatch):
+  link = tmp_path / 'runs.jsonl'
+  link.symlink_to('/dev/zero')
+  monkeypatch.setattr(os, 'pread', _no_reads)
+  with pytest.raises(errors.InvalidParameterError,
+                     match=re.escape(f'{link} is a character device, not a regular file')):
+    with results.Writer(link, 'track', resume=True):
+      pass
+
+
+def _failing(call, code, partial=False):
+  """Returns a stand-in for os.write or os.fsync that fails with error `code` (None: a
+  write that returns short), having written half of its bytes if `partial`."""
+  write = os.write
+
+  def fail(descriptor, *data):
+    if partial:
+      half = data[0][:len(data[0]) // 2]
+      write(descriptor, half)
+      if code is None:
+        return len(half)
+    raise OSError(code, os.strerror(code))
+  return fail
+
+
+FAULTS = {  # name: (the call that fails, its error number, whether part of the line is written)
+    'ENOSPC on write': ('write', errno.ENOSPC, False),
+    'ENOSPC on write, half written': ('write', errno.ENOSPC, True),
+    'EIO on write, half written': ('write', errno.EIO, True),
+    'a short write': ('write', None, True),
+    'ENOSPC on fsync': ('fsync', errno.ENOSPC, False),
+    'EIO on fsync': ('fsync', errno.EIO, False),
+}
+
+
+@pytest.mark.parametrize('fault', list(FAULTS.values()), ids=list(FAULTS))
+def test_a_failed_write_or_fsync_loses_no_complete_record_and_says_why(fault, tmp_path,
+                                                                       monkeypatch):
+  call, code, partial = fault
+  path = tmp_path / 'runs.jsonl'
+  with results.Writer(path, 'track') as writer:
+    writer.write(_record(0))
+    writer.write(_record(1))
+    kept = path.read_bytes()
+    with monkeypatch.context() as patch:
+      patch.setattr(os, call, _failing(call, code, partial))
+      with pytest.raises(errors.ResultsFileError) as failure:
+        writer.write(_record(2))
+    assert isinstance(failure.value, OSError) and failure.value.errno == code
+    reason = os.strerror(code) if code else 'only '
+    assert str(failure.value).startswith(f'{path}: a result could not be saved ({reason}')
+    assert 'the file keeps the 2 complete records before it: fix the cause, then resume' in str(
+        failure.value)
+    assert path.read_bytes() == kept
+    writer.write(_record(2))  # the fault gone, the writer goes on
+  assert path.read_bytes() == kept + _line(_record(2))
+
+
+def test_a_failed_write_whose_line_cannot_be_cut_off_is_cut_off_at_the_next(tmp_path,
+                                                                            monkeypatch):
+  path = tmp_path / 'runs.jsonl'
+  with results.Writer(path, 'track') as writer:
+    writer.write(_record(0))
+    kept = path.read_bytes()
+    with monkeypatch.context() as patch:
+      patch.setattr(os, 'write', _failing('write', errno.EIO, partial=True))
+      patch.setattr(os, 'ftruncate', _failing('ftruncate', errno.EIO))
+      with pytest.raises(errors.ResultsFileError, match='keeps the 1 complete record before it'):
+        writer.write(_record(1))
+    assert path.read_bytes().startswith(kept) and path.read_bytes() != kept
+    assert results.read_records(path) == [_record(0)]  # the torn line is no record
+    writer.write(_record(1))
+  assert path.read_bytes() == kept + _line(_record(1))
+
+
+def test_a_failed_first_write_of_a_resume_keeps_the_file_and_its_repairs(tmp_path, monkeypatch):
+  old = _line(_record(0)) + _line(_record(1))[:-1]  # its last newline missing
+  path = _old_file(tmp_path / 'runs.jsonl', old + b'\n' + _line(_record(2))[:20])  # torn
+  with results.Writer(path, 'track', resume=True) as writer:
+    with monkeypatch.context() as patch:
+      patch.setattr(os, 'fsync', _failing('fsync', errno.EIO))
+      with pytest.raises(errors.ResultsFileError, match='keeps the 2 complete records'):
+        writer.write(_record(2))
+    assert path.read_bytes() == old + b'\n'
+    assert results.read_records(path) == [_record(0), _record(1)]
+    writer.write(_record(2))
+  assert path.read_bytes() == old + b'\n' + _line(_record(2))
+
+
+def test_a_read_only_file_system_refuses_the_file_and_leaves_it(tmp_path, monkeypatch):
+  path = _old_file(tmp_path / 'runs.jsonl', _line(_record(0)))
+  before = _untouched(path)
+  open_file = os.open
+
+  def read_only(name, flags, *mode):
+    if flags & (os.O_RDWR | os.O_WRONLY | os.O_CREAT):
+      raise OSError(errno.EROFS, os.strerror(errno.EROFS))
+    return open_file(name, flags, *mode)
+  monkeypatch.setattr(os, 'open', read_only)
+  for resume in (False, True):
+    with pytest.raises(errors.InvalidParameterError,
+                       match=re.escape(f'{path}: cannot write results there (Read-only file'
+                                       ' system)')):
+      with results.Writer(path, 'track', resume=resume):
+        pass
+  assert results.read_records(path) == [_record(0)]
+  assert _untouched(path) == before
+
+
+def test_a_results_file_in_a_read_only_folder_is_resumed_and_keeps_its_records(tmp_path):
+  path = _old_file(tmp_path / 'runs.jsonl', _line(_record(0)))
+  tmp_path.chmod(0o555)
+  try:
+    with results.Writer(path, 'track', resume=True) as writer:
+      assert writer.records == [_record(0)]
+      writer.write(_record(1))
+  finally:
+    tmp_path.chmod(0o755)
+  assert path.read_bytes() == _line(_record(0)) + _line(_record(1))
+
+
+def test_a_read_error_is_a_results_file_error_naming_the_file(tmp_path, monkeypatch):
+  path = _old_file(tmp_path / 'runs.jsonl', _line(_record(0)))
+  monkeypatch.setattr(os, 'pread', _failing('pread', errno.EIO))
+  with pytest.raises(errors.ResultsFileError,
+                     match=re.escape(f'{path}: cannot read it (Input/output error)')):
+    results.read_records(path)
+  with pytest.raises(errors.ResultsFileError, match=re.escape(f'{path}: cannot read it')):
+    with results.Writer(path, 'track', resume=True):
+      pass
+  monkeypatch.undo()
+  assert path.read_bytes() == _line(_record(0))

@@ -582,3 +582,13 @@ def test_the_expert_of_a_task_without_one_is_refused_before_any_run(tmp_path):
             out=str(out))
   assert _Counting.submitted == 0  # no run started
   assert not out.exists()
+
+
+def test_an_out_that_links_to_a_file_not_yet_made_creates_the_file(tmp_path):
+  link, target = tmp_path / 'runs.jsonl', tmp_path / 'results' / 'track.jsonl'
+  target.parent.mkdir()
+  link.symlink_to(target)
+  with concurrent.futures.ThreadPoolExecutor(max_workers=1) as executor:
+    records = sweep('track', {'kp': [800.0]}, executor=executor, out=str(link))
+  assert link.is_symlink()
+  assert read_records(str(target)) == records and len(records) == 1
