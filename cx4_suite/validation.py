@@ -4,12 +4,15 @@ Every check raises `errors.InvalidParameterError` with the parameter's name,
 the requirement and the value, so that `renamed` can report a composer's
 argument under the task keyword a user typed (`object_half`, not `half_size`).
 Numbers are Python or numpy reals; bools, strings and complex numbers are not
-numbers here, even where Python would convert them.
+numbers here, even where Python would convert them, and a number too large for
+a float (`10**400`) is refused like any other out of range. The checks run
+where input enters (a task or composer being made), never per step.
 """
 
 import contextlib
 import math
 import numbers
+import sys
 
 import numpy as np
 
@@ -21,8 +24,23 @@ _REAL_KINDS = 'iuf'  # numpy dtype kinds of real numbers: signed, unsigned, floa
 def invalid(name, requirement, value):
   """Returns the error for parameter `name`: '<name> <requirement>, got <value>'."""
   return errors.InvalidParameterError(
-      f'{name} {requirement}, got {value!r}', parameter=name, requirement=requirement,
+      f'{name} {requirement}, got {shown(value)}', parameter=name, requirement=requirement,
       value=value)
+
+
+def shown(value):
+  """Returns `repr(value)` for a message, an integer beyond float range given by its length
+  instead (repr refuses one of more than 4300 digits), in lists and tuples too."""
+  if (isinstance(value, numbers.Integral) and not isinstance(value, (bool, np.bool_))
+      and abs(value) > sys.float_info.max):
+    digits = math.floor(math.log10(abs(value))) + 1  # or one too many, just below a power of 10
+    return f'an integer of {digits - (10**(digits - 1) > abs(value))} digits'
+  if type(value) in (list, tuple):
+    entries = [shown(entry) for entry in value]
+    if type(value) is list:
+      return f'[{", ".join(entries)}]'
+    return f'({", ".join(entries)}{"," if len(entries) == 1 else ""})'
+  return repr(value)
 
 
 @contextlib.contextmanager
@@ -58,7 +76,10 @@ def number_in_range(name, value, low, high, low_inclusive=False, high_inclusive=
   requirement = f'must be a finite number in {_interval_text(low, high, low_inclusive, high_inclusive)}'
   if not is_real(value):
     raise invalid(name, requirement, value)
-  number = float(value)
+  try:
+    number = float(value)
+  except OverflowError:
+    raise invalid(name, requirement, value) from None
   too_low = low is not None and (number < low or (number == low and not low_inclusive))
   too_high = high is not None and (number > high or (number == high and not high_inclusive))
   if not math.isfinite(number) or too_low or too_high:
@@ -93,7 +114,10 @@ def vector(name, value, size, low=None, high=None):
       raise invalid(name, requirement, value)
   elif not all(is_real(entry) for entry in value):
     raise invalid(name, requirement, value)
-  array = np.array(value, dtype=float)
+  try:
+    array = np.array(value, dtype=float)
+  except OverflowError:
+    raise invalid(name, requirement, value) from None
   if array.shape != (size,) or not np.all(np.isfinite(array)):
     raise invalid(name, requirement, value)
   low_array = np.broadcast_to(-np.inf if low is None else low, (size,))

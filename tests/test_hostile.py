@@ -60,6 +60,38 @@ def test_vectors_refuse_strings_bools_and_complex_numbers(name, value):
   assert error.parameter == name
 
 
+@pytest.mark.parametrize('task, name, value, shown', [
+    ('track', 'kp', 10**400, 'an integer of 401 digits'),
+    ('track', 'kp', 2**1100, 'an integer of 332 digits'),
+    ('hold', 'kp', -10**5000, 'an integer of 5001 digits'),  # too long even for repr
+    ('pick_place', 'object_xy', (10**400, 0), '(an integer of 401 digits, 0)'),
+    ('pick_place', 'goal', [0.18, 0.3, 2**1024], '[0.18, 0.3, an integer of 309 digits]')],
+    ids=['10**400', '2**1100', '-10**5000', 'xy 10**400', 'goal 2**1024'])
+def test_a_number_too_large_for_a_float_is_refused_naming_the_parameter(task, name, value,
+                                                                        shown):
+  error = _refusal(errors.InvalidParameterError, task, **{name: value})
+  assert error.parameter == name
+  assert str(error).startswith(f'{name} must be ') and str(error).endswith(f', got {shown}')
+
+
+def test_a_composer_refuses_a_number_too_large_for_a_float_naming_its_argument():
+  with pytest.raises(errors.InvalidParameterError,
+                     match=r'^set_object_mass mass must be a finite number in \[0.001, 5\], got'
+                           ' an integer of 401 digits$'):
+    composers.set_object_mass(10**400)
+  with pytest.raises(errors.InvalidParameterError,
+                     match=r'^add_obstacle half_size must be 3 finite real numbers, got'
+                           r' \(0.01, 0.01, an integer of 401 digits\)$'):
+    composers.add_obstacle('post', (0.01, 0.01, 10**400), (0.1, 0.1, 0.1))
+
+
+def test_the_cli_refuses_a_400_digit_kp_in_one_line(capsys):
+  status, out, err = _cli(capsys, 'eval', 'track', '--set', f'kp={10**400}')
+  assert (status, out) == (cli.EXIT_ERROR, '')
+  assert err == ('cx4-suite: error: kp must be a finite number in (0, 50000], got an integer'
+                 ' of 401 digits\n')
+
+
 def test_vectors_take_numpy_reals():
   env = _load('pick_place', object_xy=np.array([0.18, 0.3], np.float32),
               goal=[np.float64(0.18), np.int64(0), 0])
