@@ -10,10 +10,12 @@ file for the whole sweep), so a killed sweep leaves only whole lines (at worst
 a torn last line, which `resume=True` drops) and resuming runs exactly the
 runs that are missing.
 
-A run is identified by its params and seed as the records store them, with
-every number compared as a float: 800 and 800.0 are one value, True and 1 are
-two. Grid values that have a `to_dict()` method (composers) are stored as
-their dicts.
+A run is identified by its params, seed and policy as the records store them,
+with every number compared as a float: 800 and 800.0 are one value, True and 1
+are two. Grid values that have a `to_dict()` method (composers) are stored as
+their dicts, and a composer is the same value as its dict, whether that dict
+lists the arguments left at their defaults or not. A policy is stored by name
+(`policy_name`), so resuming with another policy runs every run again for it.
 
 Results do not depend on the executor or on the number of workers: a run's
 record depends only on the task, its params and its seed (wall_time aside).
@@ -33,39 +35,56 @@ import signal
 import sys
 import threading
 import time
+import typing
 
 
+from cx4_suite import composers
 from cx4_suite import episodes
 from cx4_suite import errors
 from cx4_suite import evaluation
 from cx4_suite import results
 from cx4_suite import suite
+from cx4_suite import validation
 
 PR_SET_PDEATHSIG = 1  # Linux prctl option: the signal a process gets when its parent dies
 PARENT_POLL_INTERVAL = 1.0  # s between a worker's checks that its parent is alive
 ORPHAN_EXIT_STATUS = 1  # a worker's exit status when its parent has died
+EXECUTOR_METHODS = ('submit', 'map')  # what a sweep uses of its executor
 
 
 @dataclasses.dataclass(frozen=True)
 class Run:
-  """One run of a sweep: the grid's values for it and its seed."""
+  """One run of a sweep: the grid's values for it, its seed and its policy's name."""
   params: dict
   seed: int
+  policy: typing.Optional[str] = None
 
   @property
   def key(self):
     """The identity of the run in a results file."""
-    return run_key(self.params, self.seed)
+    return run_key(self.params, self.seed, self.policy)
 
 
-def run_key(params, seed):
+def run_key(params, seed, policy=None):
   """Returns the hashable identity of a run, the same for its live params and its record.
+
+  `policy` is the run's `policy_name` (a record's 'policy'; None for a scripted task).
 
   Raises:
     TypeError: for a value that a record cannot store (see `results.json_form`).
     ValueError, OverflowError: for a number that is not finite, or too large for a float.
   """
-  return _value_key(params), _value_key(seed)
+  return _value_key(params), _value_key(seed), policy
+
+
+def policy_name(policy):
+  """Returns the name a record stores of a sweep's `policy`: None, 'expert', or the
+  'module:name' of a function (as --policy takes it), or of the class of a callable
+  object (whose settings the name does not tell)."""
+  if policy is None or isinstance(policy, str):
+    return policy
+  named = policy if hasattr(policy, '__qualname__') else type(policy)
+  return f'{named.__module__}:{named.__qualname__}'
 
 
 def sweep(task_name, grid, episodes=1, seed=0, executor=None, out=None, resume=False,
@@ -91,17 +110,22 @@ def sweep(task_name, grid, episodes=1, seed=0, executor=None, out=None, resume=F
 
   Returns:
     One record per run in grid order, seeds innermost: dicts with 'task',
-    'params', 'seed', 'metrics', 'episode_return' (the sum of its rewards),
-    'wall_time' and 'error' (None or the reason the episode failed), those
-    already in `out` included.
+    'params', 'seed', 'policy' (its `policy_name`), 'metrics', 'episode_return'
+    (the sum of its rewards), 'wall_time' and 'error' (None or the reason the
+    episode failed), those already in `out` included (the runs of this policy
+    only: a record without 'policy' is of None, a scripted task's).
 
   Raises:
     UnknownNameError, UnknownParameterError, InvalidParameterError: for a bad task,
-      grid, value, episodes, seed or policy, or an `out` that cannot be used (in
-      a missing or read-only folder, a folder, in use by another sweep, or
-      holding anything but runs of this task), before any run starts.
+      grid, value, episodes, seed, policy, executor or progress, or an `out` that
+      cannot be used (not a regular file, in a missing or read-only folder, in use
+      by another sweep, or holding anything but runs of this task), before any
+      run starts.
     errors.SweepInterruptedError: if a worker died; the finished runs are in `out`.
+    errors.ResultsFileError: if a record could not be saved (a full disk); the
+      runs saved before it are kept.
   """
+  _check_arguments(executor, policy, progress, out)
   with _results_file(out, task_name, resume) as (existing, write), \
       _executor_or_local(executor) as pool:
     if isinstance(pool, concurrent.futures.ProcessPoolExecutor):
@@ -109,12 +133,12 @@ def sweep(task_name, grid, episodes=1, seed=0, executor=None, out=None, resume=F
     runs = plan(task_name, grid, episodes, seed, policy, executor=pool)
     finished = {}
     for record in existing:
-      finished.setdefault(run_key(record['params'], record['seed']), record)
+      finished.setdefault(_record_key(record), record)
     missing = [run for run in runs if run.key not in finished]
     if missing:
       for record in _run_all(pool, task_name, missing, policy, progress):
         write(record)
-        finished[run_key(record['params'], record['seed'])] = record
+        finished[_record_key(record)] = record
   return [finished[run.key] for run in runs]
 
 
@@ -142,7 +166,7 @@ def plan(task_name, grid, episodes=1, seed=0, policy=None, executor=None):
                  [seed_list[0]] * count, [policy] * count):
     pass
   combinations = itertools.product(*grid.values())
-  return [Run(params=dict(zip(grid, values)), seed=s)
+  return [Run(params=dict(zip(grid, values)), seed=s, policy=policy_name(policy))
           for values in combinations for s in seed_list]
 
 
@@ -155,10 +179,10 @@ def run_one(task_name, params, seed, policy=None):
   try:
     env = evaluation.load(task_name, params, seed)
   except errors.Cx4Error as failure:
-    return _record(task_name, params, seed, {'success': False}, 0.0,
+    return _record(task_name, params, seed, policy, {'success': False}, 0.0,
                    f'{type(failure).__name__}: {failure}')
   result = evaluation.run_episode(env, policy)
-  return _record(task_name, params, seed, evaluation.json_ready(result.metrics),
+  return _record(task_name, params, seed, policy, evaluation.json_ready(result.metrics),
                  result.wall_time, result.error, result.episode_return)
 
 
@@ -195,6 +219,30 @@ def dask_executor(address):
         "a Dask scheduler needs dask's distributed: pip install 'cx4_suite[dask]'") from missing
   with distributed.Client(address) as client:
     yield client.get_executor()
+
+
+def _check_arguments(executor, policy, progress, out):
+  """Checks the arguments of `sweep` that no task needs to check, naming the one that is bad.
+
+  A policy given as a string is left to `episodes.check_policy`.
+  """
+  if executor is not None and not all(callable(getattr(executor, name, None))
+                                      for name in EXECUTOR_METHODS):
+    raise errors.InvalidParameterError(
+        'executor must be a concurrent.futures.Executor (local_executor(), a Dask'
+        " client's get_executor()) or None for a local process pool, got"
+        f' {validation.shown(executor)}')
+  if policy is not None and not isinstance(policy, str) and not callable(policy):
+    raise errors.InvalidParameterError(
+        f"policy must be a callable policy(time_step) -> action, {episodes.EXPERT!r} or None,"
+        f' got {validation.shown(policy)}')
+  if progress is not None and not callable(progress):
+    raise errors.InvalidParameterError(
+        f'progress must be a callable progress(total=n), such as tqdm.tqdm, or None, got'
+        f' {validation.shown(progress)}')
+  if out is not None and not isinstance(out, (str, bytes, os.PathLike)):
+    raise errors.InvalidParameterError(
+        f'out must be the path of a results file or None, got {validation.shown(out)}')
 
 
 def _check_grid_shape(task_name, grid):
@@ -267,11 +315,12 @@ def _check_distinct(key, values):
       text = _value_key(value)
     except (TypeError, ValueError, OverflowError):
       raise errors.InvalidParameterError(
-          f'grid[{key!r}] value {value!r} must be a finite number, string, bool,'
-          ' None, composer (an object with to_dict()), or a list, tuple or dict of'
+          f'grid[{key!r}] value {validation.shown(value)} must be a finite number, string,'
+          ' bool, None, composer (an object with to_dict()), or a list, tuple or dict of'
           ' them') from None
     if text in seen:
-      raise errors.InvalidParameterError(f'grid[{key!r}] lists {value!r} more than once')
+      raise errors.InvalidParameterError(
+          f'grid[{key!r}] lists {validation.shown(value)} more than once')
     seen.add(text)
 
 
@@ -285,14 +334,27 @@ def _value_key(value):
 
 
 def _canonical(value):
-  """Returns a JSON form with every number a float, so that 800 and 800.0 compare equal."""
+  """Returns a JSON form with every number a float, so that 800 and 800.0 compare equal,
+  and every composer dict with all its arguments."""
   if isinstance(value, (int, float)) and not isinstance(value, bool):
     return float(value)
   if isinstance(value, list):
     return [_canonical(item) for item in value]
   if isinstance(value, dict):
-    return {key: _canonical(item) for key, item in value.items()}
+    return {key: _canonical(item) for key, item in _full_composer_dict(value).items()}
   return value
+
+
+def _full_composer_dict(value):
+  """Returns the JSON form of the composer that a dict describes, its defaults and checked
+  values filled in ({'composer': 'set_joint_damping', 'damping': 2} as
+  `set_joint_damping(2.0)`'s); any other dict, or one describing no valid composer, as it is."""
+  if not isinstance(value.get('composer'), str):
+    return value
+  try:
+    return results.json_form(composers.from_dict(value))
+  except errors.Cx4Error:
+    return value
 
 
 @contextlib.contextmanager
@@ -356,11 +418,17 @@ def _worker_lost_errors():
   return lost
 
 
-def _record(task_name, params, seed, metrics, wall_time, error, episode_return=0.0):
+def _record(task_name, params, seed, policy, metrics, wall_time, error, episode_return=0.0):
   """Returns a run's record, its params and seed in their JSON form, as stored."""
   return {'task': task_name, 'params': results.json_form(params), 'seed': results.json_form(seed),
-          'metrics': metrics, 'episode_return': episode_return, 'wall_time': wall_time,
-          'error': error}
+          'policy': policy_name(policy), 'metrics': metrics, 'episode_return': episode_return,
+          'wall_time': wall_time, 'error': error}
+
+
+def _record_key(record):
+  """Returns `run_key` of a stored record; one written before records kept their policy
+  is of None."""
+  return run_key(record['params'], record['seed'], record.get('policy'))
 
 
 def _exit_with_parent(parent_pid):

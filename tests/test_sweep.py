@@ -16,6 +16,7 @@ import numpy as np
 import pytest
 
 from cx4_suite import cli
+from cx4_suite import composers
 from cx4_suite import errors
 from cx4_suite import evaluation
 from cx4_suite.results import read_records
@@ -31,7 +32,7 @@ import conftest  # pylint: disable=wrong-import-order
 GRID = {'kp': [800.0, 1600.0], 'v_max': [0.07, 0.12]}
 EPISODES = 2
 RUNS = 8  # 2 x 2 combinations x 2 seeds
-FIELDS = {'task', 'params', 'seed', 'metrics', 'episode_return', 'wall_time', 'error'}
+FIELDS = {'task', 'params', 'seed', 'policy', 'metrics', 'episode_return', 'wall_time', 'error'}
 HOLD_ACTION = conftest.HOME_ACTION  # the home pose, fingers closed
 KILL_AFTER_LINES = 3  # results written before the sweep subprocess is killed
 SUBPROCESS_TIMEOUT = 120.0  # s
@@ -592,3 +593,95 @@ def test_an_out_that_links_to_a_file_not_yet_made_creates_the_file(tmp_path):
     records = sweep('track', {'kp': [800.0]}, executor=executor, out=str(link))
   assert link.is_symlink()
   assert read_records(str(target)) == records and len(records) == 1
+
+
+def full_speed(time_step):
+  """A `reach` policy: every joint to its upper limit, the fingers fully open."""
+  del time_step
+  return np.ones(7)
+
+
+REACH_GRID = {'time_limit': [0.1, 0.2]}
+
+
+def test_records_name_their_policy_and_a_resume_with_another_policy_reuses_none_of_its_runs(
+    tmp_path):
+  out = tmp_path / 'runs.jsonl'
+  name = f'{full_speed.__module__}:full_speed'
+  first, second = CountingExecutor(), CountingExecutor()
+  with first:
+    ones = sweep('reach', REACH_GRID, episodes=2, executor=first, out=str(out),
+                 policy=full_speed)
+  with second:
+    expert = sweep('reach', REACH_GRID, episodes=2, executor=second, out=str(out),
+                   resume=True, policy='expert')
+  assert len(first.submitted) == len(second.submitted) == 4
+  assert [r['policy'] for r in ones] == [name] * 4
+  assert [r['policy'] for r in expert] == ['expert'] * 4
+  assert [r['episode_return'] for r in expert] != [r['episode_return'] for r in ones]
+  assert read_records(str(out)) == ones + expert  # both policies' runs kept, in run order
+  again = sweep('reach', REACH_GRID, episodes=2, executor=RefusingExecutor(), out=str(out),
+                resume=True, policy=full_speed)
+  assert again == ones
+  assert run_key({}, 0, name) != run_key({}, 0, 'expert') != run_key({}, 0)
+
+
+def test_a_record_without_a_policy_is_a_scripted_run_and_resumes(tmp_path):
+  out = tmp_path / 'runs.jsonl'
+  out.write_text(json.dumps(_track_record(800.0, 0)) + '\n')  # written before policies were kept
+  record, = sweep('track', {'kp': [800.0]}, executor=RefusingExecutor(), out=str(out),
+                  resume=True)
+  assert record == _track_record(800.0, 0)
+
+
+def test_a_composer_and_its_dict_are_one_grid_value():
+  damping = composers.set_joint_damping(2.0)
+  for same in ({'composer': 'set_joint_damping', 'damping': 2},
+               damping.to_dict(), {'damping': 2.0, 'composer': 'set_joint_damping',
+                                   'joints': list(damping.joints)}):
+    assert run_key({'scene': [damping]}, 0) == run_key({'scene': [same]}, 0)
+    with pytest.raises(errors.InvalidParameterError,
+                       match=r"^grid\['scene'\] lists .* more than once$"):
+      sweep('track', {'scene': [[damping], [same]]}, executor=RefusingExecutor())
+  other = {'composer': 'set_joint_damping', 'damping': 2, 'joints': ['joint_j1']}
+  assert run_key({'scene': [damping]}, 0) != run_key({'scene': [other]}, 0)
+  bad = {'composer': 'set_joint_damping', 'damping': -1}  # left to the task to refuse
+  assert run_key({'scene': [bad]}, 0) != run_key({'scene': [damping]}, 0)
+
+
+def test_resume_finds_a_scene_run_stored_as_a_short_composer_dict(tmp_path):
+  out = tmp_path / 'runs.jsonl'
+  stored = dict(_track_record(800.0, 0), params={
+      'scene': [{'composer': 'set_joint_damping', 'damping': 2}]})
+  out.write_text(json.dumps(stored) + '\n')
+  record, = sweep('track', {'scene': [[composers.set_joint_damping(2.0)]]},
+                  executor=RefusingExecutor(), out=str(out), resume=True)
+  assert record == stored
+
+
+class _NotAnExecutor:
+  """Has `map` but no `submit`: a sweep's runs would fail on it after its checks."""
+
+  def map(self, *args, **kwargs):
+    raise AssertionError(f'the grid was checked on it: {args} {kwargs}')
+
+
+@pytest.mark.parametrize('kwargs, message', [
+    ({'policy': 42}, "policy must be a callable policy(time_step) -> action, 'expert' or None,"
+                     ' got 42'),
+    ({'policy': [hold_start_pose]}, 'policy must be a callable'),
+    ({'executor': 'local'}, "executor must be a concurrent.futures.Executor (local_executor(),"
+                            " a Dask client's get_executor()) or None for a local process pool,"
+                            " got 'local'"),
+    ({'executor': _NotAnExecutor()}, 'executor must be a concurrent.futures.Executor'),
+    ({'progress': 3}, 'progress must be a callable progress(total=n), such as tqdm.tqdm, or'
+                      ' None, got 3'),
+    ({'out': 3}, 'out must be the path of a results file or None, got 3'),
+])
+def test_a_bad_policy_executor_progress_or_out_is_refused_naming_it_before_any_run(
+    kwargs, message, tmp_path, monkeypatch):
+  monkeypatch.chdir(tmp_path)
+  kwargs = {'executor': RefusingExecutor(), 'out': 'runs.jsonl', **kwargs}
+  with pytest.raises(errors.InvalidParameterError, match=f'^{re.escape(message)}'):
+    sweep('hold', {'time_limit': [0.1]}, **kwargs)
+  assert os.listdir(tmp_path) == []
