@@ -13,12 +13,16 @@ A scene is a list of composer calls with literal arguments, or of composer dicts
 
     cx4-suite eval pick_place --set "scene=[set_object_mass(0.05), set_joint_damping(2.0)]"
     cx4-suite sweep pick_place --grid "scene=[set_object_mass(0.02)],[set_object_mass(0.2)]" ...
-A user's mistake prints one line on stderr and exits with a non-zero status.
+
+A call is always a composer's: an unknown one, or one whose arguments are not
+literals, is refused naming it. A user's mistake prints one line on stderr and
+exits with a non-zero status. No --out file that holds anything is overwritten.
 """
 
 import argparse
 import ast
 import contextlib
+import dataclasses
 import functools
 import importlib
 import json
@@ -49,7 +53,8 @@ COLUMN_GAP = '  '  # between the columns of every table
 USER_ERRORS = (errors.Cx4Error, OSError, ImportError)
 BRACKETS = {'(': ')', '[': ']', '{': '}'}
 QUOTES = ('"', "'")
-OUT_MODE = 0o644  # permissions of a new `eval --out` file
+OUT_MODE = 0o644  # permissions of a new --out file
+EXIT_EXCERPT = 80  # characters of a policy's sys.exit() argument quoted in its error
 STATS = ('mean', 'worst')  # the summary's statistics of each metric
 
 
@@ -65,7 +70,9 @@ def main(argv=None):
 
   No failure prints a traceback: each is one line on stderr and a non-zero
   status. One raised in the code of the --policy's module (in this process or
-  in a sweep's worker) is reported as the policy's.
+  in a sweep's worker) is reported as the policy's, and so is a SystemExit: the
+  subcommands return their status, so only the policy's code (sys.exit as a
+  policy, or called by one) exits.
   """
   try:
     args = build_parser().parse_args(argv)
@@ -79,6 +86,15 @@ def main(argv=None):
   except KeyboardInterrupt:
     print(f'{PROG}: interrupted', file=sys.stderr)
     return EXIT_INTERRUPTED
+  except SystemExit as exit_request:
+    spec = getattr(args, 'policy', None)
+    code = ' '.join(str(exit_request.code).split())
+    if len(code) > EXIT_EXCERPT:
+      code = code[:EXIT_EXCERPT] + '...'
+    raiser = '' if spec is None else f'--policy {spec} raised '
+    message = f'{raiser}SystemExit: {code}'
+    print(f'{PROG}: error: {message}', file=sys.stderr)
+    return EXIT_ERROR
   except Exception as error:  # pylint: disable=broad-except
     spec = getattr(args, 'policy', None) or ''
     source = getattr(sys.modules.get(spec.partition(':')[0]), '__file__', None)
@@ -221,6 +237,7 @@ def _eval(args):
                                   seed=args.seed, policy=policy)
     records = [dict(result.to_dict(), seed=seed)
                for seed, result in zip(evaluation.seeds(args.seed, args.episodes), results)]
+    _check_some_action_valid(args.policy, records)
     summary = evaluation.summarize(records)[0]
     _print_episodes(records)
     print()
@@ -241,6 +258,9 @@ def _new_output(path):
 
   A file created here is removed if the block fails, so a refused command leaves none.
 
+  Every subcommand's --out goes through here (but sweep's, a `results.Writer`),
+  so none overwrites a file that holds anything.
+
   Raises:
     InvalidParameterError: for a file that is not empty, or a path that cannot be
       written (a folder, or in a folder that is missing or read-only).
@@ -260,7 +280,7 @@ def _new_output(path):
   with os.fdopen(descriptor, 'w', encoding='utf-8') as out:
     if os.fstat(descriptor).st_size:
       raise errors.InvalidParameterError(
-          f'--out {path} already holds results: choose a new file')
+          f'--out {path} is not empty: choose a new file (nothing is overwritten)')
     try:
       yield out
     except BaseException:
@@ -282,6 +302,7 @@ def _sweep(args):
     records = sweep(args.task, grid, episodes=args.episodes, seed=args.seed, executor=pool,
                     out=args.out, resume=args.resume, policy=policy,
                     progress=progress)
+  _check_some_action_valid(args.policy, records)
   errored = sum(1 for record in records if record['error'] is not None)
   print(f'{len(records)} runs ({errored} with an error) in {args.out}\n')
   _print_groups(list(grid), evaluation.summarize(records, list(grid)))
@@ -292,16 +313,19 @@ def _render(args):
   from cx4_suite import render  # pylint: disable=import-outside-toplevel
   task_kwargs = dict(_assignments(args.settings, '--set'), random=args.seed)
   env = suite.load('cx4', args.task, task_kwargs=task_kwargs)
-  path = render.render_episode(env, camera=args.camera, out=args.out, width=args.width,
-                               height=args.height, fps=args.fps, policy=_policy(args.policy),
-                               overlay=args.overlay, progress=True)
+  policy = _policy(args.policy)
+  with _new_output(args.out):
+    path = render.render_episode(env, camera=args.camera, out=args.out, width=args.width,
+                                 height=args.height, fps=args.fps, policy=policy,
+                                 overlay=args.overlay, progress=True)
   print(f'written to {path}')
   return 0
 
 
 def _plot(args):
   from cx4_suite import plots  # pylint: disable=import-outside-toplevel
-  plots.sweep_figure(args.file, x=args.x, y=args.y, hue=args.hue, out=args.out)
+  with _new_output(args.out):
+    plots.sweep_figure(args.file, x=args.x, y=args.y, hue=args.hue, out=args.out)
   print(f'written to {args.out}')
   return 0
 
@@ -319,6 +343,17 @@ def _demos(args):
   print(f'{recording.episodes} episodes, {recording.steps} steps, {recording.successes}'
         f' successes recorded in Minari dataset {recording.dataset_id} at {recording.path}')
   return 0
+
+
+def _check_some_action_valid(spec, records):
+  """Raises `InvalidParameterError` if every episode of `--policy spec` ended on an invalid
+  action: the policy never drives the task (a wrong shape, print as a policy)."""
+  invalid = f'{errors.InvalidActionError.__name__}: '
+  if spec is not None and all((record['error'] or '').startswith(invalid)
+                              for record in records):
+    raise errors.InvalidParameterError(
+        f'--policy {spec} gave an invalid action in every episode ({len(records)} of'
+        f' {len(records)}), the first: {records[0]["error"]}')
 
 
 def _print_episodes(records):
@@ -426,7 +461,9 @@ def parse_value(text, where):
   written: `[set_object_mass(0.05), set_joint_damping(2.0, joints=('joint_j5',))]`.
 
   Raises:
-    InvalidParameterError: for an empty value, or a composer call that is not one.
+    InvalidParameterError: for an empty value, or a composer call whose arguments are
+      not literals (unpacked with * or **, names) or do not fit the composer.
+    UnknownNameError: for a call of a name that is not a composer's.
   """
   text = text.strip()
   if not text:
@@ -436,29 +473,57 @@ def parse_value(text, where):
   except (SyntaxError, ValueError, MemoryError, RecursionError):
     return text
   try:
-    return _literal(tree)
+    return _literal(tree, where)
   except _NotALiteral:
     return text
+
+
+def _composer_call(node, where):
+  """Returns the composer that the call `node` makes; a call of anything but a composer's
+  name (np.array(...)) is no literal."""
+  if not isinstance(node.func, ast.Name):
+    raise _NotALiteral()
+  name = node.func.id
+  try:
+    factory = composers.factory(name)
+  except errors.UnknownNameError as unknown:
+    raise errors.UnknownNameError(f'{where}: {unknown}') from None
+  if any(isinstance(argument, ast.Starred) for argument in node.args) or any(
+      keyword.arg is None for keyword in node.keywords):
+    raise errors.InvalidParameterError(
+        f'{where}: {name}(...) must list its arguments, not unpack them with * or **,'
+        f' got {ast.unparse(node)}')
+  try:
+    args = [_literal(argument, where) for argument in node.args]
+    kwargs = {keyword.arg: _literal(keyword.value, where) for keyword in node.keywords}
+  except _NotALiteral:
+    raise errors.InvalidParameterError(
+        f'{where}: the arguments of {name}(...) must be literals (numbers, strings, lists,'
+        f' tuples, composer calls), got {ast.unparse(node)}') from None
+  try:
+    return factory(*args, **kwargs)
+  except errors.Cx4Error:
+    raise
+  except TypeError as mismatch:  # arguments that do not fit the composer's signature
+    fields = ', '.join(field.name for field in dataclasses.fields(factory))
+    raise errors.InvalidParameterError(
+        f'{where}: composer {name!r}: {mismatch}; its arguments: {fields}') from None
 
 
 class _NotALiteral(Exception):
   """An expression that is neither a literal nor a composer call."""
 
 
-def _literal(node):
+def _literal(node, where):
   """Returns the value of a literal expression in which composer calls may appear."""
   if isinstance(node, ast.Call):
-    name = node.func.id if isinstance(node.func, ast.Name) else None
-    if name not in composers.available():
-      raise _NotALiteral()
-    return composers.factory(name)(*[_literal(argument) for argument in node.args],
-                                   **{keyword.arg: _literal(keyword.value)
-                                      for keyword in node.keywords})
+    return _composer_call(node, where)
   if isinstance(node, (ast.List, ast.Tuple)):
-    values = [_literal(element) for element in node.elts]
+    values = [_literal(element, where) for element in node.elts]
     return values if isinstance(node, ast.List) else tuple(values)
   if isinstance(node, ast.Dict):
-    return {_literal(key): _literal(value) for key, value in zip(node.keys, node.values)}
+    return {_literal(key, where): _literal(value, where)
+            for key, value in zip(node.keys, node.values)}
   try:
     return ast.literal_eval(node)
   except (ValueError, TypeError, SyntaxError, MemoryError, RecursionError):

@@ -1,5 +1,6 @@
 """The cx4-suite command line: its output, its files, and one-line errors for user mistakes."""
 
+import concurrent.futures
 import json
 import os
 import subprocess
@@ -22,10 +23,25 @@ POLICY_MODULE = textwrap.dedent('''
     _LOW, _HIGH = _PHYSICS.model.actuator_ctrlrange[:6].T
     ACTION = np.append(2 * (_PHYSICS.home_arm_pose() - _LOW) / (_HIGH - _LOW) - 1, -1.0)
     NOT_CALLABLE = 3
+    _EPISODES = []
 
 
     def hold(time_step):
       return ACTION
+
+
+    def wrong_shape(time_step):
+      return ACTION[:3]
+
+
+    def exits(time_step):
+      raise SystemExit(3)
+
+
+    def first_episode_only(time_step):
+      """Holds in the first episode, then gives actions of the wrong shape."""
+      _EPISODES.append(time_step.first())
+      return ACTION if sum(_EPISODES) == 1 else ACTION[:3]
 ''')
 
 
@@ -48,6 +64,7 @@ def _rows(out, first_cell):
 def policy_module(tmp_path, monkeypatch):
   (tmp_path / 'cli_policy.py').write_text(POLICY_MODULE)
   monkeypatch.syspath_prepend(str(tmp_path))
+  monkeypatch.delitem(sys.modules, 'cli_policy', raising=False)  # another test's, used
   return 'cli_policy'
 
 
@@ -195,6 +212,22 @@ def test_grid_values_split_at_top_level_commas_and_parse_as_literals(text, value
       '--out', 'x.jsonl'], 'not allowed with argument'),
     (['sweep', 'pick_place', '--out', 'x.jsonl', '--resume', '--grid', 'kp=-1'],
      'kp must be'),
+    (['eval', 'track', '--set', 'scene=[set_gravity(0)]'],
+     "--set scene: composer 'set_gravity' does not exist; available: add_object, add_obstacle,"),
+    (['sweep', 'track', '--grid', 'scene=[],[set_gravity(0)]', '--out', 'x.jsonl'],
+     "--grid scene: composer 'set_gravity' does not exist; available: add_object,"),
+    (['eval', 'track', '--set', "scene=[set_object_mass(**{'mass': 0.05})]"],
+     '--set scene: set_object_mass(...) must list its arguments, not unpack them with * or **,'
+     " got set_object_mass(**{'mass': 0.05})"),
+    (['eval', 'track', '--set', 'scene=[set_object_mass(*[0.05])]'],
+     'must list its arguments, not unpack them'),
+    (['eval', 'track', '--set', 'scene=[set_object_mass(mass)]'],
+     '--set scene: the arguments of set_object_mass(...) must be literals (numbers, strings,'
+     ' lists, tuples, composer calls), got set_object_mass(mass)'),
+    (['eval', 'track', '--set', 'scene=[set_object_mass(0.05, 0.1)]'],
+     "--set scene: composer 'set_object_mass': "),
+    (['eval', 'track', '--set', 'scene=[set_object_mass(weight=0.05)]'],
+     "unexpected keyword argument 'weight'; its arguments: mass"),
 ])
 def test_user_errors_print_one_line_and_exit_non_zero(argv, message, capsys, tmp_path,
                                                       monkeypatch):
@@ -243,3 +276,100 @@ def test_a_sweep_into_a_device_is_refused_naming_it_before_any_read(device, extr
   assert (status, out) == (1, '')
   assert err == (f'cx4-suite: error: {device} is a character device, not a regular file:'
                  ' results are kept in a regular file (or a link to one)\n')
+
+
+@pytest.fixture
+def threads_for_workers(monkeypatch):
+  """Runs a CLI sweep on one thread of this process: quick, and a policy module on
+  sys.path is found."""
+  monkeypatch.setattr(cli, 'local_executor',
+                      lambda workers=None: concurrent.futures.ThreadPoolExecutor(1))
+
+
+@pytest.mark.parametrize('policy', ['sys:exit', 'cli_policy:exits'])
+@pytest.mark.parametrize('command', [
+    ['eval', 'hold', '--set', 'time_limit=0.1'],
+    ['sweep', 'hold', '--grid', 'time_limit=0.1', '--out', 'runs.jsonl']])
+def test_a_policy_that_exits_is_reported_as_the_policys_in_one_line(
+    command, policy, policy_module, threads_for_workers, capsys, tmp_path, monkeypatch):
+  del policy_module, threads_for_workers  # used for their effects
+  monkeypatch.chdir(tmp_path)
+  status, _, err = _run(capsys, *command, '--policy', policy)
+  assert status == 1 and err.count('\n') == 1
+  code = '3' if policy.endswith('exits') else 'TimeStep(step_type=<StepType.FIRST: 0>'
+  assert err.startswith(f'cx4-suite: error: --policy {policy} raised SystemExit: {code}')
+  assert len(err) < 200  # a TimeStep's observations are not printed
+
+
+def test_a_policy_that_exits_in_a_sweeps_worker_process_is_reported_as_the_policys(
+    capsys, tmp_path, monkeypatch):
+  monkeypatch.chdir(tmp_path)
+  status, _, err = _run(capsys, 'sweep', 'hold', '--grid', 'time_limit=0.1', '--workers', '1',
+                        '--policy', 'sys:exit', '--out', 'runs.jsonl')
+  assert status == 1
+  assert err.startswith('cx4-suite: error: --policy sys:exit raised SystemExit: TimeStep(')
+  assert err.count('\n') == 1
+
+
+@pytest.mark.parametrize('policy, first', [
+    ('cli_policy:wrong_shape', 'InvalidActionError: action must have shape (7,), got shape'
+                               ' (3,)'),
+    ('builtins:print', 'InvalidActionError: action must be 7 real numbers')])
+@pytest.mark.parametrize('command', [
+    ['eval', 'hold', '--set', 'time_limit=0.1', '--episodes', '2', '--out', 'eval.json'],
+    ['sweep', 'hold', '--grid', 'time_limit=0.1,0.2', '--out', 'runs.jsonl']])
+def test_a_policy_that_never_gives_a_valid_action_fails_the_command(
+    command, policy, first, policy_module, threads_for_workers, capsys, tmp_path, monkeypatch):
+  del policy_module, threads_for_workers  # used for their effects
+  monkeypatch.chdir(tmp_path)
+  status, _, err = _run(capsys, *command, '--policy', policy)
+  assert status == 1
+  assert err == (f'cx4-suite: error: --policy {policy} gave an invalid action in every'
+                 f' episode (2 of 2), the first: {first}' + err.split(first)[1])
+  assert err.count('\n') == 1
+  assert not (tmp_path / 'eval.json').exists()
+  if command[0] == 'sweep':
+    assert len(read_records(str(tmp_path / 'runs.jsonl'))) == 2  # the runs are kept
+
+
+def test_a_policy_that_drives_one_episode_of_several_passes(policy_module, capsys):
+  status, out, err = _run(capsys, 'eval', 'hold', '--set', 'time_limit=0.1', '--episodes', '3',
+                          '--policy', f'{policy_module}:first_episode_only')
+  assert (status, err) == (0, '')
+  assert 'success rate 33% (1 of 3), 2 with an error' in out
+
+
+def test_render_and_plot_refuse_an_out_that_holds_anything_before_any_work(
+    capsys, tmp_path, monkeypatch):
+  from cx4_suite import plots  # pylint: disable=import-outside-toplevel
+  from cx4_suite import render  # pylint: disable=import-outside-toplevel
+  out = tmp_path / 'picture.png'
+  out.write_bytes(b'a picture to keep')
+  monkeypatch.setattr(render, 'render_episode', _no_work)
+  monkeypatch.setattr(plots, 'sweep_figure', _no_work)
+  (tmp_path / 'runs.jsonl').write_text('')
+  for command in (['render', 'track'], ['plot', str(tmp_path / 'runs.jsonl'), '--x', 'kp',
+                                        '--y', 'success']):
+    status, stdout, err = _run(capsys, *command, '--out', str(out))
+    assert (status, stdout) == (1, '')
+    assert err == (f'cx4-suite: error: --out {out} is not empty: choose a new file (nothing is'
+                   ' overwritten)\n')
+  assert out.read_bytes() == b'a picture to keep'
+
+
+def test_render_writes_an_existing_empty_out_and_a_refused_render_leaves_none(
+    capsys, tmp_path):
+  empty = tmp_path / 'frame.png'
+  empty.write_bytes(b'')
+  status, out, err = _run(capsys, 'render', 'track', '--width', '64', '--height', '48',
+                          '--out', str(empty))
+  assert (status, out) == (0, f'written to {empty}\n') and 'error' not in err
+  assert empty.read_bytes().startswith(b'\x89PNG')
+  refused = tmp_path / 'episode.avi'
+  status, _, err = _run(capsys, 'render', 'track', '--out', str(refused))
+  assert status == 1 and '.avi' in err
+  assert not refused.exists()
+
+
+def _no_work(*args, **kwargs):
+  raise AssertionError(f'work was done: {args} {kwargs}')

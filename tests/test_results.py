@@ -220,7 +220,8 @@ def test_eval_out_refuses_a_file_that_holds_anything_before_any_episode(
   assert cli.main(['eval', 'track', '--out', str(path)]) == 1
   out, err = capsys.readouterr()
   assert out == ''
-  assert err == f'cx4-suite: error: --out {path} already holds results: choose a new file\n'
+  assert err == (f'cx4-suite: error: --out {path} is not empty: choose a new file (nothing is'
+                 ' overwritten)\n')
   assert _untouched(path) == before
 
 
