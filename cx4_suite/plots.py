@@ -19,6 +19,7 @@ from typing import Optional
 
 import numpy as np
 
+from cx4_suite import composers
 from cx4_suite import errors
 from cx4_suite import episodes
 from cx4_suite import fsm
@@ -32,6 +33,9 @@ DPI = 120  # dots per inch of written files
 FIGURE_SUFFIXES = ('.png', '.pdf', '.svg')
 WELD_ROW = 'weld on'
 SECTION_NAMES = {'params': 'parameter', 'metrics': 'metric'}
+RUN_KEYS = ('seed', 'policy')  # what a record holds beside its params that a plot can use
+SCENE_KEY = 'scene'  # the parameter whose lists are scenes, labelled by their composers
+DEFAULT_SCENE = 'default'  # the label of the empty scene: the task's own
 MOVE_PROFILES = ('step', 'linear', 'trapezoid')
 # The 21.2 figure's limits are those of the 21.1 move; the triangle's distance
 # is below v_max^2 / a_max (0.036 m), so it never reaches v_max.
@@ -190,25 +194,32 @@ def sweep_figure(records, x, y, hue=None, out=None):
 
   Each point is the mean over the runs (seeds) with those values, with bars
   from the smallest to the largest; a boolean metric's mean is a rate. Runs
-  that ended with an error are left out, and counted in the title.
+  that ended with an error are left out, and counted in the title. Values that
+  are not all numbers are categories, in the order of their labels: a scene is
+  labelled by its composers' calls (`set_joint_damping(damping=2.0)`, the
+  arguments left at their defaults not shown; the empty scene 'default'), a
+  list as a tuple, anything else as its text.
 
   Args:
     records: a sweep's records, or the path of its JSON Lines file.
-    x: a key of the records' params, or 'seed'.
+    x: a key of the records' params, 'seed', or 'policy'.
     y: a key of the records' metrics.
-    hue: None, or a key of the records' params.
-    out: None, or the file to write.
+    hue: None, or a key as `x`.
+    out: None, or the file to write (.png, .pdf or .svg), checked first.
 
   Raises:
     UnknownNameError: for a key no record has; the message lists those there are.
+    InvalidParameterError: for an `out` of another suffix.
   """
+  _check_suffix(out)
   if isinstance(records, (str, pathlib.Path)):
     records = read_records(records)
   usable = [r for r in records if r.get('error') is None]
-  _check_key('x', x, records, 'params', extra=('seed',))
+  run_keys = [key for key in RUN_KEYS if any(key in r for r in records)]
+  _check_key('x', x, records, 'params', extra=run_keys)
   _check_key('y', y, records, 'metrics')
   if hue is not None:
-    _check_key('hue', hue, records, 'params', extra=('seed',))
+    _check_key('hue', hue, records, 'params', extra=run_keys)
   groups = _group(usable, x, y, hue)
   rate = all(isinstance(r['metrics'].get(y), bool) for r in usable if y in r['metrics'])
   numeric_x = all(_is_number(key[1]) for key in groups)
@@ -222,11 +233,11 @@ def sweep_figure(records, x, y, hue=None, out=None):
     means = np.array([v.mean() for v in values])
     spread = None if rate else np.array([means - [v.min() for v in values],
                                          [v.max() for v in values] - means])
-    label = None if hue is None else f'{hue}={_label(hue_value)}'
+    label = None if hue is None else f'{hue}={hue_value}'
     axis.errorbar(np.array([positions[k[1]] for k in keys], dtype=float), means, yerr=spread,
                   marker='o', capsize=3, label=label)
   if not numeric_x:
-    axis.set_xticks(range(len(categories)), [_label(c) for c in categories])
+    axis.set_xticks(range(len(categories)), [str(c) for c in categories])
   axis.set_xlabel(x)
   axis.set_ylabel(f'{y} (rate)' if rate else f'{y} (mean, min to max)')
   if rate:
@@ -242,7 +253,9 @@ def sweep_figure(records, x, y, hue=None, out=None):
 
 
 def _record_value(record, key, section):
-  return record['seed'] if key == 'seed' and section == 'params' else record[section].get(key)
+  if key in RUN_KEYS and section == 'params':
+    return record.get(key)
+  return record[section].get(key)
 
 
 def _check_key(role, key, records, section, extra=()):
@@ -262,13 +275,41 @@ def _group(records, x, y, hue):
     hue_value = None if hue is None else _record_value(record, hue, 'params')
     if x_value is None or not _is_number(y_value, allow_bool=True):
       continue
-    key = (_hashable(hue_value), _hashable(x_value))
+    key = (_category(hue_value, hue), _category(x_value, x))
     groups.setdefault(key, []).append(float(y_value))
   return groups
 
 
-def _hashable(value):
-  return tuple(_hashable(v) for v in value) if isinstance(value, list) else value
+def _category(value, key):
+  """Returns a plotted value: a number as it is, anything else as its label."""
+  return value if _is_number(value) else _label(value, key)
+
+
+def _label(value, key=None):
+  """Returns the text that stands for a parameter's value of `key` on an axis or legend."""
+  if isinstance(value, list):
+    labels = [_label(item) for item in value]
+    if key == SCENE_KEY:
+      return ', '.join(labels) or DEFAULT_SCENE
+    return f'({", ".join(labels)})'
+  if isinstance(value, dict) and isinstance(value.get('composer'), str):
+    return _composer_label(value)
+  return str(value)
+
+
+def _composer_label(data):
+  """Returns the call that makes the composer `data` describes, without the arguments left
+  at their defaults: 'set_joint_damping(damping=2.0)'; a dict that describes none, as it is."""
+  try:
+    composer = composers.from_dict(data)
+  except errors.Cx4Error:
+    arguments = {name: value for name, value in data.items() if name != 'composer'}
+  else:
+    arguments = {field.name: getattr(composer, field.name)
+                 for field in dataclasses.fields(composer)
+                 if getattr(composer, field.name) != field.default}
+  listed = ', '.join(f'{name}={value!r}' for name, value in arguments.items())
+  return f'{data["composer"]}({listed})'
 
 
 def _is_number(value, allow_bool=False):
@@ -278,12 +319,8 @@ def _is_number(value, allow_bool=False):
 
 
 def _order(value):
-  """Sort key: numbers by value, before everything else by its label."""
-  return (0, value, '') if _is_number(value) else (1, 0, _label(value))
-
-
-def _label(value):
-  return str(value) if not isinstance(value, tuple) else f'({", ".join(map(_label, value))})'
+  """Sort key of a `_category`: numbers by value, before labels in their order."""
+  return (0, value, '') if _is_number(value) else (1, 0, value)
 
 
 def record_move_comparison(profiles=MOVE_PROFILES, task_kwargs=None):
@@ -345,10 +382,14 @@ def _figure_class():
 
 def _save(figure, out):
   """Writes `figure` to `out` if given (by its suffix) and returns the figure."""
+  _check_suffix(out)
   if out is not None:
-    suffix = pathlib.Path(out).suffix.lower()
-    if suffix not in FIGURE_SUFFIXES:
-      raise errors.InvalidParameterError(
-          f'a figure file must end in one of {", ".join(FIGURE_SUFFIXES)}, got {str(out)!r}')
     figure.savefig(out, dpi=DPI)
   return figure
+
+
+def _check_suffix(out):
+  """Raises `InvalidParameterError` for an `out` that is not None or a figure file's name."""
+  if out is not None and pathlib.Path(out).suffix.lower() not in FIGURE_SUFFIXES:
+    raise errors.InvalidParameterError(
+        f'a figure file must end in one of {", ".join(FIGURE_SUFFIXES)}, got {str(out)!r}')

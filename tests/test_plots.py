@@ -6,9 +6,12 @@ import sys
 import numpy as np
 import pytest
 
+from cx4_suite import cli
+from cx4_suite import composers
 from cx4_suite import errors
 from cx4_suite import fsm
 from cx4_suite import plots
+from cx4_suite import results
 from cx4_suite import suite
 from cx4_suite.tasks.common import CONTROL_TIMESTEP
 import conftest  # pylint: disable=wrong-import-order
@@ -184,3 +187,83 @@ def test_plots_without_the_plot_extra_name_it(monkeypatch):
   monkeypatch.setitem(sys.modules, 'matplotlib', None)
   with pytest.raises(errors.MissingExtraError, match=r'pip install cx4_suite\[plot\]'):
     plots.profile_figure()
+
+
+DAMPING = composers.set_joint_damping(2.0)
+POST = composers.add_obstacle('post', (0.01, 0.01, 0.06), (0.05, 0.15, 0.06))
+
+
+def _scene_records():
+  """A scene sweep's records as a sweep stores them: each scene a list of composer dicts."""
+  scenes = [[], [DAMPING], [composers.set_object_mass(0.05), POST]]
+  return [_record({'scene': results.json_form(scene), 'profile': profile}, seed,
+                  {'final_distance': index + seed, 'success': True})
+          for index, scene in enumerate(scenes) for profile in ('trapezoid', 'scurve')
+          for seed in (0, 1)]
+
+
+def test_a_scene_sweep_plots_each_scene_as_a_category_labelled_by_its_composers(tmp_path):
+  path = _write_sweep(tmp_path / 'scenes.jsonl', _scene_records())
+  axis = plots.sweep_figure(path, x='scene', y='final_distance', hue='profile',
+                            out=tmp_path / 'scenes.png').axes[0]
+  _assert_png(tmp_path / 'scenes.png')
+  labels = [label.get_text() for label in axis.get_xticklabels()]
+  mass_and_post = ("set_object_mass(mass=0.05), add_obstacle(geom='post', half_size=(0.01,"
+                   ' 0.01, 0.06), pos=(0.05, 0.15, 0.06))')
+  assert labels == ['default', 'set_joint_damping(damping=2.0)', mass_and_post]
+  assert [curve.get_label() for curve in axis.containers] == ['profile=scurve',
+                                                              'profile=trapezoid']
+  np.testing.assert_allclose(axis.containers[0].lines[0].get_ydata(), [0.5, 1.5, 2.5])
+  legend = plots.sweep_figure(path, x='profile', y='final_distance', hue='scene').axes[0]
+  assert [curve.get_label() for curve in legend.containers] == [
+      'scene=default', 'scene=set_joint_damping(damping=2.0)', f'scene={mass_and_post}']
+
+
+def test_a_composer_label_shows_arguments_off_their_defaults():
+  short = {'composer': 'set_joint_damping', 'damping': 2, 'joints': ['joint_j5']}
+  assert plots._label([short], 'scene') == "set_joint_damping(damping=2.0, joints=('joint_j5',))"
+  unknown = {'composer': 'set_gravity', 'g': 0}  # from another version: shown as stored
+  assert plots._label([unknown], 'scene') == 'set_gravity(g=0)'
+  assert plots._label({'a': 1}, 'kp') == "{'a': 1}"
+
+
+def test_bools_are_categories():
+  records = [_record({'randomize': value}, 0, {'final_distance': i})
+             for i, value in enumerate([True, False])]
+  axis = plots.sweep_figure(records, x='randomize', y='final_distance').axes[0]
+  assert [label.get_text() for label in axis.get_xticklabels()] == ['False', 'True']
+  np.testing.assert_allclose(axis.containers[0].lines[0].get_ydata(), [1, 0])
+
+
+def test_a_sweep_of_two_policies_plots_one_curve_per_policy():
+  records = [dict(_record({'kp': kp}, 0, {'final_distance': kp / 1000 + bool(policy)}),
+                  policy=policy) for kp in (800, 1600) for policy in (None, 'expert')]
+  axis = plots.sweep_figure(records, x='kp', y='final_distance', hue='policy').axes[0]
+  assert [curve.get_label() for curve in axis.containers] == ['policy=None', 'policy=expert']
+  np.testing.assert_allclose(axis.containers[1].lines[0].get_ydata(), [1.8, 2.6])
+
+
+def test_a_bad_figure_suffix_is_named_before_the_records_are_read(tmp_path, monkeypatch):
+  monkeypatch.setattr(plots, 'read_records', _not_read)
+  for records in (str(tmp_path / 'scenes.jsonl'), _scene_records()):
+    with pytest.raises(errors.InvalidParameterError,
+                       match=r'must end in one of \.png, \.pdf, \.svg, got .*scenes\.jpg'):
+      plots.sweep_figure(records, x='scene', y='final_distance', out=tmp_path / 'scenes.jpg')
+
+
+def test_the_cli_plots_a_scene_sweep_and_names_a_bad_suffix_first(capsys, tmp_path):
+  path = _write_sweep(tmp_path / 'scenes.jsonl', _scene_records())
+  out = tmp_path / 'scenes.png'
+  assert cli.main(['plot', str(path), '--x', 'scene', '--y', 'final_distance',
+                   '--out', str(out)]) == 0
+  assert capsys.readouterr().out == f'written to {out}\n'
+  _assert_png(out)
+  assert cli.main(['plot', str(path), '--x', 'scene', '--y', 'final_distance',
+                   '--out', str(tmp_path / 'scenes.bmp')]) == 1
+  err = capsys.readouterr().err
+  assert err.startswith('cx4-suite: error: a figure file must end in one of .png, .pdf, .svg')
+  assert not (tmp_path / 'scenes.bmp').exists()
+
+
+def _not_read(path):
+  raise AssertionError(f'{path} was read')
