@@ -4,7 +4,11 @@ import errno
 import json
 import os
 import re
+import stat
+import tempfile
 
+import hypothesis
+from hypothesis import strategies as st
 import pytest
 
 from cx4_suite import cli
@@ -445,3 +449,81 @@ def test_a_read_error_is_a_results_file_error_naming_the_file(tmp_path, monkeypa
       pass
   monkeypatch.undo()
   assert path.read_bytes() == _line(_record(0))
+
+
+PATH_PROPERTY = hypothesis.settings(max_examples=60, deadline=None, derandomize=True,
+                                    database=None,
+                                    suppress_health_check=list(hypothesis.HealthCheck))
+names = st.text(st.characters(blacklist_characters='/\0', blacklist_categories=('Cs',)),
+                min_size=1, max_size=12).filter(lambda name: name not in ('.', '..'))
+lines = st.one_of(
+    st.integers(0, 3).map(lambda seed: _line(_record(seed))),
+    st.integers(0, 3).map(lambda seed: _line(_record(seed, task='hold'))),
+    st.integers(1, 60).map(lambda length: _line(_record(9))[:length]),  # torn
+    st.binary(max_size=12), st.just(b'[1, 2]\n'), st.just(b'\n'))
+PATH_KINDS = ('new file', 'file', 'folder', 'missing folder', 'dangling link', 'link to a file',
+              'link loop', 'named pipe', '/dev/null', '/dev/zero', '/dev/full')
+
+
+def _make_path(kind, folder, name, content):
+  """Makes a results path of `kind` named `name` in `folder`; returns it."""
+  path = os.path.join(folder, name)
+  if kind in ('file', 'link to a file'):
+    with open(path + '.target' if kind == 'link to a file' else path, 'wb') as made:
+      made.write(content)
+  if kind == 'link to a file':
+    os.symlink(path + '.target', path)
+  elif kind == 'folder':
+    os.mkdir(path)
+  elif kind == 'missing folder':
+    path = os.path.join(path, 'runs.jsonl')
+  elif kind == 'dangling link':
+    os.symlink(os.path.join(folder, 'made later'), path)
+  elif kind == 'link loop':
+    os.symlink(path, path)
+  elif kind == 'named pipe':
+    os.mkfifo(path)
+  elif kind.startswith('/dev/'):
+    path = kind
+  return path
+
+
+def _bytes(path):
+  return open(path, 'rb').read() if os.path.isfile(path) else None
+
+
+@PATH_PROPERTY
+@hypothesis.given(kind=st.sampled_from(PATH_KINDS), name=names, resume=st.booleans(),
+                  content=st.lists(lines, max_size=4).map(b''.join))
+def test_property_a_results_path_is_written_or_refused_naming_it_and_losing_nothing(
+    kind, name, resume, content):
+  with tempfile.TemporaryDirectory() as folder, pytest.MonkeyPatch.context() as patch:
+    patch.setattr(os, 'pread', _reads_of_regular_files_only)
+    path = _make_path(kind, folder, name, content)
+    before = _bytes(path)
+    try:
+      with results.Writer(path, 'track', resume=resume) as writer:
+        kept = list(writer.records)
+        writer.write(_record(5))
+    except errors.Cx4Error as error:
+      assert str(error).startswith(path), str(error)
+      assert _bytes(path) == before  # a refused file is left byte for byte
+    else:
+      assert results.read_records(path) == kept + [_record(5)]
+      assert before is None or _bytes(path).startswith(before[:len(before) - len(
+          before.rpartition(b'\n')[2])])  # every complete line kept
+    try:
+      records = results.read_records(path)
+    except errors.Cx4Error as error:
+      assert str(error).startswith(path), str(error)
+    else:
+      assert all(record['task'] in ('track', 'hold') for record in records)
+
+
+def _reads_of_regular_files_only(descriptor, *args):
+  if not stat.S_ISREG(os.fstat(descriptor).st_mode):
+    raise AssertionError(f'read from descriptor {descriptor}, not a regular file')
+  return _pread(descriptor, *args)
+
+
+_pread = os.pread

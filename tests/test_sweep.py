@@ -12,6 +12,8 @@ import subprocess
 import sys
 import time
 
+import hypothesis
+from hypothesis import strategies as st
 import numpy as np
 import pytest
 
@@ -685,3 +687,43 @@ def test_a_bad_policy_executor_progress_or_out_is_refused_naming_it_before_any_r
   with pytest.raises(errors.InvalidParameterError, match=f'^{re.escape(message)}'):
     sweep('hold', {'time_limit': [0.1]}, **kwargs)
   assert os.listdir(tmp_path) == []
+
+
+def names_an_argument(message, names):
+  """Whether `message` is about one of `names`: begins with it ('kp must be', 'scene[0]: ...')
+  or quotes it ("no parameter 'speed'", "grid['kp'] lists")."""
+  return any(message.startswith((f'{name} ', f'{name}[')) or repr(name) in message
+             for name in names)
+
+
+GRID_PROPERTY = hypothesis.settings(max_examples=40, deadline=None, derandomize=True,
+                                    database=None,
+                                    suppress_health_check=list(hypothesis.HealthCheck))
+TRACK_KEYS = ('kp', 'v_max', 'profile', 'a_max', 'j_max', 'scene')
+grid_values = st.one_of(
+    st.sampled_from([800, 800.0, 1600.0, 0.07, 0.12, 'trapezoid', 'scurve', 'magic', -1, 0,
+                     10**400, -2**1100, float('nan'), float('inf'), True, None, (0.1, 0.2),
+                     [], [composers.set_joint_damping(2.0)],
+                     [{'composer': 'set_joint_damping', 'damping': 2}],
+                     [{'composer': 'set_gravity'}], [{'composer': 'set_arm_kp', 'kp': 'x'}],
+                     {'composer': 'set_arm_kp', 'kp': 800}, b'800', 1j, object()]),
+    st.floats(allow_nan=False, width=32), st.integers(-10**6, 10**6), st.text(max_size=4))
+grids = st.dictionaries(
+    st.sampled_from(TRACK_KEYS * 3 + ('speed', 'random', 'seed', 'environment_kwargs', '')),
+    st.sampled_from([True] * 9 + [False]).flatmap(  # mostly a list of values
+        lambda usual: st.lists(grid_values, min_size=1, max_size=2) if usual else st.one_of(
+            st.just([]), grid_values)), max_size=2)
+
+
+@GRID_PROPERTY
+@hypothesis.given(grid=grids,
+                  episodes=st.sampled_from([1] * 6 + [2, 0, -1, 1.5, True, 10**400]),
+                  seed=st.sampled_from([0] * 6 + [7, -1, 2**40, 'x', None]))
+def test_property_a_grid_plans_or_is_refused_naming_an_argument(grid, episodes, seed):
+  try:
+    runs = plan('track', grid, episodes=episodes, seed=seed)
+  except errors.Cx4Error as error:
+    assert names_an_argument(str(error), [*grid, 'grid', 'episodes', 'seed']), str(error)
+    return
+  assert len(runs) == len(set(run.key for run in runs)) == episodes * int(
+      np.prod([len(values) for values in grid.values()]))
