@@ -341,7 +341,8 @@ def _demos(args):
   recording = demos.record(args.task, args.out, episodes=args.episodes, seed=args.seed,
                            task_kwargs=_assignments(args.settings, '--set'))
   print(f'{recording.episodes} episodes, {recording.steps} steps, {recording.successes}'
-        f' successes recorded in Minari dataset {recording.dataset_id} at {recording.path}')
+        f' successes recorded in Minari dataset {recording.dataset_id} at {recording.path}'
+        f' (action {recording.action!r})')
   return 0
 
 

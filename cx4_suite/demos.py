@@ -13,10 +13,13 @@ its `DataCollector` needs).
 
 Each episode is the task's packaged expert acting on `cx4_suite.gym`'s
 environment, its dict observations, through Minari's `DataCollector`, infos
-recorded (`is_success`, `failure_reason`: see `cx4_suite.gym`); episode i is
+recorded (`is_success`, `failure_reason` and the distances success is judged
+on: see `cx4_suite.gym`; and `expert_phase`, the phase of the expert's decision
+that chose the step's action, `tasks.experts`); episode i is
 reset with seed `seed + i`. Unless `task_kwargs` say otherwise, the task runs
-with `controller='agent'` and randomised scenes (`randomize=True`) where it
-takes those parameters. Dataset ids follow Minari's `namespace/name-vVERSION`
+with `controller='agent'`, randomised scenes (`randomize=True`) and Cartesian
+actions (`action='ee_delta'`, the mode people clone) where it takes those
+parameters. Dataset ids follow Minari's `namespace/name-vVERSION`
 (the namespace optional and nestable), by convention `cx4/<task>/expert-v0`;
 datasets live under `$MINARI_DATASETS_PATH` (default `~/.minari/datasets`).
 """
@@ -27,6 +30,8 @@ import json
 import typing
 import warnings
 
+import gymnasium
+
 from cx4_suite import episodes as episodes_lib
 from cx4_suite import errors
 from cx4_suite import evaluation
@@ -34,7 +39,8 @@ from cx4_suite import gym as cx4_gym
 from cx4_suite import suite
 
 ALGORITHM = 'cx4_suite expert'  # the dataset's algorithm_name
-AGENT_DEFAULTS = {'controller': 'agent', 'randomize': True}  # where the task takes them
+# Where the task takes them: an agent, randomised scenes, and the action mode people clone.
+AGENT_DEFAULTS = {'controller': 'agent', 'randomize': True, 'action': 'ee_delta'}
 # What the demos extra brings: Minari, its HDF5 storage (h5py, Pillow), its DataCollector's
 # episode buffers (jax).
 EXTRA_MODULES = ('minari', 'h5py', 'PIL', 'jax')
@@ -50,6 +56,7 @@ class Recording(typing.NamedTuple):
   episodes: int
   steps: int  # control steps over all episodes
   successes: int  # episodes whose last step succeeded
+  action: str  # the action mode recorded
 
 
 def record(task_name, dataset_id, episodes=1, seed=0, task_kwargs=None, author=None,
@@ -81,7 +88,7 @@ def record(task_name, dataset_id, episodes=1, seed=0, task_kwargs=None, author=N
         ' empty): demonstrations need an agent task, such as pick_place with'
         " controller='agent', or reach")
   policy = cx4_gym.expert_policy(env)
-  collector = minari.DataCollector(env, record_infos=True)
+  collector = minari.DataCollector(_PhaseInfo(env, policy), record_infos=True)
   try:
     steps, successes = 0, 0
     for episode_seed in seeds:
@@ -100,7 +107,31 @@ def record(task_name, dataset_id, episodes=1, seed=0, task_kwargs=None, author=N
           requirements=[f'cx4_suite[gym]=={importlib.metadata.version("cx4_suite")}'])
   finally:
     collector.close()
-  return Recording(dataset_id, str(path), len(seeds), steps, successes)
+  return Recording(dataset_id, str(path), len(seeds), steps, successes,
+                   env.spec.kwargs['task_kwargs'].get('action', 'joint'))
+
+
+class _PhaseInfo(gymnasium.Wrapper):
+  """Adds the expert's phase to every info: 'expert_phase', the phase whose decision chose
+  the step's action ('' at a reset, before any decision)."""
+
+  def __init__(self, env, policy):
+    super().__init__(env)
+    self._expert = policy.expert
+
+  @property
+  def spec(self):
+    """The wrapped environment's spec: the dataset rebuilds it without this wrapper."""
+    return self.env.spec
+
+  def reset(self, **kwargs):
+    observation, info = self.env.reset(**kwargs)
+    return observation, {**info, 'expert_phase': ''}
+
+  def step(self, action):
+    observation, reward, terminated, truncated, info = self.env.step(action)
+    phase = getattr(self._expert, 'phase', None) or ''
+    return observation, reward, terminated, truncated, {**info, 'expert_phase': phase}
 
 
 def _minari():
@@ -144,7 +175,10 @@ def _task_kwargs(task_name, task_kwargs):
         f"task_kwargs must be a dict of the task's parameters, got {task_kwargs!r}")
   parameters = suite.tunable_parameters(task_name)
   defaults = {key: value for key, value in AGENT_DEFAULTS.items() if key in parameters}
-  return {**defaults, **(task_kwargs or {})}
+  kwargs = {**defaults, **(task_kwargs or {})}
+  if kwargs.get('controller', 'agent') != 'agent' and 'action' not in (task_kwargs or {}):
+    del kwargs['action']  # a scripted task takes no action mode: refused below as scripted
+  return kwargs
 
 
 def _description(task_name, task_kwargs, seeds):

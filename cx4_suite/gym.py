@@ -76,6 +76,8 @@ from cx4_suite import episodes
 from cx4_suite import results
 from cx4_suite import suite
 from cx4_suite import validation
+from cx4_suite.tasks import common
+from cx4_suite.tasks import pick_place
 
 ID_FORMAT = 'cx4/{}-v0'  # Gymnasium id of each task
 ENTRY_POINT = 'cx4_suite.gym:make_gym_env'
@@ -131,8 +133,7 @@ def make_gym_env(task_name, task_kwargs=None, environment_kwargs=None,
     env = Cx4Env(dm_env, flatten_observation=flatten_observation, render_mode=render_mode,
                  render_kwargs=kwargs['render_kwargs'])
   env.spec = EnvSpec(id=ID_FORMAT.format(task_name), entry_point=ENTRY_POINT, kwargs=kwargs,
-                     max_episode_steps=_max_episode_steps(task_name, kwargs['task_kwargs'],
-                                                          dm_env))
+                     max_episode_steps=_max_episode_steps(dm_env))
   return env
 
 
@@ -141,6 +142,7 @@ class Cx4Env(gymnasium.Env):
 
   Attributes:
     dm_env: the wrapped dm_control `control.Environment`.
+    time_step: the dm_env `TimeStep` of the last reset or step (None before the first).
   """
 
   def __init__(self, dm_env, flatten_observation=False, render_mode=None, render_kwargs=None):
@@ -166,6 +168,7 @@ class Cx4Env(gymnasium.Env):
                                    action_spec.maximum.astype(np.float32),
                                    shape=action_spec.shape, dtype=np.float32)
     self._ended = True
+    self.time_step = None
 
   def reset(self, *, seed=None, options=None):
     """Starts an episode; a seed reseeds the task's RandomState (the same seed, the same
@@ -176,6 +179,7 @@ class Cx4Env(gymnasium.Env):
       self.dm_env.task.random.seed(_task_seed(seed))
     time_step = self.dm_env.reset()
     self._ended = False
+    self.time_step = time_step
     return self._observation(time_step.observation), self._info()
 
   def step(self, action):
@@ -186,6 +190,7 @@ class Cx4Env(gymnasium.Env):
           'the episode has ended (or not begun): call reset() before step()')
     time_step = self.dm_env.step(action)
     self._ended = time_step.last()
+    self.time_step = time_step
     terminated = bool(self._ended and time_step.discount == 0.0)
     truncated = self._ended and not terminated
     return (self._observation(time_step.observation), float(time_step.reward), terminated,
@@ -217,7 +222,8 @@ class Cx4Env(gymnasium.Env):
   def _info(self):
     task, physics = self.dm_env.task, self.dm_env.physics
     return {'is_success': bool(task.success(physics)),
-            'failure_reason': task.failure_reason(physics)}
+            'failure_reason': task.failure_reason(physics) if self._ended else '',
+            **task.success_measures(physics)}
 
 
 class Cx4GoalEnv(Cx4Env):
@@ -247,8 +253,22 @@ class Cx4GoalEnv(Cx4Env):
     for the step's own goals and info.
 
     Raises:
-      InvalidParameterError: for an info without the task's goal_info keys.
+      InvalidParameterError: for goals that are not both (3,) or both (n, 3), goals
+        that are not finite, infos that are not one dict for (3,) goals or n dicts for
+        (n, 3) goals, or an info without the task's goal_info keys.
     """
+    achieved_goal, desired_goal = _goals(achieved_goal, desired_goal)
+    rows = None if achieved_goal.ndim == 1 else achieved_goal.shape[0]
+    if rows is None and not isinstance(info, dict):
+      raise errors.InvalidParameterError(
+          f'compute_reward with (3,) goals takes one info dict, got {type(info).__name__}',
+          parameter='info', value=info)
+    if rows is not None:
+      if isinstance(info, dict) or len(info) != rows:
+        count = 'one dict' if isinstance(info, dict) else f'{len(info)} infos'
+        raise errors.InvalidParameterError(
+            f'compute_reward with ({rows}, 3) goals takes {rows} infos, one a row, got'
+            f' {count}', parameter='info', value=info)
     for entry in [info] if isinstance(info, dict) else info:
       missing = [key for key in self._goal_info_keys if key not in entry]
       if missing:
@@ -279,10 +299,12 @@ class Cx4GoalEnv(Cx4Env):
 
 def expert_policy(gym_env):
   """Returns the task's packaged expert for a cx4 Gymnasium environment (wrapped or not),
-  `policy(observation) -> action`, float32 within the action space.
+  `policy(observation) -> action`, float32 within the action space; `policy.expert` is
+  the task's expert it calls.
 
-  The expert reads the simulation (any observation serves) and follows the
-  environment's episodes across resets.
+  The task's expert keeps its contract (`Task.expert_policy`): it is called with
+  the dm_env `TimeStep` of the environment's last reset or step, whatever
+  observation the Gymnasium side passes, and follows the episodes across resets.
 
   Raises:
     InvalidParameterError: for an environment that is not a cx4 one.
@@ -297,8 +319,10 @@ def expert_policy(gym_env):
   dtype = env.action_space.dtype
 
   def policy(observation):
-    return expert(observation).astype(dtype)
+    del observation  # the expert's contract takes the dm_env time step it stands for
+    return np.asarray(expert(env.time_step)).astype(dtype)
 
+  policy.expert = expert
   return policy
 
 
@@ -313,7 +337,8 @@ def register_gym_envs():
   for task_name in suite.SUITE.keys():
     env_id = ID_FORMAT.format(task_name)
     if env_id not in gymnasium.registry:
-      gymnasium.register(env_id, entry_point=ENTRY_POINT, kwargs={'task_name': task_name})
+      gymnasium.register(env_id, entry_point=ENTRY_POINT, kwargs={'task_name': task_name},
+                         max_episode_steps=_default_episode_steps(task_name))
     ids.append(env_id)
   return ids
 
@@ -332,13 +357,50 @@ def _json_kwargs(**kwargs):
   return converted
 
 
-def _max_episode_steps(task_name, task_kwargs, dm_env):
-  """Returns the task's time limit in control steps, or None for a task without the parameter."""
-  defaults = suite.tunable_parameters(task_name)
-  if 'time_limit' not in defaults:
+def _max_episode_steps(dm_env):
+  """Returns the environment's time limit in control steps, or None for a task without one."""
+  horizon = dm_env.task.horizon
+  if horizon == float('inf'):
     return None
-  time_limit = (task_kwargs or {}).get('time_limit', defaults['time_limit'])
-  return int(round(time_limit / dm_env.control_timestep()))
+  return int(round(horizon / dm_env.control_timestep()))
+
+
+def _default_episode_steps(task_name):
+  """Returns the time limit of the task's default kwargs in control steps, or None for a
+  task without the parameter; a default of None (the controller's: pick_place, stack) is
+  the scripted one, the longer, so the agent's own time limit ends its episodes first."""
+  parameters = suite.tunable_parameters(task_name)
+  if 'time_limit' not in parameters:
+    return None
+  time_limit = parameters['time_limit']
+  if time_limit is None:
+    time_limit = pick_place.TIME_LIMIT
+  return int(round(time_limit / common.CONTROL_TIMESTEP))
+
+
+def _goals(achieved_goal, desired_goal):
+  """Returns both goals as float arrays, if they are finite and both (3,) or both (n, 3)."""
+  arrays = []
+  for name, goal in (('achieved_goal', achieved_goal), ('desired_goal', desired_goal)):
+    try:
+      array = np.asarray(goal, dtype=float)
+    except (TypeError, ValueError):
+      raise errors.InvalidParameterError(
+          f'{name} must be positions (m), (3,) or (n, 3) numbers, got {goal!r}',
+          parameter=name, value=goal) from None
+    if array.ndim not in (1, 2) or array.shape[-1] != 3:
+      raise errors.InvalidParameterError(
+          f'{name} must have shape (3,) or (n, 3), got shape {array.shape}',
+          parameter=name, value=goal)
+    if not np.all(np.isfinite(array)):
+      raise errors.InvalidParameterError(
+          f'{name} must be finite, got {array.tolist()}', parameter=name, value=goal)
+    arrays.append(array)
+  if arrays[0].shape != arrays[1].shape:
+    raise errors.InvalidParameterError(
+        f'achieved_goal and desired_goal must have the same shape, got {arrays[0].shape} and'
+        f' {arrays[1].shape}', parameter='desired_goal', value=desired_goal)
+  return arrays
 
 
 def _task_seed(seed):

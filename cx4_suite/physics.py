@@ -163,6 +163,7 @@ class Physics(dm_mujoco.Physics):
         self.finger_actuator_ids[0]:self.finger_actuator_ids[-1] + 1]
     self._goal = raw_data.site_xpos[self.goal_site_id]
     self._geom_size = self.model.ptr.geom_size
+    self._site_velocity = np.zeros(6)  # mj_objectVelocity's (angular, linear) result
     self.views = Views(
         joint_positions=self._joint_qpos, joint_velocities=self._joint_qvel,
         finger_positions=self._finger_qpos,
@@ -277,6 +278,13 @@ class Physics(dm_mujoco.Physics):
   def end_effector_position(self):
     """Returns the tool point's world position (m)."""
     return self._site_xpos[self.end_effector_id].copy()
+
+  def end_effector_velocity(self):
+    """Returns the tool point's linear velocity in world coordinates (m/s)."""
+    velocity = self._site_velocity
+    mujoco.mj_objectVelocity(self._raw_model, self._raw_data, mujoco.mjtObj.mjOBJ_SITE,
+                             self.end_effector_id, velocity, 0)
+    return velocity[3:].copy()
 
   def tool_axis(self):
     """Returns the world direction the tool points along (the site's -X axis)."""

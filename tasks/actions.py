@@ -12,7 +12,9 @@ inside it, a value beyond is an error, never clipped):
   `a[0:3] * MAX_STEP` m (world x, y, z); a turn of the fingers' reference axis
   about the vertical, `a[3] * MAX_YAW` rad; and the finger opening as in joint
   mode. The reference starts at the tool point each episode and moves by the
-  displacement every control step (at most 1 m/s along each axis); damped-least-squares IK
+  displacement every control step (at most 0.25 m/s along each axis, about twice
+  the expert's cruise); the observations carry both references
+  (`reference_position`, `finger_reference`); damped-least-squares IK
   underneath turns it into servo targets that keep the tool axis pointing
   straight down and the fingers along the reference axis, as Fetch's and
   robosuite's operational-space controllers keep their grippers' orientation
@@ -34,8 +36,10 @@ from cx4_suite import model
 from cx4_suite.tasks import common
 
 MODES = ('joint', 'ee_delta')
-MAX_STEP = 0.02  # m the tool point may be moved per control step along each axis (1 m/s at 50 Hz)
-MAX_YAW = 0.1  # rad the finger axis may be turned per control step
+# The per-step limits fit the task's speeds: the expert cruises at 0.12 m/s (2.4 mm a step,
+# about half of MAX_STEP) and turns the fingers at up to 0.6 rad/s (0.012 rad a step).
+MAX_STEP = 0.005  # m the tool point may be moved per control step along each axis (0.25 m/s)
+MAX_YAW = 0.03  # rad the finger axis may be turned per control step (1.5 rad/s)
 MAX_LEAD = 0.05  # m the reference may lead the tool point
 # A solve stops, not converged, once an iteration cuts no remaining error by 1%. An
 # unreachable reference otherwise took all 300 iterations every step, which put a random
@@ -78,6 +82,10 @@ class JointActions:
     """Starts an episode."""
     del physics  # joint actions keep no state
 
+  def observations(self):
+    """Returns the action mode's own observations: none (joint actions keep no state)."""
+    return {}
+
   def apply(self, action, physics):
     """Writes the servo targets of a checked `action`; returns the finger opening (m)."""
     physics.set_arm_targets(_to_range(action[:6], self._low, self._high))
@@ -85,12 +93,12 @@ class JointActions:
     physics.set_gripper_opening(opening)
     return opening
 
-  def expert_action(self, joint_targets, command, physics):
-    """Returns the action that asks for `joint_targets` (rad) and the command's opening."""
-    del physics
+  def action_for(self, joint_targets, opening):
+    """Returns the action that asks for `joint_targets` (rad) and the finger `opening` (m),
+    each kept within the spec."""
     action = np.empty(7)
     action[:6] = np.clip(_from_range(joint_targets, self._low, self._high), -1.0, 1.0)
-    action[6] = _gripper_action(command.gripper_opening, self.travel)
+    action[6] = _gripper_action(opening, self.travel)
     return action
 
 
@@ -147,17 +155,25 @@ class EndEffectorDeltaActions:
     physics.set_gripper_opening(opening)
     return opening
 
-  def expert_action(self, joint_targets, command, physics):
-    """Returns the action that moves the references onto the command's position and axis."""
-    del joint_targets, physics
-    cx, cy, cz = command.position.tolist()
-    rx, ry, rz = self.reference
+  def observations(self):
+    """Returns the action mode's own observations, new arrays: the tool point's reference
+    (m) and the fingers' reference axis (its horizontal x, y)."""
+    return {'finger_reference': np.array(self.finger_reference[:2]),
+            'reference_position': np.array(self.reference)}
+
+  def action_for(self, position, finger_axis, opening, reference, finger_reference):
+    """Returns the action that moves the references, `reference` (m) and the horizontal
+    `finger_reference` (x, y) as observed, towards `position` (m) and the horizontal
+    `finger_axis` (x, y; None: not turned), and asks for the finger `opening` (m), each
+    kept within the spec (a far reference is reached over several steps)."""
+    cx, cy, cz = position
+    rx, ry, rz = reference
     yaw = 0.0
-    if command.finger_axis is not None:
-      yaw = _yaw_between(self.finger_reference, command.finger_axis.tolist())
+    if finger_axis is not None:
+      yaw = _yaw_between(finger_reference, finger_axis)
     return np.array([_unit_clip((cx - rx) / MAX_STEP), _unit_clip((cy - ry) / MAX_STEP),
                      _unit_clip((cz - rz) / MAX_STEP), _unit_clip(yaw / MAX_YAW),
-                     _gripper_action(command.gripper_opening, self.travel)])
+                     _gripper_action(opening, self.travel)])
 
 
 ACTIONS = {mode.mode: mode for mode in (JointActions, EndEffectorDeltaActions)}

@@ -13,6 +13,7 @@ the controls. On top of it every cx4 task has `set_up`, `state`,
 an agent acts in, in one of `actions.MODES`.
 """
 
+import math
 import numbers
 
 import numpy as np
@@ -21,6 +22,7 @@ from dm_control.rl import control
 
 from cx4_suite import errors
 from cx4_suite.tasks import actions as actions_lib
+from cx4_suite.tasks import common
 
 _MATERIALS = ('self', 'effector', 'target')
 SEED_LIMIT = 2 ** 32  # numpy.random.RandomState takes seeds below this
@@ -42,6 +44,8 @@ def random_state(random):
 
 class Task(control.Task):
   """A cx4 task: a seeded random state, reward-coloured materials, and the episode interface."""
+
+  horizon = math.inf  # s, the episode's time limit: `common.environment` sets it
 
   def __init__(self, random=None):
     """Args: random, an integer seed, a `numpy.random.RandomState`, or None."""
@@ -99,6 +103,12 @@ class Task(control.Task):
     del physics
     return ''
 
+  def success_measures(self, physics):
+    """Returns the numbers success is judged on, by name (a distance to the goal, ...),
+    for every step's info; the default has none."""
+    del physics
+    return {}
+
   def episode_metrics(self, physics):
     """Returns the episode's results as plain numbers and strings, with a bool 'success'."""
     return {'success': bool(self.success(physics))}
@@ -135,9 +145,30 @@ class AgentTask(Task):
 
   Subclasses set `action` ('joint' or 'ee_delta') in their constructor and
   start the action mode's episode, `actions.reset(physics)`, the arm in place.
+
+  Success pays best. A step that succeeds earns the top reward, 1; an episode
+  that ends on success (`terminate_on_success`, with the dense reward) earns on
+  that step, besides, the 1 of every step the time limit had left, so no
+  continuation that does not succeed can earn more, undiscounted or with any
+  discount in (0, 1]; an episode that goes on earns 1 every step success holds.
   """
 
   _actions = None
+  terminate_on_success = False
+  reward = 'dense'
+
+  def steps_left(self, physics):
+    """Returns the control steps the time limit leaves after the current one."""
+    if math.isinf(self.horizon):
+      return 0
+    return max(0, round((self.horizon - physics.time()) / common.CONTROL_TIMESTEP))
+
+  def success_bonus(self, physics):
+    """Returns what a succeeding step earns besides its reward of 1: the steps left when
+    the episode ends on success with the dense reward, else 0."""
+    if self.terminate_on_success and self.reward == 'dense':
+      return float(self.steps_left(physics))
+    return 0.0
 
   @property
   def actions(self):

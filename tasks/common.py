@@ -50,6 +50,7 @@ def environment(physics, task, time_limit, environment_kwargs):
     UnknownParameterError: for a name `control.Environment` does not take.
   """
   kwargs = check_environment_kwargs(environment_kwargs)
+  task.horizon = time_limit
   task.set_up(physics)
   return control.Environment(physics, task, control_timestep=CONTROL_TIMESTEP,
                              time_limit=time_limit, **kwargs)
@@ -147,6 +148,10 @@ def check_action(action, spec):
       outside the spec's bounds (actions are never clipped).
   """
   allowed = f'action must be {spec.shape[0]} real numbers within the action spec'
+  if np.ma.isMaskedArray(action):
+    raise errors.InvalidActionError(
+        f'{allowed}, got a masked array (its masked entries would hide values the arm'
+        f' would still be given): pass np.ma.getdata(action) or a plain array')
   if isinstance(action, np.ndarray):
     if action.dtype.kind not in 'iuf':
       raise errors.InvalidActionError(f'{allowed}, got an array of dtype {action.dtype}')

@@ -1,76 +1,296 @@
-"""The packaged experts of the agent tasks: the scripted machines as policies.
+"""The packaged experts of the agent tasks: policies that decide from the observation alone.
 
 An expert is a policy, `expert(time_step) -> action`, bound to one
-environment's task and physics: it reads the simulation's state (it is a
-privileged, scripted teacher, not a learner), so any argument serves, a
-dm_env `TimeStep` or a Gymnasium observation. It notices a new episode by the
-task's `episode_index` and starts its machine over. Actions are in the task's
-action mode and always within the action spec.
+environment's task and physics. Every decision it takes is a function of the
+task's observation at that step (`act(observation)`): which phase it is in
+follows from conditions the observation shows (the tool over the object, the
+arm settled, the fingers closed, the weld on, the object on the goal), never
+from a timer or a memory of earlier steps, so a policy that sees the same
+observations can imitate it (benchmarks/learning.py clones one). Called with
+anything, a dm_env `TimeStep` or a Gymnasium observation, flattened or not, it
+reads the task's observation of the current physics itself.
+
+Motions are a lead law (`lead_target`): the commanded tool position runs
+ahead of the tool point towards the phase's waypoint by what the servos' lag
+needs for the speed wanted now (speeding up and slowing down at ACCELERATION,
+cruising at CRUISE_SPEED), and sits on the waypoint once it is nearer than
+that; the servos' overdamped response then brings the tool in without
+overshoot. Closing fingers are asked for CLOSE_STEP less than their opening, so
+they meet the object gently. `phase` names
+the last decision's phase (`PICK_PLACE_PHASES`, `REACH_PHASES`).
 """
 
-from cx4_suite import fsm
+import math
+
+import numpy as np
+
 from cx4_suite import ik
-from cx4_suite import motion
-from cx4_suite.tasks import common
+from cx4_suite import model
+
+CRUISE_SPEED = 0.1  # m/s
+ACCELERATION = 0.5  # m/s^2, speeding up and slowing down
+MIN_LAG = 0.06  # s: stiff servos (kp 3200) still trail by this, their transient's length
+SPEED_UP_TIME = 0.1  # s: the speed wanted is the tool's own plus what ACCELERATION adds in this
+CLOSE_STEP = 0.002  # m the closing fingers' target runs inside their opening
+TURN_LEAD = 0.1  # rad the commanded finger axis leads the fingers' (joint actions)
+ALIGNED = 0.003  # m: the tool (or carried object) this close horizontally is over its target
+STILL_ALIGNED = 0.008  # m: a carried object this close horizontally goes on being lowered
+PLACED_XY = 0.004  # m from over the goal within which a lowered object is let go
+AT_GRASP = 0.0025  # m from the grasp point: close enough to close the fingers
+CLOSING_REACH = 0.006  # m from the grasp point within which a closing grasp goes on
+SETTLED_SPEED = 0.01  # m/s: a tool slower than this has settled
+FINGERS_STILL = 0.01  # m/s: fingers slower than this squeeze as hard as they will
+OPEN_FRACTION = 0.9  # of the finger travel: open enough to pass around the object
+CLOSED_FRACTION = 0.1  # of the finger travel: closed on nothing
+TURN_ALIGNED = 0.03  # rad between the finger axis and the object's face normal
+PLACED_HEIGHT = 0.002  # m from the resting height at which the object is let go
+CARRY_SLACK = 0.01  # m below the carry height at which the carry climbs again
+LIFTED = 0.003  # m: an object this far above the floor has left it
+UP = (0.0, 0.0, 1.0)
+
+PICK_PLACE_PHASES = ('approach', 'descend', 'close', 'reopen', 'lift', 'carry', 'lower',
+                     'open', 'retreat')
+REACH_PHASES = ('reach',)
 
 
-class PickPlaceExpert:
-  """The chapter's fourteen-state machine driving an agent pick-and-place task."""
+def servo_lag(physics):
+  """Returns how long (s) the tool point trails its servo targets: (kv + joint damping) / kp
+  of the slowest joint, a target this long ahead of a joint at its speed keeping that
+  speed once steady, and at least MIN_LAG, how long stiffer servos' transient lasts."""
+  model = physics.model
+  actuators = physics.arm_actuator_ids
+  kp = model.actuator_gainprm[actuators, 0]
+  kv = -model.actuator_biasprm[actuators, 2]
+  damping = model.dof_damping[physics.arm_dof_adr]
+  return max(MIN_LAG, float(np.max((kv + damping) / kp)))
+
+
+def lead_target(tool, velocity, waypoint, lag):
+  """Returns the commanded tool position (m, three floats): the point towards `waypoint`
+  that the servos' `lag` (s) turns into the speed the motion should have now, or
+  `waypoint` itself once it is nearer than that.
+
+  The speed is the cruise, the tool's own speed gained by ACCELERATION over
+  SPEED_UP_TIME, or the speed from which ACCELERATION stops the tool at the
+  waypoint, the least of the three.
+  """
+  dx, dy, dz = (w - t for w, t in zip(waypoint, tool))
+  distance = math.sqrt(dx * dx + dy * dy + dz * dz)
+  speed = math.sqrt(sum(v * v for v in velocity))
+  wanted = min(CRUISE_SPEED, speed + ACCELERATION * SPEED_UP_TIME,
+               math.sqrt(2.0 * ACCELERATION * distance))
+  lead = wanted * lag
+  if distance <= lead:
+    return [float(w) for w in waypoint]
+  scale = lead / distance
+  return [tool[0] + dx * scale, tool[1] + dy * scale, tool[2] + dz * scale]
+
+
+def face_normal(finger_axis, quaternion):
+  """Returns the object's horizontal face normal (x, y) nearest the fingers' axis (x, y).
+
+  Squeezing along it puts the pads flat on two opposite faces of the cube.
+  """
+  w, x, y, z = quaternion
+  columns = ((1 - 2 * (y * y + z * z), 2 * (x * y + w * z)),
+             (2 * (x * y - w * z), 1 - 2 * (x * x + z * z)))
+  candidates = [(sign * cx, sign * cy) for cx, cy in columns for sign in (1.0, -1.0)]
+  fx, fy = finger_axis
+  best = max(candidates, key=lambda axis: axis[0] * fx + axis[1] * fy)
+  norm = math.hypot(*best)
+  return (best[0] / norm, best[1] / norm)
+
+
+def turn_between(axis, target):
+  """Returns the signed angle (rad) from the horizontal `axis` to `target`, both (x, y)."""
+  return math.atan2(axis[0] * target[1] - axis[1] * target[0],
+                    axis[0] * target[0] + axis[1] * target[1])
+
+
+def turned_towards(axis, target, limit):
+  """Returns the horizontal `axis` (x, y) turned towards `target` by at most `limit` rad."""
+  angle = turn_between(axis, target)
+  angle = max(-limit, min(limit, angle))
+  cos, sin = math.cos(angle), math.sin(angle)
+  return (cos * axis[0] - sin * axis[1], sin * axis[0] + cos * axis[1])
+
+
+def radial_axis(position):
+  """Returns the horizontal direction (x, y) from the base axis to `position`: the fingers'
+  axis at the home pose, where the wrist sits mid-range (a finger axis held fixed in the
+  world while the arm swings about its base winds the wrist towards its limits)."""
+  x, y = position[0] - model.BASE_XY[0], position[1] - model.BASE_XY[1]
+  norm = math.hypot(x, y)
+  return (x / norm, y / norm)
+
+
+class _JointDriver:
+  """Turns a commanded tool position and finger axis into joint actions, through IK from the
+  observed joint angles."""
+
+  def __init__(self, actions, physics):
+    self._actions = actions
+    self._solver = ik.arm_solver(physics)
+
+  def __call__(self, observation, position, finger_axis, opening):
+    axis = None
+    if finger_axis is not None:
+      current = tuple(observation['finger_axis'].tolist())
+      fx, fy = turned_towards(current, finger_axis, TURN_LEAD)
+      axis = (fx, fy, 0.0)
+    joints = observation['joint_positions'][:6]
+    result = self._solver.solve(joints, position, model.TOP_DOWN_AXIS, axis)
+    return self._actions.action_for(result.joint_positions, opening)
+
+
+class _DeltaDriver:
+  """Turns a commanded tool position and finger axis (None: along `radial_axis`) into
+  Cartesian steps of the observed references."""
+
+  def __init__(self, actions):
+    self._actions = actions
+
+  def __call__(self, observation, position, finger_axis, opening):
+    if finger_axis is None:
+      finger_axis = radial_axis(position)
+    return self._actions.action_for(
+        position, finger_axis, opening, observation['reference_position'].tolist(),
+        tuple(observation['finger_reference'].tolist()))
+
+
+def _driver(task, physics):
+  if task.actions.mode == 'joint':
+    return _JointDriver(task.actions, physics)
+  return _DeltaDriver(task.actions)
+
+
+class _Expert:
+  """An expert bound to one environment: observes the task, decides, acts."""
+
+  phases = ()
 
   def __init__(self, task, physics):
     self._task = task
     self._physics = physics
-    self._machine = fsm.PickPlaceMachine(task.params, common.CONTROL_TIMESTEP)
-    self._follower = None
-    if task.actions.mode == 'joint':
-      self._follower = fsm.IkFollower(ik.arm_solver(physics), task.params.tool_axis)
-    self._episode = None
-
-  @property
-  def machine(self):
-    """The expert's `fsm.PickPlaceMachine`."""
-    return self._machine
+    self._drive = _driver(task, physics)
+    self._lag = servo_lag(physics)
+    self.phase = None
 
   def __call__(self, time_step=None):
-    del time_step  # the expert reads the physics
-    physics = self._physics
-    if self._episode != self._task.episode_index:
-      self._episode = self._task.episode_index
-      self._machine.reset(physics, self._task.open_width(physics))
-      if self._follower is not None:
-        self._follower.reset(physics.arm_joint_positions())
-    command = self._machine.step(physics)
-    joints = self._follower.follow(command) if self._follower is not None else None
-    return self._task.actions.expert_action(joints, command, physics)
+    del time_step  # the expert observes the physics through the task
+    return self.act(self._task.get_observation(self._physics))
+
+  def act(self, observation):
+    """Returns the action for `observation` (the task's observation dict)."""
+    phase, waypoint, finger_axis, opening = self.decide(observation)
+    self.phase = phase
+    tool = observation['end_effector_position'].tolist()
+    command = lead_target(tool, observation['end_effector_velocity'].tolist(), waypoint,
+                          self._lag)
+    return self._drive(observation, command, finger_axis, opening)
+
+  def decide(self, observation):
+    """Returns (phase, waypoint (m), finger axis (x, y) or None, finger opening (m))."""
+    raise NotImplementedError
 
 
-class ReachExpert:
-  """One profiled straight motion from the tool point's start to the target, then holding it."""
+class PickPlaceExpert(_Expert):
+  """Picks the object up, carries it over the goal, sets it down and lets go.
+
+  Phases, each chosen from the observation: `approach` (over the object at the
+  approach height, fingers open; for a friction grasp, turning the fingers onto
+  the object's faces), `descend` (to the grasp point), `close` (once the tool has
+  settled there), `reopen` (fingers that closed on nothing), `lift` (straight up
+  to the carry height), `carry` (over the goal), `lower` (until the object
+  rests where it should), `open` (let go), `retreat` (straight up).
+  """
+
+  phases = PICK_PLACE_PHASES
 
   def __init__(self, task, physics):
-    self._task = task
-    self._physics = physics
-    self._follower = None
-    if task.actions.mode == 'joint':
-      self._follower = fsm.IkFollower(ik.arm_solver(physics), task.tool_axis)
-    self._episode = None
-    self._segment = None
-    self._step = 0
+    super().__init__(task, physics)
+    params = task.params
+    self._half = physics.object_half_size()
+    self._travel = task.actions.travel
+    self._approach = params.approach_height
+    self._grasp = params.grasp_height
+    self._clearance = params.carry_height - params.grasp_height
+    self._friction = params.grasp == 'friction'
 
-  def __call__(self, time_step=None):
-    del time_step  # the expert reads the physics
-    physics = self._physics
-    if self._episode != self._task.episode_index:
-      self._episode = self._task.episode_index
-      start = physics.end_effector_position()
-      self._segment = motion.Segment(start, self._task.target - start, self._task.profile,
-                                     self._task.limits, common.CONTROL_TIMESTEP)
-      self._step = 0
-      if self._follower is not None:
-        self._follower.reset(physics.arm_joint_positions())
-    self._step += 1
-    moving = self._step <= self._segment.n_steps
-    command = fsm.Command(self._segment.position(self._step), moving, self._step == 1,
-                          self._segment, self._step, None, 0.0, False, False)
-    joints = self._follower.follow(command) if self._follower is not None else None
-    return self._task.actions.expert_action(joints, command, physics)
+  def decide(self, observation):
+    tool = observation['end_effector_position'].tolist()
+    obj = observation['object_position'].tolist()
+    to_goal = observation['object_to_goal'].tolist()
+    desired = [obj[0] + to_goal[0], obj[1] + to_goal[1], obj[2] + to_goal[2] + self._half]
+    opening = float(observation['finger_opening'][0])
+    fingers = observation['joint_velocities'][6:8].tolist()
+    speed = float(np.linalg.norm(observation['end_effector_velocity']))
+    if self._friction:
+      left, right = observation['finger_contacts'].tolist()
+      held = left > 0.5 and right > 0.5
+    else:
+      held = observation['weld_active'][0] > 0.5
+    off_x, off_y = desired[0] - obj[0], desired[1] - obj[1]
+    off_goal = math.hypot(off_x, off_y)
+    climb = desired[2] + self._clearance - obj[2]
+    descending = climb > CARRY_SLACK and off_goal <= STILL_ALIGNED
+    placed = off_goal <= PLACED_XY and abs(obj[2] - desired[2]) <= PLACED_HEIGHT
+    open_width, closed = self._travel, 0.0
+    if held:
+      on_floor = obj[2] <= self._half + LIFTED
+      squeezing = max(abs(v) for v in fingers) > FINGERS_STILL
+      settled = speed < SETTLED_SPEED
+      if self._friction and on_floor and squeezing and settled and off_goal > STILL_ALIGNED:
+        return 'close', tool, None, max(0.0, opening - CLOSE_STEP)  # still squeezing
+      if placed:
+        return 'open', tool, None, open_width
+      if off_goal <= ALIGNED or descending:
+        return 'lower', [t + d - o for t, d, o in zip(tool, desired, obj)], None, closed
+      if climb > CARRY_SLACK:
+        return 'lift', [tool[0], tool[1], tool[2] + climb], None, closed
+      return 'carry', [tool[0] + off_x, tool[1] + off_y, tool[2] + climb], None, closed
+    if placed:
+      return 'retreat', [tool[0], tool[1], obj[2] + self._approach], None, open_width
+    return self._pick(observation, tool, obj, opening)
+
+  def _pick(self, observation, tool, obj, opening):
+    """The phases before the grasp holds."""
+    open_width = self._travel
+    grasp = [obj[0], obj[1], obj[2] + self._grasp]
+    axis = None
+    turned = True
+    if self._friction:
+      current = self._finger_axis(observation)
+      axis = face_normal(current, observation['object_orientation'].tolist())
+      turned = abs(turn_between(current, axis)) <= TURN_ALIGNED
+    to_grasp = math.dist(tool, grasp)
+    over = math.hypot(tool[0] - obj[0], tool[1] - obj[1]) <= ALIGNED
+    if over and turned:
+      closing = opening < OPEN_FRACTION * open_width and to_grasp <= CLOSING_REACH
+      speed = float(np.linalg.norm(observation['end_effector_velocity']))
+      if closing or (to_grasp <= AT_GRASP and speed < SETTLED_SPEED):
+        if opening < CLOSED_FRACTION * open_width:
+          return 'reopen', grasp, axis, open_width  # closed on nothing
+        return 'close', grasp, axis, max(0.0, opening - CLOSE_STEP)
+      if opening >= OPEN_FRACTION * open_width:
+        return 'descend', grasp, axis, open_width
+      return 'reopen', tool, axis, open_width
+    hover = obj[2] + self._approach
+    if tool[2] < hover - CARRY_SLACK and not over:
+      return 'approach', [tool[0], tool[1], hover], axis, open_width  # up first
+    return 'approach', [obj[0], obj[1], hover], axis, open_width
+
+  def _finger_axis(self, observation):
+    """The fingers' axis (x, y) the action mode turns: its reference, or the fingers' own."""
+    if 'finger_reference' in observation:
+      return tuple(observation['finger_reference'].tolist())
+    return tuple(observation['finger_axis'].tolist())
+
+
+class ReachExpert(_Expert):
+  """Brings the tool point to the target and keeps it there."""
+
+  phases = REACH_PHASES
+
+  def decide(self, observation):
+    return 'reach', observation['target_position'].tolist(), None, 0.0

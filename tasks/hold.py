@@ -15,7 +15,7 @@ SUCCESS_ERROR = 0.01  # rad, mean joint error at the end of a successful episode
 
 def hold(kp=800.0, action='joint', time_limit=TIME_LIMIT, scene=(), random=None,
          environment_kwargs=None):
-  """Returns the hold task: reward = 1 - mean arm joint error / 0.5 rad, floored at 0.
+  """Returns the hold task: reward 1 within 0.01 rad, else 1 - mean arm joint error / 0.5 rad.
 
   Args:
     kp: position gain of the six arm servos (N m/rad): `set_arm_kp(kp)`.
@@ -52,14 +52,27 @@ class Hold(base.AgentTask):
     super().initialize_episode(physics)
 
   def get_observation(self, physics):
-    return common.robot_observations(physics)
+    """Returns the robot and the action mode's references (`ee_delta`), in the alphabetical
+    order of the names."""
+    obs = common.robot_observations(physics)
+    obs.update(self._actions.observations())
+    return dict(sorted(obs.items()))
+
+  def success_measures(self, physics):
+    """Returns the error success is judged on: the mean arm joint error (rad)."""
+    return {'joint_error': self.joint_error(physics)}
 
   def joint_error(self, physics):
     """Returns the mean absolute arm joint error from the home pose (rad)."""
     return float(np.mean(np.abs(physics.arm_joint_positions() - self._home)))
 
   def get_reward(self, physics):
-    return max(0.0, 1.0 - self.joint_error(physics) / ERROR_SCALE)
+    """Returns 1 while the arm holds the pose (success), else 1 - error / ERROR_SCALE,
+    floored at 0 (below 1: success pays best)."""
+    error = self.joint_error(physics)
+    if error < SUCCESS_ERROR:
+      return 1.0
+    return max(0.0, 1.0 - error / ERROR_SCALE)
 
   def success(self, physics):
     return self.joint_error(physics) < SUCCESS_ERROR

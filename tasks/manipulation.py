@@ -18,6 +18,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from cx4_suite import errors
 from cx4_suite import fsm
 from cx4_suite import ik
 from cx4_suite import model
@@ -215,15 +216,16 @@ class PickPlaceTask(base.Task):
             f' {self.tolerance.z:g})')
 
   def scene_observations(self, physics):
-    """Returns the observations of the scene every variant has, each a new array."""
+    """Returns the scripted variant's observations of the scene, each a new array, in the
+    alphabetical order of their names (the order every flattening keeps)."""
     views = physics.views
-    return {'joint_positions': views.joint_positions.copy(),
-            'joint_velocities': views.joint_velocities.copy(),
-            'end_effector_position': views.end_effector_position.copy(),
+    return {'end_effector_position': views.end_effector_position.copy(),
             'finger_opening': np.array([physics.finger_opening()]),
-            'object_position': views.object_position.copy(),
-            'object_orientation': views.object_quaternion.copy(),
             'goal_position': views.goal_position.copy(),
+            'joint_positions': views.joint_positions.copy(),
+            'joint_velocities': views.joint_velocities.copy(),
+            'object_orientation': views.object_quaternion.copy(),
+            'object_position': views.object_position.copy(),
             'object_to_goal': views.goal_position - views.object_position}
 
   def episode_metrics(self, physics):
@@ -415,22 +417,53 @@ class AgentPickPlace(PickPlaceTask, base.AgentTask):
     return self._step_facts[1]
 
   def get_observation(self, physics):
-    obs = self.scene_observations(physics)
+    """Returns what the agent sees, in the alphabetical order of the names: the robot, the
+    object and the goal's floor position (its height is the scene's constant), the action
+    mode's references (`ee_delta`), and whether the grasp holds: the weld's flag, or for
+    a friction grasp each pad's contact."""
     views = physics.views
     facts = self._current(physics)
-    obs['gripper_to_object'] = views.object_position - views.end_effector_position
-    obs['finger_contacts'] = np.array(facts.contacts, dtype=float)
-    obs['weld_active'] = np.array([facts.welded], dtype=float)
-    return obs
+    obs = {'end_effector_position': views.end_effector_position.copy(),
+           'end_effector_velocity': physics.end_effector_velocity(),
+           'finger_axis': physics.finger_axis()[:2],
+           'finger_opening': np.array([physics.finger_opening()]),
+           'goal_xy': views.goal_position[:2].copy(),
+           'gripper_to_object': views.object_position - views.end_effector_position,
+           'joint_positions': views.joint_positions.copy(),
+           'joint_velocities': views.joint_velocities.copy(),
+           'object_orientation': views.object_quaternion.copy(),
+           'object_position': views.object_position.copy(),
+           'object_to_goal': views.goal_position - views.object_position}
+    if self.params.grasp == 'weld':
+      obs['weld_active'] = np.array([facts.welded], dtype=float)
+    else:
+      obs['finger_contacts'] = np.array(facts.contacts, dtype=float)
+    obs.update(self._actions.observations())
+    return dict(sorted(obs.items()))
 
   def get_reward(self, physics):
     facts = self._current(physics)
+    if self._succeeded(facts):
+      return 1.0 + self.success_bonus(physics)
     return self._reward(facts.object, facts.desired, self._terms(facts, physics), self.tolerance)
 
   def get_termination(self, physics):
     if self.terminate_on_success and self._succeeded(self._current(physics)):
       return 0.0
     return None
+
+  def failure_reason(self, physics):
+    reason = super().failure_reason(physics)
+    if reason and not self.steps_left(physics):
+      return f'timeout: the time limit ended the episode at {physics.time():.2f} s; {reason}'
+    return reason
+
+  def success_measures(self, physics):
+    """Returns the distances success is judged on (m): the object's centre from where it
+    rests once placed, horizontally and vertically."""
+    facts = self._current(physics)
+    d_xy, dz = rewards.offsets(facts.object, facts.desired)
+    return {'goal_distance_xy': d_xy, 'goal_height_error': dz}
 
   def achieved_goal(self, physics):
     """Returns the goal-conditioned form's achieved goal: the object's centre (m)."""
@@ -442,9 +475,11 @@ class AgentPickPlace(PickPlaceTask, base.AgentTask):
     return self.desired_position(physics)
 
   def goal_info(self, physics):
-    """Returns the step's `rewards.RewardTerms` as a dict: what `compute_reward` needs besides
-    the goals."""
-    return self.reward_terms(physics)._asdict()
+    """Returns what `compute_reward` needs besides the goals: the step's `rewards.RewardTerms`
+    as a dict, and the steps the time limit leaves (a success's bonus)."""
+    info = self.reward_terms(physics)._asdict()
+    info['steps_left'] = self.steps_left(physics)
+    return info
 
   def compute_reward(self, achieved_goal, desired_goal, info):
     """Returns the reward of achieved and desired goals, (3,) or (n, 3), with the `goal_info`
@@ -452,11 +487,25 @@ class AgentPickPlace(PickPlaceTask, base.AgentTask):
     infos = [info] if isinstance(info, dict) else list(info)
     terms = [rewards.RewardTerms(**{name: entry[name] for name in rewards.RewardTerms._fields})
              for entry in infos]
-    return rewards.batch(self._reward, achieved_goal, desired_goal,
-                         terms[0] if np.ndim(achieved_goal) == 1 else terms, self.tolerance)
+    bonus = self.terminate_on_success and self.reward == 'dense'
+    steps_left = [float(entry['steps_left']) if bonus else 0.0 for entry in infos]
+    if np.ndim(achieved_goal) == 1:
+      terms, steps_left = terms[0], steps_left[0]
+    return rewards.batch(self._reward, achieved_goal, desired_goal, terms, self.tolerance,
+                         steps_left)
 
   def expert_policy(self, physics):
     return experts.PickPlaceExpert(self, physics)
+
+
+def _check_agent_only(**values):
+  """Refuses an agent's parameter set away from its default on a scripted task."""
+  for name, (value, default) in values.items():
+    if value != default:
+      raise errors.InvalidParameterError(
+          f'{name}={value!r} applies to an agent only, and the state machine drives this'
+          f" task (controller='scripted'): pass controller='agent' with it, or leave"
+          f' {name} at its default {default!r}', parameter=name, value=value)
 
 
 def build(physics, params, tolerance, names, controller, action, reward, terminate_on_success,
@@ -484,6 +533,9 @@ def build(physics, params, tolerance, names, controller, action, reward, termina
   validation.choice('action', action, actions_lib.MODES)
   validation.choice('reward', reward, rewards.REWARDS)
   terminate_on_success = validation.boolean('terminate_on_success', terminate_on_success)
+  if controller == 'scripted':
+    _check_agent_only(action=(action, 'joint'), reward=(reward, 'dense'),
+                      terminate_on_success=(terminate_on_success, True))
   randomize = validation.boolean('randomize', randomize)
   common.check_environment_kwargs(environment_kwargs)
   checks.check_grasp(physics, params.grasp, names)

@@ -17,7 +17,8 @@ from cx4_suite.tasks import common
 from cx4_suite.tasks import manipulation
 from cx4_suite.tasks import rewards
 
-TIME_LIMIT = 30.0  # s
+TIME_LIMIT = 30.0  # s, a scripted episode's default
+AGENT_TIME_LIMIT = 12.0  # s, an agent's: about twice the expert's longest episode (README)
 MAX_SETTLE_TIME = 60.0  # s
 CONTROLLERS = ('scripted', 'agent')
 _PARAMS = fsm.PickPlaceParams()  # the chapter's motion parameters, the defaults below
@@ -43,7 +44,7 @@ def pick_place(profile=_PARAMS.profile, grasp=_PARAMS.grasp, controller='scripte
                grasp_height=_PARAMS.grasp_height, lift_height=_PARAMS.lift_height,
                carry_height=_PARAMS.carry_height, dwell=_PARAMS.dwell,
                grip_time=_PARAMS.grip_time, settle_time=manipulation.SETTLE_TIME,
-               time_limit=TIME_LIMIT, random=None, environment_kwargs=None):
+               time_limit=None, random=None, environment_kwargs=None):
   """Returns the chapter's pick-and-place: a 1.5 cm cube carried 0.30 m with a weld grasp.
 
   Args:
@@ -76,7 +77,8 @@ def pick_place(profile=_PARAMS.profile, grasp=_PARAMS.grasp, controller='scripte
     dwell: length of each dwell (s). grip_time: to close or open the gripper (s).
       Both are whole numbers of 0.02 s control steps.
     settle_time: time after DONE before a scripted episode ends and is judged (s).
-    time_limit: episode length limit (s); a scripted plan must fit in it.
+    time_limit: episode length limit (s); a scripted plan must fit in it. None: the
+      controller's default, TIME_LIMIT (30 s) scripted, AGENT_TIME_LIMIT agent.
     random: seed or `numpy.random.RandomState`.
     environment_kwargs: passed to `control.Environment` (flat_observation, legacy_step).
 
@@ -100,8 +102,15 @@ def pick_place(profile=_PARAMS.profile, grasp=_PARAMS.grasp, controller='scripte
       physics, params, TOLERANCE, names, controller=controller, action=action, reward=reward,
       terminate_on_success=terminate_on_success, randomize=randomize,
       settle_time=common.duration('settle_time', settle_time, MAX_SETTLE_TIME, allow_zero=True),
-      time_limit=common.time_limit(time_limit), random=random,
+      time_limit=episode_time_limit(time_limit, controller), random=random,
       environment_kwargs=environment_kwargs)
+
+
+def episode_time_limit(time_limit, controller):
+  """Returns `time_limit` (s) checked, or for None the controller's default."""
+  if time_limit is None:
+    return TIME_LIMIT if controller == 'scripted' else AGENT_TIME_LIMIT
+  return common.time_limit(time_limit)
 
 
 def scene_edits(grasp, object_half, object_xy, goal, finger_travel, kp, finger_kp, friction):

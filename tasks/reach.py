@@ -3,8 +3,10 @@
 Every episode draws the target from `random`: anywhere in the ring sector
 TARGET_RADIUS x TARGET_ANGLE around the base axis, TARGET_HEIGHT above the
 floor (inside the documented workspace, `model.WORKSPACE_*`). Success: the
-tool point within SUCCESS_DISTANCE of the target. Rewards: dense
-`1 - tanh(REACH_SCALE * distance)`, or sparse (1 on success, else 0).
+tool point within SUCCESS_DISTANCE of the target. Rewards: dense, 1 on success
+(and, ending the episode, 1 per step left: `base.AgentTask`) and
+`DENSE_SCALE * (1 - tanh(REACH_SCALE * distance))` otherwise; or sparse (1 on
+success, else 0).
 """
 
 import math
@@ -12,7 +14,6 @@ import math
 import numpy as np
 
 from cx4_suite import model
-from cx4_suite import motion
 from cx4_suite import validation
 from cx4_suite.tasks import actions as actions_lib
 from cx4_suite.tasks import base
@@ -20,14 +21,13 @@ from cx4_suite.tasks import common
 from cx4_suite.tasks import experts
 from cx4_suite.tasks import rewards
 
-TIME_LIMIT = 10.0  # s
+TIME_LIMIT = 6.0  # s: about twice the expert's longest episode over seeds 0-49 (README)
 TARGET_RADIUS = (0.31, 0.36)  # m from the base axis
 TARGET_ANGLE = 0.8  # rad either side of -X
 TARGET_HEIGHT = (0.04, 0.14)  # m above the floor
 SUCCESS_DISTANCE = 0.01  # m
 REACH_SCALE = 10.0  # 1/m
-EXPERT_PROFILE = 'trapezoid'
-EXPERT_LIMITS = (0.15, 0.9, motion.J_MAX)  # m/s, m/s^2, m/s^3
+DENSE_SCALE = 0.9  # the dense reward short of success stays below this
 
 
 def reach(action='joint', reward='dense', terminate_on_success=True, time_limit=TIME_LIMIT,
@@ -55,8 +55,6 @@ class Reach(base.AgentTask):
   """Bring the tool point to the target."""
 
   tool_axis = model.TOP_DOWN_AXIS
-  profile = EXPERT_PROFILE
-  limits = EXPERT_LIMITS
 
   def __init__(self, action='joint', reward='dense', terminate_on_success=True, random=None):
     super().__init__(random=random)
@@ -80,13 +78,24 @@ class Reach(base.AgentTask):
     return math.sqrt(x * x + y * y + z * z)
 
   def get_observation(self, physics):
+    """Returns the robot, the tool point's velocity, the target, and the action mode's
+    references (`ee_delta`), in the alphabetical order of the names."""
     obs = common.robot_observations(physics)
+    obs['end_effector_velocity'] = physics.end_effector_velocity()
     obs['target_position'] = self.target.copy()
     obs['end_effector_to_target'] = self.target - obs['end_effector_position']
-    return obs
+    obs.update(self._actions.observations())
+    return dict(sorted(obs.items()))
 
   def get_reward(self, physics):
-    return _reward(self.reward, self.distance(physics))
+    distance = self.distance(physics)
+    if distance < SUCCESS_DISTANCE:
+      return 1.0 + self.success_bonus(physics)
+    return _reward(self.reward, distance)
+
+  def success_measures(self, physics):
+    """Returns the distance success is judged on: the tool point's from the target (m)."""
+    return {'distance': self.distance(physics)}
 
   def achieved_goal(self, physics):
     """Returns the goal-conditioned form's achieved goal: the tool point (m)."""
@@ -98,18 +107,21 @@ class Reach(base.AgentTask):
     return self.target.copy()
 
   def goal_info(self, physics):
-    """Returns what `compute_reward` needs besides the goals: nothing."""
-    del physics
-    return {}
+    """Returns what `compute_reward` needs besides the goals: the steps the time limit leaves
+    (a success's bonus)."""
+    return {'steps_left': self.steps_left(physics)}
 
   def compute_reward(self, achieved_goal, desired_goal, info):
-    """Returns the reward of achieved and desired goals, (3,) or (n, 3); `info` is unused."""
-    del info
+    """Returns the reward of achieved and desired goals, (3,) or (n, 3), with the `goal_info`
+    of each step (one dict, or n of them): equal to the step's reward for its own goals."""
     distance = np.linalg.norm(np.asarray(achieved_goal, float) - np.asarray(desired_goal, float),
                               axis=-1)
+    infos = [info] if isinstance(info, dict) else list(info)
+    bonus = self.terminate_on_success and self.reward == 'dense'
+    steps_left = [float(entry['steps_left']) if bonus else 0.0 for entry in infos]
     if np.ndim(distance) == 0:
-      return _reward(self.reward, float(distance))
-    return np.array([_reward(self.reward, float(d)) for d in distance])
+      return _reward(self.reward, float(distance), steps_left[0])
+    return np.array([_reward(self.reward, float(d), n) for d, n in zip(distance, steps_left)])
 
   def get_termination(self, physics):
     if self.terminate_on_success and self.success(physics):
@@ -122,7 +134,8 @@ class Reach(base.AgentTask):
   def failure_reason(self, physics):
     if self.success(physics):
       return ''
-    return (f'off_goal: the tool point ends {self.distance(physics):.4f} m from the target'
+    kind = 'off_goal' if self.steps_left(physics) else 'timeout'
+    return (f'{kind}: the tool point ends {self.distance(physics):.4f} m from the target'
             f' (allowed {SUCCESS_DISTANCE:g})')
 
   def episode_metrics(self, physics):
@@ -133,8 +146,11 @@ class Reach(base.AgentTask):
     return experts.ReachExpert(self, physics)
 
 
-def _reward(kind, distance):
-  """Returns the reach reward of kind 'dense' or 'sparse' at `distance` (m) from the target."""
+def _reward(kind, distance, bonus=0.0):
+  """Returns the reach reward of kind 'dense' or 'sparse' at `distance` (m) from the target,
+  with `bonus` added on success."""
+  if distance < SUCCESS_DISTANCE:
+    return 1.0 + bonus
   if kind == 'sparse':
-    return 1.0 if distance < SUCCESS_DISTANCE else 0.0
-  return 1.0 - math.tanh(REACH_SCALE * distance)
+    return 0.0
+  return DENSE_SCALE * (1.0 - math.tanh(REACH_SCALE * distance))

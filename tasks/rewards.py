@@ -17,10 +17,14 @@ horizontal and vertical offsets from `desired` to `achieved`:
               goal, across, and down)
   transport = 1 - tanh(rho / TRANSPORT_SCALE)
 
-  dense  = 1                                             if success
+  dense  = 1 (and, ending the episode, 1 per step left)  if success
          = HOLD_BASE + TRANSPORT_WEIGHT * transport       if held or placed
          = REACH_WEIGHT * reach + GRIP_WEIGHT * closure   otherwise
   sparse = 1 if success else 0
+
+Success pays best (`base.AgentTask`): every other dense value lies below 1, and
+a success that ends the episode earns besides the 1 of every step the time
+limit had left.
 
 The stages follow the expert's episode: reaching raises `reach`; closing the
 fingers on the object raises `closure` (the fingers' closing fraction while
@@ -110,11 +114,18 @@ def sparse(achieved, desired, terms, tolerance):
 FUNCTIONS = {'dense': dense, 'sparse': sparse}
 
 
-def batch(function, achieved, desired, terms, tolerance):
-  """Returns `function` of each row: `achieved` and `desired` (n, 3) or (3,), `terms` one
-  `RewardTerms` or n of them. A single row gives a float, n rows an (n,) array."""
+def batch(function, achieved, desired, terms, tolerance, steps_left=0.0):
+  """Returns `function` of each row, plus `steps_left` (a success's bonus) where the row
+  succeeds: `achieved` and `desired` (n, 3) or (3,), `terms` and `steps_left` one each or
+  n of them. A single row gives a float, n rows an (n,) array."""
   achieved, desired = np.asarray(achieved, dtype=float), np.asarray(desired, dtype=float)
   if achieved.ndim == 1:
-    return function(achieved.tolist(), desired.tolist(), terms, tolerance)
-  return np.array([function(a, d, t, tolerance)
-                   for a, d, t in zip(achieved.tolist(), desired.tolist(), terms)])
+    return _with_bonus(function, achieved.tolist(), desired.tolist(), terms, tolerance,
+                       steps_left)
+  return np.array([_with_bonus(function, a, d, t, tolerance, n)
+                   for a, d, t, n in zip(achieved.tolist(), desired.tolist(), terms, steps_left)])
+
+
+def _with_bonus(function, achieved, desired, terms, tolerance, steps_left):
+  reward = function(achieved, desired, terms, tolerance)
+  return reward + steps_left if success(achieved, desired, terms, tolerance) else reward

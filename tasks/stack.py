@@ -39,7 +39,7 @@ ORIGINS = dict(object_xy="the top cube's start (place_object in scene)",
 
 def stack(profile='trapezoid', grasp='weld', controller='scripted', action='joint',
           reward='dense', terminate_on_success=True, randomize=False, scene=(),
-          settle_time=manipulation.SETTLE_TIME, time_limit=pick_place.TIME_LIMIT, random=None,
+          settle_time=manipulation.SETTLE_TIME, time_limit=None, random=None,
           environment_kwargs=None):
   """Returns the stacking task: set one cube on top of another, weld or friction grasp.
 
@@ -49,7 +49,8 @@ def stack(profile='trapezoid', grasp='weld', controller='scripted', action='join
     controller, action, reward, terminate_on_success, randomize: as for `pick_place`;
       a randomised goal carries the lower cube with it.
     scene: composers (or their dicts) applied after the task's own.
-    settle_time, time_limit: s, whole numbers of 0.02 s control steps.
+    settle_time, time_limit: s, whole numbers of 0.02 s control steps; time_limit None
+      is the controller's default, as for `pick_place`.
     random: seed or `numpy.random.RandomState`.
     environment_kwargs: passed to `control.Environment`.
   """
@@ -66,11 +67,12 @@ def stack(profile='trapezoid', grasp='weld', controller='scripted', action='join
   params = fsm.PickPlaceParams(profile=profile, grasp=grasp, carry_height=CARRY_HEIGHT,
                                grasp_height=settings['grasp_height'])
   tolerance = rewards.Tolerance(xy=lower / 2, z=HEIGHT_TOLERANCE)
+  controller = validation.choice('controller', controller, pick_place.CONTROLLERS)
   return manipulation.build(
       physics, params, tolerance, checks.origins(user_scene, **ORIGINS),
-      controller=validation.choice('controller', controller, pick_place.CONTROLLERS),
+      controller=controller,
       action=action, reward=reward, terminate_on_success=terminate_on_success,
       randomize=randomize, settle_time=common.duration(
           'settle_time', settle_time, pick_place.MAX_SETTLE_TIME, allow_zero=True),
-      time_limit=common.time_limit(time_limit), random=random,
+      time_limit=pick_place.episode_time_limit(time_limit, controller), random=random,
       environment_kwargs=environment_kwargs, support=BASE)

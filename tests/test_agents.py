@@ -28,10 +28,9 @@ AGENT_VARIANTS = [
     ('hold', {'action': 'ee_delta'}),
 ]
 SHORT = 1.0  # s
-# The expert's stages, by the machine's states, and where each ends.
-STAGES = {'reach': (fsm.APPROACH, fsm.DWELL_A, fsm.DESCEND, fsm.DWELL_B),
-          'grasp': (fsm.GRASP, fsm.DWELL_C), 'lift': (fsm.LIFT, fsm.DWELL_D),
-          'carry': (fsm.MOVE, fsm.DWELL_E), 'place': (fsm.PLACE, fsm.DWELL_F, fsm.RELEASE, fsm.DONE)}
+# The expert's stages, by its phases.
+STAGES = {'reach': ('approach', 'descend'), 'grasp': ('close',), 'lift': ('lift',),
+          'carry': ('carry',), 'place': ('lower', 'open', 'retreat')}
 
 
 def _load(task_name, kwargs, **more):
@@ -132,7 +131,7 @@ def test_the_reference_does_not_wind_up_past_its_lead():
   # Thirty full steps would have put it 0.6 m down; the arm barely moves against the floor.
   lead = np.linalg.norm(task_actions.reference - env.physics.end_effector_position())
   assert lead == pytest.approx(actions.MAX_LEAD, abs=1e-3)
-  for _ in range(10):
+  for _ in range(round(2 * actions.MAX_LEAD / actions.MAX_STEP)):  # as far up as it led down
     env.step(np.array([0.0, 0.0, 1.0, 0.0, -1.0]))
   assert task_actions.reference[2] > env.physics.end_effector_position()[2]  # up at once
 
@@ -160,21 +159,56 @@ def test_a_solve_towards_an_unreachable_reference_stops_once_it_stalls(monkeypat
   assert not any(converged for _, converged in iterations[-10:])  # the floor is out of reach
   assert max(count for count, _ in iterations[-10:]) <= 5
   # Full solves (300 iterations each) take the arm to nearly the same place, pressed on the
-  # floor (2.1 mm apart after 30 steps).
+  # floor (3.4 mm apart after 30 steps).
   monkeypatch.setattr(actions, 'IK_STALL_RATIO', None)
   iterations.clear()
   full = _pushed_into_the_floor()
   assert [count for count, _ in iterations[-10:]] == [ik.MAX_ITERATIONS] * 10
-  np.testing.assert_allclose(stalled, full, atol=3e-3)
+  np.testing.assert_allclose(stalled, full, atol=4e-3)
 
 
-def test_agent_observations_are_documented_and_have_no_state():
-  env = _load('pick_place', {'controller': 'agent'})
-  time_step = env.reset()
-  assert 'state' not in time_step.observation
-  np.testing.assert_allclose(time_step.observation['gripper_to_object'],
+def test_agent_observations_are_documented_sorted_and_have_no_state():
+  env = _load('pick_place', {'controller': 'agent', 'action': 'ee_delta'})
+  observation = env.reset().observation
+  assert list(observation) == sorted(observation)
+  assert 'state' not in observation and 'finger_contacts' not in observation  # weld grasp
+  np.testing.assert_allclose(observation['gripper_to_object'],
                              env.physics.object_position() - env.physics.end_effector_position())
-  np.testing.assert_array_equal(time_step.observation['finger_contacts'], [0.0, 0.0])
+  np.testing.assert_array_equal(observation['weld_active'], [0.0])
+  np.testing.assert_array_equal(observation['reference_position'],
+                                env.physics.end_effector_position())
+  np.testing.assert_array_equal(observation['goal_xy'], env.physics.goal_position()[:2])
+  friction = _load('pick_place_friction', {'controller': 'agent'}).reset().observation
+  assert 'weld_active' not in friction and 'reference_position' not in friction
+  np.testing.assert_array_equal(friction['finger_contacts'], [0.0, 0.0])
+
+
+@pytest.mark.parametrize('task_name, kwargs', [
+    ('pick_place', {'controller': 'agent', 'action': 'ee_delta'}),
+    ('pick_place_friction', {'controller': 'agent'}),
+    ('stack', {'controller': 'agent', 'action': 'ee_delta'}),
+    ('reach', {'action': 'ee_delta'}),
+])
+def test_no_observation_entry_is_constant_over_randomised_scenes(task_name, kwargs):
+  """Every entry of every observation varies over a few randomised episodes, the expert's
+  and random actions': nothing the task keeps constant is handed to a learner."""
+  if 'controller' in kwargs:
+    kwargs = {**kwargs, 'randomize': True}
+  seen = []
+  for seed in range(3):  # the expert's episode (grasps, weld), then random actions
+    env = _load(task_name, kwargs, random=seed, time_limit=12.0 if seed == 0 else 0.4)
+    random = np.random.RandomState(seed)
+    spec = env.action_spec()
+    policy = cx4_suite.expert_policy(env) if seed == 0 else (
+        lambda _: random.uniform(spec.minimum, spec.maximum))
+    time_step = env.reset()
+    while not time_step.last():
+      seen.append(np.concatenate([np.ravel(v) for v in time_step.observation.values()]))
+      time_step = env.step(policy(time_step))
+  names = [f'{key}[{i}]' for key, value in time_step.observation.items()
+           for i in range(np.size(value))]
+  constant = [name for name, column in zip(names, np.array(seen).T) if np.ptp(column) == 0.0]
+  assert not constant
 
 
 @pytest.fixture(scope='module')
@@ -186,7 +220,7 @@ def expert_episode():
   time_step = env.reset()
   while not time_step.last():
     time_step = env.step(expert(time_step))
-    trace.append((expert.machine.state, time_step.reward, time_step.discount))
+    trace.append((expert.phase, time_step.reward, time_step.discount))
   return env, trace
 
 
@@ -196,8 +230,9 @@ def test_the_dense_reward_rises_over_every_stage_of_the_experts_episode(expert_e
     values = [reward for state, reward, _ in trace if state in states]
     assert values, stage
     assert values[-1] > values[0], (stage, values[0], values[-1])
-  assert all(0.0 <= reward <= 1.0 for _, reward, _ in trace)
-  assert trace[-1][1] == 1.0
+  assert all(0.0 <= reward < 1.0 for _, reward, _ in trace[:-1])
+  steps_left = round(12.0 / 0.02) - len(trace)  # the agent's time limit, less the steps taken
+  assert trace[-1][1] == 1.0 + steps_left  # success pays the rest of the horizon at once
 
 
 def test_the_grasp_lifts_the_reward_above_every_unheld_value(expert_episode):
@@ -211,7 +246,7 @@ def test_an_expert_episode_ends_on_success_with_discount_zero(expert_episode):
   env, trace = expert_episode
   assert trace[-1][2] == 0.0 and all(discount == 1.0 for *_, discount in trace[:-1])
   assert env.task.success(env.physics)
-  assert len(trace) < 30.0 / 0.02  # before the time limit
+  assert len(trace) < 12.0 / 0.02  # before the time limit
 
 
 def test_without_terminate_on_success_the_episode_runs_to_its_time_limit():

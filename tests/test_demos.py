@@ -10,13 +10,17 @@ import warnings
 import numpy as np
 import pytest
 
-pytest.importorskip('gymnasium')
+gymnasium = pytest.importorskip('gymnasium')
 minari = pytest.importorskip('minari')
 
 # pylint: disable=wrong-import-position
 from cx4_suite import cli
 from cx4_suite import demos
 from cx4_suite import errors
+from cx4_suite import gym as cx4_gym
+from cx4_suite import suite
+from cx4_suite.tasks import experts
+from cx4_suite.tasks import pick_place
 import conftest  # pylint: disable=wrong-import-order
 
 DATASET_ID = 'cx4/pick_place/expert-v0'
@@ -52,14 +56,14 @@ def fixture_datasets(tmp_path, monkeypatch):
 def test_the_demos_command_records_expert_episodes_that_a_fresh_process_replays(datasets,
                                                                                 capsys):
   assert cli.main(['demos', 'pick_place', '--episodes', str(EPISODES), '--seed', str(SEED),
-                   '--set', "action='ee_delta'", '--out', DATASET_ID]) == 0
+                   '--out', DATASET_ID]) == 0
   dataset = minari.load_dataset(DATASET_ID)
   episodes = list(dataset.iterate_episodes())
   steps = sum(len(episode) for episode in episodes)
   path = datasets / DATASET_ID
   assert capsys.readouterr().out == (
       f'{EPISODES} episodes, {steps} steps, {EPISODES} successes recorded in Minari dataset'
-      f' {DATASET_ID} at {path}\n')
+      f" {DATASET_ID} at {path} (action 'ee_delta')\n")
   assert path.is_dir() and dataset.total_episodes == EPISODES
   assert all(episode.infos['is_success'][-1] for episode in episodes)
   assert not any(episode.infos['is_success'][0] for episode in episodes)
@@ -68,14 +72,40 @@ def test_the_demos_command_records_expert_episodes_that_a_fresh_process_replays(
   assert kwargs['task_kwargs'] == {'controller': 'agent', 'randomize': True,
                                    'action': 'ee_delta'}
   assert dataset.storage.metadata['algorithm_name'] == demos.ALGORITHM
-  assert not np.array_equal(episodes[0].observations['goal_position'][0],
-                            episodes[1].observations['goal_position'][0])
+  assert not np.array_equal(episodes[0].observations['goal_xy'][0],
+                            episodes[1].observations['goal_xy'][0])
+  phases = [phase.decode() for phase in episodes[0].infos['expert_phase']]  # HDF5 keeps bytes
+  assert phases[0] == '' and set(phases[1:]) <= set(experts.PICK_PLACE_PHASES)
+  assert {'approach', 'descend', 'close', 'lift', 'carry', 'lower', 'open'} <= set(phases)
   result = subprocess.run([sys.executable, '-c', REPLAY, DATASET_ID, str(SEED),
                            str(ACTION_STEPS)], capture_output=True, text=True, timeout=120,
                           check=True, cwd='/')
   assert json.loads(result.stdout) == {
-      'spec': 'cx4/pick_place-v0', 'max_steps': 1500, 'same': True, 'steps': ACTION_STEPS,
-      'info': ['failure_reason', 'is_success']}
+      'spec': 'cx4/pick_place-v0', 'max_steps': round(pick_place.AGENT_TIME_LIMIT / 0.02),
+      'same': True, 'steps': ACTION_STEPS,
+      'info': ['failure_reason', 'goal_distance_xy', 'goal_height_error', 'is_success']}
+
+
+def test_a_recorded_dataset_flattens_as_every_live_form_of_the_environment(datasets):
+  """Minari's dataset, recover_environment(), flatten_observation=True, the goal-conditioned
+  'observation' and dm_control's flat_observation give one vector for the same state."""
+  task_kwargs = {'controller': 'agent', 'randomize': True, 'action': 'ee_delta'}
+  demos.record('pick_place', DATASET_ID, episodes=1, seed=SEED, task_kwargs=task_kwargs)
+  dataset = minari.load_dataset(DATASET_ID)
+  episode = next(dataset.iterate_episodes())
+  first = {key: values[0] for key, values in episode.observations.items()}
+  recorded = gymnasium.spaces.flatten(dataset.observation_space, first)
+  recovered = dataset.recover_environment()
+  live = [gymnasium.spaces.flatten(recovered.observation_space, recovered.reset(seed=SEED)[0]),
+          cx4_gym.make_gym_env('pick_place', task_kwargs,
+                               flatten_observation=True).reset(seed=SEED)[0],
+          cx4_gym.make_gym_env('pick_place', task_kwargs,
+                               goal_conditioned=True).reset(seed=SEED)[0]['observation'],
+          suite.load('cx4', 'pick_place', task_kwargs={**task_kwargs, 'random': SEED},
+                     environment_kwargs={'flat_observation': True}).reset().observation[
+                         'observations']]
+  for vector in live:
+    np.testing.assert_array_equal(vector, recorded)
 
 
 def test_record_returns_what_it_wrote_with_the_metadata_given(datasets):
@@ -88,12 +118,12 @@ def test_record_returns_what_it_wrote_with_the_metadata_given(datasets):
           if issubclass(warning.category, UserWarning)] == []
   dataset = minari.load_dataset('reach-expert-v1')
   assert recording == demos.Recording('reach-expert-v1', str(datasets / 'reach-expert-v1'),
-                                      EPISODES, dataset.total_steps, EPISODES)
+                                      EPISODES, dataset.total_steps, EPISODES, 'ee_delta')
   metadata = dataset.storage.metadata
   assert metadata['author'] == {'A. Author'}
   assert metadata['code_permalink'] == 'https://example.org/cx4_suite'
   assert metadata['requirements'][0].startswith('cx4_suite[gym]==')
-  assert dataset.env_spec.kwargs['task_kwargs'] == {'reward': 'sparse'}
+  assert dataset.env_spec.kwargs['task_kwargs'] == {'action': 'ee_delta', 'reward': 'sparse'}
   assert [episode.id for episode in dataset.iterate_episodes()] == [0, 1]
 
 

@@ -49,7 +49,9 @@ def test_an_agent_episode_runs_to_its_time_limit_and_says_why_it_failed():
   assert result.wall_time > 0
   assert result.success is False  # half a second of mid-range targets places nothing
   assert result.metrics['success'] is False
-  assert result.metrics['failure_reason'].startswith('off_goal: the object rests 0.3')
+  assert result.metrics['failure_reason'].startswith(
+      f'timeout: the time limit ended the episode at {SHORT:.2f} s; off_goal: the object rests'
+      ' 0.3')
   assert result.metrics['final_distance'] == pytest.approx(0.30, abs=0.01)
   assert 0.0 < result.episode_return < SHORT_STEPS * 0.3
 

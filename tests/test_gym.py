@@ -20,6 +20,7 @@ from cx4_suite import composers
 from cx4_suite import errors
 from cx4_suite import gym as cx4_gym
 from cx4_suite import suite
+from cx4_suite.tasks import pick_place
 import conftest  # pylint: disable=wrong-import-order
 
 SHORT = 0.5  # s
@@ -115,7 +116,7 @@ def test_scripted_pick_place_terminates_and_a_step_after_the_end_needs_a_reset()
 
 def test_move_ends_truncated_as_its_task_ends_with_discount_one():
   env = cx4_gym.make_gym_env('move')
-  assert env.spec.max_episode_steps is None
+  assert env.spec.max_episode_steps == round(env.dm_env.task.horizon / 0.02)
   _, _, infos, end = run(env, lambda observation: np.zeros(0))
   assert end == (False, True)
   assert infos[-1]['is_success']
@@ -170,14 +171,22 @@ def test_the_same_seed_gives_the_same_randomised_episode_bit_for_bit(seed):
 def test_info_has_the_same_keys_at_reset_and_every_step():
   env = cx4_gym.make_gym_env('pick_place', agent_kwargs('pick_place'), goal_conditioned=True)
   _, info = env.reset(seed=0)
-  assert set(info) == {'is_success', 'failure_reason'} | PICK_PLACE_GOAL_INFO
+  assert set(info) == ({'is_success', 'failure_reason', 'goal_distance_xy', 'goal_height_error',
+                        'steps_left'} | PICK_PLACE_GOAL_INFO)
   assert info['is_success'] is False
-  assert info['failure_reason'].startswith('off_goal:')
+  assert info['failure_reason'] == ''  # nothing has failed before the episode ends
+  assert info['goal_distance_xy'] > 0.1
   _, _, infos, end = run(env, lambda observation: env.action_space.sample())
   assert end == (False, True)
   assert all(set(step_info) == set(info) for step_info in infos)
+  assert all(step_info['failure_reason'] == '' for step_info in infos[:-1])
+  assert infos[-1]['failure_reason'].startswith('timeout:')
+  assert [step_info['steps_left'] for step_info in infos[-3:]] == [2, 1, 0]
   reach = cx4_gym.make_gym_env('reach', {'time_limit': SHORT}, goal_conditioned=True)
-  assert set(reach.reset(seed=0)[1]) == {'is_success', 'failure_reason'}
+  observation, info = reach.reset(seed=0)
+  assert set(info) == {'is_success', 'failure_reason', 'distance', 'steps_left'}
+  assert info['distance'] == pytest.approx(
+      np.linalg.norm(observation['achieved_goal'] - observation['desired_goal']))
 
 
 @pytest.mark.parametrize('action', ['joint', 'ee_delta'])
@@ -188,7 +197,8 @@ def test_the_gym_expert_succeeds_on_pick_place_and_a_random_policy_does_not(acti
   assert action_taken.dtype == np.float32 and env.action_space.contains(action_taken)
   _, _, infos, end = run(env, expert)
   assert end == (True, False)
-  assert infos[-1] == {'is_success': True, 'failure_reason': ''}
+  assert infos[-1]['is_success'] and infos[-1]['failure_reason'] == ''
+  assert infos[-1]['goal_distance_xy'] <= pick_place.TOLERANCE.xy
   randomly = cx4_gym.make_gym_env('pick_place', dict(AGENT, action=action, randomize=True,
                                                      time_limit=RANDOM_TIME))
   randomly.action_space.seed(0)
@@ -251,7 +261,10 @@ def test_compute_reward_takes_her_replay_buffers_call():
   assert infos.dtype == object and infos.shape == (6,)
   rewards = env.unwrapped.compute_reward(achieved, desired, infos)
   assert rewards.shape == (6,) and rewards.dtype == np.float64
-  assert np.all((rewards >= 0.0) & (rewards <= 1.0))
+  # Below 1 short of success; a relabelled success pays 1 and the steps its step had left.
+  bonus = np.array([1.0 + info['steps_left'] for info in infos])
+  assert np.all((rewards >= 0.0) & ((rewards < 1.0) | (rewards == bonus)))
+  assert np.any(rewards == bonus)  # the object at rest: a goal rolled onto it succeeds
   with pytest.raises(errors.InvalidParameterError, match="'copy_info_dict': True"):
     env.unwrapped.compute_reward(achieved, desired, [{} for _ in steps])
 
