@@ -257,6 +257,7 @@ def _new_output(path):
   """Yields `path` opened to write text (None for no path), refusing one that holds anything.
 
   A file created here is removed if the block fails, so a refused command leaves none.
+  A symbolic link is followed, its missing target created.
 
   Every subcommand's --out goes through here (but sweep's, a `results.Writer`),
   so none overwrites a file that holds anything.
@@ -268,11 +269,12 @@ def _new_output(path):
   if path is None:
     yield None
     return
+  target = os.path.realpath(path)  # O_EXCL would not follow a link
   try:
     try:
-      descriptor, created = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL, OUT_MODE), True
+      descriptor, created = os.open(target, os.O_WRONLY | os.O_CREAT | os.O_EXCL, OUT_MODE), True
     except FileExistsError:
-      descriptor, created = os.open(path, os.O_WRONLY), False
+      descriptor, created = os.open(target, os.O_WRONLY), False
   except OSError as failure:
     raise errors.InvalidParameterError(
         f'--out {path}: cannot write there ({failure.strerror}): expected a file in an'
@@ -285,7 +287,7 @@ def _new_output(path):
       yield out
     except BaseException:
       if created:
-        os.unlink(path)
+        os.unlink(target)
       raise
 
 

@@ -3,13 +3,18 @@
 import concurrent.futures
 import json
 import os
+import re
 import subprocess
 import sys
+import tempfile
 import textwrap
 
+import hypothesis
+from hypothesis import strategies as st
 import pytest
 
 from cx4_suite import cli
+from cx4_suite import episodes
 from cx4_suite import evaluation
 from cx4_suite import suite
 from cx4_suite.results import read_records
@@ -373,3 +378,117 @@ def test_render_writes_an_existing_empty_out_and_a_refused_render_leaves_none(
 
 def _no_work(*args, **kwargs):
   raise AssertionError(f'work was done: {args} {kwargs}')
+
+
+CLI_PROPERTY = hypothesis.settings(max_examples=120, deadline=None, derandomize=True,
+                                   database=None,
+                                   suppress_health_check=list(hypothesis.HealthCheck))
+TASKS = (('track', 'move', 'hold', 'reach'), ('pick', ''))  # (usual, rare), as below
+KEYS = (('kp', 'v_max', 'profile', 'scene', 'a_max'), ('random', 'speed', '', '1x'))
+VALUES = (('800', '1600.0', "'trapezoid'", 'scurve', '0.1', '[set_joint_damping(2.0)]', '[]'),
+          ('-1', '1e400', '9' * 400, '10**400', 'nan', '[set_gravity(0)]',
+           "[set_object_mass(**{'mass': 0.05})]", '[set_object_mass(mass)]', '[', '(1,', 'None',
+           'True', '', "{'a': 1}", '()', "__import__('os').getcwd()", '"a,b"'))
+POLICIES = ((None, 'expert', 'cli_policy:hold'),
+            ('sys:exit', 'builtins:print', 'json', 'json:nothing', 'nowhere:x',
+             'cli_policy:wrong_shape', 'cli_policy:exits', ':'))
+OUTS = ((None, 'new.out', 'empty.out', 'link.out'),
+        ('full.out', '/dev/null', '/dev/zero', '/dev/full', '.', 'missing/x.out', 'runs.jsonl'))
+NUMBERS = ((None, '1', '2'), ('0', '-1', 'x', '', '4294967296', '1e3'))
+UNEXPECTED = re.compile(r'cx4-suite: error: ([A-Z]\w*(Error|Exception|Exit)\b|\[Errno \d+\][^:]*$)')
+
+
+def _usually(choices, odds=3):
+  """Draws from choices[0] `odds` times as often as from choices[1]."""
+  usual, rare = choices
+  return st.sampled_from(list(usual) * odds + list(rare))
+
+
+@st.composite
+def command_lines(draw):
+  """Draws a command line: a subcommand, mostly a task, and options mostly well formed."""
+  command = draw(_usually((('eval', 'sweep', 'plot'), ('list', 'bogus'))))
+  argv = [command]
+  if command in ('eval', 'sweep'):
+    argv.append(draw(_usually(TASKS)))
+    option = '--set' if command == 'eval' else '--grid'
+    for _ in range(draw(st.integers(0, 2))):
+      values = draw(st.lists(st.one_of(_usually(VALUES), st.text(max_size=5)),
+                             min_size=1, max_size=1 if command == 'eval' else 2))
+      argv += [option, f'{draw(_usually(KEYS))}={",".join(values)}']
+    out = ('new.jsonl', 'link.out') if command == 'sweep' else OUTS[0]
+    for flag, choices in (('--episodes', NUMBERS), ('--seed', NUMBERS),
+                          ('--policy', POLICIES), ('--out', (out, OUTS[1]))):
+      value = draw(_usually(choices))
+      if value is not None:
+        argv += [flag, value]
+    if command == 'sweep' and draw(st.booleans()):
+      argv.append('--resume')
+  elif command == 'plot':
+    argv += [draw(_usually((('runs.jsonl',), ('full.out', 'missing.jsonl', '/dev/zero', '.')))),
+             '--x', draw(_usually((('kp', 'seed', 'policy'), ('scene', 'speed')))),
+             '--y', draw(_usually((('max_tracking_error', 'success'), ('nope',)))),
+             '--out', draw(_usually((('plot.png', 'plot.svg'), ('plot.jpg', 'full.out',
+                                                               'missing/p.png'))))]
+  return argv + draw(_usually((([],), (['--bogus'], ['extra'], ['-x'], ['--set'])), odds=20))
+
+
+def _one_step_episode(env, policy=None):
+  """Stands in for `evaluation.run_episode`: the policy is checked and acts once, so the
+  command's own paths run without a whole episode's physics."""
+  episode = episodes.steps(env, policy)
+  try:
+    next(episode)
+    next(episode)
+  except evaluation.EPISODE_FAILURES as failure:
+    return evaluation.EpisodeResult(False, {'success': False}, 0, 0.0, 0.0,
+                                    error=f'{type(failure).__name__}: {failure}')
+  return evaluation.EpisodeResult(True, {'success': True, 'max_tracking_error': 0.001}, 1,
+                                  env.control_timestep(), 0.0)
+
+
+def _files_for_the_command_line(folder):
+  """Makes the files the drawn command lines name in `folder`."""
+  with open(os.path.join(folder, 'full.out'), 'w', encoding='utf-8') as full:
+    full.write('something to keep\n')
+  open(os.path.join(folder, 'empty.out'), 'w', encoding='utf-8').close()
+  os.symlink(os.path.join(folder, 'made later'), os.path.join(folder, 'link.out'))
+  with open(os.path.join(folder, 'runs.jsonl'), 'w', encoding='utf-8') as runs:
+    for kp in (800, 1600):
+      runs.write(json.dumps({'task': 'track', 'params': {'kp': kp}, 'seed': 0, 'policy': None,
+                             'metrics': {'success': True, 'max_tracking_error': kp / 1e6},
+                             'wall_time': 0.1, 'error': None}) + '\n')
+
+
+@CLI_PROPERTY
+@hypothesis.given(argv=command_lines())
+def test_property_a_command_line_succeeds_or_prints_one_error_line(
+    argv, policy_module, threads_for_workers, capsys, monkeypatch):
+  del policy_module, threads_for_workers  # used for their effects
+  monkeypatch.setattr(evaluation, 'run_episode', _one_step_episode)
+  with tempfile.TemporaryDirectory() as folder, pytest.MonkeyPatch.context() as patch:
+    patch.chdir(folder)
+    _files_for_the_command_line(folder)
+    status, _, err = _run(capsys, *argv)
+    assert open('full.out', encoding='utf-8').read() == 'something to keep\n'
+  assert 'Traceback' not in err
+  if status == 0:
+    assert err == ''
+    return
+  assert status in (cli.EXIT_ERROR, cli.EXIT_USAGE), (status, err)
+  assert err.count('\n') == 1 and err.endswith('\n'), err
+  assert re.match(r'cx4-suite( [a-z]+)?: error: ', err), err
+  assert not UNEXPECTED.match(err), err
+
+
+def test_eval_out_through_a_link_to_a_file_not_yet_made_writes_the_file(capsys, tmp_path):
+  link, target = tmp_path / 'eval.json', tmp_path / 'results' / 'eval.json'
+  target.parent.mkdir()
+  link.symlink_to(target)
+  status, out, _ = _run(capsys, 'eval', 'track', '--out', str(link))
+  assert status == 0 and f'results written to {link}' in out
+  assert link.is_symlink() and json.loads(target.read_text())['task'] == 'track'
+  refused = tmp_path / 'refused.json'
+  refused.symlink_to(tmp_path / 'results' / 'refused.json')
+  assert _run(capsys, 'eval', 'track', '--set', 'kp=-1', '--out', str(refused))[0] == 1
+  assert refused.is_symlink() and not (tmp_path / 'results' / 'refused.json').exists()
