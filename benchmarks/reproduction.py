@@ -233,31 +233,33 @@ def section_success(seeds):
 
 
 AGENT_TASKS = (('pick_place', {}), ('pick_place_friction', {}), ('stack', {}))
+EXPERT_TASKS = AGENT_TASKS + (('stack', {'grasp': 'friction'}), ('reach', {}))
 RANDOM_SEEDS = 20
-STAGES = {'reach': (fsm.APPROACH, fsm.DWELL_A, fsm.DESCEND, fsm.DWELL_B),
-          'grasp': (fsm.GRASP, fsm.DWELL_C), 'lift': (fsm.LIFT, fsm.DWELL_D),
-          'carry': (fsm.MOVE, fsm.DWELL_E),
-          'place': (fsm.PLACE, fsm.DWELL_F, fsm.RELEASE, fsm.DONE)}
+STAGES = {'reach': ('approach', 'descend'), 'grasp': ('close',), 'lift': ('lift',),
+          'carry': ('carry',), 'place': ('lower', 'open', 'retreat')}
 
 
 def section_experts(seeds):
-  """The packaged expert on randomised agent tasks, in both action modes."""
-  rows = ['| task | action | seeds | expert success | mean dense return | failures |',
-          '|---|---|---|---|---|---|']
-  returns = {}
-  with local_executor() as pool:
-    for task, kwargs in AGENT_TASKS:
-      for action in ('joint', 'ee_delta'):
-        grid = {'controller': ['agent'], 'action': [action], 'randomize': [True],
-                **{key: [value] for key, value in kwargs.items()}}
-        records = sweep(task, grid, episodes=seeds, executor=pool, policy='expert')
-        wins = sum(1 for r in records if r['metrics'].get('success'))
-        failures = collections.Counter(r['error'] or r['metrics'].get('failure_reason')
-                                       for r in records if not r['metrics'].get('success'))
-        returns[task, action] = [r['episode_return'] for r in records]
-        rows.append(f'| `{task}` | {action} | {len(records)} | {wins / len(records):.0%} |'
-                    f' {np.mean(returns[task, action]):.1f} |'
-                    f' {"; ".join(f"{n} x {why}" for why, n in failures.items()) or "none"} |')
+  """The packaged expert on randomised agent tasks, in both action modes, with its longest
+  episode against the task's default time limit."""
+  rows = ['| task | action | seeds | expert success | mean dense return | mean steps |'
+          ' longest (s) | time limit (s) | failures |', '|---|---|---|---|---|---|---|---|---|']
+  for task, kwargs in EXPERT_TASKS:
+    for action in ('joint', 'ee_delta'):
+      task_kwargs = {'action': action, **kwargs}
+      if task != 'reach':
+        task_kwargs.update(controller='agent', randomize=True)
+      results = evaluation.evaluate(task, task_kwargs, episodes=seeds, policy='expert')
+      wins = sum(1 for r in results if r.success)
+      failures = collections.Counter(r.error or r.metrics.get('failure_reason')
+                                     for r in results if not r.success)
+      steps = [r.steps for r in results]
+      horizon = suite.load('cx4', task, task_kwargs=task_kwargs).task.horizon
+      name = f'`{task}`' + ''.join(f' {key}={value!r}' for key, value in kwargs.items())
+      rows.append(f'| {name} | {action} | {len(results)} | {wins / len(results):.0%} |'
+                  f' {np.mean([r.episode_return for r in results]):.1f} |'
+                  f' {np.mean(steps):.0f} | {max(steps) * 0.02:.2f} | {horizon:g} |'
+                  f' {"; ".join(f"{n} x {why}" for why, n in failures.items()) or "none"} |')
   return rows
 
 
@@ -287,20 +289,20 @@ def section_random(seeds):
 
 def section_stages():
   """The expert's dense reward at the start and the end of each stage of its episode."""
-  rows = ['| task | ' + ' | '.join(f'{stage} (start → end)' for stage in STAGES) + ' |',
-          '|---|' + '---|' * len(STAGES)]
+  rows = ['| task | ' + ' | '.join(f'{stage} (start → end)' for stage in STAGES)
+          + ' | the success step |', '|---|' + '---|' * (len(STAGES) + 1)]
   for task, kwargs in AGENT_TASKS:
     env = suite.load('cx4', task, task_kwargs={'controller': 'agent', **kwargs})
     expert = episodes.expert_policy(env)
     trace = []
     for time_step in episodes.steps(env, expert):
       if not time_step.first():
-        trace.append((expert.machine.state, time_step.reward))
+        trace.append((expert.phase, time_step.reward))
     cells = []
-    for states in STAGES.values():
-      values = [reward for state, reward in trace if state in states]
+    for phases in STAGES.values():
+      values = [reward for phase, reward in trace[:-1] if phase in phases]
       cells.append(f'{values[0]:.3f} → {values[-1]:.3f}')
-    rows.append(f'| `{task}` | ' + ' | '.join(cells) + ' |')
+    rows.append(f'| `{task}` | ' + ' | '.join(cells) + f' | {trace[-1][1]:g} |')
   return rows
 
 
@@ -385,11 +387,15 @@ def main():
       '', *section_profiles(), '',
       '## Agents: the packaged expert, a random policy, and the staged reward', '',
       f'Randomised scenes (`randomize=True`), seeds 0-{args.seeds - 1}, `controller=\'agent\'`,'
-      ' dense reward, ending on success.', '', *section_experts(args.seeds), '',
+      ' dense reward, ending on success (which pays 1 and the 1 of every step left: a'
+      ' return counts the steps left when success came, plus the dense reward before it).'
+      ' The expert decides from the observation alone (`tasks/experts.py`); the default'
+      ' time limit is about twice its longest episode.', '', *section_experts(args.seeds), '',
       f'A uniform random policy in joint mode on the same scenes, seeds 0-{RANDOM_SEEDS - 1}:',
       '', *section_random(RANDOM_SEEDS), '',
-      'The expert\'s dense reward where each stage of its episode begins and ends (the'
-      ' default scene, joint mode):', '', *section_stages(), '']
+      'The expert\'s dense reward where each stage of its episode begins and ends, by its'
+      ' phases, and what the step that succeeds pays (the default scene, joint mode):', '',
+      *section_stages(), '']
   pathlib.Path(args.out).write_text('\n'.join(lines))
   print('\n'.join(lines))
 

@@ -508,6 +508,19 @@ def _check_agent_only(**values):
           f' {name} at its default {default!r}', parameter=name, value=value)
 
 
+def _check_goal_apart(physics, tolerance):
+  """Refuses a fixed goal within the success tolerance of the object's start: such an
+  episode would succeed before anything moved."""
+  start, goal = physics.object_position(), physics.goal_position()
+  apart = float(np.hypot(*(goal - start)[:2]))
+  if apart <= tolerance.xy:
+    raise errors.InvalidParameterError(
+        f'the goal {np.round(goal, 4).tolist()} m lies {apart:.4f} m from the object\'s start'
+        f' {np.round(start, 4).tolist()} m, within the success tolerance {tolerance.xy:g} m:'
+        f' the episode would succeed before anything moved; place the goal at least'
+        f' {MIN_SEPARATION:g} m away (as randomised scenes do)', parameter='goal', value=goal)
+
+
 def build(physics, params, tolerance, names, controller, action, reward, terminate_on_success,
           randomize, settle_time, time_limit, random, environment_kwargs, support=None):
   """Checks the plan on `physics` and returns the pick-and-place environment.
@@ -547,6 +560,8 @@ def build(physics, params, tolerance, names, controller, action, reward, termina
     top = physics.body_position(support)[2] + physics.model.geom_size[
         physics.model.name2id(f'{support}_geom', 'geom')][2]
     checks.check_goal_supported(physics, top, names, f'the top of {support}')
+  if not randomize:
+    _check_goal_apart(physics, tolerance)
   if controller == 'scripted':
     task = ScriptedPickPlace(params, tolerance, randomize, support, settle_time, random)
   else:

@@ -383,3 +383,19 @@ def test_a_missing_gymnasium_is_a_missing_extra(monkeypatch):
   monkeypatch.delitem(sys.modules, 'cx4_suite.gym')
   with pytest.raises(errors.MissingExtraError, match=r"pip install 'cx4_suite\[gym\]'"):
     importlib.import_module('cx4_suite.gym')
+
+
+def test_compute_reward_refuses_goals_and_infos_that_do_not_match():
+  env = cx4_gym.make_gym_env('pick_place', agent_kwargs('pick_place'), goal_conditioned=True)
+  _, info = env.reset(seed=0)
+  compute = env.unwrapped.compute_reward
+  three, rows = np.zeros(3), np.zeros((4, 3))
+  cases = [((np.zeros((5, 3)), np.zeros((3, 3)), [info] * 4), 'same shape'),
+           ((rows, rows, info), r'\(4, 3\) goals takes 4 infos, one a row, got one dict'),
+           ((rows, rows, [info]), r'takes 4 infos, one a row, got 1 infos'),
+           ((three, three, [info] * 4), r'\(3,\) goals takes one info dict'),
+           ((np.zeros(2), np.zeros(2), info), r'shape \(3,\) or \(n, 3\), got shape \(2,\)'),
+           ((np.array([np.nan, 0.0, 0.0]), three, info), 'achieved_goal must be finite')]
+  for arguments, message in cases:
+    with pytest.raises(errors.InvalidParameterError, match=message):
+      compute(*arguments)
