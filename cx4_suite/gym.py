@@ -72,6 +72,7 @@ except ImportError as missing:
 from gymnasium import spaces
 from gymnasium.envs.registration import EnvSpec
 
+from cx4_suite import cameras
 from cx4_suite import episodes
 from cx4_suite import results
 from cx4_suite import suite
@@ -445,6 +446,13 @@ def _render_kwargs(render_kwargs):
     raise errors.UnknownParameterError(
         f'render_kwargs has no setting {", ".join(map(repr, unknown))}; valid settings:'
         f' {", ".join(RENDER_KWARGS)}')
+  if 'camera' in render_kwargs:
+    cameras.get(render_kwargs['camera'])
+  for side in ('width', 'height'):
+    if render_kwargs.get(side) is not None:
+      cameras.image_side(f'render_kwargs[{side!r}]', render_kwargs[side])
+  if 'overlay' in render_kwargs:
+    validation.boolean("render_kwargs['overlay']", render_kwargs['overlay'])
   return dict(render_kwargs)
 
 

@@ -399,3 +399,16 @@ def test_compute_reward_refuses_goals_and_infos_that_do_not_match():
   for arguments, message in cases:
     with pytest.raises(errors.InvalidParameterError, match=message):
       compute(*arguments)
+
+
+@pytest.mark.parametrize('render_kwargs, error, message', [
+    ({'width': -1}, errors.InvalidParameterError,
+     r"render_kwargs\['width'\] must be a whole number of pixels in \[1, \d+\], got -1"),
+    ({'height': 2.5}, errors.InvalidParameterError, r"render_kwargs\['height'\] must be"),
+    ({'camera': 'nowhere'}, errors.UnknownNameError, 'nowhere'),
+    ({'overlay': 'yes'}, errors.InvalidParameterError, r"render_kwargs\['overlay'\]"),
+])
+def test_render_kwargs_are_checked_when_the_environment_is_made(render_kwargs, error, message):
+  with pytest.raises(error, match=message):
+    cx4_gym.make_gym_env('hold', {'time_limit': SHORT}, render_mode='rgb_array',
+                         render_kwargs=render_kwargs)
