@@ -223,7 +223,13 @@ class SetObjectMass(Composer):
 @_register
 @dataclasses.dataclass(frozen=True)
 class SetObjectFriction(Composer):
-  """Sets the object's sliding, torsional (m) and rolling (m) friction coefficients."""
+  """Sets the object's sliding, torsional (m) and rolling (m) friction coefficients.
+
+  MuJoCo gives a contact the larger friction of its two geoms, so against the finger
+  pads (1.5 in pick_place_friction) an object friction below theirs changes nothing:
+  lower the grasp's friction with the task's `friction=` (`set_grasp_contacts`, which
+  sets the pads' and the object's), and this one for the object against the floor.
+  """
   name: typing.ClassVar[str] = 'set_object_friction'
   sliding: float
   torsional: float = 0.005

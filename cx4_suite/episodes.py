@@ -79,10 +79,11 @@ def check_policy(env, policy, task_name=None):
 
 def _check_fits(env, policy, task_name=None):
   """The checks of `check_policy` that need no expert built."""
-  if isinstance(policy, str) and policy != EXPERT:
+  if (isinstance(policy, str) and policy != EXPERT) or not (
+      policy is None or isinstance(policy, str) or callable(policy)):
     raise errors.InvalidParameterError(
         f'policy must be a callable policy(time_step) -> action, {EXPERT!r} or None,'
-        f' got {policy!r}')
+        f' got {policy!r}', parameter='policy', value=policy)
   task = 'this task' if task_name is None else f'task {task_name!r}'
   if needs_policy(env) and policy is None:
     raise errors.InvalidParameterError(

@@ -24,6 +24,7 @@ from dm_control.rl import control
 from cx4_suite import episodes as episodes_lib
 from cx4_suite import errors
 from cx4_suite import suite
+from cx4_suite import validation
 from cx4_suite.tasks.base import SEED_LIMIT
 
 # Re-exported: where the task parameters were first looked up.
@@ -136,14 +137,17 @@ def load(task_name, task_kwargs, seed):
 
 def seeds(seed, episodes):
   """Returns the seeds `seed .. seed + episodes - 1` after checking both arguments."""
-  if isinstance(episodes, bool) or not isinstance(episodes, numbers.Integral) or episodes < 1:
+  if (isinstance(episodes, bool) or not isinstance(episodes, numbers.Integral)
+      or not 1 <= episodes <= SEED_LIMIT):
     raise errors.InvalidParameterError(
-        f'episodes must be an integer >= 1, got {episodes!r}')
+        f'episodes must be an integer >= 1 and at most {SEED_LIMIT}, got'
+        f' {validation.shown(episodes)}',
+        parameter='episodes', value=episodes)
   if (isinstance(seed, bool) or not isinstance(seed, numbers.Integral)
       or not 0 <= seed <= SEED_LIMIT - episodes):
     raise errors.InvalidParameterError(
         f'seed must be an integer in [0, {SEED_LIMIT - episodes}] for {episodes}'
-        f' episode(s), got {seed!r}')
+        f' episode(s), got {validation.shown(seed)}', parameter='seed', value=seed)
   return list(range(int(seed), int(seed) + int(episodes)))
 
 

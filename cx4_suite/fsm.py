@@ -196,7 +196,7 @@ class PickPlaceMachine:
     if self.state in _CARRYING:
       lost = self.grasp.lost(physics)
       if lost is not None:
-        self._fail(f'{lost} in {self.state}')
+        self._fail(self._never_lifted(physics) or f'{lost} in {self.state}')
     return Command(self.commanded_position, solve, new_segment, segment, step,
                    self._finger_axis, self._gripper, activate, release)
 
@@ -230,6 +230,16 @@ class PickPlaceMachine:
     self._fail(f'not_lifted: the object rose {object_rise * 1000:.1f} mm of the gripper\'s'
                f' {tool_rise * 1000:.1f} mm in LIFT')
     return False
+
+  def _never_lifted(self, physics):
+    """Returns the not_lifted reason if the object lost from the grasp never rose with the
+    gripper (it stayed on the floor: too heavy, too slippery), else None."""
+    tool_rise = physics.end_effector_position()[2] - self._grasp_heights[0]
+    object_rise = physics.object_position()[2] - self._grasp_heights[1]
+    if tool_rise <= 0.0 or object_rise >= LIFT_FOLLOW_FRACTION * tool_rise:
+      return None
+    return (f'not_lifted: the object rose {object_rise * 1000:.1f} mm of the gripper\'s'
+            f' {tool_rise * 1000:.1f} mm in {self.state} before it left the grasp')
 
   def _fail(self, reason):
     self.failure_reason = reason

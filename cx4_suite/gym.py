@@ -265,6 +265,11 @@ class Cx4GoalEnv(Cx4Env):
           f'compute_reward with (3,) goals takes one info dict, got {type(info).__name__}',
           parameter='info', value=info)
     if rows is not None:
+      if not isinstance(info, (dict, list, tuple, np.ndarray)) or not all(
+          isinstance(entry, dict) for entry in ([info] if isinstance(info, dict) else info)):
+        raise errors.InvalidParameterError(
+            f'compute_reward with ({rows}, 3) goals takes {rows} info dicts, one a row, got'
+            f' {info!r}', parameter='info', value=info)
       if isinstance(info, dict) or len(info) != rows:
         count = 'one dict' if isinstance(info, dict) else f'{len(info)} infos'
         raise errors.InvalidParameterError(

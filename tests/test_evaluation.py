@@ -250,3 +250,15 @@ def test_summarize_counts_an_errored_success_as_a_failure_and_null_as_nan():
   assert math.isnan(summary['metrics']['d']['mean'])
   assert math.isnan(summary['metrics']['d']['worst'])
 
+
+
+def test_a_policy_that_is_no_callable_is_refused_naming_it():
+  with pytest.raises(errors.InvalidParameterError, match='policy must be a callable .* got 42'):
+    evaluation.evaluate('reach', {'time_limit': 0.1}, policy=42)
+
+
+def test_seeds_and_episodes_of_thousands_of_digits_are_refused_by_their_length():
+  with pytest.raises(errors.InvalidParameterError, match='episodes must .* an integer of 5001'):
+    evaluation.evaluate('move', episodes=10 ** 5000)
+  with pytest.raises(errors.InvalidParameterError, match='seed must .* an integer of 5001'):
+    evaluation.evaluate('move', seed=10 ** 5000)

@@ -3,7 +3,9 @@
 import numpy as np
 import pytest
 
+from cx4_suite import composers
 from cx4_suite import errors
+from cx4_suite import evaluation
 from cx4_suite import fsm
 from cx4_suite import suite
 from cx4_suite.tasks import manipulation
@@ -128,3 +130,11 @@ def test_turned_cube_is_squeezed_on_two_faces():
   faces = env.physics.object_rotation()[:, :2]
   assert np.max(np.abs(faces.T @ env.physics.finger_axis())) > 0.999
   assert env.physics.finger_contacts() == (True, True)
+
+
+@pytest.mark.parametrize('kwargs', [{'scene': [composers.set_object_mass(5.0)]},
+                                    {'friction': 0.05}])
+def test_an_object_that_never_left_the_floor_is_not_lifted_not_dropped(kwargs):
+  result = evaluation.run_episode(suite.load('cx4', 'pick_place_friction', task_kwargs=kwargs))
+  assert not result.success
+  assert result.metrics['failure_reason'].startswith('not_lifted: the object rose 0.')
