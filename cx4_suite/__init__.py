@@ -9,14 +9,16 @@
     records = cx4_suite.sweep('pick_place', {'v_max': [0.05, 0.1]}, out='runs.jsonl')
 
 Importing registers nothing with dm_control or Gymnasium (see `register` and
-`cx4_suite.gym.register_gym_envs`); on a Linux machine without a display it
-sets MUJOCO_GL to a headless backend if unset (see `cx4_suite._gl`).
+`cx4_suite.gym.register_gym_envs`) and loads no OpenGL driver: dm_control's
+rendering backend is loaded when something first renders, and then, on a Linux
+machine without a display, MUJOCO_GL is set to a headless backend if unset
+(see `cx4_suite._gl`).
 
 `cx4_suite.sweep` is the function; `from cx4_suite.sweep import ...` still
 reaches the module's other names.
 """
 
-from cx4_suite import _gl  # pylint: disable=unused-import  # first: sets MUJOCO_GL
+from cx4_suite import _gl  # pylint: disable=unused-import  # first: defers dm_control's GL backend
 from cx4_suite import suite
 from cx4_suite.episodes import expert_policy
 from cx4_suite.evaluation import EpisodeResult

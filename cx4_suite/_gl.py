@@ -1,25 +1,45 @@
-"""Chooses a headless OpenGL backend for MuJoCo before dm_control picks one.
+"""Loads dm_control's OpenGL backend when something first renders, and chooses a headless one.
 
-dm_control fixes its rendering backend once, when `dm_control._render` is first
-imported, from the environment variable MUJOCO_GL. Imported first by
-`cx4_suite/__init__.py`, this module sets that variable on a Linux machine
-without a display, where dm_control's own default (GLFW) cannot render:
+dm_control loads its rendering backend when `dm_control._render` is first
+imported, and `dm_control.mujoco` imports it. With MUJOCO_GL=egl that
+initialises an EGL display, and Mesa's driver brings libLLVM into the
+process's global symbols (OSMesa does the same when loaded). A library loaded
+afterwards that carries its own copy of LLVM then binds to Mesa's: Triton,
+which `torch.optim` imports through `torch._dynamo` wherever a CUDA build of
+torch is installed, segfaults in its static initialisers. So a training script
+crashed when it built its optimiser, long after `import cx4_suite`.
+
+Imported first by `cx4_suite/__init__.py`, this module therefore imports
+`dm_control._render` with the backend disabled and puts `load_then_render` in
+place of its `Renderer`: the first rendering context (`physics.render`,
+`cx4_suite.render`, the viewer) has dm_control load the backend then, by
+re-running its own selection with MUJOCO_GL as it is at that moment. Importing
+the package, loading tasks and stepping them load no GL driver. Where
+dm_control was imported before cx4_suite, its backend is loaded already and
+is left so; and with MUJOCO_GL=osmesa, `import mujoco` itself loads OSMesa,
+which no import order of ours can defer.
+
+At that first render, on a Linux machine without a display where MUJOCO_GL
+is unset (dm_control's own default, GLFW, cannot render there), MUJOCO_GL is
+set to
 
   * 'egl' if an EGL display can be initialised (Mesa's software EGL works
     without a GPU),
   * else 'osmesa' if libOSMesa is installed,
-  * else 'disabled', so that the first render fails with the message of
-    `unavailable_message` instead of at import.
+  * else 'disabled', so that rendering fails with the message of
+    `unavailable_message`.
 
 A value the user has set is left alone, and so is a machine with a display,
 where GLFW renders offscreen and also serves the interactive viewer. The choice
-is exported to child processes (for example sweep workers) with the variable.
+is exported to child processes with the variable.
 """
 
 import ctypes
 import ctypes.util
+import importlib
 import os
 import sys
+import threading
 
 MUJOCO_GL = 'MUJOCO_GL'
 PYOPENGL_PLATFORM = 'PYOPENGL_PLATFORM'
@@ -27,6 +47,8 @@ EGL_DEVICE_ID = 'MUJOCO_EGL_DEVICE_ID'
 DISPLAY_VARIABLES = ('DISPLAY', 'WAYLAND_DISPLAY')
 HEADLESS_BACKENDS = ('egl', 'osmesa')
 DISABLED = 'disabled'
+RENDER_MODULE = 'dm_control._render'
+_LOAD_LOCK = threading.Lock()
 
 EGL_PLATFORM_DEVICE_EXT = 0x313F  # from the EGL_EXT_platform_device extension
 EGL_VENDOR = 0x3053
@@ -173,4 +195,51 @@ def unavailable_message(backend, reason, environ=None):
       f'MUJOCO_GL must be set before dm_control is first imported.')
 
 
-BACKEND = choose_backend()
+def defer_backend():
+  """Has dm_control load its rendering backend at the first rendering context instead of now.
+
+  Returns whether it deferred: False when `dm_control._render` was imported
+  already, with its backend.
+  """
+  if RENDER_MODULE in sys.modules:
+    return False
+  user_value = os.environ.get(MUJOCO_GL)
+  os.environ[MUJOCO_GL] = DISABLED
+  try:
+    from dm_control import _render  # pylint: disable=import-outside-toplevel
+  finally:
+    if user_value is None:
+      del os.environ[MUJOCO_GL]
+    else:
+      os.environ[MUJOCO_GL] = user_value
+  _render.BACKEND = None  # none is loaded yet
+  _render.Renderer = load_then_render
+  return True
+
+
+def load_backend():
+  """Loads dm_control's rendering backend if it was deferred and is not loaded yet.
+
+  Chooses MUJOCO_GL as `choose_backend` does, then re-runs dm_control's own
+  backend selection. Returns dm_control's backend name.
+
+  Raises:
+    What dm_control raises for a backend that does not load (ImportError,
+    RuntimeError); the next call tries again.
+  """
+  render_module = sys.modules[RENDER_MODULE]
+  with _LOAD_LOCK:
+    if render_module.Renderer is load_then_render:
+      choose_backend()
+      importlib.reload(render_module)
+  return render_module.BACKEND
+
+
+def load_then_render(*args, **kwargs):
+  """Stands in for dm_control's `Renderer` until the backend is loaded: loads it, then
+  returns the backend's rendering context for `args`."""
+  load_backend()
+  return sys.modules[RENDER_MODULE].Renderer(*args, **kwargs)
+
+
+defer_backend()

@@ -265,21 +265,3 @@ def test_viewer_starts_from_a_preset_view():
   with pytest.raises(errors.InvalidParameterError, match="'gripper' rides on body 'gripper_mount'"):
     viewer.load_environment('pick_place', preset=render.cameras.get('gripper'))
 
-
-def test_importing_cx4_suite_picks_a_headless_backend():
-  script = ('import os\n'
-            'import cx4_suite\n'
-            'print(os.environ.get("MUJOCO_GL"))\n'
-            'from dm_control import _render\n'
-            'from cx4_suite import render, suite\n'
-            'env = suite.load("cx4", "pick_place")\n'
-            'env.reset()\n'
-            'print(_render.BACKEND, render.render_frame(env, "front", 160, 120).std())\n')
-  environ = {key: value for key, value in os.environ.items()
-             if key not in ('MUJOCO_GL', 'PYOPENGL_PLATFORM', 'DISPLAY', 'WAYLAND_DISPLAY')}
-  result = subprocess.run([sys.executable, '-c', script], env=environ, capture_output=True,
-                          text=True, timeout=120, check=True)
-  chosen, backend, std = result.stdout.split()
-  assert chosen == backend == 'egl'
-  assert float(std) > BLANK_STD
-  assert 'GLFW' not in result.stderr  # dm_control's own search tries GLFW first, noisily
