@@ -49,6 +49,7 @@ ADDED_OBJECT_SUFFIXES = ('_joint', '_geom', '_center')  # an added object's join
 ADDED_OBJECT_SITE_SIZE = 0.004  # m, the centre site's radius, as the scene object's
 ADDED_OBJECT_RGBA = (0.85, 0.45, 0.15, 1.0)
 OBSTACLE_RGBA = (0.45, 0.45, 0.5, 1.0)
+OBSTACLES_TEXT = 'cx4_obstacles'  # the model's custom text naming the obstacles' geoms
 
 # The chapter's 21.5 composition.
 CHAPTER_OBJECT_HALF = 0.0075  # m, a 1.5 cm cube
@@ -455,7 +456,13 @@ class AddObject(Composer):
 @_register
 @dataclasses.dataclass(frozen=True)
 class AddObstacle(Composer):
-  """Adds a static box geom `geom` of half-extents `half_size` (m) centred at `pos` (m)."""
+  """Adds a static box geom `geom` of half-extents `half_size` (m) centred at `pos` (m).
+
+  Its name joins the model's custom text OBSTACLES_TEXT, the list by which the
+  physics knows its obstacles and the tasks judge them: refused at load where it
+  overlaps the arm, the object, a goal or a planned path, and a contact with the
+  robot or the object fails the episode (failure_reason `collision`).
+  """
   name: typing.ClassVar[str] = 'add_obstacle'
   geom: str
   half_size: tuple
@@ -469,6 +476,11 @@ class AddObstacle(Composer):
   def apply(self, root):
     root.worldbody.add('geom', name=self.geom, type='box', size=list(self.half_size),
                        pos=list(self.pos), rgba=list(OBSTACLE_RGBA))
+    listed = root.find('text', OBSTACLES_TEXT)
+    if listed is None:
+      root.custom.add('text', name=OBSTACLES_TEXT, data=self.geom)
+    else:
+      listed.data = f'{listed.data} {self.geom}'
 
 
 def _vector(argument, value, size, low, high):

@@ -26,6 +26,7 @@ PALM_GEOM = 'palm_geom'
 
 END_EFFECTOR_SITE = 'end_effector'
 GRIPPER_BODY = 'gripper_mount'
+ROBOT_ROOT_BODY = 'base_link'  # the arm's root: its subtree's geoms are the robot's
 OBJECT_BODY = 'target_object'
 OBJECT_GEOM = 'object_geom'
 OBJECT_SITE = 'object_center'

@@ -97,6 +97,11 @@ class Physics(dm_mujoco.Physics):
     self.pad_span = (pad_centre - pad_half_length, pad_centre + pad_half_length)
     self.pad_half_width = float(raw.geom_size[left_geom][1])
     self.pad_half_thickness = float(raw.geom_size[left_geom][2])
+    robot = id_of(obj.mjOBJ_BODY, model.ROBOT_ROOT_BODY)
+    self.robot_geom_ids = frozenset(
+        int(g) for g in np.flatnonzero(raw.body_rootid[raw.geom_bodyid] == robot))
+    self.obstacle_geom_ids = tuple(id_of(obj.mjOBJ_GEOM, name) for name in self._listed(
+        composers_lib.OBSTACLES_TEXT))
     self._body_ids = {}
     self._cache_views()
 
@@ -171,6 +176,30 @@ class Physics(dm_mujoco.Physics):
         object_position=raw_data.site_xpos[self.object_site_id],
         object_quaternion=raw_data.xquat[self.object_body_id], goal_position=self._goal,
         arm_joint_positions=self._arm_qpos, arm_joint_velocities=self._arm_qvel)
+
+  def _listed(self, text_name):
+    """Returns the names in the model's custom text `text_name` (none without it)."""
+    raw = self.model.ptr
+    text = mujoco.mj_name2id(raw, mujoco.mjtObj.mjOBJ_TEXT, text_name)
+    if text < 0:
+      return ()
+    start, size = raw.text_adr[text], raw.text_size[text]
+    return tuple(bytes(raw.text_data[start:start + size - 1]).decode().split())
+
+  def obstacle_contacts(self):
+    """Returns the (obstacle geom, other geom) ids of the contacts between an obstacle and
+    the robot or the object now."""
+    raw_data = self._raw_data
+    count = raw_data.ncon
+    if not count or not self.obstacle_geom_ids:
+      return []
+    obstacles, robot, target = self.obstacle_geom_ids, self.robot_geom_ids, self.object_geom_id
+    touching = []
+    for first, second in raw_data.contact.geom[:count].tolist():
+      for obstacle, other in ((first, second), (second, first)):
+        if obstacle in obstacles and (other in robot or other == target):
+          touching.append((obstacle, other))
+    return touching
 
   def time(self):
     """Returns the simulated time (s)."""

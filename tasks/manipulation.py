@@ -29,6 +29,7 @@ from cx4_suite.tasks import base
 from cx4_suite.tasks import checks
 from cx4_suite.tasks import common
 from cx4_suite.tasks import experts
+from cx4_suite.tasks import obstacles
 from cx4_suite.tasks import rewards
 
 SETTLE_TIME = 3.0  # s after DONE before success is judged (the chapter's 150 steps)
@@ -103,6 +104,14 @@ def sample_scene(random):
   return object_xy, yaw, goal_xy
 
 
+def scene_points(radii=8, angles=17):
+  """Returns floor points (x, y) spread over the randomised scenes' region, its corners
+  among them."""
+  return [model.workspace_point(radius, angle, 0.0)[:2]
+          for radius in np.linspace(*SCENE_RADIUS, radii)
+          for angle in np.linspace(-SCENE_ANGLE, SCENE_ANGLE, angles)]
+
+
 def scene_corners():
   """Returns floor points (x, y) at the corners of the randomised scenes' region."""
   return [model.workspace_point(radius, angle, 0.0)[:2]
@@ -130,6 +139,8 @@ class PickPlaceTask(base.Task):
     self._weld_data = None
     self._goal = None
     self._support_pose = None
+    self._collision = None  # (obstacle, other geom, state, time) of the first contact
+    self._obstacle_steps = 0
 
   def set_up(self, physics):
     """Builds the arm's IK solver; keeps the model's pristine weld and goal."""
@@ -153,8 +164,31 @@ class PickPlaceTask(base.Task):
       self._randomize(physics)
     common.start_arm(physics, physics.home_arm_pose(), self.open_width(physics))
     physics.forward()
+    self._collision = None
+    self._obstacle_steps = 0
     self.start_episode(physics)
     super().initialize_episode(physics)
+
+  def watch_obstacles(self, physics):
+    """Counts a step in which the robot or the object touches an obstacle, and keeps the
+    first such contact (the state named); subclasses call it after every step."""
+    touching = physics.obstacle_contacts()
+    if not touching:
+      return
+    self._obstacle_steps += 1
+    if self._collision is None:
+      obstacle, other = touching[0]
+      self._collision = (physics.model.id2name(obstacle, 'geom'),
+                         physics.model.id2name(other, 'geom'), self.state, physics.time())
+
+  def _collision_reason(self):
+    """The failure reason of the episode's first obstacle contact ('' without one)."""
+    if self._collision is None:
+      return ''
+    obstacle, other, state, time = self._collision
+    where = f' in {state}' if state is not None else ''
+    return (f'collision: {other} touched obstacle {obstacle!r}{where} at {time:.2f} s'
+            f' ({self._obstacle_steps} control steps in contact)')
 
   def _randomize(self, physics):
     object_xy, yaw, goal_xy = sample_scene(self.random)
@@ -196,8 +230,8 @@ class PickPlaceTask(base.Task):
     return self._succeeded(self.facts(physics))
 
   def _succeeded(self, facts):
-    return rewards.placed_at_rest(facts.object, facts.desired, _released(facts), facts.speed,
-                                  self.tolerance)
+    return self._collision is None and rewards.placed_at_rest(
+        facts.object, facts.desired, _released(facts), facts.speed, self.tolerance)
 
   def failure_reason(self, physics):
     return self._failure(self.facts(physics))
@@ -206,6 +240,8 @@ class PickPlaceTask(base.Task):
     """Why the object, as `facts` find it, does not rest released on the goal ('' if it does)."""
     if self._succeeded(facts):
       return ''
+    if self._collision is not None:
+      return self._collision_reason()
     if not _released(facts):
       return 'not_released: the object is still held'
     if facts.speed >= rewards.REST_SPEED:
@@ -231,7 +267,8 @@ class PickPlaceTask(base.Task):
   def episode_metrics(self, physics):
     success = bool(self.success(physics))
     return {'success': success, 'final_distance': physics.object_goal_distance(),
-            'failure_reason': self.failure_reason(physics)}
+            'failure_reason': self.failure_reason(physics),
+            'obstacle_contacts': self._obstacle_steps}
 
 
 class ScriptedPickPlace(PickPlaceTask):
@@ -293,6 +330,8 @@ class ScriptedPickPlace(PickPlaceTask):
       physics.release_weld()
 
   def after_step(self, physics):
+    if physics.obstacle_geom_ids:
+      self.watch_obstacles(physics)
     machine = self._machine
     if machine.moving:
       x, y, z = (physics.views.end_effector_position - machine.commanded_position).tolist()
@@ -329,6 +368,8 @@ class ScriptedPickPlace(PickPlaceTask):
     facts = self.facts(physics)
     if self._finished and self._succeeded(facts):
       return ''
+    if self._collision is not None:
+      return self._collision_reason()
     if machine.failed:
       return machine.failure_reason
     if self._worst_tracking > TRACKING_LIMIT:
@@ -404,9 +445,12 @@ class AgentPickPlace(PickPlaceTask, base.AgentTask):
       closure = max(0.0, 1.0 - physics.finger_opening() / self._actions.travel)
     held = self._held(facts)
     return rewards.RewardTerms(reach_distance=reach, closure=closure, held=held,
-                               released=_released(facts), object_speed=facts.speed)
+                               released=_released(facts), object_speed=facts.speed,
+                               collided=self._collision is not None)
 
   def after_step(self, physics):
+    if physics.obstacle_geom_ids:
+      self.watch_obstacles(physics)
     self._step_facts = (physics.time(), self.facts(physics))
     super().after_step(physics)
 
@@ -571,13 +615,16 @@ def build(physics, params, tolerance, names, controller, action, reward, termina
   common.start_arm(physics, physics.home_arm_pose(), task.open_width(physics))
   physics.forward()
   checks.check_reachable(task.solver, params, physics, names)
+  goal = physics.goal_position()
+  scenes = [(physics.object_position(), goal)]
+  if randomize:
+    half = physics.object_half_size()
+    scenes = [([*start, half], [*end, goal[2]]) for start in scene_corners()
+              for end in scene_corners()]
+    obstacles.check_region(physics, scene_points())
+  obstacles.check_start(physics, support)
+  obstacles.check_plan(physics, params, scenes)
   if controller == 'scripted':
-    goal = physics.goal_position()
-    scenes = [(physics.object_position(), goal)]
-    if randomize:
-      half = physics.object_half_size()
-      scenes = [([*start, half], [*end, goal[2]]) for start in scene_corners()
-                for end in scene_corners()]
     checks.check_plan_time(params, physics, scenes, time_limit, settle_time,
                            common.CONTROL_TIMESTEP)
   return env

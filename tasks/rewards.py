@@ -10,7 +10,7 @@ placed (the goal, plus the object's half-size up). With d_xy and dz the
 horizontal and vertical offsets from `desired` to `achieved`:
 
   placed   = d_xy <= tolerance_xy and |dz| <= tolerance_z
-  success  = placed and released and object_speed < REST_SPEED
+  success  = placed and released and object_speed < REST_SPEED and not collided
   reach    = 1 - tanh(REACH_SCALE * reach_distance)      (tool point to grasp point)
   rho      = d_xy + |dz| + 2 (CLEARANCE - dz)+ min(d_xy / NEAR_GOAL, 1)
              (the path still to go: up to the clearance height unless over the
@@ -58,6 +58,7 @@ class RewardTerms(NamedTuple):
   held: bool  # the gripper holds the object (weld on, or both pads squeezing)
   released: bool  # no weld and no finger pad touching the object
   object_speed: float  # m/s
+  collided: bool = False  # the robot or the object has touched an obstacle this episode
 
 
 class Tolerance(NamedTuple):
@@ -85,8 +86,10 @@ def placed_at_rest(achieved, desired, released, object_speed, tolerance):
 
 
 def success(achieved, desired, terms, tolerance):
-  """Returns whether the object rests, released, where it should."""
-  return placed_at_rest(achieved, desired, terms.released, terms.object_speed, tolerance)
+  """Returns whether the object rests, released, where it should, and nothing has touched
+  an obstacle."""
+  return not terms.collided and placed_at_rest(achieved, desired, terms.released,
+                                               terms.object_speed, tolerance)
 
 
 def transport(achieved, desired):

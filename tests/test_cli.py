@@ -157,7 +157,7 @@ def test_sweep_prints_a_summary_grouped_by_the_grid(capsys, tmp_path):
   rows = _rows(out, '0.5') + _rows(out, '0.6')
   assert len(rows) == len(summaries) == 4
   for row, summary in zip(rows, summaries):
-    assert row[-13:-10] == ['2', '0', '100%']  # then 5 metrics x (mean, worst)
+    assert row[-15:-12] == ['2', '0', '100%']  # then 6 metrics x (mean, worst)
     assert row[-1] == f'{summary["metrics"]["cycle_time"]["worst"]:.4g}'
 
 

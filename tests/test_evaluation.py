@@ -171,7 +171,7 @@ def test_evaluate_records_a_divergence_and_goes_on(monkeypatch):
 
 
 @pytest.mark.parametrize('kwargs, error, message', [
-    ({'episodes': 0}, errors.InvalidParameterError, 'episodes must be an integer >= 1, got 0'),
+    ({'episodes': 0}, errors.InvalidParameterError, 'episodes must be an integer >= 1 and at most 4294967296, got 0'),
     ({'episodes': 1.5}, errors.InvalidParameterError, 'got 1.5'),
     ({'seed': -1}, errors.InvalidParameterError, r'seed must be an integer in \[0, 4294967295\]'),
     ({'seed': 2 ** 32 - 2, 'episodes': 3}, errors.InvalidParameterError,

@@ -73,8 +73,9 @@ def test_slippery_fingers_fail_with_a_reason_not_done():
   metrics = _run(suite.load('cx4', 'pick_place_friction', task_kwargs={'friction': 0.05}))
   assert metrics['final_state'] == 'FAILED'
   assert not metrics['success']
-  assert metrics['failure_reason'].startswith('dropped: the object left the grasp')
-  assert metrics['failure_reason'].endswith('in LIFT')
+  # The cube never left the floor: it was not lifted, rather than dropped.
+  assert metrics['failure_reason'].startswith('not_lifted: the object rose 0.')
+  assert metrics['failure_reason'].endswith('in LIFT before it left the grasp')
 
 
 def test_weak_fingers_fail_the_grasp_with_a_reason():
@@ -132,9 +133,8 @@ def test_turned_cube_is_squeezed_on_two_faces():
   assert env.physics.finger_contacts() == (True, True)
 
 
-@pytest.mark.parametrize('kwargs', [{'scene': [composers.set_object_mass(5.0)]},
-                                    {'friction': 0.05}])
-def test_an_object_that_never_left_the_floor_is_not_lifted_not_dropped(kwargs):
-  result = evaluation.run_episode(suite.load('cx4', 'pick_place_friction', task_kwargs=kwargs))
+def test_a_cube_too_heavy_to_lift_is_not_lifted_not_dropped():
+  result = evaluation.run_episode(suite.load('cx4', 'pick_place_friction', task_kwargs={
+      'scene': [composers.set_object_mass(5.0)]}))
   assert not result.success
   assert result.metrics['failure_reason'].startswith('not_lifted: the object rose 0.')

@@ -37,7 +37,8 @@ TASK_KWARGS = {  # short episodes where a task takes a time limit its plan allow
 }
 FORMS = {'dict': {}, 'flat': {'flatten_observation': True}, 'goal': {'goal_conditioned': True}}
 GOAL_KEYS = ['observation', 'achieved_goal', 'desired_goal']
-PICK_PLACE_GOAL_INFO = {'reach_distance', 'closure', 'held', 'released', 'object_speed'}
+PICK_PLACE_GOAL_INFO = {'reach_distance', 'closure', 'held', 'released', 'object_speed',
+                        'collided'}
 SEED = 7
 BIG_SEED = 2 ** 40 + 3  # above numpy RandomState's 32-bit seeds, as Minari's automatic ones
 # The checker's expected advice: dm_control observations are unbounded, actions are joint ranges.

@@ -225,7 +225,7 @@ def test_invalid_grids_fail_before_any_run(grid, error, message, tmp_path):
 
 
 @pytest.mark.parametrize('kwargs, message', [
-    ({'episodes': 0}, 'episodes must be an integer >= 1, got 0'),
+    ({'episodes': 0}, 'episodes must be an integer >= 1 and at most 4294967296, got 0'),
     ({'seed': -3}, 'seed must be an integer .* got -3'),
     ({'resume': True}, 'resume=True needs an out file'),
 ])
