@@ -25,7 +25,8 @@ from cx4_suite.evaluation import EpisodeResult
 from cx4_suite.evaluation import evaluate
 from cx4_suite.evaluation import run_episode
 from cx4_suite.suite import register
+from cx4_suite.suite import register_task
 from cx4_suite.sweep import sweep
 
-__all__ = ['EpisodeResult', 'evaluate', 'expert_policy', 'register', 'run_episode', 'suite',
-           'sweep']
+__all__ = ['EpisodeResult', 'evaluate', 'expert_policy', 'register', 'register_task',
+           'run_episode', 'suite', 'sweep']

@@ -7,6 +7,10 @@
     cx4-suite plot runs.jsonl --x v_max --y final_distance --out v_max.png
     cx4-suite view pick_place
 
+TASK is a name that `list` prints (installed packages' `cx4_suite.tasks` entry
+points among them), or MODULE:FACTORY for a task factory that is not packaged
+(importable, by a sweep's workers too, e.g. through PYTHONPATH).
+
 Values after `=` parse as Python literals (numbers, tuples, strings in quotes);
 anything that is not a literal is taken as a string (`--set controller=agent`).
 A scene is a list of composer calls with literal arguments, or of composer dicts:
@@ -30,6 +34,7 @@ import math
 import os
 import sys
 import textwrap
+import warnings
 
 import tqdm
 
@@ -79,7 +84,8 @@ def main(argv=None):
   except SystemExit as exit_request:
     return exit_request.code
   try:
-    return args.run(args)
+    with _one_line_warnings():
+      return args.run(args)
   except BrokenPipeError:  # stdout closed early, as by `| head`: stop quietly
     os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
     return EXIT_ERROR
@@ -119,6 +125,23 @@ def main(argv=None):
       message = f'{type(error).__name__}: {_one_line(error)}'
     print(f'{PROG}: error: {message}', file=sys.stderr)
     return EXIT_ERROR
+
+
+@contextlib.contextmanager
+def _one_line_warnings():
+  """Shows an installed package's task that failed to load (`TaskEntryPointWarning`) in
+  one line, as errors are, and other warnings as before."""
+  with warnings.catch_warnings():
+    show = warnings.showwarning
+
+    def one_line(message, category, *args, **kwargs):
+      if issubclass(category, errors.TaskEntryPointWarning):
+        print(f'{PROG}: warning: {_one_line(message)}', file=sys.stderr)
+      else:
+        show(message, category, *args, **kwargs)
+
+    warnings.showwarning = one_line
+    yield
 
 
 def build_parser():

@@ -75,3 +75,14 @@ class SweepInterruptedError(Cx4Error, RuntimeError):
 
 class DisplayUnavailableError(Cx4Error, RuntimeError):
   """The interactive viewer cannot open a window here."""
+
+
+class TaskRegistrationError(Cx4Error, ValueError):
+  """A task of one's own that cannot be registered or loaded: a name taken or not an
+  identifier, a factory that is not a task factory, bad tags, or a 'module:factory' or
+  `cx4_suite.tasks` entry point whose import fails."""
+
+
+class TaskEntryPointWarning(RuntimeWarning):
+  """An installed package's `cx4_suite.tasks` entry point failed to load; the other tasks
+  are there, and looking the broken one up raises `TaskRegistrationError` with the reason."""

@@ -104,7 +104,7 @@ def evaluate(task_name, task_kwargs=None, episodes=1, seed=0, policy=None):
   episode's result depends only on the task, its kwargs and its seed.
 
   Args:
-    task_name: a task of the cx4 domain.
+    task_name: a task of the cx4 domain, or 'module:factory' (see `suite.register_task`).
     task_kwargs: optional dict of the task's keyword arguments, without `random`.
     episodes: number of episodes, at least 1.
     seed: seed of the first episode.

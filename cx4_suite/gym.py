@@ -335,9 +335,12 @@ def expert_policy(gym_env):
 def register_gym_envs():
   """Registers `cx4/<task>-v0` for every cx4 task with Gymnasium and returns the ids.
 
-  Each has entry point `cx4_suite.gym:make_gym_env` and kwargs `{'task_name':
-  ...}`; `gymnasium.make(id, **kwargs)` passes kwargs on to `make_gym_env`.
-  Calling this again keeps the existing registrations.
+  The tasks are those `suite.SUITE` lists: the built-in ones, the installed
+  packages' (`cx4_suite.tasks` entry points, found by any process that imports
+  this module) and those registered so far in this process. Each has entry point
+  `cx4_suite.gym:make_gym_env` and kwargs `{'task_name': ...}`;
+  `gymnasium.make(id, **kwargs)` passes kwargs on to `make_gym_env`. Calling
+  this again, after `register_task`, adds the new ones and keeps the others.
   """
   ids = []
   for task_name in suite.SUITE.keys():

@@ -7,11 +7,26 @@
 the domain to dm_control's own domain table, so that research code calling
 `dm_control.suite.load('cx4', ...)` reaches it too; importing this module does
 not do that by itself.
+
+`SUITE` is the domain's task table, a `dm_control.utils.containers.TaggedTasks`
+(task name -> factory, with tags such as 'benchmarking', 'scripted' and
+'agent'); `ALL_TASKS`, `BENCHMARKING` and `TASKS_BY_DOMAIN` are read from it.
+Tasks of your own reach it three ways (see `register_task`): registered in this
+process, as entry points of the group `cx4_suite.tasks` in an installed
+package's metadata (`sort = mytasks:sort`), which every process finds, and as
+'module:factory' names:
+
+    cx4_suite.register_task('sort', sort, tags=('scripted',))
+    env = suite.load('cx4', 'mytasks:sort')
 """
 
 import functools
+import importlib
+import importlib.metadata
 import inspect
+import re
 import sys
+import warnings
 
 from dm_control.utils import containers
 
@@ -26,12 +41,157 @@ from cx4_suite.tasks import track
 
 DOMAIN = 'cx4'
 NOT_TUNABLE = ('random', 'environment_kwargs')  # task kwargs that are not task settings
+ENTRY_POINT_GROUP = 'cx4_suite.tasks'  # installed packages' tasks: `name = module:factory`
+_DOTTED = r'[^\W\d]\w*(?:\.[^\W\d]\w*)*'  # a dotted Python name
+TASK_SPEC = re.compile(f'({_DOTTED}):({_DOTTED})')  # 'module:factory' as a task name
 
-SUITE = containers.TaggedTasks()
+# The built-in tasks and their tags, in the order the tables list them.
+BUILT_IN = ((pick_place.pick_place, 'benchmarking', 'scripted'),
+            (pick_place.pick_place_friction, 'scripted'),
+            (stack.stack, 'scripted'),
+            (move.move, 'benchmarking', 'scripted'),
+            (move.move_step, 'scripted'),
+            (move.move_linear, 'scripted'),
+            (move.move_trapezoid, 'scripted'),
+            (track.track, 'benchmarking', 'scripted'),
+            (hold.hold, 'agent'),
+            (reach.reach, 'agent'))
 
 
-def _add(factory, *tags):
-  """Registers `factory` under its own name, rejecting unknown kwargs with their list."""
+class Tasks(containers.TaggedTasks):
+  """dm_control's task container, which also finds the tasks it does not hold yet.
+
+  Listing it (iterating, `len`, `tagged`, `tags`) or looking up a name it lacks
+  first loads the tasks of the installed packages' `cx4_suite.tasks` entry
+  points, once per process; looking up a 'module:factory' name imports the
+  module and registers the factory under that name. So a fresh process (a
+  sweep's worker, a Dask worker, the command line) finds them as this one does.
+  The first listing warns (`TaskEntryPointWarning`) of each entry point that
+  failed to load; looking one up raises `TaskRegistrationError` with the reason. Add tasks
+  with `register_task`, not `add`, which skips its checks.
+
+  Attributes:
+    registered: name -> (factory, tags) of every task that is not built in.
+    packaged: the names of those that came from entry points.
+    broken: entry point name -> why it failed to load.
+  """
+
+  def __init__(self):
+    super().__init__()
+    self.registered = {}
+    self.packaged = set()
+    self.broken = {}
+    self._entry_points_loaded = False
+    self._warned = set()  # the broken entry points a listing has warned of
+
+  def __getitem__(self, name):
+    if name not in self._tasks:  # TaggedTasks' own table: a name it lacks is looked for
+      self._find(name)
+    return super().__getitem__(name)
+
+  def __iter__(self):
+    self._list()
+    return super().__iter__()
+
+  def __len__(self):
+    self._list()
+    return super().__len__()
+
+  def tagged(self, *tags):
+    self._list()
+    return super().tagged(*tags)
+
+  def tags(self):
+    self._list()
+    return super().tags()
+
+  def register(self, name, factory, tags):
+    """Adds `factory` under `name` with `tags`, wrapped to check its keyword arguments.
+
+    The same factory and tags again are a no-op. `name` is taken as it is.
+
+    Raises:
+      TaskRegistrationError: for a name taken, a factory that is not a task
+        factory, or bad tags.
+    """
+    tags = _checked_tags(name, tags)
+    if self.registered.get(name) == (factory, tags):
+      return
+    if name in self._tasks:
+      held = self.registered.get(name)
+      raise errors.TaskRegistrationError(
+          f'task name {name!r} is taken by a built-in task: choose another name' if held is None
+          else f'task name {name!r} is taken by {_described(held[0])} (tags {held[1]!r}):'
+               ' choose another name')
+    _check_factory(name, factory)
+    self.registered[name] = (factory, tags)
+    self.put(name, _checked(name, factory), tags)
+    _update_dm_control()
+
+  def put(self, name, factory, tags):
+    """Stores `factory` under `name` with `tags`, as `add` does, without looking `name` up."""
+    self._tasks[name] = factory
+    for tag in tags:
+      self._tags[tag][name] = factory
+
+  def load_entry_points(self):
+    """Registers the tasks of the installed packages' entry points, the first time only.
+
+    One that fails to load (its import raises, its name or factory is refused)
+    is kept in `broken` with the reason; the others load.
+    """
+    if self._entry_points_loaded:
+      return
+    self._entry_points_loaded = True
+    for entry_point in importlib.metadata.entry_points(group=ENTRY_POINT_GROUP):
+      try:
+        _check_name(entry_point.name)
+        factory = entry_point.load()
+        self.register(entry_point.name, factory, getattr(factory, 'tags', ()))
+        self.packaged.add(entry_point.name)
+      # A package's import may raise anything; it must not cost the other tasks.
+      except Exception as failure:  # pylint: disable=broad-except
+        distribution = getattr(entry_point.dist, 'name', None)
+        reason = (f'task {entry_point.name!r} of entry point'
+                  f' {entry_point.name!r} = {entry_point.value!r} in group'
+                  f' {ENTRY_POINT_GROUP!r}'
+                  f'{"" if distribution is None else f" of package {distribution!r}"}'
+                  f' failed to load: {type(failure).__name__}: {failure}')
+        self.broken.setdefault(entry_point.name, reason)
+
+  def _list(self):
+    """Loads the entry points before a listing, warning once of each that failed to load."""
+    self.load_entry_points()
+    for name, reason in self.broken.items():
+      if name not in self._warned:
+        warnings.warn(reason, errors.TaskEntryPointWarning, stacklevel=3)
+        self._warned.add(name)
+
+  def _find(self, name):
+    """Registers the task `name` stands for, if it is 'module:factory' or an entry point's.
+
+    Raises:
+      TaskRegistrationError: for a 'module:factory' that cannot be imported or
+        registered, or an entry point that failed to load.
+    """
+    if isinstance(name, str) and ':' in name:
+      self.register(name, *_imported(name))
+      return
+    self.load_entry_points()
+    if name in self.broken:
+      raise errors.TaskRegistrationError(self.broken[name])
+
+
+def _built_in_tasks():
+  """Returns a task table holding the built-in tasks alone."""
+  tasks = Tasks()
+  for factory, *tags in BUILT_IN:
+    tasks.put(factory.__name__, _checked(factory.__name__, factory), tags)
+  return tasks
+
+
+def _checked(name, factory):
+  """Returns `factory` wrapped to refuse a keyword argument it does not take, with their list."""
   parameters = inspect.signature(factory).parameters
 
   @functools.wraps(factory)
@@ -39,25 +199,38 @@ def _add(factory, *tags):
     unknown = sorted(set(kwargs) - set(parameters))
     if unknown:
       raise errors.UnknownParameterError(
-          f'task {factory.__name__!r} has no parameter {", ".join(map(repr, unknown))};'
+          f'task {name!r} has no parameter {", ".join(map(repr, unknown))};'
           f' valid parameters: {", ".join(parameters)}')
     return factory(**kwargs)
 
-  SUITE.add(*tags)(checked)
+  checked.__name__ = name
+  return checked
 
 
-_add(pick_place.pick_place, 'benchmarking', 'scripted')
-_add(pick_place.pick_place_friction, 'scripted')
-_add(stack.stack, 'scripted')
-_add(move.move, 'benchmarking', 'scripted')
-_add(move.move_step, 'scripted')
-_add(move.move_linear, 'scripted')
-_add(move.move_trapezoid, 'scripted')
-_add(track.track, 'benchmarking', 'scripted')
-_add(hold.hold, 'agent')
-_add(reach.reach, 'agent')
-
+SUITE = _built_in_tasks()
 _DOMAINS = {DOMAIN: sys.modules[__name__]}
+_TABLES = ('ALL_TASKS', 'BENCHMARKING', 'TASKS_BY_DOMAIN')  # read from SUITE when asked for
+
+
+def __getattr__(name):
+  """Returns `ALL_TASKS`, `BENCHMARKING` or `TASKS_BY_DOMAIN` as `SUITE` holds them now.
+
+  ALL_TASKS: every (domain, task) pair. BENCHMARKING: those tagged 'benchmarking'.
+  TASKS_BY_DOMAIN: {'cx4': the task names}. Each includes the tasks registered so
+  far and those of the installed packages' entry points.
+  """
+  if name == 'ALL_TASKS':
+    return _tasks()
+  if name == 'BENCHMARKING':
+    return _tasks('benchmarking')
+  if name == 'TASKS_BY_DOMAIN':
+    return {DOMAIN: tuple(task for _, task in _tasks())}
+  raise AttributeError(f'module {__name__!r} has no attribute {name!r}')
+
+
+def __dir__():
+  """Lists the module's names, the tables `__getattr__` makes among them."""
+  return sorted([*globals(), *_TABLES])
 
 
 def _tasks(tag=None):
@@ -66,9 +239,49 @@ def _tasks(tag=None):
   return tuple((DOMAIN, name) for name in names)
 
 
-ALL_TASKS = _tasks()
-BENCHMARKING = _tasks('benchmarking')
-TASKS_BY_DOMAIN = {DOMAIN: tuple(name for _, name in ALL_TASKS)}
+def register_task(name, factory, tags=()):
+  """Adds a task of your own to the cx4 domain, in this process.
+
+  Afterwards `load('cx4', name)`, `evaluate`, `sweep` (whose worker processes
+  register it too, so `factory` must be importable there: a function at a
+  module's top level), the Gymnasium ids (`cx4_suite.gym.register_gym_envs()`
+  again) and, after `register()`, `dm_control.suite.load('cx4', name)` find it;
+  `ALL_TASKS`, `TASKS_BY_DOMAIN`, `SUITE` and, for the tag 'benchmarking',
+  `BENCHMARKING` list it. Its keyword arguments are checked as the built-in
+  tasks' are: one it does not take raises `UnknownParameterError` naming it.
+
+  A task that other processes (the command line) should find belongs in a
+  package's metadata, as an entry point of the group `cx4_suite.tasks`:
+
+      [options.entry_points]            # setup.cfg; pyproject.toml:
+      cx4_suite.tasks =                 # [project.entry-points."cx4_suite.tasks"]
+          sort = mytasks:sort           # sort = "mytasks:sort"
+
+  Every process loads those on its first listing of the tasks, or lookup of a
+  task it lacks; their tags are the factory's `tags` attribute, if it has one.
+  And 'module:factory' (`mytasks:sort`, `mytasks:Tasks.sort`) is a task name
+  wherever one is taken: the module is imported and the factory registered
+  under that whole name, 'mytasks:sort', the name records and lists keep.
+
+  Args:
+    name: a Python identifier that no other task has.
+    factory: `factory(**task_kwargs) -> control.Environment`, as the built-in
+      factories are: every parameter a keyword with a default (no *args or
+      **kwargs), among them `random` (the seed `evaluate` and sweeps pass) and
+      `environment_kwargs` (what `load` passes). Its docstring's first line is
+      the task's description in `cx4-suite list`.
+    tags: a list or tuple of tags, identifiers such as 'benchmarking',
+      'scripted' (no actions) or 'agent' (takes actions).
+
+  Registering the same name with the same factory and tags again does nothing.
+
+  Raises:
+    TaskRegistrationError: for a name that is not an identifier or is taken (a
+      built-in task's, another factory's), a factory that is not callable or
+      whose parameters are not as above, or bad tags.
+  """
+  _check_name(name)
+  SUITE.register(name, factory, tags)
 
 
 def load(domain_name, task_name, task_kwargs=None, environment_kwargs=None,
@@ -77,7 +290,7 @@ def load(domain_name, task_name, task_kwargs=None, environment_kwargs=None,
 
   Args:
     domain_name: 'cx4'.
-    task_name: a task of the domain, see `ALL_TASKS`.
+    task_name: a task of the domain (see `ALL_TASKS`), or 'module:factory'.
     task_kwargs: optional dict of keyword arguments for the task.
     environment_kwargs: optional dict of keyword arguments for
       `control.Environment` (for example `flat_observation=True`).
@@ -85,6 +298,8 @@ def load(domain_name, task_name, task_kwargs=None, environment_kwargs=None,
 
   Raises:
     UnknownNameError: for a domain or task that does not exist (a ValueError).
+    TaskRegistrationError: for a 'module:factory' or an installed package's task
+      that cannot be loaded.
     UnknownParameterError: for a task keyword argument the task does not take.
     InvalidParameterError: for a task keyword argument out of its range.
   """
@@ -105,16 +320,54 @@ def load(domain_name, task_name, task_kwargs=None, environment_kwargs=None,
 
 
 def task_factory(task_name):
-  """Returns the function that makes task `task_name`.
+  """Returns the function that makes task `task_name` (a name, or 'module:factory').
 
   Raises:
     UnknownNameError: for a task that does not exist.
+    TaskRegistrationError: for a 'module:factory' or an installed package's task
+      that cannot be loaded.
   """
   if not isinstance(task_name, str) or task_name not in SUITE:
     raise errors.UnknownNameError(
         f'task {task_name!r} does not exist in domain {DOMAIN!r};'
-        f' available: {", ".join(SUITE.keys())}')
+        f' available: {", ".join(SUITE.keys())} (or one of your own: see'
+        " cx4_suite.register_task, or 'module:factory')")
   return SUITE[task_name]
+
+
+def portable_name(task_name):
+  """Returns `task_name` as a worker process should receive it.
+
+  A task that `register_task` added here is unknown to a fresh process: its
+  name comes back as a `str` that, unpickled there, registers the task first,
+  its factory travelling by reference. Built-in, entry point and
+  'module:factory' tasks are found by name alone, and their names, like
+  anything but a task's name, are returned as they are.
+  """
+  if not isinstance(task_name, str) or task_name in SUITE.packaged:
+    return task_name
+  registration = SUITE.registered.get(task_name)
+  if registration is None or not task_name.isidentifier():
+    return task_name
+  return _RegisteredName(task_name, *registration)
+
+
+class _RegisteredName(str):
+  """A task name that registers its task in the process that unpickles it."""
+
+  def __new__(cls, name, factory, tags):
+    self = super().__new__(cls, name)
+    self.factory, self.tags = factory, tags
+    return self
+
+  def __reduce__(self):
+    return _registered, (str(self), self.factory, self.tags)
+
+
+def _registered(name, factory, tags):
+  """Registers a task unpickled from a `_RegisteredName` and returns its name."""
+  register_task(name, factory, tags)
+  return name
 
 
 def tunable_parameters(task_name):
@@ -142,15 +395,107 @@ def register():
   dm_control has no public registry: this writes `dm_control.suite._DOMAINS`,
   which `dm_control.suite.load` reads, and appends the cx4 tasks to its
   `ALL_TASKS`, `TASKS_BY_DOMAIN` and, for the benchmarking tag, `BENCHMARKING`,
-  which code often checks before loading.
+  which code often checks before loading. The tasks of installed packages'
+  entry points are among them, and a task registered afterwards (by
+  `register_task`, or first looked up as 'module:factory') is appended then.
   """
   from dm_control import suite as dm_suite  # pylint: disable=import-outside-toplevel
   dm_suite._DOMAINS[DOMAIN] = sys.modules[__name__]  # pylint: disable=protected-access
-  dm_suite.ALL_TASKS = _with(dm_suite.ALL_TASKS, ALL_TASKS)
-  dm_suite.BENCHMARKING = _with(dm_suite.BENCHMARKING, BENCHMARKING)
-  dm_suite.TASKS_BY_DOMAIN[DOMAIN] = TASKS_BY_DOMAIN[DOMAIN]
+  dm_suite.ALL_TASKS = _with(dm_suite.ALL_TASKS, _tasks())
+  dm_suite.BENCHMARKING = _with(dm_suite.BENCHMARKING, _tasks('benchmarking'))
+  dm_suite.TASKS_BY_DOMAIN[DOMAIN] = tuple(task for _, task in _tasks())
+
+
+def _update_dm_control():
+  """Lists the tasks anew in dm_control's tables, if `register()` has put the domain there."""
+  dm_suite = sys.modules.get('dm_control.suite')
+  domains = getattr(dm_suite, '_DOMAINS', {})
+  if domains.get(DOMAIN) is sys.modules[__name__]:
+    register()
 
 
 def _with(tasks, more):
   """Returns the tuple `tasks` followed by those of `more` it does not hold yet."""
   return tuple(tasks) + tuple(task for task in more if task not in tasks)
+
+
+def _check_name(name):
+  if not isinstance(name, str) or not name.isidentifier():
+    raise errors.TaskRegistrationError(
+        f'a task name must be a Python identifier (letters, digits and _), got'
+        f' {validation.shown(name)}')
+
+
+def _checked_tags(name, tags):
+  """Returns `tags` as a sorted tuple without repeats, after checking they are identifiers."""
+  if not isinstance(tags, (list, tuple)) or not all(
+      isinstance(tag, str) and tag.isidentifier() for tag in tags):
+    raise errors.TaskRegistrationError(
+        f"the tags of task {name!r} must be a list or tuple of identifiers such as"
+        f" ('scripted',) or ['agent', 'benchmarking'], got {validation.shown(tags)}")
+  return tuple(sorted(set(tags)))
+
+
+def _check_factory(name, factory):
+  """Checks that `factory` takes the keyword arguments `load` and `evaluate` pass, and no
+  others without a default, so that the checked wrapper and the task lists can read them."""
+  if not callable(factory):
+    raise errors.TaskRegistrationError(
+        f'the factory of task {name!r} must be callable, factory(**task_kwargs) ->'
+        f' control.Environment, got {validation.shown(factory)}')
+  try:
+    parameters = inspect.signature(factory).parameters.values()
+  except (TypeError, ValueError) as failure:
+    raise errors.TaskRegistrationError(
+        f'the factory of task {name!r}, {_described(factory)}, has no signature to read'
+        f' ({failure})') from None
+  for parameter in parameters:
+    if parameter.kind in (parameter.VAR_POSITIONAL, parameter.VAR_KEYWORD):
+      stars = '*' if parameter.kind == parameter.VAR_POSITIONAL else '**'
+      problem = f'takes {stars}{parameter.name}'
+    elif parameter.kind == parameter.POSITIONAL_ONLY:
+      problem = f'takes {parameter.name} by position only'
+    elif parameter.default is parameter.empty:
+      problem = f'has no default for {parameter.name}'
+    else:
+      continue
+    raise errors.TaskRegistrationError(
+        f'the factory of task {name!r}, {_described(factory)}, {problem}: every parameter must'
+        ' be a keyword with a default, so that unknown ones are refused by name and the'
+        ' task lists show them')
+  missing = [key for key in NOT_TUNABLE if key not in {p.name for p in parameters}]
+  if missing:
+    raise errors.TaskRegistrationError(
+        f'the factory of task {name!r}, {_described(factory)}, must take'
+        f' {" and ".join(f"{key}=None" for key in missing)} (evaluate and sweeps pass random,'
+        ' load passes environment_kwargs), as the built-in factories do')
+
+
+def _imported(spec):
+  """Returns (factory, tags) of the task 'module:factory' `spec`, importing its module.
+
+  Raises:
+    TaskRegistrationError: for a malformed spec, or a module or factory that cannot be
+      imported.
+  """
+  match = TASK_SPEC.fullmatch(spec)
+  if match is None:
+    raise errors.TaskRegistrationError(
+        f"task {spec!r} is neither a task's name nor 'module:factory' (a module and the"
+        " factory in it, such as 'mytasks:sort')")
+  module_name, path = match.groups()
+  try:
+    factory = importlib.import_module(module_name)
+    for attribute in path.split('.'):
+      factory = getattr(factory, attribute)
+  except Exception as failure:  # pylint: disable=broad-except  # an import may raise anything
+    raise errors.TaskRegistrationError(
+        f'task {spec!r}: cannot import {path} from module {module_name}'
+        f' ({type(failure).__name__}: {failure})') from failure
+  return factory, getattr(factory, 'tags', ())
+
+
+def _described(factory):
+  """Returns 'module:qualname' of a function, or its repr."""
+  module, qualname = getattr(factory, '__module__', None), getattr(factory, '__qualname__', None)
+  return f'{module}:{qualname}' if module and qualname else repr(factory)

@@ -92,7 +92,8 @@ def sweep(task_name, grid, episodes=1, seed=0, executor=None, out=None, resume=F
   """Runs every combination of `grid` with every seed and returns the run records.
 
   Args:
-    task_name: a task of the cx4 domain.
+    task_name: a task of the cx4 domain, or 'module:factory' (see `suite.register_task`);
+      one registered in this process is registered in the workers too.
     grid: dict of task keyword argument name -> non-empty list of values; an empty
       dict sweeps the seeds with the task's defaults.
     episodes: seeds per combination, `seed .. seed + episodes - 1`.
@@ -126,10 +127,12 @@ def sweep(task_name, grid, episodes=1, seed=0, executor=None, out=None, resume=F
       runs saved before it are kept.
   """
   _check_arguments(executor, policy, progress, out)
+  task_name = suite.portable_name(task_name)
   with _results_file(out, task_name, resume) as (existing, write), \
       _executor_or_local(executor) as pool:
     if isinstance(pool, concurrent.futures.ProcessPoolExecutor):
       _check_picklable(policy)
+      _check_sendable(task_name)
     runs = plan(task_name, grid, episodes, seed, policy, executor=pool)
     finished = {}
     for record in existing:
@@ -158,6 +161,7 @@ def plan(task_name, grid, episodes=1, seed=0, policy=None, executor=None):
     UnknownNameError, UnknownParameterError, InvalidParameterError: as in `sweep`.
   """
   seed_list = evaluation.seeds(seed, episodes)
+  task_name = suite.portable_name(task_name)
   _check_grid_shape(task_name, grid)
   settings = [(key, value) for key, values in grid.items() for value in values] or [(None, None)]
   count = len(settings)
@@ -293,6 +297,18 @@ def _check_picklable(policy):
     raise errors.InvalidParameterError(
         f'policy {policy!r} cannot be sent to the sweep\'s worker processes ({failure}): pass'
         " a function defined at a module's top level, or 'expert'") from None
+
+
+def _check_sendable(task_name):
+  """Raises `InvalidParameterError` unless a task registered here can travel to a worker
+  process (`suite.portable_name`), its factory pickled by reference."""
+  try:
+    pickle.dumps(task_name)
+  except (pickle.PicklingError, TypeError, AttributeError) as failure:
+    raise errors.InvalidParameterError(
+        f'task {str(task_name)!r} cannot be sent to the sweep\'s worker processes ({failure}):'
+        " register a factory defined at a module's top level, or name the task"
+        " 'module:factory'") from None
 
 
 def _try(task_name, params, seed, policy):
