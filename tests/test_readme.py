@@ -7,16 +7,19 @@ import re
 
 import pytest
 
+from cx4_suite import suite
+
 README = pathlib.Path(__file__).resolve().parent.parent / 'README.md'
 BLOCK = re.compile(r'```(\w*)\n(.*?)```', re.DOTALL)
 
 
 def _section(title):
-  """Returns the text of the README section headed `## title`."""
+  """Returns the text of the README section headed `## title` or `### title`, up to the next
+  heading of either level."""
   text = README.read_text()
-  start = text.index(f'## {title}\n')
-  end = text.find('\n## ', start + 1)
-  return text[start:end if end >= 0 else None]
+  start = re.search(f'^#{{2,3}} {re.escape(title)}\n', text, re.MULTILINE).start()
+  end = re.compile('^#{2,3} ', re.MULTILINE).search(text, start + 1)
+  return text[start:None if end is None else end.start()]
 
 
 def _blocks(section):
@@ -52,6 +55,18 @@ def test_the_command_lines_of_compose_your_own_task_run(line, tmp_path, monkeypa
   if argv[0] == 'sweep':
     argv += ['--workers', '1']
   assert cli.main(argv) == 0, capsys.readouterr().err
+
+
+def test_register_your_own_task_runs_as_written(monkeypatch):
+  python = [code for language, code in _blocks(_section('Register your own task'))
+            if language == 'python']
+  assert len(python) == 1
+  monkeypatch.setattr(suite, 'SUITE', suite._built_in_tasks())  # pylint: disable=protected-access
+  namespace = {}
+  exec(python[0], namespace)  # pylint: disable=exec-used
+  assert [result.success for result in namespace['results']] == [True, True]
+  assert suite.tunable_parameters('heavy_pick_place') == {'mass': 0.05, 'profile': 'quintic'}
+  assert ('cx4', 'heavy_pick_place') == suite.ALL_TASKS[-1]
 
 
 @pytest.mark.slow
