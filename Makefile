@@ -7,7 +7,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 export MUJOCO_GL ?= egl
 
-.PHONY: run test test-fast benchmark reproduction figures clean
+.PHONY: run test test-fast benchmark reproduction figures learning clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -19,6 +19,14 @@ $(VENV)/.core: setup.cfg pyproject.toml | $(BIN)/python
 
 $(VENV)/.test: setup.cfg pyproject.toml | $(BIN)/python
 	$(BIN)/pip install --quiet -e '.[test]'
+	touch $@
+
+# Where torch is missing, torch==2.13.0 first: our machines hold a CPU build of it, while the
+# extra's plain torch>=2.1 would fetch a CUDA build of several GB. Elsewhere, install the
+# torch you want first; the extra then adds none.
+$(VENV)/.learning: setup.cfg pyproject.toml | $(BIN)/python
+	$(BIN)/python -c 'import torch' 2>/dev/null || $(BIN)/pip install --quiet torch==2.13.0
+	$(BIN)/pip install --quiet -e '.[learning]'
 	touch $@
 
 run: $(VENV)/.core
@@ -38,6 +46,11 @@ reproduction: $(VENV)/.test
 
 figures: $(VENV)/.test
 	$(BIN)/python docs/make_figures.py
+
+# Not part of `make test`: trains SAC and behaviour clones (tens of minutes on 2 cores).
+# LEARNING_ARGS passes options, e.g. make learning LEARNING_ARGS='--sac-steps 2000 --demos 5'.
+learning: $(VENV)/.learning
+	$(BIN)/python benchmarks/learning.py --out LEARNING.md $(LEARNING_ARGS)
 
 clean:
 	rm -rf $(VENV) build dist *.egg-info .pytest_cache .hypothesis
