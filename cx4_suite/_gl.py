@@ -10,11 +10,12 @@ torch is installed, segfaults in its static initialisers. So a training script
 crashed when it built its optimiser, long after `import cx4_suite`.
 
 Imported first by `cx4_suite/__init__.py`, this module therefore imports
-`dm_control._render` with the backend disabled and puts `load_then_render` in
-place of its `Renderer`: the first rendering context (`physics.render`,
-`cx4_suite.render`, the viewer) has dm_control load the backend then, by
-re-running its own selection with MUJOCO_GL as it is at that moment. Importing
-the package, loading tasks and stepping them load no GL driver. Where
+`dm_control._render` with the backend disabled and defers the rest
+(`defer_backend`): the first rendering context (`physics.render`,
+`cx4_suite.render`, the viewer), or the first look at `_render.BACKEND`, has
+dm_control load the backend then, by re-running its own selection with
+MUJOCO_GL as it is at that moment. Importing the package, loading tasks and
+stepping them load no GL driver. Where
 dm_control was imported before cx4_suite, its backend is loaded already and
 is left so; and with MUJOCO_GL=osmesa, `import mujoco` itself loads OSMesa,
 which no import order of ours can defer.
@@ -48,6 +49,8 @@ DISPLAY_VARIABLES = ('DISPLAY', 'WAYLAND_DISPLAY')
 HEADLESS_BACKENDS = ('egl', 'osmesa')
 DISABLED = 'disabled'
 RENDER_MODULE = 'dm_control._render'
+# What dm_control._render defines once it has loaded its backend.
+LOADED_NAMES = ('BACKEND', 'Renderer', 'USING_GPU')
 _LOAD_LOCK = threading.Lock()
 
 EGL_PLATFORM_DEVICE_EXT = 0x313F  # from the EGL_EXT_platform_device extension
@@ -196,8 +199,12 @@ def unavailable_message(backend, reason, environ=None):
 
 
 def defer_backend():
-  """Has dm_control load its rendering backend at the first rendering context instead of now.
+  """Has dm_control load its rendering backend when it is first asked for instead of now.
 
+  Imports `dm_control._render` with the backend disabled, then takes away the
+  names its backend defines (`LOADED_NAMES`) and gives the module a
+  `__getattr__` that loads the backend when one of them is first read: by a
+  rendering context (`Renderer`), or by code asking which backend renders.
   Returns whether it deferred: False when `dm_control._render` was imported
   already, with its backend.
   """
@@ -212,8 +219,9 @@ def defer_backend():
       del os.environ[MUJOCO_GL]
     else:
       os.environ[MUJOCO_GL] = user_value
-  _render.BACKEND = None  # none is loaded yet
-  _render.Renderer = load_then_render
+  for name in LOADED_NAMES:
+    delattr(_render, name)
+  _render.__getattr__ = _load_on_access
   return True
 
 
@@ -225,21 +233,26 @@ def load_backend():
 
   Raises:
     What dm_control raises for a backend that does not load (ImportError,
-    RuntimeError); the next call tries again.
+    RuntimeError); the next use of the backend tries again.
   """
-  render_module = sys.modules[RENDER_MODULE]
+  module = sys.modules[RENDER_MODULE]
   with _LOAD_LOCK:
-    if render_module.Renderer is load_then_render:
+    if 'Renderer' not in vars(module):
       choose_backend()
-      importlib.reload(render_module)
-  return render_module.BACKEND
+      importlib.reload(module)
+  return module.BACKEND
 
 
-def load_then_render(*args, **kwargs):
-  """Stands in for dm_control's `Renderer` until the backend is loaded: loads it, then
-  returns the backend's rendering context for `args`."""
+def _load_on_access(name):
+  """`dm_control._render.__getattr__` while its backend is deferred (Python calls it for
+  names the module lacks): loads the backend for one of `LOADED_NAMES`."""
+  if name not in LOADED_NAMES:
+    raise AttributeError(f'module {RENDER_MODULE!r} has no attribute {name!r}')
   load_backend()
-  return sys.modules[RENDER_MODULE].Renderer(*args, **kwargs)
+  try:
+    return vars(sys.modules[RENDER_MODULE])[name]
+  except KeyError:
+    raise AttributeError(f'module {RENDER_MODULE!r} has no attribute {name!r}') from None
 
 
 defer_backend()

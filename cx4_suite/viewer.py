@@ -10,6 +10,8 @@ steps through the model's cameras and Escape returns to the free camera.
 
 import functools
 
+from dm_control import _render
+
 from cx4_suite import _gl
 from cx4_suite import cameras
 from cx4_suite import errors
@@ -53,11 +55,10 @@ def check_display():
     raise errors.DisplayUnavailableError(
         'the interactive viewer needs a display, and DISPLAY and WAYLAND_DISPLAY are unset;'
         ' without one, record a video: cx4-suite render TASK --out episode.mp4')
-  backend = _gl.load_backend()
-  if backend != VIEWER_BACKEND:
+  if _render.BACKEND != VIEWER_BACKEND:
     raise errors.DisplayUnavailableError(
         f'the interactive viewer needs MUJOCO_GL={VIEWER_BACKEND} (set before dm_control is'
-        f' imported), got MUJOCO_GL={backend!r}')
+        f' imported), got MUJOCO_GL={_render.BACKEND!r}')
 
 
 def load_environment(task_name, task_kwargs=None, preset=None):

@@ -54,7 +54,7 @@ import os
 from dm_control import _render
 before = libraries()
 print([name for name in before if any(part in name for part in %r)])
-print(os.environ.get('MUJOCO_GL'), _render.BACKEND)
+print(os.environ.get('MUJOCO_GL'), sorted(vars(_render).keys() & {'BACKEND', 'Renderer'}))
 frame = env.physics.render(120, 160)
 print(os.environ.get('MUJOCO_GL'), _render.BACKEND, frame.std(), len(libraries() - before))
 ''' % (GL_DRIVER_NAMES,)
@@ -62,12 +62,24 @@ print(os.environ.get('MUJOCO_GL'), _render.BACKEND, frame.std(), len(libraries()
   assert result.returncode == 0, result.stderr
   drivers, before_render, after_render = result.stdout.splitlines()
   assert drivers == '[]'
-  assert before_render == f'{mujoco_gl} None'  # nothing chosen, nothing loaded
+  assert before_render == f'{mujoco_gl} []'  # nothing chosen, nothing loaded
   chosen, backend, std, loaded = after_render.split()
   assert chosen == backend == 'egl'  # chosen here where unset: Mesa's EGL works
   assert float(std) > BLANK_STD
   assert int(loaded) > 0  # the render loaded the driver the first check looked for
   assert 'GLFW' not in result.stderr  # dm_control's own search tries GLFW first, noisily
+
+
+def test_asking_which_backend_renders_loads_it():
+  # dm_control's viewer reads _render.BACKEND before it makes a rendering context.
+  script = LIBRARIES + LOAD_AND_STEP + '''
+from dm_control import _render
+before = libraries()
+print(_render.BACKEND, _render.USING_GPU, len(libraries() - before) > 0)
+'''
+  result = _run(script, UNSET)
+  assert result.returncode == 0, result.stderr
+  assert result.stdout.split() == ['egl', 'True', 'True']
 
 
 def test_a_backend_that_does_not_load_fails_each_render_not_the_import():
