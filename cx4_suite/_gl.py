@@ -15,10 +15,10 @@ Imported first by `cx4_suite/__init__.py`, this module therefore imports
 `cx4_suite.render`, the viewer), or the first look at `_render.BACKEND`, has
 dm_control load the backend then, by re-running its own selection with
 MUJOCO_GL as it is at that moment. Importing the package, loading tasks and
-stepping them load no GL driver. Where
-dm_control was imported before cx4_suite, its backend is loaded already and
-is left so; and with MUJOCO_GL=osmesa, `import mujoco` itself loads OSMesa,
-which no import order of ours can defer.
+stepping them load no GL driver. Where dm_control was imported before
+cx4_suite, its backend is loaded already and is left so; and with
+MUJOCO_GL=osmesa, `import mujoco` itself loads OSMesa, which no import order
+of ours can defer.
 
 At that first render, on a Linux machine without a display where MUJOCO_GL
 is unset (dm_control's own default, GLFW, cannot render there), MUJOCO_GL is
