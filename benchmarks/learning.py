@@ -57,7 +57,10 @@ HIDDEN = (256, 256, 256)
 LEARNING_RATE = 1e-3
 BATCH = 256
 VALIDATION_FRACTION = 0.1  # of the demo episodes, held out to pick the clone's best epoch
-MIN_STD = 1e-8  # an observation entry that varies less than this is centred, not scaled
+# Observation entries are scaled by their spread over the demos, but never by less than this
+# (m, rad, m/s, rad/s): a joint the expert hardly moves (spread 2e-7 rad on reach) would
+# otherwise turn the clone's own small deviations into huge inputs, and it failed every seed.
+MIN_STD = 0.01
 VERSIONED = ('torch', 'stable-baselines3', 'mujoco', 'dm-control', 'gymnasium', 'minari',
              'numpy')
 
@@ -194,8 +197,7 @@ def fit_clone(observations, actions, indices, action_space, epochs, seed=SEED):
                         replace=False)
   validation = np.isin(indices, held_out)
   mean = observations[~validation].mean(axis=0)
-  std = observations[~validation].std(axis=0)
-  std[std < MIN_STD] = 1.0
+  std = np.maximum(observations[~validation].std(axis=0), MIN_STD)
 
   def tensor(array):
     return torch.as_tensor(array, dtype=torch.float32)
@@ -363,8 +365,9 @@ def clone_section(runs, figures):
   lines = ['## Behaviour cloning', '',
            f'The expert (`cx4_suite.gym.expert_policy`) recorded on seeds 0 to N-1 as a Minari'
            f' dataset (`cx4_suite.demos.record`); an MLP of {len(HIDDEN)} hidden layers of'
-           f' {HIDDEN[0]} ReLU units, inputs standardised, fitted by mean squared error with'
-           f' Adam (learning rate {LEARNING_RATE}, batches of {BATCH}, seed {SEED}), the weights'
+           f' {HIDDEN[0]} ReLU units, inputs centred and scaled by their spread over the demos'
+           f' (at least {MIN_STD}), fitted by mean squared error with Adam (learning rate'
+           f' {LEARNING_RATE}, batches of {BATCH}, seed {SEED}), the weights'
            f' of the epoch with the lowest validation error kept ({VALIDATION_FRACTION:.0%} of'
            f' the episodes held out). Observations flattened by `gymnasium.spaces.flatten` with'
            f" the dataset's recovered environment's observation space, in training and"
