@@ -155,13 +155,17 @@ def train_sac(total_steps, eval_every, seed=SEED):
 
 def demo_arrays(dataset, space):
   """Returns a Minari dataset's (observations, actions, episode indices), one row per step:
-  the observation the action answered, flattened by `gymnasium.spaces.flatten` with `space`."""
+  the observation the action answered, flattened by `gymnasium.spaces.flatten` with `space`,
+  and the expert's action there (its `expert_action` info, else the action recorded)."""
   observations, actions, indices = [], [], []
   for index, episode in enumerate(dataset.iterate_episodes()):
     for step in range(len(episode)):
       observations.append(gymnasium.spaces.flatten(
           space, {key: episode.observations[key][step] for key in space.spaces}))
-    actions.append(np.asarray(episode.actions))
+    labels = episode.infos.get('expert_action') if isinstance(episode.infos, dict) else None
+    # The label of a step is the expert's own action (infos[0] is the reset's): under
+    # action noise the environment was given another.
+    actions.append(np.asarray(episode.actions if labels is None else labels[1:]))
     indices.append(np.full(len(episode), index))
   return np.stack(observations), np.concatenate(actions), np.concatenate(indices)
 
@@ -238,7 +242,7 @@ def fit_clone(observations, actions, indices, action_space, epochs, seed=SEED):
           Fit(train_losses, validation_losses, best_epoch, len(train_x), len(val_x)))
 
 
-def clone_expert(task, task_kwargs, demo_count, epochs, datasets):
+def clone_expert(task, task_kwargs, demo_count, epochs, datasets, noise=0.0):
   """Records `demo_count` expert demos of `task` into the Minari folder `datasets`, fits a
   clone to them and evaluates it and the expert on the evaluation seeds."""
   import minari  # pylint: disable=import-outside-toplevel
@@ -246,7 +250,7 @@ def clone_expert(task, task_kwargs, demo_count, epochs, datasets):
   dataset_id = f'cx4/{task}/learning-v0'
   start = time.perf_counter()
   recording = demos.record(task, dataset_id, episodes=demo_count, seed=0,
-                           task_kwargs=task_kwargs)
+                           task_kwargs=task_kwargs, action_noise=noise)
   record_seconds = time.perf_counter() - start
   dataset = minari.load_dataset(dataset_id)
   env = dataset.recover_environment()

@@ -14,8 +14,8 @@ its `DataCollector` needs).
 Each episode is the task's packaged expert acting on `cx4_suite.gym`'s
 environment, its dict observations, through Minari's `DataCollector`, infos
 recorded (`is_success`, `failure_reason` and the distances success is judged
-on: see `cx4_suite.gym`; and `expert_phase`, the phase of the expert's decision
-that chose the step's action, `tasks.experts`); episode i is
+on: see `cx4_suite.gym`; and `expert_phase` and `expert_action`, the phase and the
+action of the expert's decision at that step, `tasks.experts`); episode i is
 reset with seed `seed + i`. Unless `task_kwargs` say otherwise, the task runs
 with `controller='agent'`, randomised scenes (`randomize=True`) and Cartesian
 actions (`action='ee_delta'`, the mode people clone) where it takes those
@@ -31,12 +31,14 @@ import typing
 import warnings
 
 import gymnasium
+import numpy as np
 
 from cx4_suite import episodes as episodes_lib
 from cx4_suite import errors
 from cx4_suite import evaluation
 from cx4_suite import gym as cx4_gym
 from cx4_suite import suite
+from cx4_suite import validation
 
 ALGORITHM = 'cx4_suite expert'  # the dataset's algorithm_name
 # Where the task takes them: an agent, randomised scenes, and the action mode people clone.
@@ -59,8 +61,8 @@ class Recording(typing.NamedTuple):
   action: str  # the action mode recorded
 
 
-def record(task_name, dataset_id, episodes=1, seed=0, task_kwargs=None, author=None,
-           author_email=None, code_permalink=None):
+def record(task_name, dataset_id, episodes=1, seed=0, task_kwargs=None, action_noise=0.0,
+           author=None, author_email=None, code_permalink=None):
   """Records expert episodes of an agent task as a new Minari dataset and returns a `Recording`.
 
   Args:
@@ -69,6 +71,10 @@ def record(task_name, dataset_id, episodes=1, seed=0, task_kwargs=None, author=N
     episodes: how many episodes, seeds `seed` .. `seed + episodes - 1`.
     seed: the first episode's seed.
     task_kwargs: optional dict of the task's keyword arguments, over `AGENT_DEFAULTS`.
+    action_noise: standard deviation, in [0, 1], of Gaussian noise added to each action
+      the environment is given (clipped to its bounds; seeded by the episode's seed),
+      so that the demos show the expert correcting its own errors (DART); the expert's
+      own action stays in the infos, `expert_action`, the label to clone.
     author, author_email, code_permalink: optional dataset metadata.
 
   Raises:
@@ -79,6 +85,7 @@ def record(task_name, dataset_id, episodes=1, seed=0, task_kwargs=None, author=N
   """
   minari = _minari()
   seeds = evaluation.seeds(seed, episodes)
+  action_noise = validation.number_in_range('action_noise', action_noise, 0.0, 1.0, True)
   path = _new_dataset_path(dataset_id)
   kwargs = _task_kwargs(task_name, task_kwargs)
   env = cx4_gym.make_gym_env(task_name, kwargs)
@@ -88,14 +95,22 @@ def record(task_name, dataset_id, episodes=1, seed=0, task_kwargs=None, author=N
         ' empty): demonstrations need an agent task, such as pick_place with'
         " controller='agent', or reach")
   policy = cx4_gym.expert_policy(env)
-  collector = minari.DataCollector(_PhaseInfo(env, policy), record_infos=True)
+  labelled = _ExpertInfo(env, policy)
+  collector = minari.DataCollector(labelled, record_infos=True)
+  low, high = env.action_space.low, env.action_space.high
   try:
     steps, successes = 0, 0
     for episode_seed in seeds:
+      noise = np.random.RandomState(episode_seed)
       observation, info = collector.reset(seed=episode_seed)
       terminated = truncated = False
       while not (terminated or truncated):
-        observation, _, terminated, truncated, info = collector.step(policy(observation))
+        labelled.expert_action = policy(observation)
+        action = labelled.expert_action
+        if action_noise:
+          action = np.clip(action + noise.normal(0.0, action_noise, action.shape), low,
+                           high).astype(action.dtype)
+        observation, _, terminated, truncated, info = collector.step(action)
         steps += 1
       successes += info['is_success']
     with warnings.catch_warnings():
@@ -111,13 +126,15 @@ def record(task_name, dataset_id, episodes=1, seed=0, task_kwargs=None, author=N
                    env.spec.kwargs['task_kwargs'].get('action', 'joint'))
 
 
-class _PhaseInfo(gymnasium.Wrapper):
-  """Adds the expert's phase to every info: 'expert_phase', the phase whose decision chose
-  the step's action ('' at a reset, before any decision)."""
+class _ExpertInfo(gymnasium.Wrapper):
+  """Adds the expert's decision to every info: 'expert_phase', the phase whose decision chose
+  the step's action ('' at a reset, before any decision), and 'expert_action', the action
+  the expert chose (zeros at a reset), which `record` sets before each step."""
 
   def __init__(self, env, policy):
     super().__init__(env)
     self._expert = policy.expert
+    self.expert_action = None
 
   @property
   def spec(self):
@@ -126,12 +143,14 @@ class _PhaseInfo(gymnasium.Wrapper):
 
   def reset(self, **kwargs):
     observation, info = self.env.reset(**kwargs)
-    return observation, {**info, 'expert_phase': ''}
+    empty = np.zeros(self.action_space.shape, self.action_space.dtype)
+    return observation, {**info, 'expert_phase': '', 'expert_action': empty}
 
   def step(self, action):
     observation, reward, terminated, truncated, info = self.env.step(action)
     phase = getattr(self._expert, 'phase', None) or ''
-    return observation, reward, terminated, truncated, {**info, 'expert_phase': phase}
+    return observation, reward, terminated, truncated, {
+        **info, 'expert_phase': phase, 'expert_action': np.array(self.expert_action)}
 
 
 def _minari():

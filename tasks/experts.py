@@ -15,8 +15,8 @@ ahead of the tool point towards the phase's waypoint by what the servos' lag
 needs for the speed wanted now (speeding up and slowing down at ACCELERATION,
 cruising at CRUISE_SPEED), and sits on the waypoint once it is nearer than
 that; the servos' overdamped response then brings the tool in without
-overshoot. Closing fingers are asked for CLOSE_STEP less than their opening, so
-they meet the object gently. `phase` names
+overshoot. Under a friction grasp closing fingers are asked for CLOSE_STEP less
+than their opening, so they meet the object gently; the weld grasp closes at once. `phase` names
 the last decision's phase (`PICK_PLACE_PHASES`, `REACH_PHASES`).
 """
 
@@ -27,17 +27,18 @@ import numpy as np
 from cx4_suite import ik
 from cx4_suite import model
 
-CRUISE_SPEED = 0.1  # m/s
-ACCELERATION = 0.5  # m/s^2, speeding up and slowing down
+CRUISE_SPEED = 0.1  # m/s the lead law asks for; the tool overshoots it early in a motion
+REFERENCE_SPEED = 0.15  # m/s a Cartesian reference cruises at (3 mm a step)
+ACCELERATION = 1.0  # m/s^2, speeding up and slowing down
 MIN_LAG = 0.06  # s: stiff servos (kp 3200) still trail by this, their transient's length
 SPEED_UP_TIME = 0.1  # s: the speed wanted is the tool's own plus what ACCELERATION adds in this
 CLOSE_STEP = 0.002  # m the closing fingers' target runs inside their opening
 TURN_LEAD = 0.1  # rad the commanded finger axis leads the fingers' (joint actions)
 ALIGNED = 0.003  # m: the tool (or carried object) this close horizontally is over its target
-STILL_ALIGNED = 0.008  # m: a carried object this close horizontally goes on being lowered
+STILL_ALIGNED = 0.008  # m: a tool or a carried object this close horizontally goes on down
 PLACED_XY = 0.004  # m from over the goal within which a lowered object is let go
-AT_GRASP = 0.0025  # m from the grasp point: close enough to close the fingers
-CLOSING_REACH = 0.006  # m from the grasp point within which a closing grasp goes on
+AT_GRASP = 0.004  # m from the grasp point: close enough to close the fingers
+CLOSING_REACH = 0.008  # m from the grasp point within which a closing grasp goes on
 SETTLED_SPEED = 0.01  # m/s: a tool slower than this has settled
 FINGERS_STILL = 0.01  # m/s: fingers slower than this squeeze as hard as they will
 OPEN_FRACTION = 0.9  # of the finger travel: open enough to pass around the object
@@ -86,6 +87,19 @@ def lead_target(tool, velocity, waypoint, lag):
   return [tool[0] + dx * scale, tool[1] + dy * scale, tool[2] + dz * scale]
 
 
+def reference_step(reference, waypoint, control_timestep=0.02):
+  """Returns where the tool point's reference (m, three floats) moves this step: towards
+  `waypoint` at REFERENCE_SPEED, or at the speed from which ACCELERATION stops it there, and
+  onto it once it is nearer than a step. The servos then bring the tool point after it."""
+  dx, dy, dz = (w - r for w, r in zip(waypoint, reference))
+  distance = math.sqrt(dx * dx + dy * dy + dz * dz)
+  step = min(REFERENCE_SPEED, math.sqrt(2.0 * ACCELERATION * distance)) * control_timestep
+  if distance <= step:
+    return [float(w) for w in waypoint]
+  scale = step / distance
+  return [reference[0] + dx * scale, reference[1] + dy * scale, reference[2] + dz * scale]
+
+
 def face_normal(finger_axis, quaternion):
   """Returns the object's horizontal face normal (x, y) nearest the fingers' axis (x, y).
 
@@ -131,8 +145,12 @@ class _JointDriver:
   def __init__(self, actions, physics):
     self._actions = actions
     self._solver = ik.arm_solver(physics)
+    self._lag = servo_lag(physics)
 
-  def __call__(self, observation, position, finger_axis, opening):
+  def __call__(self, observation, waypoint, finger_axis, opening):
+    tool = observation['end_effector_position'].tolist()
+    position = lead_target(tool, observation['end_effector_velocity'].tolist(), waypoint,
+                           self._lag)
     axis = None
     if finger_axis is not None:
       current = tuple(observation['finger_axis'].tolist())
@@ -150,11 +168,12 @@ class _DeltaDriver:
   def __init__(self, actions):
     self._actions = actions
 
-  def __call__(self, observation, position, finger_axis, opening):
+  def __call__(self, observation, waypoint, finger_axis, opening):
+    reference = observation['reference_position'].tolist()
     if finger_axis is None:
-      finger_axis = radial_axis(position)
+      finger_axis = radial_axis(waypoint)
     return self._actions.action_for(
-        position, finger_axis, opening, observation['reference_position'].tolist(),
+        reference_step(reference, waypoint), finger_axis, opening, reference,
         tuple(observation['finger_reference'].tolist()))
 
 
@@ -173,7 +192,6 @@ class _Expert:
     self._task = task
     self._physics = physics
     self._drive = _driver(task, physics)
-    self._lag = servo_lag(physics)
     self.phase = None
 
   def __call__(self, time_step=None):
@@ -184,10 +202,7 @@ class _Expert:
     """Returns the action for `observation` (the task's observation dict)."""
     phase, waypoint, finger_axis, opening = self.decide(observation)
     self.phase = phase
-    tool = observation['end_effector_position'].tolist()
-    command = lead_target(tool, observation['end_effector_velocity'].tolist(), waypoint,
-                          self._lag)
-    return self._drive(observation, command, finger_axis, opening)
+    return self._drive(observation, waypoint, finger_axis, opening)
 
   def decide(self, observation):
     """Returns (phase, waypoint (m), finger axis (x, y) or None, finger opening (m))."""
@@ -264,19 +279,21 @@ class PickPlaceExpert(_Expert):
       axis = face_normal(current, observation['object_orientation'].tolist())
       turned = abs(turn_between(current, axis)) <= TURN_ALIGNED
     to_grasp = math.dist(tool, grasp)
-    over = math.hypot(tool[0] - obj[0], tool[1] - obj[1]) <= ALIGNED
+    hover = obj[2] + self._approach
+    lowered = tool[2] < hover - CARRY_SLACK  # on the way down: small drifts are corrected
+    off = math.hypot(tool[0] - obj[0], tool[1] - obj[1])
+    over = off <= (STILL_ALIGNED if lowered else ALIGNED)
     if over and turned:
       closing = opening < OPEN_FRACTION * open_width and to_grasp <= CLOSING_REACH
       speed = float(np.linalg.norm(observation['end_effector_velocity']))
       if closing or (to_grasp <= AT_GRASP and speed < SETTLED_SPEED):
         if opening < CLOSED_FRACTION * open_width:
           return 'reopen', grasp, axis, open_width  # closed on nothing
-        return 'close', grasp, axis, max(0.0, opening - CLOSE_STEP)
+        return 'close', grasp, axis, max(0.0, opening - CLOSE_STEP) if self._friction else 0.0
       if opening >= OPEN_FRACTION * open_width:
         return 'descend', grasp, axis, open_width
       return 'reopen', tool, axis, open_width
-    hover = obj[2] + self._approach
-    if tool[2] < hover - CARRY_SLACK and not over:
+    if lowered and not over:
       return 'approach', [tool[0], tool[1], hover], axis, open_width  # up first
     return 'approach', [obj[0], obj[1], hover], axis, open_width
 

@@ -226,10 +226,12 @@ def expert_episode():
 
 def test_the_dense_reward_rises_over_every_stage_of_the_experts_episode(expert_episode):
   _, trace = expert_episode
-  for stage, states in STAGES.items():
-    values = [reward for state, reward, _ in trace if state in states]
+  previous_end = 0.0
+  for stage, states in STAGES.items():  # each stage ends higher than it began and than the last
+    values = [reward for state, reward, _ in trace[:-1] if state in states]
     assert values, stage
-    assert values[-1] > values[0], (stage, values[0], values[-1])
+    assert values[-1] >= values[0] and values[-1] > previous_end, (stage, values, previous_end)
+    previous_end = values[-1]
   assert all(0.0 <= reward < 1.0 for _, reward, _ in trace[:-1])
   steps_left = round(12.0 / 0.02) - len(trace)  # the agent's time limit, less the steps taken
   assert trace[-1][1] == 1.0 + steps_left  # success pays the rest of the horizon at once

@@ -169,3 +169,21 @@ def test_bad_task_kwargs_and_episodes_are_refused(datasets):
     demos.record('pick_place', DATASET_ID, task_kwargs=dict(conftest.FAST_PICK_PLACE,
                                                              time_limit=-1.0))
   assert list(datasets.iterdir()) == []
+
+
+def test_action_noise_records_the_experts_own_action_beside_the_noisy_one(datasets):
+  """DART: the environment is given the expert's action plus noise, and the infos keep the
+  expert's action at every step, the label a clone learns from."""
+  clean = demos.record('reach', 'cx4/reach/clean-v0', seed=SEED, task_kwargs={'time_limit': 0.5})
+  noisy = demos.record('reach', 'cx4/reach/noisy-v0', seed=SEED, action_noise=0.3,
+                       task_kwargs={'time_limit': 0.5})
+  assert clean.steps == noisy.steps == 25
+  clean_episode = next(minari.load_dataset('cx4/reach/clean-v0').iterate_episodes())
+  noisy_episode = next(minari.load_dataset('cx4/reach/noisy-v0').iterate_episodes())
+  np.testing.assert_array_equal(clean_episode.infos['expert_action'][1:], clean_episode.actions)
+  labels = noisy_episode.infos['expert_action'][1:]
+  assert not np.allclose(labels, noisy_episode.actions)
+  assert np.all(np.abs(noisy_episode.actions) <= 1.0)
+  np.testing.assert_array_equal(noisy_episode.infos['expert_action'][0], np.zeros(5))
+  with pytest.raises(errors.InvalidParameterError, match='action_noise'):
+    demos.record('reach', 'cx4/reach/loud-v0', action_noise=2.0)
