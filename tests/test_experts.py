@@ -1,0 +1,85 @@
+"""The expert's motion maths (property tests) and its observation-only decisions."""
+
+import math
+
+import hypothesis
+from hypothesis import strategies as st
+import numpy as np
+import pytest
+
+import cx4_suite
+from cx4_suite import suite
+from cx4_suite.tasks import experts
+
+POINTS = st.tuples(*[st.floats(-0.5, 0.5)] * 3)
+SPEEDS = st.tuples(*[st.floats(-0.3, 0.3)] * 3)
+AXES = st.floats(-math.pi, math.pi).map(lambda angle: (math.cos(angle), math.sin(angle)))
+PROPERTY = hypothesis.settings(max_examples=300, deadline=None, derandomize=True)
+
+
+@PROPERTY
+@hypothesis.given(POINTS, POINTS)
+def test_a_reference_step_moves_straight_at_most_a_cruise_step_and_lands(reference, waypoint):
+  moved = np.array(experts.reference_step(reference, waypoint))
+  reference, waypoint = np.array(reference), np.array(waypoint)
+  step, before = np.linalg.norm(moved - reference), np.linalg.norm(waypoint - reference)
+  assert step <= experts.REFERENCE_SPEED * 0.02 + 1e-12
+  assert np.linalg.norm(waypoint - moved) == pytest.approx(before - step, abs=1e-12)
+  if before <= math.sqrt(2 * experts.ACCELERATION * before) * 0.02:
+    np.testing.assert_array_equal(moved, waypoint)  # near enough: onto it
+
+
+@PROPERTY
+@hypothesis.given(POINTS, SPEEDS, POINTS, st.floats(0.01, 0.2))
+def test_the_lead_target_lies_on_the_way_within_the_lead_the_speed_allows(tool, velocity,
+                                                                         waypoint, lag):
+  command = np.array(experts.lead_target(tool, velocity, waypoint, lag))
+  tool, waypoint = np.array(tool), np.array(waypoint)
+  lead = np.linalg.norm(command - tool)
+  assert lead <= experts.CRUISE_SPEED * lag + 1e-12 or np.array_equal(command, waypoint)
+  # On the segment from the tool to the waypoint.
+  assert lead + np.linalg.norm(waypoint - command) == pytest.approx(
+      np.linalg.norm(waypoint - tool), abs=1e-9)
+
+
+@PROPERTY
+@hypothesis.given(AXES, st.floats(-math.pi, math.pi))
+def test_the_face_normal_is_a_face_of_the_cube_within_45_degrees_of_the_fingers(axis, yaw):
+  quaternion = (math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2))
+  normal = experts.face_normal(axis, quaternion)
+  assert math.hypot(*normal) == pytest.approx(1.0)
+  assert abs(experts.turn_between(axis, normal)) <= math.pi / 4 + 1e-9
+  # Perpendicular or parallel to the cube's x axis: one of its four side faces.
+  assert abs(math.sin(2 * (math.atan2(normal[1], normal[0]) - yaw))) < 1e-9
+
+
+@PROPERTY
+@hypothesis.given(AXES, AXES, st.floats(0.0, math.pi))
+def test_turning_towards_an_axis_turns_by_at_most_the_limit(axis, target, limit):
+  turned = experts.turned_towards(axis, target, limit)
+  assert abs(experts.turn_between(axis, turned)) <= limit + 1e-9
+  assert abs(experts.turn_between(turned, target)) <= abs(
+      experts.turn_between(axis, target)) + 1e-9
+
+
+@pytest.mark.parametrize('task_name, kwargs', [
+    ('pick_place', {'controller': 'agent', 'action': 'ee_delta', 'randomize': True}),
+    ('pick_place_friction', {'controller': 'agent', 'randomize': True}),
+    ('reach', {'action': 'ee_delta'}),
+])
+def test_the_expert_decides_from_the_observation_alone(task_name, kwargs):
+  """Two experts, one that has followed the episode and a fresh one, give the same action
+  for the same observation at every step: no timer, no memory."""
+  env = suite.load('cx4', task_name, task_kwargs={**kwargs, 'random': 3})
+  expert = cx4_suite.expert_policy(env)
+  time_step = env.reset()
+  phases = set()
+  while not time_step.last():
+    observation = env.task.get_observation(env.physics)
+    action = expert(time_step)
+    fresh = env.task.expert_policy(env.physics).act(observation)
+    np.testing.assert_array_equal(action, fresh)
+    phases.add(expert.phase)
+    time_step = env.step(action)
+  assert env.task.success(env.physics)
+  assert phases <= set(expert.phases) and len(phases) >= (1 if task_name == 'reach' else 7)
