@@ -37,6 +37,7 @@ TURN_LEAD = 0.1  # rad the commanded finger axis leads the fingers' (joint actio
 ALIGNED = 0.003  # m: the tool (or carried object) this close horizontally is over its target
 STILL_ALIGNED = 0.008  # m: a tool or a carried object this close horizontally goes on down
 PLACED_XY = 0.004  # m from over the goal within which a lowered object is let go
+STALLED_PLACE = 0.9  # of the task's tolerance: where a stalled lowered object is let go
 AT_GRASP = 0.004  # m from the grasp point: close enough to close the fingers
 CLOSING_REACH = 0.008  # m from the grasp point within which a closing grasp goes on
 SETTLED_SPEED = 0.01  # m/s: a tool slower than this has settled
@@ -47,6 +48,7 @@ TURN_ALIGNED = 0.03  # rad between the finger axis and the object's face normal
 PLACED_HEIGHT = 0.002  # m from the resting height at which the object is let go
 CARRY_SLACK = 0.01  # m below the carry height at which the carry climbs again
 LIFTED = 0.003  # m: an object this far above the floor has left it
+LOWERING = 0.002  # m below the carry height: a carried object near the goal is on its way down
 UP = (0.0, 0.0, 1.0)
 
 PICK_PLACE_PHASES = ('approach', 'descend', 'close', 'reopen', 'lift', 'carry', 'lower',
@@ -231,6 +233,10 @@ class PickPlaceExpert(_Expert):
     self._grasp = params.grasp_height
     self._clearance = params.carry_height - params.grasp_height
     self._friction = params.grasp == 'friction'
+    # An object lowered this near over the goal is let go: half the task's tolerance, or
+    # nine tenths of it where the arm cannot bring it nearer (a reference out of reach).
+    self._tolerance_xy = task.tolerance.xy
+    self._place_xy = max(PLACED_XY, self._tolerance_xy / 2)
 
   def decide(self, observation):
     tool = observation['end_effector_position'].tolist()
@@ -248,8 +254,11 @@ class PickPlaceExpert(_Expert):
     off_x, off_y = desired[0] - obj[0], desired[1] - obj[1]
     off_goal = math.hypot(off_x, off_y)
     climb = desired[2] + self._clearance - obj[2]
-    descending = climb > CARRY_SLACK and off_goal <= STILL_ALIGNED
-    placed = off_goal <= PLACED_XY and abs(obj[2] - desired[2]) <= PLACED_HEIGHT
+    stalled = speed < SETTLED_SPEED  # a reference the arm cannot follow: near is near enough
+    near = off_goal <= self._place_xy or (
+        stalled and off_goal <= STALLED_PLACE * self._tolerance_xy)
+    descending = (off_goal <= STILL_ALIGNED or near) and (climb > LOWERING or stalled)
+    placed = near and abs(obj[2] - desired[2]) <= PLACED_HEIGHT
     open_width, closed = self._travel, 0.0
     if held:
       on_floor = obj[2] <= self._half + LIFTED
