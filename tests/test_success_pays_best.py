@@ -135,3 +135,24 @@ def test_hold_pays_one_only_while_the_pose_is_held():
   for _ in range(5):
     time_step = env.step(bent)
   assert not env.task.success(env.physics) and 0.0 < time_step.reward < 1.0
+
+
+@pytest.mark.parametrize('steps', [25, 250])
+def test_holding_the_pose_earns_more_than_holding_just_outside_it(steps):
+  """hold (no expert, no termination): servo targets at home against targets 0.015 rad off in
+  every joint, just outside the 0.01 rad success, over the same episode."""
+  def returns(offset):
+    env = suite.load('cx4', 'hold', task_kwargs={'time_limit': steps * 0.02})
+    env.reset()
+    action = env.task.actions.action_for(env.physics.home_arm_pose() + offset, 0.0)
+    rewards = []
+    time_step = env.reset()
+    while not time_step.last():
+      time_step = env.step(action)
+      rewards.append(time_step.reward)
+    return np.array(rewards), env.task.success(env.physics)
+  home, held = returns(0.0)
+  off, off_held = returns(0.015)
+  assert held and not off_held
+  for gamma in GAMMAS:
+    assert _discounted(off, gamma) < _discounted(home, gamma)
