@@ -185,7 +185,7 @@ def test_the_packaged_expert_drives_the_agent_task(action):
   while not time_step.last():
     time_step = env.step(expert(time_step))
     welded.append(env.physics.weld_active())
-  assert expert.machine.state in (fsm.RELEASE, fsm.DONE)  # it succeeds as the fingers open
+  assert expert.phase in ('open', 'retreat')  # it succeeds once the fingers have opened
   assert any(welded) and not welded[-1]
   assert time_step.discount == 0.0  # ended on success, not truncated
   metrics = env.task.episode_metrics(env.physics)
