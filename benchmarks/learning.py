@@ -48,6 +48,10 @@ SAC_TASK = 'reach'
 SAC_TASK_KWARGS = {'action': 'ee_delta'}
 CLONE_TASKS = {'pick_place': {'controller': 'agent', 'action': 'ee_delta', 'randomize': True},
                'reach': {'action': 'ee_delta'}}
+# The demos' action noise (DART, `demos.record(action_noise=)`): reach's clone, cloned from
+# clean demos, drifted around its target (35% on the evaluation seeds; noise 0.1 and 0.3: 100%);
+# pick_place's clone needs none (100%; noise 0.3 with an earlier expert: 30%).
+DEMO_NOISE = {'pick_place': 0.0, 'reach': 0.1}
 SEED = 0  # of SAC, of the clones' initialisation and batches; demos use seeds 0 .. N-1
 EVALUATION_SEEDS = tuple(range(1000, 1020))  # held out from training and from the demos
 SAC_GOAL = 0.9  # the issue's goal: success on the held-out seeds within 50k steps
@@ -376,8 +380,11 @@ def clone_section(runs, figures):
            f' the episodes held out). Observations flattened by `gymnasium.spaces.flatten` with'
            f" the dataset's recovered environment's observation space, in training and"
            f' evaluation alike; the clone evaluated in that environment on seeds {seeds},'
-           f' outputs clipped to the action bounds. The goal: {CLONE_GOAL:.0%} success from'
-           f' 80 demos.', '',
+           f' outputs clipped to the action bounds. The demos\' action noise (DART: the'
+           f' environment is given the expert\'s action plus Gaussian noise of that standard'
+           f' deviation, and the clone learns the expert\'s own action, kept in the infos) is'
+           f' {", ".join(f"{task} {noise:g}" for task, noise in DEMO_NOISE.items())}. The goal:'
+           f' {CLONE_GOAL:.0%} success from 80 demos.', '',
            '| task | task_kwargs | demos (successes) | train / validation steps | kept epoch |'
            ' validation MSE | clone success | clone mean return | expert success |'
            ' expert mean return | recording (s) | fitting (s) |',
@@ -426,7 +433,7 @@ def main():
   sac_figure = f'{args.figures}/learning_sac_{SAC_TASK}.png'
   plot_sac(sac, out.parent / sac_figure)
   with tempfile.TemporaryDirectory(prefix='cx4-learning-') as datasets:
-    clones = [clone_expert(task, kwargs, args.demos, args.epochs, datasets)
+    clones = [clone_expert(task, kwargs, args.demos, args.epochs, datasets, DEMO_NOISE[task])
               for task, kwargs in CLONE_TASKS.items()]
   clone_figures = [f'{args.figures}/learning_bc_{run.task}.png' for run in clones]
   for run, figure in zip(clones, clone_figures):
