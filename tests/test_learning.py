@@ -54,3 +54,17 @@ def test_demo_rows_are_the_live_observations_flattened_as_the_clone_sees_them(tm
   np.testing.assert_array_equal(actions, np.stack(expected_actions))
   assert sorted(set(indices)) == list(range(EPISODES))
   assert np.all(np.diff(indices) >= 0)  # rows in episode order
+
+
+def test_under_action_noise_the_clone_learns_the_experts_own_actions(tmp_path, monkeypatch):
+  monkeypatch.setenv('MINARI_DATASETS_PATH', str(tmp_path))
+  demos.record(TASK, 'cx4/reach/noisy-v0', episodes=EPISODES, seed=0, action_noise=0.3,
+               task_kwargs={**learning.CLONE_TASKS[TASK], 'time_limit': 0.5})
+  dataset = minari.load_dataset('cx4/reach/noisy-v0')
+  env = dataset.recover_environment()
+  _, actions, _ = learning.demo_arrays(dataset, env.observation_space)
+  episodes = list(dataset.iterate_episodes())
+  labels = np.concatenate([episode.infos['expert_action'][1:] for episode in episodes])
+  given = np.concatenate([episode.actions for episode in episodes])
+  np.testing.assert_array_equal(actions, labels)
+  assert not np.allclose(actions, given)
