@@ -21,6 +21,7 @@ from cx4_suite import errors
 from cx4_suite import gym as cx4_gym
 from cx4_suite import suite
 from cx4_suite.tasks import pick_place
+from cx4_suite.tasks import reach
 import conftest  # pylint: disable=wrong-import-order
 
 SHORT = 0.5  # s
@@ -413,3 +414,17 @@ def test_render_kwargs_are_checked_when_the_environment_is_made(render_kwargs, e
   with pytest.raises(error, match=message):
     cx4_gym.make_gym_env('hold', {'time_limit': SHORT}, render_mode='rgb_array',
                          render_kwargs=render_kwargs)
+
+
+def test_registered_ids_carry_the_default_time_limit_in_steps():
+  assert gymnasium.spec('cx4/reach-v0').max_episode_steps == round(reach.TIME_LIMIT / 0.02)
+  assert gymnasium.spec('cx4/pick_place-v0').max_episode_steps == round(
+      pick_place.TIME_LIMIT / 0.02)  # the scripted default, longer than an agent's 12 s
+  env = gymnasium.make('cx4/reach-v0')
+  assert env.spec.max_episode_steps == 300
+  env.reset(seed=0)
+  steps, done = 0, False
+  while not done:
+    *_, terminated, truncated, _ = env.step(np.zeros(env.action_space.shape, np.float32))
+    steps, done = steps + 1, terminated or truncated
+  assert steps == 300 and truncated
