@@ -12,8 +12,8 @@ inside it, a value beyond is an error, never clipped):
   `a[0:3] * MAX_STEP` m (world x, y, z); a turn of the fingers' reference axis
   about the vertical, `a[3] * MAX_YAW` rad; and the finger opening as in joint
   mode. The reference starts at the tool point each episode and moves by the
-  displacement every control step (at most 0.25 m/s along each axis, about twice
-  the expert's cruise); the observations carry both references
+  displacement every control step (at most 0.25 m/s along each axis, against the
+  expert's 0.15 m/s cruise); the observations carry both references
   (`reference_position`, `finger_reference`); damped-least-squares IK
   underneath turns it into servo targets that keep the tool axis pointing
   straight down and the fingers along the reference axis, as Fetch's and
@@ -36,8 +36,8 @@ from cx4_suite import model
 from cx4_suite.tasks import common
 
 MODES = ('joint', 'ee_delta')
-# The per-step limits fit the task's speeds: the expert cruises at 0.12 m/s (2.4 mm a step,
-# about half of MAX_STEP) and turns the fingers at up to 0.6 rad/s (0.012 rad a step).
+# The per-step limits fit the task's speeds: the expert's reference cruises at 0.15 m/s
+# (3 mm a step, 60% of MAX_STEP); MAX_YAW turns the fingers 45 degrees in 26 steps.
 MAX_STEP = 0.005  # m the tool point may be moved per control step along each axis (0.25 m/s)
 MAX_YAW = 0.03  # rad the finger axis may be turned per control step (1.5 rad/s)
 MAX_LEAD = 0.05  # m the reference may lead the tool point

@@ -166,8 +166,16 @@ class AgentTask(Task):
   def success_bonus(self, physics):
     """Returns what a succeeding step earns besides its reward of 1: the steps left when
     the episode ends on success with the dense reward, else 0."""
+    return self._bonus_of(self.steps_left(physics))
+
+  def recorded_bonuses(self, infos):
+    """Returns the success bonus of each `goal_info` in `infos` (their 'steps_left'), as
+    `success_bonus` gave it at the step each was recorded: `compute_reward`'s."""
+    return [self._bonus_of(entry['steps_left']) for entry in infos]
+
+  def _bonus_of(self, steps_left):
     if self.terminate_on_success and self.reward == 'dense':
-      return float(self.steps_left(physics))
+      return float(steps_left)
     return 0.0
 
   @property

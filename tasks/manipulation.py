@@ -531,8 +531,7 @@ class AgentPickPlace(PickPlaceTask, base.AgentTask):
     infos = [info] if isinstance(info, dict) else list(info)
     terms = [rewards.RewardTerms(**{name: entry[name] for name in rewards.RewardTerms._fields})
              for entry in infos]
-    bonus = self.terminate_on_success and self.reward == 'dense'
-    steps_left = [float(entry['steps_left']) if bonus else 0.0 for entry in infos]
+    steps_left = self.recorded_bonuses(infos)
     if np.ndim(achieved_goal) == 1:
       terms, steps_left = terms[0], steps_left[0]
     return rewards.batch(self._reward, achieved_goal, desired_goal, terms, self.tolerance,

@@ -117,8 +117,7 @@ class Reach(base.AgentTask):
     distance = np.linalg.norm(np.asarray(achieved_goal, float) - np.asarray(desired_goal, float),
                               axis=-1)
     infos = [info] if isinstance(info, dict) else list(info)
-    bonus = self.terminate_on_success and self.reward == 'dense'
-    steps_left = [float(entry['steps_left']) if bonus else 0.0 for entry in infos]
+    steps_left = self.recorded_bonuses(infos)
     if np.ndim(distance) == 0:
       return _reward(self.reward, float(distance), steps_left[0])
     return np.array([_reward(self.reward, float(d), n) for d, n in zip(distance, steps_left)])
