@@ -9,16 +9,17 @@ which `torch.optim` imports through `torch._dynamo` wherever a CUDA build of
 torch is installed, segfaults in its static initialisers. So a training script
 crashed when it built its optimiser, long after `import cx4_suite`.
 
-Imported first by `cx4_suite/__init__.py`, this module therefore imports
-`dm_control._render` with the backend disabled and defers the rest
-(`defer_backend`): the first rendering context (`physics.render`,
-`cx4_suite.render`, the viewer), or the first look at `_render.BACKEND`, has
-dm_control load the backend then, by re-running its own selection with
-MUJOCO_GL as it is at that moment. Importing the package, loading tasks and
-stepping them load no GL driver. Where dm_control was imported before
-cx4_suite, its backend is loaded already and is left so; and with
-MUJOCO_GL=osmesa, `import mujoco` itself loads OSMesa, which no import order
-of ours can defer.
+Imported first by `cx4_suite/__init__.py`, this module therefore has
+dm_control's backend deferred (`cx4_suite._dm_control.defer_render_backend`,
+running `choose_backend` just before it loads): the first rendering context
+(`physics.render`, `cx4_suite.render`, the viewer), or the first question
+which backend renders (ours, or dm_control's viewer reading
+`_render.BACKEND`), has dm_control load the backend then, by re-running its
+own selection with MUJOCO_GL as it is at that moment. Importing the package,
+loading tasks and stepping them load no GL driver. Where dm_control was
+imported before cx4_suite, its backend is loaded already and is left so; and
+with MUJOCO_GL=osmesa, `import mujoco` itself loads OSMesa, which no import
+order of ours can defer.
 
 At that first render, on a Linux machine without a display where MUJOCO_GL
 is unset (dm_control's own default, GLFW, cannot render there), MUJOCO_GL is
@@ -37,21 +38,17 @@ is exported to child processes with the variable.
 
 import ctypes
 import ctypes.util
-import importlib
 import os
 import sys
-import threading
 
-MUJOCO_GL = 'MUJOCO_GL'
+from cx4_suite import _dm_control
+
+MUJOCO_GL = _dm_control.MUJOCO_GL
 PYOPENGL_PLATFORM = 'PYOPENGL_PLATFORM'
 EGL_DEVICE_ID = 'MUJOCO_EGL_DEVICE_ID'
 DISPLAY_VARIABLES = ('DISPLAY', 'WAYLAND_DISPLAY')
 HEADLESS_BACKENDS = ('egl', 'osmesa')
-DISABLED = 'disabled'
-RENDER_MODULE = 'dm_control._render'
-# What dm_control._render defines once it has loaded its backend.
-LOADED_NAMES = ('BACKEND', 'Renderer', 'USING_GPU')
-_LOAD_LOCK = threading.Lock()
+DISABLED = _dm_control.NO_BACKEND
 
 EGL_PLATFORM_DEVICE_EXT = 0x313F  # from the EGL_EXT_platform_device extension
 EGL_VENDOR = 0x3053
@@ -198,61 +195,4 @@ def unavailable_message(backend, reason, environ=None):
       f'MUJOCO_GL must be set before dm_control is first imported.')
 
 
-def defer_backend():
-  """Has dm_control load its rendering backend when it is first asked for instead of now.
-
-  Imports `dm_control._render` with the backend disabled, then takes away the
-  names its backend defines (`LOADED_NAMES`) and gives the module a
-  `__getattr__` that loads the backend when one of them is first read: by a
-  rendering context (`Renderer`), or by code asking which backend renders.
-  Returns whether it deferred: False when `dm_control._render` was imported
-  already, with its backend.
-  """
-  if RENDER_MODULE in sys.modules:
-    return False
-  user_value = os.environ.get(MUJOCO_GL)
-  os.environ[MUJOCO_GL] = DISABLED
-  try:
-    from dm_control import _render  # pylint: disable=import-outside-toplevel
-  finally:
-    if user_value is None:
-      del os.environ[MUJOCO_GL]
-    else:
-      os.environ[MUJOCO_GL] = user_value
-  for name in LOADED_NAMES:
-    delattr(_render, name)
-  _render.__getattr__ = _load_on_access
-  return True
-
-
-def load_backend():
-  """Loads dm_control's rendering backend if it was deferred and is not loaded yet.
-
-  Chooses MUJOCO_GL as `choose_backend` does, then re-runs dm_control's own
-  backend selection. Returns dm_control's backend name.
-
-  Raises:
-    What dm_control raises for a backend that does not load (ImportError,
-    RuntimeError); the next use of the backend tries again.
-  """
-  module = sys.modules[RENDER_MODULE]
-  with _LOAD_LOCK:
-    if 'Renderer' not in vars(module):
-      choose_backend()
-      importlib.reload(module)
-  return module.BACKEND
-
-
-def _load_on_access(name):
-  """`dm_control._render.__getattr__` while its backend is deferred (Python calls it for
-  names the module lacks): loads the backend for one of `LOADED_NAMES`."""
-  if name not in LOADED_NAMES:
-    raise AttributeError(f'module {RENDER_MODULE!r} has no attribute {name!r}')
-  load_backend()
-  try:
-    return vars(sys.modules[RENDER_MODULE])[name]
-  except KeyError:
-    raise AttributeError(f'module {RENDER_MODULE!r} has no attribute {name!r}') from None
-
-
-defer_backend()
+_dm_control.defer_render_backend(before_load=choose_backend)

@@ -16,9 +16,9 @@ import pathlib
 import mujoco
 import numpy as np
 import tqdm
-from dm_control import _render
 from dm_control import mujoco as dm_mujoco
 
+from cx4_suite import _dm_control
 from cx4_suite import _gl
 from cx4_suite import cameras
 from cx4_suite import errors
@@ -112,7 +112,7 @@ def require_gl(physics):
     physics.contexts  # pylint: disable=pointless-statement
   except GL_FAILURES as error:
     raise errors.GLUnavailableError(_gl.unavailable_message(
-        _render.BACKEND, f'{type(error).__name__}: {error}')) from None
+        _dm_control.render_backend(), f'{type(error).__name__}: {error}')) from None
 
 
 class _Recorder:
@@ -161,8 +161,7 @@ def _run_episode(env, policy, progress):
 def _progress_bar(env, progress):
   """Yields a tqdm bar over the episode's steps, shown if `progress`; an episode that ends
   before its time limit completes the bar."""
-  # dm_control keeps the step limit private; it is inf for a task without a time limit.
-  limit = getattr(env, '_step_limit', math.inf)
+  limit = env.task.horizon / env.control_timestep()  # inf for a task without a time limit
   total = int(round(limit)) if math.isfinite(limit) else None
   with tqdm.tqdm(total=total, unit='step', desc='render', disable=not progress) as bar:
     yield bar

@@ -10,8 +10,7 @@ steps through the model's cameras and Escape returns to the free camera.
 
 import functools
 
-from dm_control import _render
-
+from cx4_suite import _dm_control
 from cx4_suite import _gl
 from cx4_suite import cameras
 from cx4_suite import errors
@@ -55,10 +54,11 @@ def check_display():
     raise errors.DisplayUnavailableError(
         'the interactive viewer needs a display, and DISPLAY and WAYLAND_DISPLAY are unset;'
         ' without one, record a video: cx4-suite render TASK --out episode.mp4')
-  if _render.BACKEND != VIEWER_BACKEND:
+  backend = _dm_control.render_backend()
+  if backend != VIEWER_BACKEND:
     raise errors.DisplayUnavailableError(
         f'the interactive viewer needs MUJOCO_GL={VIEWER_BACKEND} (set before dm_control is'
-        f' imported), got MUJOCO_GL={_render.BACKEND!r}')
+        f' imported), got MUJOCO_GL={backend!r}')
 
 
 def load_environment(task_name, task_kwargs=None, preset=None):
