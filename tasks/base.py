@@ -7,7 +7,9 @@ included. This class keeps the same contract without that import: `random`,
 `visualize_reward` (the self/effector/target materials blend towards their
 _highlight variants as the reward rises, reward ** 4, as in dm_control), the
 action spec of the physics' actuators, and `before_step` writing the action to
-the controls. On top of it every cx4 task has `set_up`, `state`,
+the controls, all through dm_control's public API
+(`tests/test_dm_control_adapter.py` checks it against `dm_control.suite.base.Task`
+of the installed release). On top of it every cx4 task has `set_up`, `state`,
 `commanded_position`, `success`, `failure_reason`, `episode_metrics` and
 `expert_policy`, with the defaults below. `AgentTask` is the base of the tasks
 an agent acts in, in one of `actions.MODES`.
@@ -17,7 +19,7 @@ import math
 import numbers
 
 import numpy as np
-from dm_control.mujoco import engine
+from dm_control import mujoco as dm_mujoco
 from dm_control.rl import control
 
 from cx4_suite import errors
@@ -125,7 +127,7 @@ class Task(control.Task):
         ' pick_place_friction and stack, and reach, have one')
 
   def action_spec(self, physics):
-    return engine.action_spec(physics)
+    return dm_mujoco.action_spec(physics)
 
   def initialize_episode(self, physics):
     """Subclasses call this last: it counts the episode and sets the first colours."""
