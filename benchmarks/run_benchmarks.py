@@ -35,6 +35,7 @@ import numpy as np
 from dm_control.rl import control
 
 from cx4_suite import episodes
+from cx4_suite import follower
 from cx4_suite import fsm
 from cx4_suite import suite
 from cx4_suite.sweep import local_executor
@@ -271,7 +272,7 @@ def deviations():
   for task in ('pick_place', 'track'):
     for profile in DEVIATION_PROFILES:
       kwargs = {'profile': profile}
-      rows.append((task, profile, deviation(task, kwargs, fsm.KNOT_SPACING),
+      rows.append((task, profile, deviation(task, kwargs, follower.KNOT_SPACING),
                    deviation(task, kwargs, None)))
   return rows
 
@@ -359,7 +360,7 @@ def main():
         ' by own time:')
   print('\n'.join(profile_table()))
 
-  print(f'joint targets against the commanded line, IK knots {fsm.KNOT_SPACING * 1000:g} mm apart'
+  print(f'joint targets against the commanded line, IK knots {follower.KNOT_SPACING * 1000:g} mm apart'
         ' (every step solved): the largest distance of their tool point from the command')
   for task, profile, knots, every in deviations():
     print(f'  {task:<12} {profile:<11} {knots * 1000:.3f} mm ({every * 1000:.3f} mm)')

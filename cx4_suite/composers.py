@@ -45,11 +45,15 @@ MIN_OBSTACLE_HALF = 0.001  # m
 MAX_OBSTACLE_HALF = 0.5  # m
 DEFAULT_DENSITY = 500.0  # kg/m^3, the scene object's
 MAX_DENSITY = 20000.0  # kg/m^3, a little above tungsten's 19300
-ADDED_OBJECT_SUFFIXES = ('_joint', '_geom', '_center')  # an added object's joint, geom and site
-ADDED_OBJECT_SITE_SIZE = 0.004  # m, the centre site's radius, as the scene object's
+# An added object's free joint, geom, centre site and grasp weld: its body's name and these.
+ADDED_OBJECT_SUFFIXES = ('_joint', '_geom', '_center', '_grasp')
 ADDED_OBJECT_RGBA = (0.85, 0.45, 0.15, 1.0)
+ADDED_GOAL_RGBA = (0.3, 0.6, 0.3, 0.5)
 OBSTACLE_RGBA = (0.45, 0.45, 0.5, 1.0)
-OBSTACLES_TEXT = 'cx4_obstacles'  # the model's custom text naming the obstacles' geoms
+# The model's custom texts that list what composers added: the physics finds them by these.
+OBJECTS_TEXT = 'cx4_objects'  # the added objects' bodies
+GOALS_TEXT = 'cx4_goals'  # the added goals' sites
+OBSTACLES_TEXT = 'cx4_obstacles'  # the obstacles' geoms
 
 # The chapter's 21.5 composition.
 CHAPTER_OBJECT_HALF = 0.0075  # m, a 1.5 cm cube
@@ -358,10 +362,7 @@ class SetGraspContacts(Composer):
   def __post_init__(self):
     self._check('friction', validation.positive, MAX_FRICTION)
     self._check('torsional_friction', validation.number_in_range, 0.0, MAX_TORSIONAL_FRICTION, True)
-    if isinstance(self.condim, bool) or self.condim not in CONDIMS:
-      raise validation.invalid(self._argument('condim'),
-                               f'must be one of {", ".join(map(str, CONDIMS))}', self.condim)
-    self._set('condim', int(self.condim))
+    self._set('condim', _condim(self._argument('condim'), self.condim))
 
   def apply(self, root):
     for geom in model.FINGER_GEOMS + (model.OBJECT_GEOM,):
@@ -425,32 +426,72 @@ class PlaceGoal(Composer):
 @_register
 @dataclasses.dataclass(frozen=True)
 class AddObject(Composer):
-  """Adds a second free cube, `body`, resting on the floor at `xy` (m).
+  """Adds a free cube, `body`, resting on the floor at `xy` (m), with a grasp weld of its own.
 
-  Its free joint is `<body>_joint`, its geom `<body>_geom` and its centre site
-  `<body>_center`; the free joint follows every joint of the scene in qpos.
+  Its free joint is `<body>_joint`, its geom `<body>_geom`, its centre site
+  `<body>_center` and its weld to the gripper `<body>_grasp` (off, made like the
+  scene's `grasp`); the free joint follows every joint of the scene in qpos. The
+  physics answers for it by name (`physics.object_position(body)`, `held(body)`).
+  `friction` is its (sliding, torsional, rolling) triple and `condim` its contacts'.
   """
   name: typing.ClassVar[str] = 'add_object'
   body: str
   half_size: float
   xy: tuple
   density: float = DEFAULT_DENSITY
+  rgba: tuple = ADDED_OBJECT_RGBA
+  friction: tuple = (1.0, 0.005, 0.0001)
+  condim: int = 3
 
   def __post_init__(self):
     _check_new_name(self._argument('body'), self.body, ADDED_OBJECT_SUFFIXES)
     self._check('half_size', _object_half)
     self._check('xy', _floor_xy)
     self._check('density', validation.positive, MAX_DENSITY)
+    self._check('rgba', _vector, 4, 0.0, 1.0)
+    self._check('friction', _vector, 3, 0.0,
+                [MAX_FRICTION, MAX_TORSIONAL_FRICTION, MAX_ROLLING_FRICTION])
+    self._set('condim', _condim(self._argument('condim'), self.condim))
 
   def apply(self, root):
-    joint, geom, site = (self.body + suffix for suffix in ADDED_OBJECT_SUFFIXES)
+    joint, geom, site, weld = (self.body + suffix for suffix in ADDED_OBJECT_SUFFIXES)
     body = root.worldbody.add('body', name=self.body,
                               pos=[self.xy[0], self.xy[1], self.half_size])
     body.add('freejoint', name=joint)
     body.add('geom', name=geom, type='box', size=[self.half_size] * 3,
-             density=self.density, condim=3, friction=[1.0, 0.005, 0.0001],
-             rgba=list(ADDED_OBJECT_RGBA))
-    body.add('site', name=site, size=[ADDED_OBJECT_SITE_SIZE], group=4)
+             density=self.density, condim=self.condim, friction=list(self.friction),
+             rgba=list(self.rgba))
+    centre = root.find('site', model.OBJECT_SITE)
+    body.add('site', name=site, size=centre.size, group=centre.group)
+    grasp = root.find('equality', model.WELD)
+    root.equality.add('weld', name=weld, body1=self.body, body2=grasp.body2, active=False,
+                      solref=grasp.solref)
+    _list(root, OBJECTS_TEXT, self.body)
+
+
+@_register
+@dataclasses.dataclass(frozen=True)
+class AddGoal(Composer):
+  """Adds a visible goal site `site` at `xyz` (m), shaped as the scene's goal.
+
+  The physics answers for it by name (`physics.goal_position(site)`); a task's
+  plan names it (`plans.place(object, site)`).
+  """
+  name: typing.ClassVar[str] = 'add_goal'
+  site: str
+  xyz: tuple
+  rgba: tuple = ADDED_GOAL_RGBA
+
+  def __post_init__(self):
+    _check_new_name(self._argument('site'), self.site)
+    self._check('xyz', _over_floor)
+    self._check('rgba', _vector, 4, 0.0, 1.0)
+
+  def apply(self, root):
+    goal = root.find('site', model.GOAL_SITE)
+    root.worldbody.add('site', name=self.site, pos=list(self.xyz), type=goal.type,
+                       size=goal.size, rgba=list(self.rgba))
+    _list(root, GOALS_TEXT, self.site)
 
 
 @_register
@@ -476,11 +517,16 @@ class AddObstacle(Composer):
   def apply(self, root):
     root.worldbody.add('geom', name=self.geom, type='box', size=list(self.half_size),
                        pos=list(self.pos), rgba=list(OBSTACLE_RGBA))
-    listed = root.find('text', OBSTACLES_TEXT)
-    if listed is None:
-      root.custom.add('text', name=OBSTACLES_TEXT, data=self.geom)
-    else:
-      listed.data = f'{listed.data} {self.geom}'
+    _list(root, OBSTACLES_TEXT, self.geom)
+
+
+def _list(root, text_name, name):
+  """Appends `name` to the model's custom text `text_name`, making it if need be."""
+  listed = root.find('text', text_name)
+  if listed is None:
+    root.custom.add('text', name=text_name, data=name)
+  else:
+    listed.data = f'{listed.data} {name}'
 
 
 def _vector(argument, value, size, low, high):
@@ -505,6 +551,13 @@ def _over_floor(argument, xyz):
   WORKSPACE_HEIGHT_MAX."""
   extent = model.FLOOR_HALF_EXTENT
   return _vector(argument, xyz, 3, [-extent, -extent, 0.0], [extent, extent, WORKSPACE_HEIGHT_MAX])
+
+
+def _condim(argument, condim):
+  """Returns `condim` as an int if it is one of CONDIMS."""
+  if isinstance(condim, bool) or condim not in CONDIMS:
+    raise validation.invalid(argument, f'must be one of {", ".join(map(str, CONDIMS))}', condim)
+  return int(condim)
 
 
 def _names(argument, names, allowed):
@@ -545,6 +598,7 @@ set_contact_solver = SetContactSolver
 place_object = PlaceObject
 place_goal = PlaceGoal
 add_object = AddObject
+add_goal = AddGoal
 add_obstacle = AddObstacle
 
 

@@ -80,18 +80,19 @@ def finger_gap(physics, opening):
   return round(float(abs(separation[2]) - 2 * physics.pad_half_thickness), 9)
 
 
-def check_grasp(physics, open_opening=None, margin=DEFAULT_MARGIN):
-  """Returns the `GraspCheck` of the physics' object against its gripper.
+def check_grasp(physics, open_opening=None, margin=DEFAULT_MARGIN, object_name=None):
+  """Returns the `GraspCheck` of the physics' object `object_name` against its gripper.
 
   Args:
     physics: a cx4 `Physics`.
     open_opening: the finger opening (m) the gripper approaches with; by default
       the fingers' full travel.
     margin: required squeeze and clearance (m).
+    object_name: the object (None: the scene's default).
   """
   if open_opening is None:
     open_opening = float(physics.finger_joint_range[0][1])
-  width = 2 * physics.object_half_size()
+  width = 2 * physics.object_half_size(object_name)
   closed = finger_gap(physics, 0.0)
   opened = finger_gap(physics, open_opening)
   return GraspCheck(width, closed, opened, width - closed, opened - width, margin)

@@ -13,16 +13,23 @@ STALL_SPEED = 1e-3  # m/s: fingers slower than this have stalled
 MIN_HOLD_OPENING = 5e-4  # m: fingers stalled wider than this are blocked by the object
 
 
-class WeldGrasp:
-  """The chapter's grasp: close the fingers, then weld the object to the gripper."""
+class Grasp:
+  """How the gripper holds one object, `object_name` (None: the scene's default object).
 
-  name = 'weld'
-  welds = True  # the weld switches on when the grasp closes and off at release
-  hold_timeout = 0.0  # s
+  The defaults are a grasp that holds as soon as the fingers close and never
+  loses what it holds; the strategies below refine them.
+  """
+
+  name = ''
+  welds = False  # whether the object's weld switches on when the grasp closes, off at release
+  hold_timeout = 0.0  # s GRASP may wait, after closing, for the fingers to hold
+
+  def __init__(self, object_name=None):
+    self.object_name = object_name
 
   def reset(self, physics):
     """Starts a new episode."""
-    del physics  # a weld grasp keeps no per-episode state
+    del physics
 
   def finger_axis(self, physics):
     """Returns the world direction the fingers should separate along, or None for any."""
@@ -37,7 +44,7 @@ class WeldGrasp:
   def missed(self, physics):
     """Returns why the grasp did not hold, once the hold timeout has passed."""
     del physics
-    return 'grasp_missed: the weld grasp did not close'
+    return f'grasp_missed: the {self.name} grasp did not close'
 
   def lost(self, physics):
     """Returns why a carried object is no longer held, or None while it is."""
@@ -45,7 +52,14 @@ class WeldGrasp:
     return None
 
 
-class FrictionGrasp(WeldGrasp):
+class WeldGrasp(Grasp):
+  """The chapter's grasp: close the fingers, then weld the object to the gripper."""
+
+  name = 'weld'
+  welds = True
+
+
+class FrictionGrasp(Grasp):
   """A real grasp: the pads squeeze two opposite faces of the cube; no weld anywhere.
 
   The closed fingers hold once both pads touch the object, or once they stall
@@ -56,10 +70,10 @@ class FrictionGrasp(WeldGrasp):
   """
 
   name = 'friction'
-  welds = False
   hold_timeout = HOLD_TIMEOUT
 
-  def __init__(self):
+  def __init__(self, object_name=None):
+    super().__init__(object_name)
     self._last_opening = None
 
   def reset(self, physics):
@@ -72,7 +86,7 @@ class FrictionGrasp(WeldGrasp):
     Squeezing along it puts the finger pads flat on two opposite faces of the cube.
     """
     finger = physics.finger_axis()
-    rotation = physics.object_rotation()
+    rotation = physics.object_rotation(self.object_name)
     candidates = [sign * rotation[:, i] for i in (0, 1) for sign in (1.0, -1.0)]
     best = max(candidates, key=lambda axis: float(np.dot(axis, finger)))
     best[2] = 0.0
@@ -83,19 +97,20 @@ class FrictionGrasp(WeldGrasp):
     stalled = (self._last_opening is not None
                and abs(opening - self._last_opening) < STALL_SPEED * control_timestep)
     self._last_opening = opening
-    left, right, _ = physics.pad_contacts()
+    left, right, _ = physics.pad_contacts(self.object_name)
     return (left and right) or (stalled and opening > MIN_HOLD_OPENING)
 
   def missed(self, physics):
-    left, right = physics.finger_contacts()
+    left, right = physics.finger_contacts(self.object_name)
     return (f'grasp_missed: the fingers do not hold the object (opening'
             f' {physics.finger_opening() * 1000:.1f} mm, contact left {left}, right {right})')
 
   def lost(self, physics):
-    if not physics.object_between_fingers():
+    name = self.object_name
+    if not physics.object_between_fingers(name):
       return (f'dropped: the object left the grasp at'
-              f' {np.round(physics.object_position(), 4).tolist()} m')
-    depth, allowed = physics.finger_penetration(), physics.pad_half_thickness
+              f' {np.round(physics.object_position(name), 4).tolist()} m')
+    depth, allowed = physics.finger_penetration(name), physics.pad_half_thickness
     if depth > allowed:
       return (f'fingers_in_object: a finger pad is {depth * 1000:.1f} mm inside the object'
               f' (allowed {allowed * 1000:g} mm, half the pad\'s thickness)')
@@ -105,6 +120,6 @@ class FrictionGrasp(WeldGrasp):
 GRASPS = {strategy.name: strategy for strategy in (WeldGrasp, FrictionGrasp)}
 
 
-def make(name):
-  """Returns a new grasp strategy of the name in `GRASPS`."""
-  return GRASPS[name]()
+def make(name, object_name=None):
+  """Returns a new grasp strategy of the name in `GRASPS` for object `object_name`."""
+  return GRASPS[name](object_name)

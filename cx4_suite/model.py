@@ -108,7 +108,7 @@ def finger_travel_max():
 
 @functools.lru_cache(maxsize=None)
 def scene_names():
-  """Returns every name of the scene's bodies, geoms, sites, joints and cameras."""
+  """Returns every name of the scene's bodies, geoms, sites, joints, cameras and equality constraints."""
   root = _scene()
-  return frozenset(element.name for kind in ('body', 'geom', 'site', 'joint', 'camera')
+  return frozenset(element.name for kind in ('body', 'geom', 'site', 'joint', 'camera', 'equality')
                    for element in root.find_all(kind) if element.name)

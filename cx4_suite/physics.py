@@ -40,6 +40,16 @@ class Views(NamedTuple):
   arm_joint_velocities: np.ndarray
 
 
+class ObjectIds(NamedTuple):
+  """Where a free object's quantities live in the model and the data."""
+  body: int
+  geom: int
+  site: int
+  weld: int  # its grasp weld's equality id
+  qpos: int  # its free joint's first qpos address
+  dof: int  # its free joint's first dof address
+
+
 class Physics(dm_mujoco.Physics):
   """CX4 A601C scene physics with accessors named after the model's parts.
 
@@ -102,6 +112,24 @@ class Physics(dm_mujoco.Physics):
         int(g) for g in np.flatnonzero(raw.body_rootid[raw.geom_bodyid] == robot))
     self.obstacle_geom_ids = tuple(id_of(obj.mjOBJ_GEOM, name) for name in self._listed(
         composers_lib.OBSTACLES_TEXT))
+
+    def object_ids(body, geom, site, weld):
+      body = id_of(obj.mjOBJ_BODY, body)
+      joint = raw.body_jntadr[body]
+      return ObjectIds(body, id_of(obj.mjOBJ_GEOM, geom), id_of(obj.mjOBJ_SITE, site),
+                       id_of(obj.mjOBJ_EQUALITY, weld), int(raw.jnt_qposadr[joint]),
+                       int(raw.jnt_dofadr[joint]))
+
+    suffixes = composers_lib.ADDED_OBJECT_SUFFIXES[1:]  # geom, centre site, weld
+    self._objects = {model.OBJECT_BODY: object_ids(model.OBJECT_BODY, model.OBJECT_GEOM,
+                                                   model.OBJECT_SITE, model.WELD)}
+    for name in self._listed(composers_lib.OBJECTS_TEXT):
+      self._objects[name] = object_ids(name, *(name + suffix for suffix in suffixes))
+    self._objects[None] = self._objects[model.OBJECT_BODY]
+    self._goals = {name: id_of(obj.mjOBJ_SITE, name)
+                   for name in (model.GOAL_SITE,) + self._listed(composers_lib.GOALS_TEXT)}
+    self._goals[None] = self.goal_site_id
+    self.object_geom_ids = frozenset(ids.geom for ids in self._objects.values())
     self._body_ids = {}
     self._cache_views()
 
@@ -188,16 +216,16 @@ class Physics(dm_mujoco.Physics):
 
   def obstacle_contacts(self):
     """Returns the (obstacle geom, other geom) ids of the contacts between an obstacle and
-    the robot or the object now."""
+    the robot or an object now."""
     raw_data = self._raw_data
     count = raw_data.ncon
     if not count or not self.obstacle_geom_ids:
       return []
-    obstacles, robot, target = self.obstacle_geom_ids, self.robot_geom_ids, self.object_geom_id
+    obstacles, robot, objects = self.obstacle_geom_ids, self.robot_geom_ids, self.object_geom_ids
     touching = []
     for first, second in raw_data.contact.geom[:count].tolist():
       for obstacle, other in ((first, second), (second, first)):
-        if obstacle in obstacles and (other in robot or other == target):
+        if obstacle in obstacles and (other in robot or other in objects):
           touching.append((obstacle, other))
     return touching
 
@@ -242,39 +270,72 @@ class Physics(dm_mujoco.Physics):
     dx, dy, dz = (xpos[left] - xpos[right]).tolist()
     return abs(r[2] * dx + r[5] * dy + r[8] * dz)
 
-  def object_in_gripper_frame(self):
-    """Returns the object centre's position in the gripper_mount frame (m)."""
-    rotation = self._xmat[self.gripper_body_id].reshape(3, 3)
-    return rotation.T @ (self.views.object_position - self._xpos[self.gripper_body_id])
+  def object_names(self):
+    """Returns the names of the scene's objects, the default (`target_object`) first."""
+    return tuple(name for name in self._objects if name is not None)
 
-  def object_between_fingers(self):
-    """Returns whether the object overlaps the space between the finger pads.
+  def goal_names(self):
+    """Returns the names of the scene's goal sites, the default (`goal_position`) first."""
+    return tuple(name for name in self._goals if name is not None)
+
+  def object_ids(self, name=None):
+    """Returns the `ObjectIds` of object `name` (None: the default object)."""
+    try:
+      return self._objects[name]
+    except KeyError:
+      raise KeyError(f'the scene has no object {name!r}; its objects:'
+                     f' {", ".join(self.object_names())}') from None
+
+  def _goal_id(self, name):
+    try:
+      return self._goals[name]
+    except KeyError:
+      raise KeyError(f'the scene has no goal {name!r}; its goals:'
+                     f' {", ".join(self.goal_names())}') from None
+
+  def object_in_gripper_frame(self, name=None):
+    """Returns object `name`'s centre in the gripper_mount frame (m)."""
+    rotation = self._xmat[self.gripper_body_id].reshape(3, 3)
+    centre = self._site_xpos[self.object_ids(name).site]
+    return rotation.T @ (centre - self._xpos[self.gripper_body_id])
+
+  def object_between_fingers(self, name=None):
+    """Returns whether object `name` (None: the default) overlaps the space between the pads.
 
     True when the object's centre lies between the pads' planes and the cube
     overlaps the pads' extent along the tool axis and across it.
     """
+    ids = self.object_ids(name)
     r = self._xmat[self.gripper_body_id].tolist()
-    dx, dy, dz = (self.views.object_position - self._xpos[self.gripper_body_id]).tolist()
+    dx, dy, dz = (self._site_xpos[ids.site] - self._xpos[self.gripper_body_id]).tolist()
     x = r[0] * dx + r[3] * dy + r[6] * dz  # the rotation's transpose times the offset
     y = r[1] * dx + r[4] * dy + r[7] * dz
     z = r[2] * dx + r[5] * dy + r[8] * dz
     low, high = self.pad_span
-    half = float(self._geom_size[self.object_geom_id, 0])
+    half = float(self._geom_size[ids.geom, 0])
     return bool(low - half <= x <= high + half and abs(y) <= self.pad_half_width + half
                 and abs(z) <= self.finger_gap() / 2)
 
-  def finger_contacts(self):
-    """Returns (left, right): whether each finger pad touches the object now."""
-    left, right, _ = self.pad_contacts()
+  def finger_contacts(self, name=None):
+    """Returns (left, right): whether each finger pad touches object `name` now."""
+    left, right, _ = self.pad_contacts(name)
     return left, right
 
-  def finger_penetration(self):
-    """Returns how deep (m) a finger pad has sunk into the object: 0 without contact."""
-    return self.pad_contacts()[2]
+  def finger_penetration(self, name=None):
+    """Returns how deep (m) a finger pad has sunk into object `name`: 0 without contact."""
+    return self.pad_contacts(name)[2]
 
-  def pad_contacts(self):
+  def held(self, name=None):
+    """Returns whether the gripper holds object `name`: its weld is on, or both pads touch
+    it with it between them."""
+    if self.weld_active(name):
+      return True
+    left, right, _ = self.pad_contacts(name)
+    return left and right and self.object_between_fingers(name)
+
+  def pad_contacts(self, name=None):
     """Returns (left touches, right touches, deepest penetration in m) of the finger pads
-    against the object, in one pass over the contacts."""
+    against object `name`, in one pass over the contacts."""
     raw_data = self._raw_data
     count = raw_data.ncon
     left = right = False
@@ -282,7 +343,7 @@ class Physics(dm_mujoco.Physics):
     if not count:
       return left, right, depth
     contact = raw_data.contact
-    target, (left_pad, right_pad) = self.object_geom_id, self.finger_geom_ids
+    target, (left_pad, right_pad) = self.object_ids(name).geom, self.finger_geom_ids
     for (first, second), distance in zip(contact.geom[:count].tolist(),
                                          contact.dist[:count].tolist()):
       other = second if first == target else first if second == target else None
@@ -300,9 +361,9 @@ class Physics(dm_mujoco.Physics):
     """Returns the world direction along which the fingers separate (the site's Z axis)."""
     return self._site_xmat[self.end_effector_id][2::3].copy()
 
-  def object_rotation(self):
-    """Returns the object's 3x3 rotation matrix in world coordinates."""
-    return self._xmat[self.object_body_id].reshape(3, 3).copy()
+  def object_rotation(self, name=None):
+    """Returns object `name`'s 3x3 rotation matrix in world coordinates."""
+    return self._xmat[self.object_ids(name).body].reshape(3, 3).copy()
 
   def end_effector_position(self):
     """Returns the tool point's world position (m)."""
@@ -319,17 +380,21 @@ class Physics(dm_mujoco.Physics):
     """Returns the world direction the tool points along (the site's -X axis)."""
     return -self._site_xmat[self.end_effector_id][0::3]
 
-  def object_position(self):
-    """Returns the object centre's world position (m)."""
-    return self._site_xpos[self.object_site_id].copy()
+  def object_position(self, name=None):
+    """Returns the world position (m) of object `name`'s centre (None: the default object)."""
+    if name is None:
+      return self._site_xpos[self.object_site_id].copy()
+    return self._site_xpos[self.object_ids(name).site].copy()
 
-  def object_quaternion(self):
-    """Returns the object's orientation as a unit quaternion (w, x, y, z)."""
-    return self._xquat[self.object_body_id].copy()
+  def object_quaternion(self, name=None):
+    """Returns object `name`'s orientation as a unit quaternion (w, x, y, z)."""
+    return self._xquat[self.object_ids(name).body].copy()
 
-  def goal_position(self):
-    """Returns the goal's world position (m)."""
-    return self._goal.copy()
+  def goal_position(self, name=None):
+    """Returns the world position (m) of goal `name` (None: the default goal)."""
+    if name is None:
+      return self._goal.copy()
+    return self._site_xpos[self._goal_id(name)].copy()
 
   def object_to_goal(self):
     """Returns the vector from the object centre to the goal (m)."""
@@ -340,24 +405,28 @@ class Physics(dm_mujoco.Physics):
     dx, dy, dz = (self._goal - self.views.object_position).tolist()
     return (dx * dx + dy * dy + dz * dz) ** 0.5
 
-  def object_half_size(self):
-    """Returns the object cube's half-size (m)."""
-    return float(self._geom_size[self.object_geom_id, 0])
+  def object_half_size(self, name=None):
+    """Returns object `name`'s cube half-size (m)."""
+    return float(self._geom_size[self.object_ids(name).geom, 0])
 
-  def set_object_pose(self, position, yaw):
-    """Puts the object at `position` (m), turned by `yaw` (rad) about the vertical."""
-    self.set_body_pose(model.OBJECT_BODY, position, yaw)
+  def set_object_pose(self, position, yaw, name=None):
+    """Puts object `name` at `position` (m), turned by `yaw` (rad) about the vertical."""
+    self.set_body_pose(name or model.OBJECT_BODY, position, yaw)
 
-  def set_goal_position(self, position):
-    """Moves the goal site to `position` (m) (a model change: it lasts until set again).
+  def set_goal_position(self, position, name=None):
+    """Moves goal site `name` to `position` (m) (a model change: it lasts until set again).
 
     The site's world position follows at the next kinematics update.
     """
-    self.model.site_pos[self.goal_site_id] = position
+    self.model.site_pos[self._goal_id(name)] = position
 
-  def object_speed(self):
-    """Returns the object's linear speed (m/s)."""
-    vx, vy, vz = self._object_velocity.tolist()
+  def object_speed(self, name=None):
+    """Returns object `name`'s linear speed (m/s)."""
+    if name is None:
+      vx, vy, vz = self._object_velocity.tolist()
+    else:
+      dof = self.object_ids(name).dof
+      vx, vy, vz = self._raw_data.qvel[dof:dof + 3].tolist()
     return (vx * vx + vy * vy + vz * vz) ** 0.5
 
   def home_arm_pose(self):
@@ -388,32 +457,47 @@ class Physics(dm_mujoco.Physics):
       self._body_ids[name] = body
     return self._body_ids[name]
 
-  def weld_active(self):
-    """Returns whether the grasp weld is on."""
-    return bool(self._eq_active[self.weld_id])
+  def weld_active(self, name=None):
+    """Returns whether object `name`'s grasp weld is on."""
+    if name is None:
+      return bool(self._eq_active[self.weld_id])
+    return bool(self._eq_active[self.object_ids(name).weld])
 
-  def activate_weld(self):
-    """Welds the object to the gripper in their current relative pose.
+  def welded_object(self):
+    """Returns the name of the object whose grasp weld is on, or None."""
+    for name, ids in self._objects.items():
+      if name is not None and self._eq_active[ids.weld]:
+        return name
+    return None
+
+  def activate_weld(self, name=None):
+    """Welds object `name` to the gripper in their current relative pose.
 
     Writes the weld's relpose (eq_data[3:10]: position, then quaternion, of the
     gripper in the object's frame) from the poses at this moment, so switching the
     weld on does not pull the object.
     """
-    object_rotation = self._xmat[self.object_body_id].reshape(3, 3)
+    ids = self.object_ids(name)
+    object_rotation = self._xmat[ids.body].reshape(3, 3)
     gripper_rotation = self._xmat[self.gripper_body_id].reshape(3, 3)
     relative_position = object_rotation.T @ (
-        self._xpos[self.gripper_body_id] - self._xpos[self.object_body_id])
+        self._xpos[self.gripper_body_id] - self._xpos[ids.body])
     relative_quaternion = np.empty(4)
     mujoco.mju_mat2Quat(relative_quaternion,
                         (object_rotation.T @ gripper_rotation).ravel())
-    weld = self.model.eq_data[self.weld_id]
+    weld = self.model.eq_data[ids.weld]
     weld[3:6] = relative_position
     weld[6:10] = relative_quaternion
-    self._eq_active[self.weld_id] = 1
+    self._eq_active[ids.weld] = 1
 
-  def release_weld(self):
-    """Switches the grasp weld off."""
-    self._eq_active[self.weld_id] = 0
+  def release_weld(self, name=None):
+    """Switches object `name`'s grasp weld off."""
+    self._eq_active[self.object_ids(name).weld] = 0
+
+  def release_welds(self):
+    """Switches every object's grasp weld off."""
+    for ids in self._objects.values():
+      self._eq_active[ids.weld] = 0
 
   def set_arm_targets(self, joint_targets):
     """Sets the six arm servos' target angles (rad)."""

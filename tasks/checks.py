@@ -21,6 +21,7 @@ from cx4_suite import feasibility
 from cx4_suite import fsm
 from cx4_suite import model
 from cx4_suite import motion
+from cx4_suite import plans
 from cx4_suite import trajectory
 
 SUPPORT_TOLERANCE = 0.001  # m between the goal's height and the top of what it rests on
@@ -50,6 +51,12 @@ _ORIGIN_OF = {composers.PlaceObject: 'object_xy', composers.PlaceGoal: 'goal',
               composers.LimitFingerTravel: 'finger_travel'}
 
 
+def object_origins(name):
+  """Returns the `Origins` of an object a composer added (`add_object`), as errors name it."""
+  return Origins(object_xy=f'the start of object {name!r} (add_object xy)',
+                 object_half=f'object {name!r} half_size (add_object)')
+
+
 def origins(scene, **names):
   """Returns the `Origins` of a task whose user scene is `scene` (resolved composers).
 
@@ -64,15 +71,16 @@ def origins(scene, **names):
   return Origins(**fields)
 
 
-def check_grasp(physics, grasp, names):
-  """Raises `InfeasibleGraspError` unless a grasp of mode `grasp` can close on the object.
+def check_grasp(physics, grasp, names, object_name=None):
+  """Raises `InfeasibleGraspError` unless a grasp of mode `grasp` can close on the object
+  `object_name` (None: the scene's default).
 
   The message advises the finger travel or object half-size (or both) that would work.
   """
-  check = feasibility.check_grasp(physics)
+  check = feasibility.check_grasp(physics, object_name=object_name)
   if check.feasible(grasp):
     return
-  half, travel = physics.object_half_size(), float(physics.finger_joint_range[0][1])
+  half, travel = physics.object_half_size(object_name), float(physics.finger_joint_range[0][1])
   travel_max = model.finger_travel_max()
 
   def travel_for(object_half):
@@ -102,13 +110,14 @@ def check_grasp(physics, grasp, names):
       f' grasp: {check.verdict(grasp)}; {", or ".join(advice)}')
 
 
-def check_clearances(params, physics, names):
-  """Raises `InvalidParameterError` if the grasp puts the finger tips below the floor or
-  under the place's support, the palm into the object, or (friction) the pads above it."""
+def check_clearances(params, physics, names, object_name=None):
+  """Raises `InvalidParameterError` if the grasp of object `object_name` (None: the default)
+  puts the finger tips below the floor or under the place's support, the palm into the
+  object, or (friction) the pads above it."""
   reach = feasibility.tool_reach(physics)
-  half = physics.object_half_size()
+  half = physics.object_half_size(object_name)
   height = params.grasp_height
-  object_z = float(physics.object_position()[2])
+  object_z = float(physics.object_position(object_name)[2])
   tips = object_z + height - reach.finger_tips
   if tips < FLOOR_CLEARANCE:
     # The object rests on the floor: its centre is `half` up, so a larger one lifts the tips.
@@ -187,73 +196,101 @@ def check_lift(params, control_timestep):
       parameter='lift_height')
 
 
-def check_goal_supported(physics, support_top, names, support='the floor'):
-  """Raises `InvalidParameterError` unless the goal lies on its support (height `support_top`, m)."""
-  goal = physics.goal_position()
+def check_goal_supported(physics, support_top, names, support='the floor', goal=None):
+  """Raises `InvalidParameterError` unless goal `goal` (None: the default) lies on its support
+  (height `support_top`, m)."""
+  name = names.goal if goal is None else f'goal {goal!r} (add_goal xyz)'
+  goal = physics.goal_position(goal)
   if abs(goal[2] - support_top) > SUPPORT_TOLERANCE:
     raise errors.InvalidParameterError(
-        f'{names.goal} = {np.round(goal, 4).tolist()} m: the goal must lie on {support}'
+        f'{name} = {np.round(goal, 4).tolist()} m: the goal must lie on {support}'
         f' (z = {support_top:g} m), where the released object can rest; it is'
-        f' {goal[2] - support_top:+.4f} m off it', parameter=names.goal)
+        f' {goal[2] - support_top:+.4f} m off it', parameter=name)
 
 
-_HEIGHT_OF = {fsm.APPROACH: 'approach_height', fsm.DESCEND: 'grasp_height',
-              fsm.LIFT: 'lift_height', fsm.MOVE: 'carry_height', fsm.PLACE: 'grasp_height'}
+_HEIGHT_OF = {plans.APPROACH: 'approach_height', plans.DESCEND: 'grasp_height',
+              plans.LIFT: 'lift_height', plans.MOVE: 'carry_height', plans.PLACE: 'grasp_height',
+              plans.RETREAT: 'the retreat height', plans.MOVE_TO: 'the move_to position'}
 
 
-def check_reachable(solver, params, physics, names):
-  """Raises `UnreachableTargetError` naming the parameter of the first unreachable waypoint.
+def check_reachable(solver, params, physics, names, plan=None):
+  """Raises `UnreachableTargetError` naming the parameter of the first unreachable waypoint
+  of `plan` (None: the chapter's pick and place) through the scene as `physics` has it.
 
   A waypoint outside the top-down workspace's ring sector blames the object's
   or the goal's position; one inside it, its height.
   """
+  plan = plans.pick_and_place() if plan is None else plan
   joints = physics.home_arm_pose()
-  points = fsm.waypoints(params, physics.object_position(), physics.goal_position(),
-                         physics.object_half_size())
-  for state, point in points:
-    result = solver.solve(joints, point, params.tool_axis)
+  for waypoint in plans.waypoints(plan, params, plans.layout(physics, plan)):
+    result = solver.solve(joints, waypoint.point, params.tool_axis)
     if not result.converged:
-      raise errors.UnreachableTargetError(_unreachable(state, point, result, names))
+      raise errors.UnreachableTargetError(_unreachable(waypoint, result, names))
     joints = result.joint_positions
 
 
-def _unreachable(state, point, result, names):
+def _culprit(waypoint, names):
+  """The name of what put an out-of-reach `waypoint` where it is."""
+  primitive = waypoint.primitive
+  if isinstance(primitive, plans.Pick):
+    name = plans.object_name(primitive.object)
+    return names.object_xy if name == model.OBJECT_BODY else f'the start of object {name!r}'
+  if isinstance(primitive, plans.Place):
+    if primitive.on is not None:
+      return f'the top of object {primitive.on!r}'
+    name = plans.goal_name(primitive.goal)
+    return names.goal if name == model.GOAL_SITE else f'goal {name!r}'
+  return f'{primitive!r}'
+
+
+def _unreachable(waypoint, result, names):
+  state, point = waypoint.state, waypoint.point
   radius = math.hypot(point[0] - model.BASE_XY[0], point[1] - model.BASE_XY[1])
   angle = math.atan2(point[1] - model.BASE_XY[1], model.BASE_XY[0] - point[0])
   in_sector = (model.WORKSPACE_RADIUS[0] <= radius <= model.WORKSPACE_RADIUS[1]
                and abs(angle) <= model.WORKSPACE_ANGLE)
-  if in_sector:
-    culprit = _HEIGHT_OF[state]
-  else:
-    culprit = names.object_xy if state in (fsm.APPROACH, fsm.DESCEND, fsm.LIFT) else names.goal
+  culprit = _HEIGHT_OF[state] if in_sector else _culprit(waypoint, names)
   return (f'{culprit}: the {state} waypoint {np.round(point, 4).tolist()} m cannot be reached'
           f' with the tool pointing down (it lies {radius:.3f} m from the base axis at'
           f' {angle:+.2f} rad, {point[2]:.3f} m up; remaining IK error'
           f' {result.position_error * 1000:.1f} mm); the arm reaches {model.workspace_text()}')
 
 
-def check_plan_time(params, physics, scenes, time_limit, settle_time, control_timestep):
-  """Raises `InvalidParameterError` if the plan of any of `scenes` outlasts `time_limit` (s).
+def check_plan_time(params, physics, layouts, time_limit, settle_time, control_timestep,
+                    plan=None):
+  """Raises `InvalidParameterError` if `plan` (None: the chapter's) through any of `layouts`
+  outlasts `time_limit` (s).
 
   Args:
     params: the `fsm.PickPlaceParams`.
     physics: the task's physics at its start pose.
-    scenes: (object position, goal position) pairs (m) to plan through: the
-      scene itself, or the corners of a randomised scene's region.
+    layouts: the `plans.Layout`s to plan through: the scene itself, or the
+      corners of a randomised scene's region.
     time_limit, settle_time, control_timestep: s.
+    plan: the `plans.Plan`.
   """
+  plan = plans.pick_and_place() if plan is None else plan
   start = physics.end_effector_position()
-  half = physics.object_half_size()
   longest = 0
-  for obj, goal in scenes:
-    points = fsm.waypoints(params, obj, goal, half)
-    longest = max(longest, fsm.planned_steps(params, start, points, control_timestep,
-                                             settle_time))
+  for where in layouts:
+    points = plans.waypoints(plan, params, where)
+    longest = max(longest, plans.planned_steps(plan, params, start, points, control_timestep,
+                                               settle_time))
   needed = longest * control_timestep
   if needed > time_limit + 1e-9:
+    dwells = sum(state in plans.DWELLS for state in plan.states)
+    grips = sum(state in (plans.GRASP, plans.RELEASE) for state in plan.states)
     raise errors.InvalidParameterError(
         f'time_limit = {time_limit:g} s is shorter than the plan, which needs {needed:.2f} s'
-        f' (motions at v_max {params.v_max:g} m/s, six dwells of {params.dwell:g} s, two grips'
-        f' of {params.grip_time:g} s, settling {settle_time:g} s): time_limit must be at least'
+        f' (motions at v_max {params.v_max:g} m/s, {_count(dwells)} dwells of'
+        f' {params.dwell:g} s, {_count(grips)} grips of {params.grip_time:g} s, settling'
+        f' {settle_time:g} s): time_limit must be at least'
         f' {math.ceil(needed / control_timestep - 1e-9) * control_timestep:.2f} s',
         parameter='time_limit')
+
+
+def _count(number):
+  """Returns `number` in words up to twelve (the chapter's "six dwells"), else in digits."""
+  words = ('no', 'one', 'two', 'three', 'four', 'five', 'six', 'seven', 'eight', 'nine', 'ten',
+           'eleven', 'twelve')
+  return words[number] if number < len(words) else str(number)

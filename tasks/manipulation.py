@@ -14,15 +14,17 @@ and vertically within `tolerance.z` of the goal plus its half-size, so the
 judgement holds for every object size the task accepts.
 """
 
-from typing import NamedTuple
+from typing import NamedTuple, Optional
 
 import numpy as np
 
 from cx4_suite import errors
+from cx4_suite import follower
 from cx4_suite import fsm
 from cx4_suite import ik
 from cx4_suite import model
 from cx4_suite import motion
+from cx4_suite import plans
 from cx4_suite import validation
 from cx4_suite.tasks import actions as actions_lib
 from cx4_suite.tasks import base
@@ -71,6 +73,7 @@ class StepFacts(NamedTuple):
   welded: bool  # the grasp weld is on
   speed: float  # m/s, the object's
   between: bool  # the object lies between the finger pads
+  name: Optional[str] = None  # the object's, None for the scene's default
 
 
 def _released(facts):
@@ -83,6 +86,31 @@ def _desired(physics):
   desired = physics.views.goal_position.tolist()
   desired[2] += physics.object_half_size()
   return desired
+
+
+def _desired_of(physics, placement):
+  """Where `placement`'s object rests once placed (m, three floats): on its goal, or on top
+  of the object it goes on."""
+  obj, goal, on = placement
+  if on is None:
+    desired = physics.goal_position(goal).tolist()
+  else:
+    desired = physics.object_position(on).tolist()
+    desired[2] += physics.object_half_size(on)
+  desired[2] += physics.object_half_size(obj)
+  return desired
+
+
+def _fast_name(name, default):
+  """None for the default object or goal (the physics' fast path), else `name`."""
+  return None if name == default else name
+
+
+def _placements(plan):
+  """The plan's placements, the default object and goal as None (see `_fast_name`)."""
+  return tuple((_fast_name(obj, model.OBJECT_BODY), _fast_name(goal, model.GOAL_SITE),
+                None if on is None else _fast_name(on, model.OBJECT_BODY))
+               for obj, goal, on in plan.placements)
 
 
 # The one-entry observations of each state and flag, copied into every observation.
@@ -112,6 +140,32 @@ def scene_points(radii=8, angles=17):
           for angle in np.linspace(-SCENE_ANGLE, SCENE_ANGLE, angles)]
 
 
+def sample_layout(random, objects, goals, separation):
+  """Returns ({object: (xy, yaw)}, {goal: xy}) drawn with `random` from the scene region, every
+  two points at least `separation` (m) apart.
+
+  Raises:
+    InvalidParameterError: if 1000 draws find no such layout (too many things, too far apart).
+  """
+  for _ in range(1000):
+    points = []
+    while len(points) < len(objects) + len(goals):
+      radius = random.uniform(*SCENE_RADIUS)
+      angle = random.uniform(-SCENE_ANGLE, SCENE_ANGLE)
+      point = model.workspace_point(radius, angle, 0.0)[:2]
+      if all(np.linalg.norm(point - other) >= separation for other in points):
+        points.append(point)
+      elif len(points) > 50:
+        break
+    if len(points) == len(objects) + len(goals):
+      placed = {name: (points[i], random.uniform(-SCENE_YAW, SCENE_YAW))
+                for i, name in enumerate(objects)}
+      return placed, {name: points[len(objects) + i] for i, name in enumerate(goals)}
+  raise errors.InvalidParameterError(
+      f'{len(objects)} objects and {len(goals)} goals cannot be laid out {separation:g} m apart'
+      f' in the randomised scenes\' region ({model.workspace_text()})')
+
+
 def scene_corners():
   """Returns floor points (x, y) at the corners of the randomised scenes' region."""
   return [model.workspace_point(radius, angle, 0.0)[:2]
@@ -121,33 +175,41 @@ def scene_corners():
 class PickPlaceTask(base.Task):
   """Carry the object to the goal and set it down there."""
 
-  def __init__(self, params, tolerance, randomize=False, support=None, random=None):
+  def __init__(self, params, tolerance, randomize=False, support=None, random=None, plan=None,
+               separation=MIN_SEPARATION):
     """Args:
       params: the `fsm.PickPlaceParams` of the motions (and of the expert).
-      tolerance: the `rewards.Tolerance` of where the object must rest.
-      randomize: whether to draw the object's start, its yaw and the goal every episode.
+      tolerance: the `rewards.Tolerance` of where each object must rest.
+      randomize: whether to draw the objects' starts, their yaws and the goals every episode.
       support: None when the goal lies on the floor, else the name of the free body
         (a cube) the object is set on: it moves with a randomised goal.
       random: seed or `numpy.random.RandomState`.
+      plan: the `plans.Plan` whose placements success judges, in order (None: the
+        chapter's pick and place of the scene's object onto its goal).
+      separation: m between every two objects and goals of a randomised scene.
     """
     super().__init__(random=random)
     self.params = params
     self.tolerance = tolerance
     self.randomize = randomize
     self.support = support
+    self.plan = plans.pick_and_place() if plan is None else plan
+    self.separation = separation
+    self._placements = _placements(self.plan)
+    self._picked = tuple(dict.fromkeys(obj for obj, _, _ in self._placements))
     self._ik = None
     self._weld_data = None
-    self._goal = None
+    self._goals = None
     self._support_pose = None
     self._collision = None  # (obstacle, other geom, state, time) of the first contact
     self._obstacle_steps = 0
 
   def set_up(self, physics):
-    """Builds the arm's IK solver; keeps the model's pristine weld and goal."""
+    """Builds the arm's IK solver; keeps the model's pristine welds and goals."""
     super().set_up(physics)
     self._ik = ik.arm_solver(physics)
-    self._weld_data = physics.model.eq_data[physics.weld_id].copy()
-    self._goal = physics.goal_position()
+    self._weld_data = physics.model.eq_data.copy()
+    self._goals = {name: physics.goal_position(name) for name in physics.goal_names()}
     if self.support is not None:
       self._support_pose = physics.body_position(self.support)
 
@@ -157,11 +219,15 @@ class PickPlaceTask(base.Task):
     return self._ik
 
   def initialize_episode(self, physics):
-    physics.model.eq_data[physics.weld_id] = self._weld_data
-    physics.release_weld()
-    physics.set_goal_position(self._goal)
+    physics.model.eq_data[:] = self._weld_data
+    physics.release_welds()
+    for name, position in self._goals.items():
+      physics.set_goal_position(position, name)
     if self.randomize:
-      self._randomize(physics)
+      if len(self._placements) == 1:
+        self._randomize(physics)
+      else:
+        self._randomize_layout(physics)
     common.start_arm(physics, physics.home_arm_pose(), self.open_width(physics))
     physics.forward()
     self._collision = None
@@ -192,10 +258,43 @@ class PickPlaceTask(base.Task):
 
   def _randomize(self, physics):
     object_xy, yaw, goal_xy = sample_scene(self.random)
-    physics.set_object_pose([*object_xy, physics.object_half_size()], yaw)
+    obj, goal, _ = self._placements[0]
+    physics.set_object_pose([*object_xy, physics.object_half_size(obj)], yaw, obj)
     if self.support is not None:
       physics.set_body_pose(self.support, [*goal_xy, self._support_pose[2]], 0.0)
-    physics.set_goal_position([*goal_xy, self._goal[2]])
+    physics.set_goal_position([*goal_xy, self._goals[plans.goal_name(goal)][2]], goal)
+
+  def _randomize_layout(self, physics):
+    """Draws every picked object's start and yaw, and every goal (a support goes with the
+    default goal), at least `separation` apart."""
+    goals = self.plan.goals()
+    starts, ends = sample_layout(self.random, self._picked, goals, self.separation)
+    for obj, (xy, yaw) in starts.items():
+      physics.set_object_pose([*xy, physics.object_half_size(obj)], yaw, obj)
+    for goal, xy in ends.items():
+      physics.set_goal_position([*xy, self._goals[goal][2]], goal)
+      if self.support is not None and goal == model.GOAL_SITE:
+        physics.set_body_pose(self.support, [*xy, self._support_pose[2]], 0.0)
+
+  @property
+  def placements(self):
+    """The (object, goal, object it goes on) of each placement success judges, in order;
+    None names the scene's default object and goal."""
+    return self._placements
+
+  def current_placement(self, physics):
+    """Returns the index of the first placement whose object does not yet rest released on
+    its target (the last once all earlier ones do)."""
+    last = len(self._placements) - 1
+    for index in range(last):
+      if not self._rests(self.facts(physics, index)):
+        return index
+    return last
+
+  def placements_done(self, physics):
+    """Returns one flag a placement, in order: whether its object rests released on its
+    target."""
+    return [self._rests(self.facts(physics, index)) for index in range(len(self._placements))]
 
   def start_episode(self, physics):
     """Subclasses start their episode here, the scene in place."""
@@ -205,17 +304,31 @@ class PickPlaceTask(base.Task):
     return float(physics.finger_joint_range[0][1])
 
   def desired_position(self, physics):
-    """Returns where the object's centre rests once placed (m): the goal plus its half-size up."""
-    return np.array(_desired(physics))
+    """Returns where the object's centre rests once placed (m): the goal plus its half-size up
+    (of the current placement)."""
+    return np.array(self.facts(physics).desired)
 
-  def facts(self, physics):
-    """Returns the `StepFacts` of the physics now, as plain values."""
-    left, right, _ = physics.pad_contacts()
-    views = physics.views
-    return StepFacts(object=views.object_position.tolist(), desired=_desired(physics),
-                     tool=views.end_effector_position.tolist(), contacts=(left, right),
-                     welded=physics.weld_active(), speed=physics.object_speed(),
-                     between=physics.object_between_fingers())
+  def facts(self, physics, index=None):
+    """Returns the `StepFacts` of placement `index` (None: the current one) now, as plain
+    values."""
+    if len(self._placements) == 1 and self._placements[0] == (None, None, None):
+      left, right, _ = physics.pad_contacts()
+      views = physics.views
+      return StepFacts(object=views.object_position.tolist(), desired=_desired(physics),
+                       tool=views.end_effector_position.tolist(), contacts=(left, right),
+                       welded=physics.weld_active(), speed=physics.object_speed(),
+                       between=physics.object_between_fingers())
+    if index is None:
+      index = self.current_placement(physics)
+    placement = self._placements[index]
+    obj = placement[0]
+    left, right, _ = physics.pad_contacts(obj)
+    return StepFacts(object=physics.object_position(obj).tolist(),
+                     desired=_desired_of(physics, placement),
+                     tool=physics.views.end_effector_position.tolist(), contacts=(left, right),
+                     welded=physics.weld_active(obj), speed=physics.object_speed(obj),
+                     between=physics.object_between_fingers(obj),
+                     name=plans.object_name(obj))
 
   def placed(self, physics):
     """Whether the object's centre lies within the tolerance of where it rests once placed."""
@@ -227,11 +340,20 @@ class PickPlaceTask(base.Task):
     return _released(self.facts(physics))
 
   def success(self, physics):
-    return self._succeeded(self.facts(physics))
+    if len(self._placements) == 1:
+      return self._succeeded(self.facts(physics))
+    return self._collision is None and all(self.placements_done(physics))
+
+  def _rests(self, facts):
+    """Whether the object `facts` describe rests released on its target."""
+    return rewards.placed_at_rest(facts.object, facts.desired, _released(facts), facts.speed,
+                                  self.tolerance)
 
   def _succeeded(self, facts):
-    return self._collision is None and rewards.placed_at_rest(
-        facts.object, facts.desired, _released(facts), facts.speed, self.tolerance)
+    """Whether the current placement's `facts` make the episode a success: it is the last,
+    its object rests on its target (`current_placement` then says every earlier one does),
+    and nothing touched an obstacle."""
+    return self._collision is None and self._rests(facts)
 
   def failure_reason(self, physics):
     return self._failure(self.facts(physics))
@@ -242,12 +364,13 @@ class PickPlaceTask(base.Task):
       return ''
     if self._collision is not None:
       return self._collision_reason()
+    the = 'the object' if facts.name is None else f'object {facts.name!r}'
     if not _released(facts):
-      return 'not_released: the object is still held'
+      return f'not_released: {the} is still held'
     if facts.speed >= rewards.REST_SPEED:
-      return f'moving: the object still moves at {facts.speed:.3f} m/s'
+      return f'moving: {the} still moves at {facts.speed:.3f} m/s'
     d_xy, dz = rewards.offsets(facts.object, facts.desired)
-    return (f'off_goal: the object rests {d_xy:.4f} m from the goal horizontally (allowed'
+    return (f'off_goal: {the} rests {d_xy:.4f} m from the goal horizontally (allowed'
             f' {self.tolerance.xy:g}) and {dz:+.4f} m from its resting height (allowed'
             f' {self.tolerance.z:g})')
 
@@ -275,10 +398,10 @@ class ScriptedPickPlace(PickPlaceTask):
   """The chapter's state machine carries the object; the action spec is empty."""
 
   def __init__(self, params, tolerance, randomize=False, support=None, settle_time=SETTLE_TIME,
-               random=None):
-    super().__init__(params, tolerance, randomize, support, random)
+               random=None, plan=None, separation=MIN_SEPARATION):
+    super().__init__(params, tolerance, randomize, support, random, plan, separation)
     self._settle_steps = motion.steps_of(settle_time, common.CONTROL_TIMESTEP)
-    self._machine = fsm.PickPlaceMachine(params, common.CONTROL_TIMESTEP)
+    self._machine = fsm.Machine(params, common.CONTROL_TIMESTEP, self.plan)
     self._follower = None
     self._settled = 0
     self._worst_tracking = 0.0
@@ -295,7 +418,7 @@ class ScriptedPickPlace(PickPlaceTask):
 
   @property
   def follower(self):
-    """The `fsm.IkFollower` that turns the machine's commands into joint targets."""
+    """The `follower.IkFollower` that turns the machine's commands into joint targets."""
     return self._follower
 
   @property
@@ -305,11 +428,11 @@ class ScriptedPickPlace(PickPlaceTask):
 
   def set_up(self, physics):
     super().set_up(physics)
-    self._follower = fsm.IkFollower(self.solver, self.params.tool_axis)
+    self._follower = follower.IkFollower(self.solver, self.params.tool_axis)
 
   def start_episode(self, physics):
     if self.randomize:  # a fixed scene was checked when the task was made
-      checks.check_reachable(self.solver, self.params, physics, checks.Origins())
+      checks.check_reachable(self.solver, self.params, physics, checks.Origins(), self.plan)
     self._follower.reset(physics.arm_joint_positions())
     self._machine.reset(physics, self.open_width(physics))
     self._settled = 0
@@ -325,9 +448,9 @@ class ScriptedPickPlace(PickPlaceTask):
     physics.set_arm_targets(self._follower.follow(command))
     physics.set_gripper_opening(command.gripper_opening)
     if command.activate_weld:
-      physics.activate_weld()
+      physics.activate_weld(command.object_name)
     if command.release_weld:
-      physics.release_weld()
+      physics.release_weld(command.object_name)
 
   def after_step(self, physics):
     if physics.obstacle_geom_ids:
@@ -401,13 +524,15 @@ class AgentPickPlace(PickPlaceTask, base.AgentTask):
   """
 
   def __init__(self, params, tolerance, action='joint', reward='dense',
-               terminate_on_success=True, randomize=False, support=None, random=None):
-    super().__init__(params, tolerance, randomize, support, random)
+               terminate_on_success=True, randomize=False, support=None, random=None,
+               plan=None, separation=MIN_SEPARATION):
+    super().__init__(params, tolerance, randomize, support, random, plan, separation)
     self.action = action
     self.reward = reward
     self.terminate_on_success = terminate_on_success
     self._reward = rewards.FUNCTIONS[reward]
     self._step_facts = None
+    self._current_index = 0
 
   def start_episode(self, physics):
     self._actions.reset(physics)
@@ -420,12 +545,19 @@ class AgentPickPlace(PickPlaceTask, base.AgentTask):
       self._weld(physics, opening)
 
   def _weld(self, physics, opening):
+    """Switches the weld of a picked object between the closed fingers on, and a weld off
+    once the fingers open."""
     travel = self._actions.travel
-    if physics.weld_active():
-      if opening > AGENT_OPEN_FRACTION * travel:
-        physics.release_weld()
-    elif opening < AGENT_CLOSED_FRACTION * travel and physics.object_between_fingers():
-      physics.activate_weld()
+    for name in self._picked:
+      if physics.weld_active(name):
+        if opening > AGENT_OPEN_FRACTION * travel:
+          physics.release_weld(name)
+        return
+    if opening < AGENT_CLOSED_FRACTION * travel:
+      for name in self._picked:
+        if physics.object_between_fingers(name):
+          physics.activate_weld(name)
+          return
 
   def _held(self, facts):
     """Whether the gripper holds the object: the weld is on, or both pads squeeze it."""
@@ -451,14 +583,20 @@ class AgentPickPlace(PickPlaceTask, base.AgentTask):
   def after_step(self, physics):
     if physics.obstacle_geom_ids:
       self.watch_obstacles(physics)
-    self._step_facts = (physics.time(), self.facts(physics))
+    self._gather(physics)
     super().after_step(physics)
 
   def _current(self, physics):
     """The facts `after_step` gathered, if the physics has not stepped since; else anew."""
     if self._step_facts is None or self._step_facts[0] != physics.time():
-      self._step_facts = (physics.time(), self.facts(physics))
+      self._gather(physics)
     return self._step_facts[1]
+
+  def _gather(self, physics):
+    """Keeps the facts of the current placement now, and its index."""
+    index = 0 if len(self._placements) == 1 else self.current_placement(physics)
+    self._current_index = index
+    self._step_facts = (physics.time(), self.facts(physics, index))
 
   def get_observation(self, physics):
     """Returns what the agent sees, in the alphabetical order of the names: the robot, the
@@ -541,6 +679,59 @@ class AgentPickPlace(PickPlaceTask, base.AgentTask):
     return experts.PickPlaceExpert(self, physics)
 
 
+class AgentPlaceSequence(AgentPickPlace):
+  """An agent places several objects, each on its own target, in the plan's order.
+
+  It observes what `AgentPickPlace` shows, of the object whose turn it is (the
+  first that does not yet rest released on its target), and `objects_placed`,
+  one flag a placement. The dense reward is (k + r) / n with k of the n objects
+  placed and r the one-object reward of the current one (below 1); success, every
+  object placed, pays as one object's. There is no goal-conditioned form: the
+  goal is several positions.
+  """
+
+  achieved_goal = desired_goal = goal_info = compute_reward = None
+
+  def get_observation(self, physics):
+    facts = self._current(physics)
+    index = self._current_index
+    obj = self._placements[index][0]
+    views = physics.views
+    position = np.array(facts.object)
+    goal = np.array(facts.desired)
+    goal[2] -= physics.object_half_size(obj)
+    done = [float(index > i) for i in range(len(self._placements))]
+    obs = {'end_effector_position': views.end_effector_position.copy(),
+           'end_effector_velocity': physics.end_effector_velocity(),
+           'finger_axis': physics.finger_axis()[:2],
+           'finger_opening': np.array([physics.finger_opening()]),
+           'goal_xy': goal[:2].copy(),
+           'gripper_to_object': position - views.end_effector_position,
+           'joint_positions': views.joint_positions.copy(),
+           'joint_velocities': views.joint_velocities.copy(),
+           'object_orientation': physics.object_quaternion(obj),
+           'object_position': position,
+           'object_to_goal': goal - position,
+           'objects_placed': np.array(done)}
+    if self.params.grasp == 'weld':
+      obs['weld_active'] = np.array([facts.welded], dtype=float)
+    else:
+      obs['finger_contacts'] = np.array(facts.contacts, dtype=float)
+    obs.update(self._actions.observations())
+    return dict(sorted(obs.items()))
+
+  def get_reward(self, physics):
+    facts = self._current(physics)
+    if self._succeeded(facts):
+      return 1.0 + self.success_bonus(physics)
+    one = self._reward(facts.object, facts.desired, self._terms(facts, physics), self.tolerance)
+    return (self._current_index + one) / len(self._placements)
+
+  def object_half_sizes(self, physics):
+    """Returns each placement's object half-size (m), in order."""
+    return [physics.object_half_size(obj) for obj, _, _ in self._placements]
+
+
 def _check_agent_only(**values):
   """Refuses an agent's parameter set away from its default on a scripted task."""
   for name, (value, default) in values.items():
@@ -551,21 +742,27 @@ def _check_agent_only(**values):
           f' {name} at its default {default!r}', parameter=name, value=value)
 
 
-def _check_goal_apart(physics, tolerance):
-  """Refuses a fixed goal within the success tolerance of the object's start: such an
+def _check_goals_apart(physics, tolerance, placements):
+  """Refuses a fixed goal within the success tolerance of its object's start: such an
   episode would succeed before anything moved."""
-  start, goal = physics.object_position(), physics.goal_position()
-  apart = float(np.hypot(*(goal - start)[:2]))
-  if apart <= tolerance.xy:
-    raise errors.InvalidParameterError(
-        f'the goal {np.round(goal, 4).tolist()} m lies {apart:.4f} m from the object\'s start'
-        f' {np.round(start, 4).tolist()} m, within the success tolerance {tolerance.xy:g} m:'
-        f' the episode would succeed before anything moved; place the goal at least'
-        f' {MIN_SEPARATION:g} m away (as randomised scenes do)', parameter='goal', value=goal)
+  for obj, goal, on in placements:
+    if on is not None:
+      continue
+    start, end = physics.object_position(obj), physics.goal_position(goal)
+    apart = float(np.hypot(*(end - start)[:2]))
+    if apart <= tolerance.xy:
+      parameter = 'goal' if goal is None else f'goal {goal!r}'
+      raise errors.InvalidParameterError(
+          f'the {parameter} {np.round(end, 4).tolist()} m lies {apart:.4f} m from the start of'
+          f' {plans.object_name(obj)!r} {np.round(start, 4).tolist()} m, within the success'
+          f' tolerance {tolerance.xy:g} m: the episode would succeed before anything moved;'
+          f' place the goal at least {MIN_SEPARATION:g} m away (as randomised scenes do)',
+          parameter='goal', value=end)
 
 
 def build(physics, params, tolerance, names, controller, action, reward, terminate_on_success,
-          randomize, settle_time, time_limit, random, environment_kwargs, support=None):
+          randomize, settle_time, time_limit, random, environment_kwargs, support=None,
+          plan=None, separation=MIN_SEPARATION):
   """Checks the plan on `physics` and returns the pick-and-place environment.
 
   Args:
@@ -581,11 +778,14 @@ def build(physics, params, tolerance, names, controller, action, reward, termina
     random: seed or `numpy.random.RandomState`.
     environment_kwargs: for `control.Environment`.
     support: None when the goal lies on the floor, else the free body it lies on.
+    plan: the `plans.Plan` (None: the chapter's pick and place of the scene's object).
+    separation: m between every two objects and goals of a randomised scene.
 
   Raises:
     InfeasibleGraspError, InvalidParameterError, UnreachableTargetError: for a
       plan that cannot succeed (see `tasks.checks`).
   """
+  plan = plans.pick_and_place() if plan is None else plan
   validation.choice('action', action, actions_lib.MODES)
   validation.choice('reward', reward, rewards.REWARDS)
   terminate_on_success = validation.boolean('terminate_on_success', terminate_on_success)
@@ -594,36 +794,70 @@ def build(physics, params, tolerance, names, controller, action, reward, termina
                       terminate_on_success=(terminate_on_success, True))
   randomize = validation.boolean('randomize', randomize)
   common.check_environment_kwargs(environment_kwargs)
-  checks.check_grasp(physics, params.grasp, names)
-  checks.check_clearances(params, physics, names)
+  for name in plan.objects():
+    obj = _fast_name(name, model.OBJECT_BODY)
+    origin = names if obj is None else checks.object_origins(name)
+    checks.check_grasp(physics, params.grasp, origin, obj)
+    checks.check_clearances(params, physics, origin, obj)
   checks.check_lift(params, common.CONTROL_TIMESTEP)
-  if support is None:
-    checks.check_goal_supported(physics, 0.0, names)
-  else:
-    top = physics.body_position(support)[2] + physics.model.geom_size[
-        physics.model.name2id(f'{support}_geom', 'geom')][2]
-    checks.check_goal_supported(physics, top, names, f'the top of {support}')
+  for goal in plan.goals():
+    if goal == model.GOAL_SITE and support is not None:
+      top = physics.body_position(support)[2] + physics.model.geom_size[
+          physics.model.name2id(f'{support}_geom', 'geom')][2]
+      checks.check_goal_supported(physics, top, names, f'the top of {support}')
+    else:
+      checks.check_goal_supported(physics, 0.0, names, goal=_fast_name(goal, model.GOAL_SITE))
+  placements = _placements(plan)
   if not randomize:
-    _check_goal_apart(physics, tolerance)
+    _check_goals_apart(physics, tolerance, placements)
+  kinds = dict(randomize=randomize, support=support, random=random, plan=plan,
+               separation=separation)
   if controller == 'scripted':
-    task = ScriptedPickPlace(params, tolerance, randomize, support, settle_time, random)
+    task = ScriptedPickPlace(params, tolerance, settle_time=settle_time, **kinds)
+  elif len(placements) == 1:
+    task = AgentPickPlace(params, tolerance, action, reward, terminate_on_success, **kinds)
   else:
-    task = AgentPickPlace(params, tolerance, action, reward, terminate_on_success, randomize,
-                          support, random)
+    task = AgentPlaceSequence(params, tolerance, action, reward, terminate_on_success, **kinds)
   env = common.environment(physics, task, time_limit, environment_kwargs)
   common.start_arm(physics, physics.home_arm_pose(), task.open_width(physics))
   physics.forward()
-  checks.check_reachable(task.solver, params, physics, names)
-  goal = physics.goal_position()
-  scenes = [(physics.object_position(), goal)]
+  checks.check_reachable(task.solver, params, physics, names, plan)
+  layouts = [plans.layout(physics, plan)]
   if randomize:
-    half = physics.object_half_size()
-    scenes = [([*start, half], [*end, goal[2]]) for start in scene_corners()
-              for end in scene_corners()]
+    layouts = _random_layouts(physics, plan, separation)
     obstacles.check_region(physics, scene_points())
   obstacles.check_start(physics, support)
-  obstacles.check_plan(physics, params, scenes)
+  obstacles.check_plan(physics, params, layouts, plan)
   if controller == 'scripted':
-    checks.check_plan_time(params, physics, scenes, time_limit, settle_time,
-                           common.CONTROL_TIMESTEP)
+    checks.check_plan_time(params, physics, layouts, time_limit, settle_time,
+                           common.CONTROL_TIMESTEP, plan)
   return env
+
+
+LAYOUT_SAMPLES = 64  # randomised layouts of several objects a task's plan is checked through
+_LAYOUT_SEED = 0
+
+
+def _random_layouts(physics, plan, separation):
+  """Returns the `plans.Layout`s a randomised task's plan is checked through: for one object,
+  every pairing of the region's corners; for more, LAYOUT_SAMPLES layouts drawn with a fixed
+  seed (corners as well)."""
+  where = plans.layout(physics, plan)
+  goal_z = {name: position[2] for name, position in where.goals.items()}
+  halves = {name: half for name, (_, half) in where.objects.items()}
+  objects, goals = plan.objects(), plan.goals()
+  if len(objects) == 1 and len(goals) == 1:
+    (obj,), (goal,) = objects, goals
+    half = halves[obj]
+    return [plans.Layout({**where.objects, obj: ([*start, half], half)},
+                         {goal: [*end, goal_z[goal]]})
+            for start in scene_corners() for end in scene_corners()]
+  random = np.random.RandomState(_LAYOUT_SEED)
+  layouts = []
+  for _ in range(LAYOUT_SAMPLES):
+    starts, ends = sample_layout(random, objects, goals, separation)
+    layouts.append(plans.Layout(
+        {**where.objects, **{name: ([*xy, halves[name]], halves[name])
+                             for name, (xy, _) in starts.items()}},
+        {name: [*xy, goal_z[name]] for name, xy in ends.items()}))
+  return layouts

@@ -4,7 +4,7 @@ pose, the object, the pedestal, where the object must rest, or the planned path.
 The obstacles are the geoms `composers.add_obstacle` lists (`physics.obstacle_geom_ids`),
 static axis-aligned boxes. At the start pose every robot geom, the object and a
 support body are measured against each obstacle by MuJoCo's own geom distance.
-Along the plan (`fsm.waypoints`, the straight motions of the scripted machine
+Along the plan (`plans.waypoints`, the straight motions of the scripted machine
 and of the expert) the gripper is swept as the upright cylinder about the tool
 point that bounds its geoms at the start pose, so any turn of the wrist stays
 inside it, and below it, from the grasp on, the carried object's; either
@@ -20,13 +20,12 @@ import mujoco
 import numpy as np
 
 from cx4_suite import errors
-from cx4_suite import fsm
 from cx4_suite import model
+from cx4_suite import plans
 
 CLEARANCE = 0.005  # m the swept gripper and object must keep from an obstacle
 SAMPLE_SPACING = 0.005  # m between the points at which a motion is swept
 _MEASURE_RANGE = 1.0  # m: mj_geomDistance's horizon, beyond any overlap
-_CARRIED = (fsm.LIFT, fsm.MOVE, fsm.PLACE)  # the motions that carry the object
 
 
 def boxes(physics):
@@ -40,7 +39,7 @@ def check_start(physics, support=None):
   """Refuses an obstacle that overlaps a robot geom, the object or `support`'s geoms in the
   physics' current (start) state."""
   raw_model, raw_data = physics.model.ptr, physics.data.ptr
-  others = sorted(physics.robot_geom_ids) + [physics.object_geom_id]
+  others = sorted(physics.robot_geom_ids) + sorted(physics.object_geom_ids)
   if support is not None:
     body = physics.model.name2id(support, 'body')
     others += [int(g) for g in np.flatnonzero(raw_model.geom_bodyid == body)]
@@ -57,40 +56,48 @@ def check_start(physics, support=None):
             ' the pedestal and the object', parameter='scene', value=name)
 
 
-def check_plan(physics, params, scenes):
-  """Refuses an obstacle that the plan of any of `scenes` ((object, goal) positions, m)
-  sweeps the gripper or the carried object through, or that covers where the object
-  rests on a goal."""
+def check_plan(physics, params, layouts, plan=None):
+  """Refuses an obstacle that `plan` (None: the chapter's) through any of `layouts`
+  (`plans.Layout`) sweeps the gripper or a carried object through, or that covers where
+  an object rests once placed."""
   obstacles = boxes(physics)
   if not obstacles:
     return
+  plan = plans.pick_and_place() if plan is None else plan
   gripper = _gripper_extent(physics)
-  half = physics.object_half_size()
-  carried = (half * math.sqrt(2.0) + CLEARANCE, -half - CLEARANCE, half + CLEARANCE)
   start = physics.end_effector_position()
-  for obj, goal in scenes:
-    resting = np.asarray(goal, float) + [0.0, 0.0, half]
-    for name, centre, extent in obstacles:
-      if _near(resting, (half * math.sqrt(2.0), -half, half), centre, extent):
-        raise errors.InvalidParameterError(
-            f'obstacle {name!r} covers where the object must rest on the goal'
-            f' {np.round(goal, 4).tolist()} m: move it or the goal', parameter='scene',
-            value=name)
+  for where in layouts:
+    points = plans.waypoints(plan, params, where)
+    for waypoint in points:
+      if waypoint.state != plans.PLACE:
+        continue
+      half = where.objects[waypoint.carried][1]
+      resting = waypoint.point - [0.0, 0.0, params.grasp_height]
+      for name, centre, extent in obstacles:
+        if _near(resting, (half * math.sqrt(2.0), -half, half), centre, extent):
+          raise errors.InvalidParameterError(
+              f'obstacle {name!r} covers where {waypoint.carried!r} must rest once placed'
+              f' at {np.round(resting, 4).tolist()} m: move it or the goal', parameter='scene',
+              value=name)
     previous = start
-    for state, point in fsm.waypoints(params, obj, goal, half):
-      for tool in _samples(previous, point):
+    for waypoint in points:
+      carried = None
+      if waypoint.carried is not None:
+        half = where.objects[waypoint.carried][1]
+        carried = (half * math.sqrt(2.0) + CLEARANCE, -half - CLEARANCE, half + CLEARANCE)
+      for tool in _samples(previous, waypoint.point):
         for name, centre, extent in obstacles:
           hit = _near(tool, gripper, centre, extent)
-          if not hit and state in _CARRIED:
+          if not hit and carried is not None:
             hit = _near(tool - [0.0, 0.0, params.grasp_height], carried, centre, extent)
           if hit:
             raise errors.InvalidParameterError(
-                f'obstacle {name!r} stands in the way of {state}: the gripper or the object'
-                f' it carries would pass within {CLEARANCE * 1000:g} mm of it near the tool'
-                f' point {np.round(tool, 3).tolist()} m; move it off the path from the'
-                f' object {np.round(obj, 3).tolist()} m to the goal'
-                f' {np.round(goal, 3).tolist()} m', parameter='scene', value=name)
-      previous = point
+                f'obstacle {name!r} stands in the way of {waypoint.state}'
+                f' ({waypoint.primitive!r}): the gripper or the object it carries would pass'
+                f' within {CLEARANCE * 1000:g} mm of it near the tool point'
+                f' {np.round(tool, 3).tolist()} m; move it off the path',
+                parameter='scene', value=name)
+      previous = waypoint.point
 
 
 def check_region(physics, points):

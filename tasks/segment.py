@@ -3,13 +3,14 @@
 The chapter's experiments start the arm at rest in a given pose, command the
 tool point along a segment with a chosen timing, follow it through IK (solved
 at knots along the segment, the joints interpolated in between: see
-`fsm.IkFollower`), and keep commanding the end point for a while after. Each IK
+`follower.IkFollower`), and keep commanding the end point for a while after. Each IK
 solve starts from the previous solution, not from the measured joints as the
 chapter's does (REPRODUCTION.md compares the two).
 """
 
 import numpy as np
 
+from cx4_suite import follower
 from cx4_suite import fsm
 from cx4_suite import ik
 from cx4_suite import motion
@@ -66,7 +67,7 @@ class SegmentTask(base.Task):
 
   @property
   def follower(self):
-    """The `fsm.IkFollower` that turns the commands into joint targets."""
+    """The `follower.IkFollower` that turns the commands into joint targets."""
     return self._follower
 
   @property
@@ -76,7 +77,7 @@ class SegmentTask(base.Task):
 
   def set_up(self, physics):
     super().set_up(physics)
-    self._follower = fsm.IkFollower(
+    self._follower = follower.IkFollower(
         ik.arm_solver(physics, max_iterations=self._ik_iterations), tool_axis=None)
 
   def initialize_episode(self, physics):

@@ -218,9 +218,9 @@ def test_grid_values_split_at_top_level_commas_and_parse_as_literals(text, value
     (['sweep', 'pick_place', '--out', 'x.jsonl', '--resume', '--grid', 'kp=-1'],
      'kp must be'),
     (['eval', 'track', '--set', 'scene=[set_gravity(0)]'],
-     "--set scene: composer 'set_gravity' does not exist; available: add_object, add_obstacle,"),
+     "--set scene: composer 'set_gravity' does not exist; available: add_goal, add_object, add_obstacle,"),
     (['sweep', 'track', '--grid', 'scene=[],[set_gravity(0)]', '--out', 'x.jsonl'],
-     "--grid scene: composer 'set_gravity' does not exist; available: add_object,"),
+     "--grid scene: composer 'set_gravity' does not exist; available: add_goal, add_object,"),
     (['eval', 'track', '--set', "scene=[set_object_mass(**{'mass': 0.05})]"],
      '--set scene: set_object_mass(...) must list its arguments, not unpack them with * or **,'
      " got set_object_mass(**{'mass': 0.05})"),

@@ -125,7 +125,7 @@ def test_bad_sequences_and_names_raise_when_made(make, message):
 def test_an_added_object_whose_derived_names_clash_is_refused_when_made(body, clash):
   assert clash in model.scene_names()
   message = ('add_object body must be an identifier that names nothing in the scene yet, even'
-             ' with any of _joint, _geom, _center appended')
+             ' with any of _joint, _geom, _center, _grasp appended')
   with pytest.raises(errors.InvalidParameterError, match=message) as caught:
     composers.add_object(body, 0.01, (0.2, 0.2))
   assert caught.value.parameter == 'add_object body' and caught.value.value == body

@@ -10,10 +10,12 @@ import math
 import numpy as np
 import pytest
 
+from cx4_suite import follower
 from cx4_suite import fsm
 from cx4_suite import grasp
 from cx4_suite import ik
 from cx4_suite import motion
+from cx4_suite import plans
 from cx4_suite import trajectory
 
 DT = 0.02  # s
@@ -55,34 +57,34 @@ class KinematicPhysics:
   def end_effector_position(self):
     return self.tool.copy()
 
-  def object_position(self):
+  def object_position(self, name=None):
     return self.object.copy()
 
-  def goal_position(self):
+  def goal_position(self, name=None):
     return self.goal.copy()
 
-  def object_half_size(self):
+  def object_half_size(self, name=None):
     return HALF
 
   def finger_opening(self):
     return self.opening
 
-  def finger_contacts(self):
+  def finger_contacts(self, name=None):
     return self.contacts
 
-  def object_between_fingers(self):
+  def object_between_fingers(self, name=None):
     return self.between
 
-  def pad_contacts(self):
+  def pad_contacts(self, name=None):
     return (*self.contacts, self.penetration)
 
-  def finger_penetration(self):
+  def finger_penetration(self, name=None):
     return self.penetration
 
   def finger_axis(self):
     return np.array([0.0, 1.0, 0.0])
 
-  def object_rotation(self):
+  def object_rotation(self, name=None):
     return np.eye(3)
 
 
@@ -137,8 +139,10 @@ def test_the_fourteen_states_follow_each_other_each_for_its_time():
   assert durations[fsm.LIFT] == _segment_steps(grasp_point, lifted, params)
   carried = GOAL + params.carry_height * fsm.UP
   assert durations[fsm.MOVE] == _segment_steps(lifted, carried, params)
-  assert len(log) == fsm.planned_steps(
-      params, START, fsm.waypoints(params, OBJECT, GOAL, HALF), DT)
+  plan = plans.pick_and_place()
+  where = plans.Layout({'target_object': (OBJECT, HALF)}, {'goal_position': GOAL})
+  assert len(log) == plans.planned_steps(plan, params, START,
+                                         plans.waypoints(plan, params, where), DT)
 
 
 def test_commands_solve_only_while_moving_and_weld_once_each_way():
@@ -147,7 +151,7 @@ def test_commands_solve_only_while_moving_and_weld_once_each_way():
   for state, command in log:
     assert command.solve == (state in fsm.MOTIONS)
   starts = [i for i, (_, command) in enumerate(log) if command.new_segment]
-  assert [log[i][0] for i in starts] == list(fsm.MOTIONS)
+  assert [log[i][0] for i in starts] == [state for state in fsm.STATES if state in fsm.MOTIONS]
   activations = [state for state, command in log if command.activate_weld]
   releases = [state for state, command in log if command.release_weld]
   assert activations == [fsm.GRASP] and releases == [fsm.RELEASE]
@@ -291,14 +295,14 @@ class LinearSolver:
 @pytest.mark.parametrize('spacing', [None, 0.005, 0.01, 0.05])
 def test_the_ik_follower_lands_every_step_on_the_line_and_holds_between_motions(spacing):
   solver = LinearSolver()
-  follower = fsm.IkFollower(solver, (0.0, 0.0, -1.0), knot_spacing=spacing)
+  ik_follower = follower.IkFollower(solver, (0.0, 0.0, -1.0), knot_spacing=spacing)
   machine, physics = _machine()
-  follower.reset(np.concatenate([START, np.zeros(3)]))
+  ik_follower.reset(np.concatenate([START, np.zeros(3)]))
   held, solving_steps, segments = None, 0, {}
   while not machine.done:
     command = machine.step(physics)
     physics.apply(command)
-    joints = follower.follow(command).copy()
+    joints = ik_follower.follow(command).copy()
     if command.solve:
       # Interpolated or solved, the joints map onto the commanded point: the solver is linear.
       np.testing.assert_allclose(joints[:3], command.position, atol=1e-12)
@@ -316,5 +320,5 @@ def test_the_ik_follower_lands_every_step_on_the_line_and_holds_between_motions(
     assert solver.calls <= sum(math.ceil(2 * length / spacing) + 1
                                for _, length in segments.values())
     assert solver.calls < solving_steps / 2
-  assert follower.ik_failures == (solver.calls + 1) // 2
-  assert follower.worst_ik_error == pytest.approx(1e-3 * solver.calls)
+  assert ik_follower.ik_failures == (solver.calls + 1) // 2
+  assert ik_follower.worst_ik_error == pytest.approx(1e-3 * solver.calls)

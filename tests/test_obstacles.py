@@ -30,7 +30,7 @@ def _load(task_name, obstacle, **kwargs):
     (composers.add_obstacle('collar', half_size=(0.1, 0.1, 0.02), pos=(0.48, 0.15, 0.2)),
      r"obstacle 'collar' overlaps pedestal"),
     (composers.add_obstacle('lid', half_size=(0.03, 0.03, 0.004), pos=(0.18, 0.0, 0.004)),
-     r"obstacle 'lid' covers where the object must rest on the goal"),
+     r"obstacle 'lid' covers where 'target_object' must rest once placed"),
 ])
 @pytest.mark.parametrize('controller', ['scripted', 'agent'])
 def test_an_obstacle_in_the_way_is_refused_at_load_naming_it(obstacle, message, controller):

@@ -94,7 +94,7 @@ def test_the_command_line_takes_a_scene_of_composer_calls(capsys, tmp_path):
   assert sorted(json.dumps(r['params']['scene']) for r in read_records(str(out_file))) == sorted(
       json.dumps(scene) for scene in ([DAMPED.to_dict()], [{'composer': 'set_arm_kp', 'kp': 1600}]))
   assert cli.main(['eval', 'track', '--set', 'scene=[grow_object(2.0)]']) != 0
-  assert "--set scene: composer 'grow_object' does not exist; available: add_object," in (
+  assert "--set scene: composer 'grow_object' does not exist; available: add_goal, add_object," in (
       capsys.readouterr().err)
 
 

@@ -1,0 +1,354 @@
+"""Plans: what the scripted machine does, as values made of primitives.
+
+A plan is a sequence of primitives joined with `+`:
+
+    plan = pick('red') + place('red', 'bin_a') + retreat() + pick('blue') + place('blue', 'bin_b')
+
+Each primitive names the object and goal it works on (None: the scene's
+`target_object` and `goal_position`), and expands into the states the machine
+runs (`Primitive.states`): `pick` then `place` of one object are the chapter's
+fourteen states (DONE ends every plan). Like composers, primitives and plans
+are frozen values with a readable repr; they compare by value and round-trip
+through plain JSON (`Plan.to_dict`, `from_dict`), so a sweep can record them.
+
+`waypoints` walks a plan through a layout of the scene (where each object
+starts and each goal lies) the way the machine will, so the load-time checks
+can judge every leg's reach, clearance and time before an episode runs.
+"""
+
+import dataclasses
+import typing
+from typing import NamedTuple, Optional
+
+import numpy as np
+
+from cx4_suite import errors
+from cx4_suite import model
+from cx4_suite import motion
+from cx4_suite import validation
+
+APPROACH, DWELL_A, DESCEND, DWELL_B, GRASP, DWELL_C, LIFT = (
+    'APPROACH', 'DWELL_A', 'DESCEND', 'DWELL_B', 'GRASP', 'DWELL_C', 'LIFT')
+DWELL_D, MOVE, DWELL_E, PLACE, DWELL_F, RELEASE, DONE = (
+    'DWELL_D', 'MOVE', 'DWELL_E', 'PLACE', 'DWELL_F', 'RELEASE', 'DONE')
+MOVE_TO, RETREAT, WAIT = 'MOVE_TO', 'RETREAT', 'WAIT'
+MOTIONS = (APPROACH, DESCEND, LIFT, MOVE, PLACE, MOVE_TO, RETREAT)
+DWELLS = (DWELL_A, DWELL_B, DWELL_C, DWELL_D, DWELL_E, DWELL_F)
+UP = np.array([0.0, 0.0, 1.0])
+MAX_WAIT = 60.0  # s a `wait` may last
+
+_PRIMITIVES = {}  # name -> class, filled by @_register
+
+
+def _register(cls):
+  _PRIMITIVES[cls.name] = cls
+  return cls
+
+
+def object_name(name):
+  """Returns the scene object a primitive's `name` means (None: the default object)."""
+  return model.OBJECT_BODY if name is None else name
+
+
+def goal_name(name):
+  """Returns the goal site a primitive's `name` means (None: the default goal)."""
+  return model.GOAL_SITE if name is None else name
+
+
+@dataclasses.dataclass(frozen=True)
+class Primitive:
+  """One piece of a plan; `a + b` joins pieces into a `Plan`."""
+
+  name: typing.ClassVar[str] = ''
+  states: typing.ClassVar[tuple] = ()  # the machine's states, in order
+
+  def __add__(self, other):
+    return Plan((self,)) + other
+
+  def __repr__(self):
+    arguments = [f'{field.name}={getattr(self, field.name)!r}' for field in dataclasses.fields(self)
+                 if getattr(self, field.name) != field.default]
+    return f'{self.name}({", ".join(arguments)})'
+
+  def to_dict(self):
+    """Returns a JSON-ready dict naming the primitive and its arguments."""
+    return {'primitive': self.name,
+            **{field.name: (list(value) if isinstance(value, tuple) else value)
+               for field in dataclasses.fields(self)
+               for value in (getattr(self, field.name),)}}
+
+  def _name_check(self, field):
+    value = getattr(self, field)
+    if value is not None and (not isinstance(value, str) or not value.isidentifier()):
+      raise validation.invalid(f'{self.name} {field}', 'must be None or a name in the scene',
+                               value)
+
+
+@_register
+@dataclasses.dataclass(frozen=True, repr=False)
+class Pick(Primitive):
+  """Approach `object` from above, descend, close the grasp on it and lift it."""
+  name: typing.ClassVar[str] = 'pick'
+  states: typing.ClassVar[tuple] = (APPROACH, DWELL_A, DESCEND, DWELL_B, GRASP, DWELL_C, LIFT)
+  object: Optional[str] = None
+
+  def __post_init__(self):
+    self._name_check('object')
+
+
+@_register
+@dataclasses.dataclass(frozen=True, repr=False)
+class Place(Primitive):
+  """Carry the held `object` over its target, lower it until it rests there, let go.
+
+  The target is the goal site `goal`, or with `on` the top face of that object
+  (wherever it lies when the carry starts); None for both is the default goal.
+  """
+  name: typing.ClassVar[str] = 'place'
+  states: typing.ClassVar[tuple] = (DWELL_D, MOVE, DWELL_E, PLACE, DWELL_F, RELEASE)
+  object: Optional[str] = None
+  goal: Optional[str] = None
+  on: Optional[str] = None
+
+  def __post_init__(self):
+    for field in ('object', 'goal', 'on'):
+      self._name_check(field)
+    if self.goal is not None and self.on is not None:
+      raise errors.InvalidParameterError(
+          f'place takes a goal or an object to set {self.object!r} on, not both: got'
+          f' goal={self.goal!r}, on={self.on!r}')
+    if self.on is not None and object_name(self.on) == object_name(self.object):
+      raise errors.InvalidParameterError(f'place cannot set {self.on!r} on itself')
+
+
+@_register
+@dataclasses.dataclass(frozen=True, repr=False)
+class MoveTo(Primitive):
+  """Move the tool point in a straight line to `position` (m), carrying what it holds."""
+  name: typing.ClassVar[str] = 'move_to'
+  states: typing.ClassVar[tuple] = (MOVE_TO,)
+  position: tuple = ()
+
+  def __post_init__(self):
+    extent = model.FLOOR_HALF_EXTENT
+    object.__setattr__(self, 'position', tuple(float(v) for v in validation.vector(
+        'move_to position', self.position, 3, [-extent, -extent, 0.0], [extent, extent, 1.0])))
+
+
+@_register
+@dataclasses.dataclass(frozen=True, repr=False)
+class Retreat(Primitive):
+  """Raise the tool point straight up by `height` (m; None: the approach height)."""
+  name: typing.ClassVar[str] = 'retreat'
+  states: typing.ClassVar[tuple] = (RETREAT,)
+  height: Optional[float] = None
+
+  def __post_init__(self):
+    if self.height is not None:
+      object.__setattr__(self, 'height', validation.positive('retreat height', self.height, 0.5))
+
+
+@_register
+@dataclasses.dataclass(frozen=True, repr=False)
+class Wait(Primitive):
+  """Hold still for `seconds` (a whole number of control steps)."""
+  name: typing.ClassVar[str] = 'wait'
+  states: typing.ClassVar[tuple] = (WAIT,)
+  seconds: float = 0.0
+
+  def __post_init__(self):
+    object.__setattr__(self, 'seconds', validation.number_in_range(
+        'wait seconds', self.seconds, 0.0, MAX_WAIT, True))
+
+
+pick = Pick
+place = Place
+move_to = MoveTo
+retreat = Retreat
+wait = Wait
+
+
+@dataclasses.dataclass(frozen=True)
+class Plan:
+  """Primitives run one after another; DONE follows the last."""
+  primitives: tuple
+
+  def __post_init__(self):
+    primitives = tuple(self.primitives)
+    for entry in primitives:
+      if not isinstance(entry, Primitive):
+        raise errors.InvalidParameterError(
+            f'a plan is made of primitives ({", ".join(sorted(_PRIMITIVES))}), got {entry!r}')
+    object.__setattr__(self, 'primitives', primitives)
+    _check_holding(primitives)
+
+  def __add__(self, other):
+    if isinstance(other, Primitive):
+      other = Plan((other,))
+    if not isinstance(other, Plan):
+      return NotImplemented
+    return Plan(self.primitives + other.primitives)
+
+  def __iter__(self):
+    return iter(self.primitives)
+
+  def __len__(self):
+    return len(self.primitives)
+
+  def __repr__(self):
+    return ' + '.join(map(repr, self.primitives)) or 'Plan(())'
+
+  @property
+  def states(self):
+    """The machine's states of the plan, in order, DONE last."""
+    return tuple(state for primitive in self.primitives for state in primitive.states) + (DONE,)
+
+  @property
+  def placements(self):
+    """(object, goal or None, object it goes on or None) of each `place`, resolved names."""
+    return tuple((object_name(p.object), None if p.on else goal_name(p.goal),
+                  None if p.on is None else object_name(p.on))
+                 for p in self.primitives if isinstance(p, Place))
+
+  def objects(self):
+    """The objects the plan picks, each once, in order."""
+    return tuple(dict.fromkeys(object_name(p.object) for p in self.primitives
+                               if isinstance(p, Pick)))
+
+  def goals(self):
+    """The goal sites the plan places on, each once, in order."""
+    return tuple(dict.fromkeys(goal for _, goal, _ in self.placements if goal is not None))
+
+  def to_dict(self):
+    """Returns the plan as a JSON-ready list of primitive dicts."""
+    return [primitive.to_dict() for primitive in self.primitives]
+
+
+def _check_holding(primitives):
+  """Refuses a plan that picks while holding, or places what it does not hold."""
+  held = None
+  for index, primitive in enumerate(primitives):
+    if isinstance(primitive, Pick):
+      if held is not None:
+        raise errors.InvalidParameterError(
+            f'plan step {index} ({primitive!r}) picks while {held!r} is still held: place it'
+            ' first')
+      held = object_name(primitive.object)
+    elif isinstance(primitive, Place):
+      if held != object_name(primitive.object):
+        raise errors.InvalidParameterError(
+            f'plan step {index} ({primitive!r}) places {object_name(primitive.object)!r},'
+            f' but the gripper holds {held!r} there: pick it first')
+      held = None
+
+
+def from_dict(data):
+  """Returns the plan `data` describes: a `Plan.to_dict()` list (or one primitive's dict)."""
+  entries = [data] if isinstance(data, dict) else data
+  if not isinstance(entries, (list, tuple)):
+    raise errors.InvalidParameterError(f'a plan must be a list of primitive dicts, got {data!r}')
+  primitives = []
+  for entry in entries:
+    if not isinstance(entry, dict) or entry.get('primitive') not in _PRIMITIVES:
+      raise errors.InvalidParameterError(
+          f'a primitive dict must be {{"primitive": NAME, ...}} with NAME one of'
+          f' {", ".join(sorted(_PRIMITIVES))}, got {entry!r}')
+    arguments = {key: value for key, value in entry.items() if key != 'primitive'}
+    try:
+      primitives.append(_PRIMITIVES[entry['primitive']](**arguments))
+    except TypeError as error:
+      raise errors.InvalidParameterError(f'primitive {entry["primitive"]!r}: {error}') from None
+  return Plan(tuple(primitives))
+
+
+def pick_and_place(obj=None, goal=None):
+  """Returns the chapter's plan: pick `obj` and place it on `goal` (None: the defaults)."""
+  return Plan((Pick(obj), Place(obj, goal)))
+
+
+class Layout(NamedTuple):
+  """Where a plan's things are before it runs: each object's centre and half-size, each goal."""
+  objects: dict  # name -> (centre (3,), half-size), m
+  goals: dict  # name -> position (3,), m
+
+
+def layout(physics, plan):
+  """Returns the `Layout` of the objects and goals `plan` uses, read from `physics`."""
+  names = set(plan.objects()) | {on for _, _, on in plan.placements if on is not None}
+  objects = {name: (physics.object_position(name), physics.object_half_size(name))
+             for name in names}
+  return Layout(objects, {name: physics.goal_position(name) for name in plan.goals()})
+
+
+class Waypoint(NamedTuple):
+  """The end of one motion of a plan."""
+  state: str
+  point: np.ndarray  # m, the tool point there
+  carried: Optional[str]  # the object carried through the motion, or None
+  primitive: Primitive
+
+
+def waypoints(plan, params, where):
+  """Returns the `Waypoint`s of `plan` run through `where` (a `Layout`), in order.
+
+  The grasp offset is taken as `grasp_height` straight up, as planned; the machine
+  itself uses the offset measured when the grasp closes. A placed object is taken to
+  rest centred on its target.
+  """
+  objects = {name: (np.asarray(centre, float), half) for name, (centre, half)
+             in where.objects.items()}
+  tool, held, points = None, None, []
+  for primitive in plan:
+    if isinstance(primitive, Pick):
+      name = object_name(primitive.object)
+      centre = objects[name][0]
+      grasp = centre + params.grasp_height * UP
+      points += [Waypoint(APPROACH, centre + params.approach_height * UP, None, primitive),
+                 Waypoint(DESCEND, grasp, None, primitive),
+                 Waypoint(LIFT, grasp + params.lift_height * UP, name, primitive)]
+      held = name
+    elif isinstance(primitive, Place):
+      name = object_name(primitive.object)
+      target = place_target(primitive, where.goals, objects)
+      half = objects[name][1]
+      points += [Waypoint(MOVE, target + params.carry_height * UP, name, primitive),
+                 Waypoint(PLACE, target + (half + params.grasp_height) * UP, name, primitive)]
+      objects[name] = (target + half * UP, half)
+      held = None
+    elif isinstance(primitive, MoveTo):
+      points.append(Waypoint(MOVE_TO, np.array(primitive.position), held, primitive))
+    elif isinstance(primitive, Retreat):
+      height = params.approach_height if primitive.height is None else primitive.height
+      points.append(Waypoint(RETREAT, tool + height * UP, held, primitive))
+    if points:
+      tool = points[-1].point
+  return points
+
+
+def place_target(primitive, goals, objects):
+  """Returns where `primitive` (a `Place`) sets its object's bottom (m): the goal, or the
+  top face of the object it goes on; `objects` maps names to (centre, half-size)."""
+  if primitive.on is not None:
+    centre, half = objects[object_name(primitive.on)]
+    return np.asarray(centre, float) + half * UP
+  return np.asarray(goals[goal_name(primitive.goal)], float)
+
+
+def planned_steps(plan, params, start, points, control_timestep, settle_time=0.0):
+  """Returns the control steps `plan` takes from tool position `start` through its `points`
+  (`waypoints`): each motion as the machine times it, the dwells, the grips, the waits and
+  `settle_time` (s); a friction grasp's wait for the fingers to hold is not counted."""
+  steps = 0
+  previous = np.asarray(start, dtype=float)
+  for waypoint in points:
+    steps += motion.Segment(previous, waypoint.point - previous, params.profile, params.limits,
+                            control_timestep).n_steps
+    previous = waypoint.point
+  dwell = motion.steps_of(params.dwell, control_timestep)
+  grip = max(motion.steps_of(params.grip_time, control_timestep), 1)
+  for primitive in plan:
+    steps += sum(dwell for state in primitive.states if state in DWELLS)
+    steps += sum(grip for state in primitive.states if state in (GRASP, RELEASE))
+    if isinstance(primitive, Wait):
+      steps += motion.steps_of(primitive.seconds, control_timestep)
+  return steps + motion.steps_of(settle_time, control_timestep)
