@@ -17,6 +17,7 @@ import importlib
 import os
 import sys
 import threading
+import weakref
 
 import mujoco
 
@@ -31,26 +32,28 @@ _before_load = None  # called just before a deferred backend loads (see defer_re
 
 
 def checked_stepper(physics):
-  """Returns `step(nstep=1)`, which advances the dm_control `physics` as its `Physics.step` does.
+  """Returns `step(nstep, legacy_step)`, which advances the dm_control `physics` as its
+  `Physics.step(nstep)` does with `physics.legacy_step` set to `legacy_step`.
 
-  The same MuJoCo calls in the same order (with `physics.legacy_step`, the
-  derived quantities brought up to date after the last step), and a MuJoCo
-  warning new in the step raises dm_control's `PhysicsError` (or is logged,
-  under `physics.suppress_physics_errors()`) with dm_control's own message.
-  The per-step check compares the warning counters as plain ints. The
-  function holds the physics' model and data: make a new one when the physics
-  is reloaded.
+  The same MuJoCo calls in the same order (with `legacy_step`, the derived
+  quantities brought up to date after the last step), and a MuJoCo warning
+  new in the step raises dm_control's `PhysicsError` (or is logged, under
+  `physics.suppress_physics_errors()`) with dm_control's own message. The
+  per-step check compares the warning counters as plain ints. The function
+  holds the physics' model and data, so make a new one when the physics is
+  reloaded, and the physics itself weakly: a physics that keeps its stepper is
+  still freed as soon as it is no longer used.
   """
   model, data = physics.model.ptr, physics.data.ptr
   counts = data.warning.number
   rk4 = model.opt.integrator == mujoco.mjtIntegrator.mjINT_RK4.value
+  owner = weakref.ref(physics)
 
-  def step(nstep=1):
+  def step(nstep, legacy_step):
     before = counts.tolist()
-    legacy = physics.legacy_step
-    if not legacy or rk4:
+    if not legacy_step or rk4:
       mujoco.mj_step(model, data, nstep)
-      if legacy:
+      if legacy_step:
         mujoco.mj_step1(model, data)
     else:
       mujoco.mj_step2(model, data)
@@ -58,7 +61,7 @@ def checked_stepper(physics):
         mujoco.mj_step(model, data, nstep - 1)
       mujoco.mj_step1(model, data)
     if counts.tolist() != before:
-      _report_warnings(physics, counts, before)
+      _report_warnings(owner(), counts, before)
 
   return step
 

@@ -7,6 +7,7 @@ overrides `Physics._reload_from_data`, and `cx4_suite.suite.register` writes
 """
 
 import copy
+import gc
 import importlib.metadata
 import json
 import logging
@@ -14,6 +15,7 @@ import os
 import pickle
 import subprocess
 import sys
+import weakref
 
 import numpy as np
 import pytest
@@ -66,7 +68,7 @@ def test_checked_stepper_steps_as_dm_controls_physics_step(legacy_step, integrat
   step = _dm_control.checked_stepper(ours)
   for nstep in (1, 3, 10, 1):
     theirs.step(nstep)
-    step(nstep)
+    step(nstep, legacy_step)
     for name in COMPARED:
       assert np.array_equal(getattr(theirs.data, name), getattr(ours.data, name)), (
           f'{DM_CONTROL}: dm_control.mujoco.Physics.step (legacy_step={legacy_step},'
@@ -87,7 +89,7 @@ def test_a_new_warning_raises_dm_controls_physics_error(legacy_step):
   with pytest.raises(control.PhysicsError) as expected:
     theirs.step(2)
   with pytest.raises(control.PhysicsError) as raised:
-    _dm_control.checked_stepper(ours)(2)
+    _dm_control.checked_stepper(ours)(2, legacy_step)
   assert str(raised.value) == str(expected.value), (
       f'{DM_CONTROL}: Physics.step reports a new MuJoCo warning otherwise than'
       f' Physics.check_invalid_state, which cx4_suite._dm_control.checked_stepper reports through')
@@ -104,7 +106,7 @@ def test_a_warning_under_suppress_physics_errors_is_logged_as_dm_control_logs_it
     expected = [record.getMessage() for record in caplog.records]
     caplog.clear()
     with ours.suppress_physics_errors():
-      step()
+      step(1, ours.legacy_step)
     logged = [record.getMessage() for record in caplog.records]
   assert expected and logged == expected, (
       f'{DM_CONTROL}: Physics.suppress_physics_errors no longer has check_invalid_state log'
@@ -115,8 +117,27 @@ def test_a_step_without_a_new_warning_raises_nothing():
   physics = _physics()
   physics.data.warning.number[:] = 3  # warnings from before the step are not new
   step = _dm_control.checked_stepper(physics)
-  step(5)
+  step(5, physics.legacy_step)
   assert physics.data.warning.number.tolist() == [3] * len(physics.data.warning.number)
+
+
+class _KeepsItsStepper(dm_mujoco.Physics):
+
+  def _reload_from_data(self, data):
+    super()._reload_from_data(data)
+    self.checked_step = _dm_control.checked_stepper(self)
+
+
+def test_a_physics_that_keeps_its_stepper_is_freed_when_no_longer_used():
+  physics = _KeepsItsStepper.from_xml_string(XML.format(integrator='Euler'))
+  physics.checked_step(1, physics.legacy_step)
+  alive = weakref.ref(physics)
+  gc.disable()
+  try:
+    del physics
+    assert alive() is None
+  finally:
+    gc.enable()
 
 
 RENDER_FACTS = '''
