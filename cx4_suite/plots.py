@@ -355,7 +355,7 @@ def profile_figure(out=None, v_max=PROFILE_V_MAX, a_max=PROFILE_A_MAX,
   for column, profile in enumerate(columns):
     margin = PROFILE_MARGIN * profile.duration
     t = np.linspace(-margin, profile.duration + margin, PROFILE_SAMPLES)
-    fraction, velocity, accel = trajectory.trapezoid_sample(profile, t)
+    fraction, velocity, accel = profile.sample(t)
     kind = 'triangle' if profile.is_triangle else 'trapezoid'
     axes[0, column].set_title(f'{kind}, {profile.distance:g} m, {profile.duration:.3f} s')
     for row, (values, ylabel) in enumerate([(fraction * profile.distance, 'position (m)'),

@@ -19,13 +19,15 @@ import numpy as np
 from cx4_suite import errors
 
 _REAL_KINDS = 'iuf'  # numpy dtype kinds of real numbers: signed, unsigned, floating
+_REAL_OR_ARRAY = 'must be a real number or an array of real numbers without NaN'
 
 
-def invalid(name, requirement, value):
-  """Returns the error for parameter `name`: '<name> <requirement>, got <value>'."""
+def invalid(name, requirement, value, got=None):
+  """Returns the error for parameter `name`: '<name> <requirement>, got <got>', where `got`
+  describes the value (default: `shown(value)`)."""
   return errors.InvalidParameterError(
-      f'{name} {requirement}, got {shown(value)}', parameter=name, requirement=requirement,
-      value=value)
+      f'{name} {requirement}, got {shown(value) if got is None else got}', parameter=name,
+      requirement=requirement, value=value)
 
 
 def shown(value):
@@ -56,7 +58,19 @@ def renamed(name):
 
 def is_real(value):
   """Whether `value` is a real number: not a bool, string or complex number."""
-  return (isinstance(value, numbers.Real) and not isinstance(value, (bool, np.bool_)))
+  return type(value) is float or (
+      isinstance(value, numbers.Real) and not isinstance(value, (bool, np.bool_)))
+
+
+def finite_number(value):
+  """Returns `value` as a float if it is a finite real number, else None."""
+  if not is_real(value):
+    return None
+  try:
+    number = float(value)
+  except OverflowError:
+    return None
+  return number if math.isfinite(number) else None
 
 
 def number_in_range(name, value, low, high, low_inclusive=False, high_inclusive=True):
@@ -73,23 +87,58 @@ def number_in_range(name, value, low, high, low_inclusive=False, high_inclusive=
   Raises:
     InvalidParameterError: if the value is not a finite number in range.
   """
-  requirement = f'must be a finite number in {_interval_text(low, high, low_inclusive, high_inclusive)}'
-  if not is_real(value):
-    raise invalid(name, requirement, value)
-  try:
-    number = float(value)
-  except OverflowError:
-    raise invalid(name, requirement, value) from None
-  too_low = low is not None and (number < low or (number == low and not low_inclusive))
-  too_high = high is not None and (number > high or (number == high and not high_inclusive))
-  if not math.isfinite(number) or too_low or too_high:
-    raise invalid(name, requirement, value)
+  number = finite_number(value)
+  if (number is None
+      or (low is not None and (number < low or (number == low and not low_inclusive)))
+      or (high is not None and (number > high or (number == high and not high_inclusive)))):
+    bounds = _bounds_text(low, high, low_inclusive, high_inclusive)
+    raise invalid(name, f'must be a finite number{bounds}', value)
   return number
 
 
 def positive(name, value, high=None):
   """Returns `value` as a float if it is finite, > 0 and at most `high`."""
   return number_in_range(name, value, 0.0, high)
+
+
+def non_negative(name, value):
+  """Returns `value` as a float if it is finite and >= 0."""
+  return number_in_range(name, value, 0.0, None, low_inclusive=True)
+
+
+def integer(name, value, low, high=None):
+  """Returns `value` as an int if it is an integer (Python or numpy, not a bool) of at least
+  `low` and at most `high` (None: no upper bound)."""
+  if (isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral)
+      or value < low or (high is not None and value > high)):
+    most = '' if high is None else f' and at most {high}'
+    raise invalid(name, f'must be an integer >= {low}{most}', value)
+  return int(value)
+
+
+def real_scalar(name, value):
+  """Returns a real scalar (one `is_real` accepts) as a float if it is not NaN; inf is allowed."""
+  number = float(value)
+  if math.isnan(number):
+    raise invalid(name, _REAL_OR_ARRAY, value)
+  return number
+
+
+def real_array(name, value):
+  """Returns an array-like of real numbers as a float64 array if it holds no NaN; inf is
+  allowed."""
+  try:
+    array = np.asarray(value)
+  except ValueError:
+    raise invalid(name, _REAL_OR_ARRAY, value) from None
+  if array.dtype.kind not in _REAL_KINDS:
+    raise invalid(name, _REAL_OR_ARRAY, value, f'{shown(value)} (dtype {array.dtype})')
+  array = array.astype(np.float64, copy=False)
+  nan_count = int(np.count_nonzero(np.isnan(array)))
+  if nan_count:
+    raise invalid(name, _REAL_OR_ARRAY, value,
+                  f'{nan_count} NaN value(s) in an array of shape {array.shape}')
+  return array
 
 
 def boolean(name, value):
@@ -100,13 +149,18 @@ def boolean(name, value):
 
 
 def vector(name, value, size, low=None, high=None):
-  """Returns `value` as a float array of `size` finite real entries, each within [low, high].
+  """Returns `value` as a float array of `size` finite real entries (any number of them for
+  a `size` of None), each within [low, high].
 
   Raises:
     InvalidParameterError: on a wrong length, a nested or ragged sequence, a string,
       bool or complex entry, NaN, inf or a value out of bounds.
   """
-  requirement = f'must be {size} finite real numbers'
+  if size is None:
+    requirement = 'must be a 1-D sequence of finite real numbers'
+    size = len(value) if _ndim(value) == 1 else None
+  else:
+    requirement = f'must be {size} finite real numbers'
   if isinstance(value, (str, bytes, dict)) or _ndim(value) != 1:
     raise invalid(name, requirement, value)
   if isinstance(value, np.ndarray):
@@ -161,9 +215,15 @@ def _ndim(value):
     return None
 
 
-def _interval_text(low, high, low_inclusive, high_inclusive):
-  left = '[' if low_inclusive else '('
-  right = ']' if high_inclusive else ')'
-  low_text = '-inf' if low is None else f'{low:g}'
-  high_text = 'inf' if high is None else f'{high:g}'
-  return f'{left}{low_text}, {high_text}{right}'
+def _bounds_text(low, high, low_inclusive, high_inclusive):
+  """Returns ' in [low, high]' with the interval's brackets, ' > low' (or >=, <, <=) for a
+  bound on one side, or '' for none."""
+  if low is not None and high is not None:
+    left = '[' if low_inclusive else '('
+    right = ']' if high_inclusive else ')'
+    return f' in {left}{low:g}, {high:g}{right}'
+  if low is not None:
+    return f' {">=" if low_inclusive else ">"} {low:g}'
+  if high is not None:
+    return f' {"<=" if high_inclusive else "<"} {high:g}'
+  return ''

@@ -57,5 +57,5 @@ def test_chapter_trapezoid_matches_ours(distance, kind, duration):
   ours = trajectory.trapezoid_profile(distance, 0.18, 0.9)
   assert ours.duration == pytest.approx(total, abs=1e-12)
   for t in np.linspace(0, total, 23):
-    assert trajectory.trapezoid_sample(ours, t)[0] == pytest.approx(
+    assert ours.sample(t)[0] == pytest.approx(
         chapter_baseline.trapezoid_fraction(t, profile, distance), abs=1e-12)
