@@ -7,7 +7,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 export MUJOCO_GL ?= egl
 
-.PHONY: run test test-fast benchmark reproduction figures learning clean
+.PHONY: run test test-fast test-oldest benchmark reproduction figures learning clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -38,6 +38,20 @@ test: $(VENV)/.test
 test-fast: $(VENV)/.test
 	$(BIN)/pytest -m 'not slow'
 
+# The golden numbers and dm_control's non-public API on the oldest versions setup.cfg
+# allows (constraints-oldest.txt), in a venv of their own; `make test` has the newest.
+OLDEST := .venv-oldest
+
+$(OLDEST)/.test: setup.cfg pyproject.toml constraints-oldest.txt
+	$(PYTHON) -m venv $(OLDEST)
+	$(OLDEST)/bin/python -m pip install --quiet --upgrade pip
+	$(OLDEST)/bin/pip install --quiet -c constraints-oldest.txt -e . 'pytest>=7'
+	touch $@
+
+test-oldest: $(OLDEST)/.test
+	$(OLDEST)/bin/pytest -m golden tests/test_reliability.py tests/test_readme.py
+	$(OLDEST)/bin/pytest tests/test_dm_control_adapter.py
+
 benchmark: $(VENV)/.test
 	$(BIN)/python benchmarks/run_benchmarks.py
 
@@ -53,4 +67,4 @@ learning: $(VENV)/.learning
 	$(BIN)/python benchmarks/learning.py --out LEARNING.md $(LEARNING_ARGS)
 
 clean:
-	rm -rf $(VENV) build dist *.egg-info .pytest_cache .hypothesis
+	rm -rf $(VENV) $(OLDEST) build dist *.egg-info .pytest_cache .hypothesis

@@ -27,6 +27,7 @@ def _blocks(section):
   return [(language, code) for language, code in BLOCK.findall(section)]
 
 
+@pytest.mark.golden
 def test_compose_your_own_task_runs_and_prints_what_it_says(tmp_path, monkeypatch):
   blocks = _blocks(_section('Compose your own task'))
   python = [code for language, code in blocks if language == 'python']
