@@ -11,39 +11,36 @@ TASK is a name that `list` prints (installed packages' `cx4_suite.tasks` entry
 points among them), or MODULE:FACTORY for a task factory that is not packaged
 (importable, by a sweep's workers too, e.g. through PYTHONPATH).
 
-Values after `=` parse as Python literals (numbers, tuples, strings in quotes);
-anything that is not a literal is taken as a string (`--set controller=agent`).
-A scene is a list of composer calls with literal arguments, or of composer dicts:
+Values after `=` parse as Python literals, or strings where they are not one
+(see `cli_values`); a scene is a list of composer calls with literal arguments,
+or of composer dicts:
 
     cx4-suite eval pick_place --set "scene=[set_object_mass(0.05), set_joint_damping(2.0)]"
     cx4-suite sweep pick_place --grid "scene=[set_object_mass(0.02)],[set_object_mass(0.2)]" ...
 
-A call is always a composer's: an unknown one, or one whose arguments are not
-literals, is refused naming it. A user's mistake prints one line on stderr and
-exits with a non-zero status. No --out file that holds anything is overwritten.
+A user's mistake prints one line on stderr and exits with a non-zero status. No
+--out file that holds anything is overwritten.
 """
 
 import argparse
-import ast
 import contextlib
-import dataclasses
 import functools
 import importlib
 import json
-import math
 import os
 import sys
-import textwrap
 import warnings
 
 import tqdm
 
-from cx4_suite import composers
+from cx4_suite import cli_values
 from cx4_suite import episodes
 from cx4_suite import errors
 from cx4_suite import evaluation
 from cx4_suite import results as results_lib
 from cx4_suite import suite
+from cx4_suite import tables
+from cx4_suite import validation
 from cx4_suite.sweep import dask_executor
 from cx4_suite.sweep import local_executor
 from cx4_suite.sweep import sweep
@@ -53,14 +50,9 @@ EXIT_ERROR = 1  # the command could not do its job
 EXIT_USAGE = 2  # the command line itself is wrong
 EXIT_INTERRUPTED = 130  # Ctrl-C, as a shell reports SIGINT
 PROGRESS_DELAY = 2.0  # s a sweep runs before its progress bar appears
-LIST_WIDTH = 100  # characters per line of `list`
-COLUMN_GAP = '  '  # between the columns of every table
 USER_ERRORS = (errors.Cx4Error, OSError, ImportError)
-BRACKETS = {'(': ')', '[': ']', '{': '}'}
-QUOTES = ('"', "'")
 OUT_MODE = 0o644  # permissions of a new --out file
 EXIT_EXCERPT = 80  # characters of a policy's sys.exit() argument quoted in its error
-STATS = ('mean', 'worst')  # the summary's statistics of each metric
 
 
 class _Parser(argparse.ArgumentParser):
@@ -154,9 +146,10 @@ def build_parser():
 
   evaluating = commands.add_parser('eval', help='run episodes of one task')
   evaluating.add_argument('task', metavar='TASK')
-  _add_episode_options(evaluating)
-  evaluating.add_argument('--set', dest='settings', action='append', default=[],
-                          metavar='KEY=VALUE', help='a task parameter (repeatable)')
+  _add_episodes(evaluating)
+  _add_seed(evaluating)
+  _add_policy(evaluating)
+  _add_settings(evaluating)
   evaluating.add_argument('--out', metavar='FILE', help='also write the results as JSON')
   evaluating.set_defaults(run=_eval)
 
@@ -164,9 +157,11 @@ def build_parser():
   sweeping.add_argument('task', metavar='TASK')
   sweeping.add_argument('--grid', action='append', default=[], metavar='KEY=V1,V2,...',
                         help='values of one task parameter (repeatable)')
-  _add_episode_options(sweeping)
+  _add_episodes(sweeping)
+  _add_seed(sweeping)
+  _add_policy(sweeping)
   where = sweeping.add_mutually_exclusive_group()
-  where.add_argument('--workers', type=_positive_int, metavar='N',
+  where.add_argument('--workers', type=_integer_at_least(1), metavar='N',
                      help='local worker processes (default: one per core)')
   where.add_argument('--scheduler', metavar='ADDRESS',
                      help='run on the Dask scheduler at ADDRESS (cx4_suite[dask])')
@@ -181,16 +176,14 @@ def build_parser():
   rendering.add_argument('task', metavar='TASK')
   rendering.add_argument('--camera', default='front', metavar='NAME',
                          help='camera preset, or a preset .json file (default: front)')
-  rendering.add_argument('--set', dest='settings', action='append', default=[],
-                         metavar='KEY=VALUE', help='a task parameter (repeatable)')
-  rendering.add_argument('--width', type=_positive_int, metavar='PIXELS',
+  _add_settings(rendering)
+  rendering.add_argument('--width', type=_integer_at_least(1), metavar='PIXELS',
                          help="default: the preset's")
-  rendering.add_argument('--height', type=_positive_int, metavar='PIXELS',
+  rendering.add_argument('--height', type=_integer_at_least(1), metavar='PIXELS',
                          help="default: the preset's")
   rendering.add_argument('--fps', type=float, metavar='N', help="default: the preset's")
-  rendering.add_argument('--seed', type=_natural_int, default=0, metavar='S')
-  rendering.add_argument('--policy', metavar='MODULE:NAME|expert',
-                         help="policy(time_step) -> action for agent tasks, or expert")
+  _add_seed(rendering)
+  _add_policy(rendering)
   rendering.add_argument('--no-overlay', dest='overlay', action='store_false',
                          help='leave out the state, distance and time captions')
   rendering.add_argument('--out', required=True, metavar='FILE',
@@ -208,52 +201,51 @@ def build_parser():
   viewing = commands.add_parser('view', help="dm_control's interactive viewer (needs a display)")
   viewing.add_argument('task', metavar='TASK')
   viewing.add_argument('--camera', metavar='NAME', help='camera preset to start from')
-  viewing.add_argument('--set', dest='settings', action='append', default=[],
-                       metavar='KEY=VALUE', help='a task parameter (repeatable)')
+  _add_settings(viewing)
   viewing.set_defaults(run=_view)
 
   recording = commands.add_parser('demos', help="record the task's expert as a Minari dataset"
                                                 ' (cx4_suite[demos])')
   recording.add_argument('task', metavar='TASK')
-  recording.add_argument('--episodes', type=_positive_int, default=1, metavar='N',
-                         help='episodes (default: 1)')
-  recording.add_argument('--seed', type=_natural_int, default=0, metavar='S',
-                         help='seed of the first episode (default: 0)')
-  recording.add_argument('--set', dest='settings', action='append', default=[],
-                         metavar='KEY=VALUE', help='a task parameter (repeatable)')
+  _add_episodes(recording)
+  _add_seed(recording)
+  _add_settings(recording)
   recording.add_argument('--out', required=True, metavar='DATASET_ID',
                          help='a new Minari dataset id, such as cx4/pick_place/expert-v0')
   recording.set_defaults(run=_demos)
   return parser
 
 
-def _add_episode_options(parser):
-  parser.add_argument('--episodes', type=_positive_int, default=1, metavar='N',
+def _add_episodes(parser):
+  parser.add_argument('--episodes', type=_integer_at_least(1), default=1, metavar='N',
                       help='episodes (seeds) per setting (default: 1)')
-  parser.add_argument('--seed', type=_natural_int, default=0, metavar='S',
+
+
+def _add_seed(parser):
+  parser.add_argument('--seed', type=_integer_at_least(0), default=0, metavar='S',
                       help='seed of the first episode (default: 0)')
+
+
+def _add_policy(parser):
   parser.add_argument('--policy', metavar='MODULE:NAME|expert',
                       help='policy(time_step) -> action for agent tasks, importable'
-                           ' (by the workers too, e.g. through PYTHONPATH), or expert for'
-                           " the task's packaged expert")
+                           " (by a sweep's workers too, e.g. through PYTHONPATH), or expert"
+                           " for the task's packaged expert")
+
+
+def _add_settings(parser):
+  parser.add_argument('--set', dest='settings', action='append', default=[],
+                      metavar='KEY=VALUE', help='a task parameter (repeatable)')
 
 
 def _list(args):
   del args  # `list` takes no options
-  names = list(suite.SUITE.keys())
-  width = max(len(name) for name in names)
-  indent = ' ' * (width + len(COLUMN_GAP))
-  for name in names:
-    print(f'{name.ljust(width)}{COLUMN_GAP}{suite.task_description(name)}')
-    defaults = ' '.join(f'{key}={value!r}'
-                        for key, value in suite.tunable_parameters(name).items())
-    print(textwrap.fill(defaults, LIST_WIDTH, initial_indent=indent, subsequent_indent=indent,
-                        break_on_hyphens=False))
+  tables.print_tasks(list(suite.SUITE.keys()), suite.task_description, suite.tunable_parameters)
   return 0
 
 
 def _eval(args):
-  task_kwargs = _assignments(args.settings, '--set')
+  task_kwargs = cli_values.assignments(args.settings, '--set')
   policy = _policy(args.policy)
   with _new_output(args.out) as out:
     results = evaluation.evaluate(args.task, task_kwargs, episodes=args.episodes,
@@ -262,9 +254,9 @@ def _eval(args):
                for seed, result in zip(evaluation.seeds(args.seed, args.episodes), results)]
     _check_some_action_valid(args.policy, records)
     summary = evaluation.summarize(records)[0]
-    _print_episodes(records)
+    tables.print_episodes(records)
     print()
-    _print_summary(summary)
+    tables.print_summary(summary)
     if out is not None:
       json.dump({'task': args.task, 'task_kwargs': results_lib.json_form(task_kwargs),
                  'episodes': records,
@@ -315,7 +307,7 @@ def _new_output(path):
 
 
 def _sweep(args):
-  grid = {key: _split_values(key, text) for key, text in _pairs(args.grid, '--grid')}
+  grid = cli_values.grid(args.grid)
   policy = _policy(args.policy)
   if args.scheduler:
     executor = dask_executor(args.scheduler)
@@ -330,13 +322,13 @@ def _sweep(args):
   _check_some_action_valid(args.policy, records)
   errored = sum(1 for record in records if record['error'] is not None)
   print(f'{len(records)} runs ({errored} with an error) in {args.out}\n')
-  _print_groups(list(grid), evaluation.summarize(records, list(grid)))
+  tables.print_groups(list(grid), evaluation.summarize(records, list(grid)))
   return 0
 
 
 def _render(args):
   from cx4_suite import render  # pylint: disable=import-outside-toplevel
-  task_kwargs = dict(_assignments(args.settings, '--set'), random=args.seed)
+  task_kwargs = dict(cli_values.assignments(args.settings, '--set'), random=args.seed)
   env = suite.load('cx4', args.task, task_kwargs=task_kwargs)
   policy = _policy(args.policy)
   with _new_output(args.out):
@@ -357,14 +349,14 @@ def _plot(args):
 
 def _view(args):
   from cx4_suite import viewer  # pylint: disable=import-outside-toplevel
-  viewer.view(args.task, _assignments(args.settings, '--set'), camera=args.camera)
+  viewer.view(args.task, cli_values.assignments(args.settings, '--set'), camera=args.camera)
   return 0
 
 
 def _demos(args):
   from cx4_suite import demos  # pylint: disable=import-outside-toplevel
   recording = demos.record(args.task, args.out, episodes=args.episodes, seed=args.seed,
-                           task_kwargs=_assignments(args.settings, '--set'))
+                           task_kwargs=cli_values.assignments(args.settings, '--set'))
   print(f'{recording.episodes} episodes, {recording.steps} steps, {recording.successes}'
         f' successes recorded in Minari dataset {recording.dataset_id} at {recording.path}'
         f' (action {recording.action!r})')
@@ -380,180 +372,6 @@ def _check_some_action_valid(spec, records):
     raise errors.InvalidParameterError(
         f'--policy {spec} gave an invalid action in every episode ({len(records)} of'
         f' {len(records)}), the first: {records[0]["error"]}')
-
-
-def _print_episodes(records):
-  names = _metric_names(record['metrics'] for record in records)
-  headers = ['seed', 'success', 'steps', 'sim_time_s', 'wall_time_s'] + names + ['error']
-  rows = [[r['seed'], r['success'], r['steps'], r['sim_time'], r['wall_time']]
-          + [r['metrics'].get(name) for name in names] + [r['error']] for r in records]
-  _print_table(headers, rows)
-
-
-def _print_summary(summary):
-  print(f'success rate {summary["success_rate"]:.0%}'
-        f' ({summary["successes"]} of {summary["runs"]}), {summary["errors"]} with an error')
-  _print_table(['metric', 'mean', 'worst'],
-               [[name, stats['mean'], stats['worst']]
-                for name, stats in summary['metrics'].items()])
-
-
-def _print_groups(keys, summaries):
-  names = list(dict.fromkeys(name for summary in summaries for name in summary['metrics']))
-  headers = list(keys) + ['runs', 'errors', 'success'] + [
-      f'{name} {stat}' for name in names for stat in STATS]
-  rows = []
-  for summary in summaries:
-    stats = [summary['metrics'].get(name, {}).get(stat) for name in names for stat in STATS]
-    rows.append([summary['params'][key] for key in keys]
-                + [summary['runs'], summary['errors'], f'{summary["success_rate"]:.0%}']
-                + stats)
-  _print_table(headers, rows)
-
-
-def _metric_names(metric_dicts):
-  """Returns the numeric metric names (not 'success') in order of first appearance."""
-  return list(dict.fromkeys(
-      name for metrics in metric_dicts for name, value in metrics.items()
-      if name != 'success' and evaluation.is_numeric(value)))
-
-
-def _print_table(headers, rows):
-  cells = [headers] + [[_cell(value) for value in row] for row in rows]
-  widths = [max(len(row[i]) for row in cells) for i in range(len(headers))]
-  for row in cells:
-    print(COLUMN_GAP.join(cell.ljust(width) for cell, width in zip(row, widths)).rstrip())
-
-
-def _cell(value):
-  if value is None:
-    return '-'
-  if isinstance(value, bool):
-    return 'yes' if value else 'no'
-  if isinstance(value, float):
-    return 'nan' if math.isnan(value) else f'{value:.4g}'
-  return str(value)
-
-
-def _assignments(texts, option):
-  """Returns {key: value} of KEY=VALUE texts, values parsed as literals."""
-  return {key: parse_value(text, f'{option} {key}') for key, text in _pairs(texts, option)}
-
-
-def _pairs(texts, option):
-  """Returns (key, value text) of KEY=VALUE texts, rejecting a key given twice."""
-  pairs = {}
-  for text in texts:
-    key, equals, value = text.partition('=')
-    key = key.strip()
-    if not equals or not key.isidentifier():
-      raise errors.InvalidParameterError(f'{option} expects KEY=VALUE, got {text!r}')
-    if key in pairs:
-      raise errors.InvalidParameterError(f'{option} gives {key!r} more than once')
-    pairs[key] = value
-  return list(pairs.items())
-
-
-def _split_values(key, text):
-  """Returns the list of values of one --grid, split at top-level commas."""
-  return [parse_value(item, f'--grid {key}') for item in split_top_level(text)]
-
-
-def split_top_level(text):
-  """Splits `text` at the commas outside brackets and quotes: '(1,2),3' -> ['(1,2)', '3']."""
-  items, current, closers, quote = [], [], [], None
-  for char in text:
-    if quote:
-      quote = None if char == quote else quote
-    elif char in QUOTES:
-      quote = char
-    elif char in BRACKETS:
-      closers.append(BRACKETS[char])
-    elif closers and char == closers[-1]:
-      closers.pop()
-    elif char == ',' and not closers:
-      items.append(''.join(current))
-      current = []
-      continue
-    current.append(char)
-  items.append(''.join(current))
-  return items
-
-
-def parse_value(text, where):
-  """Returns `text` as a Python literal, or as the string itself if it is not one.
-
-  Literals may hold composer calls with literal arguments, as a scene is
-  written: `[set_object_mass(0.05), set_joint_damping(2.0, joints=('joint_j5',))]`.
-
-  Raises:
-    InvalidParameterError: for an empty value, or a composer call whose arguments are
-      not literals (unpacked with * or **, names) or do not fit the composer.
-    UnknownNameError: for a call of a name that is not a composer's.
-  """
-  text = text.strip()
-  if not text:
-    raise errors.InvalidParameterError(f'{where}: empty value')
-  try:
-    tree = ast.parse(text, mode='eval').body
-  except (SyntaxError, ValueError, MemoryError, RecursionError):
-    return text
-  try:
-    return _literal(tree, where)
-  except _NotALiteral:
-    return text
-
-
-def _composer_call(node, where):
-  """Returns the composer that the call `node` makes; a call of anything but a composer's
-  name (np.array(...)) is no literal."""
-  if not isinstance(node.func, ast.Name):
-    raise _NotALiteral()
-  name = node.func.id
-  try:
-    factory = composers.factory(name)
-  except errors.UnknownNameError as unknown:
-    raise errors.UnknownNameError(f'{where}: {unknown}') from None
-  if any(isinstance(argument, ast.Starred) for argument in node.args) or any(
-      keyword.arg is None for keyword in node.keywords):
-    raise errors.InvalidParameterError(
-        f'{where}: {name}(...) must list its arguments, not unpack them with * or **,'
-        f' got {ast.unparse(node)}')
-  try:
-    args = [_literal(argument, where) for argument in node.args]
-    kwargs = {keyword.arg: _literal(keyword.value, where) for keyword in node.keywords}
-  except _NotALiteral:
-    raise errors.InvalidParameterError(
-        f'{where}: the arguments of {name}(...) must be literals (numbers, strings, lists,'
-        f' tuples, composer calls), got {ast.unparse(node)}') from None
-  try:
-    return factory(*args, **kwargs)
-  except errors.Cx4Error:
-    raise
-  except TypeError as mismatch:  # arguments that do not fit the composer's signature
-    fields = ', '.join(field.name for field in dataclasses.fields(factory))
-    raise errors.InvalidParameterError(
-        f'{where}: composer {name!r}: {mismatch}; its arguments: {fields}') from None
-
-
-class _NotALiteral(Exception):
-  """An expression that is neither a literal nor a composer call."""
-
-
-def _literal(node, where):
-  """Returns the value of a literal expression in which composer calls may appear."""
-  if isinstance(node, ast.Call):
-    return _composer_call(node, where)
-  if isinstance(node, (ast.List, ast.Tuple)):
-    values = [_literal(element, where) for element in node.elts]
-    return values if isinstance(node, ast.List) else tuple(values)
-  if isinstance(node, ast.Dict):
-    return {_literal(key, where): _literal(value, where)
-            for key, value in zip(node.keys, node.values)}
-  try:
-    return ast.literal_eval(node)
-  except (ValueError, TypeError, SyntaxError, MemoryError, RecursionError):
-    raise _NotALiteral() from None
 
 
 def _policy(spec):
@@ -578,25 +396,20 @@ def _policy(spec):
   return policy
 
 
-def _positive_int(text):
-  value = _int(text)
-  if value < 1:
-    raise argparse.ArgumentTypeError(f'must be an integer >= 1, got {text!r}')
-  return value
+def _integer_at_least(low):
+  """Returns the argparse type of an option whose value is an integer >= `low`."""
 
+  def integer(text):
+    try:
+      value = int(text)
+    except ValueError:
+      raise argparse.ArgumentTypeError(f'must be an integer, got {text!r}') from None
+    try:
+      return validation.integer('value', value, low)
+    except errors.InvalidParameterError as refused:
+      raise argparse.ArgumentTypeError(f'{refused.requirement}, got {text!r}') from None
 
-def _natural_int(text):
-  value = _int(text)
-  if value < 0:
-    raise argparse.ArgumentTypeError(f'must be an integer >= 0, got {text!r}')
-  return value
-
-
-def _int(text):
-  try:
-    return int(text)
-  except ValueError:
-    raise argparse.ArgumentTypeError(f'must be an integer, got {text!r}') from None
+  return integer
 
 
 def _one_line(error):

@@ -171,19 +171,6 @@ def test_sweep_resume_reports_the_whole_sweep(capsys, tmp_path):
   assert [r['seed'] for r in read_records(str(out_file))] == [0, 1, 2]
 
 
-@pytest.mark.parametrize('text, values', [
-    ('0.05,0.1', [0.05, 0.1]),
-    ('(0.1, 0.2),(0.3,0.4)', [(0.1, 0.2), (0.3, 0.4)]),
-    ('(0.1,0.2)', [(0.1, 0.2)]),
-    ("agent,'scripted'", ['agent', 'scripted']),
-    ("'a,b',[1,(2,3)]", ['a,b', [1, (2, 3)]]),
-    ('2,1e-3,True,None', [2, 0.001, True, None]),
-])
-def test_grid_values_split_at_top_level_commas_and_parse_as_literals(text, values):
-  items = cli.split_top_level(text)
-  assert [cli.parse_value(item, 'test') for item in items] == values
-
-
 @pytest.mark.parametrize('argv, message', [
     ([], 'the following arguments are required: COMMAND'),
     (['frobnicate'], "invalid choice: 'frobnicate'"),
