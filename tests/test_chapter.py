@@ -4,8 +4,6 @@ import math
 import re
 
 from hypothesis import given
-from hypothesis import settings
-from hypothesis import strategies as st
 import numpy as np
 import pytest
 
@@ -13,31 +11,24 @@ from cx4_suite import chapter
 from cx4_suite import profiles
 from cx4_suite import trajectory
 
+from profile_cases import acceleration_limits
+from profile_cases import distances
+from profile_cases import durations
+from profile_cases import grid
+from profile_cases import normalised_times
+from profile_cases import positive_distances
+from profile_cases import PROPERTY_SETTINGS
+from profile_cases import REFERENCE_A_MAX
+from profile_cases import REFERENCE_V_MAX
+from profile_cases import speed_limits
+
 # Any RuntimeWarning (0/0, inf * 0, overflow) inside the module is a bug.
 pytestmark = pytest.mark.filterwarnings('error')
-
-PROPERTY_SETTINGS = settings(max_examples=150, deadline=None, derandomize=True)
-
-# Reference limits, m/s and m/s^2.
-REFERENCE_V_MAX = 0.18
-REFERENCE_A_MAX = 0.9
-
-distances = st.floats(0.0, 2.0)
-positive_distances = st.floats(1e-6, 2.0)
-speed_limits = st.floats(0.01, 2.0)
-acceleration_limits = st.floats(0.05, 20.0)
-durations = st.floats(1e-3, 100.0)
-normalised_times = st.lists(st.floats(-0.5, 1.5), min_size=1, max_size=50)
 
 BLEND_SAMPLES = [
     pytest.param(chapter.quintic_sample, id='quintic'),
     pytest.param(chapter.smoothstep_sample, id='smoothstep'),
 ]
-
-
-def _grid(duration, n_points=2001, margin=0.1):
-  """Evenly spaced times covering the segment plus a margin either side, s."""
-  return np.linspace(-margin * duration, (1.0 + margin) * duration, n_points)
 
 
 # Linear and step.
@@ -99,7 +90,7 @@ def test_quintic_acceleration_is_zero_at_both_ends(duration, distance):
 @PROPERTY_SETTINGS
 @given(duration=durations, distance=positive_distances)
 def test_blend_fraction_is_monotone_and_bounded(sample, duration, distance):
-  fraction, velocity, _ = sample(_grid(duration), duration, distance)
+  fraction, velocity, _ = sample(grid(duration), duration, distance)
   assert np.all(np.diff(fraction) >= 0.0)
   assert np.all((fraction >= 0.0) & (fraction <= 1.0))
   assert np.all(velocity >= 0.0)

@@ -6,32 +6,24 @@ import re
 
 from hypothesis import assume
 from hypothesis import given
-from hypothesis import settings
 from hypothesis import strategies as st
 import numpy as np
 import pytest
 
 from cx4_suite import profiles
 
+from profile_cases import acceleration_limits
+from profile_cases import distances
+from profile_cases import grid
+from profile_cases import normalised_times
+from profile_cases import positive_distances
+from profile_cases import PROPERTY_SETTINGS
+from profile_cases import REFERENCE_A_MAX
+from profile_cases import REFERENCE_V_MAX
+from profile_cases import speed_limits
+
 # Any RuntimeWarning (0/0, inf * 0, overflow) inside the module is a bug.
 pytestmark = pytest.mark.filterwarnings('error')
-
-PROPERTY_SETTINGS = settings(max_examples=150, deadline=None, derandomize=True)
-
-# Reference limits, m/s and m/s^2.
-REFERENCE_V_MAX = 0.18
-REFERENCE_A_MAX = 0.9
-
-distances = st.floats(0.0, 2.0)
-positive_distances = st.floats(1e-6, 2.0)
-speed_limits = st.floats(0.01, 2.0)
-acceleration_limits = st.floats(0.05, 20.0)
-normalised_times = st.lists(st.floats(-0.5, 1.5), min_size=1, max_size=50)
-
-
-def _grid(duration, n_points=2001, margin=0.1):
-  """Evenly spaced times covering the segment plus a margin either side, s."""
-  return np.linspace(-margin * duration, (1.0 + margin) * duration, n_points)
 
 
 def _is_near_triangle_boundary(distance, v_max, a_max):
@@ -104,7 +96,7 @@ def test_duration_matches_closed_form(distance, v_max, a_max):
 @given(positive_distances, speed_limits, acceleration_limits)
 def test_fraction_rises_monotonically_from_zero_to_one(distance, v_max, a_max):
   profile = profiles.trapezoid_profile(distance, v_max, a_max)
-  fraction, _, _ = profile.sample(_grid(profile.duration))
+  fraction, _, _ = profile.sample(grid(profile.duration))
   assert np.all(np.diff(fraction) >= -1e-12)
   assert np.all((fraction >= 0.0) & (fraction <= 1.0))
   assert profile.sample(0.0)[0] == 0.0
@@ -115,7 +107,7 @@ def test_fraction_rises_monotonically_from_zero_to_one(distance, v_max, a_max):
 @given(distances, speed_limits, acceleration_limits, normalised_times)
 def test_velocity_and_acceleration_stay_within_limits(distance, v_max, a_max, normalised):
   profile = profiles.trapezoid_profile(distance, v_max, a_max)
-  times = np.concatenate([_grid(profile.duration), np.multiply(normalised, profile.duration)])
+  times = np.concatenate([grid(profile.duration), np.multiply(normalised, profile.duration)])
   _, velocity, acceleration = profile.sample(times)
   assert np.all(velocity >= 0.0)
   assert np.all(velocity <= v_max + 1e-12)
@@ -176,7 +168,7 @@ def test_profile_is_continuous_across_triangle_boundary(v_max, a_max):
   assert not trapezoid.is_triangle
   assert triangle.duration == pytest.approx(trapezoid.duration, rel=1e-6)
   assert triangle.v_peak == pytest.approx(trapezoid.v_peak, rel=1e-6)
-  times = _grid(trapezoid.duration, n_points=501)
+  times = grid(trapezoid.duration, n_points=501)
   # Acceleration jumps at the phase ends in both kinds, so only fraction and velocity compare.
   triangle_fraction, triangle_velocity, _ = triangle.sample(times)
   trapezoid_fraction, trapezoid_velocity, _ = trapezoid.sample(times)

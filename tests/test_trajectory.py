@@ -8,7 +8,6 @@ import pickle
 import re
 
 from hypothesis import given
-from hypothesis import settings
 from hypothesis import strategies as st
 import numpy as np
 import pytest
@@ -17,25 +16,18 @@ from cx4_suite import errors
 from cx4_suite import trajectory
 from cx4_suite import validation
 
+from profile_cases import acceleration_limits
+from profile_cases import durations
+from profile_cases import grid
+from profile_cases import normalised_times
+from profile_cases import positive_distances
+from profile_cases import PROPERTY_SETTINGS
+from profile_cases import REFERENCE_A_MAX
+from profile_cases import REFERENCE_V_MAX
+from profile_cases import speed_limits
+
 # Any RuntimeWarning (0/0, inf * 0, overflow) inside the module is a bug.
 pytestmark = pytest.mark.filterwarnings('error')
-
-PROPERTY_SETTINGS = settings(max_examples=150, deadline=None, derandomize=True)
-
-# Reference limits, m/s and m/s^2.
-REFERENCE_V_MAX = 0.18
-REFERENCE_A_MAX = 0.9
-
-positive_distances = st.floats(1e-6, 2.0)
-speed_limits = st.floats(0.01, 2.0)
-acceleration_limits = st.floats(0.05, 20.0)
-durations = st.floats(1e-3, 100.0)
-normalised_times = st.lists(st.floats(-0.5, 1.5), min_size=1, max_size=50)
-
-
-def _grid(duration, n_points=2001, margin=0.1):
-  """Evenly spaced times covering the segment plus a margin either side, s."""
-  return np.linspace(-margin * duration, (1.0 + margin) * duration, n_points)
 
 
 # Profile objects and the registry.
@@ -72,7 +64,7 @@ def _times_around(profile, n_points=2001):
   """Times covering the profile's span and a margin either side, and its phase boundaries, s."""
   if profile.duration == 0.0:
     return np.array([-1.0, -1e-9, 0.0, 1e-9, 1.0])
-  return np.sort(np.concatenate([_grid(profile.duration, n_points), [0.0, profile.duration],
+  return np.sort(np.concatenate([grid(profile.duration, n_points), [0.0, profile.duration],
                                  _phase_boundaries(profile)]))
 
 
