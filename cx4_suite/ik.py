@@ -409,3 +409,228 @@ def arm_solver(physics, **options):
   """Returns a `DlsIkSolver` for the arm's six joints and tool point of a cx4 `Physics`."""
   return DlsIkSolver(physics.model.ptr, physics.end_effector_id, physics.arm_qpos_adr,
                      physics.arm_dof_adr, physics.arm_joint_range, **options)
+
+
+# The differential solver's least and largest damping. Its steps are small, so it needs
+# less damping than a solve from afar: DAMPING left 0.5 mm of a 3 mm step undone where the
+# arm starts the agents' episodes, this 0.12 mm; below 0.005 a random policy's references
+# out of reach swung the joints.
+DIFFERENTIAL_DAMPING = 0.01
+DIFFERENTIAL_MAX_DAMPING = 0.15
+
+
+class DifferentialSolver(DlsIkSolver):
+  """Differential IK: one damped-least-squares step a control step towards a moving target.
+
+  For a reference that moves a few millimetres a control step (the `ee_delta` action
+  mode), as an operational-space controller does: each `step` takes one damped Newton step
+  (the full step) from the last step's joints towards the new target, with the tool axis
+  and the finger axis constrained (six rows, no null space). What one step leaves (the
+  damping's share along the Jacobian's weaker directions, and the second order of a step's
+  motion) the next steps correct, so the joints converge over steps instead of within
+  each; a target within the tolerances of the last joints takes no step. The solver keeps
+  its joints (`joints`) from step to step; `reset` sets them.
+
+  The damping adapts, as Levenberg-Marquardt's does, to a target out of reach: a full
+  step towards a target beyond the stretched arm overshoots the singularity, and the next
+  one overshoots back, so each step checks how far the last one brought the joints towards
+  the last target. Where it cut the error to less than `shrink_ratio` of what it was, the
+  damping falls back towards `damping`; where it left more than `grow_ratio` of it (no
+  progress: an overshoot, or the nearest point within reach already reached), the damping
+  grows, by `factor` a step, up to `max_damping`, so the joints settle where the target is
+  nearest instead of swinging across the singularity. A target within reach is always
+  approached far faster than `shrink_ratio`: its steps keep `damping`.
+  """
+
+  def __init__(self, mj_model, site_id, qpos_adr, dof_adr, joint_range,
+               damping=DIFFERENTIAL_DAMPING, position_tolerance=POSITION_TOLERANCE,
+               axis_tolerance=AXIS_TOLERANCE, max_damping=DIFFERENTIAL_MAX_DAMPING,
+               factor=4.0, shrink_ratio=0.5, grow_ratio=0.9):
+    """Builds a solver for the joints at `qpos_adr`/`dof_adr` (see `DlsIkSolver`), which
+    must be all the joints that move the site.
+
+    Args:
+      damping: the least damping, lambda of the damped pseudo-inverse.
+      max_damping: the largest damping, towards a target out of reach.
+      factor: what the damping's square is multiplied or divided by a step.
+      shrink_ratio, grow_ratio: the share of the last step's error that it left, below
+        which the damping falls, and above which it grows.
+    """
+    super().__init__(mj_model, site_id, qpos_adr, dof_adr, joint_range, damping=damping,
+                     position_tolerance=position_tolerance, axis_tolerance=axis_tolerance)
+    self._min_lambda2 = self._damping ** 2
+    self._max_lambda2 = validation.positive('max_damping', max_damping) ** 2
+    if self._max_lambda2 < self._min_lambda2:
+      raise errors.InvalidParameterError(
+          f'max_damping must be at least damping ({damping}), got {max_damping}')
+    self._factor = validation.number_in_range('factor', factor, 1.0, None)
+    self._shrink2 = validation.number_in_range('shrink_ratio', shrink_ratio, 0.0, 1.0) ** 2
+    self._grow2 = validation.number_in_range('grow_ratio', grow_ratio, shrink_ratio, 1.0) ** 2
+    moving = _ancestor_dofs(mj_model, int(mj_model.site_bodyid[site_id]))
+    if not moving <= set(range(self._first_dof, self._first_dof + self.n_joints)):
+      raise ValueError(f'dofs {sorted(moving)} move the site; the solver controls dofs'
+                       f' {self._first_dof} to {self._first_dof + self.n_joints - 1}')
+    nv = mj_model.nv
+    self._jacobian = np.zeros((6, nv))  # every dof's column: those that do not move the site
+    self._damped = np.zeros((6, 6))  # stay zero; J J^T + lambda^2 I, then its factor
+    self._solution = np.zeros(6)
+    self._full_step = np.zeros(nv)
+    self._make_views()
+    self._upper_values = self.upper.tolist()
+    self._set_lambda2(self._min_lambda2)
+    self._tool_axis_given = self._tool_axis = None  # the last tool axis given, and its unit
+    self._last_targets = None  # the last step's targets, while its outcome is unjudged
+    self._last_error2 = 0.0  # the squared error its step started from
+    self.position_error = 0.0  # m, the last step's target from the joints it started at
+    self.axis_error = 0.0  # the same for the axes, the larger of |axis x target axis|
+    self.stepped = False  # whether the last `step` moved the joints
+
+  def _make_views(self):
+    """Makes the views into the step's arrays: the Jacobian's position and rotation rows
+    (mj_jacSite's outputs), J J^T flat, and the arm's part of a step over every dof."""
+    self._jacobian_position, self._jacobian_rotation = self._jacobian[:3], self._jacobian[3:]
+    self._damped_flat = self._damped.reshape(-1)
+    self._arm_step = self._full_step[self._first_dof:self._first_dof + self.n_joints]
+
+  def __getstate__(self):
+    """Returns the solver's state: as `DlsIkSolver`'s, but the joints kept, which live in
+    the scratch data and carry from one step to the next."""
+    state = super().__getstate__()
+    state['joints'] = self._qpos.copy()
+    return state
+
+  def __setstate__(self, state):
+    state = dict(state)
+    joints = state.pop('joints')
+    super().__setstate__(state)
+    self._make_views()  # a copy's views would be detached copies of their arrays
+    self._qpos[:] = joints
+
+  def _set_lambda2(self, lambda2):
+    """Sets the damping's square and the diagonal added to J J^T."""
+    self.lambda2 = lambda2
+    self._diagonal = (lambda2 * np.eye(6)).reshape(-1)
+
+  @property
+  def joints(self):
+    """The joints (rad) the last step left: a view, valid until the next `step` or `reset`."""
+    return self._qpos
+
+  def reset(self, joints):
+    """Starts from `joints` (rad), kept within the joint limits, with the least damping."""
+    np.maximum(joints, self.lower, out=self._qpos)
+    np.minimum(self._qpos, self.upper, out=self._qpos)
+    self._set_lambda2(self._min_lambda2)
+    self._last_targets = None
+    self.position_error = self.axis_error = 0.0
+    self.stepped = False
+
+  def step(self, target_position, target_axis, finger_axis):
+    """Moves the joints one damped step towards `target_position` (m) with the tool axis
+    along `target_axis` and the finger axis along `finger_axis` (world directions, as in
+    `DlsIkSolver.solve`); returns the joints (`joints`). Sets `position_error` and
+    `axis_error` to the target's errors from the joints before the step."""
+    if target_axis is not self._tool_axis_given or type(target_axis) is not tuple:  # pylint: disable=unidiomatic-typecheck
+      self._tool_axis_given, self._tool_axis = target_axis, self._unit(target_axis)
+    targets = (_floats(target_position), self._tool_axis, _normalised(finger_axis))
+    model, data = self._model, self._data
+    mujoco.mj_kinematics(model, data)
+    site = self._site_position.tolist()
+    matrix = self._site_matrix.tolist()
+    if self._last_targets is not None:  # judge the last step by its own targets
+      ratio2 = _squared(_pose_error(site, matrix, *self._last_targets)) / self._last_error2
+      if ratio2 > self._grow2 and self.lambda2 < self._max_lambda2:
+        self._set_lambda2(min(self._max_lambda2, self.lambda2 * self._factor))
+      elif ratio2 < self._shrink2 and self.lambda2 > self._min_lambda2:
+        self._set_lambda2(max(self._min_lambda2, self.lambda2 / self._factor))
+    error = _pose_error(site, matrix, *targets)
+    ex, ey, ez = error[:3]
+    self.position_error = position_error = math.sqrt(ex * ex + ey * ey + ez * ez)
+    self.axis_error = axis_error = _axis_error(matrix, *targets[1:])
+    self._last_targets = None
+    self.stepped = False
+    if ((position_error < self.position_tolerance and axis_error < self.axis_tolerance)
+        or not math.isfinite(position_error + axis_error)):
+      return self._qpos
+    # dq = J^T (J J^T + lambda^2 I)^-1 e: a square J leaves no null space. MuJoCo's own
+    # matrix functions: for 6x6 they cost less than numpy's calls.
+    jacobian, damped, solution = self._jacobian, self._damped, self._solution
+    mujoco.mj_comPos(model, data)
+    mujoco.mj_jacSite(model, data, self._jacobian_position, self._jacobian_rotation,
+                      self._site_id)
+    mujoco.mju_mulMatMatT(damped, jacobian, jacobian)
+    mujoco.mju_addTo(self._damped_flat, self._diagonal)
+    mujoco.mju_cholFactor(damped, 0.0)
+    self._error[:] = error
+    mujoco.mju_cholSolve(solution, damped, self._error)
+    mujoco.mju_mulMatTVec(self._full_step, jacobian, solution)
+    qpos = self._qpos
+    mujoco.mju_addTo(qpos, self._arm_step)
+    # Within the limits, compared as floats: cheaper than two numpy calls, and rare to act.
+    for i, (value, low, high) in enumerate(zip(qpos.tolist(), self._lower_values,
+                                               self._upper_values)):
+      if value < low:
+        qpos[i] = low
+      elif value > high:
+        qpos[i] = high
+    self.stepped = True
+    self._last_targets = targets
+    self._last_error2 = _squared(error)
+    return qpos
+
+
+def _ancestor_dofs(mj_model, body):
+  """Returns the set of dofs of `body` and its ancestors: the dofs that move it."""
+  dofs = set()
+  while body > 0:
+    start = int(mj_model.body_dofadr[body])
+    dofs.update(range(start, start + int(mj_model.body_dofnum[body])))
+    body = int(mj_model.body_parentid[body])
+  return dofs
+
+
+def _pose_error(site, matrix, target, tool_axis, finger_axis):
+  """Returns the error (ex, ey, ez, rx, ry, rz) of a site at `site` with the rotation
+  `matrix` (row-major, nine floats) from a target: the position's, and the rotation that
+  turns the tool axis (-X) towards `tool_axis` plus the one that turns the site's Z
+  towards `finger_axis` (as `DlsIkSolver` sums them)."""
+  tx, ty, tz = target
+  bx, by, bz = tool_axis
+  dx, dy, dz = finger_axis
+  xx, xy, xz = matrix[0], matrix[3], matrix[6]
+  zx, zy, zz = matrix[2], matrix[5], matrix[8]
+  return (tx - site[0], ty - site[1], tz - site[2],
+          by * xz - bz * xy + zy * dz - zz * dy,
+          bz * xx - bx * xz + zz * dx - zx * dz,
+          bx * xy - by * xx + zx * dy - zy * dx)
+
+
+def _axis_error(matrix, tool_axis, finger_axis):
+  """Returns the larger of |a x tool_axis| and |z x finger_axis|, for the site's tool axis
+  a (-X) and Z axis z (the fingers' axis): `DlsIkSolver`'s axis error."""
+  bx, by, bz = tool_axis
+  dx, dy, dz = finger_axis
+  xx, xy, xz = matrix[0], matrix[3], matrix[6]
+  zx, zy, zz = matrix[2], matrix[5], matrix[8]
+  ax, ay, az = by * xz - bz * xy, bz * xx - bx * xz, bx * xy - by * xx
+  fx, fy, fz = zy * dz - zz * dy, zz * dx - zx * dz, zx * dy - zy * dx
+  return math.sqrt(max(ax * ax + ay * ay + az * az, fx * fx + fy * fy + fz * fz))
+
+
+def _squared(vector):
+  """Returns the squared norm of a six-vector of floats."""
+  a, b, c, d, e, f = vector
+  return a * a + b * b + c * c + d * d + e * e + f * f
+
+
+def _normalised(direction):
+  """Returns the three-vector `direction` as a unit vector (a tuple of floats)."""
+  x, y, z = direction
+  norm = math.sqrt(x * x + y * y + z * z)
+  return (x / norm, y / norm, z / norm)
+
+
+def differential_arm_solver(physics, **options):
+  """Returns a `DifferentialSolver` for the arm's six joints and tool point of a cx4 `Physics`."""
+  return DifferentialSolver(physics.model.ptr, physics.end_effector_id, physics.arm_qpos_adr,
+                            physics.arm_dof_adr, physics.arm_joint_range, **options)
