@@ -17,13 +17,16 @@ inside it, a value beyond is an error, never clipped):
   (`reference_position`, `finger_reference`); damped-least-squares IK
   underneath turns it into servo targets that keep the tool axis pointing
   straight down and the fingers along the reference axis, as Fetch's and
-  robosuite's operational-space controllers keep their grippers' orientation
-  (a step that leaves both references where they were keeps the servo targets).
-  The reference never leads the tool point by more than MAX_LEAD: pushed
-  farther (into the floor, out of reach), it stays MAX_LEAD ahead, so it does
-  not wind up. A solve towards a reference out of reach stops once its
-  iterations stall (IK_STALL_RATIO), rather than running all of a full solve's
-  iterations every step.
+  robosuite's operational-space controllers keep their grippers' orientation.
+  The reference never leads the tool point by more than MAX_LEAD, nor the
+  finger reference the fingers' own axis by more than MAX_YAW_LEAD: pushed
+  farther (into the floor, out of reach, past the wrist's limit), each stays
+  that far ahead, so neither winds up. The IK is differential (IK_METHOD): one
+  damped-least-squares step a control step from the last step's joint targets
+  towards the moved references, so the targets converge over steps, as an
+  operational-space controller's do; references within the IK's tolerances of
+  the last targets keep them. Its damping grows where a step made no progress
+  (a reference out of reach), so the targets settle there instead of swinging.
 """
 
 import math
@@ -41,9 +44,19 @@ MODES = ('joint', 'ee_delta')
 MAX_STEP = 0.005  # m the tool point may be moved per control step along each axis (0.25 m/s)
 MAX_YAW = 0.03  # rad the finger axis may be turned per control step (1.5 rad/s)
 MAX_LEAD = 0.05  # m the reference may lead the tool point
-# A solve stops, not converged, once an iteration cuts no remaining error by 1%. An
-# unreachable reference otherwise took all 300 iterations every step, which put a random
-# policy's episode at 19x the cost of its physics.
+# rad the finger reference may lead the fingers' own axis about the vertical (10 turns of
+# MAX_YAW; the expert's leads at most 0.14 rad): held there, a reference turned past the
+# wrist's limit cannot wind on until the IK flips the wrist.
+MAX_YAW_LEAD = 0.3
+# How ee_delta's IK turns the references into servo targets: 'differential', one damped
+# step a control step (`ik.DifferentialSolver`), or 'converged', a solve to the IK's
+# tolerances every step (`ik.TrackingSolver`; what ee_delta did before, kept for the
+# benchmark and the tests to compare against).
+IK_METHOD = 'differential'
+IK_METHODS = ('differential', 'converged')
+# A converged solve stops, not converged, once an iteration cuts no remaining error by
+# 1%. An unreachable reference otherwise took all 300 iterations every step, which put a
+# random policy's episode at 19x the cost of its physics.
 IK_STALL_RATIO = 0.99
 JOINT_NAMES = model.ARM_ACTUATORS + ('gripper_opening',)
 EE_DELTA_NAMES = ('dx', 'dy', 'dz', 'dyaw', 'gripper_opening')
@@ -109,23 +122,33 @@ class EndEffectorDeltaActions:
   Attributes:
     reference: the tool point's reference (m, three floats), where the IK puts it.
     finger_reference: the horizontal unit axis (three floats) the fingers are kept along.
+    ik_method: one of IK_METHODS.
+    solver: the IK, an `ik.DifferentialSolver` ('differential') or an `ik.TrackingSolver`
+      ('converged').
   """
 
   mode = 'ee_delta'
 
-  def __init__(self, physics):
+  def __init__(self, physics, ik_method=None):
+    """`ik_method`: one of IK_METHODS; None reads IK_METHOD."""
     self.travel = float(physics.model.actuator_ctrlrange[physics.finger_actuator_ids[0], 1])
     self.spec = _spec(EE_DELTA_NAMES)
     self.check = common.ActionCheck(self.spec)
-    self._tracker = ik.TrackingSolver(ik.arm_solver(physics, stall_ratio=IK_STALL_RATIO),
-                                      predict=True)
+    self.ik_method = IK_METHOD if ik_method is None else ik_method
+    if self.ik_method not in IK_METHODS:
+      raise ValueError(f'ik_method must be one of {IK_METHODS}, got {self.ik_method!r}')
+    if self.ik_method == 'differential':
+      self.solver = ik.differential_arm_solver(physics)
+    else:
+      self.solver = ik.TrackingSolver(ik.arm_solver(physics, stall_ratio=IK_STALL_RATIO),
+                                     predict=True)
     self.reference = [0.0, 0.0, 0.0]
     self.finger_reference = (1.0, 0.0, 0.0)
     self._unsolved = True
 
   def reset(self, physics):
     """Starts an episode: the references where the tool point and the fingers' axis are."""
-    self._tracker.reset(physics.arm_joint_positions())
+    self.solver.reset(physics.arm_joint_positions())
     self.reference = physics.views.end_effector_position.tolist()
     self.finger_reference = _horizontal(physics.finger_axis())
     self._unsolved = True  # the first step solves, whatever its action
@@ -143,14 +166,17 @@ class EndEffectorDeltaActions:
       shrink = MAX_LEAD / distance
       rx, ry, rz = tx + lx * shrink, ty + ly * shrink, tz + lz * shrink
     reference = [rx, ry, rz]
-    finger = _turned(self.finger_reference, turn * MAX_YAW)
-    if reference != self.reference or finger != self.finger_reference or self._unsolved:
+    finger = _led(_turned(self.finger_reference, turn * MAX_YAW), physics)
+    if self.ik_method == 'differential':
       self.reference, self.finger_reference = reference, finger
-      result = self._tracker.solve(reference, model.TOP_DOWN_AXIS, finger)
+      physics.set_arm_targets(self.solver.step(reference, model.TOP_DOWN_AXIS, finger))
+    elif reference != self.reference or finger != self.finger_reference or self._unsolved:
+      self.reference, self.finger_reference = reference, finger
+      result = self.solver.solve(reference, model.TOP_DOWN_AXIS, finger)
       self._unsolved = False
       physics.set_arm_targets(result.joint_positions)
     else:  # the same target as the last step's: its solution stands, and the motion stopped
-      self._tracker.settle()
+      self.solver.settle()
     opening = (grip + 1.0) * 0.5 * self.travel
     physics.set_gripper_opening(opening)
     return opening
@@ -207,6 +233,18 @@ def _turned(direction, angle):
   cos, sin = math.cos(angle), math.sin(angle)
   x, y, _ = direction
   return (cos * x - sin * y, sin * x + cos * y, 0.0)
+
+
+def _led(finger, physics):
+  """Returns the horizontal finger reference `finger`, turned back to within MAX_YAW_LEAD of
+  the fingers' own axis (projected onto the horizontal plane) if it led it farther."""
+  ax, ay, _ = physics.finger_axis().tolist()
+  fx, fy, _ = finger
+  angle = math.atan2(ax * fy - ay * fx, ax * fx + ay * fy)  # from the fingers' axis
+  if -MAX_YAW_LEAD <= angle <= MAX_YAW_LEAD:
+    return finger
+  norm = math.hypot(ax, ay)
+  return _turned((ax / norm, ay / norm, 0.0), math.copysign(MAX_YAW_LEAD, angle))
 
 
 def _yaw_between(direction, target):

@@ -145,7 +145,10 @@ def _pushed_into_the_floor(steps=30):
   return env.physics.end_effector_position()
 
 
-def test_a_solve_towards_an_unreachable_reference_stops_once_it_stalls(monkeypatch):
+def test_a_converged_solve_towards_an_unreachable_reference_stops_once_it_stalls(monkeypatch):
+  """ee_delta's solve to convergence every step (IK_METHOD 'converged', what it did before
+  the differential IK, which the benchmark compares)."""
+  monkeypatch.setattr(actions, 'IK_METHOD', 'converged')
   iterations = []
   solve = ik.DlsIkSolver.solve
 
@@ -165,6 +168,9 @@ def test_a_solve_towards_an_unreachable_reference_stops_once_it_stalls(monkeypat
   full = _pushed_into_the_floor()
   assert [count for count, _ in iterations[-10:]] == [ik.MAX_ITERATIONS] * 10
   np.testing.assert_allclose(stalled, full, atol=4e-3)
+  # The differential IK, one step a control step, presses the tool to nearly the same place.
+  monkeypatch.setattr(actions, 'IK_METHOD', 'differential')
+  np.testing.assert_allclose(_pushed_into_the_floor(), full, atol=4e-3)
 
 
 def test_agent_observations_are_documented_sorted_and_have_no_state():

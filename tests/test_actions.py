@@ -1,0 +1,250 @@
+"""ee_delta's differential IK: it tracks the references within the tolerances stated before it
+replaced the solve to convergence, keeps the tool pointing down, settles towards references
+out of reach instead of swinging, and its finger reference cannot wind the wrist over."""
+
+import copy
+import math
+import pickle
+
+import mujoco
+import numpy as np
+import pytest
+
+from cx4_suite import episodes
+from cx4_suite import ik
+from cx4_suite import model
+from cx4_suite import suite
+from cx4_suite.tasks import actions
+
+# Stated before the change (BENCHMARKS.md): per step, the servo targets' tool point within
+# 0.5 mm of the reference, 0.25 mm on average over an expert episode; both axes within 0.01
+# (|axis x target|) at every step, also where the reference is out of reach.
+TARGET_TOLERANCE = 5e-4  # m
+TARGET_MEAN_TOLERANCE = 2.5e-4  # m
+AXIS_TOLERANCE = 0.01
+TOOL_LAG_TOLERANCE = 3e-4  # m, the tool's own mean distance from its reference, against before
+
+
+def _load(task='pick_place', method=None, **kwargs):
+  if task != 'reach' and task != 'hold':
+    kwargs.setdefault('controller', 'agent')
+  saved = actions.IK_METHOD
+  actions.IK_METHOD = method or saved
+  try:
+    return suite.load('cx4', task, task_kwargs={'action': 'ee_delta', **kwargs})
+  finally:
+    actions.IK_METHOD = saved
+
+
+def _errors(env, data):
+  """(targets' tool point from the reference, largest axis error, tool from the reference)
+  after the step just taken."""
+  physics, mode = env.physics, env.task.actions
+  site = physics.end_effector_id
+  reference = np.array(mode.reference)
+  data.qpos[:6] = physics.data.ctrl[:6]
+  mujoco.mj_kinematics(physics.model.ptr, data)
+  matrix = data.site_xmat[site].reshape(3, 3)
+  axis = max(np.linalg.norm(np.cross(-matrix[:, 0], model.TOP_DOWN_AXIS)),
+             np.linalg.norm(np.cross(matrix[:, 2], mode.finger_reference)))
+  return (np.linalg.norm(data.site_xpos[site] - reference), axis,
+          np.linalg.norm(physics.end_effector_position() - reference))
+
+
+def _episode(env, policy):
+  """Runs an episode; returns its per-step errors as three arrays and the metrics."""
+  data = mujoco.MjData(env.physics.model.ptr)
+  rows = []
+  time_step = env.reset()
+  while not time_step.last():
+    time_step = env.step(policy(time_step))
+    rows.append(_errors(env, data))
+  return (*np.array(rows).T, env.task.episode_metrics(env.physics))
+
+
+def _random_policy(env, seed=0):
+  spec = env.action_spec()
+  random = np.random.RandomState(seed)
+  return lambda time_step: random.uniform(spec.minimum, spec.maximum)
+
+
+def test_ee_delta_is_differential_by_default():
+  env = _load()
+  assert env.task.actions.ik_method == 'differential'
+  assert isinstance(env.task.actions.solver, ik.DifferentialSolver)
+  with pytest.raises(ValueError, match='ik_method'):
+    actions.EndEffectorDeltaActions(env.physics, ik_method='iterated')
+
+
+@pytest.mark.parametrize('task,kwargs', [
+    ('pick_place', {}), ('pick_place', {'randomize': True, 'random': 1}),
+    ('stack', {'randomize': True, 'random': 2}), ('reach', {'random': 0})])
+def test_the_servo_targets_track_the_expert_references_within_the_tolerance(task, kwargs):
+  env = _load(task, **kwargs)
+  targets, axes, _, metrics = _episode(env, episodes.expert_policy(env))
+  assert metrics['success']
+  assert targets.max() <= TARGET_TOLERANCE
+  assert targets.mean() <= TARGET_MEAN_TOLERANCE
+  assert axes.max() <= AXIS_TOLERANCE
+
+
+def test_the_tool_follows_the_reference_as_closely_as_with_converged_solves():
+  lags = []
+  for method in actions.IK_METHODS:
+    env = _load(method=method)
+    _, _, tool, metrics = _episode(env, episodes.expert_policy(env))
+    assert metrics['success']
+    lags.append((tool.mean(), tool.max()))
+  (mean, worst), (mean_before, worst_before) = lags
+  assert abs(mean - mean_before) <= TOOL_LAG_TOLERANCE
+  assert abs(worst - worst_before) <= TOOL_LAG_TOLERANCE
+
+
+def test_under_a_random_policy_the_tool_points_down_and_the_targets_do_not_swing():
+  env = _load(time_limit=6.0)
+  errors = _episode(env, _random_policy(env))
+  assert errors[1].max() <= AXIS_TOLERANCE  # references out of reach much of the time
+  # The joint targets move on average less than the converged solves moved them (0.13 rad a
+  # step, flickering between stalled iterates); a full step that swung across the stretched
+  # arm's singularity every step moved them 0.4 rad.
+  env = _load(time_limit=6.0)
+  policy = _random_policy(env)
+  time_step = env.reset()
+  last, moves = env.physics.data.ctrl[:6].copy(), []
+  while not time_step.last():
+    time_step = env.step(policy(time_step))
+    moves.append(np.abs(env.physics.data.ctrl[:6] - last).max())
+    last = env.physics.data.ctrl[:6].copy()
+  assert np.mean(moves) < 0.05
+
+
+def _held_out_of_reach(steps=60):
+  """Drives the reference out past the stretched arm and holds it there; returns the joint
+  targets of the last steps."""
+  env = _load('reach', random=0, terminate_on_success=False)
+  env.reset()
+  radial = env.physics.end_effector_position()[:2] - np.array(model.BASE_XY)
+  radial /= np.linalg.norm(radial)
+  push = np.array([radial[0], radial[1], 0.0, 0.0, -1.0])
+  targets = []
+  for _ in range(steps):
+    env.step(push)
+    targets.append(env.physics.data.ctrl[:6].copy())
+  return env, np.array(targets)
+
+
+def test_a_reference_out_of_reach_settles_the_targets_instead_of_swinging_them():
+  env, targets = _held_out_of_reach()
+  solver = env.task.actions.solver
+  assert solver.position_error > 0.01  # out of reach: the reference leads by centimetres
+  assert solver.lambda2 > ik.DIFFERENTIAL_DAMPING ** 2  # the damping grew
+  assert np.abs(np.diff(targets[-10:], axis=0)).max() < 0.02
+
+
+def test_without_the_adaptive_damping_the_targets_swing(monkeypatch):
+  """The test above could fail: with the damping held at its least, full steps towards a
+  reference beyond the stretched arm overshoot the singularity, back and forth."""
+  make = ik.differential_arm_solver
+  monkeypatch.setattr(ik, 'differential_arm_solver',
+                      lambda physics: make(physics, max_damping=ik.DIFFERENTIAL_DAMPING))
+  _, targets = _held_out_of_reach()
+  assert np.abs(np.diff(targets[-10:], axis=0)).max() > 0.1
+
+
+def _turned_past_the_wrist(steps=150):
+  """Turns the finger reference at full rate for `steps` steps; returns the finger
+  reference's lead over the fingers' axis and the wrist's target, per step."""
+  env = _load('reach', random=0, terminate_on_success=False, time_limit=6.0)
+  env.reset()
+  mode = env.task.actions
+  leads, wrist = [], []
+  for _ in range(steps):
+    env.step(np.array([0.0, 0.0, 0.0, 1.0, -1.0]))
+    axis = env.physics.finger_axis()
+    reference = mode.finger_reference
+    leads.append(math.atan2(axis[0] * reference[1] - axis[1] * reference[0],
+                            axis[0] * reference[0] + axis[1] * reference[1]))
+    wrist.append(float(env.physics.data.ctrl[5]))
+  return np.array(leads), np.array(wrist)
+
+
+def test_the_finger_reference_cannot_wind_the_wrist_over():
+  leads, wrist = _turned_past_the_wrist()
+  low, high = -math.pi, math.pi  # joint_j6's range
+  assert wrist.max() >= high - 0.05 or wrist.min() <= low + 0.05  # turned to its limit
+  # Held within MAX_YAW_LEAD of the fingers when set; they move a little in the step after.
+  assert np.abs(leads).max() <= actions.MAX_YAW_LEAD + 0.05
+  assert np.abs(np.diff(wrist)).max() < 0.2  # no flip through the other side
+
+
+def test_without_the_yaw_lead_limit_the_reference_winds_on(monkeypatch):
+  monkeypatch.setattr(actions, 'MAX_YAW_LEAD', math.inf)
+  leads, _ = _turned_past_the_wrist()
+  assert np.abs(leads).max() > 1.0
+
+
+def test_the_first_step_and_a_standing_reference_keep_the_targets_still():
+  env = _load('hold')
+  env.reset()
+  start = env.physics.arm_joint_positions()
+  for _ in range(5):
+    env.step(np.array([0.0, 0.0, 0.0, 0.0, -1.0]))
+  # The references start where the tool is: nothing to solve, the targets stay the joints.
+  np.testing.assert_allclose(env.physics.data.ctrl[:6], start, atol=1e-3)
+  assert not env.task.actions.solver.stepped
+
+
+def _solver_and_targets():
+  env = _load()
+  env.reset()
+  physics = env.physics
+  solver = ik.differential_arm_solver(physics)
+  solver.reset(physics.arm_joint_positions())
+  start = physics.end_effector_position()
+  axis = tuple(physics.finger_axis())
+  return solver, [start + [0.003 * k, -0.002 * k, 0.001 * k] for k in range(1, 31)], axis
+
+
+def test_a_target_that_stops_is_reached_within_the_tolerances_in_a_few_steps():
+  solver, targets, axis = _solver_and_targets()
+  for target in targets:
+    solver.step(target, model.TOP_DOWN_AXIS, axis)
+  for _ in range(4):
+    solver.step(targets[-1], model.TOP_DOWN_AXIS, axis)
+  solver.step(targets[-1], model.TOP_DOWN_AXIS, axis)
+  assert not solver.stepped  # within the tolerances: no step taken
+  assert solver.position_error < ik.POSITION_TOLERANCE
+  assert solver.axis_error < ik.AXIS_TOLERANCE
+
+
+@pytest.mark.parametrize('duplicate', [copy.deepcopy, lambda s: pickle.loads(pickle.dumps(s))])
+def test_a_copied_solver_steps_on_bit_for_bit(duplicate):
+  solver, targets, axis = _solver_and_targets()
+  for target in targets[:15]:
+    solver.step(target, model.TOP_DOWN_AXIS, axis)
+  twin = duplicate(solver)
+  for target in targets[15:]:
+    np.testing.assert_array_equal(solver.step(target, model.TOP_DOWN_AXIS, axis).copy(),
+                                  twin.step(target, model.TOP_DOWN_AXIS, axis).copy())
+  assert solver.lambda2 == twin.lambda2
+
+
+def test_an_ee_delta_episode_repeats_bit_for_bit_after_reset():
+  env = _load(time_limit=2.0)
+  runs = []
+  for _ in range(2):
+    policy = _random_policy(env)
+    time_step, controls = env.reset(), []
+    while not time_step.last():
+      time_step = env.step(policy(time_step))
+      controls.append(env.physics.data.ctrl.copy())
+    runs.append(np.array(controls))
+  np.testing.assert_array_equal(runs[0], runs[1])
+
+
+def test_a_solver_for_a_site_that_other_joints_move_is_refused():
+  env = _load()
+  physics = env.physics
+  with pytest.raises(ValueError, match='move the site'):
+    ik.DifferentialSolver(physics.model.ptr, physics.object_site_id, physics.arm_qpos_adr,
+                          physics.arm_dof_adr, physics.arm_joint_range)
