@@ -2,15 +2,16 @@
 
     .venv/bin/python benchmarks/run_benchmarks.py [--repeats 7]    (or: make benchmark)
 
-Per task (scripted pick_place, pick_place_friction, stack, move, track, and the
-agent pick_place in ee_delta mode driven by its packaged expert and by a uniform
-random policy, as an agent in training drives it), three timings, interleaved so that a change in the machine's load falls on all alike:
+Per scripted task (pick_place, pick_place_friction, stack, move, track), three
+timings, CPU time, interleaved so that a change in the machine's load falls on all alike:
   episode   the episode through `suite.load` and `env.step`: everything a user pays;
   physics   its own controls and weld switches replayed through bare `mj_step`;
   floor     the same replay through dm_control's `control.Environment` with a
             task that only writes the recorded controls: dm_control's own cost.
 Medians are printed with the ratios episode / physics and floor / physics.
-Then: the chapter's own algorithm on the same model; a cProfile table of the
+Then the agent pick_place in its two action modes (benchmarks/agents.py: joint and
+ee_delta, the latter's IK before and after, under its expert and a random policy);
+the chapter's own algorithm on the same model (CPU time too); a cProfile table of the
 scripted pick_place's per-step costs; how far the joint targets of the IK
 knots' interpolation put the tool point from its command, per profile; the bytes
 our per-step code allocates (tracemalloc); sweep throughput on 1 and 2 workers;
@@ -34,7 +35,6 @@ import mujoco
 import numpy as np
 from dm_control.rl import control
 
-from cx4_suite import episodes
 from cx4_suite import follower
 from cx4_suite import fsm
 from cx4_suite import suite
@@ -44,7 +44,11 @@ from cx4_suite.tasks import common
 from cx4_suite.tasks import segment
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
-import chapter_baseline  # pylint: disable=wrong-import-position
+# pylint: disable=wrong-import-position
+import agents
+import chapter_baseline
+from timing import Replay, SUBSTEPS, make_policy, run, timed
+# pylint: enable=wrong-import-position
 
 TASKS = [
     ('pick_place', {}, None),
@@ -52,11 +56,7 @@ TASKS = [
     ('stack', {}, None),
     ('move', {}, None),
     ('track', {}, None),
-    ('pick_place', {'controller': 'agent', 'action': 'ee_delta'}, 'expert'),
-    ('pick_place', {'controller': 'agent', 'action': 'ee_delta'}, 'random'),
 ]
-RANDOM_SEED = 0  # of the random policy, drawn anew from it every episode
-SUBSTEPS = 10  # physics steps per control step
 SWEEP_GRID = {'kp': [800, 1600, 3200, 6400], 'v_max': [0.07, 0.12]}  # 8 track runs
 SWEEP_REPEATS = 3
 MEMORY_EPISODES = 20
@@ -68,55 +68,6 @@ DEVIATION_PROFILES = ('trapezoid', 'scurve', 'quintic', 'smoothstep', 'linear')
 def label(task, kwargs, policy=None):
   name = task + (' ' + ' '.join(f'{k}={v}' for k, v in kwargs.items()) if kwargs else '')
   return name + ' (random policy)' if policy == 'random' else name
-
-
-class RandomPolicy:
-  """Uniform actions within the spec, the same ones every episode (reseeded at its start)."""
-
-  def __init__(self, spec):
-    self._spec = spec
-    self._random = np.random.RandomState(RANDOM_SEED)
-
-  def __call__(self, time_step):
-    if time_step.first():
-      self._random.seed(RANDOM_SEED)
-    return self._random.uniform(self._spec.minimum, self._spec.maximum)
-
-
-def make_policy(env, policy):
-  """Returns the policy named `policy` ('expert', 'random' or None) for `env`."""
-  if policy == 'expert':
-    return episodes.expert_policy(env)
-  if policy == 'random':
-    return RandomPolicy(env.action_spec())
-  return None
-
-
-class Replay:
-  """One episode's start state and every control step's ctrl and eq_active."""
-
-  def __init__(self, env, policy):
-    env.reset()
-    raw_model, raw_data = env.physics.model.ptr, env.physics.data.ptr
-    spec = mujoco.mjtState.mjSTATE_INTEGRATION
-    self.start = np.empty(mujoco.mj_stateSize(raw_model, spec))
-    mujoco.mj_getState(raw_model, raw_data, self.start, spec)
-    self.inputs = []
-    for time_step in episodes.steps(env, policy):
-      if not time_step.first():
-        self.inputs.append((raw_data.ctrl.copy(), raw_data.eq_active.copy()))
-    self.model = raw_model
-    self.final_qpos = raw_data.qpos.copy()
-
-  def physics_only(self):
-    """Steps the recorded physics through bare `mj_step`; returns the final qpos."""
-    data = mujoco.MjData(self.model)
-    mujoco.mj_setState(self.model, data, self.start, mujoco.mjtState.mjSTATE_INTEGRATION)
-    for ctrl, eq_active in self.inputs:
-      data.ctrl[:] = ctrl
-      data.eq_active[:] = eq_active
-      mujoco.mj_step(self.model, data, SUBSTEPS)
-    return data.qpos.copy()
 
 
 class ReplayTask(control.Task):
@@ -162,17 +113,6 @@ def run_floor(env):
   while not time_step.last():
     time_step = env.step(common.NO_ACTION.generate_value())
   return env.physics.data.qpos.copy()
-
-
-def run(env, policy):
-  """Runs one episode; returns its control steps."""
-  return sum(1 for _ in episodes.steps(env, policy)) - 1
-
-
-def timed(function):
-  start = time.perf_counter()
-  function()
-  return time.perf_counter() - start
 
 
 def task_timings(repeats):
@@ -346,12 +286,14 @@ def main():
           f' {floor * 1000:>7.1f}ms {episode / physics:>15.2f}x {floor / physics:>13.2f}x'
           f' {gap:>8.1g}')
 
+  agents.report(args.repeats)
+
   scripted = timings['pick_place'][1]
   chapter_times, chapter = [], None
   for _ in range(3):
-    start = time.perf_counter()
+    start = time.process_time()
     chapter = chapter_baseline.run_episode()
-    chapter_times.append(time.perf_counter() - start)
+    chapter_times.append(time.process_time() - start)
   chapter_s = statistics.median(chapter_times)
   print(f'chapter algorithm on the same model: {chapter_s * 1000:.1f} ms, {chapter_s / scripted:.2f}x'
         f' ours (it succeeds={chapter[2]} at {chapter[1]:.4f} m in {chapter[0]} steps)')

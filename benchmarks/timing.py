@@ -1,0 +1,86 @@
+"""What the benchmarks share: an episode's recorded physics, replayed through bare `mj_step`,
+the policies they drive episodes with, and a stopwatch.
+
+Times are CPU times of the measuring process (`timed`). An episode's cost is read
+against its own physics: the same start state and every control
+step's `ctrl` and `eq_active`, replayed through `mj_step` alone (`Replay.physics_only`).
+"""
+
+import time
+
+import mujoco
+import numpy as np
+
+from cx4_suite import episodes
+
+RANDOM_SEED = 0  # of the random policy, drawn anew from it every episode
+SUBSTEPS = 10  # physics steps per control step
+
+
+class RandomPolicy:
+  """Uniform actions within the spec, the same ones every episode (reseeded at its start)."""
+
+  def __init__(self, spec):
+    self._spec = spec
+    self._random = np.random.RandomState(RANDOM_SEED)
+
+  def __call__(self, time_step):
+    if time_step.first():
+      self._random.seed(RANDOM_SEED)
+    return self._random.uniform(self._spec.minimum, self._spec.maximum)
+
+
+def make_policy(env, policy):
+  """Returns the policy named `policy` ('expert', 'random' or None) for `env`."""
+  if policy == 'expert':
+    return episodes.expert_policy(env)
+  if policy == 'random':
+    return RandomPolicy(env.action_spec())
+  return None
+
+
+class Replay:
+  """One episode's start state and every control step's ctrl and eq_active."""
+
+  def __init__(self, env, policy):
+    env.reset()
+    raw_model, raw_data = env.physics.model.ptr, env.physics.data.ptr
+    spec = mujoco.mjtState.mjSTATE_INTEGRATION
+    self.start = np.empty(mujoco.mj_stateSize(raw_model, spec))
+    mujoco.mj_getState(raw_model, raw_data, self.start, spec)
+    self.inputs = []
+    for time_step in episodes.steps(env, policy):
+      if not time_step.first():
+        self.inputs.append((raw_data.ctrl.copy(), raw_data.eq_active.copy()))
+    self.model = raw_model
+    self.final_qpos = raw_data.qpos.copy()
+
+  def physics_only(self):
+    """Steps the recorded physics through bare `mj_step`; returns the final qpos."""
+    data = mujoco.MjData(self.model)
+    mujoco.mj_setState(self.model, data, self.start, mujoco.mjtState.mjSTATE_INTEGRATION)
+    for ctrl, eq_active in self.inputs:
+      data.ctrl[:] = ctrl
+      data.eq_active[:] = eq_active
+      mujoco.mj_step(self.model, data, SUBSTEPS)
+    return data.qpos.copy()
+
+  def gap(self):
+    """The largest qpos difference between the replay's end and the episode's."""
+    return float(np.abs(self.physics_only() - self.final_qpos).max())
+
+
+def run(env, policy):
+  """Runs one episode; returns its control steps."""
+  return sum(1 for _ in episodes.steps(env, policy)) - 1
+
+
+def timed(function):
+  """Returns the CPU seconds this process spends in `function()`.
+
+  CPU time, not wall time: the machines we measure on are shared, and a process that
+  waits for a core would otherwise count the wait as its own cost.
+  """
+  start = time.process_time()
+  function()
+  return time.process_time() - start
