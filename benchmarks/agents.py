@@ -180,6 +180,7 @@ def report(repeats):
 def main():
   parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
   parser.add_argument('--repeats', type=int, default=7)
+  print(timing.machine())
   report(parser.parse_args().repeats)
 
 

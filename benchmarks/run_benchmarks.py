@@ -23,7 +23,6 @@ import collections
 import cProfile
 import os
 import pathlib
-import platform
 import pstats
 import statistics
 import subprocess
@@ -35,6 +34,7 @@ import mujoco
 import numpy as np
 from dm_control.rl import control
 
+from cx4_suite import episodes
 from cx4_suite import follower
 from cx4_suite import fsm
 from cx4_suite import suite
@@ -47,7 +47,7 @@ sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 # pylint: disable=wrong-import-position
 import agents
 import chapter_baseline
-from timing import Replay, SUBSTEPS, make_policy, run, timed
+from timing import Replay, SUBSTEPS, machine, make_policy, run, timed
 # pylint: enable=wrong-import-position
 
 TASKS = [
@@ -274,8 +274,7 @@ def main():
   parser.add_argument('--repeats', type=int, default=7)
   args = parser.parse_args()
 
-  print(f'machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores,'
-        f' Python {platform.python_version()}, MuJoCo {mujoco.__version__}')
+  print(machine())
   timings = task_timings(args.repeats)
   print(f'medians of {args.repeats} interleaved runs; each replay ends within the printed'
         ' gap (largest qpos difference) of its episode')

@@ -6,6 +6,8 @@ against its own physics: the same start state and every control
 step's `ctrl` and `eq_active`, replayed through `mj_step` alone (`Replay.physics_only`).
 """
 
+import os
+import platform
 import time
 
 import mujoco
@@ -84,3 +86,22 @@ def timed(function):
   start = time.process_time()
   function()
   return time.process_time() - start
+
+
+def cpu_model():
+  """Returns the CPU's model name (/proc/cpuinfo), or what `platform` knows."""
+  try:
+    with open('/proc/cpuinfo', encoding='utf-8') as info:
+      for line in info:
+        if line.startswith('model name'):
+          return line.split(':', 1)[1].strip()
+  except OSError:
+    pass
+  return platform.processor() or platform.machine()
+
+
+def machine():
+  """Returns the line that says where a run's figures came from."""
+  return (f'machine: {cpu_model()} ({platform.machine()}), {os.cpu_count()} cores,'
+          f' Python {platform.python_version()}, MuJoCo {mujoco.__version__}, numpy'
+          f' {np.__version__}')
