@@ -4,13 +4,14 @@
   cost. It uses public API only (MuJoCo's step functions and warning counters,
   dm_control's `Physics.check_invalid_state`), but copies the order of
   MuJoCo calls that dm_control's `step` makes, which a release may change.
-* `defer_render_backend` and `render_backend`:
-  `dm_control._render`, the private module that picks and loads dm_control's
-  OpenGL backend when it is imported, and whose choice no public name tells.
+* `defer_render_backend` and `render_backend`: `dm_control._render`, the
+  private module that picks and loads dm_control's OpenGL backend when it is
+  imported, and whose choice no public name tells.
 
 `tests/test_dm_control_adapter.py` checks each against the installed
 dm_control, and names the symbol and the dm_control version when one changes.
-This module imports no rendering backend: `cx4_suite._gl` imports it first.
+Importing this module loads no rendering backend, so `cx4_suite._gl`, the
+package's first import, can defer it.
 """
 
 import importlib
