@@ -84,8 +84,8 @@ class TrapezoidProfile(typing.NamedTuple):
     # Plain-float path for the per-step scalar call, as in `_piecewise`, over
     # the phases and phase ends of the array path below: comparing with each
     # end in turn picks the phase that `_piecewise`'s bisection would.
-    if validation.is_real(t):
-      time = validation.real_scalar('t', t)
+    time = validation.real_scalar('t', t)
+    if time is not None:
       if time < 0.0:
         return _NOT_STARTED
       if time < self.t_acc:
@@ -142,8 +142,9 @@ class StepProfile(_ShapePeaks):
   def sample(self, t):
     """Returns `(fraction, velocity, acceleration)` at time `t` (s)."""
     # Plain-float path for the per-step scalar call, as in `_piecewise`.
-    if validation.is_real(t):
-      return (1.0 if validation.real_scalar('t', t) > 0.0 else 0.0), 0.0, 0.0
+    time = validation.real_scalar('t', t)
+    if time is not None:
+      return (1.0 if time > 0.0 else 0.0), 0.0, 0.0
     times = validation.real_array('t', t)
     return np.where(times > 0.0, 1.0, 0.0), np.zeros(times.shape), np.zeros(times.shape)
 
@@ -340,8 +341,9 @@ def smoothstep(x):
     InvalidParameterError (a ValueError): if `x` is not real or contains NaN.
   """
   # Plain-float path for scalars, as in `_piecewise`; both paths use the same formula.
-  if validation.is_real(x):
-    value = min(max(validation.real_scalar('x', x), 0.0), 1.0)
+  value = validation.real_scalar('x', x)
+  if value is not None:
+    value = min(max(value, 0.0), 1.0)
     if value < BLEND_MIDPOINT:
       return _smoothstep_shape(value)
     return 1.0 - _smoothstep_shape(1.0 - value)
@@ -371,8 +373,8 @@ def _piecewise(t, phase_ends, phases, parameters):
   # Two paths: the scalar one runs once per control step, so it uses plain
   # floats and branches; the array one evaluates every phase and selects.
   # Both call the same phase functions on the same values, so they agree.
-  if validation.is_real(t):
-    time = validation.real_scalar('t', t)
+  time = validation.real_scalar('t', t)
+  if time is not None:
     if time < 0.0:
       return _NOT_STARTED
     if time >= phase_ends[-1]:

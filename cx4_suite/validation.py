@@ -64,6 +64,8 @@ def is_real(value):
 
 def finite_number(value):
   """Returns `value` as a float if it is a finite real number, else None."""
+  if type(value) is float:  # the common case, without the checks below
+    return value if math.isfinite(value) else None
   if not is_real(value):
     return None
   try:
@@ -89,8 +91,8 @@ def number_in_range(name, value, low, high, low_inclusive=False, high_inclusive=
   """
   number = finite_number(value)
   if (number is None
-      or (low is not None and (number < low or (number == low and not low_inclusive)))
-      or (high is not None and (number > high or (number == high and not high_inclusive)))):
+      or (low is not None and (number < low if low_inclusive else number <= low))
+      or (high is not None and (number > high if high_inclusive else number >= high))):
     bounds = _bounds_text(low, high, low_inclusive, high_inclusive)
     raise invalid(name, f'must be a finite number{bounds}', value)
   return number
@@ -117,8 +119,14 @@ def integer(name, value, low, high=None):
 
 
 def real_scalar(name, value):
-  """Returns a real scalar (one `is_real` accepts) as a float if it is not NaN; inf is allowed."""
-  number = float(value)
+  """Returns `value` as a float if it is a real scalar (one `is_real` accepts) and not NaN,
+  or None if it is no real scalar (an array, say); inf is allowed."""
+  if type(value) is float:  # the common case, without the check of the type
+    number = value
+  elif is_real(value):
+    number = float(value)
+  else:
+    return None
   if math.isnan(number):
     raise invalid(name, _REAL_OR_ARRAY, value)
   return number
