@@ -220,20 +220,28 @@ def section_success(seeds):
     for grasp, task, grid in (('weld', 'pick_place', {}),
                               ('friction', 'pick_place_friction', {}),
                               ('weld', 'stack', {}),
-                              ('friction', 'stack', {'grasp': ['friction']})):
+                              ('friction', 'stack', {'grasp': ['friction']}),
+                              ('weld', 'stack', {'cubes': [3]}),
+                              ('friction', 'stack', {'cubes': [3], 'grasp': ['friction']}),
+                              ('weld', 'sort', {}),
+                              ('friction', 'sort', {'grasp': ['friction']})):
       records = sweep(task, {'randomize': [True], **grid}, episodes=seeds, executor=pool)
       failed = [r for r in records if not r['metrics'].get('success')]
       reasons = collections.Counter(r['error'] or r['metrics'].get('failure_reason')
                                     or 'not within 0.03 m' for r in failed)
       reason_text = '; '.join(f'{n} x {reason}' for reason, n in reasons.items()) or 'none'
       rate = (len(records) - len(failed)) / len(records)
-      rows.append(f'| {grasp} | `{task}` randomize=True | {len(records)} | {rate:.0%} |'
+      settings = ''.join(f' {key}={values[0]!r}' for key, values in grid.items()
+                         if key != 'grasp')
+      rows.append(f'| {grasp} | `{task}`{settings} randomize=True | {len(records)} | {rate:.0%} |'
                   f' {reason_text} |')
   return rows
 
 
 AGENT_TASKS = (('pick_place', {}), ('pick_place_friction', {}), ('stack', {}))
-EXPERT_TASKS = AGENT_TASKS + (('stack', {'grasp': 'friction'}), ('reach', {}))
+EXPERT_TASKS = AGENT_TASKS + (('stack', {'grasp': 'friction'}), ('stack', {'cubes': 3}),
+                              ('stack', {'cubes': 3, 'grasp': 'friction'}), ('sort', {}),
+                              ('sort', {'grasp': 'friction'}), ('reach', {}))
 RANDOM_SEEDS = 20
 STAGES = {'reach': ('approach', 'descend'), 'grasp': ('close',), 'lift': ('lift',),
           'carry': ('carry',), 'place': ('lower', 'open', 'retreat')}

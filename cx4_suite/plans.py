@@ -63,7 +63,11 @@ class Primitive:
   states: typing.ClassVar[tuple] = ()  # the machine's states, in order
 
   def __add__(self, other):
-    return Plan((self,)) + other
+    if isinstance(other, Primitive):
+      return Plan((self, other))
+    if isinstance(other, Plan):
+      return Plan((self,) + other.primitives)
+    return NotImplemented
 
   def __repr__(self):
     arguments = [f'{field.name}={getattr(self, field.name)!r}' for field in dataclasses.fields(self)
@@ -184,7 +188,7 @@ class Plan:
 
   def __add__(self, other):
     if isinstance(other, Primitive):
-      other = Plan((other,))
+      return Plan(self.primitives + (other,))
     if not isinstance(other, Plan):
       return NotImplemented
     return Plan(self.primitives + other.primitives)

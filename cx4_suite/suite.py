@@ -36,6 +36,7 @@ from cx4_suite.tasks import hold
 from cx4_suite.tasks import move
 from cx4_suite.tasks import pick_place
 from cx4_suite.tasks import reach
+from cx4_suite.tasks import sort
 from cx4_suite.tasks import stack
 from cx4_suite.tasks import track
 
@@ -49,6 +50,7 @@ TASK_SPEC = re.compile(f'({_DOTTED}):({_DOTTED})')  # 'module:factory' as a task
 BUILT_IN = ((pick_place.pick_place, 'benchmarking', 'scripted'),
             (pick_place.pick_place_friction, 'scripted'),
             (stack.stack, 'scripted'),
+            (sort.sort, 'scripted'),
             (move.move, 'benchmarking', 'scripted'),
             (move.move_step, 'scripted'),
             (move.move_linear, 'scripted'),

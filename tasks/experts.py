@@ -228,6 +228,10 @@ class PickPlaceExpert(_Expert):
     super().__init__(task, physics)
     params = task.params
     self._half = physics.object_half_size()
+    # A task of several placements shows which are done (`objects_placed`): the object whose
+    # turn it is is the first not done, and its size is the task's to tell.
+    halves = getattr(task, 'object_half_sizes', None)
+    self._halves = None if halves is None else halves(physics)
     self._travel = task.actions.travel
     self._approach = params.approach_height
     self._grasp = params.grasp_height
@@ -242,7 +246,10 @@ class PickPlaceExpert(_Expert):
     tool = observation['end_effector_position'].tolist()
     obj = observation['object_position'].tolist()
     to_goal = observation['object_to_goal'].tolist()
-    desired = [obj[0] + to_goal[0], obj[1] + to_goal[1], obj[2] + to_goal[2] + self._half]
+    half = self._half
+    if self._halves is not None:
+      half = self._halves[int(sum(observation['objects_placed']))]
+    desired = [obj[0] + to_goal[0], obj[1] + to_goal[1], obj[2] + to_goal[2] + half]
     opening = float(observation['finger_opening'][0])
     fingers = observation['joint_velocities'][6:8].tolist()
     speed = float(np.linalg.norm(observation['end_effector_velocity']))
@@ -261,7 +268,7 @@ class PickPlaceExpert(_Expert):
     placed = near and abs(obj[2] - desired[2]) <= PLACED_HEIGHT
     open_width, closed = self._travel, 0.0
     if held:
-      on_floor = obj[2] <= self._half + LIFTED
+      on_floor = obj[2] <= half + LIFTED
       squeezing = max(abs(v) for v in fingers) > FINGERS_STILL
       settled = speed < SETTLED_SPEED
       if self._friction and on_floor and squeezing and settled and off_goal > STILL_ALIGNED:

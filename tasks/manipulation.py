@@ -107,9 +107,10 @@ def _fast_name(name, default):
 
 
 def _placements(plan):
-  """The plan's placements, the default object and goal as None (see `_fast_name`)."""
-  return tuple((_fast_name(obj, model.OBJECT_BODY), _fast_name(goal, model.GOAL_SITE),
-                None if on is None else _fast_name(on, model.OBJECT_BODY))
+  """The plan's placements (object, goal, object it goes on), the default object and goal as
+  None (see `_fast_name`); `on` is None for a placement on a goal."""
+  return tuple((_fast_name(obj, model.OBJECT_BODY),
+                None if goal is None else _fast_name(goal, model.GOAL_SITE), on)
                for obj, goal, on in plan.placements)
 
 
@@ -145,19 +146,20 @@ def sample_layout(random, objects, goals, separation):
   two points at least `separation` (m) apart.
 
   Raises:
-    InvalidParameterError: if 1000 draws find no such layout (too many things, too far apart).
+    InvalidParameterError: if 1000 tries find no such layout (too many things, too far apart).
   """
+  count = len(objects) + len(goals)
   for _ in range(1000):
     points = []
-    while len(points) < len(objects) + len(goals):
+    for _ in range(20 * count):
       radius = random.uniform(*SCENE_RADIUS)
       angle = random.uniform(-SCENE_ANGLE, SCENE_ANGLE)
       point = model.workspace_point(radius, angle, 0.0)[:2]
       if all(np.linalg.norm(point - other) >= separation for other in points):
         points.append(point)
-      elif len(points) > 50:
-        break
-    if len(points) == len(objects) + len(goals):
+        if len(points) == count:
+          break
+    if len(points) == count:
       placed = {name: (points[i], random.uniform(-SCENE_YAW, SCENE_YAW))
                 for i, name in enumerate(objects)}
       return placed, {name: points[len(objects) + i] for i, name in enumerate(goals)}

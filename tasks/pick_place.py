@@ -10,7 +10,9 @@ user's own `scene`; the defaults are the chapter's 21.5 composition.
 """
 
 from cx4_suite import composers
+from cx4_suite import errors
 from cx4_suite import fsm
+from cx4_suite import plans
 from cx4_suite import validation
 from cx4_suite.tasks import checks
 from cx4_suite.tasks import common
@@ -106,10 +108,11 @@ def pick_place(profile=_PARAMS.profile, grasp=_PARAMS.grasp, controller='scripte
       environment_kwargs=environment_kwargs)
 
 
-def episode_time_limit(time_limit, controller):
-  """Returns `time_limit` (s) checked, or for None the controller's default."""
+def episode_time_limit(time_limit, controller, placements=1):
+  """Returns `time_limit` (s) checked, or for None the controller's default for a plan of
+  `placements` objects placed."""
   if time_limit is None:
-    return TIME_LIMIT if controller == 'scripted' else AGENT_TIME_LIMIT
+    return placements * (TIME_LIMIT if controller == 'scripted' else AGENT_TIME_LIMIT)
   return common.time_limit(time_limit)
 
 
@@ -136,8 +139,79 @@ def scene_edits(grasp, object_half, object_xy, goal, finger_travel, kp, finger_k
   return edits
 
 
+# The friction grasp's scene and grasp height: a 4.6 cm cube squeezed at its centre.
+FRICTION_SETTINGS = dict(object_half=0.023, grasp_height=0.0, finger_kp=1000.0, friction=1.5)
+
 pick_place_friction = common.variant(
     pick_place, 'pick_place_friction',
     'Returns pick-and-place with a real friction grasp of a 4.6 cm cube: no weld.',
-    fixed=('grasp',), grasp='friction', object_half=0.023, grasp_height=0.0,
-    finger_kp=1000.0, friction=1.5)
+    fixed=('grasp',), grasp='friction', **FRICTION_SETTINGS)
+
+
+def grasp_settings(grasp):
+  """Returns the object half-size, grasp height, finger kp and friction of a `grasp` task:
+  `pick_place`'s defaults, or `pick_place_friction`'s."""
+  if grasp == 'friction':
+    return dict(FRICTION_SETTINGS)
+  return dict(object_half=composers.CHAPTER_OBJECT_HALF, grasp_height=_PARAMS.grasp_height,
+              finger_kp=200.0, friction=1.0)
+
+
+def object_half(grasp):
+  """Returns the half-size (m) of the cube a `grasp` task carries."""
+  return grasp_settings(grasp)['object_half']
+
+
+def grasp_contacts(grasp):
+  """Returns the `add_object` contact arguments that make an added cube grip as the scene's
+  object does under `grasp` (friction triple, condim)."""
+  contacts = FRICTION_CONTACTS if grasp == 'friction' else WELD_CONTACTS
+  rolling = composers.SetObjectFriction.rolling
+  return dict(friction=(grasp_settings(grasp)['friction'], contacts['torsional_friction'],
+                        rolling), condim=contacts['condim'])
+
+
+def plan_task(plan, scene=(), grasp=_PARAMS.grasp, profile=_PARAMS.profile,
+              controller='scripted', action='joint', reward='dense', terminate_on_success=True,
+              randomize=False, separation=manipulation.MIN_SEPARATION,
+              settle_time=manipulation.SETTLE_TIME, time_limit=None, random=None,
+              environment_kwargs=None, edits=()):
+  """Returns the environment of `plan` (a `plans.Plan`) in the pick-and-place scene.
+
+  The scene is the chapter's (`pick_place`'s defaults; for grasp='friction',
+  `pick_place_friction`'s 4.6 cm cube and squeeze) changed by `scene`, which adds
+  the plan's other objects and goals (`add_object`, `add_goal`). Every object the
+  plan picks and every goal it places on is checked at load (grasp, clearances,
+  reach, obstacles, time), success needs each placement to rest released on its
+  target in turn, and with controller='agent' the agent places them in order
+  (`manipulation.AgentPlaceSequence`, the packaged expert included).
+
+  Args:
+    plan: the plan, e.g. `pick() + place() + retreat() + pick('red') + place('red', 'bin')`.
+    scene: composers (or their dicts) applied after the chapter's.
+    grasp, profile, controller, action, reward, terminate_on_success, randomize,
+      settle_time, random, environment_kwargs: as for `pick_place`.
+    separation: m between every two objects and goals of a randomised scene.
+    time_limit: s; None is the controller's default once for each placement.
+    edits: a task's own composers, applied before `scene` (which errors then name as the
+      user's `scene[i]`).
+  """
+  validation.choice('grasp', grasp, ('weld', 'friction'))
+  settings = grasp_settings(grasp)
+  controller = validation.choice('controller', controller, CONTROLLERS)
+  if not isinstance(plan, plans.Plan):
+    raise errors.InvalidParameterError(f'plan must be a plans.Plan, got {plan!r}')
+  edits = scene_edits(grasp, settings['object_half'], composers.CHAPTER_OBJECT_XY, None,
+                      composers.CHAPTER_FINGER_TRAVEL, composers.CHAPTER_ARM_KP,
+                      settings['finger_kp'], settings['friction']) + list(edits)
+  user_scene = composers.resolve(scene)
+  physics = common.build_physics(edits, user_scene)
+  params = fsm.PickPlaceParams(profile=profile, grasp=grasp,
+                               grasp_height=settings['grasp_height'])
+  return manipulation.build(
+      physics, params, TOLERANCE, checks.origins(user_scene), controller=controller,
+      action=action, reward=reward, terminate_on_success=terminate_on_success,
+      randomize=randomize, settle_time=common.duration(
+          'settle_time', settle_time, MAX_SETTLE_TIME, allow_zero=True),
+      time_limit=episode_time_limit(time_limit, controller, len(plan.placements)),
+      random=random, environment_kwargs=environment_kwargs, plan=plan, separation=separation)

@@ -1,16 +1,20 @@
-"""`stack`: pick one cube up and set it on top of a second one.
+"""`stack`: build a tower, setting each cube on top of the one before.
 
-Made of the public pieces only: the pick-and-place scene's composers, a second
-cube (`add_object`) at the goal with the goal on its top face (`place_goal`), a
-profile, and the chapter's state machine. Success: the top cube rests,
-released, centred on the lower cube within half the lower cube's half-size
-(its centre of mass then lies well inside the supporting face: the cubes
-overlap on at least three quarters of its width) and at its resting height
-within 3 mm.
+Made of the public pieces only: the pick-and-place scene's composers, a lower
+cube (`add_object`) at the goal with the goal on its top face (`place_goal`),
+more cubes to stack (`add_object`, `cubes=` 3 or more), a profile, and a plan:
+`pick() + place()` for two cubes (the chapter's state machine), then for each
+further cube `retreat() + pick(cube) + place(cube, on=the cube below)`.
+Success: every cube rests, released, centred on the one below within half the
+lower cube's half-size (for three cubes or more, half the upper cubes'; its
+centre of mass then lies well inside the supporting face) and at its resting
+height within 3 mm.
 """
 
 from cx4_suite import composers
 from cx4_suite import fsm
+from cx4_suite import model
+from cx4_suite import plans
 from cx4_suite import validation
 from cx4_suite.tasks import checks
 from cx4_suite.tasks import common
@@ -28,6 +32,11 @@ GRASP_SETTINGS = {
     'friction': dict(grasp_height=0.0, finger_kp=1000.0, friction=1.5),
 }
 CARRY_HEIGHT = 0.10  # m: the lower cube raises the goal, so the carry is lower than 0.12
+MAX_CUBES = 4
+# Where the third and fourth cubes start: on the scene's ring about the base, 0.335 m out.
+EXTRA_CUBE_XY = ((0.145, 0.15), (0.2466, 0.3903))
+RETREAT_HEIGHT = 0.08  # m the tool rises after each release before fetching the next cube
+CUBE_SEPARATION = 0.1  # m between the cubes and the goal of a randomised tower
 # What the load-time checks call the scene facts the task fixes: a scene composer may change
 # them (and is then named instead); the grasp height is the task's own.
 ORIGINS = dict(object_xy="the top cube's start (place_object in scene)",
@@ -37,24 +46,27 @@ ORIGINS = dict(object_xy="the top cube's start (place_object in scene)",
                grasp_height=None)
 
 
-def stack(profile='trapezoid', grasp='weld', controller='scripted', action='joint',
+def stack(profile='trapezoid', grasp='weld', cubes=2, controller='scripted', action='joint',
           reward='dense', terminate_on_success=True, randomize=False, scene=(),
           settle_time=manipulation.SETTLE_TIME, time_limit=None, random=None,
           environment_kwargs=None):
-  """Returns the stacking task: set one cube on top of another, weld or friction grasp.
+  """Returns the stacking task: a tower of `cubes` cubes, weld or friction grasp.
 
   Args:
     profile: the profile of every motion, a name of `trajectory.PROFILES` other than 'step'.
-    grasp: 'weld' (a 1.5 cm cube onto a 2.5 cm one) or 'friction' (4.6 cm onto 5 cm).
+    grasp: 'weld' (1.5 cm cubes onto a 2.5 cm one) or 'friction' (4.6 cm onto 5 cm).
+    cubes: the tower's height in cubes, 2 to MAX_CUBES; the third and fourth start at
+      EXTRA_CUBE_XY and are named `cube_3`, `cube_4`.
     controller, action, reward, terminate_on_success, randomize: as for `pick_place`;
       a randomised goal carries the lower cube with it.
     scene: composers (or their dicts) applied after the task's own.
     settle_time, time_limit: s, whole numbers of 0.02 s control steps; time_limit None
-      is the controller's default, as for `pick_place`.
+      is the controller's default, as for `pick_place`, once for each cube stacked.
     random: seed or `numpy.random.RandomState`.
     environment_kwargs: passed to `control.Environment`.
   """
   validation.choice('grasp', grasp, tuple(CUBES))
+  cubes = validation.integer('cubes', cubes, 2, MAX_CUBES)
   top, lower = CUBES[grasp]
   settings = GRASP_SETTINGS[grasp]
   edits = pick_place.scene_edits(
@@ -62,11 +74,19 @@ def stack(profile='trapezoid', grasp='weld', controller='scripted', action='join
       composers.CHAPTER_ARM_KP, settings['finger_kp'], settings['friction'])
   edits += [composers.add_object(BASE, lower, BASE_XY),
             composers.place_goal((*BASE_XY, 2 * lower))]
+  contacts = dict(pick_place.FRICTION_CONTACTS if grasp == 'friction'
+                  else pick_place.WELD_CONTACTS)
+  names = [f'cube_{k}' for k in range(3, cubes + 1)]
+  edits += [composers.add_object(name, top, xy,
+                                 friction=(settings['friction'], contacts['torsional_friction'],
+                                           0.0001), condim=contacts['condim'])
+            for name, xy in zip(names, EXTRA_CUBE_XY)]
+  plan = tower_plan(names)
   user_scene = composers.resolve(scene)
   physics = common.build_physics(edits, user_scene)
   params = fsm.PickPlaceParams(profile=profile, grasp=grasp, carry_height=CARRY_HEIGHT,
                                grasp_height=settings['grasp_height'])
-  tolerance = rewards.Tolerance(xy=lower / 2, z=HEIGHT_TOLERANCE)
+  tolerance = rewards.Tolerance(xy=(lower if cubes == 2 else top) / 2, z=HEIGHT_TOLERANCE)
   controller = validation.choice('controller', controller, pick_place.CONTROLLERS)
   return manipulation.build(
       physics, params, tolerance, checks.origins(user_scene, **ORIGINS),
@@ -74,5 +94,17 @@ def stack(profile='trapezoid', grasp='weld', controller='scripted', action='join
       action=action, reward=reward, terminate_on_success=terminate_on_success,
       randomize=randomize, settle_time=common.duration(
           'settle_time', settle_time, pick_place.MAX_SETTLE_TIME, allow_zero=True),
-      time_limit=pick_place.episode_time_limit(time_limit, controller), random=random,
-      environment_kwargs=environment_kwargs, support=BASE)
+      time_limit=pick_place.episode_time_limit(time_limit, controller, cubes - 1),
+      random=random, environment_kwargs=environment_kwargs, support=BASE, plan=plan,
+      separation=CUBE_SEPARATION)
+
+
+def tower_plan(names):
+  """Returns the plan that sets the scene's object on the lower cube, then each cube of
+  `names` on the one before."""
+  plan = plans.pick_and_place()
+  below = model.OBJECT_BODY
+  for name in names:
+    plan += plans.retreat(RETREAT_HEIGHT) + plans.pick(name) + plans.place(name, on=below)
+    below = name
+  return plan

@@ -1,0 +1,81 @@
+"""Plans as values: repr, equality, JSON, refusals, and the waypoints the checks walk."""
+
+import json
+
+import numpy as np
+import pytest
+
+from cx4_suite import errors
+from cx4_suite import fsm
+from cx4_suite import motion
+from cx4_suite import plans
+
+PARAMS = fsm.PickPlaceParams()
+DT = 0.02
+SORT = (plans.pick('red') + plans.place('red', 'bin_a') + plans.retreat(0.08)
+        + plans.pick('blue') + plans.place('blue', on='red'))
+
+
+def test_pick_then_place_are_the_chapters_fourteen_states():
+  assert plans.pick_and_place().states == fsm.STATES
+  assert len(fsm.STATES) == 14 and fsm.STATES[-1] == plans.DONE
+
+
+def test_a_plan_is_a_value_with_a_repr_equality_and_a_json_round_trip():
+  assert repr(SORT) == ("pick(object='red') + place(object='red', goal='bin_a')"
+                        " + retreat(height=0.08) + pick(object='blue')"
+                        " + place(object='blue', on='red')")
+  assert SORT == (plans.pick('red') + plans.place('red', 'bin_a') + plans.retreat(0.08)
+                  + plans.pick('blue') + plans.place('blue', on='red'))
+  assert SORT != plans.pick_and_place()
+  restored = plans.from_dict(json.loads(json.dumps(SORT.to_dict())))
+  assert restored == SORT and hash(restored) == hash(SORT)
+  assert SORT.objects() == ('red', 'blue') and SORT.goals() == ('bin_a',)
+  assert SORT.placements == (('red', 'bin_a', None), ('blue', None, 'red'))
+
+
+@pytest.mark.parametrize('build, message', [
+    (lambda: plans.place('red') + plans.pick('red'), "places 'red', but the gripper holds None"),
+    (lambda: plans.pick('red') + plans.pick('blue'), "picks while 'red' is still held"),
+    (lambda: plans.pick('red') + plans.place('blue'), "places 'blue', but the gripper holds 'red'"),
+    (lambda: plans.place('red', 'bin', on='blue'), 'a goal or an object'),
+    (lambda: plans.place('red', on='red'), "cannot set 'red' on itself"),
+    (lambda: plans.pick('two words'), 'pick object must be None or a name'),
+    (lambda: plans.wait(-1.0), 'wait seconds'),
+    (lambda: plans.retreat(0.0), 'retreat height'),
+    (lambda: plans.move_to((0.2, 0.1)), 'move_to position'),
+    (lambda: plans.from_dict([{'primitive': 'jump'}]), "NAME one of move_to, pick, place"),
+])
+def test_a_plan_that_cannot_run_is_refused_with_the_step_that_cannot(build, message):
+  with pytest.raises(errors.InvalidParameterError, match=message):
+    build()
+
+
+def test_waypoints_follow_each_object_to_where_it_was_placed():
+  where = plans.Layout({'red': (np.array([0.18, 0.30, 0.0075]), 0.0075),
+                        'blue': (np.array([0.15, 0.15, 0.0075]), 0.0075)},
+                       {'bin_a': np.array([0.18, 0.0, 0.0])})
+  points = plans.waypoints(SORT, PARAMS, where)
+  assert [p.state for p in points] == ['APPROACH', 'DESCEND', 'LIFT', 'MOVE', 'PLACE', 'RETREAT',
+                                       'APPROACH', 'DESCEND', 'LIFT', 'MOVE', 'PLACE']
+  assert [p.carried for p in points] == [None, None, 'red', 'red', 'red', None, None, None,
+                                         'blue', 'blue', 'blue']
+  np.testing.assert_allclose(points[4].point, [0.18, 0.0, 0.0075 + PARAMS.grasp_height])
+  np.testing.assert_allclose(points[5].point, points[4].point + [0, 0, 0.08])
+  # blue goes on red where red was set down: its bottom on red's top face, 15 mm up
+  np.testing.assert_allclose(points[9].point, [0.18, 0.0, 0.015 + PARAMS.carry_height])
+  np.testing.assert_allclose(points[10].point, [0.18, 0.0, 0.015 + 0.0075 + PARAMS.grasp_height])
+
+
+def test_planned_steps_count_every_motion_dwell_grip_and_wait():
+  plan = plans.pick_and_place() + plans.wait(0.5) + plans.move_to((0.3, 0.1, 0.2))
+  where = plans.Layout({'target_object': (np.array([0.18, 0.30, 0.0075]), 0.0075)},
+                       {'goal_position': np.array([0.18, 0.0, 0.0])})
+  start = np.array([0.18, 0.15, 0.20])
+  points = plans.waypoints(plan, PARAMS, where)
+  motions, previous = 0, start
+  for waypoint in points:
+    motions += motion.Segment(previous, waypoint.point - previous, PARAMS.profile,
+                              PARAMS.limits, DT).n_steps
+    previous = waypoint.point
+  assert plans.planned_steps(plan, PARAMS, start, points, DT) == motions + 6 * 25 + 2 * 30 + 25
