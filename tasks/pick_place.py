@@ -21,6 +21,9 @@ from cx4_suite.tasks import rewards
 
 TIME_LIMIT = 30.0  # s, a scripted episode's default
 AGENT_TIME_LIMIT = 12.0  # s, an agent's: about twice the expert's longest episode (README)
+# s a placement, scripted, in a plan of several: a slow profile's pick and place, the retreat
+# and the fetch of the next object (a quintic sort of two needs 64 s)
+SEQUENCE_TIME_LIMIT = 40.0
 MAX_SETTLE_TIME = 60.0  # s
 CONTROLLERS = ('scripted', 'agent')
 _PARAMS = fsm.PickPlaceParams()  # the chapter's motion parameters, the defaults below
@@ -112,7 +115,9 @@ def episode_time_limit(time_limit, controller, placements=1):
   """Returns `time_limit` (s) checked, or for None the controller's default for a plan of
   `placements` objects placed."""
   if time_limit is None:
-    return placements * (TIME_LIMIT if controller == 'scripted' else AGENT_TIME_LIMIT)
+    if controller == 'agent':
+      return placements * AGENT_TIME_LIMIT
+    return TIME_LIMIT if placements == 1 else placements * SEQUENCE_TIME_LIMIT
   return common.time_limit(time_limit)
 
 
@@ -192,7 +197,7 @@ def plan_task(plan, scene=(), grasp=_PARAMS.grasp, profile=_PARAMS.profile,
     grasp, profile, controller, action, reward, terminate_on_success, randomize,
       settle_time, random, environment_kwargs: as for `pick_place`.
     separation: m between every two objects and goals of a randomised scene.
-    time_limit: s; None is the controller's default once for each placement.
+    time_limit: s; None is the controller's default (`episode_time_limit`).
     edits: a task's own composers, applied before `scene` (which errors then name as the
       user's `scene[i]`).
   """

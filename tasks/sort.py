@@ -39,7 +39,8 @@ def sort(objects=2, profile='trapezoid', grasp='weld', controller='scripted', ac
       randomised, every cube and goal is drawn at least SEPARATION apart.
     scene: composers (or their dicts) applied after the task's own.
     settle_time, time_limit: s, whole numbers of 0.02 s control steps; time_limit None
-      is the controller's default of `pick_place` once for each cube.
+      is the controller's default: `pick_place.SEQUENCE_TIME_LIMIT` (scripted) or
+      `AGENT_TIME_LIMIT` (agent) for each cube.
     random: seed or `numpy.random.RandomState`.
     environment_kwargs: passed to `control.Environment`.
   """

@@ -61,7 +61,7 @@ def stack(profile='trapezoid', grasp='weld', cubes=2, controller='scripted', act
       a randomised goal carries the lower cube with it.
     scene: composers (or their dicts) applied after the task's own.
     settle_time, time_limit: s, whole numbers of 0.02 s control steps; time_limit None
-      is the controller's default, as for `pick_place`, once for each cube stacked.
+      is the controller's default, as for `pick_place`; past two cubes, as for `sort`.
     random: seed or `numpy.random.RandomState`.
     environment_kwargs: passed to `control.Environment`.
   """

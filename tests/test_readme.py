@@ -86,3 +86,25 @@ def test_the_python_of_each_section_runs_as_written(title, tmp_path, monkeypatch
     assert namespace['result'].success and all(r.success for r in namespace['results'])
   if title == 'Gymnasium':
     assert namespace['policy'](namespace['env'].reset(seed=0)[0]).shape == (7,)
+
+
+@pytest.mark.slow
+@pytest.mark.golden
+def test_write_your_own_task_runs_in_a_module_of_its_own_and_prints_what_it_says(
+    tmp_path, monkeypatch):
+  section = _section('Write your own task')
+  python = [code for language, code in _blocks(section) if language == 'python']
+  printed = [code for language, code in _blocks(section) if language == 'text']
+  assert len(python) == 2 and len(printed) == 1
+  assert len(section.splitlines()) < 80
+  (tmp_path / 'my_tasks.py').write_text(python[0])
+  monkeypatch.syspath_prepend(str(tmp_path))
+  monkeypatch.setenv('PYTHONPATH', str(tmp_path))  # the sweep's spawned workers import it
+  monkeypatch.chdir(tmp_path)
+  monkeypatch.setattr(suite, 'SUITE', suite._built_in_tasks())  # pylint: disable=protected-access
+  output = io.StringIO()
+  with contextlib.redirect_stdout(output):
+    exec(python[1], {})  # pylint: disable=exec-used
+  assert output.getvalue() == printed[0]
+  assert ('cx4', 'two_bins') == suite.ALL_TASKS[-1]
+  assert (tmp_path / 'bins.png').stat().st_size > 0
