@@ -149,6 +149,9 @@ class Composer:
   """A validated MJCF edit: `composer(root)` changes `root` and returns it."""
 
   name: typing.ClassVar[str] = ''
+  # The scene facts it sets, as the load-time checks name them (`tasks.checks.Origins`'
+  # fields): an error about one of them then names this composer.
+  changes: typing.ClassVar[tuple] = ()
 
   def __call__(self, root):
     self.apply(root)
@@ -189,6 +192,7 @@ def _json_value(value):
 class ResizeObject(Composer):
   """Sets the object cube's half-size (m), keeping it resting on the floor."""
   name: typing.ClassVar[str] = 'resize_object'
+  changes: typing.ClassVar[tuple] = ('object_half',)
   half_size: float
 
   def __post_init__(self):
@@ -254,6 +258,7 @@ class SetObjectFriction(Composer):
 class LimitFingerTravel(Composer):
   """Limits each finger's travel (joint range and actuator ctrlrange) to [0, max_opening] m."""
   name: typing.ClassVar[str] = 'limit_finger_travel'
+  changes: typing.ClassVar[tuple] = ('finger_travel',)
   max_opening: float
 
   def __post_init__(self):
@@ -399,6 +404,7 @@ class SetContactSolver(Composer):
 class PlaceObject(Composer):
   """Moves the object's resting position to floor coordinates `xy` (m)."""
   name: typing.ClassVar[str] = 'place_object'
+  changes: typing.ClassVar[tuple] = ('object_xy',)
   xy: tuple
 
   def __post_init__(self):
@@ -414,6 +420,7 @@ class PlaceObject(Composer):
 class PlaceGoal(Composer):
   """Moves the goal site to `xyz` (m), on or above the floor."""
   name: typing.ClassVar[str] = 'place_goal'
+  changes: typing.ClassVar[tuple] = ('goal',)
   xyz: tuple
 
   def __post_init__(self):

@@ -15,7 +15,6 @@ from typing import NamedTuple, Optional
 
 import numpy as np
 
-from cx4_suite import composers
 from cx4_suite import errors
 from cx4_suite import feasibility
 from cx4_suite import fsm
@@ -46,11 +45,6 @@ class Origins(NamedTuple):
   grasp_height: Optional[str] = 'grasp_height'
 
 
-_ORIGIN_OF = {composers.PlaceObject: 'object_xy', composers.PlaceGoal: 'goal',
-              composers.ResizeObject: 'object_half', composers.ShrinkObject: 'object_half',
-              composers.LimitFingerTravel: 'finger_travel'}
-
-
 def object_origins(name):
   """Returns the `Origins` of an object a composer added (`add_object`), as errors name it."""
   return Origins(object_xy=f'the start of object {name!r} (add_object xy)',
@@ -61,12 +55,12 @@ def origins(scene, **names):
   """Returns the `Origins` of a task whose user scene is `scene` (resolved composers).
 
   `names` overrides the default parameter names (a task without `goal` passes
-  goal='the goal'); a scene composer that sets a fact takes its place as `scene[i]`.
+  goal='the goal'); a scene composer that sets a fact (its `changes`) takes its place as
+  `scene[i]`.
   """
   fields = Origins(**names)._asdict()
   for index, composer in enumerate(scene):
-    field = _ORIGIN_OF.get(type(composer))
-    if field is not None:
+    for field in composer.changes:
       fields[field] = f'scene[{index}] ({composer!r})'
   return Origins(**fields)
 

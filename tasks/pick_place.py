@@ -10,7 +10,6 @@ user's own `scene`; the defaults are the chapter's 21.5 composition.
 """
 
 from cx4_suite import composers
-from cx4_suite import errors
 from cx4_suite import fsm
 from cx4_suite import plans
 from cx4_suite import validation
@@ -192,7 +191,8 @@ def plan_task(plan, scene=(), grasp=_PARAMS.grasp, profile=_PARAMS.profile,
   (`manipulation.AgentPlaceSequence`, the packaged expert included).
 
   Args:
-    plan: the plan, e.g. `pick() + place() + retreat() + pick('red') + place('red', 'bin')`.
+    plan: the plan, e.g. `pick() + place() + retreat() + pick('red') + place('red', 'bin')`,
+      or its `to_dict()` list.
     scene: composers (or their dicts) applied after the chapter's.
     grasp, profile, controller, action, reward, terminate_on_success, randomize,
       settle_time, random, environment_kwargs: as for `pick_place`.
@@ -205,7 +205,7 @@ def plan_task(plan, scene=(), grasp=_PARAMS.grasp, profile=_PARAMS.profile,
   settings = grasp_settings(grasp)
   controller = validation.choice('controller', controller, CONTROLLERS)
   if not isinstance(plan, plans.Plan):
-    raise errors.InvalidParameterError(f'plan must be a plans.Plan, got {plan!r}')
+    plan = plans.from_dict(plan)  # a plan as a sweep's record keeps it: its to_dict() list
   edits = scene_edits(grasp, settings['object_half'], composers.CHAPTER_OBJECT_XY, None,
                       composers.CHAPTER_FINGER_TRAVEL, composers.CHAPTER_ARM_KP,
                       settings['finger_kp'], settings['friction']) + list(edits)

@@ -2,6 +2,7 @@
 
 import dataclasses
 import json
+import typing
 
 import numpy as np
 import pytest
@@ -11,6 +12,7 @@ from cx4_suite import errors
 from cx4_suite import feasibility
 from cx4_suite import model
 from cx4_suite import physics as physics_lib
+from cx4_suite import suite
 import conftest  # pylint: disable=wrong-import-order
 
 
@@ -252,3 +254,23 @@ def test_resolve_takes_composers_and_dicts_and_names_a_bad_entry():
     composers.resolve([{'composer': 'set_object_mass', 'mass': -1}])
   with pytest.raises(errors.InvalidParameterError, match='scene must be a list'):
     composers.resolve(composers.set_arm_kp(900))
+
+
+@dataclasses.dataclass(frozen=True)
+class _GrowObject(composers.Composer):
+  """A composer of a user's own that resizes the object and says so."""
+  name: typing.ClassVar[str] = 'grow_object'
+  changes: typing.ClassVar[tuple] = ('object_half',)
+  half_size: float
+
+  def apply(self, root):
+    composers.resize_object(self.half_size).apply(root)
+
+
+def test_a_composer_that_declares_what_it_changes_is_named_by_the_load_time_checks():
+  with pytest.raises(errors.InfeasibleGraspError,
+                     match=r"^scene\[1\] \(_GrowObject\(half_size=0.04\)\) = 0.04 m"):
+    suite.load('cx4', 'pick_place', task_kwargs={
+        'scene': [composers.set_object_mass(0.05), _GrowObject(0.04)]})
+  assert composers.shrink_object.changes == ('object_half',)
+  assert composers.set_object_mass.changes == ()
