@@ -9,8 +9,11 @@ differential IK (one damped step a control step, `actions.IK_METHOD = 'different
 and with the solve to convergence every step it had before ('converged'). Every
 episode is timed against its own physics (its recorded controls replayed through bare
 `mj_step`), all of them interleaved in each repetition so that a change in the machine's
-load falls on all alike; the ratio episode / physics of each `ee_delta` row is then set
-against the `joint` row's under the same policy. Then, in one more episode of each
+load falls on all alike. An episode's time is its `env.step` calls' alone: the policy's
+recorded actions are replayed (the same episode, bit for bit), so neither the joint
+expert's own IK nor a random policy's sampling counts as the environment's. The ratio
+episode / physics of each `ee_delta` row is then set against the `joint` row's under the
+same policy. Then, in one more episode of each
 `ee_delta` row: the IK's iterations per control step and its CPU time per control step
 (the episode's IK calls, recorded, replayed alone on a copy of the solver), how far the
 servo targets leave the tool from the references (their forward kinematics against the
@@ -65,8 +68,8 @@ def timings(repeats):
       setups.append((name, policy, env, act, replay, replay.gap()))
   times = [([], []) for _ in setups]
   for _ in range(repeats):
-    for (_, _, env, act, replay, _), (episode, physics) in zip(setups, times):
-      episode.append(timing.timed(lambda: timing.run(env, act)))  # pylint: disable=cell-var-from-loop
+    for (_, _, env, _, replay, _), (episode, physics) in zip(setups, times):
+      episode.append(timing.timed(timing.steps_of(env, replay.actions)))
       physics.append(timing.timed(replay.physics_only))
   ratios = [[e / p for e, p in zip(*pair)] for pair in times]
   joint = {policy: ratios[i] for i, (name, policy, *_) in enumerate(setups) if name == 'joint'}
@@ -151,9 +154,10 @@ def ik_and_tracking(policy, method):
 def report(repeats):
   """Prints the section; returns its timing rows."""
   rows = timings(repeats)
-  print(f'agent {TASK}, the two action modes: {repeats} interleaved repetitions, CPU time; each'
-        ' episode against its own physics (replayed within the printed gap), the medians of'
-        ' the times and of each repetition\'s ratios')
+  print(f'agent {TASK}, the two action modes: {repeats} interleaved repetitions, CPU time of'
+        ' env.step alone (the recorded actions replayed); each episode against its own physics'
+        ' (replayed within the printed gap), the medians of the times and of each'
+        ' repetition\'s ratios')
   print(f'  {"mode":<28} {"policy":<7} {"steps":>5} {"episode":>9} {"physics":>9}'
         f' {"episode/physics":>16} {"vs joint":>9} {"gap":>8}')
   for name, policy, steps, episode, physics, ratio, to_joint, gap in rows:

@@ -1,8 +1,10 @@
 """What the benchmarks share: an episode's recorded physics, replayed through bare `mj_step`,
 the policies they drive episodes with, and a stopwatch.
 
-Times are CPU times of the measuring process (`timed`). An episode's cost is read
-against its own physics: the same start state and every control
+Times are CPU times of the measuring process (`timed`). An agent's episode is timed as
+its `env.step` calls alone: its recorded actions replayed (`steps_of`), so the policy's own
+cost (the joint expert's IK, a random policy's sampling) is not the environment's. An
+episode's cost is read against its own physics: the same start state and every control
 step's `ctrl` and `eq_active`, replayed through `mj_step` alone (`Replay.physics_only`).
 """
 
@@ -51,7 +53,8 @@ class Replay:
     self.start = np.empty(mujoco.mj_stateSize(raw_model, spec))
     mujoco.mj_getState(raw_model, raw_data, self.start, spec)
     self.inputs = []
-    for time_step in episodes.steps(env, policy):
+    self.actions = []  # the policy's, each step (None: a scripted task's empty action)
+    for time_step in episodes.steps(env, _recorded(policy, self.actions)):
       if not time_step.first():
         self.inputs.append((raw_data.ctrl.copy(), raw_data.eq_active.copy()))
     self.model = raw_model
@@ -70,6 +73,29 @@ class Replay:
   def gap(self):
     """The largest qpos difference between the replay's end and the episode's."""
     return float(np.abs(self.physics_only() - self.final_qpos).max())
+
+
+def _recorded(policy, actions):
+  """Returns `policy` (None: none), keeping each action it gives in `actions`."""
+  if policy is None:
+    return None
+
+  def recording(time_step):
+    action = policy(time_step)
+    actions.append(np.array(action))
+    return action
+
+  return recording
+
+
+def steps_of(env, actions):
+  """Resets `env` and returns the function that steps it through `actions` (a recorded
+  episode's: the same episode again, bit for bit): times of it are env.step's alone."""
+  def steps():
+    for action in actions:
+      env.step(action)
+  env.reset()
+  return steps
 
 
 def run(env, policy):

@@ -532,26 +532,43 @@ class DifferentialSolver(DlsIkSolver):
     `axis_error` to the target's errors from the joints before the step."""
     if target_axis is not self._tool_axis_given or type(target_axis) is not tuple:  # pylint: disable=unidiomatic-typecheck
       self._tool_axis_given, self._tool_axis = target_axis, self._unit(target_axis)
-    targets = (_floats(target_position), self._tool_axis, _normalised(finger_axis))
+    # Plain floats, inline: at a step's cost, numpy's and Python's per-call overheads are
+    # what there is to save. The tool axis a is the site's -X, the finger axis c its Z;
+    # a turns towards b by b x x_site, c towards d by c x d (as DlsIkSolver's errors).
+    tx, ty, tz = target_position
+    bx, by, bz = self._tool_axis
+    dx, dy, dz = finger_axis
+    norm = math.sqrt(dx * dx + dy * dy + dz * dz)
+    dx, dy, dz = dx / norm, dy / norm, dz / norm
     model, data = self._model, self._data
     mujoco.mj_kinematics(model, data)
-    site = self._site_position.tolist()
-    matrix = self._site_matrix.tolist()
-    if self._last_targets is not None:  # judge the last step by its own targets
-      ratio2 = _squared(_pose_error(site, matrix, *self._last_targets)) / self._last_error2
+    sx, sy, sz = self._site_position.tolist()
+    xx, m01, zx, xy, m11, zy, xz, m21, zz = self._site_matrix.tolist()
+    last = self._last_targets
+    if last is not None:  # judge the last step by its own targets
+      (px, py, pz), (qx, qy, qz), (fx, fy, fz) = last
+      ex, ey, ez = px - sx, py - sy, pz - sz
+      rx = qy * xz - qz * xy + zy * fz - zz * fy
+      ry = qz * xx - qx * xz + zz * fx - zx * fz
+      rz = qx * xy - qy * xx + zx * fy - zy * fx
+      ratio2 = (ex * ex + ey * ey + ez * ez + rx * rx + ry * ry + rz * rz) / self._last_error2
       if ratio2 > self._grow2 and self.lambda2 < self._max_lambda2:
         self._set_lambda2(min(self._max_lambda2, self.lambda2 * self._factor))
       elif ratio2 < self._shrink2 and self.lambda2 > self._min_lambda2:
         self._set_lambda2(max(self._min_lambda2, self.lambda2 / self._factor))
-    error = _pose_error(site, matrix, *targets)
-    ex, ey, ez = error[:3]
-    self.position_error = position_error = math.sqrt(ex * ex + ey * ey + ez * ez)
-    self.axis_error = axis_error = _axis_error(matrix, *targets[1:])
+    ex, ey, ez = tx - sx, ty - sy, tz - sz
+    ax, ay, az = by * xz - bz * xy, bz * xx - bx * xz, bx * xy - by * xx
+    fx, fy, fz = zy * dz - zz * dy, zz * dx - zx * dz, zx * dy - zy * dx
+    error2 = ex * ex + ey * ey + ez * ez
+    self.position_error = position_error = math.sqrt(error2)
+    self.axis_error = axis_error = math.sqrt(max(ax * ax + ay * ay + az * az,
+                                                 fx * fx + fy * fy + fz * fz))
     self._last_targets = None
     self.stepped = False
     if ((position_error < self.position_tolerance and axis_error < self.axis_tolerance)
         or not math.isfinite(position_error + axis_error)):
       return self._qpos
+    rx, ry, rz = ax + fx, ay + fy, az + fz
     # dq = J^T (J J^T + lambda^2 I)^-1 e: a square J leaves no null space. MuJoCo's own
     # matrix functions: for 6x6 they cost less than numpy's calls.
     jacobian, damped, solution = self._jacobian, self._damped, self._solution
@@ -561,21 +578,23 @@ class DifferentialSolver(DlsIkSolver):
     mujoco.mju_mulMatMatT(damped, jacobian, jacobian)
     mujoco.mju_addTo(self._damped_flat, self._diagonal)
     mujoco.mju_cholFactor(damped, 0.0)
-    self._error[:] = error
-    mujoco.mju_cholSolve(solution, damped, self._error)
+    error = self._error
+    error[:] = (ex, ey, ez, rx, ry, rz)
+    mujoco.mju_cholSolve(solution, damped, error)
     mujoco.mju_mulMatTVec(self._full_step, jacobian, solution)
     qpos = self._qpos
     mujoco.mju_addTo(qpos, self._arm_step)
     # Within the limits, compared as floats: cheaper than two numpy calls, and rare to act.
-    for i, (value, low, high) in enumerate(zip(qpos.tolist(), self._lower_values,
-                                               self._upper_values)):
+    i = 0
+    for value, low, high in zip(qpos.tolist(), self._lower_values, self._upper_values):
       if value < low:
         qpos[i] = low
       elif value > high:
         qpos[i] = high
+      i += 1
     self.stepped = True
-    self._last_targets = targets
-    self._last_error2 = _squared(error)
+    self._last_targets = ((tx, ty, tz), (bx, by, bz), (dx, dy, dz))
+    self._last_error2 = error2 + rx * rx + ry * ry + rz * rz
     return qpos
 
 
@@ -587,47 +606,6 @@ def _ancestor_dofs(mj_model, body):
     dofs.update(range(start, start + int(mj_model.body_dofnum[body])))
     body = int(mj_model.body_parentid[body])
   return dofs
-
-
-def _pose_error(site, matrix, target, tool_axis, finger_axis):
-  """Returns the error (ex, ey, ez, rx, ry, rz) of a site at `site` with the rotation
-  `matrix` (row-major, nine floats) from a target: the position's, and the rotation that
-  turns the tool axis (-X) towards `tool_axis` plus the one that turns the site's Z
-  towards `finger_axis` (as `DlsIkSolver` sums them)."""
-  tx, ty, tz = target
-  bx, by, bz = tool_axis
-  dx, dy, dz = finger_axis
-  xx, xy, xz = matrix[0], matrix[3], matrix[6]
-  zx, zy, zz = matrix[2], matrix[5], matrix[8]
-  return (tx - site[0], ty - site[1], tz - site[2],
-          by * xz - bz * xy + zy * dz - zz * dy,
-          bz * xx - bx * xz + zz * dx - zx * dz,
-          bx * xy - by * xx + zx * dy - zy * dx)
-
-
-def _axis_error(matrix, tool_axis, finger_axis):
-  """Returns the larger of |a x tool_axis| and |z x finger_axis|, for the site's tool axis
-  a (-X) and Z axis z (the fingers' axis): `DlsIkSolver`'s axis error."""
-  bx, by, bz = tool_axis
-  dx, dy, dz = finger_axis
-  xx, xy, xz = matrix[0], matrix[3], matrix[6]
-  zx, zy, zz = matrix[2], matrix[5], matrix[8]
-  ax, ay, az = by * xz - bz * xy, bz * xx - bx * xz, bx * xy - by * xx
-  fx, fy, fz = zy * dz - zz * dy, zz * dx - zx * dz, zx * dy - zy * dx
-  return math.sqrt(max(ax * ax + ay * ay + az * az, fx * fx + fy * fy + fz * fz))
-
-
-def _squared(vector):
-  """Returns the squared norm of a six-vector of floats."""
-  a, b, c, d, e, f = vector
-  return a * a + b * b + c * c + d * d + e * e + f * f
-
-
-def _normalised(direction):
-  """Returns the three-vector `direction` as a unit vector (a tuple of floats)."""
-  x, y, z = direction
-  norm = math.sqrt(x * x + y * y + z * z)
-  return (x / norm, y / norm, z / norm)
 
 
 def differential_arm_solver(physics, **options):

@@ -145,6 +145,25 @@ class EndEffectorDeltaActions:
     self.reference = [0.0, 0.0, 0.0]
     self.finger_reference = (1.0, 0.0, 0.0)
     self._unsolved = True
+    self._views = self._site_matrix = None  # see `_finger_axis`
+
+  def __getstate__(self):
+    """Returns the state without the view of the physics' data (a copy's would be a
+    detached array; it is taken again from the physics the copy steps)."""
+    state = self.__dict__.copy()
+    state['_views'] = state['_site_matrix'] = None
+    return state
+
+  def _finger_axis(self, physics):
+    """Returns the fingers' axis (x, y, z floats; the tool site's Z), read through a view
+    of `physics`'s site matrices, taken again whenever the physics' own views are new (a
+    reload, another physics)."""
+    views = physics.views
+    if views is not self._views:
+      self._views = views
+      self._site_matrix = physics.data.ptr.site_xmat[physics.end_effector_id]
+    _, _, x, _, _, y, _, _, z = self._site_matrix.tolist()
+    return x, y, z
 
   def reset(self, physics):
     """Starts an episode: the references where the tool point and the fingers' axis are."""
@@ -166,7 +185,7 @@ class EndEffectorDeltaActions:
       shrink = MAX_LEAD / distance
       rx, ry, rz = tx + lx * shrink, ty + ly * shrink, tz + lz * shrink
     reference = [rx, ry, rz]
-    finger = _led(_turned(self.finger_reference, turn * MAX_YAW), physics)
+    finger = _led(_turned(self.finger_reference, turn * MAX_YAW), self._finger_axis(physics))
     if self.ik_method == 'differential':
       self.reference, self.finger_reference = reference, finger
       physics.set_arm_targets(self.solver.step(reference, model.TOP_DOWN_AXIS, finger))
@@ -235,10 +254,10 @@ def _turned(direction, angle):
   return (cos * x - sin * y, sin * x + cos * y, 0.0)
 
 
-def _led(finger, physics):
+def _led(finger, axis):
   """Returns the horizontal finger reference `finger`, turned back to within MAX_YAW_LEAD of
-  the fingers' own axis (projected onto the horizontal plane) if it led it farther."""
-  ax, ay, _ = physics.finger_axis().tolist()
+  the fingers' own `axis` (projected onto the horizontal plane) if it led it farther."""
+  ax, ay, _ = axis
   fx, fy, _ = finger
   angle = math.atan2(ax * fy - ay * fx, ax * fx + ay * fy)  # from the fingers' axis
   if -MAX_YAW_LEAD <= angle <= MAX_YAW_LEAD:
