@@ -101,7 +101,7 @@ def section_21_2():
            '| progress | chapter | ours |', '|---|---|---|']
   profile = trajectory.trapezoid_profile(0.30, 0.18, 0.9)
   for progress, chapter in CHAPTER_21_2_FRACTIONS.items():
-    fraction = trajectory.trapezoid_sample(profile, progress * profile.duration)[0]
+    fraction = profile.sample(progress * profile.duration)[0]
     rows.append(f'| {progress:.1f} | {chapter:.4f} | {fraction:.4f} |')
   return rows
 

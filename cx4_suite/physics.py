@@ -8,16 +8,14 @@ Every accessor returns a copy, never a view.
 """
 
 import copy
-
-import logging
 from typing import NamedTuple
 
 import numpy as np
 
 import mujoco
 from dm_control import mujoco as dm_mujoco
-from dm_control.rl import control as dm_control_errors
 
+from cx4_suite import _dm_control
 from cx4_suite import composers as composers_lib
 from cx4_suite import errors
 from cx4_suite import model
@@ -134,44 +132,15 @@ class Physics(dm_mujoco.Physics):
     self._cache_views()
 
   def step(self, nstep=1):
-    """Advances the physics by `nstep` steps, as dm_control's `Physics.step` does.
-
-    The same MuJoCo calls in the same order (with `legacy_step`, the derived
-    quantities brought up to date after the last step), and the same
-    `PhysicsError` on a new MuJoCo warning; the warning counters are compared
-    as plain ints, which costs a fraction of dm_control's numpy check on the
-    per-step path.
-    """
-    raw_model, raw_data = self._raw_model, self._raw_data
-    before = self._warning_counts.tolist()
-    if not self.legacy_step or self._rk4:
-      mujoco.mj_step(raw_model, raw_data, nstep)
-      if self.legacy_step:
-        mujoco.mj_step1(raw_model, raw_data)
-    else:
-      mujoco.mj_step2(raw_model, raw_data)
-      if nstep > 1:
-        mujoco.mj_step(raw_model, raw_data, nstep - 1)
-      mujoco.mj_step1(raw_model, raw_data)
-    if self._warning_counts.tolist() != before:
-      self._report_warnings(before)
-
-  def _report_warnings(self, before):
-    """Raises (or logs, under `suppress_physics_errors`) the warnings new since `before`."""
-    names = list(mujoco.mjtWarning.__members__)
-    new = [name for name, old, now in zip(names, before, self._warning_counts.tolist())
-           if now > old]
-    message = f'Physics state is invalid. Warning(s) raised: {", ".join(new)}'
-    if self._warnings_cause_exception:
-      raise dm_control_errors.PhysicsError(message)
-    logging.warning(message)
+    """Advances the physics by `nstep` steps, as dm_control's `Physics.step` does
+    (`cx4_suite._dm_control.checked_stepper`), at a fraction of its per-step cost."""
+    self._checked_step(nstep, self.legacy_step)
 
   def _cache_views(self):
     """Keeps views of the arrays the accessors read; valid until the next reload."""
     raw_data = self.data.ptr
     self._raw_model, self._raw_data = self.model.ptr, raw_data
-    self._warning_counts = self._warnings  # dm_control's view of MjData.warning.number
-    self._rk4 = self.model.opt.integrator == mujoco.mjtIntegrator.mjINT_RK4.value
+    self._checked_step = _dm_control.checked_stepper(self)
     arm, fingers = self.arm_qpos_adr, self.finger_qpos_adr
     robot = np.concatenate([arm, fingers])
     actuators = self.arm_actuator_ids + self.finger_actuator_ids

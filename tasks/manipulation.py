@@ -754,9 +754,10 @@ def _check_goals_apart(physics, tolerance, placements):
     apart = float(np.hypot(*(end - start)[:2]))
     if apart <= tolerance.xy:
       parameter = 'goal' if goal is None else f'goal {goal!r}'
+      whose = "the object's" if obj is None else f'object {obj!r}\'s'
       raise errors.InvalidParameterError(
-          f'the {parameter} {np.round(end, 4).tolist()} m lies {apart:.4f} m from the start of'
-          f' {plans.object_name(obj)!r} {np.round(start, 4).tolist()} m, within the success'
+          f'the {parameter} {np.round(end, 4).tolist()} m lies {apart:.4f} m from {whose} start'
+          f' {np.round(start, 4).tolist()} m, within the success'
           f' tolerance {tolerance.xy:g} m: the episode would succeed before anything moved;'
           f' place the goal at least {MIN_SEPARATION:g} m away (as randomised scenes do)',
           parameter='goal', value=end)

@@ -37,6 +37,8 @@ NUMBERS = {
     'grasp_height': (-0.12, 0.25), 'lift_height': (-0.05, 0.6), 'carry_height': (-0.05, 0.6),
 }
 DURATIONS = ('dwell', 'grip_time', 'settle_time', 'time_limit')  # s, best in 0.02 s steps
+DEFAULT_DURATION = 30.0  # s, a plausible draw's scale for a duration whose default is None
+COUNTS = {'objects': (0, 5), 'cubes': (0, 6)}  # how many things: (low, high) of an integer
 CHOICES = {
     'profile': ('trapezoid', 'step', 'linear', 'quintic', 'smoothstep', 'scurve'),
     'grasp': ('weld', 'friction'), 'controller': ('scripted', 'agent'),
@@ -120,6 +122,7 @@ def _value(name, default):
     plausible = st.one_of(st.floats(0.5, 2.0).map(lambda scale: default * scale),
                           _number(*NUMBERS[name]))
   elif name in DURATIONS:
+    default = DEFAULT_DURATION if default is None else default
     plausible = st.one_of(
         st.integers(0, 4 * round(default / common.CONTROL_TIMESTEP)).map(
             lambda steps: steps * common.CONTROL_TIMESTEP), _duration())
@@ -129,6 +132,8 @@ def _value(name, default):
     plausible = st.sampled_from([True, False, np.bool_(False), 1, 1.0, 'yes'])
   elif name in VECTORS:
     plausible = _vector(VECTORS[name])
+  elif name in COUNTS:
+    plausible = st.integers(*COUNTS[name])
   elif name == 'scene':
     return _scene()
   elif name == 'random':

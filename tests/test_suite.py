@@ -32,7 +32,7 @@ def _trajectory(task, seed, episodes=2):
 
 
 def test_task_tables():
-  assert set(TASKS) == {'pick_place', 'pick_place_friction', 'stack', 'move', 'move_step',
+  assert set(TASKS) == {'pick_place', 'pick_place_friction', 'stack', 'sort', 'move', 'move_step',
                         'move_linear', 'move_trapezoid', 'track', 'hold', 'reach'}
   assert set(suite.BENCHMARKING) <= set(suite.ALL_TASKS)
   assert ('cx4', 'pick_place') in suite.BENCHMARKING
@@ -45,7 +45,7 @@ def test_unknown_domain_lists_the_available_ones():
 
 
 def test_unknown_task_lists_the_available_ones():
-  with pytest.raises(ValueError, match="'pick'.*available: pick_place, pick_place_friction, stack, move"):
+  with pytest.raises(ValueError, match="'pick'.*available: pick_place, pick_place_friction, stack, sort, move"):
     suite.load('cx4', 'pick')
 
 
