@@ -137,12 +137,7 @@ def load(task_name, task_kwargs, seed):
 
 def seeds(seed, episodes):
   """Returns the seeds `seed .. seed + episodes - 1` after checking both arguments."""
-  if (isinstance(episodes, bool) or not isinstance(episodes, numbers.Integral)
-      or not 1 <= episodes <= SEED_LIMIT):
-    raise errors.InvalidParameterError(
-        f'episodes must be an integer >= 1 and at most {SEED_LIMIT}, got'
-        f' {validation.shown(episodes)}',
-        parameter='episodes', value=episodes)
+  validation.integer('episodes', episodes, 1, SEED_LIMIT)
   if (isinstance(seed, bool) or not isinstance(seed, numbers.Integral)
       or not 0 <= seed <= SEED_LIMIT - episodes):
     raise errors.InvalidParameterError(

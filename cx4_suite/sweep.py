@@ -28,7 +28,6 @@ import dataclasses
 import itertools
 import json
 import multiprocessing
-import numbers
 import os
 import pickle
 import signal
@@ -199,9 +198,8 @@ def local_executor(workers=None):
   once on Linux, where it also exits when the thread that started it ends:
   submit from a thread that outlives the pool).
   """
-  if workers is not None and (isinstance(workers, bool)
-                              or not isinstance(workers, numbers.Integral) or workers < 1):
-    raise errors.InvalidParameterError(f'workers must be an integer >= 1, got {workers!r}')
+  if workers is not None:
+    validation.integer('workers', workers, 1)
   return concurrent.futures.ProcessPoolExecutor(
       max_workers=int(workers or os.cpu_count()),
       mp_context=multiprocessing.get_context('spawn'),
