@@ -7,6 +7,8 @@
 * `defer_render_backend` and `render_backend`: `dm_control._render`, the
   private module that picks and loads dm_control's OpenGL backend when it is
   imported, and whose choice no public name tells.
+* `add_suite_domain` and `suite_domain`: `dm_control.suite._DOMAINS`, the domain
+  table `dm_control.suite.load` reads; dm_control has no public registry.
 
 `tests/test_dm_control_adapter.py` checks each against the installed
 dm_control, and names the symbol and the dm_control version when one changes.
@@ -139,3 +141,16 @@ def _load_on_access(name):
     return vars(sys.modules[RENDER_MODULE])[name]
   except KeyError:
     raise AttributeError(f'module {RENDER_MODULE!r} has no attribute {name!r}') from None
+
+
+def add_suite_domain(name, module):
+  """Puts domain `module` into `dm_control.suite`'s domain table under `name`."""
+  from dm_control import suite as dm_suite  # pylint: disable=import-outside-toplevel
+  dm_suite._DOMAINS[name] = module  # pylint: disable=protected-access
+
+
+def suite_domain(name):
+  """Returns the module `dm_control.suite`'s domain table holds under `name`, or None (also
+  when dm_control.suite has not been imported)."""
+  dm_suite = sys.modules.get('dm_control.suite')
+  return getattr(dm_suite, '_DOMAINS', {}).get(name)

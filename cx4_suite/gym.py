@@ -243,8 +243,8 @@ class Cx4GoalEnv(Cx4Env):
       raise errors.InvalidParameterError(
           f'goal_conditioned=True needs a task with goals ({", ".join(GOAL_HOOKS)}):'
           f' {type(task).__name__} has none; the agent variants of pick_place,'
-          " pick_place_friction and stack (task_kwargs={'controller': 'agent'}) and reach"
-          ' have them')
+          " pick_place_friction and stack of two cubes (task_kwargs={'controller': 'agent'})"
+          ' and reach have them (sort and taller stacks have several goals)')
     super().__init__(dm_env, render_mode=render_mode, render_kwargs=render_kwargs)
     self._goal_info_keys = tuple(task.goal_info(dm_env.physics))
 
@@ -376,14 +376,15 @@ def _max_episode_steps(dm_env):
 
 def _default_episode_steps(task_name):
   """Returns the time limit of the task's default kwargs in control steps, or None for a
-  task without the parameter; a default of None (the controller's: pick_place, stack) is
-  the scripted one, the longer, so the agent's own time limit ends its episodes first."""
+  task without the parameter; a default of None (the controller's: pick_place, stack, sort)
+  is the scripted one, the longer, so the agent's own time limit ends its episodes first:
+  the factory's `default_time_limit` (s) where it has one, else `pick_place.TIME_LIMIT`."""
   parameters = suite.tunable_parameters(task_name)
   if 'time_limit' not in parameters:
     return None
   time_limit = parameters['time_limit']
   if time_limit is None:
-    time_limit = pick_place.TIME_LIMIT
+    time_limit = getattr(suite.SUITE[task_name], 'default_time_limit', pick_place.TIME_LIMIT)
   return int(round(time_limit / common.CONTROL_TIMESTEP))
 
 

@@ -30,6 +30,7 @@ import warnings
 
 from dm_control.utils import containers
 
+from cx4_suite import _dm_control
 from cx4_suite import errors
 from cx4_suite import validation
 from cx4_suite.tasks import hold
@@ -394,15 +395,16 @@ def task_description(task_name):
 def register():
   """Adds the cx4 domain to `dm_control.suite` where research code looks (idempotent).
 
-  dm_control has no public registry: this writes `dm_control.suite._DOMAINS`,
-  which `dm_control.suite.load` reads, and appends the cx4 tasks to its
+  dm_control has no public registry: this writes its domain table
+  (`_dm_control.add_suite_domain`), which `dm_control.suite.load` reads, and
+  appends the cx4 tasks to its
   `ALL_TASKS`, `TASKS_BY_DOMAIN` and, for the benchmarking tag, `BENCHMARKING`,
   which code often checks before loading. The tasks of installed packages'
   entry points are among them, and a task registered afterwards (by
   `register_task`, or first looked up as 'module:factory') is appended then.
   """
   from dm_control import suite as dm_suite  # pylint: disable=import-outside-toplevel
-  dm_suite._DOMAINS[DOMAIN] = sys.modules[__name__]  # pylint: disable=protected-access
+  _dm_control.add_suite_domain(DOMAIN, sys.modules[__name__])
   dm_suite.ALL_TASKS = _with(dm_suite.ALL_TASKS, _tasks())
   dm_suite.BENCHMARKING = _with(dm_suite.BENCHMARKING, _tasks('benchmarking'))
   dm_suite.TASKS_BY_DOMAIN[DOMAIN] = tuple(task for _, task in _tasks())
@@ -410,9 +412,7 @@ def register():
 
 def _update_dm_control():
   """Lists the tasks anew in dm_control's tables, if `register()` has put the domain there."""
-  dm_suite = sys.modules.get('dm_control.suite')
-  domains = getattr(dm_suite, '_DOMAINS', {})
-  if domains.get(DOMAIN) is sys.modules[__name__]:
+  if _dm_control.suite_domain(DOMAIN) is sys.modules[__name__]:
     register()
 
 

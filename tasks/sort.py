@@ -60,3 +60,6 @@ def sort(objects=2, profile='trapezoid', grasp='weld', controller='scripted', ac
       terminate_on_success=terminate_on_success, randomize=randomize, separation=SEPARATION,
       settle_time=settle_time, time_limit=time_limit, random=random,
       environment_kwargs=environment_kwargs)
+
+
+sort.default_time_limit = pick_place.episode_time_limit(None, 'scripted', 2)  # s, as gym reads it

@@ -1,9 +1,8 @@
 """What cx4_suite relies on in dm_control beyond its public API holds for the installed release.
 
 Each failure names the dm_control symbol and version that changed. The uses
-live in `cx4_suite._dm_control`, but for two checked here too: `cx4_suite.physics`
-overrides `Physics._reload_from_data`, and `cx4_suite.suite.register` writes
-`dm_control.suite._DOMAINS`.
+live in `cx4_suite._dm_control`, but for one checked here too: `cx4_suite.physics`
+overrides `Physics._reload_from_data`.
 """
 
 import copy
@@ -262,7 +261,10 @@ def test_dm_control_suite_load_finds_a_domain_in_its_domain_table(monkeypatch):
   assert isinstance(getattr(dm_suite, '_DOMAINS', None), dict), (
       f'{DM_CONTROL}: dm_control.suite._DOMAINS, where cx4_suite.suite.register adds the'
       f' domain, is gone')
-  monkeypatch.setitem(dm_suite._DOMAINS, 'cx4_check', suite)  # pylint: disable=protected-access
+  assert _dm_control.suite_domain('cx4_check') is None
+  monkeypatch.setitem(dm_suite._DOMAINS, 'cx4_check', None)  # removed again after the test
+  _dm_control.add_suite_domain('cx4_check', suite)
+  assert _dm_control.suite_domain('cx4_check') is suite
   env = dm_suite.load('cx4_check', 'hold')
   assert env.task.__class__.__module__ == 'cx4_suite.tasks.hold', (
       f'{DM_CONTROL}: dm_control.suite.load no longer reads dm_control.suite._DOMAINS')

@@ -420,6 +420,8 @@ def test_registered_ids_carry_the_default_time_limit_in_steps():
   assert gymnasium.spec('cx4/reach-v0').max_episode_steps == round(reach.TIME_LIMIT / 0.02)
   assert gymnasium.spec('cx4/pick_place-v0').max_episode_steps == round(
       pick_place.TIME_LIMIT / 0.02)  # the scripted default, longer than an agent's 12 s
+  sort_horizon = cx4_gym.make_gym_env('sort').dm_env.task.horizon
+  assert gymnasium.spec('cx4/sort-v0').max_episode_steps == round(sort_horizon / 0.02) == 4000
   env = gymnasium.make('cx4/reach-v0')
   assert env.spec.max_episode_steps == 300
   env.reset(seed=0)
