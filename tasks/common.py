@@ -14,8 +14,6 @@ from cx4_suite import validation
 
 CONTROL_TIMESTEP = 0.02  # s, one action every 10 physics steps of 2 ms (the chapter's)
 MAX_TIME_LIMIT = 600.0  # s of simulated time an episode may last
-VALUE_AT_MARGIN = 0.1  # reward at `margin` beyond the bounds, as dm_control's default
-_GAUSSIAN_SCALE = math.sqrt(-2 * math.log(VALUE_AT_MARGIN))
 NO_ACTION = specs.BoundedArray((0,), float, np.zeros(0), np.zeros(0), name='none')  # scripted
 # control.Environment's keyword arguments a user may set; the tasks set the others.
 ENVIRONMENT_KWARGS = ('flat_observation', 'legacy_step')
@@ -197,19 +195,6 @@ def variant(factory, name, doc, fixed=(), **defaults):
   build.__name__ = build.__qualname__ = name
   build.__doc__ = doc
   return build
-
-
-def gaussian_tolerance(x, upper, margin):
-  """Returns dm_control's `rewards.tolerance(x, (0, upper), margin, 'gaussian')` for x >= 0.
-
-  The library function handles arrays and checks its arguments on every call,
-  about 30 us a control step; this is the same formula for one number (a test
-  compares the two).
-  """
-  if x <= upper:
-    return 1.0
-  distance = (x - upper) / margin * _GAUSSIAN_SCALE
-  return math.exp(-0.5 * distance * distance)
 
 
 CHECK_NO_ACTION = ActionCheck(NO_ACTION)  # a scripted task's check

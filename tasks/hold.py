@@ -3,17 +3,18 @@
 import numpy as np
 
 from cx4_suite import composers
+from cx4_suite import model
 from cx4_suite import validation
 from cx4_suite.tasks import actions as actions_lib
 from cx4_suite.tasks import base
 from cx4_suite.tasks import common
+from cx4_suite.tasks import rewards
 
 TIME_LIMIT = 5.0  # s
-ERROR_SCALE = 0.5  # rad: a mean joint error this large or larger gives reward 0
 SUCCESS_ERROR = 0.01  # rad, mean joint error at the end of a successful episode
 
 
-def hold(kp=800.0, action='joint', time_limit=TIME_LIMIT, scene=(), random=None,
+def hold(kp=model.ARM_KP, action='joint', time_limit=TIME_LIMIT, scene=(), random=None,
          environment_kwargs=None):
   """Returns the hold task: reward 1 within 0.01 rad, else 1 - mean arm joint error / 0.5 rad.
 
@@ -67,12 +68,8 @@ class Hold(base.AgentTask):
     return float(np.mean(np.abs(physics.arm_joint_positions() - self._home)))
 
   def get_reward(self, physics):
-    """Returns 1 while the arm holds the pose (success), else 1 - error / ERROR_SCALE,
-    floored at 0 (below 1: success pays best)."""
-    error = self.joint_error(physics)
-    if error < SUCCESS_ERROR:
-      return 1.0
-    return max(0.0, 1.0 - error / ERROR_SCALE)
+    """Returns `rewards.hold` of the mean arm joint error."""
+    return rewards.hold(self.joint_error(physics), SUCCESS_ERROR)
 
   def success(self, physics):
     return self.joint_error(physics) < SUCCESS_ERROR

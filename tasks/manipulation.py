@@ -37,7 +37,6 @@ from cx4_suite.tasks import rewards
 SETTLE_TIME = 3.0  # s after DONE before success is judged (the chapter's 150 steps)
 SUCCESS_DISTANCE = 0.03  # m, object centre to goal horizontally: the chapter's threshold
 PLACE_HEIGHT_TOLERANCE = 0.005  # m, the object's bottom to the goal's height
-REWARD_MARGIN = 0.3  # m beyond SUCCESS_DISTANCE over which the scripted reward falls off
 TRACKING_LIMIT = 0.02  # m: a tool point farther than this behind its command has not kept up
 AGENT_CLOSED_FRACTION = 0.2  # opening below this fraction of the travel counts as closed
 AGENT_OPEN_FRACTION = 0.5  # opening above this fraction of the travel releases the weld
@@ -476,8 +475,7 @@ class ScriptedPickPlace(PickPlaceTask):
     return obs
 
   def get_reward(self, physics):
-    return common.gaussian_tolerance(physics.object_goal_distance(), SUCCESS_DISTANCE,
-                                     REWARD_MARGIN)
+    return rewards.object_on_goal(physics.object_goal_distance(), SUCCESS_DISTANCE)
 
   def get_termination(self, physics):
     if self._machine.failed or self._finished:

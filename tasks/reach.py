@@ -3,10 +3,8 @@
 Every episode draws the target from `random`: anywhere in the ring sector
 TARGET_RADIUS x TARGET_ANGLE around the base axis, TARGET_HEIGHT above the
 floor (inside the documented workspace, `model.WORKSPACE_*`). Success: the
-tool point within SUCCESS_DISTANCE of the target. Rewards: dense, 1 on success
-(and, ending the episode, 1 per step left: `base.AgentTask`) and
-`DENSE_SCALE * (1 - tanh(REACH_SCALE * distance))` otherwise; or sparse (1 on
-success, else 0).
+tool point within SUCCESS_DISTANCE of the target. Rewards: dense or sparse,
+`rewards.reach`.
 """
 
 import math
@@ -26,8 +24,6 @@ TARGET_RADIUS = (0.31, 0.36)  # m from the base axis
 TARGET_ANGLE = 0.8  # rad either side of -X
 TARGET_HEIGHT = (0.04, 0.14)  # m above the floor
 SUCCESS_DISTANCE = 0.01  # m
-REACH_SCALE = 10.0  # 1/m
-DENSE_SCALE = 0.9  # the dense reward short of success stays below this
 
 
 def reach(action='joint', reward='dense', terminate_on_success=True, time_limit=TIME_LIMIT,
@@ -91,7 +87,7 @@ class Reach(base.AgentTask):
     distance = self.distance(physics)
     if distance < SUCCESS_DISTANCE:
       return 1.0 + self.success_bonus(physics)
-    return _reward(self.reward, distance)
+    return rewards.reach(self.reward, distance, SUCCESS_DISTANCE)
 
   def success_measures(self, physics):
     """Returns the distance success is judged on: the tool point's from the target (m)."""
@@ -119,8 +115,9 @@ class Reach(base.AgentTask):
     infos = [info] if isinstance(info, dict) else list(info)
     steps_left = self.recorded_bonuses(infos)
     if np.ndim(distance) == 0:
-      return _reward(self.reward, float(distance), steps_left[0])
-    return np.array([_reward(self.reward, float(d), n) for d, n in zip(distance, steps_left)])
+      return rewards.reach(self.reward, float(distance), SUCCESS_DISTANCE, steps_left[0])
+    return np.array([rewards.reach(self.reward, float(d), SUCCESS_DISTANCE, n)
+                     for d, n in zip(distance, steps_left)])
 
   def get_termination(self, physics):
     if self.terminate_on_success and self.success(physics):
@@ -144,12 +141,3 @@ class Reach(base.AgentTask):
   def expert_policy(self, physics):
     return experts.ReachExpert(self, physics)
 
-
-def _reward(kind, distance, bonus=0.0):
-  """Returns the reach reward of kind 'dense' or 'sparse' at `distance` (m) from the target,
-  with `bonus` added on success."""
-  if distance < SUCCESS_DISTANCE:
-    return 1.0 + bonus
-  if kind == 'sparse':
-    return 0.0
-  return DENSE_SCALE * (1.0 - math.tanh(REACH_SCALE * distance))

@@ -1,37 +1,15 @@
-"""The agents' rewards for carrying an object to a goal: staged and dense, or sparse.
+"""Every cx4 task's reward: a section a task, each formula beside its doc.
 
 Pure functions of plain floats, one control step at a time (they run every
-step), and `batch` over many steps, so that a Gymnasium goal-conditioned
-wrapper can recompute rewards for other goals (hindsight relabelling) from the
-achieved goals, the desired goals and the steps' `RewardTerms`.
+step). The sections: the gaussian tolerance of `move` and `track` (the tool
+point on its command) and of the scripted pick-and-place (the object on its
+goal); `reach`; `hold`; and the agents' pick-and-place, staged and dense or
+sparse, with `batch` to recompute its rewards over many steps.
 
-`achieved` is the object's centre, `desired` where its centre rests once
-placed (the goal, plus the object's half-size up). With d_xy and dz the
-horizontal and vertical offsets from `desired` to `achieved`:
-
-  placed   = d_xy <= tolerance_xy and |dz| <= tolerance_z
-  success  = placed and released and object_speed < REST_SPEED and not collided
-  reach    = 1 - tanh(REACH_SCALE * reach_distance)      (tool point to grasp point)
-  rho      = d_xy + |dz| + 2 (CLEARANCE - dz)+ min(d_xy / NEAR_GOAL, 1)
-             (the path still to go: up to the clearance height unless over the
-              goal, across, and down)
-  transport = 1 - tanh(rho / TRANSPORT_SCALE)
-
-  dense  = 1 (and, ending the episode, 1 per step left)  if success
-         = HOLD_BASE + TRANSPORT_WEIGHT * transport       if held or placed
-         = REACH_WEIGHT * reach + GRIP_WEIGHT * closure   otherwise
-  sparse = 1 if success else 0
-
-Success pays best (`base.AgentTask`): every other dense value lies below 1, and
-a success that ends the episode earns besides the 1 of every step the time
-limit had left.
-
-The stages follow the expert's episode: reaching raises `reach`; closing the
-fingers on the object raises `closure` (the fingers' closing fraction while
-the object is between them); the grasp lifts the reward above every
-unheld value (REACH_WEIGHT + GRIP_WEIGHT = HOLD_BASE); lifting lowers rho by
-the height gained (up to CLEARANCE), carrying by the distance crossed, placing
-by the height lowered, and success gives 1. Every value lies in [0, 1].
+Success pays best (`base.AgentTask`): in every agent task a step short of
+success earns less than 1, and a success that ends the episode earns besides
+the 1 of every step the time limit had left (the `bonus` and `steps_left`
+below).
 """
 
 import math
@@ -39,7 +17,112 @@ from typing import NamedTuple
 
 import numpy as np
 
-REWARDS = ('dense', 'sparse')
+REWARDS = ('dense', 'sparse')  # the rewards an agent task offers
+
+# ---- The gaussian tolerance: move, track and the scripted pick-and-place ----------------
+#
+#   tolerance(x) = 1                                         if x <= upper
+#                = exp(-1/2 ((x - upper) / margin * s)^2)    otherwise,
+#   s = sqrt(-2 ln VALUE_AT_MARGIN), so that tolerance(upper + margin) = VALUE_AT_MARGIN.
+
+VALUE_AT_MARGIN = 0.1  # reward at `margin` beyond the bounds, as dm_control's default
+_GAUSSIAN_SCALE = math.sqrt(-2 * math.log(VALUE_AT_MARGIN))
+TRACKING_TOLERANCE = 0.002  # m, tool point to commanded point for full reward
+TRACKING_MARGIN = 0.05  # m, over which the tracking reward falls off
+PLACE_MARGIN = 0.3  # m beyond the success distance over which the scripted reward falls off
+
+
+def gaussian_tolerance(x, upper, margin):
+  """Returns dm_control's `rewards.tolerance(x, (0, upper), margin, 'gaussian')` for x >= 0.
+
+  The library function handles arrays and checks its arguments on every call,
+  about 30 us a control step; this is the same formula for one number (a test
+  compares the two).
+  """
+  if x <= upper:
+    return 1.0
+  distance = (x - upper) / margin * _GAUSSIAN_SCALE
+  return math.exp(-0.5 * distance * distance)
+
+
+def tracking(error):
+  """Returns the reward of a tool point `error` (m) from its command: 1 within
+  TRACKING_TOLERANCE, VALUE_AT_MARGIN at TRACKING_MARGIN beyond it."""
+  return gaussian_tolerance(error, TRACKING_TOLERANCE, TRACKING_MARGIN)
+
+
+def object_on_goal(distance, success_distance):
+  """Returns the scripted pick-and-place's reward of an object `distance` (m) from the goal: 1
+  within `success_distance`, VALUE_AT_MARGIN at PLACE_MARGIN beyond it."""
+  return gaussian_tolerance(distance, success_distance, PLACE_MARGIN)
+
+
+# ---- reach: the tool point to a target ---------------------------------------------------
+#
+#   dense  = 1 + bonus                            if distance < success_distance
+#          = TARGET_WEIGHT (1 - tanh(TARGET_SCALE distance))   otherwise (below TARGET_WEIGHT)
+#   sparse = 1 + bonus if distance < success_distance else 0
+
+TARGET_SCALE = 10.0  # 1/m
+TARGET_WEIGHT = 0.9  # the dense reward short of success stays below this
+
+
+def reach(kind, distance, success_distance, bonus=0.0):
+  """Returns reach's reward of `kind` ('dense' or 'sparse') with the tool point `distance` (m)
+  from the target, `bonus` added on success."""
+  if distance < success_distance:
+    return 1.0 + bonus
+  if kind == 'sparse':
+    return 0.0
+  return TARGET_WEIGHT * (1.0 - math.tanh(TARGET_SCALE * distance))
+
+
+# ---- hold: the arm at its home pose ------------------------------------------------------
+#
+#   reward = 1                                   if error < success_error
+#          = max(0, 1 - error / POSE_ERROR_SCALE)  otherwise (below 1)
+#   with `error` the mean absolute arm joint error from the home pose (rad).
+
+POSE_ERROR_SCALE = 0.5  # rad: a mean joint error this large or larger gives reward 0
+
+
+def hold(error, success_error):
+  """Returns hold's reward with the arm `error` (rad, the mean joint error) from its pose."""
+  if error < success_error:
+    return 1.0
+  return max(0.0, 1.0 - error / POSE_ERROR_SCALE)
+
+
+# ---- The agents' pick-and-place: staged and dense, or sparse -----------------------------
+#
+# `achieved` is the object's centre, `desired` where its centre rests once
+# placed (the goal, plus the object's half-size up). With d_xy and dz the
+# horizontal and vertical offsets from `desired` to `achieved`:
+#
+#   placed   = d_xy <= tolerance_xy and |dz| <= tolerance_z
+#   success  = placed and released and object_speed < REST_SPEED and not collided
+#   reach    = 1 - tanh(REACH_SCALE * reach_distance)      (tool point to grasp point)
+#   rho      = d_xy + |dz| + 2 (CLEARANCE - dz)+ min(d_xy / NEAR_GOAL, 1)
+#              (the path still to go: up to the clearance height unless over the
+#               goal, across, and down)
+#   transport = 1 - tanh(rho / TRANSPORT_SCALE)
+#
+#   dense  = 1 (and, ending the episode, 1 per step left)  if success
+#          = HOLD_BASE + TRANSPORT_WEIGHT * transport       if held or placed
+#          = REACH_WEIGHT * reach + GRIP_WEIGHT * closure   otherwise
+#   sparse = 1 if success else 0
+#
+# The stages follow the expert's episode: reaching raises `reach`; closing the
+# fingers on the object raises `closure` (the fingers' closing fraction while
+# the object is between them); the grasp lifts the reward above every
+# unheld value (REACH_WEIGHT + GRIP_WEIGHT = HOLD_BASE); lifting lowers rho by
+# the height gained (up to CLEARANCE), carrying by the distance crossed, placing
+# by the height lowered, and success gives 1. Every value lies in [0, 1].
+#
+# `batch` computes them over many steps, so that a Gymnasium goal-conditioned
+# wrapper can recompute rewards for other goals (hindsight relabelling) from the
+# achieved goals, the desired goals and the steps' `RewardTerms`.
+
 REST_SPEED = 0.01  # m/s: an object slower than this is at rest
 REACH_SCALE = 10.0  # 1/m
 REACH_WEIGHT = 0.3
@@ -100,7 +183,7 @@ def transport(achieved, desired):
 
 
 def dense(achieved, desired, terms, tolerance):
-  """Returns the staged dense reward in [0, 1] (see the module docstring)."""
+  """Returns the staged dense reward in [0, 1] (see the section's head)."""
   if success(achieved, desired, terms, tolerance):
     return 1.0
   if terms.held or placed(achieved, desired, tolerance):

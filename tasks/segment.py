@@ -16,9 +16,8 @@ from cx4_suite import ik
 from cx4_suite import motion
 from cx4_suite.tasks import base
 from cx4_suite.tasks import common
+from cx4_suite.tasks import rewards
 
-TRACKING_TOLERANCE = 0.002  # m, tool point to commanded point for full reward
-TRACKING_MARGIN = 0.05  # m, over which the reward falls off
 MOVING, HOLDING = 'MOVE', 'HOLD'
 
 
@@ -128,8 +127,7 @@ class SegmentTask(base.Task):
 
   def get_reward(self, physics):
     x, y, z = (physics.views.end_effector_position - self._commanded).tolist()
-    return common.gaussian_tolerance((x * x + y * y + z * z) ** 0.5, TRACKING_TOLERANCE,
-                                     TRACKING_MARGIN)
+    return rewards.tracking((x * x + y * y + z * z) ** 0.5)
 
   def time_limit(self):
     """Returns a time limit (s) one control step past the planned end: a safety net,

@@ -184,12 +184,3 @@ def test_register_makes_dm_control_load_reach_the_domain():
     dm_suite.ALL_TASKS, dm_suite.BENCHMARKING = tables[:2]
     dm_suite.TASKS_BY_DOMAIN.clear()
     dm_suite.TASKS_BY_DOMAIN.update(tables[2])
-
-
-def test_scalar_tolerance_equals_dm_control_rewards_tolerance():
-  from dm_control.utils import rewards  # pylint: disable=import-outside-toplevel
-  from cx4_suite.tasks import common  # pylint: disable=import-outside-toplevel
-  for x in np.concatenate([np.linspace(0, 1, 201), [0.03, 0.0300001, 5.0]]):
-    expected = rewards.tolerance(x, bounds=(0.0, 0.03), margin=0.3, sigmoid='gaussian')
-    assert common.gaussian_tolerance(float(x), 0.03, 0.3) == pytest.approx(float(expected),
-                                                                          rel=1e-12, abs=1e-300)
