@@ -25,7 +25,7 @@ from cx4_suite import model
 from cx4_suite import validation
 
 # The smallest cube the tasks are tested with; MuJoCo's own limit, where the mass and
-# inertia fall below mjMINVAL, is a cube of about 0.2 mm half-size at DEFAULT_DENSITY.
+# inertia fall below mjMINVAL, is a cube of about 0.2 mm half-size at the object's density.
 MIN_OBJECT_HALF = 0.005  # m: a 1 cm cube
 MAX_OBJECT_HALF = 0.05  # m: a 10 cm cube, the widest gap of the fully open gripper
 MIN_OBJECT_MASS = 0.001  # kg
@@ -43,7 +43,6 @@ MAX_IMPRATIO = 100.0
 WORKSPACE_HEIGHT_MAX = 1.0  # m, highest goal or obstacle centre a composer accepts
 MIN_OBSTACLE_HALF = 0.001  # m
 MAX_OBSTACLE_HALF = 0.5  # m
-DEFAULT_DENSITY = 500.0  # kg/m^3, the scene object's
 MAX_DENSITY = 20000.0  # kg/m^3, a little above tungsten's 19300
 # An added object's free joint, geom, centre site and grasp weld: its body's name and these.
 ADDED_OBJECT_SUFFIXES = ('_joint', '_geom', '_center', '_grasp')
@@ -241,8 +240,8 @@ class SetObjectFriction(Composer):
   """
   name: typing.ClassVar[str] = 'set_object_friction'
   sliding: float
-  torsional: float = 0.005
-  rolling: float = 0.0001
+  torsional: float = model.OBJECT_FRICTION[1]
+  rolling: float = model.OBJECT_FRICTION[2]
 
   def __post_init__(self):
     self._check('sliding', validation.positive, MAX_FRICTION)
@@ -372,7 +371,7 @@ class SetGraspContacts(Composer):
   def apply(self, root):
     for geom in model.FINGER_GEOMS + (model.OBJECT_GEOM,):
       element = root.find('geom', geom)
-      rolling = element.friction[2] if element.friction is not None else 0.0001
+      rolling = model.inherited_value(element, 'friction')[2]
       element.friction = [self.friction, self.torsional_friction, rolling]
       element.condim = self.condim
 
@@ -439,16 +438,17 @@ class AddObject(Composer):
   `<body>_center` and its weld to the gripper `<body>_grasp` (off, made like the
   scene's `grasp`); the free joint follows every joint of the scene in qpos. The
   physics answers for it by name (`physics.object_position(body)`, `held(body)`).
-  `friction` is its (sliding, torsional, rolling) triple and `condim` its contacts'.
+  `friction` is its (sliding, torsional, rolling) triple and `condim` its contacts';
+  they and `density` default to the scene object's.
   """
   name: typing.ClassVar[str] = 'add_object'
   body: str
   half_size: float
   xy: tuple
-  density: float = DEFAULT_DENSITY
+  density: float = model.OBJECT_DENSITY
   rgba: tuple = ADDED_OBJECT_RGBA
-  friction: tuple = (1.0, 0.005, 0.0001)
-  condim: int = 3
+  friction: tuple = model.OBJECT_FRICTION
+  condim: int = model.OBJECT_CONDIM
 
   def __post_init__(self):
     _check_new_name(self._argument('body'), self.body, ADDED_OBJECT_SUFFIXES)

@@ -1,8 +1,9 @@
 """The CX4 A601C model files, the names code relies on, and the facts read from them.
 
-Numbers that the XML states (the home pose, the finger travel, the pad sizes)
-are read from it, not copied here; what is here is names, and the workspace
-that the model's kinematics give a top-down tool.
+Numbers that the XML states (the home pose, the finger travel, the pad sizes,
+the servos' gain, the object's friction and density, where the pedestal and the
+goal stand) are read from it, not copied here; what is here is names, and the
+workspace that the model's kinematics give a top-down tool.
 """
 
 import functools
@@ -25,6 +26,7 @@ FINGER_GEOMS = ('left_finger_geom', 'right_finger_geom')
 PALM_GEOM = 'palm_geom'
 
 END_EFFECTOR_SITE = 'end_effector'
+FLOOR_GEOM = 'floor'
 GRIPPER_BODY = 'gripper_mount'
 ROBOT_ROOT_BODY = 'base_link'  # the arm's root: its subtree's geoms are the robot's
 OBJECT_BODY = 'target_object'
@@ -34,15 +36,13 @@ GOAL_SITE = 'goal_position'
 WELD = 'grasp'  # the equality constraint that welds the object to the gripper
 HOME_KEY = 'home'  # the keyframe of the chapter's start pose
 
-FLOOR_HALF_EXTENT = 1.5  # m, the floor plane spans [-1.5, 1.5] in x and y
 TOOL_AXIS_LOCAL = (-1.0, 0.0, 0.0)  # the tool axis in the end_effector site's frame
 TOP_DOWN_AXIS = (0.0, 0.0, -1.0)  # the world direction of a top-down tool
 
 # Where a top-down tool reaches from the floor up to 0.16 m, starting the IK from
 # the home pose: a ring sector around the base axis, in front of the arm (-X). Nearer
 # the base the forearm stands vertical over the tool and the wrist is singular
-# (joint_j5 = 0); farther out the floor is out of reach.
-BASE_XY = (0.48, 0.15)  # m, the pedestal's axis
+# (joint_j5 = 0); farther out the floor is out of reach. The base axis is BASE_XY.
 WORKSPACE_RADIUS = (0.30, 0.37)  # m from the base axis
 WORKSPACE_ANGLE = 1.0  # rad either side of -X
 WORKSPACE_HEIGHT = (0.02, 0.16)  # m, tool point above the floor
@@ -94,6 +94,34 @@ def load_scene():
 def _scene():
   """The scene as parsed once, for reading facts; never edited."""
   return load_scene()
+
+
+def inherited_value(element, attribute):
+  """Returns `attribute` of `element`, which names its default class, as MuJoCo compiles
+  it: its own value, else its class's, else that of the nearest enclosing class that sets it."""
+  value = getattr(element, attribute)
+  dclass = element.dclass
+  while value is None and dclass is not None and dclass.tag == 'default':
+    value = getattr(getattr(dclass, element.tag), attribute)
+    dclass = dclass.parent
+  return value
+
+
+def _floats(values):
+  """Returns `values` as a tuple of Python floats."""
+  return tuple(float(value) for value in values)
+
+
+# Facts of the scene, read from its XML once, on import (every task reads the XML when it
+# loads anyway); tests/test_model.py holds each to the compiled model.
+ARM_KP = float(inherited_value(_scene().find('actuator', ARM_ACTUATORS[0]), 'kp'))  # N m/rad, each arm servo's
+# The object's sliding, torsional (m) and rolling (m) friction coefficients.
+OBJECT_FRICTION = _floats(_scene().find('geom', OBJECT_GEOM).friction)
+OBJECT_DENSITY = float(_scene().find('geom', OBJECT_GEOM).density)  # kg/m^3
+OBJECT_CONDIM = int(_scene().find('geom', OBJECT_GEOM).condim)  # of its contacts
+BASE_XY = _floats(_scene().find('body', ROBOT_ROOT_BODY).pos[:2])  # m, the pedestal's axis
+GOAL_XY = _floats(_scene().find('site', GOAL_SITE).pos[:2])  # m, the goal site on the floor
+FLOOR_HALF_EXTENT = float(_scene().find('geom', FLOOR_GEOM).size[0])  # m, in x and in y
 
 
 def default_object_half():

@@ -23,7 +23,7 @@ from cx4_suite.tasks import pick_place
 from cx4_suite.tasks import rewards
 
 BASE = 'base_cube'  # the lower cube's body
-BASE_XY = (0.18, 0.0)  # m, where the lower cube stands: the scene's goal
+BASE_CUBE_XY = model.GOAL_XY  # m, where the lower cube stands: the scene's goal
 HEIGHT_TOLERANCE = 0.003  # m
 # Per grasp: the top cube's and the lower cube's half-sizes (m), and the grasp's settings.
 CUBES = {'weld': (0.0075, 0.0125), 'friction': (0.023, 0.025)}
@@ -72,8 +72,8 @@ def stack(profile='trapezoid', grasp='weld', cubes=2, controller='scripted', act
   edits = pick_place.scene_edits(
       grasp, top, composers.CHAPTER_OBJECT_XY, None, composers.CHAPTER_FINGER_TRAVEL,
       composers.CHAPTER_ARM_KP, settings['finger_kp'], settings['friction'])
-  edits += [composers.add_object(BASE, lower, BASE_XY),
-            composers.place_goal((*BASE_XY, 2 * lower))]
+  edits += [composers.add_object(BASE, lower, BASE_CUBE_XY),
+            composers.place_goal((*BASE_CUBE_XY, 2 * lower))]
   contacts = dict(pick_place.FRICTION_CONTACTS if grasp == 'friction'
                   else pick_place.WELD_CONTACTS)
   names = [f'cube_{k}' for k in range(3, cubes + 1)]

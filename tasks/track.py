@@ -9,6 +9,7 @@ import numpy as np
 
 from cx4_suite import composers
 from cx4_suite import ik
+from cx4_suite import model
 from cx4_suite import motion
 from cx4_suite import validation
 from cx4_suite.tasks import common
@@ -20,7 +21,7 @@ HOLD_STEPS = 60  # control steps after the move
 FINAL_ERROR_SUCCESS = 1.0  # mm
 
 
-def track(kp=800.0, v_max=0.07, profile='trapezoid', a_max=A_MAX, j_max=motion.J_MAX, scene=(),
+def track(kp=model.ARM_KP, v_max=0.07, profile='trapezoid', a_max=A_MAX, j_max=motion.J_MAX, scene=(),
           random=None, environment_kwargs=None):
   """Returns the 21.6 tracking test: 0.3 m along +X at v_max with servo gain kp.
 

@@ -189,6 +189,34 @@ def test_base_axis_constant_matches_the_model(base_physics):
   np.testing.assert_allclose(model.workspace_point(0.3, 0.0, 0.1), [0.18, 0.15, 0.1])
 
 
+def test_scene_facts_agree_with_the_compiled_model(raw_model):
+  arm = [raw_model.actuator(name).id for name in model.ARM_ACTUATORS]
+  np.testing.assert_array_equal(raw_model.actuator_gainprm[arm, 0], model.ARM_KP)
+  np.testing.assert_array_equal(raw_model.actuator_biasprm[arm, 1], -model.ARM_KP)
+  geom = raw_model.geom(model.OBJECT_GEOM)
+  np.testing.assert_array_equal(geom.friction, model.OBJECT_FRICTION)
+  assert geom.condim == model.OBJECT_CONDIM
+  volume = np.prod(2 * geom.size)
+  assert raw_model.body(model.OBJECT_BODY).mass[0] == pytest.approx(model.OBJECT_DENSITY * volume)
+  np.testing.assert_array_equal(raw_model.site(model.GOAL_SITE).pos[:2], model.GOAL_XY)
+  np.testing.assert_array_equal(raw_model.geom(model.FLOOR_GEOM).size[:2],
+                                [model.FLOOR_HALF_EXTENT] * 2)
+
+
+def test_a_value_missing_on_an_element_comes_from_its_default_classes():
+  root = model.load_scene()
+  pad = root.find('geom', model.FINGER_GEOMS[0])
+  assert pad.friction is None
+  np.testing.assert_array_equal(model.inherited_value(pad, 'friction'), [1.0, 0.005, 0.0001])
+  servo = root.find('actuator', model.ARM_ACTUATORS[5])
+  assert servo.kp is None and servo.dclass.position.kp is None  # the class above sets it
+  assert model.inherited_value(servo, 'kp') == 800.0
+  root.find('default', 'cx4').position.kp = 1234.0
+  assert model.inherited_value(servo, 'kp') == 1234.0
+  servo.kp = 55.0
+  assert model.inherited_value(servo, 'kp') == 55.0
+
+
 def test_dm_control_style_model_and_assets_compile_to_the_scene():
   xml, assets = model.get_model_and_assets()
   physics = physics_lib.Physics.from_xml_string(xml, assets)

@@ -33,7 +33,7 @@ def test_the_top_cube_rests_centred_on_the_lower_one(stacked):
   assert np.hypot(*(cube - base)[:2]) < lower / 2  # the stated tolerance
   assert cube[2] - base[2] == pytest.approx(lower + top, abs=stack.HEIGHT_TOLERANCE)
   assert physics.object_speed() < 0.01 and not physics.weld_active()
-  np.testing.assert_allclose(base, [*stack.BASE_XY, lower], atol=5e-4)  # the base never moved
+  np.testing.assert_allclose(base, [*stack.BASE_CUBE_XY, lower], atol=5e-4)  # the base never moved
 
 
 def test_a_cube_set_down_beside_the_base_is_not_a_success():
