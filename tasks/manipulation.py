@@ -33,6 +33,7 @@ from cx4_suite.tasks import common
 from cx4_suite.tasks import experts
 from cx4_suite.tasks import obstacles
 from cx4_suite.tasks import rewards
+from cx4_suite.tasks import scenes
 
 SETTLE_TIME = 3.0  # s after DONE before success is judged (the chapter's 150 steps)
 SUCCESS_DISTANCE = 0.03  # m, object centre to goal horizontally: the chapter's threshold
@@ -40,14 +41,6 @@ PLACE_HEIGHT_TOLERANCE = 0.005  # m, the object's bottom to the goal's height
 TRACKING_LIMIT = 0.02  # m: a tool point farther than this behind its command has not kept up
 AGENT_CLOSED_FRACTION = 0.2  # opening below this fraction of the travel counts as closed
 AGENT_OPEN_FRACTION = 0.5  # opening above this fraction of the travel releases the weld
-
-# Randomised scenes: object and goal anywhere in this ring sector around the base
-# axis (inside the documented top-down workspace, model.WORKSPACE_*, with room for
-# the approach and carry heights), at least MIN_SEPARATION apart; yaw uniform.
-SCENE_RADIUS = (0.31, 0.36)  # m
-SCENE_ANGLE = 0.8  # rad either side of -X
-SCENE_YAW = np.pi / 4  # rad either side of 0
-MIN_SEPARATION = 0.15  # m between the object's start and the goal
 
 # Why an episode did not succeed: the kind before the colon of `failure_reason`.
 FAILURES = {
@@ -118,66 +111,11 @@ _STATE_VALUES = {state: np.array([float(index)]) for state, index in fsm.STATE_I
 _FLAGS = {False: np.zeros(1), True: np.ones(1)}
 
 
-def sample_scene(random):
-  """Returns (object xy, object yaw, goal xy) drawn with `random` from the scene region."""
-  def point():
-    radius = random.uniform(*SCENE_RADIUS)
-    angle = random.uniform(-SCENE_ANGLE, SCENE_ANGLE)
-    return model.workspace_point(radius, angle, 0.0)[:2]
-  object_xy = point()
-  yaw = random.uniform(-SCENE_YAW, SCENE_YAW)
-  goal_xy = point()
-  while np.linalg.norm(goal_xy - object_xy) < MIN_SEPARATION:
-    goal_xy = point()
-  return object_xy, yaw, goal_xy
-
-
-def scene_points(radii=8, angles=17):
-  """Returns floor points (x, y) spread over the randomised scenes' region, its corners
-  among them."""
-  return [model.workspace_point(radius, angle, 0.0)[:2]
-          for radius in np.linspace(*SCENE_RADIUS, radii)
-          for angle in np.linspace(-SCENE_ANGLE, SCENE_ANGLE, angles)]
-
-
-def sample_layout(random, objects, goals, separation):
-  """Returns ({object: (xy, yaw)}, {goal: xy}) drawn with `random` from the scene region, every
-  two points at least `separation` (m) apart.
-
-  Raises:
-    InvalidParameterError: if 1000 tries find no such layout (too many things, too far apart).
-  """
-  count = len(objects) + len(goals)
-  for _ in range(1000):
-    points = []
-    for _ in range(20 * count):
-      radius = random.uniform(*SCENE_RADIUS)
-      angle = random.uniform(-SCENE_ANGLE, SCENE_ANGLE)
-      point = model.workspace_point(radius, angle, 0.0)[:2]
-      if all(np.linalg.norm(point - other) >= separation for other in points):
-        points.append(point)
-        if len(points) == count:
-          break
-    if len(points) == count:
-      placed = {name: (points[i], random.uniform(-SCENE_YAW, SCENE_YAW))
-                for i, name in enumerate(objects)}
-      return placed, {name: points[len(objects) + i] for i, name in enumerate(goals)}
-  raise errors.InvalidParameterError(
-      f'{len(objects)} objects and {len(goals)} goals cannot be laid out {separation:g} m apart'
-      f' in the randomised scenes\' region ({model.workspace_text()})')
-
-
-def scene_corners():
-  """Returns floor points (x, y) at the corners of the randomised scenes' region."""
-  return [model.workspace_point(radius, angle, 0.0)[:2]
-          for radius in SCENE_RADIUS for angle in (-SCENE_ANGLE, 0.0, SCENE_ANGLE)]
-
-
 class PickPlaceTask(base.Task):
   """Carry the object to the goal and set it down there."""
 
   def __init__(self, params, tolerance, randomize=False, support=None, random=None, plan=None,
-               separation=MIN_SEPARATION):
+               separation=scenes.MIN_SEPARATION):
     """Args:
       params: the `fsm.PickPlaceParams` of the motions (and of the expert).
       tolerance: the `rewards.Tolerance` of where each object must rest.
@@ -258,7 +196,7 @@ class PickPlaceTask(base.Task):
             f' ({self._obstacle_steps} control steps in contact)')
 
   def _randomize(self, physics):
-    object_xy, yaw, goal_xy = sample_scene(self.random)
+    object_xy, yaw, goal_xy = scenes.sample_scene(self.random)
     obj, goal, _ = self._placements[0]
     physics.set_object_pose([*object_xy, physics.object_half_size(obj)], yaw, obj)
     if self.support is not None:
@@ -269,7 +207,7 @@ class PickPlaceTask(base.Task):
     """Draws every picked object's start and yaw, and every goal (a support goes with the
     default goal), at least `separation` apart."""
     goals = self.plan.goals()
-    starts, ends = sample_layout(self.random, self._picked, goals, self.separation)
+    starts, ends = scenes.sample_layout(self.random, self._picked, goals, self.separation)
     for obj, (xy, yaw) in starts.items():
       physics.set_object_pose([*xy, physics.object_half_size(obj)], yaw, obj)
     for goal, xy in ends.items():
@@ -399,7 +337,7 @@ class ScriptedPickPlace(PickPlaceTask):
   """The chapter's state machine carries the object; the action spec is empty."""
 
   def __init__(self, params, tolerance, randomize=False, support=None, settle_time=SETTLE_TIME,
-               random=None, plan=None, separation=MIN_SEPARATION):
+               random=None, plan=None, separation=scenes.MIN_SEPARATION):
     super().__init__(params, tolerance, randomize, support, random, plan, separation)
     self._settle_steps = motion.steps_of(settle_time, common.CONTROL_TIMESTEP)
     self._machine = fsm.Machine(params, common.CONTROL_TIMESTEP, self.plan)
@@ -525,7 +463,7 @@ class AgentPickPlace(PickPlaceTask, base.AgentTask):
 
   def __init__(self, params, tolerance, action='joint', reward='dense',
                terminate_on_success=True, randomize=False, support=None, random=None,
-               plan=None, separation=MIN_SEPARATION):
+               plan=None, separation=scenes.MIN_SEPARATION):
     super().__init__(params, tolerance, randomize, support, random, plan, separation)
     self.action = action
     self.reward = reward
@@ -757,13 +695,13 @@ def _check_goals_apart(physics, tolerance, placements):
           f'the {parameter} {np.round(end, 4).tolist()} m lies {apart:.4f} m from {whose} start'
           f' {np.round(start, 4).tolist()} m, within the success'
           f' tolerance {tolerance.xy:g} m: the episode would succeed before anything moved;'
-          f' place the goal at least {MIN_SEPARATION:g} m away (as randomised scenes do)',
+          f' place the goal at least {scenes.MIN_SEPARATION:g} m away (as randomised scenes do)',
           parameter='goal', value=end)
 
 
 def build(physics, params, tolerance, names, controller, action, reward, terminate_on_success,
           randomize, settle_time, time_limit, random, environment_kwargs, support=None,
-          plan=None, separation=MIN_SEPARATION):
+          plan=None, separation=scenes.MIN_SEPARATION):
   """Checks the plan on `physics` and returns the pick-and-place environment.
 
   Args:
@@ -825,8 +763,8 @@ def build(physics, params, tolerance, names, controller, action, reward, termina
   checks.check_reachable(task.solver, params, physics, names, plan)
   layouts = [plans.layout(physics, plan)]
   if randomize:
-    layouts = _random_layouts(physics, plan, separation)
-    obstacles.check_region(physics, scene_points())
+    layouts = scenes.random_layouts(physics, plan, separation)
+    obstacles.check_region(physics, scenes.scene_points())
   obstacles.check_start(physics, support)
   obstacles.check_plan(physics, params, layouts, plan)
   if controller == 'scripted':
@@ -834,31 +772,3 @@ def build(physics, params, tolerance, names, controller, action, reward, termina
                            common.CONTROL_TIMESTEP, plan)
   return env
 
-
-LAYOUT_SAMPLES = 64  # randomised layouts of several objects a task's plan is checked through
-_LAYOUT_SEED = 0
-
-
-def _random_layouts(physics, plan, separation):
-  """Returns the `plans.Layout`s a randomised task's plan is checked through: for one object,
-  every pairing of the region's corners; for more, LAYOUT_SAMPLES layouts drawn with a fixed
-  seed (corners as well)."""
-  where = plans.layout(physics, plan)
-  goal_z = {name: position[2] for name, position in where.goals.items()}
-  halves = {name: half for name, (_, half) in where.objects.items()}
-  objects, goals = plan.objects(), plan.goals()
-  if len(objects) == 1 and len(goals) == 1:
-    (obj,), (goal,) = objects, goals
-    half = halves[obj]
-    return [plans.Layout({**where.objects, obj: ([*start, half], half)},
-                         {goal: [*end, goal_z[goal]]})
-            for start in scene_corners() for end in scene_corners()]
-  random = np.random.RandomState(_LAYOUT_SEED)
-  layouts = []
-  for _ in range(LAYOUT_SAMPLES):
-    starts, ends = sample_layout(random, objects, goals, separation)
-    layouts.append(plans.Layout(
-        {**where.objects, **{name: ([*xy, halves[name]], halves[name])
-                             for name, (xy, _) in starts.items()}},
-        {name: [*xy, goal_z[name]] for name, xy in ends.items()}))
-  return layouts

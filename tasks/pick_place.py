@@ -17,6 +17,7 @@ from cx4_suite.tasks import checks
 from cx4_suite.tasks import common
 from cx4_suite.tasks import manipulation
 from cx4_suite.tasks import rewards
+from cx4_suite.tasks import scenes
 
 TIME_LIMIT = 30.0  # s, a scripted episode's default
 AGENT_TIME_LIMIT = 12.0  # s, an agent's: about twice the expert's longest episode (README)
@@ -62,7 +63,7 @@ def pick_place(profile=_PARAMS.profile, grasp=_PARAMS.grasp, controller='scripte
     reward: the agent's reward, 'dense' (staged) or 'sparse' (see `tasks.rewards`).
     terminate_on_success: whether an agent's episode ends once it succeeds.
     randomize: draw the object's start (and yaw) and the goal every episode from
-      the ring sector `manipulation.SCENE_RADIUS` x `SCENE_ANGLE`, with `random`;
+      the ring sector `scenes.SCENE_RADIUS` x `SCENE_ANGLE`, with `random`;
       they then replace `object_xy` and `goal`.
     scene: composers (or their dicts) applied after the ones below.
     object_half: the cube's half-size (m): `resize_object(object_half)`.
@@ -177,7 +178,7 @@ def grasp_contacts(grasp):
 
 def plan_task(plan, scene=(), grasp=_PARAMS.grasp, profile=_PARAMS.profile,
               controller='scripted', action='joint', reward='dense', terminate_on_success=True,
-              randomize=False, separation=manipulation.MIN_SEPARATION,
+              randomize=False, separation=scenes.MIN_SEPARATION,
               settle_time=manipulation.SETTLE_TIME, time_limit=None, random=None,
               environment_kwargs=None, edits=()):
   """Returns the environment of `plan` (a `plans.Plan`) in the pick-and-place scene.

@@ -1,10 +1,10 @@
 """`reach`: bring the tool point to a target drawn in the top-down workspace (an agent task).
 
-Every episode draws the target from `random`: anywhere in the ring sector
-TARGET_RADIUS x TARGET_ANGLE around the base axis, TARGET_HEIGHT above the
-floor (inside the documented workspace, `model.WORKSPACE_*`). Success: the
-tool point within SUCCESS_DISTANCE of the target. Rewards: dense or sparse,
-`rewards.reach`.
+Every episode draws the target from `random`: anywhere in the randomised
+scenes' ring sector (`scenes.SCENE_RADIUS` x `SCENE_ANGLE` around the base axis,
+inside the documented workspace, `model.WORKSPACE_*`), TARGET_HEIGHT above the
+floor. Success: the tool point within SUCCESS_DISTANCE of the target. Rewards:
+dense or sparse, `rewards.reach`.
 """
 
 import math
@@ -18,10 +18,9 @@ from cx4_suite.tasks import base
 from cx4_suite.tasks import common
 from cx4_suite.tasks import experts
 from cx4_suite.tasks import rewards
+from cx4_suite.tasks import scenes
 
 TIME_LIMIT = 6.0  # s: about twice the expert's longest episode over seeds 0-49 (README)
-TARGET_RADIUS = (0.31, 0.36)  # m from the base axis
-TARGET_ANGLE = 0.8  # rad either side of -X
 TARGET_HEIGHT = (0.04, 0.14)  # m above the floor
 SUCCESS_DISTANCE = 0.01  # m
 
@@ -60,8 +59,7 @@ class Reach(base.AgentTask):
     self.target = np.zeros(3)
 
   def initialize_episode(self, physics):
-    radius = self.random.uniform(*TARGET_RADIUS)
-    angle = self.random.uniform(-TARGET_ANGLE, TARGET_ANGLE)
+    radius, angle = scenes.sample_polar(self.random)
     self.target = model.workspace_point(radius, angle, self.random.uniform(*TARGET_HEIGHT))
     common.start_arm(physics, physics.home_arm_pose(), 0.0)
     physics.forward()

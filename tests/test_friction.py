@@ -8,7 +8,6 @@ from cx4_suite import errors
 from cx4_suite import evaluation
 from cx4_suite import fsm
 from cx4_suite import suite
-from cx4_suite.tasks import manipulation
 
 NO_ACTION = np.zeros(0)
 
@@ -97,20 +96,6 @@ def test_same_seed_gives_the_same_scene_and_seeds_differ():
   for a, b in zip(first, again):
     np.testing.assert_array_equal(a, b)
   assert not np.allclose(first[0], other[0]) and not np.allclose(first[2], other[2])
-
-
-def test_random_scenes_stay_in_the_documented_region():
-  random = np.random.RandomState(0)
-  base = np.array([0.48, 0.15])
-  for _ in range(200):
-    object_xy, yaw, goal_xy = manipulation.sample_scene(random)
-    for xy in (object_xy, goal_xy):
-      radius = np.linalg.norm(xy - base)
-      angle = np.arctan2(xy[1] - base[1], base[0] - xy[0])
-      assert manipulation.SCENE_RADIUS[0] <= radius <= manipulation.SCENE_RADIUS[1]
-      assert abs(angle) <= manipulation.SCENE_ANGLE
-    assert abs(yaw) <= manipulation.SCENE_YAW
-    assert np.linalg.norm(goal_xy - object_xy) >= manipulation.MIN_SEPARATION
 
 
 def test_unrandomised_scene_ignores_the_seed():

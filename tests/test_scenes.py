@@ -1,0 +1,48 @@
+"""Randomised scenes: every draw inside the documented ring sector, far enough apart."""
+
+import numpy as np
+import pytest
+
+from cx4_suite import errors
+from cx4_suite.tasks import scenes
+
+BASE = np.array([0.48, 0.15])  # the base axis on the floor (m)
+
+
+def _in_sector(xy):
+  radius = np.linalg.norm(xy - BASE)
+  angle = np.arctan2(xy[1] - BASE[1], BASE[0] - xy[0])
+  return (scenes.SCENE_RADIUS[0] - 1e-12 <= radius <= scenes.SCENE_RADIUS[1] + 1e-12
+          and abs(angle) <= scenes.SCENE_ANGLE + 1e-12)
+
+
+def test_random_scenes_stay_in_the_documented_region():
+  random = np.random.RandomState(0)
+  for _ in range(200):
+    object_xy, yaw, goal_xy = scenes.sample_scene(random)
+    assert _in_sector(object_xy) and _in_sector(goal_xy)
+    assert abs(yaw) <= scenes.SCENE_YAW
+    assert np.linalg.norm(goal_xy - object_xy) >= scenes.MIN_SEPARATION
+
+
+def test_a_layout_keeps_every_two_points_apart_inside_the_region():
+  random = np.random.RandomState(1)
+  for _ in range(20):
+    starts, ends = scenes.sample_layout(random, ('a', 'b'), ('x', 'y'), 0.1)
+    points = [xy for xy, _ in starts.values()] + list(ends.values())
+    assert all(_in_sector(point) for point in points)
+    assert all(np.linalg.norm(p - q) >= 0.1 for i, p in enumerate(points) for q in points[:i])
+    assert all(abs(yaw) <= scenes.SCENE_YAW for _, yaw in starts.values())
+
+
+def test_a_layout_that_cannot_fit_is_refused_by_its_counts_and_separation():
+  with pytest.raises(errors.InvalidParameterError, match='3 objects and 3 goals cannot be laid'
+                     ' out 0.2 m apart'):
+    scenes.sample_layout(np.random.RandomState(0), ('a', 'b', 'c'), ('x', 'y', 'z'), 0.2)
+
+
+def test_the_region_points_include_its_corners():
+  points = scenes.scene_points()
+  assert all(_in_sector(point) for point in points)
+  for corner in scenes.scene_corners():
+    assert min(np.linalg.norm(point - corner) for point in points) < 1e-12
