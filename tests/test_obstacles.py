@@ -8,8 +8,10 @@ import pytest
 from cx4_suite import composers
 from cx4_suite import errors
 from cx4_suite import evaluation
+from cx4_suite import plans
 from cx4_suite import suite
 from cx4_suite.tasks import obstacles
+from cx4_suite.tasks import pick_place
 
 AGENT = {'controller': 'agent', 'action': 'ee_delta'}
 
@@ -91,3 +93,15 @@ def test_the_physics_lists_every_added_obstacle_by_name():
            for name, x in (('a', 0.25), ('b', 0.30))]
   env = suite.load('cx4', 'pick_place', task_kwargs={'scene': scene})
   assert [name for name, _, _ in obstacles.boxes(env.physics)] == ['a', 'b']
+
+
+def test_an_obstacle_on_a_later_leg_of_a_plan_is_refused_naming_that_leg():
+  plan = plans.pick_and_place() + plans.retreat(0.08) + plans.pick('red') + plans.place('red',
+                                                                                       'bin')
+  scene = [composers.add_object('red', 0.0075, (0.2466, -0.0903)),
+           composers.add_goal('bin', (0.2466, 0.3903, 0.0))]
+  pick_place.plan_task(plan, scene)  # clear without the post, which the first leg passes
+  post = composers.add_obstacle('post', (0.01, 0.01, 0.12), (0.29, 0.15, 0.12))
+  with pytest.raises(errors.InvalidParameterError,
+                     match=r"'post' stands in the way of MOVE \(place\(object='red', goal='bin'\)\)"):
+    pick_place.plan_task(plan, scene + [post])
