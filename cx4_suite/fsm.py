@@ -49,8 +49,8 @@ class PickPlaceParams:
   Durations are checked against the control step by the tasks, which know it.
   """
   profile: str = 'trapezoid'  # of every motion, a name of trajectory.PROFILES
-  v_max: float = 0.07  # m/s, cruise speed of every motion
-  a_max: float = 0.9  # m/s^2
+  v_max: float = motion.V_MAX  # m/s, cruise speed of every motion
+  a_max: float = motion.A_MAX  # m/s^2
   j_max: float = motion.J_MAX  # m/s^3, for the profiles that limit jerk
   approach_height: float = 0.055  # m, tool point above the object centre after APPROACH
   grasp_height: float = 0.015  # m, tool point above the object centre when grasping

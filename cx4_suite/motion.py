@@ -17,7 +17,12 @@ from cx4_suite import validation
 V_MAX_RANGE = (0.01, 2.0)  # m/s
 A_MAX_RANGE = (0.05, 50.0)  # m/s^2
 J_MAX_RANGE = (0.5, 5000.0)  # m/s^3
-J_MAX = 5.0  # m/s^3, the default jerk limit of the S-curve: a_max 0.9 reached in 0.18 s
+# The chapter's limits, the tasks' defaults: the pick-and-place and the 21.6 tracking
+# cruise at V_MAX, the 21.1 move (and the 21.2 figure of its profile) at MOVE_V_MAX.
+V_MAX = 0.07  # m/s
+MOVE_V_MAX = 0.18  # m/s
+A_MAX = 0.9  # m/s^2
+J_MAX = 5.0  # m/s^3, the S-curve's jerk limit: A_MAX reached in 0.18 s
 MIN_SEGMENT = 1e-5  # m: a shorter segment is treated as already travelled
 
 

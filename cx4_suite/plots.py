@@ -23,6 +23,7 @@ from cx4_suite import composers
 from cx4_suite import errors
 from cx4_suite import episodes
 from cx4_suite import fsm
+from cx4_suite import motion
 from cx4_suite import trajectory
 from cx4_suite.results import read_records
 
@@ -37,10 +38,8 @@ RUN_KEYS = ('seed', 'policy')  # what a record holds beside its params that a pl
 SCENE_KEY = 'scene'  # the parameter whose lists are scenes, labelled by their composers
 DEFAULT_SCENE = 'default'  # the label of the empty scene: the task's own
 MOVE_PROFILES = ('step', 'linear', 'trapezoid')
-# The 21.2 figure's limits are those of the 21.1 move; the triangle's distance
-# is below v_max^2 / a_max (0.036 m), so it never reaches v_max.
-PROFILE_V_MAX = 0.18  # m/s
-PROFILE_A_MAX = 0.9  # m/s^2
+# The 21.2 figure's limits are those of the 21.1 move (motion.MOVE_V_MAX, A_MAX); the
+# triangle's distance is below v_max^2 / a_max (0.036 m), so it never reaches v_max.
 TRAPEZOID_DISTANCE = 0.30  # m, the chapter's 21.2 trapezoid (1.867 s)
 TRIANGLE_DISTANCE = 0.03  # m, the chapter's 21.2 triangle (0.365 s)
 PROFILE_SAMPLES = 600  # samples per profile curve
@@ -344,7 +343,7 @@ def comparison_figure(traces, out=None):
   return _save(figure, out)
 
 
-def profile_figure(out=None, v_max=PROFILE_V_MAX, a_max=PROFILE_A_MAX,
+def profile_figure(out=None, v_max=motion.MOVE_V_MAX, a_max=motion.A_MAX,
                    trapezoid_distance=TRAPEZOID_DISTANCE, triangle_distance=TRIANGLE_DISTANCE):
   """Returns the 21.2 figure: position, velocity and acceleration of a trapezoidal profile
   and of a triangular one (a distance too short to reach `v_max`), side by side."""

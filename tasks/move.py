@@ -24,8 +24,8 @@ IK_ITERATIONS = 200  # the chapter's limit for this experiment
 FINAL_ERROR_SUCCESS = 0.001  # m
 
 
-def move(profile='trapezoid', v_max=0.18, a_max=0.9, j_max=motion.J_MAX, scene=(), random=None,
-         environment_kwargs=None):
+def move(profile='trapezoid', v_max=motion.MOVE_V_MAX, a_max=motion.A_MAX, j_max=motion.J_MAX,
+         scene=(), random=None, environment_kwargs=None):
   """Returns the 21.1 move: tool point 0.29 m by a step, linear, trapezoid or other command.
 
   Args:

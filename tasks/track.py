@@ -16,13 +16,12 @@ from cx4_suite.tasks import common
 from cx4_suite.tasks import segment
 
 OFFSET = (0.3, 0.0, 0.0)  # m
-A_MAX = 0.9  # m/s^2
 HOLD_STEPS = 60  # control steps after the move
 FINAL_ERROR_SUCCESS = 1.0  # mm
 
 
-def track(kp=model.ARM_KP, v_max=0.07, profile='trapezoid', a_max=A_MAX, j_max=motion.J_MAX, scene=(),
-          random=None, environment_kwargs=None):
+def track(kp=model.ARM_KP, v_max=motion.V_MAX, profile='trapezoid', a_max=motion.A_MAX,
+          j_max=motion.J_MAX, scene=(), random=None, environment_kwargs=None):
   """Returns the 21.6 tracking test: 0.3 m along +X at v_max with servo gain kp.
 
   Args:

@@ -10,6 +10,7 @@ from cx4_suite import cli
 from cx4_suite import composers
 from cx4_suite import errors
 from cx4_suite import fsm
+from cx4_suite import motion
 from cx4_suite import plots
 from cx4_suite import results
 from cx4_suite import suite
@@ -168,14 +169,14 @@ def test_profile_figure_shows_a_trapezoid_and_a_triangle(tmp_path):
   axes = np.array(figure.axes).reshape(3, 2)
   trapezoid_speed = axes[1, 0].get_lines()[0].get_ydata()
   triangle_speed = axes[1, 1].get_lines()[0].get_ydata()
-  assert trapezoid_speed.max() == pytest.approx(plots.PROFILE_V_MAX)
+  assert trapezoid_speed.max() == pytest.approx(motion.MOVE_V_MAX)
   # The triangle peaks at sqrt(d * a_max), short of v_max (sampled, so within 1%).
-  peak = np.sqrt(plots.TRIANGLE_DISTANCE * plots.PROFILE_A_MAX)
+  peak = np.sqrt(plots.TRIANGLE_DISTANCE * motion.A_MAX)
   assert triangle_speed.max() == pytest.approx(peak, rel=0.01)
-  assert peak < plots.PROFILE_V_MAX
+  assert peak < motion.MOVE_V_MAX
   assert axes[0, 0].get_lines()[0].get_ydata()[-1] == pytest.approx(plots.TRAPEZOID_DISTANCE)
   assert axes[0, 1].get_lines()[0].get_ydata()[-1] == pytest.approx(plots.TRIANGLE_DISTANCE)
-  assert axes[2, 1].get_lines()[0].get_ydata().max() == pytest.approx(plots.PROFILE_A_MAX)
+  assert axes[2, 1].get_lines()[0].get_ydata().max() == pytest.approx(motion.A_MAX)
 
 
 def test_bad_figure_suffix_is_named(hold_trace):
