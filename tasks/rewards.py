@@ -102,7 +102,7 @@ def hold(error, success_error):
 #   placed   = d_xy <= tolerance_xy and |dz| <= tolerance_z
 #   success  = placed and released and object_speed < REST_SPEED and not collided
 #   reach    = 1 - tanh(REACH_SCALE * reach_distance)      (tool point to grasp point)
-#   rho      = d_xy + |dz| + 2 (CLEARANCE - dz)+ min(d_xy / NEAR_GOAL, 1)
+#   rho      = d_xy + |dz| + 2 max(CLEARANCE - dz, 0) * min(d_xy / NEAR_GOAL, 1)
 #              (the path still to go: up to the clearance height unless over the
 #               goal, across, and down)
 #   transport = 1 - tanh(rho / TRANSPORT_SCALE)
