@@ -21,7 +21,7 @@ START_POSE = (0.3, 0.5, 0.6, 0.0, 0.2, 0.0)  # rad, the chapter's 21.1 start
 OFFSET = (0.15, 0.20, 0.15)  # m
 HOLD_STEPS = 250  # control steps after the move
 IK_ITERATIONS = 200  # the chapter's limit for this experiment
-FINAL_ERROR_SUCCESS = 0.001  # m
+MAX_FINAL_ERROR = 0.001  # m: the largest final error a success allows
 
 
 def move(profile='trapezoid', v_max=motion.MOVE_V_MAX, a_max=motion.A_MAX, j_max=motion.J_MAX,
@@ -67,15 +67,15 @@ class Move(segment.SegmentTask):
     self.profile = profile_name
 
   def success(self, physics):
-    """Whether the tool point ended within FINAL_ERROR_SUCCESS of the end point."""
+    """Whether the tool point ended within MAX_FINAL_ERROR of the end point."""
     del physics
-    return self.motion_summary()['final_error'] < FINAL_ERROR_SUCCESS
+    return self.motion_summary()['final_error'] < MAX_FINAL_ERROR
 
   def failure_reason(self, physics):
     if self.success(physics):
       return ''
     return (f'off_goal: the tool point ended {self.motion_summary()["final_error"] * 1000:.2f} mm'
-            f' from the end point (allowed {FINAL_ERROR_SUCCESS * 1000:g} mm)')
+            f' from the end point (allowed {MAX_FINAL_ERROR * 1000:g} mm)')
 
   def episode_metrics(self, physics):
     """Returns peak_speed (m/s), peak_acceleration (m/s^2), peak_joint_speed (rad/s),

@@ -17,7 +17,7 @@ from cx4_suite.tasks import segment
 
 OFFSET = (0.3, 0.0, 0.0)  # m
 HOLD_STEPS = 60  # control steps after the move
-FINAL_ERROR_SUCCESS = 1.0  # mm
+MAX_FINAL_ERROR_MM = 1.0  # the largest final error a success allows, in the metric's mm
 
 
 def track(kp=model.ARM_KP, v_max=motion.V_MAX, profile='trapezoid', a_max=motion.A_MAX,
@@ -50,15 +50,15 @@ class Track(segment.SegmentTask):
   """The 21.6 tracking test; metrics in mm."""
 
   def success(self, physics):
-    """Whether the tool point ended within FINAL_ERROR_SUCCESS mm of the end point."""
+    """Whether the tool point ended within MAX_FINAL_ERROR_MM mm of the end point."""
     del physics
-    return 1000.0 * self.motion_summary()['final_error'] < FINAL_ERROR_SUCCESS
+    return 1000.0 * self.motion_summary()['final_error'] < MAX_FINAL_ERROR_MM
 
   def failure_reason(self, physics):
     if self.success(physics):
       return ''
     return (f'off_goal: the tool point ended {self.motion_summary()["final_error"] * 1000:.2f} mm'
-            f' from the end point (allowed {FINAL_ERROR_SUCCESS:g} mm)')
+            f' from the end point (allowed {MAX_FINAL_ERROR_MM:g} mm)')
 
   def episode_metrics(self, physics):
     """Returns max_tracking_error_mm (worst during the move), final_error_mm, success
