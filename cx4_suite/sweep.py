@@ -3,6 +3,10 @@
     from cx4_suite.sweep import sweep
     records = sweep('pick_place', {'v_max': [0.05, 0.1]}, episodes=3, out='runs.jsonl')
 
+The module itself is callable and runs `sweep`, so that the package exports it
+under its own name: `cx4_suite.sweep(...)` runs a sweep, and `cx4_suite.sweep`
+is this module, however it is imported.
+
 A sweep runs every combination of the grid's values, each with every seed, one
 environment per run, in the worker that runs it. The calling process appends
 each finished run to `out` as one line (a `results.Writer`, which locks the
@@ -34,6 +38,7 @@ import signal
 import sys
 import threading
 import time
+import types
 import typing
 
 
@@ -462,3 +467,13 @@ def _watch_parent(parent_pid):
   while os.getppid() == parent_pid:
     time.sleep(PARENT_POLL_INTERVAL)
   os._exit(ORPHAN_EXIT_STATUS)  # pylint: disable=protected-access
+
+
+class _CallableModule(types.ModuleType):
+  """This module's type: calling the module runs `sweep`."""
+
+  def __call__(self, *args, **kwargs):
+    return sweep(*args, **kwargs)
+
+
+sys.modules[__name__].__class__ = _CallableModule

@@ -138,6 +138,17 @@ def reference():
     return sweep('track', GRID, episodes=EPISODES, executor=executor)
 
 
+def test_the_package_exports_the_module_and_calling_it_runs_its_sweep(monkeypatch):
+  import cx4_suite  # pylint: disable=import-outside-toplevel
+  import cx4_suite.sweep as sweep_module  # pylint: disable=import-outside-toplevel
+  assert sweep_module is sys.modules['cx4_suite.sweep'] is cx4_suite.sweep
+  assert sweep_module.sweep is sweep and sweep_module.local_executor is local_executor
+  calls = []
+  monkeypatch.setattr(sweep_module, 'sweep', lambda *args, **kwargs: calls.append((args, kwargs)))
+  assert cx4_suite.sweep('track', GRID, out='runs.jsonl') is None
+  assert calls == [(('track', GRID), {'out': 'runs.jsonl'})]
+
+
 def test_plan_is_the_cartesian_product_times_seeds():
   runs = plan('track', GRID, episodes=EPISODES, seed=5)
   assert [(run.params, run.seed) for run in runs] == [
