@@ -191,9 +191,10 @@ def summarize(records, keys=()):
     A list, in order of each group's first record, of dicts with 'params' (the
     group's values of `keys`), 'runs', 'errors', 'successes', 'success_rate'
     (successes / runs) and 'metrics': for every numeric metric other than 'success', its
-    'mean' and 'worst' (the largest value: the cx4 tasks' numeric metrics are
-    errors and failure counts) over the group's runs that report it. A metric
-    stored as None (not finite) makes both NaN.
+    'mean' and 'worst', the largest value, over the group's runs that report it:
+    the worst run's for an error or a count of failures, but only the highest for
+    the other metrics (peak speeds, cycle times). A metric stored as None (not
+    finite) makes both NaN.
   """
   groups = {}
   for record in records:

@@ -406,12 +406,6 @@ class Physics(dm_mujoco.Physics):
     """Returns the world position (m) of body `name`'s frame."""
     return self._xpos[self._body_id(name)].copy()
 
-  def body_speed(self, name):
-    """Returns the linear speed (m/s) of the free body `name`."""
-    body = self._body_id(name)
-    adr = self.model.jnt_dofadr[self.model.body_jntadr[body]]
-    return float(np.linalg.norm(self.data.qvel[adr:adr + 3]))
-
   def set_body_pose(self, name, position, yaw):
     """Puts the free body `name` at `position` (m), turned by `yaw` (rad) about the vertical."""
     adr = self.model.jnt_qposadr[self.model.body_jntadr[self._body_id(name)]]

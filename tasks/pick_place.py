@@ -29,9 +29,11 @@ CONTROLLERS = ('scripted', 'agent')
 _PARAMS = fsm.PickPlaceParams()  # the chapter's motion parameters, the defaults below
 
 # A friction grasp needs 2 mm more than the fully closed gap (so each finger can
-# press 1 mm into the object's side, 1 N per finger at the default finger kp) and
-# 2 mm less than the open gap (about ten times the lateral tracking error at the
-# grasp, so the pads pass around the object).
+# press 1 mm into the object's side: kp x 1 mm, 0.2 N per finger at the model's
+# finger kp of 200 N/m, 0.18 N measured as the soft contact lets the pad in a little;
+# pick_place_friction's 4.6 cm cube, 3 mm at 1000 N/m, is squeezed with 2.4 N) and 2 mm
+# less than the open gap (about ten times the lateral tracking error at the grasp, so the pads
+# pass around the object).
 FRICTION_CONTACTS = dict(torsional_friction=0.02, condim=4)  # pads hold against twisting
 FRICTION_SOLVER = dict(cone='elliptic', impratio=10.0)  # stiff friction, no creep
 WELD_CONTACTS = dict(torsional_friction=0.005, condim=3)
