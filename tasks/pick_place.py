@@ -16,6 +16,7 @@ from cx4_suite import validation
 from cx4_suite.tasks import checks
 from cx4_suite.tasks import common
 from cx4_suite.tasks import manipulation
+from cx4_suite.tasks import pick_place_env
 from cx4_suite.tasks import rewards
 from cx4_suite.tasks import scenes
 
@@ -105,7 +106,7 @@ def pick_place(profile=_PARAMS.profile, grasp=_PARAMS.grasp, controller='scripte
   user_scene = composers.resolve(scene)
   physics = common.build_physics(edits, user_scene)
   names = checks.origins(user_scene)
-  return manipulation.build(
+  return pick_place_env.build(
       physics, params, TOLERANCE, names, controller=controller, action=action, reward=reward,
       terminate_on_success=terminate_on_success, randomize=randomize,
       settle_time=common.duration('settle_time', settle_time, MAX_SETTLE_TIME, allow_zero=True),
@@ -191,7 +192,7 @@ def plan_task(plan, scene=(), grasp=_PARAMS.grasp, profile=_PARAMS.profile,
   plan picks and every goal it places on is checked at load (grasp, clearances,
   reach, obstacles, time), success needs each placement to rest released on its
   target in turn, and with controller='agent' the agent places them in order
-  (`manipulation.AgentPlaceSequence`, the packaged expert included).
+  (`agent_place.AgentPlaceSequence`, the packaged expert included).
 
   Args:
     plan: the plan, e.g. `pick() + place() + retreat() + pick('red') + place('red', 'bin')`,
@@ -216,7 +217,7 @@ def plan_task(plan, scene=(), grasp=_PARAMS.grasp, profile=_PARAMS.profile,
   physics = common.build_physics(edits, user_scene)
   params = fsm.PickPlaceParams(profile=profile, grasp=grasp,
                                grasp_height=settings['grasp_height'])
-  return manipulation.build(
+  return pick_place_env.build(
       physics, params, TOLERANCE, checks.origins(user_scene), controller=controller,
       action=action, reward=reward, terminate_on_success=terminate_on_success,
       randomize=randomize, settle_time=common.duration(

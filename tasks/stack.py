@@ -20,6 +20,7 @@ from cx4_suite.tasks import checks
 from cx4_suite.tasks import common
 from cx4_suite.tasks import manipulation
 from cx4_suite.tasks import pick_place
+from cx4_suite.tasks import pick_place_env
 from cx4_suite.tasks import rewards
 
 BASE = 'base_cube'  # the lower cube's body
@@ -88,7 +89,7 @@ def stack(profile='trapezoid', grasp='weld', cubes=2, controller='scripted', act
                                grasp_height=settings['grasp_height'])
   tolerance = rewards.Tolerance(xy=(lower if cubes == 2 else top) / 2, z=HEIGHT_TOLERANCE)
   controller = validation.choice('controller', controller, pick_place.CONTROLLERS)
-  return manipulation.build(
+  return pick_place_env.build(
       physics, params, tolerance, checks.origins(user_scene, **ORIGINS),
       controller=controller,
       action=action, reward=reward, terminate_on_success=terminate_on_success,

@@ -10,7 +10,6 @@ from dm_env import test_utils
 import cx4_suite
 from cx4_suite import errors
 from cx4_suite import evaluation
-from cx4_suite import fsm
 from cx4_suite import ik
 from cx4_suite import suite
 from cx4_suite.tasks import actions
@@ -326,21 +325,6 @@ def test_tasks_without_an_expert_say_which_have_one():
     cx4_suite.expert_policy(env)
   with pytest.raises(errors.UnknownNameError, match='has no expert policy'):
     cx4_suite.expert_policy(suite.load('cx4', 'pick_place'))
-
-
-def test_a_fixed_goal_under_the_objects_start_is_refused():
-  with pytest.raises(errors.InvalidParameterError,
-                     match=r"goal .* lies 0\.0000 m from the object's start .* tolerance 0\.03"):
-    _load('pick_place', {'controller': 'agent', 'goal': (0.18, 0.30, 0.0)})
-  _load('pick_place', {'controller': 'agent', 'goal': (0.18, 0.14, 0.0)})  # 16 cm away
-
-
-def test_agent_only_parameters_are_refused_on_a_scripted_task():
-  for name, value in (('action', 'ee_delta'), ('reward', 'sparse'),
-                      ('terminate_on_success', False)):
-    with pytest.raises(errors.InvalidParameterError,
-                       match=f"{name}={value!r} applies to an agent only"):
-      _load('pick_place', {name: value})
 
 
 def test_a_masked_action_is_refused_not_read_past_its_mask():

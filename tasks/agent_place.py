@@ -1,0 +1,237 @@
+"""The agents' pick-and-place: an agent carries one object, or several in turn, to its goal.
+
+`AgentPickPlace` takes an agent's actions in one of `actions.MODES`, rewards
+them (`rewards.REWARDS`: the staged dense reward or the sparse one), offers
+the goal-conditioned form, and packages the chapter's machine as its expert;
+`AgentPlaceSequence` is the same for a plan of several placements. Both judge
+success as `manipulation.PickPlaceTask` does.
+"""
+
+import numpy as np
+
+from cx4_suite.tasks import base
+from cx4_suite.tasks import experts
+from cx4_suite.tasks import manipulation
+from cx4_suite.tasks import rewards
+from cx4_suite.tasks import scenes
+
+AGENT_CLOSED_FRACTION = 0.2  # opening below this fraction of the travel counts as closed
+AGENT_OPEN_FRACTION = 0.5  # opening above this fraction of the travel releases the weld
+
+
+class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
+  """An agent carries the object: joint targets or Cartesian steps, dense or sparse reward.
+
+  With a weld grasp the weld closes when the closed gripper holds the object
+  between its fingers (opening below AGENT_CLOSED_FRACTION of the travel) and
+  opens when the gripper opens past AGENT_OPEN_FRACTION.
+  """
+
+  def __init__(self, params, tolerance, action='joint', reward='dense',
+               terminate_on_success=True, randomize=False, support=None, random=None,
+               plan=None, separation=scenes.MIN_SEPARATION):
+    super().__init__(params, tolerance, randomize, support, random, plan, separation)
+    self.action = action
+    self.reward = reward
+    self.terminate_on_success = terminate_on_success
+    self._reward = rewards.FUNCTIONS[reward]
+    self._step_facts = None
+    self._current_index = 0
+
+  def start_episode(self, physics):
+    self._actions.reset(physics)
+    self._step_facts = None
+
+  def before_step(self, action, physics):
+    action = self._actions.check(action)
+    opening = self._actions.apply(action, physics)
+    if self.params.grasp == 'weld':
+      self._weld(physics, opening)
+
+  def _weld(self, physics, opening):
+    """Switches the weld of a picked object between the closed fingers on, and a weld off
+    once the fingers open."""
+    travel = self._actions.travel
+    for name in self._picked:
+      if physics.weld_active(name):
+        if opening > AGENT_OPEN_FRACTION * travel:
+          physics.release_weld(name)
+        return
+    if opening < AGENT_CLOSED_FRACTION * travel:
+      for name in self._picked:
+        if physics.object_between_fingers(name):
+          physics.activate_weld(name)
+          return
+
+  def _held(self, facts):
+    """Whether the gripper holds the object: the weld is on, or both pads squeeze it."""
+    return facts.welded or (facts.contacts[0] and facts.contacts[1] and facts.between)
+
+  def reward_terms(self, physics):
+    """Returns the step's `rewards.RewardTerms`."""
+    return self._terms(self.facts(physics), physics)
+
+  def _terms(self, facts, physics):
+    ox, oy, oz = facts.object
+    tx, ty, tz = facts.tool
+    dz = tz - oz - self.params.grasp_height
+    reach = ((tx - ox) ** 2 + (ty - oy) ** 2 + dz * dz) ** 0.5
+    closure = 0.0
+    if facts.between:
+      closure = max(0.0, 1.0 - physics.finger_opening() / self._actions.travel)
+    held = self._held(facts)
+    return rewards.RewardTerms(reach_distance=reach, closure=closure, held=held,
+                               released=facts.released, object_speed=facts.speed,
+                               collided=self._collision is not None)
+
+  def after_step(self, physics):
+    if physics.obstacle_geom_ids:
+      self.watch_obstacles(physics)
+    self._gather(physics)
+    super().after_step(physics)
+
+  def _current(self, physics):
+    """The facts `after_step` gathered, if the physics has not stepped since; else anew."""
+    if self._step_facts is None or self._step_facts[0] != physics.time():
+      self._gather(physics)
+    return self._step_facts[1]
+
+  def _gather(self, physics):
+    """Keeps the facts of the current placement now, and its index."""
+    index = 0 if len(self._placements) == 1 else self.current_placement(physics)
+    self._current_index = index
+    self._step_facts = (physics.time(), self.facts(physics, index))
+
+  def get_observation(self, physics):
+    """Returns what the agent sees, in the alphabetical order of the names: the robot, the
+    object and the goal's floor position (its height is the scene's constant), the action
+    mode's references (`ee_delta`), and whether the grasp holds: the weld's flag, or for
+    a friction grasp each pad's contact."""
+    views = physics.views
+    facts = self._current(physics)
+    obs = {'end_effector_position': views.end_effector_position.copy(),
+           'end_effector_velocity': physics.end_effector_velocity(),
+           'finger_axis': physics.finger_axis()[:2],
+           'finger_opening': np.array([physics.finger_opening()]),
+           'goal_xy': views.goal_position[:2].copy(),
+           'gripper_to_object': views.object_position - views.end_effector_position,
+           'joint_positions': views.joint_positions.copy(),
+           'joint_velocities': views.joint_velocities.copy(),
+           'object_orientation': views.object_quaternion.copy(),
+           'object_position': views.object_position.copy(),
+           'object_to_goal': views.goal_position - views.object_position}
+    return self._with_grasp_and_actions(obs, facts)
+
+  def _with_grasp_and_actions(self, obs, facts):
+    """Returns `obs` with whether the grasp holds (the weld's flag, or for a friction grasp
+    each pad's contact) and the action mode's references, in the alphabetical order of the
+    names."""
+    if self.params.grasp == 'weld':
+      obs['weld_active'] = np.array([facts.welded], dtype=float)
+    else:
+      obs['finger_contacts'] = np.array(facts.contacts, dtype=float)
+    obs.update(self._actions.observations())
+    return dict(sorted(obs.items()))
+
+  def get_reward(self, physics):
+    facts = self._current(physics)
+    if self._succeeded(facts):
+      return 1.0 + self.success_bonus(physics)
+    return self._reward(facts.object, facts.desired, self._terms(facts, physics), self.tolerance)
+
+  def get_termination(self, physics):
+    if self.terminate_on_success and self._succeeded(self._current(physics)):
+      return 0.0
+    return None
+
+  def failure_reason(self, physics):
+    reason = super().failure_reason(physics)
+    if reason and not self.steps_left(physics):
+      return f'timeout: the time limit ended the episode at {physics.time():.2f} s; {reason}'
+    return reason
+
+  def success_measures(self, physics):
+    """Returns the distances success is judged on (m): the object's centre from where it
+    rests once placed, horizontally and vertically."""
+    facts = self._current(physics)
+    d_xy, dz = rewards.offsets(facts.object, facts.desired)
+    return {'goal_distance_xy': d_xy, 'goal_height_error': dz}
+
+  def achieved_goal(self, physics):
+    """Returns the goal-conditioned form's achieved goal: the object's centre (m)."""
+    return physics.object_position()
+
+  def desired_goal(self, physics):
+    """Returns the goal-conditioned form's desired goal: where the object's centre rests once
+    placed (m)."""
+    return self.desired_position(physics)
+
+  def goal_info(self, physics):
+    """Returns what `compute_reward` needs besides the goals: the step's `rewards.RewardTerms`
+    as a dict, and the steps the time limit leaves (a success's bonus)."""
+    info = self.reward_terms(physics)._asdict()
+    info['steps_left'] = self.steps_left(physics)
+    return info
+
+  def compute_reward(self, achieved_goal, desired_goal, info):
+    """Returns the reward of achieved and desired goals, (3,) or (n, 3), with the `goal_info`
+    dict of each step (one dict, or n of them): equal to the step's reward for its own goals."""
+    infos = [info] if isinstance(info, dict) else list(info)
+    terms = [rewards.RewardTerms(**{name: entry[name] for name in rewards.RewardTerms._fields})
+             for entry in infos]
+    steps_left = self.recorded_bonuses(infos)
+    if np.ndim(achieved_goal) == 1:
+      terms, steps_left = terms[0], steps_left[0]
+    return rewards.batch(self._reward, achieved_goal, desired_goal, terms, self.tolerance,
+                         steps_left)
+
+  def expert_policy(self, physics):
+    return experts.PickPlaceExpert(self, physics)
+
+
+class AgentPlaceSequence(AgentPickPlace):
+  """An agent places several objects, each on its own target, in the plan's order.
+
+  It observes what `AgentPickPlace` shows, of the object whose turn it is (the
+  first that does not yet rest released on its target), and `objects_placed`,
+  one flag a placement. The dense reward is (k + r) / n with k of the n objects
+  placed and r the one-object reward of the current one (below 1); success, every
+  object placed, pays as one object's. There is no goal-conditioned form: the
+  goal is several positions.
+  """
+
+  achieved_goal = desired_goal = goal_info = compute_reward = None
+
+  def get_observation(self, physics):
+    facts = self._current(physics)
+    index = self._current_index
+    obj = self._placements[index][0]
+    views = physics.views
+    position = np.array(facts.object)
+    goal = np.array(facts.desired)
+    goal[2] -= physics.object_half_size(obj)
+    done = [float(index > i) for i in range(len(self._placements))]
+    obs = {'end_effector_position': views.end_effector_position.copy(),
+           'end_effector_velocity': physics.end_effector_velocity(),
+           'finger_axis': physics.finger_axis()[:2],
+           'finger_opening': np.array([physics.finger_opening()]),
+           'goal_xy': goal[:2].copy(),
+           'gripper_to_object': position - views.end_effector_position,
+           'joint_positions': views.joint_positions.copy(),
+           'joint_velocities': views.joint_velocities.copy(),
+           'object_orientation': physics.object_quaternion(obj),
+           'object_position': position,
+           'object_to_goal': goal - position,
+           'objects_placed': np.array(done)}
+    return self._with_grasp_and_actions(obs, facts)
+
+  def get_reward(self, physics):
+    facts = self._current(physics)
+    if self._succeeded(facts):
+      return 1.0 + self.success_bonus(physics)
+    one = self._reward(facts.object, facts.desired, self._terms(facts, physics), self.tolerance)
+    return (self._current_index + one) / len(self._placements)
+
+  def object_half_sizes(self, physics):
+    """Returns each placement's object half-size (m), in order."""
+    return [physics.object_half_size(obj) for obj, _, _ in self._placements]

@@ -1,0 +1,145 @@
+"""The scripted pick-and-place: the chapter's state machine carries the object (21.5).
+
+`before_step` runs the machine (`fsm.Machine`) through the task's plan and
+follows its commands through IK (`follower.IkFollower`); the action spec is
+empty. An episode ends once the machine is done and the object has settled
+for the settle time, or when the machine fails, and is judged as
+`manipulation.PickPlaceTask` judges it, with the machine's own failures first.
+"""
+
+import numpy as np
+
+from cx4_suite import follower
+from cx4_suite import fsm
+from cx4_suite import motion
+from cx4_suite.tasks import checks
+from cx4_suite.tasks import common
+from cx4_suite.tasks import manipulation
+from cx4_suite.tasks import rewards
+from cx4_suite.tasks import scenes
+
+# The one-entry observations of each state and flag, copied into every observation.
+_STATE_VALUES = {state: np.array([float(index)]) for state, index in fsm.STATE_INDEX.items()}
+_FLAGS = {False: np.zeros(1), True: np.ones(1)}
+
+
+class ScriptedPickPlace(manipulation.PickPlaceTask):
+  """The chapter's state machine carries the object; the action spec is empty."""
+
+  def __init__(self, params, tolerance, randomize=False, support=None,
+               settle_time=manipulation.SETTLE_TIME, random=None, plan=None,
+               separation=scenes.MIN_SEPARATION):
+    super().__init__(params, tolerance, randomize, support, random, plan, separation)
+    self._settle_steps = motion.steps_of(settle_time, common.CONTROL_TIMESTEP)
+    self._machine = fsm.Machine(params, common.CONTROL_TIMESTEP, self.plan)
+    self._follower = None
+    self._settled = 0
+    self._worst_tracking = 0.0
+    self._done_time = None
+
+  @property
+  def state(self):
+    """The state machine's state ('APPROACH' before the first episode)."""
+    return self._machine.state
+
+  @property
+  def commanded_position(self):
+    return self._machine.commanded_position
+
+  @property
+  def follower(self):
+    """The `follower.IkFollower` that turns the machine's commands into joint targets."""
+    return self._follower
+
+  @property
+  def _finished(self):
+    """Whether the machine is done and the object has had the settle time since."""
+    return self._machine.done and self._settled >= self._settle_steps
+
+  def set_up(self, physics):
+    super().set_up(physics)
+    self._follower = follower.IkFollower(self.solver, self.params.tool_axis)
+
+  def start_episode(self, physics):
+    if self.randomize:  # a fixed scene was checked when the task was made
+      checks.check_reachable(self.solver, self.params, physics, checks.Origins(), self.plan)
+    self._follower.reset(physics.arm_joint_positions())
+    self._machine.reset(physics, self.open_width(physics))
+    self._settled = 0
+    self._worst_tracking = 0.0
+    self._done_time = None
+
+  def action_spec(self, physics):
+    return common.NO_ACTION
+
+  def before_step(self, action, physics):
+    common.CHECK_NO_ACTION(action)
+    command = self._machine.step(physics)
+    physics.set_arm_targets(self._follower.follow(command))
+    physics.set_gripper_opening(command.gripper_opening)
+    if command.activate_weld:
+      physics.activate_weld(command.object_name)
+    if command.release_weld:
+      physics.release_weld(command.object_name)
+
+  def after_step(self, physics):
+    if physics.obstacle_geom_ids:
+      self.watch_obstacles(physics)
+    machine = self._machine
+    if machine.moving:
+      x, y, z = (physics.views.end_effector_position - machine.commanded_position).tolist()
+      error = (x * x + y * y + z * z) ** 0.5
+      if error > self._worst_tracking:
+        self._worst_tracking = error
+    if machine.done:
+      if self._done_time is None:
+        self._done_time = round(float(physics.data.time), 9)
+      self._settled += 1
+    super().after_step(physics)
+
+  def get_observation(self, physics):
+    obs = self.scene_observations(physics)
+    obs['state'] = _STATE_VALUES[self._machine.state].copy()
+    obs['weld_active'] = _FLAGS[physics.weld_active()].copy()
+    return obs
+
+  def get_reward(self, physics):
+    return rewards.object_on_goal(physics.object_goal_distance(),
+                                  manipulation.SUCCESS_DISTANCE)
+
+  def get_termination(self, physics):
+    if self._machine.failed or self._finished:
+      return 0.0
+    return None
+
+  def success(self, physics):
+    """Whether the machine is done, the object settled, and it rests on the goal, released."""
+    return self._finished and super().success(physics)
+
+  def failure_reason(self, physics):
+    machine = self._machine
+    facts = self.facts(physics)
+    if self._finished and self._succeeded(facts):
+      return ''
+    if self._collision is not None:
+      return self._collision_reason()
+    if machine.failed:
+      return machine.failure_reason
+    if self._worst_tracking > manipulation.TRACKING_LIMIT:
+      return (f'tracking: the tool point fell {self._worst_tracking * 1000:.1f} mm behind its'
+              f' command (allowed {manipulation.TRACKING_LIMIT * 1000:g} mm)')
+    if not self._finished:
+      return f'timeout: in {machine.state} at {physics.data.time:.2f} s'
+    return self._failure(facts)
+
+  def episode_metrics(self, physics):
+    metrics = super().episode_metrics(physics)
+    machine = self._machine
+    metrics.update(
+        final_state=machine.state,
+        states=','.join(machine.visited),
+        ik_failures=int(self._follower.ik_failures),
+        worst_ik_error_mm=1000.0 * self._follower.worst_ik_error,
+        worst_tracking_error_mm=1000.0 * self._worst_tracking,
+        cycle_time=self._done_time if self._done_time is not None else float('nan'))
+    return metrics
