@@ -4,9 +4,10 @@ import numpy as np
 import pytest
 
 from cx4_suite import errors
+from cx4_suite import model
 from cx4_suite.tasks import scenes
 
-BASE = np.array([0.48, 0.15])  # the base axis on the floor (m)
+BASE = np.array(model.BASE_XY)  # the base axis on the floor (m)
 
 
 def _in_sector(xy):
