@@ -38,6 +38,7 @@ FAILED = 'FAILED'  # a grasp that did not hold or an object that was lost; see f
 STATE_INDEX = {name: i for i, name in enumerate(STATES + (FAILED, MOVE_TO, RETREAT, WAIT))}
 MOTIONS = plans.MOTIONS
 
+MAX_LIFT_HEIGHT = 0.5  # m, the highest lift_height a plan takes
 LIFT_FOLLOW_FRACTION = 0.5  # of the gripper's rise the object must share by the end of LIFT
 _TIMED = plans.DWELLS + (WAIT,)  # the states that hold still for a number of steps
 
@@ -66,7 +67,7 @@ class PickPlaceParams:
     motion.check_limits(self.v_max, self.a_max, self.j_max)
     validation.number_in_range('approach_height', self.approach_height, 0.0, 0.5, True)
     validation.number_in_range('grasp_height', self.grasp_height, -0.1, 0.2, True)
-    validation.number_in_range('lift_height', self.lift_height, 0.0, 0.5)
+    validation.number_in_range('lift_height', self.lift_height, 0.0, MAX_LIFT_HEIGHT)
     validation.number_in_range('carry_height', self.carry_height, 0.0, 0.5)
     validation.number_in_range('dwell', self.dwell, 0.0, 10.0, True)
     validation.positive('grip_time', self.grip_time, 10.0)

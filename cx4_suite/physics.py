@@ -262,12 +262,6 @@ class Physics(dm_mujoco.Physics):
       raise KeyError(f'the scene has no goal {name!r}; its goals:'
                      f' {", ".join(self.goal_names())}') from None
 
-  def object_in_gripper_frame(self, name=None):
-    """Returns object `name`'s centre in the gripper_mount frame (m)."""
-    rotation = self._xmat[self.gripper_body_id].reshape(3, 3)
-    centre = self._site_xpos[self.object_ids(name).site]
-    return rotation.T @ (centre - self._xpos[self.gripper_body_id])
-
   def object_between_fingers(self, name=None):
     """Returns whether object `name` (None: the default) overlaps the space between the pads.
 
@@ -364,10 +358,6 @@ class Physics(dm_mujoco.Physics):
     if name is None:
       return self._goal.copy()
     return self._site_xpos[self._goal_id(name)].copy()
-
-  def object_to_goal(self):
-    """Returns the vector from the object centre to the goal (m)."""
-    return self._goal - self._site_xpos[self.object_site_id]
 
   def object_goal_distance(self):
     """Returns the distance from the object centre to the goal (m)."""

@@ -28,7 +28,6 @@ FLOOR_CLEARANCE = 0.001  # m the finger tips must stay above the floor
 PALM_CLEARANCE = 0.001  # m the palm must stay above the object's top
 PAD_OVERLAP = 0.002  # m of the object's side a friction grasp's pads must cover
 MIN_LIFT_STEPS = 2  # control steps LIFT must last for the tool to rise before its end is judged
-LONGEST_LIFT = 0.5  # m, the largest lift_height (fsm.PickPlaceParams)
 ADVICE_STEP = 1e-4  # m: an advised size or height is rounded to this, towards the side that works
 _SLACK = 1e-6  # of ADVICE_STEP: a limit within it of a step is taken past that step (float error)
 
@@ -172,13 +171,13 @@ def check_lift(params, control_timestep):
   steps = lift_steps(params.lift_height)
   if steps >= MIN_LIFT_STEPS:
     return
-  if lift_steps(LONGEST_LIFT) < MIN_LIFT_STEPS:
+  if lift_steps(fsm.MAX_LIFT_HEIGHT) < MIN_LIFT_STEPS:
     allowed = [name for name in trajectory.PROFILES if name != params.profile]
     raise errors.InvalidParameterError(
         f'profile = {params.profile!r} ends every motion in one control step, before the arm'
         ' has moved, so the end of LIFT cannot see the object rise with the gripper: profile'
         f' must be one of {", ".join(map(repr, allowed))}', parameter='profile')
-  low, high = params.lift_height, LONGEST_LIFT
+  low, high = params.lift_height, fsm.MAX_LIFT_HEIGHT
   while high - low > ADVICE_STEP * _SLACK:
     middle = (low + high) / 2
     low, high = (low, middle) if lift_steps(middle) >= MIN_LIFT_STEPS else (middle, high)

@@ -26,12 +26,10 @@ from cx4_suite.tasks import rewards
 BASE = 'base_cube'  # the lower cube's body
 BASE_CUBE_XY = model.GOAL_XY  # m, where the lower cube stands: the scene's goal
 HEIGHT_TOLERANCE = 0.003  # m
-# Per grasp: the top cube's and the lower cube's half-sizes (m), and the grasp's settings.
-CUBES = {'weld': (0.0075, 0.0125), 'friction': (0.023, 0.025)}
-GRASP_SETTINGS = {
-    'weld': dict(grasp_height=0.015, finger_kp=200.0, friction=1.0),
-    'friction': dict(grasp_height=0.0, finger_kp=1000.0, friction=1.5),
-}
+# Per grasp: the top cube's and the lower cube's half-sizes (m); the top cube is the one
+# `pick_place` (weld) or `pick_place_friction` carries, gripped as they grip it.
+CUBES = {grasp: (pick_place.object_half(grasp), lower)
+         for grasp, lower in (('weld', 0.0125), ('friction', 0.025))}
 CARRY_HEIGHT = 0.10  # m: the lower cube raises the goal, so the carry is lower than 0.12
 MAX_CUBES = 4
 # Where the third and fourth cubes start: on the scene's ring about the base, 0.335 m out.
@@ -69,18 +67,14 @@ def stack(profile='trapezoid', grasp='weld', cubes=2, controller='scripted', act
   validation.choice('grasp', grasp, tuple(CUBES))
   cubes = validation.integer('cubes', cubes, 2, MAX_CUBES)
   top, lower = CUBES[grasp]
-  settings = GRASP_SETTINGS[grasp]
+  settings = pick_place.grasp_settings(grasp)
   edits = pick_place.scene_edits(
       grasp, top, composers.CHAPTER_OBJECT_XY, None, composers.CHAPTER_FINGER_TRAVEL,
       composers.CHAPTER_ARM_KP, settings['finger_kp'], settings['friction'])
   edits += [composers.add_object(BASE, lower, BASE_CUBE_XY),
             composers.place_goal((*BASE_CUBE_XY, 2 * lower))]
-  contacts = dict(pick_place.FRICTION_CONTACTS if grasp == 'friction'
-                  else pick_place.WELD_CONTACTS)
   names = [f'cube_{k}' for k in range(3, cubes + 1)]
-  edits += [composers.add_object(name, top, xy,
-                                 friction=(settings['friction'], contacts['torsional_friction'],
-                                           0.0001), condim=contacts['condim'])
+  edits += [composers.add_object(name, top, xy, **pick_place.grasp_contacts(grasp))
             for name, xy in zip(names, EXTRA_CUBE_XY)]
   plan = tower_plan(names)
   user_scene = composers.resolve(scene)
