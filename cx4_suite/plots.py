@@ -22,7 +22,6 @@ import numpy as np
 from cx4_suite import composers
 from cx4_suite import errors
 from cx4_suite import episodes
-from cx4_suite import fsm
 from cx4_suite import motion
 from cx4_suite import trajectory
 from cx4_suite.results import read_records
@@ -57,6 +56,7 @@ class Trace:
     commanded: (n, 3) the task's commanded position, m (NaN rows where it had
       none), or None for a task that never commands one.
     states: n state names, or None for a task without a state.
+    state_order: every state the task can be in, in the order its figures colour them.
     weld: (n,) whether the grasp weld was on.
     label: a name for legends.
   """
@@ -66,6 +66,7 @@ class Trace:
   states: Optional[tuple]
   weld: np.ndarray
   label: str = ''
+  state_order: tuple = ()
 
 
 def record_episode(env, policy=None, label=''):
@@ -74,7 +75,7 @@ def record_episode(env, policy=None, label=''):
   `policy` is as for `episodes.steps`: None for a scripted task, a callable
   `policy(time_step) -> action`, or 'expert'.
   """
-  return _trace([_sample(env) for _ in episodes.steps(env, policy)], label)
+  return _trace([_sample(env) for _ in episodes.steps(env, policy)], label, env.task.states)
 
 
 def _sample(env):
@@ -85,7 +86,7 @@ def _sample(env):
           None if state is None else str(state), physics.weld_active())
 
 
-def _trace(samples, label):
+def _trace(samples, label, state_order=()):
   times, positions, commanded, states, weld = zip(*samples)
   has_command = any(c is not None for c in commanded)
   return Trace(
@@ -95,7 +96,7 @@ def _trace(samples, label):
       if has_command else None,
       states=tuple(states) if any(s is not None for s in states) else None,
       weld=np.array(weld, dtype=bool),
-      label=label)
+      label=label, state_order=tuple(state_order))
 
 
 def speed(trace):
@@ -168,7 +169,7 @@ def _timeline(axis, trace, rows):
   """Draws one bar row per state, in order of first visit, and one for the weld."""
   spans = state_intervals(trace)
   spans[WELD_ROW] = intervals(trace.time, trace.weld)
-  colours = _state_colours(rows)
+  colours = _state_colours(rows, trace.state_order)
   for row, name in enumerate(rows):
     bars = [(start, end - start) for start, end in spans[name]]
     axis.broken_barh(bars, (row - 0.4, 0.8), color=colours[name])
@@ -177,13 +178,14 @@ def _timeline(axis, trace, rows):
   axis.grid(True, axis='x', alpha=0.3)
 
 
-def _state_colours(rows):
-  """Returns a colour per row: the pick-and-place states keep theirs across figures."""
+def _state_colours(rows, order):
+  """Returns a colour per row: a state keeps its place in the task's `order` (so its colour)
+  across figures; rows beyond it follow."""
   from matplotlib import colormaps  # pylint: disable=import-outside-toplevel
   palette = colormaps['tab20'].colors
   colours = {}
   for i, name in enumerate(rows):
-    index = fsm.STATE_INDEX.get(name, len(fsm.STATES) + i)
+    index = order.index(name) if name in order else len(order) + i
     colours[name] = 'black' if name == WELD_ROW else palette[index % len(palette)]
   return colours
 

@@ -85,6 +85,9 @@ class Task(control.Task):
     """
     del physics
 
+  # Every state `state` can name, in the order figures list and colour them.
+  states = ()
+
   @property
   def state(self):
     """The name of the task's current state (a state machine's), or None for a task without."""

@@ -37,6 +37,8 @@ class ScriptedPickPlace(manipulation.PickPlaceTask):
     self._worst_tracking = 0.0
     self._done_time = None
 
+  states = tuple(fsm.STATE_INDEX)  # the chapter's fourteen, FAILED, the other primitives'
+
   @property
   def state(self):
     """The state machine's state ('APPROACH' before the first episode)."""

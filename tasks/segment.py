@@ -69,6 +69,8 @@ class SegmentTask(base.Task):
     """The `follower.IkFollower` that turns the commands into joint targets."""
     return self._follower
 
+  states = (MOVING, HOLDING)
+
   @property
   def state(self):
     """'MOVE' while the commanded point travels, 'HOLD' after."""

@@ -3,6 +3,8 @@
 import json
 import sys
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -86,6 +88,20 @@ def test_state_intervals_follow_the_state_machine(pick_place_trace):
     assert end == start
   weld = plots.intervals(pick_place_trace.time, pick_place_trace.weld)
   assert len(weld) == 1 and weld[0][0] == pytest.approx(spans['DWELL_C'][0][0])
+
+
+def test_a_trace_keeps_the_tasks_own_order_of_states_for_its_colours(pick_place_trace,
+                                                                     hold_trace):
+  assert pick_place_trace.state_order[:len(fsm.STATES)] == fsm.STATES
+  assert set(pick_place_trace.states) <= set(pick_place_trace.state_order)
+  assert hold_trace.state_order == ()
+  def colours(trace):
+    return [bars.get_facecolor().tolist() for bars in
+            plots.episode_figure(trace).axes[-1].collections]
+
+  reordered = dataclasses.replace(pick_place_trace, state_order=tuple(reversed(fsm.STATES)))
+  assert colours(pick_place_trace)[0] != colours(reordered)[0]  # APPROACH's colour moved
+  assert colours(pick_place_trace)[-1] == colours(reordered)[-1]  # the weld stays black
 
 
 def test_intervals_of_flags():
