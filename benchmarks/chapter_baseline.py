@@ -10,7 +10,6 @@ import mujoco
 import numpy as np
 
 from cx4_suite import composers
-from cx4_suite import model
 from cx4_suite import physics as physics_lib
 
 DT = 0.02  # s, control period

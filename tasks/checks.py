@@ -206,7 +206,7 @@ _HEIGHT_OF = {plans.APPROACH: 'approach_height', plans.DESCEND: 'grasp_height',
               plans.RETREAT: 'the retreat height', plans.MOVE_TO: 'the move_to position'}
 
 
-def check_reachable(solver, params, physics, names, plan=None):
+def check_plan_reachable(solver, params, physics, names, plan=None):
   """Raises `UnreachableTargetError` naming the parameter of the first unreachable waypoint
   of `plan` (None: the chapter's pick and place) through the scene as `physics` has it.
 

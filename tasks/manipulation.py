@@ -41,6 +41,7 @@ FAILURES = {
     'off_goal': 'the object came to rest off the goal (by the distance given)',
     'not_released': 'the episode ended with the object still held',
     'moving': 'the episode ended with the object still moving',
+    'collision': 'the robot or an object touched an obstacle (named, with the part and state)',
 }
 
 

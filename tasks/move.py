@@ -9,8 +9,6 @@ takes its own time), the linear command is spread over that whole phase, and
 the end point is held for 250 control steps (5 s) after.
 """
 
-import math
-
 import numpy as np
 
 from cx4_suite import motion

@@ -114,7 +114,7 @@ def build(physics, params, tolerance, names, controller, action, reward, termina
   env = common.environment(physics, task, time_limit, environment_kwargs)
   common.start_arm(physics, physics.home_arm_pose(), task.open_width(physics))
   physics.forward()
-  checks.check_reachable(task.solver, params, physics, names, plan)
+  checks.check_plan_reachable(task.solver, params, physics, names, plan)
   layouts = [plans.layout(physics, plan)]
   if randomize:
     layouts = scenes.random_layouts(physics, plan, separation)

@@ -64,8 +64,8 @@ def sample_layout(random, objects, goals, separation):
                 for i, name in enumerate(objects)}
       return placed, {name: points[len(objects) + i] for i, name in enumerate(goals)}
   raise errors.InvalidParameterError(
-      f'{len(objects)} objects and {len(goals)} goals cannot be laid out {separation:g} m apart'
-      f' in the randomised scenes\' region ({model.workspace_text()})')
+      f'{_things(len(objects), "object")} and {_things(len(goals), "goal")} cannot be laid out'
+      f' {separation:g} m apart in the randomised scenes\' region ({model.workspace_text()})')
 
 
 def scene_points(radii=8, angles=17):
@@ -105,3 +105,8 @@ def random_layouts(physics, plan, separation):
                              for name, (xy, _) in starts.items()}},
         {name: [*xy, goal_z[name]] for name, xy in ends.items()}))
   return layouts
+
+
+def _things(count, noun):
+  """Returns '1 object', '2 objects'."""
+  return f'{count} {noun}{"" if count == 1 else "s"}'

@@ -64,7 +64,7 @@ class ScriptedPickPlace(manipulation.PickPlaceTask):
 
   def start_episode(self, physics):
     if self.randomize:  # a fixed scene was checked when the task was made
-      checks.check_reachable(self.solver, self.params, physics, checks.Origins(), self.plan)
+      checks.check_plan_reachable(self.solver, self.params, physics, checks.Origins(), self.plan)
     self._follower.reset(physics.arm_joint_positions())
     self._machine.reset(physics, self.open_width(physics))
     self._settled = 0

@@ -8,7 +8,6 @@ import pytest
 
 from cx4_suite import errors
 from cx4_suite import evaluation
-from cx4_suite import model
 from cx4_suite import suite
 import conftest  # pylint: disable=wrong-import-order
 

@@ -1,9 +1,8 @@
 """Episode traces and the figures made from them, from sweeps, and from the motion profiles."""
 
+import dataclasses
 import json
 import sys
-
-import dataclasses
 
 import numpy as np
 import pytest
