@@ -1,6 +1,8 @@
-"""ee_delta's differential IK: it tracks the references within the tolerances stated before it
-replaced the solve to convergence, keeps the tool pointing down, settles towards references
-out of reach instead of swinging, and its finger reference cannot wind the wrist over."""
+"""The action modes: joint targets and Cartesian steps mapped onto the arm, bad actions refused,
+and ee_delta's differential IK, which replaced the solve to convergence: it tracks the
+references within the tolerances stated before it, keeps the tool pointing down, settles
+towards references out of reach instead of swinging, and its finger reference cannot wind
+the wrist over."""
 
 import copy
 import math
@@ -11,6 +13,7 @@ import numpy as np
 import pytest
 
 from cx4_suite import episodes
+from cx4_suite import errors
 from cx4_suite import ik
 from cx4_suite import model
 from cx4_suite import suite
@@ -248,3 +251,126 @@ def test_a_solver_for_a_site_that_other_joints_move_is_refused():
   with pytest.raises(ValueError, match='move the site'):
     ik.DifferentialSolver(physics.model.ptr, physics.object_site_id, physics.arm_qpos_adr,
                           physics.arm_dof_adr, physics.arm_joint_range)
+
+
+def _agent_env(task_name, kwargs, **more):
+  """Returns agent task `task_name` made with `kwargs` and `more`."""
+  return suite.load('cx4', task_name, task_kwargs={**kwargs, **more})
+
+
+def test_both_action_modes_take_values_in_minus_one_to_one():
+  for mode, size in (('joint', 7), ('ee_delta', 5)):
+    env = _agent_env('pick_place', {'controller': 'agent', 'action': mode})
+    spec = env.action_spec()
+    assert spec.shape == (size,) and spec.dtype == np.float64
+    np.testing.assert_array_equal(spec.minimum, -1.0)
+    np.testing.assert_array_equal(spec.maximum, 1.0)
+    env.reset()
+    for bound in (-1.0, 1.0):
+      env.step(np.full(size, bound, dtype=np.float32))
+      env.step(np.full(size, bound, dtype=np.float64))
+    with pytest.raises(errors.InvalidActionError, match=r'outside its range \[-1, 1\]'):
+      env.step(np.full(size, 1.0 + 1e-6))
+
+
+def test_joint_actions_map_onto_the_control_ranges():
+  env = _agent_env('hold', {})
+  env.reset()
+  env.step(np.array([-1.0, 1.0, 0.0, 0.5, -0.5, 1.0, 1.0]))
+  ranges = env.physics.model.actuator_ctrlrange
+  targets = env.physics.data.ctrl
+  np.testing.assert_allclose(targets[0], ranges[0, 0])
+  np.testing.assert_allclose(targets[1], ranges[1, 1])
+  np.testing.assert_allclose(targets[2], ranges[2].mean())
+  np.testing.assert_allclose(targets[3], ranges[3, 0] + 0.75 * np.ptp(ranges[3]))
+  np.testing.assert_allclose(targets[6:8], ranges[6, 1])  # the fingers fully open
+
+
+def test_a_cartesian_step_moves_the_tool_that_far_with_the_tool_down():
+  env = _agent_env('reach', {'action': 'ee_delta', 'terminate_on_success': False}, random=0)
+  env.reset()
+  start = env.physics.end_effector_position()
+  action = np.array([0.25, -0.125, 0.0, 0.0, -1.0])  # 0.25 m/s: the tool keeps within MAX_LEAD
+  for _ in range(20):
+    env.step(action)
+  for _ in range(25):
+    env.step(np.array([0.0, 0.0, 0.0, 0.0, -1.0]))  # hold still and settle
+  moved = env.physics.end_effector_position() - start
+  # Twenty steps of a[:3] * MAX_STEP move the reference 0.1 m and -0.05 m; the tool follows.
+  np.testing.assert_allclose(moved, [20 * 0.25 * actions.MAX_STEP, -20 * 0.125 * actions.MAX_STEP,
+                                     0.0], atol=2e-3)
+  np.testing.assert_allclose(env.physics.tool_axis(), [0, 0, -1], atol=0.01)
+
+
+def test_a_yaw_action_turns_the_fingers_about_the_vertical():
+  env = _agent_env('reach', {'action': 'ee_delta', 'terminate_on_success': False}, random=0)
+  env.reset()
+  before = env.physics.finger_axis()
+  for _ in range(5):
+    env.step(np.array([0.0, 0.0, 0.0, 1.0, -1.0]))
+  for _ in range(25):
+    env.step(np.array([0.0, 0.0, 0.0, 0.0, -1.0]))
+  after = env.physics.finger_axis()
+  turned = np.arctan2(np.cross(before, after)[2], np.dot(before, after))
+  assert turned == pytest.approx(5 * actions.MAX_YAW, abs=0.01)
+
+
+def test_the_reference_does_not_wind_up_past_its_lead():
+  env = _agent_env('reach', {'action': 'ee_delta', 'terminate_on_success': False}, random=0)
+  env.reset()
+  for _ in range(30):
+    tool = env.physics.end_effector_position()  # where the reference is held against
+    env.step(np.array([0.0, 0.0, -1.0, 0.0, -1.0]))  # down, into the floor and beyond
+  task_actions = env.task.actions
+  assert np.linalg.norm(task_actions.reference - tool) <= actions.MAX_LEAD + 1e-12
+  # Thirty full steps would have put it 0.6 m down; the arm barely moves against the floor.
+  lead = np.linalg.norm(task_actions.reference - env.physics.end_effector_position())
+  assert lead == pytest.approx(actions.MAX_LEAD, abs=1e-3)
+  for _ in range(round(2 * actions.MAX_LEAD / actions.MAX_STEP)):  # as far up as it led down
+    env.step(np.array([0.0, 0.0, 1.0, 0.0, -1.0]))
+  assert task_actions.reference[2] > env.physics.end_effector_position()[2]  # up at once
+
+
+def _pushed_into_the_floor(steps=30):
+  """The tool point (m) after `steps` full steps down from reach's start, ee_delta mode."""
+  env = _agent_env('reach', {'action': 'ee_delta', 'terminate_on_success': False}, random=0)
+  env.reset()
+  for _ in range(steps):
+    env.step(np.array([0.0, 0.0, -1.0, 0.0, -1.0]))
+  return env.physics.end_effector_position()
+
+
+def test_a_converged_solve_towards_an_unreachable_reference_stops_once_it_stalls(monkeypatch):
+  """ee_delta's solve to convergence every step (IK_METHOD 'converged', what it did before
+  the differential IK, which the benchmark compares)."""
+  monkeypatch.setattr(actions, 'IK_METHOD', 'converged')
+  iterations = []
+  solve = ik.DlsIkSolver.solve
+
+  def counting(self, *args, **kwargs):
+    result = solve(self, *args, **kwargs)
+    iterations.append((result.iterations, result.converged))
+    return result
+
+  monkeypatch.setattr(ik.DlsIkSolver, 'solve', counting)
+  stalled = _pushed_into_the_floor()
+  assert not any(converged for _, converged in iterations[-10:])  # the floor is out of reach
+  assert max(count for count, _ in iterations[-10:]) <= 5
+  # Full solves (300 iterations each) take the arm to nearly the same place, pressed on the
+  # floor (3.4 mm apart after 30 steps).
+  monkeypatch.setattr(actions, 'IK_STALL_RATIO', None)
+  iterations.clear()
+  full = _pushed_into_the_floor()
+  assert [count for count, _ in iterations[-10:]] == [ik.MAX_ITERATIONS] * 10
+  np.testing.assert_allclose(stalled, full, atol=4e-3)
+  # The differential IK, one step a control step, presses the tool to nearly the same place.
+  monkeypatch.setattr(actions, 'IK_METHOD', 'differential')
+  np.testing.assert_allclose(_pushed_into_the_floor(), full, atol=4e-3)
+
+
+def test_a_masked_action_is_refused_not_read_past_its_mask():
+  env = _agent_env('pick_place', {'controller': 'agent'})
+  env.reset()
+  masked = np.ma.array([5.0, 0, 0, 0, 0, 0, 0], mask=[1, 0, 0, 0, 0, 0, 0])
+  with pytest.raises(errors.InvalidActionError, match='masked array'):
+    env.step(masked)

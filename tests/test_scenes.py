@@ -1,10 +1,12 @@
-"""Randomised scenes: every draw inside the documented ring sector, far enough apart."""
+"""Randomised scenes: every draw inside the documented ring sector, far enough apart, and the
+same for the same seed."""
 
 import numpy as np
 import pytest
 
 from cx4_suite import errors
 from cx4_suite import model
+from cx4_suite import suite
 from cx4_suite.tasks import scenes
 
 BASE = np.array(model.BASE_XY)  # the base axis on the floor (m)
@@ -47,3 +49,25 @@ def test_the_region_points_include_its_corners():
   assert all(_in_sector(point) for point in points)
   for corner in scenes.scene_corners():
     assert min(np.linalg.norm(point - corner) for point in points) < 1e-12
+
+
+def _scene(env):
+  env.reset()
+  physics = env.physics
+  return physics.object_position(), physics.object_quaternion(), physics.goal_position()
+
+
+def test_same_seed_gives_the_same_scene_and_seeds_differ():
+  first = _scene(suite.load('cx4', 'pick_place', task_kwargs={'randomize': True, 'random': 3}))
+  again = _scene(suite.load('cx4', 'pick_place', task_kwargs={'randomize': True, 'random': 3}))
+  other = _scene(suite.load('cx4', 'pick_place', task_kwargs={'randomize': True, 'random': 4}))
+  for a, b in zip(first, again):
+    np.testing.assert_array_equal(a, b)
+  assert not np.allclose(first[0], other[0]) and not np.allclose(first[2], other[2])
+
+
+def test_unrandomised_scene_ignores_the_seed():
+  first = _scene(suite.load('cx4', 'pick_place', task_kwargs={'random': 1}))
+  second = _scene(suite.load('cx4', 'pick_place', task_kwargs={'random': 2}))
+  for a, b in zip(first, second):
+    np.testing.assert_array_equal(a, b)

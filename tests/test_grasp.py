@@ -1,4 +1,5 @@
-"""A real friction grasp (no weld), and randomised scenes."""
+"""The grasp strategies in episodes: a real friction grasp (no weld) and how it fails, and a
+turned cube squeezed on two faces."""
 
 import numpy as np
 import pytest
@@ -81,28 +82,6 @@ def test_weak_fingers_fail_the_grasp_with_a_reason():
   metrics = _run(suite.load('cx4', 'pick_place_friction', task_kwargs={'finger_kp': 5.0}))
   assert metrics['final_state'] == 'FAILED'
   assert metrics['failure_reason'].startswith('grasp_missed: the fingers do not hold the object')
-
-
-def _scene(env):
-  env.reset()
-  physics = env.physics
-  return physics.object_position(), physics.object_quaternion(), physics.goal_position()
-
-
-def test_same_seed_gives_the_same_scene_and_seeds_differ():
-  first = _scene(suite.load('cx4', 'pick_place', task_kwargs={'randomize': True, 'random': 3}))
-  again = _scene(suite.load('cx4', 'pick_place', task_kwargs={'randomize': True, 'random': 3}))
-  other = _scene(suite.load('cx4', 'pick_place', task_kwargs={'randomize': True, 'random': 4}))
-  for a, b in zip(first, again):
-    np.testing.assert_array_equal(a, b)
-  assert not np.allclose(first[0], other[0]) and not np.allclose(first[2], other[2])
-
-
-def test_unrandomised_scene_ignores_the_seed():
-  first = _scene(suite.load('cx4', 'pick_place', task_kwargs={'random': 1}))
-  second = _scene(suite.load('cx4', 'pick_place', task_kwargs={'random': 2}))
-  for a, b in zip(first, second):
-    np.testing.assert_array_equal(a, b)
 
 
 @pytest.mark.slow
