@@ -28,6 +28,8 @@ import warnings
 
 import numpy as np
 
+import machine_info
+
 SEED = 0
 _INPUTS = ('ctrl', 'qfrc_applied', 'xfrc_applied', 'mocap_pos', 'mocap_quat', 'eq_active')
 
@@ -208,17 +210,6 @@ def mujoco_build():
   return mujoco.__version__
 
 
-def cpu_model():
-  try:
-    with open('/proc/cpuinfo', encoding='utf-8') as info:
-      for line in info:
-        if line.startswith('model name'):
-          return line.split(':', 1)[1].strip()
-  except OSError:
-    pass
-  return platform.processor() or platform.machine()
-
-
 def main():
   parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
   parser.add_argument('--repeats', type=int, default=9)
@@ -249,8 +240,8 @@ def main():
       episode = timed(lambda: run(adapter, actions))  # pylint: disable=cell-var-from-loop
       physics = timed(recording.replay)
       ratios[name].append(episode / physics)
-  print(f'machine: {cpu_model()}, {os.cpu_count()} cores, Python {platform.python_version()},'
-        f' MuJoCo {mujoco_build()}, numpy {np.__version__}')
+  print(f'machine: {machine_info.cpu_model()}, {os.cpu_count()} cores,'
+        f' Python {platform.python_version()}, MuJoCo {mujoco_build()}, numpy {np.__version__}')
   print(f'uniform random actions, {args.steps} control steps from one reset (fewer where the'
         f' episode ends); {args.repeats} interleaved repetitions, CPU time; env.step over a bare'
         ' mj_step replay of the same physics steps, median of the repetitions\' ratios')

@@ -17,6 +17,8 @@ import numpy as np
 
 from cx4_suite import episodes
 
+import machine_info
+
 RANDOM_SEED = 0  # of the random policy, drawn anew from it every episode
 SUBSTEPS = 10  # physics steps per control step
 
@@ -114,20 +116,8 @@ def timed(function):
   return time.process_time() - start
 
 
-def cpu_model():
-  """Returns the CPU's model name (/proc/cpuinfo), or what `platform` knows."""
-  try:
-    with open('/proc/cpuinfo', encoding='utf-8') as info:
-      for line in info:
-        if line.startswith('model name'):
-          return line.split(':', 1)[1].strip()
-  except OSError:
-    pass
-  return platform.processor() or platform.machine()
-
-
 def machine():
   """Returns the line that says where a run's figures came from."""
-  return (f'machine: {cpu_model()} ({platform.machine()}), {os.cpu_count()} cores,'
+  return (f'machine: {machine_info.cpu_model()} ({platform.machine()}), {os.cpu_count()} cores,'
           f' Python {platform.python_version()}, MuJoCo {mujoco.__version__}, numpy'
           f' {np.__version__}')

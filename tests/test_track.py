@@ -1,18 +1,14 @@
 """The track task, the chapter's 21.6 claims measured on our model: tracking error against kp
 and speed."""
 
-import numpy as np
 import pytest
 
+from cx4_suite import evaluation
 from cx4_suite import suite
 
 
 def _metrics(task, **kwargs):
-  env = suite.load('cx4', task, task_kwargs=kwargs)
-  time_step = env.reset()
-  while not time_step.last():
-    time_step = env.step(np.zeros(0))
-  return env.task.episode_metrics(env.physics)
+  return evaluation.run_episode(suite.load('cx4', task, task_kwargs=kwargs)).metrics
 
 
 @pytest.fixture(scope='module')
