@@ -42,10 +42,10 @@ test-fast: $(VENV)/.test
 # allows (constraints-oldest.txt), in a venv of their own; `make test` has the newest.
 OLDEST := .venv-oldest
 
-$(OLDEST)/.test: setup.cfg pyproject.toml constraints-oldest.txt
+$(OLDEST)/.test: setup.cfg pyproject.toml constraints-oldest.txt Makefile
 	$(PYTHON) -m venv $(OLDEST)
 	$(OLDEST)/bin/python -m pip install --quiet --upgrade pip
-	$(OLDEST)/bin/pip install --quiet -c constraints-oldest.txt -e . 'pytest>=7'
+	$(OLDEST)/bin/pip install --quiet -c constraints-oldest.txt -e '.[plot]' 'pytest>=7'
 	touch $@
 
 test-oldest: $(OLDEST)/.test
