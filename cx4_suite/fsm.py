@@ -194,7 +194,10 @@ class Machine:
         self._advance(physics)
     elif state in _TIMED:
       self._counter += 1
-      if self._counter >= self._timed_steps():
+      primitive = self._stages[self._index][1]
+      if isinstance(primitive, plans.Wait) and primitive.until is not None:
+        self._wait_for(physics, primitive)
+      elif self._counter >= self._timed_steps():
         self._advance(physics)
     elif state == GRASP:
       activate = self._grasp(physics)
@@ -212,6 +215,14 @@ class Machine:
     return Command(self.commanded_position, solve, new_segment, segment, step,
                    self._finger_axis, self._gripper, activate, release,
                    self.grasp.object_name)
+
+  def _wait_for(self, physics, primitive):
+    """Ends a conditional wait once its condition holds; fails it once its time is up."""
+    if physics.object_speed(primitive.object) < plans.AT_REST_SPEED:  # 'at_rest'
+      self._advance(physics)
+    elif self._counter >= self._timed_steps():
+      self._fail(f'wait_timeout: {primitive!r} did not end within {primitive.seconds:g} s'
+                 f' (the object moves at {physics.object_speed(primitive.object):.3f} m/s)')
 
   def _timed_steps(self):
     primitive = self._stages[self._index][1]
@@ -283,7 +294,7 @@ class Machine:
       self.grasp = self._grasps[primitive]
       self._finger_axis = self.grasp.finger_axis(physics)
     if state in _TIMED and self._timed_steps() == 0:
-      self._advance(physics)
+      self._advance(physics)  # a conditional wait has time: its seconds are above 0
 
   def _motion_target(self, physics, state):
     """Returns where the tool point should be at the end of motion `state`."""

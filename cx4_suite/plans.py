@@ -36,6 +36,9 @@ MOTIONS = (APPROACH, DESCEND, LIFT, MOVE, PLACE, MOVE_TO, RETREAT)
 DWELLS = (DWELL_A, DWELL_B, DWELL_C, DWELL_D, DWELL_E, DWELL_F)
 UP = np.array([0.0, 0.0, 1.0])
 MAX_WAIT = 60.0  # s a `wait` may last
+AT_REST_SPEED = 0.01  # m/s: an object slower than this is at rest (`wait(until='at_rest')`)
+# What a `wait` can wait for, besides time.
+CONDITIONS = {'at_rest': 'the object slower than AT_REST_SPEED'}
 
 _PRIMITIVES = {}  # name -> class, filled by @_register
 
@@ -155,14 +158,30 @@ class Retreat(Primitive):
 @_register
 @dataclasses.dataclass(frozen=True, repr=False)
 class Wait(Primitive):
-  """Hold still for `seconds` (a whole number of control steps)."""
+  """Hold still for `seconds` (a whole number of control steps), or until a condition holds.
+
+  With `until` (a name of CONDITIONS) the wait ends at the first step the condition
+  holds for `object` (None: the scene's object), and `seconds` is how long it may take:
+  past it the episode fails (failure_reason `wait_timeout`).
+  """
   name: typing.ClassVar[str] = 'wait'
   states: typing.ClassVar[tuple] = (WAIT,)
   seconds: float = 0.0
+  until: Optional[str] = None
+  object: Optional[str] = None
 
   def __post_init__(self):
     object.__setattr__(self, 'seconds', validation.number_in_range(
         'wait seconds', self.seconds, 0.0, MAX_WAIT, True))
+    if self.until is not None:
+      validation.choice('wait until', self.until, tuple(CONDITIONS))
+      if not self.seconds:
+        raise validation.invalid('wait seconds', f'must be above 0 with until={self.until!r}:'
+                                 ' it is how long the condition may take', self.seconds)
+    elif self.object is not None:
+      raise errors.InvalidParameterError(
+          f'wait object={self.object!r} names whose condition to wait for: give until too')
+    self._name_check('object')
 
 
 pick = Pick

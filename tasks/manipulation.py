@@ -42,6 +42,7 @@ FAILURES = {
     'not_released': 'the episode ended with the object still held',
     'moving': 'the episode ended with the object still moving',
     'collision': 'the robot or an object touched an obstacle (named, with the part and state)',
+    'wait_timeout': "a plan's wait(until=...) did not see its condition within its seconds",
 }
 
 

@@ -17,6 +17,8 @@ from typing import NamedTuple
 
 import numpy as np
 
+from cx4_suite import plans
+
 REWARDS = ('dense', 'sparse')  # the rewards an agent task offers
 
 # ---- The gaussian tolerance: move, track and the scripted pick-and-place ----------------
@@ -123,7 +125,7 @@ def hold(error, success_error):
 # wrapper can recompute rewards for other goals (hindsight relabelling) from the
 # achieved goals, the desired goals and the steps' `RewardTerms`.
 
-REST_SPEED = 0.01  # m/s: an object slower than this is at rest
+REST_SPEED = plans.AT_REST_SPEED  # m/s: an object slower than this is at rest
 REACH_SCALE = 10.0  # 1/m
 REACH_WEIGHT = 0.3
 GRIP_WEIGHT = 0.1

@@ -37,6 +37,7 @@ class KinematicPhysics:
     self.pad_half_thickness = 0.006
     self.held = False
     self.follows = True  # whether a held object rises with the tool
+    self.speed = 0.0  # m/s, the object's
 
   def apply(self, command):
     offset = self.object - self.tool
@@ -59,6 +60,9 @@ class KinematicPhysics:
 
   def goal_position(self, name=None):
     return self.goal.copy()
+
+  def object_speed(self, name=None):
+    return self.speed
 
   def object_half_size(self, name=None):
     return HALF
@@ -270,3 +274,19 @@ def test_every_profile_moves_the_tool_monotonically_to_each_target(profile):
   assert all(b >= a - 1e-12 for a, b in zip(travelled, travelled[1:]))
   carried = GOAL + [0, 0, machine.params.carry_height]
   np.testing.assert_allclose(positions[-1], carried, atol=1e-12)
+
+
+@pytest.mark.parametrize('speed, steps, ends', [(0.0, 1, plans.DONE), (0.005, 1, plans.DONE),
+                                                (0.05, 50, fsm.FAILED)])
+def test_a_conditional_wait_ends_when_the_object_rests_or_fails_at_its_time(speed, steps, ends):
+  machine = fsm.Machine(fsm.PickPlaceParams(), DT,
+                        plans.pick_and_place() + plans.wait(1.0, until='at_rest'))
+  physics = KinematicPhysics()
+  machine.reset(physics, OPEN)
+  physics.speed = speed
+  log = _run(machine, physics)
+  assert dict(_durations(log))[plans.WAIT] == steps
+  assert machine.state == ends
+  if ends == fsm.FAILED:
+    assert machine.failure_reason.startswith(
+        "wait_timeout: wait(seconds=1.0, until='at_rest') did not end within 1 s")

@@ -44,6 +44,9 @@ def test_a_plan_is_a_value_with_a_repr_equality_and_a_json_round_trip():
     (lambda: plans.wait(-1.0), 'wait seconds'),
     (lambda: plans.retreat(0.0), 'retreat height'),
     (lambda: plans.move_to((0.2, 0.1)), 'move_to position'),
+    (lambda: plans.wait(until='at_rest'), 'wait seconds must be above 0 with'),
+    (lambda: plans.wait(1.0, until='moving'), "wait until must be one of 'at_rest'"),
+    (lambda: plans.wait(1.0, object='red'), 'give until too'),
     (lambda: plans.from_dict([{'primitive': 'jump'}]), "NAME one of move_to, pick, place"),
 ])
 def test_a_plan_that_cannot_run_is_refused_with_the_step_that_cannot(build, message):
