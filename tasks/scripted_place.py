@@ -7,6 +7,8 @@ for the settle time, or when the machine fails, and is judged as
 `manipulation.PickPlaceTask` judges it, with the machine's own failures first.
 """
 
+import math
+
 import numpy as np
 
 from cx4_suite import follower
@@ -106,8 +108,17 @@ class ScriptedPickPlace(manipulation.PickPlaceTask):
     return obs
 
   def get_reward(self, physics):
-    return rewards.object_on_goal(physics.object_goal_distance(),
-                                  manipulation.SUCCESS_DISTANCE)
+    """The object on its goal (`rewards.object_on_goal`); with several placements, the mean
+    of each object's, measured from where it rests once placed."""
+    if len(self.placements) == 1:
+      return rewards.object_on_goal(physics.object_goal_distance(),
+                                    manipulation.SUCCESS_DISTANCE)
+    total = 0.0
+    for index in range(len(self.placements)):
+      facts = self.facts(physics, index)
+      total += rewards.object_on_goal(math.dist(facts.object, facts.desired),
+                                      manipulation.SUCCESS_DISTANCE)
+    return total / len(self.placements)
 
   def get_termination(self, physics):
     if self._machine.failed or self._finished:

@@ -122,3 +122,18 @@ def test_sort_is_made_of_public_pieces():
   env = suite.load('cx4', 'sort', task_kwargs={'objects': 3})
   assert env.task.plan.objects() == ('target_object', 'cube_2', 'cube_3')
   assert env.task.plan.goals() == ('goal_position', 'goal_2', 'goal_3')
+
+
+def test_the_scripted_reward_counts_every_object_on_its_goal():
+  env = suite.load('cx4', 'sort')
+  env.reset()
+  physics, task = env.physics, env.task
+  half = physics.object_half_size('cube_2')
+  start = task.get_reward(physics)
+  physics.set_object_pose([*physics.goal_position()[:2], half], 0.0)
+  physics.forward()
+  one = task.get_reward(physics)
+  physics.set_object_pose([*physics.goal_position('goal_2')[:2], half], 0.0, 'cube_2')
+  physics.forward()
+  assert start < one < task.get_reward(physics) == pytest.approx(1.0)
+  assert 0.5 <= one < 0.55  # one of two placed, the other 0.48 m from its goal
