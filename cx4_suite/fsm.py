@@ -98,6 +98,14 @@ class Command(NamedTuple):
   object_name: Optional[str] = None  # whose weld: the object picked or carried (None: default)
 
 
+class _Stage(NamedTuple):
+  """One state of a plan, as the machine runs it."""
+  state: str
+  primitive: Optional[plans.Primitive]  # None for DONE
+  steps: int  # control steps a dwell or a wait lasts (a conditional wait: at most)
+  grasp: Optional[grasp_lib.Grasp]  # a pick's strategy, on its states; else None
+
+
 class Machine:
   """Runs a plan's states, one `step` per control step.
 
@@ -114,17 +122,25 @@ class Machine:
   def __init__(self, params, control_timestep, plan=None):
     self.params = params
     self.plan = plans.pick_and_place() if plan is None else plan
-    self._stages = [(state, primitive) for primitive in self.plan
-                    for state in primitive.states] + [(DONE, None)]
-    self._grasps = {primitive: grasp_lib.make(params.grasp, primitive.object)
-                    for primitive in self.plan if isinstance(primitive, plans.Pick)}
     self._dt = control_timestep
-    self._dwell_steps = motion.steps_of(params.dwell, control_timestep)
+    dwell_steps = motion.steps_of(params.dwell, control_timestep)
     self._grip_steps = max(motion.steps_of(params.grip_time, control_timestep), 1)
     self._hold_timeout_steps = motion.steps_of(grasp_lib.GRASPS[params.grasp].hold_timeout,
                                                control_timestep)
+    self._stages = []
+    self._strategies = []  # one a pick, in order
+    for primitive in self.plan:
+      strategy = None
+      if isinstance(primitive, plans.Pick):
+        strategy = grasp_lib.make(params.grasp, primitive.object)
+        self._strategies.append(strategy)
+      steps = (motion.steps_of(primitive.seconds, control_timestep)
+               if isinstance(primitive, plans.Wait) else dwell_steps)
+      self._stages += [_Stage(state, primitive, steps, strategy) for state in primitive.states]
+    self._stages.append(_Stage(DONE, None, 0, None))
+    self._first_grasp = (self._strategies[0] if self._strategies
+                         else grasp_lib.make(params.grasp))
     self._open_width = 0.0
-    self.grasp = next(iter(self._grasps.values()), grasp_lib.make(params.grasp))
     self._clear()
 
   def reset(self, physics, open_width):
@@ -133,26 +149,25 @@ class Machine:
     self._open_width = open_width
     self._gripper = open_width
     self.commanded_position = physics.end_effector_position()
-    for strategy in self._grasps.values():
+    for strategy in self._strategies:
       strategy.reset(physics)
     self._finger_axis = self.grasp.finger_axis(physics)
 
   def _clear(self):
     """Sets the per-episode state to that of an episode not yet begun."""
     self._index = 0
-    self.state = self._stages[0][0]
+    self.state = self._stages[0].state
     self.visited = [self.state]
     self.failure_reason = None
     self.commanded_position = None
     self._gripper = self._open_width
     self._segment = None
     self._counter = 0
-    self._carried = None  # the primitive (a Pick) whose object is held
+    self._holding = False  # from a grasp that held to its RELEASE
     self._grasp_offset = None
     self._grasp_heights = None
     self._finger_axis = None
-    if self._grasps:
-      self.grasp = next(iter(self._grasps.values()))
+    self.grasp = self._first_grasp
 
   @property
   def done(self):
@@ -172,11 +187,6 @@ class Machine:
     """The world direction the fingers are kept along, or None."""
     return self._finger_axis
 
-  @property
-  def primitive(self):
-    """The primitive being run (None once done or failed)."""
-    return None if self.state == FAILED else self._stages[self._index][1]
-
   def step(self, physics):
     """Advances the machine by one control step and returns the `Command` for it."""
     activate = release = solve = new_segment = False
@@ -194,10 +204,10 @@ class Machine:
         self._advance(physics)
     elif state in _TIMED:
       self._counter += 1
-      primitive = self._stages[self._index][1]
-      if isinstance(primitive, plans.Wait) and primitive.until is not None:
-        self._wait_for(physics, primitive)
-      elif self._counter >= self._timed_steps():
+      stage = self._stages[self._index]
+      if state == WAIT and stage.primitive.until is not None:
+        self._wait_for(physics, stage)
+      elif self._counter >= stage.steps:
         self._advance(physics)
     elif state == GRASP:
       activate = self._grasp(physics)
@@ -208,7 +218,7 @@ class Machine:
       self._gripper = self._open_width * trajectory.smoothstep(fraction)
       if fraction >= 1.0:
         self._advance(physics)
-    if self._carried is not None and self.state != FAILED:
+    if self._holding and self.state != FAILED:
       lost = self.grasp.lost(physics)
       if lost is not None:
         self._fail(self._never_lifted(physics) or f'{lost} in {self.state}')
@@ -216,19 +226,15 @@ class Machine:
                    self._finger_axis, self._gripper, activate, release,
                    self.grasp.object_name)
 
-  def _wait_for(self, physics, primitive):
+  def _wait_for(self, physics, stage):
     """Ends a conditional wait once its condition holds; fails it once its time is up."""
-    if physics.object_speed(primitive.object) < plans.AT_REST_SPEED:  # 'at_rest'
+    primitive = stage.primitive
+    speed = physics.object_speed(primitive.object)
+    if speed < plans.AT_REST_SPEED:  # 'at_rest', the one condition
       self._advance(physics)
-    elif self._counter >= self._timed_steps():
+    elif self._counter >= stage.steps:
       self._fail(f'wait_timeout: {primitive!r} did not end within {primitive.seconds:g} s'
-                 f' (the object moves at {physics.object_speed(primitive.object):.3f} m/s)')
-
-  def _timed_steps(self):
-    primitive = self._stages[self._index][1]
-    if isinstance(primitive, plans.Wait):
-      return motion.steps_of(primitive.seconds, self._dt)
-    return self._dwell_steps
+                 f' (the object moves at {speed:.3f} m/s)')
 
   def _grasp(self, physics):
     """Closes the gripper; returns True on the step the weld should switch on.
@@ -250,14 +256,18 @@ class Machine:
     self._grasp_offset = physics.end_effector_position() - physics.object_position(name)
     self._grasp_heights = (physics.end_effector_position()[2],
                            physics.object_position(name)[2])
-    self._carried = self._stages[self._index][1]
+    self._holding = True
     self._advance(physics)
     return self.grasp.welds
 
+  def _rises(self, physics):
+    """Returns how far (m) the tool point and the held object have risen since the grasp."""
+    return (physics.end_effector_position()[2] - self._grasp_heights[0],
+            physics.object_position(self.grasp.object_name)[2] - self._grasp_heights[1])
+
   def _object_came_along(self, physics):
     """At the end of LIFT: True if the object rose with the gripper, else fails."""
-    tool_rise = physics.end_effector_position()[2] - self._grasp_heights[0]
-    object_rise = physics.object_position(self.grasp.object_name)[2] - self._grasp_heights[1]
+    tool_rise, object_rise = self._rises(physics)
     if object_rise >= LIFT_FOLLOW_FRACTION * tool_rise:
       return True
     self._fail(f'not_lifted: the object rose {object_rise * 1000:.1f} mm of the gripper\'s'
@@ -267,8 +277,7 @@ class Machine:
   def _never_lifted(self, physics):
     """Returns the not_lifted reason if the object lost from the grasp never rose with the
     gripper (it stayed on the floor: too heavy, too slippery), else None."""
-    tool_rise = physics.end_effector_position()[2] - self._grasp_heights[0]
-    object_rise = physics.object_position(self.grasp.object_name)[2] - self._grasp_heights[1]
+    tool_rise, object_rise = self._rises(physics)
     if tool_rise <= 0.0 or object_rise >= LIFT_FOLLOW_FRACTION * tool_rise:
       return None
     return (f'not_lifted: the object rose {object_rise * 1000:.1f} mm of the gripper\'s'
@@ -283,23 +292,23 @@ class Machine:
   def _advance(self, physics):
     """Enters the next stage, skipping dwells and waits of no steps."""
     self._index += 1
-    state, primitive = self._stages[self._index]
-    self.state = state
+    stage = self._stages[self._index]
+    state = self.state = stage.state
     self.visited.append(state)
     self._segment = None
     self._counter = 0
     if state == RELEASE:
-      self._carried = None
-    elif state == APPROACH and self._grasps[primitive] is not self.grasp:
-      self.grasp = self._grasps[primitive]
+      self._holding = False
+    elif state == APPROACH and stage.grasp is not self.grasp:
+      self.grasp = stage.grasp  # a later pick's: the fingers turn for its object
       self._finger_axis = self.grasp.finger_axis(physics)
-    if state in _TIMED and self._timed_steps() == 0:
+    if state in _TIMED and stage.steps == 0:
       self._advance(physics)  # a conditional wait has time: its seconds are above 0
 
   def _motion_target(self, physics, state):
     """Returns where the tool point should be at the end of motion `state`."""
     p = self.params
-    primitive = self._stages[self._index][1]
+    primitive = self._stages[self._index].primitive
     if state == APPROACH:
       return physics.object_position(primitive.object) + p.approach_height * UP
     if state == DESCEND:

@@ -44,7 +44,6 @@ class ObjectIds(NamedTuple):
   geom: int
   site: int
   weld: int  # its grasp weld's equality id
-  qpos: int  # its free joint's first qpos address
   dof: int  # its free joint's first dof address
 
 
@@ -115,8 +114,7 @@ class Physics(dm_mujoco.Physics):
       body = id_of(obj.mjOBJ_BODY, body)
       joint = raw.body_jntadr[body]
       return ObjectIds(body, id_of(obj.mjOBJ_GEOM, geom), id_of(obj.mjOBJ_SITE, site),
-                       id_of(obj.mjOBJ_EQUALITY, weld), int(raw.jnt_qposadr[joint]),
-                       int(raw.jnt_dofadr[joint]))
+                       id_of(obj.mjOBJ_EQUALITY, weld), int(raw.jnt_dofadr[joint]))
 
     suffixes = composers_lib.ADDED_OBJECT_SUFFIXES[1:]  # geom, centre site, weld
     self._objects = {model.OBJECT_BODY: object_ids(model.OBJECT_BODY, model.OBJECT_GEOM,
@@ -415,13 +413,6 @@ class Physics(dm_mujoco.Physics):
     if name is None:
       return bool(self._eq_active[self.weld_id])
     return bool(self._eq_active[self.object_ids(name).weld])
-
-  def welded_object(self):
-    """Returns the name of the object whose grasp weld is on, or None."""
-    for name, ids in self._objects.items():
-      if name is not None and self._eq_active[ids.weld]:
-        return name
-    return None
 
   def activate_weld(self, name=None):
     """Welds object `name` to the gripper in their current relative pose.

@@ -98,9 +98,12 @@ class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
 
   def _gather(self, physics):
     """Keeps the facts of the current placement now, and its index."""
-    index = 0 if len(self._placements) == 1 else self.current_placement(physics)
+    if len(self._placements) == 1:
+      index, facts = 0, self.facts(physics, 0)
+    else:
+      index, facts = self.current_facts(physics)
     self._current_index = index
-    self._step_facts = (physics.time(), self.facts(physics, index))
+    self._step_facts = (physics.time(), facts)
 
   def get_observation(self, physics):
     """Returns what the agent sees, in the alphabetical order of the names: the robot, the
@@ -109,18 +112,23 @@ class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
     a friction grasp each pad's contact."""
     views = physics.views
     facts = self._current(physics)
-    obs = {'end_effector_position': views.end_effector_position.copy(),
-           'end_effector_velocity': physics.end_effector_velocity(),
-           'finger_axis': physics.finger_axis()[:2],
-           'finger_opening': np.array([physics.finger_opening()]),
-           'goal_xy': views.goal_position[:2].copy(),
-           'gripper_to_object': views.object_position - views.end_effector_position,
-           'joint_positions': views.joint_positions.copy(),
-           'joint_velocities': views.joint_velocities.copy(),
-           'object_orientation': views.object_quaternion.copy(),
-           'object_position': views.object_position.copy(),
-           'object_to_goal': views.goal_position - views.object_position}
+    obs = self._robot_observations(physics)
+    obs.update(goal_xy=views.goal_position[:2].copy(),
+               gripper_to_object=views.object_position - views.end_effector_position,
+               object_orientation=views.object_quaternion.copy(),
+               object_position=views.object_position.copy(),
+               object_to_goal=views.goal_position - views.object_position)
     return self._with_grasp_and_actions(obs, facts)
+
+  def _robot_observations(self, physics):
+    """Returns the arm's and the gripper's observations, each a new array."""
+    views = physics.views
+    return {'end_effector_position': views.end_effector_position.copy(),
+            'end_effector_velocity': physics.end_effector_velocity(),
+            'finger_axis': physics.finger_axis()[:2],
+            'finger_opening': np.array([physics.finger_opening()]),
+            'joint_positions': views.joint_positions.copy(),
+            'joint_velocities': views.joint_velocities.copy()}
 
   def _with_grasp_and_actions(self, obs, facts):
     """Returns `obs` with whether the grasp holds (the weld's flag, or for a friction grasp
@@ -206,23 +214,15 @@ class AgentPlaceSequence(AgentPickPlace):
     facts = self._current(physics)
     index = self._current_index
     obj = self._placements[index][0]
-    views = physics.views
     position = np.array(facts.object)
     goal = np.array(facts.desired)
     goal[2] -= physics.object_half_size(obj)
-    done = [float(index > i) for i in range(len(self._placements))]
-    obs = {'end_effector_position': views.end_effector_position.copy(),
-           'end_effector_velocity': physics.end_effector_velocity(),
-           'finger_axis': physics.finger_axis()[:2],
-           'finger_opening': np.array([physics.finger_opening()]),
-           'goal_xy': goal[:2].copy(),
-           'gripper_to_object': position - views.end_effector_position,
-           'joint_positions': views.joint_positions.copy(),
-           'joint_velocities': views.joint_velocities.copy(),
-           'object_orientation': physics.object_quaternion(obj),
-           'object_position': position,
-           'object_to_goal': goal - position,
-           'objects_placed': np.array(done)}
+    obs = self._robot_observations(physics)
+    obs.update(goal_xy=goal[:2],
+               gripper_to_object=position - physics.views.end_effector_position,
+               object_orientation=physics.object_quaternion(obj), object_position=position,
+               object_to_goal=goal - position,
+               objects_placed=np.array([float(index > i) for i in range(len(self._placements))]))
     return self._with_grasp_and_actions(obs, facts)
 
   def get_reward(self, physics):

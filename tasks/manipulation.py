@@ -120,6 +120,8 @@ class PickPlaceTask(base.Task):
     self.plan = plans.pick_and_place() if plan is None else plan
     self.separation = separation
     self._placements = plan_placements(self.plan)
+    # The chapter's one placement, the scene's object onto its goal: read on the fast path.
+    self._chapter_placement = self._placements == ((None, None, None),)
     self._picked = tuple(dict.fromkeys(obj for obj, _, _ in self._placements))
     self._ik = None
     self._weld_data = None
@@ -206,14 +208,20 @@ class PickPlaceTask(base.Task):
     None names the scene's default object and goal."""
     return self._placements
 
+  def current_facts(self, physics):
+    """Returns (index, `StepFacts`) of the first placement whose object does not yet rest
+    released on its target (the last once all earlier ones do)."""
+    last = len(self._placements) - 1
+    for index in range(last):
+      facts = self.facts(physics, index)
+      if not self._rests(facts):
+        return index, facts
+    return last, self.facts(physics, last)
+
   def current_placement(self, physics):
     """Returns the index of the first placement whose object does not yet rest released on
     its target (the last once all earlier ones do)."""
-    last = len(self._placements) - 1
-    for index in range(last):
-      if not self._rests(self.facts(physics, index)):
-        return index
-    return last
+    return self.current_facts(physics)[0]
 
   def placements_done(self, physics):
     """Returns one flag a placement, in order: whether its object rests released on its
@@ -235,7 +243,7 @@ class PickPlaceTask(base.Task):
   def facts(self, physics, index=None):
     """Returns the `StepFacts` of placement `index` (None: the current one) now, as plain
     values."""
-    if len(self._placements) == 1 and self._placements[0] == (None, None, None):
+    if self._chapter_placement:
       left, right, _ = physics.pad_contacts()
       views = physics.views
       return StepFacts(object=views.object_position.tolist(), desired=_desired(physics),
@@ -243,7 +251,7 @@ class PickPlaceTask(base.Task):
                        welded=physics.weld_active(), speed=physics.object_speed(),
                        between=physics.object_between_fingers())
     if index is None:
-      index = self.current_placement(physics)
+      return self.current_facts(physics)[1]
     placement = self._placements[index]
     obj = placement[0]
     left, right, _ = physics.pad_contacts(obj)

@@ -19,9 +19,8 @@ def test_each_added_object_has_a_weld_of_its_own_found_by_name():
   physics.activate_weld('red')
   assert physics.weld_active('red') and physics.held('red')
   assert not physics.weld_active() and not physics.held()
-  assert physics.welded_object() == 'red'
   physics.release_welds()
-  assert physics.welded_object() is None
+  assert not physics.weld_active('red') and not physics.held('red')
   with pytest.raises(KeyError, match="no object 'green'; its objects: target_object, red"):
     physics.object_position('green')
   with pytest.raises(KeyError, match="no goal 'bin_b'"):

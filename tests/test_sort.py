@@ -117,11 +117,12 @@ def test_the_expert_places_every_object_in_both_action_modes(task, kwargs, actio
   assert all(env.task.placements_done(env.physics))
 
 
-def test_sort_is_made_of_public_pieces():
-  assert sort.sort.__module__ == 'cx4_suite.tasks.sort'
+def test_sorts_plan_places_each_cube_on_its_own_goal_in_turn():
   env = suite.load('cx4', 'sort', task_kwargs={'objects': 3})
-  assert env.task.plan.objects() == ('target_object', 'cube_2', 'cube_3')
-  assert env.task.plan.goals() == ('goal_position', 'goal_2', 'goal_3')
+  assert env.task.plan.placements == (('target_object', 'goal_position', None),
+                                      ('cube_2', 'goal_2', None), ('cube_3', 'goal_3', None))
+  for k in (2, 3):
+    np.testing.assert_allclose(env.physics.goal_position(f'goal_{k}'), sort.GOAL_XYZ[k - 1])
 
 
 def test_the_scripted_reward_counts_every_object_on_its_goal():
