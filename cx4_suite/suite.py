@@ -58,7 +58,8 @@ BUILT_IN = ((pick_place.pick_place, 'benchmarking', 'scripted'),
             (move.move_trapezoid, 'scripted'),
             (track.track, 'benchmarking', 'scripted'),
             (hold.hold, 'agent'),
-            (reach.reach, 'agent'))
+            (reach.reach, 'agent'),
+            (reach.reach_easy, 'agent'))
 
 
 class Tasks(containers.TaggedTasks):

@@ -9,11 +9,12 @@ inside it, a value beyond is an error, never clipped):
   +1 the upper; for the fingers -1 is closed and +1 the full travel.
 
 `action='ee_delta'`, 5 values: a displacement of the tool point's reference,
-  `a[0:3] * MAX_STEP` m (world x, y, z); a turn of the fingers' reference axis
-  about the vertical, `a[3] * MAX_YAW` rad; and the finger opening as in joint
-  mode. The reference starts at the tool point each episode and moves by the
-  displacement every control step (at most 0.25 m/s along each axis, against the
-  expert's 0.15 m/s cruise); the observations carry both references
+  `a[0:3] * max_step` m (world x, y, z; `max_step`, the task's `action_scale`,
+  MAX_STEP by default); a turn of the fingers' reference axis about the vertical,
+  `a[3] * MAX_YAW` rad; and the finger opening as in joint mode. The reference
+  starts at the tool point each episode and moves by the displacement every
+  control step (by default at most 0.25 m/s along each axis, against the expert's
+  0.15 m/s cruise); the observations carry both references
   (`reference_position`, `finger_reference`); damped-least-squares IK
   underneath turns it into servo targets that keep the tool axis pointing
   straight down and the fingers along the reference axis, as Fetch's and
@@ -42,6 +43,7 @@ MODES = ('joint', 'ee_delta')
 # The per-step limits fit the task's speeds: the expert's reference cruises at 0.15 m/s
 # (3 mm a step, 60% of MAX_STEP); MAX_YAW turns the fingers 45 degrees in 26 steps.
 MAX_STEP = 0.005  # m the tool point may be moved per control step along each axis (0.25 m/s)
+MAX_STEP_RANGE = (0.001, 0.05)  # m: the step a task's `action_scale` may set, up to MAX_LEAD
 MAX_YAW = 0.03  # rad the finger axis may be turned per control step (1.5 rad/s)
 MAX_LEAD = 0.05  # m the reference may lead the tool point
 # rad the finger reference may lead the fingers' own axis about the vertical (10 turns of
@@ -129,8 +131,10 @@ class EndEffectorDeltaActions:
 
   mode = 'ee_delta'
 
-  def __init__(self, physics, ik_method=None):
-    """`ik_method`: one of IK_METHODS; None reads IK_METHOD."""
+  def __init__(self, physics, ik_method=None, max_step=MAX_STEP):
+    """`ik_method`: one of IK_METHODS; None reads IK_METHOD. `max_step`: m the reference
+    moves per control step along each axis at a full action."""
+    self.max_step = max_step
     self.travel = float(physics.model.actuator_ctrlrange[physics.finger_actuator_ids[0], 1])
     self.spec = _spec(EE_DELTA_NAMES)
     self.check = common.ActionCheck(self.spec)
@@ -177,7 +181,8 @@ class EndEffectorDeltaActions:
     finger opening (m)."""
     dx, dy, dz, turn, grip = action.tolist()
     rx, ry, rz = self.reference
-    rx, ry, rz = rx + dx * MAX_STEP, ry + dy * MAX_STEP, rz + dz * MAX_STEP
+    step = self.max_step
+    rx, ry, rz = rx + dx * step, ry + dy * step, rz + dz * step
     tx, ty, tz = physics.views.end_effector_position.tolist()
     lx, ly, lz = rx - tx, ry - ty, rz - tz
     distance = math.sqrt(lx * lx + ly * ly + lz * lz)
@@ -216,17 +221,19 @@ class EndEffectorDeltaActions:
     yaw = 0.0
     if finger_axis is not None:
       yaw = _yaw_between(finger_reference, finger_axis)
-    return np.array([_unit_clip((cx - rx) / MAX_STEP), _unit_clip((cy - ry) / MAX_STEP),
-                     _unit_clip((cz - rz) / MAX_STEP), _unit_clip(yaw / MAX_YAW),
+    step = self.max_step
+    return np.array([_unit_clip((cx - rx) / step), _unit_clip((cy - ry) / step),
+                     _unit_clip((cz - rz) / step), _unit_clip(yaw / MAX_YAW),
                      _gripper_action(opening, self.travel)])
 
 
 ACTIONS = {mode.mode: mode for mode in (JointActions, EndEffectorDeltaActions)}
 
 
-def make(mode, physics):
-  """Returns the action mode `mode` ('joint' or 'ee_delta') for `physics`."""
-  return ACTIONS[mode](physics)
+def make(mode, physics, **options):
+  """Returns the action mode `mode` ('joint' or 'ee_delta') for `physics`, made with
+  `options` (ee_delta's `max_step`)."""
+  return ACTIONS[mode](physics, **options)
 
 
 def _unit_clip(value):

@@ -1,10 +1,12 @@
 """The agents' pick-and-place: an agent carries one object, or several in turn, to its goal.
 
 `AgentPickPlace` takes an agent's actions in one of `actions.MODES`, rewards
-them (`rewards.REWARDS`: the staged dense reward or the sparse one), offers
-the goal-conditioned form, and packages the chapter's machine as its expert;
-`AgentPlaceSequence` is the same for a plan of several placements. Both judge
-success as `manipulation.PickPlaceTask` does.
+them (`rewards.REWARDS`: the staged dense reward or the sparse one, paid as
+`rewards.paid` pays every agent), offers the goal-conditioned form, and packages
+an expert (`experts.PickPlaceExpert`, a scripted controller that decides from the
+observation); `AgentPlaceSequence` is the same for a plan of several placements.
+Both judge success as `manipulation.PickPlaceTask` does: by where the object rests,
+so a cube pushed onto its goal and left there succeeds too.
 """
 
 import numpy as np
@@ -15,16 +17,20 @@ from cx4_suite.tasks import manipulation
 from cx4_suite.tasks import rewards
 from cx4_suite.tasks import scenes
 
-AGENT_CLOSED_FRACTION = 0.2  # opening below this fraction of the travel counts as closed
-AGENT_OPEN_FRACTION = 0.5  # opening above this fraction of the travel releases the weld
+AGENT_CLOSED_FRACTION = 0.2  # fingers closing past this fraction of the travel grasp
+AGENT_OPEN_FRACTION = 0.5  # a commanded opening above this fraction of the travel releases
 
 
 class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
   """An agent carries the object: joint targets or Cartesian steps, dense or sparse reward.
 
-  With a weld grasp the weld closes when the closed gripper holds the object
-  between its fingers (opening below AGENT_CLOSED_FRACTION of the travel) and
-  opens when the gripper opens past AGENT_OPEN_FRACTION.
+  With a weld grasp the weld switches on as the chapter's GRASP switches it on:
+  when the fingers close around the object, i.e. on the step their opening
+  passes below AGENT_CLOSED_FRACTION of the travel with the object between the
+  pads. Fingers that were already closed never weld what they come to touch, so
+  pushing with closed fingers is no grasp (the pads of the chapter's 4 cm closed
+  gap cannot touch its 1.5 cm cube, so a grasp cannot ask them to). The weld
+  switches off once the commanded opening passes AGENT_OPEN_FRACTION.
   """
 
   def __init__(self, params, tolerance, action='joint', reward='dense',
@@ -36,32 +42,34 @@ class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
     self.terminate_on_success = terminate_on_success
     self._reward = rewards.FUNCTIONS[reward]
     self._step_facts = None
+    self._step_succeeded = False
     self._current_index = 0
+    self._opening = 0.0  # m, the fingers' measured opening after the last step
 
   def start_episode(self, physics):
     self._actions.reset(physics)
     self._step_facts = None
+    self._opening = physics.finger_opening()
 
   def before_step(self, action, physics):
     action = self._actions.check(action)
     opening = self._actions.apply(action, physics)
-    if self.params.grasp == 'weld':
-      self._weld(physics, opening)
-
-  def _weld(self, physics, opening):
-    """Switches the weld of a picked object between the closed fingers on, and a weld off
-    once the fingers open."""
-    travel = self._actions.travel
-    for name in self._picked:
-      if physics.weld_active(name):
-        if opening > AGENT_OPEN_FRACTION * travel:
-          physics.release_weld(name)
-        return
-    if opening < AGENT_CLOSED_FRACTION * travel:
+    if self.params.grasp == 'weld' and opening > AGENT_OPEN_FRACTION * self._actions.travel:
       for name in self._picked:
-        if physics.object_between_fingers(name):
-          physics.activate_weld(name)
-          return
+        physics.release_weld(name)
+
+  def _grasp(self, physics):
+    """Switches on the weld of a picked object the fingers closed around this step."""
+    before, self._opening = self._opening, physics.finger_opening()
+    closed = AGENT_CLOSED_FRACTION * self._actions.travel
+    if not before >= closed > self._opening:
+      return
+    if any(physics.weld_active(name) for name in self._picked):
+      return
+    for name in self._picked:
+      if physics.object_between_fingers(name):
+        physics.activate_weld(name)
+        return
 
   def _held(self, facts):
     """Whether the gripper holds the object: the weld is on, or both pads squeeze it."""
@@ -87,8 +95,14 @@ class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
   def after_step(self, physics):
     if physics.obstacle_geom_ids:
       self.watch_obstacles(physics)
+    if self.params.grasp == 'weld':
+      self._grasp(physics)
     self._gather(physics)
     super().after_step(physics)
+
+  def step_success(self, physics):
+    del physics  # `_gather` judged the step
+    return self._step_succeeded
 
   def _current(self, physics):
     """The facts `after_step` gathered, if the physics has not stepped since; else anew."""
@@ -104,6 +118,7 @@ class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
       index, facts = self.current_facts(physics)
     self._current_index = index
     self._step_facts = (physics.time(), facts)
+    self._step_succeeded = self._succeeded(facts)
 
   def get_observation(self, physics):
     """Returns what the agent sees, in the alphabetical order of the names: the robot, the
@@ -143,9 +158,9 @@ class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
 
   def get_reward(self, physics):
     facts = self._current(physics)
-    if self._succeeded(facts):
-      return 1.0 + self.success_bonus(physics)
-    return self._reward(facts.object, facts.desired, self._terms(facts, physics), self.tolerance)
+    return rewards.paid_by(self._reward, facts.object, facts.desired,
+                           self._terms(facts, physics), self.tolerance,
+                           self.terminate_on_success)
 
   def get_termination(self, physics):
     if self.terminate_on_success and self._succeeded(self._current(physics)):
@@ -176,10 +191,8 @@ class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
 
   def goal_info(self, physics):
     """Returns what `compute_reward` needs besides the goals: the step's `rewards.RewardTerms`
-    as a dict, and the steps the time limit leaves (a success's bonus)."""
-    info = self.reward_terms(physics)._asdict()
-    info['steps_left'] = self.steps_left(physics)
-    return info
+    as a dict."""
+    return self.reward_terms(physics)._asdict()
 
   def compute_reward(self, achieved_goal, desired_goal, info):
     """Returns the reward of achieved and desired goals, (3,) or (n, 3), with the `goal_info`
@@ -187,11 +200,13 @@ class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
     infos = [info] if isinstance(info, dict) else list(info)
     terms = [rewards.RewardTerms(**{name: entry[name] for name in rewards.RewardTerms._fields})
              for entry in infos]
-    steps_left = self.recorded_bonuses(infos)
     if np.ndim(achieved_goal) == 1:
-      terms, steps_left = terms[0], steps_left[0]
+      terms = terms[0]
     return rewards.batch(self._reward, achieved_goal, desired_goal, terms, self.tolerance,
-                         steps_left)
+                         self.terminate_on_success)
+
+  def episode_metrics(self, physics):
+    return {**super().episode_metrics(physics), **self.success_metrics()}
 
   def expert_policy(self, physics):
     return experts.PickPlaceExpert(self, physics)
@@ -203,8 +218,8 @@ class AgentPlaceSequence(AgentPickPlace):
   It observes what `AgentPickPlace` shows, of the object whose turn it is (the
   first that does not yet rest released on its target), and `objects_placed`,
   one flag a placement. The dense reward is (k + r) / n with k of the n objects
-  placed and r the one-object reward of the current one (below 1); success, every
-  object placed, pays as one object's. There is no goal-conditioned form: the
+  placed and r the one-object reward of the current one (below 1) short of success,
+  paid as `rewards.paid` pays every agent. There is no goal-conditioned form: the
   goal is several positions.
   """
 
@@ -227,10 +242,9 @@ class AgentPlaceSequence(AgentPickPlace):
 
   def get_reward(self, physics):
     facts = self._current(physics)
-    if self._succeeded(facts):
-      return 1.0 + self.success_bonus(physics)
     one = self._reward(facts.object, facts.desired, self._terms(facts, physics), self.tolerance)
-    return (self._current_index + one) / len(self._placements)
+    shaping = (self._current_index + one) / len(self._placements)
+    return rewards.paid(self._succeeded(facts), shaping, self.terminate_on_success)
 
   def object_half_sizes(self, physics):
     """Returns each placement's object half-size (m), in order."""

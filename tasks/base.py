@@ -127,7 +127,7 @@ class Task(control.Task):
     del physics
     raise errors.UnknownNameError(
         f'{type(self).__name__} has no expert policy: the agent variants of pick_place,'
-        ' pick_place_friction and stack, and reach, have one')
+        ' pick_place_friction, stack and sort, and reach and reach_easy have one')
 
   def action_spec(self, physics):
     return dm_mujoco.action_spec(physics)
@@ -151,37 +151,23 @@ class AgentTask(Task):
   Subclasses set `action` ('joint' or 'ee_delta') in their constructor and
   start the action mode's episode, `actions.reset(physics)`, the arm in place.
 
-  Success pays best. A step that succeeds earns the top reward, 1; an episode
-  that ends on success (`terminate_on_success`, with the dense reward) earns on
-  that step, besides, the 1 of every step the time limit had left, so no
-  continuation that does not succeed can earn more, undiscounted or with any
-  discount in (0, 1]; an episode that goes on earns 1 every step success holds.
+  Its reward is Markov and success pays best (`rewards.paid`): 1 while the task
+  succeeds and its shaping, below 1, otherwise; where the episode ends on success
+  (`terminate_on_success`) one less, so every step before success costs and success
+  costs nothing. Its episode metrics count the steps in success (`success_metrics`).
   """
 
   _actions = None
   terminate_on_success = False
   reward = 'dense'
+  _steps = 0  # control steps of the episode so far
+  _success_steps = 0  # of them, the steps that succeeded
 
   def steps_left(self, physics):
     """Returns the control steps the time limit leaves after the current one."""
     if math.isinf(self.horizon):
       return 0
     return max(0, round((self.horizon - physics.time()) / common.CONTROL_TIMESTEP))
-
-  def success_bonus(self, physics):
-    """Returns what a succeeding step earns besides its reward of 1: the steps left when
-    the episode ends on success with the dense reward, else 0."""
-    return self._bonus_of(self.steps_left(physics))
-
-  def recorded_bonuses(self, infos):
-    """Returns the success bonus of each `goal_info` in `infos` (their 'steps_left'), as
-    `success_bonus` gave it at the step each was recorded: `compute_reward`'s."""
-    return [self._bonus_of(entry['steps_left']) for entry in infos]
-
-  def _bonus_of(self, steps_left):
-    if self.terminate_on_success and self.reward == 'dense':
-      return float(steps_left)
-    return 0.0
 
   @property
   def actions(self):
@@ -190,13 +176,41 @@ class AgentTask(Task):
 
   def set_up(self, physics):
     super().set_up(physics)
-    self._actions = actions_lib.make(self.action, physics)
+    self._actions = actions_lib.make(self.action, physics, **self.action_options())
+
+  def action_options(self):
+    """Returns the keyword arguments of the task's action mode (`actions.make`)."""
+    return {}
 
   def action_spec(self, physics):
     return self._actions.spec
 
   def before_step(self, action, physics):
     self._actions.apply(self._actions.check(action), physics)
+
+  def initialize_episode(self, physics):
+    super().initialize_episode(physics)
+    self._steps = self._success_steps = 0
+
+  def after_step(self, physics):
+    """Counts the step, and whether it succeeded."""
+    self._steps += 1
+    if self.step_success(physics):
+      self._success_steps += 1
+    super().after_step(physics)
+
+  def step_success(self, physics):
+    """Returns whether the step just taken succeeded; a subclass answers from what it
+    computed of the step already."""
+    return self.success(physics)
+
+  def success_metrics(self):
+    """Returns the episode's steps in success: 'any_success', whether a step succeeded (with
+    termination the episode ends there), and 'success_fraction', the fraction of its steps
+    that did (what a return without termination counts)."""
+    steps, success_steps = self._steps, self._success_steps
+    return {'any_success': success_steps > 0,
+            'success_fraction': success_steps / steps if steps else 0.0}
 
 
 def _set_reward_colours(physics, reward):

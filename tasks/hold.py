@@ -16,7 +16,8 @@ SUCCESS_ERROR = 0.01  # rad, mean joint error at the end of a successful episode
 
 def hold(kp=model.ARM_KP, action='joint', time_limit=TIME_LIMIT, scene=(), random=None,
          environment_kwargs=None):
-  """Returns the hold task: reward 1 within 0.01 rad, else 1 - mean arm joint error / 0.5 rad.
+  """Returns the hold task: reward 1 within 0.01 rad, else 1 - mean arm joint error / 0.5 rad
+  (at least 0).
 
   Args:
     kp: position gain of the six arm servos (N m/rad): `set_arm_kp(kp)`.
@@ -68,8 +69,10 @@ class Hold(base.AgentTask):
     return float(np.mean(np.abs(physics.arm_joint_positions() - self._home)))
 
   def get_reward(self, physics):
-    """Returns `rewards.hold` of the mean arm joint error."""
-    return rewards.hold(self.joint_error(physics), SUCCESS_ERROR)
+    """Returns `rewards.paid` of the mean arm joint error: 1 within SUCCESS_ERROR, else
+    `rewards.hold_shaping` (the episode does not end on success)."""
+    error = self.joint_error(physics)
+    return rewards.paid(error < SUCCESS_ERROR, rewards.hold_shaping(error), False)
 
   def success(self, physics):
     return self.joint_error(physics) < SUCCESS_ERROR
@@ -82,4 +85,5 @@ class Hold(base.AgentTask):
 
   def episode_metrics(self, physics):
     """Returns the mean joint error (rad) and success (under 0.01 rad)."""
-    return {'joint_error': self.joint_error(physics), 'success': self.success(physics)}
+    return {'joint_error': self.joint_error(physics), 'success': self.success(physics),
+            **self.success_metrics()}

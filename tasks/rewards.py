@@ -3,13 +3,16 @@
 Pure functions of plain floats, one control step at a time (they run every
 step). The sections: the gaussian tolerance of `move` and `track` (the tool
 point on its command) and of the scripted pick-and-place (the object on its
-goal); `reach`; `hold`; and the agents' pick-and-place, staged and dense or
-sparse, with `batch` to recompute its rewards over many steps.
+goal); the one form of every agent task's reward (`paid`); `reach`'s shaping;
+`hold`; and the agents' pick-and-place, staged and dense or sparse, with `batch`
+to recompute its rewards over many steps.
 
-Success pays best (`base.AgentTask`): in every agent task a step short of
-success earns less than 1, and a success that ends the episode earns besides
-the 1 of every step the time limit had left (the `bonus` and `steps_left`
-below).
+Every agent task pays in one Markov form, a function of the step's state alone
+(`paid`): 1 while the task succeeds, its shaping s in [0, 1) otherwise (0 for the
+sparse reward); where the episode ends on success (`terminate_on_success`), one
+less: every step before success costs 1 - s > 0 and success, which ends the
+episode, costs nothing. Either way no continuation that does not succeed earns
+as much as succeeding now, undiscounted or with any discount in (0, 1].
 """
 
 import math
@@ -59,39 +62,51 @@ def object_on_goal(distance, success_distance):
   return gaussian_tolerance(distance, success_distance, PLACE_MARGIN)
 
 
+# ---- The one form of an agent's reward ---------------------------------------------------
+#
+#   paid = 1                  if the step succeeds
+#        = s                  otherwise, s in [0, 1) the task's shaping (sparse: s = 0)
+#   minus 1 where the episode ends on success: rewards in [-1, 0], 0 on success.
+
+
+def paid(succeeded, shaping, ends_on_success):
+  """Returns an agent's reward for a step that `succeeded` or earned `shaping` (in [0, 1)),
+  one less where the episode ends on success."""
+  reward = 1.0 if succeeded else shaping
+  return reward - 1.0 if ends_on_success else reward
+
+
 # ---- reach: the tool point to a target ---------------------------------------------------
 #
-#   dense  = 1 + bonus                            if distance < success_distance
-#          = TARGET_WEIGHT (1 - tanh(TARGET_SCALE distance))   otherwise (below TARGET_WEIGHT)
-#   sparse = 1 + bonus if distance < success_distance else 0
+#   success = distance < tolerance
+#   dense shaping  = TARGET_WEIGHT max(0, 1 - distance / TARGET_RANGE)   (linear: informative
+#                    at every distance a target starts from, and below TARGET_WEIGHT)
+#   sparse shaping = 0
 
-TARGET_SCALE = 10.0  # 1/m
-TARGET_WEIGHT = 0.9  # the dense reward short of success stays below this
+TARGET_WEIGHT = 0.9  # the dense shaping stays below this: with termination a step costs >= 0.1
+TARGET_RANGE = 0.5  # m: a tool point this far from its target or farther is shaped 0
 
 
-def reach(kind, distance, success_distance, bonus=0.0):
-  """Returns reach's reward of `kind` ('dense' or 'sparse') with the tool point `distance` (m)
-  from the target, `bonus` added on success."""
-  if distance < success_distance:
-    return 1.0 + bonus
+def reach_shaping(kind, distance):
+  """Returns reach's shaping of `kind` ('dense' or 'sparse') with the tool point `distance` (m)
+  from its target."""
   if kind == 'sparse':
     return 0.0
-  return TARGET_WEIGHT * (1.0 - math.tanh(TARGET_SCALE * distance))
+  return TARGET_WEIGHT * max(0.0, 1.0 - distance / TARGET_RANGE)
 
 
 # ---- hold: the arm at its home pose ------------------------------------------------------
 #
-#   reward = 1                                   if error < success_error
-#          = max(0, 1 - error / POSE_ERROR_SCALE)  otherwise (below 1)
-#   with `error` the mean absolute arm joint error from the home pose (rad).
+#   success = error < success_error
+#   shaping = max(0, 1 - error / POSE_ERROR_SCALE)   (below 1 short of success)
+#   with `error` the mean absolute arm joint error from the home pose (rad); hold's episodes
+#   do not end on success, so its reward is `paid(success, shaping, False)`, in [0, 1].
 
-POSE_ERROR_SCALE = 0.5  # rad: a mean joint error this large or larger gives reward 0
+POSE_ERROR_SCALE = 0.5  # rad: a mean joint error this large or larger is shaped 0
 
 
-def hold(error, success_error):
-  """Returns hold's reward with the arm `error` (rad, the mean joint error) from its pose."""
-  if error < success_error:
-    return 1.0
+def hold_shaping(error):
+  """Returns hold's shaping with the arm `error` (rad, the mean joint error) from its pose."""
   return max(0.0, 1.0 - error / POSE_ERROR_SCALE)
 
 
@@ -109,17 +124,19 @@ def hold(error, success_error):
 #               goal, across, and down)
 #   transport = 1 - tanh(rho / TRANSPORT_SCALE)
 #
-#   dense  = 1 (and, ending the episode, 1 per step left)  if success
+#   dense  = 1                                              if success
 #          = HOLD_BASE + TRANSPORT_WEIGHT * transport       if held or placed
 #          = REACH_WEIGHT * reach + GRIP_WEIGHT * closure   otherwise
 #   sparse = 1 if success else 0
+#   and, as every agent's reward (`paid`), one less where the episode ends on success.
 #
 # The stages follow the expert's episode: reaching raises `reach`; closing the
 # fingers on the object raises `closure` (the fingers' closing fraction while
 # the object is between them); the grasp lifts the reward above every
 # unheld value (REACH_WEIGHT + GRIP_WEIGHT = HOLD_BASE); lifting lowers rho by
 # the height gained (up to CLEARANCE), carrying by the distance crossed, placing
-# by the height lowered, and success gives 1. Every value lies in [0, 1].
+# by the height lowered, and success gives 1. Every value lies in [0, 1], every value short of
+# success in [0, HOLD_BASE + TRANSPORT_WEIGHT].
 #
 # `batch` computes them over many steps, so that a Gymnasium goal-conditioned
 # wrapper can recompute rewards for other goals (hindsight relabelling) from the
@@ -202,18 +219,19 @@ def sparse(achieved, desired, terms, tolerance):
 FUNCTIONS = {'dense': dense, 'sparse': sparse}
 
 
-def batch(function, achieved, desired, terms, tolerance, steps_left=0.0):
-  """Returns `function` of each row, plus `steps_left` (a success's bonus) where the row
-  succeeds: `achieved` and `desired` (n, 3) or (3,), `terms` and `steps_left` one each or
-  n of them. A single row gives a float, n rows an (n,) array."""
+def batch(function, achieved, desired, terms, tolerance, ends_on_success):
+  """Returns `paid` of `function` for each row: `achieved` and `desired` (n, 3) or (3,), `terms`
+  one or n of them. A single row gives a float, n rows an (n,) array."""
   achieved, desired = np.asarray(achieved, dtype=float), np.asarray(desired, dtype=float)
   if achieved.ndim == 1:
-    return _with_bonus(function, achieved.tolist(), desired.tolist(), terms, tolerance,
-                       steps_left)
-  return np.array([_with_bonus(function, a, d, t, tolerance, n)
-                   for a, d, t, n in zip(achieved.tolist(), desired.tolist(), terms, steps_left)])
+    return paid_by(function, achieved.tolist(), desired.tolist(), terms, tolerance,
+                   ends_on_success)
+  return np.array([paid_by(function, a, d, t, tolerance, ends_on_success)
+                   for a, d, t in zip(achieved.tolist(), desired.tolist(), terms)])
 
 
-def _with_bonus(function, achieved, desired, terms, tolerance, steps_left):
+def paid_by(function, achieved, desired, terms, tolerance, ends_on_success):
+  """Returns the pick-and-place reward `function` ('dense' or 'sparse' of FUNCTIONS, 1 on
+  success) as `paid` pays it: one less where the episode ends on success."""
   reward = function(achieved, desired, terms, tolerance)
-  return reward + steps_left if success(achieved, desired, terms, tolerance) else reward
+  return reward - 1.0 if ends_on_success else reward

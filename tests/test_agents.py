@@ -119,22 +119,23 @@ def expert_episode():
 
 def test_the_dense_reward_rises_over_every_stage_of_the_experts_episode(expert_episode):
   _, trace = expert_episode
-  previous_end = 0.0
+  previous_end = -1.0
   for stage, states in STAGES.items():  # each stage ends higher than it began and than the last
     values = [reward for state, reward, _ in trace[:-1] if state in states]
     assert values, stage
     assert values[-1] >= values[0] and values[-1] > previous_end, (stage, values, previous_end)
     previous_end = values[-1]
-  assert all(0.0 <= reward < 1.0 for _, reward, _ in trace[:-1])
-  steps_left = round(12.0 / 0.02) - len(trace)  # the agent's time limit, less the steps taken
-  assert trace[-1][1] == 1.0 + steps_left  # success pays the rest of the horizon at once
+  # With termination (the default) every step before success costs: at least 0.1 (the staged
+  # reward tops out at 0.9 short of success), and success, which ends the episode, pays 0.
+  assert all(-1.0 <= reward <= -0.1 for _, reward, _ in trace[:-1])
+  assert trace[-1][1] == 0.0
 
 
 def test_the_grasp_lifts_the_reward_above_every_unheld_value(expert_episode):
   _, trace = expert_episode
   before = max(reward for state, reward, _ in trace if state in STAGES['reach'])
   after = min(reward for state, reward, _ in trace if state in STAGES['lift'])
-  assert before <= rewards.HOLD_BASE <= after
+  assert before <= rewards.HOLD_BASE - 1.0 <= after  # paid one less: the episode ends on success
 
 
 def test_an_expert_episode_ends_on_success_with_discount_zero(expert_episode):
@@ -150,14 +151,15 @@ def test_without_terminate_on_success_the_episode_runs_to_its_time_limit():
   assert result.steps == 200 and result.success
 
 
-def test_the_sparse_reward_is_the_success_flag():
-  env = _load('reach', {'reward': 'sparse'})
+@pytest.mark.parametrize('terminate', [True, False])
+def test_the_sparse_reward_is_the_success_flag_one_less_with_termination(terminate):
+  env = _load('reach', {'reward': 'sparse', 'terminate_on_success': terminate})
   expert = cx4_suite.expert_policy(env)
   time_step = env.reset()
   while not time_step.last():
     time_step = env.step(expert(time_step))
-    assert time_step.reward == float(env.task.success(env.physics))
-  assert time_step.reward == 1.0
+    assert time_step.reward == float(env.task.success(env.physics)) - float(terminate)
+  assert time_step.reward == 1.0 - float(terminate)
 
 
 def test_success_needs_the_object_released_and_at_rest():
@@ -174,13 +176,16 @@ def test_success_needs_the_object_released_and_at_rest():
 
 
 @pytest.mark.slow
-def test_a_uniform_random_policy_neither_succeeds_nor_earns_a_quarter_of_the_expert():
+def test_a_uniform_random_policy_neither_succeeds_nor_costs_under_four_times_the_expert():
+  """Every step before success costs (termination, the default): the expert pays about 128
+  over its 223 steps, a random policy nearly 1 a step for all 600."""
   expert, = evaluation.evaluate('pick_place', {'controller': 'agent'}, policy='expert')
   random = np.random.RandomState(0)
   results = evaluation.evaluate('pick_place', {'controller': 'agent'}, episodes=3,
                                 policy=lambda time_step: random.uniform(-1, 1, 7))
   assert not any(result.success for result in results)
-  assert np.mean([result.episode_return for result in results]) < 0.25 * expert.episode_return
+  assert expert.success and expert.episode_return < 0.0
+  assert np.mean([result.episode_return for result in results]) < 4.0 * expert.episode_return
 
 
 @pytest.mark.slow
@@ -202,14 +207,14 @@ def test_the_expert_follows_a_reset_environment():
   first_target = env.task.target.copy()
   second = evaluation.run_episode(env, expert)
   # A new target, and the expert went there, not back to the first.
-  assert np.linalg.norm(env.task.target - first_target) > 2 * reach.SUCCESS_DISTANCE
+  assert np.linalg.norm(env.task.target - first_target) > 2 * reach.TOLERANCE
   assert first.success and second.success
-  assert env.task.distance(env.physics) < reach.SUCCESS_DISTANCE
+  assert env.task.distance(env.physics) < reach.TOLERANCE
 
 
 def test_tasks_without_an_expert_say_which_have_one():
   env = _load('hold', {})
-  with pytest.raises(errors.UnknownNameError, match='reach, have one'):
+  with pytest.raises(errors.UnknownNameError, match='stack and sort, and reach and reach_easy'):
     cx4_suite.expert_policy(env)
   with pytest.raises(errors.UnknownNameError, match='has no expert policy'):
     cx4_suite.expert_policy(suite.load('cx4', 'pick_place'))

@@ -52,7 +52,9 @@ def test_an_agent_episode_runs_to_its_time_limit_and_says_why_it_failed():
       f'timeout: the time limit ended the episode at {SHORT:.2f} s; off_goal: the object rests'
       ' 0.3')
   assert result.metrics['final_distance'] == pytest.approx(0.30, abs=0.01)
-  assert 0.0 < result.episode_return < SHORT_STEPS * 0.3
+  # Each of the 25 steps short of success costs 1 - shaping: more than 0.7 (the fingers are
+  # far from the object), less than 1 (they are not infinitely far).
+  assert -SHORT_STEPS < result.episode_return < -SHORT_STEPS * 0.7
 
 
 def test_full_pick_place_succeeds_with_plain_metrics():

@@ -173,8 +173,8 @@ def test_the_same_seed_gives_the_same_randomised_episode_bit_for_bit(seed):
 def test_info_has_the_same_keys_at_reset_and_every_step():
   env = cx4_gym.make_gym_env('pick_place', agent_kwargs('pick_place'), goal_conditioned=True)
   _, info = env.reset(seed=0)
-  assert set(info) == ({'is_success', 'failure_reason', 'goal_distance_xy', 'goal_height_error',
-                        'steps_left'} | PICK_PLACE_GOAL_INFO)
+  assert set(info) == ({'is_success', 'failure_reason', 'goal_distance_xy', 'goal_height_error'}
+                       | PICK_PLACE_GOAL_INFO)
   assert info['is_success'] is False
   assert info['failure_reason'] == ''  # nothing has failed before the episode ends
   assert info['goal_distance_xy'] > 0.1
@@ -183,10 +183,9 @@ def test_info_has_the_same_keys_at_reset_and_every_step():
   assert all(set(step_info) == set(info) for step_info in infos)
   assert all(step_info['failure_reason'] == '' for step_info in infos[:-1])
   assert infos[-1]['failure_reason'].startswith('timeout:')
-  assert [step_info['steps_left'] for step_info in infos[-3:]] == [2, 1, 0]
   reach = cx4_gym.make_gym_env('reach', {'time_limit': SHORT}, goal_conditioned=True)
   observation, info = reach.reset(seed=0)
-  assert set(info) == {'is_success', 'failure_reason', 'distance', 'steps_left'}
+  assert set(info) == {'is_success', 'failure_reason', 'distance'}  # no time: the reward is Markov
   assert info['distance'] == pytest.approx(
       np.linalg.norm(observation['achieved_goal'] - observation['desired_goal']))
 
@@ -244,12 +243,12 @@ def test_relabelled_goals_where_the_goal_was_achieved_give_the_success_reward(ta
   env.reset(seed=0)
   observation, reward, _, _, info = env.step(cx4_gym.expert_policy(env)(None))
   achieved = observation['achieved_goal']
-  assert reward == 0.0
-  assert env.unwrapped.compute_reward(achieved, achieved.copy(), info) == 1.0
+  assert reward == -1.0  # sparse, ending on success: -1 a step before it, 0 on it
+  assert env.unwrapped.compute_reward(achieved, achieved.copy(), info) == 0.0
   far = achieved + np.array([0.1, 0.0, 0.0])
   np.testing.assert_array_equal(
       env.unwrapped.compute_reward(np.stack([achieved, achieved]), np.stack([achieved, far]),
-                                   [info, info]), [1.0, 0.0])
+                                   [info, info]), [0.0, -1.0])
 
 
 def test_compute_reward_takes_her_replay_buffers_call():
@@ -263,10 +262,9 @@ def test_compute_reward_takes_her_replay_buffers_call():
   assert infos.dtype == object and infos.shape == (6,)
   rewards = env.unwrapped.compute_reward(achieved, desired, infos)
   assert rewards.shape == (6,) and rewards.dtype == np.float64
-  # Below 1 short of success; a relabelled success pays 1 and the steps its step had left.
-  bonus = np.array([1.0 + info['steps_left'] for info in infos])
-  assert np.all((rewards >= 0.0) & ((rewards < 1.0) | (rewards == bonus)))
-  assert np.any(rewards == bonus)  # the object at rest: a goal rolled onto it succeeds
+  # Ending on success (the default): below -0.1 short of success, 0 for a relabelled success.
+  assert np.all((rewards >= -1.0) & ((rewards <= -0.1) | (rewards == 0.0)))
+  assert np.any(rewards == 0.0)  # the object at rest: a goal rolled onto it succeeds
   with pytest.raises(errors.InvalidParameterError, match="'copy_info_dict': True"):
     env.unwrapped.compute_reward(achieved, desired, [{} for _ in steps])
 

@@ -33,7 +33,8 @@ def test_sort_succeeds_only_once_every_cube_rests_on_its_own_goal():
   np.testing.assert_array_equal(observation['objects_placed'], [1.0, 0.0])
   np.testing.assert_allclose(observation['object_position'], physics.object_position('cube_2'))
   reward = task.get_reward(physics)
-  assert 0.5 <= reward < 1.0  # one of two placed, the second not yet held
+  # (1 + r) / 2 for one of two placed, the second not yet held, paid one less (termination).
+  assert -0.5 <= reward < 0.0
   _place(task, physics, 'cube_2', [*physics.goal_position('goal_2')[:2], half])
   assert task.placements_done(physics) == [True, True] and task.success(physics)
   _place(task, physics, None, [*physics.goal_position('goal_2')[:2] + [0.0, 0.08], half])
