@@ -82,6 +82,10 @@ from cx4_suite.tasks import pick_place
 
 ID_FORMAT = 'cx4/{}-v0'  # Gymnasium id of each task
 ENTRY_POINT = 'cx4_suite.gym:make_gym_env'
+AGENT_ID_FORMAT = 'cx4/{}_agent-v0'  # the agent variant of each task with a controller
+AGENT_ENTRY_POINT = 'cx4_suite.gym:make_agent_env'
+# The agent variant's defaults: an agent acts, in the action mode people train and clone in.
+AGENT_DEFAULTS = {'controller': 'agent', 'action': 'ee_delta'}
 RENDER_MODES = ('rgb_array',)
 RENDER_KWARGS = ('camera', 'width', 'height', 'overlay')  # `render.render_frame`'s options
 GOAL_HOOKS = ('achieved_goal', 'desired_goal', 'goal_info', 'compute_reward')
@@ -332,23 +336,40 @@ def expert_policy(gym_env):
   return policy
 
 
+def make_agent_env(task_name, task_kwargs=None, **kwargs):
+  """Returns `make_gym_env` of the agent variant of `task_name`: `task_kwargs` over
+  AGENT_DEFAULTS (controller='agent', action='ee_delta'), the other arguments as given."""
+  if task_kwargs is not None and not isinstance(task_kwargs, dict):
+    raise errors.InvalidParameterError(
+        f'task_kwargs must be a dict of the task\'s keyword arguments, got {task_kwargs!r}',
+        parameter='task_kwargs', value=task_kwargs)
+  return make_gym_env(task_name, {**AGENT_DEFAULTS, **(task_kwargs or {})}, **kwargs)
+
+
 def register_gym_envs():
-  """Registers `cx4/<task>-v0` for every cx4 task with Gymnasium and returns the ids.
+  """Registers `cx4/<task>-v0` for every cx4 task with Gymnasium, and `cx4/<task>_agent-v0`
+  for every task with a controller, and returns the ids.
 
   The tasks are those `suite.SUITE` lists: the built-in ones, the installed
   packages' (`cx4_suite.tasks` entry points, found by any process that imports
-  this module) and those registered so far in this process. Each has entry point
-  `cx4_suite.gym:make_gym_env` and kwargs `{'task_name': ...}`;
-  `gymnasium.make(id, **kwargs)` passes kwargs on to `make_gym_env`. Calling
-  this again, after `register_task`, adds the new ones and keeps the others.
+  this module) and those registered so far in this process. `cx4/<task>-v0` has
+  entry point `cx4_suite.gym:make_gym_env`, kwargs `{'task_name': ...}` and the time
+  limit of the task's default kwargs; `cx4/<task>_agent-v0` has `make_agent_env`
+  (an agent acting in ee_delta unless `task_kwargs` says otherwise) and the agent's
+  time limit. `gymnasium.make(id, **kwargs)` passes kwargs on. Calling this again,
+  after `register_task`, adds the new ones and keeps the others.
   """
   ids = []
   for task_name in suite.SUITE.keys():
-    env_id = ID_FORMAT.format(task_name)
-    if env_id not in gymnasium.registry:
-      gymnasium.register(env_id, entry_point=ENTRY_POINT, kwargs={'task_name': task_name},
-                         max_episode_steps=_default_episode_steps(task_name))
-    ids.append(env_id)
+    registrations = [(ID_FORMAT, ENTRY_POINT, _default_episode_steps(task_name))]
+    if 'controller' in suite.tunable_parameters(task_name):
+      registrations.append((AGENT_ID_FORMAT, AGENT_ENTRY_POINT, _agent_episode_steps(task_name)))
+    for id_format, entry_point, steps in registrations:
+      env_id = id_format.format(task_name)
+      if env_id not in gymnasium.registry:
+        gymnasium.register(env_id, entry_point=entry_point, kwargs={'task_name': task_name},
+                           max_episode_steps=steps)
+      ids.append(env_id)
   return ids
 
 
@@ -385,6 +406,14 @@ def _default_episode_steps(task_name):
   time_limit = parameters['time_limit']
   if time_limit is None:
     time_limit = getattr(suite.SUITE[task_name], 'default_time_limit', pick_place.TIME_LIMIT)
+  return int(round(time_limit / common.CONTROL_TIMESTEP))
+
+
+def _agent_episode_steps(task_name):
+  """Returns the agent's time limit of the task's default kwargs in control steps: the
+  factory's `agent_time_limit` (s) where it has one (a plan of several placements), else
+  `pick_place.AGENT_TIME_LIMIT`."""
+  time_limit = getattr(suite.SUITE[task_name], 'agent_time_limit', pick_place.AGENT_TIME_LIMIT)
   return int(round(time_limit / common.CONTROL_TIMESTEP))
 
 

@@ -62,4 +62,6 @@ def sort(objects=2, profile='trapezoid', grasp='weld', controller='scripted', ac
       environment_kwargs=environment_kwargs)
 
 
-sort.default_time_limit = pick_place.episode_time_limit(None, 'scripted', 2)  # s, as gym reads it
+# s, as gym reads them: the scripted and the agent's time limits of the default two cubes
+sort.default_time_limit = pick_place.episode_time_limit(None, 'scripted', 2)
+sort.agent_time_limit = pick_place.episode_time_limit(None, 'agent', 2)

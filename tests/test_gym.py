@@ -335,7 +335,11 @@ def test_render_returns_frames_through_the_camera_preset():
 
 def test_registered_ids_make_environments_that_truncate_at_the_time_limit():
   ids = cx4_gym.register_gym_envs()
-  assert ids == [f'cx4/{name}-v0' for name in suite.SUITE.keys()]
+  with_controller = [name for name in suite.SUITE.keys()
+                     if 'controller' in suite.tunable_parameters(name)]
+  assert with_controller == ['pick_place', 'pick_place_friction', 'stack', 'sort']
+  assert sorted(ids) == sorted([f'cx4/{name}-v0' for name in suite.SUITE.keys()]
+                               + [f'cx4/{name}_agent-v0' for name in with_controller])
   assert cx4_gym.register_gym_envs() == ids
   assert gymnasium.spec('cx4/reach-v0').kwargs == {'task_name': 'reach'}
   env = gymnasium.make('cx4/hold-v0', task_kwargs={'time_limit': SHORT})
@@ -357,7 +361,7 @@ def test_importing_cx4_suite_gym_registers_every_task_in_a_fresh_process():
           '       env.step(env.action_space.sample())[2:4])')
   result = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
                           timeout=120, check=True, cwd='/')
-  assert result.stdout.split() == ['0', 'False', str(len(suite.SUITE.keys())), '(False,',
+  assert result.stdout.split() == ['0', 'False', str(len(suite.SUITE.keys()) + 4), '(False,',
                                    'False)']
 
 
@@ -428,3 +432,18 @@ def test_registered_ids_carry_the_default_time_limit_in_steps():
     *_, terminated, truncated, _ = env.step(np.zeros(env.action_space.shape, np.float32))
     steps, done = steps + 1, terminated or truncated
   assert steps == 300 and truncated
+
+
+@pytest.mark.parametrize('task_name, steps', [('pick_place', 600), ('pick_place_friction', 600),
+                                              ('stack', 600), ('sort', 1200)])
+def test_agent_ids_carry_the_agents_own_episode_length_and_its_action_mode(task_name, steps):
+  """README: cx4/<task>_agent-v0 is the agent variant in ee_delta, 12 s (600 steps) an object
+  placed; task_kwargs add to those defaults, and may change them."""
+  env = gymnasium.make(f'cx4/{task_name}_agent-v0', task_kwargs={'randomize': True})
+  task = env.unwrapped.dm_env.task
+  assert env.spec.max_episode_steps == steps == round(task.horizon / 0.02)
+  assert task.actions.mode == 'ee_delta' and task.randomize and env.action_space.shape == (5,)
+  joint = gymnasium.make(f'cx4/{task_name}_agent-v0', task_kwargs={'action': 'joint'})
+  assert joint.unwrapped.dm_env.task.actions.mode == 'joint'
+  with pytest.raises(errors.InvalidParameterError, match='task_kwargs must be a dict'):
+    cx4_gym.make_agent_env(task_name, task_kwargs=['randomize'])
