@@ -9,10 +9,11 @@ Rewards: `rewards.paid` of `rewards.reach_shaping`, dense (linear in the
 distance) or sparse.
 
 The two levels, as dm_control's reacher has easy and hard: `reach`, a 1 cm
-tolerance, targets anywhere in the sector (5-30 cm from the start) and the
-ee_delta step of `actions.MAX_STEP`; `reach_easy`, a 5 cm tolerance, targets
-within 15 cm, 2 cm steps and 2 s episodes, where a uniform random policy
-succeeds in a fair share of episodes, so an agent meets success while it explores.
+tolerance, targets anywhere in the sector (5-30 cm from the start), shaping over
+0.5 m and the ee_delta step of `actions.MAX_STEP`; `reach_easy`, a 5 cm tolerance,
+targets within 15 cm, shaping over 0.2 m, 2 cm steps and 2 s episodes, where a
+uniform random policy succeeds in a fair share of episodes, so an agent meets
+success while it explores.
 """
 
 import math
@@ -35,13 +36,15 @@ TOLERANCE = 0.01  # m, reach's success distance
 MAX_TOLERANCE = 0.1  # m
 MAX_TARGET_DRAWS = 1000  # targets drawn for one episode before a target_distance is refused
 # reach_easy: targets this near the start, this tolerance, this step, this episode length.
-EASY = dict(tolerance=0.05, target_distance=0.15, action='ee_delta', action_scale=0.02,
-            time_limit=2.0)
+EASY = dict(tolerance=0.05, target_distance=0.15, shaping_range=0.2, action='ee_delta',
+            action_scale=0.02, time_limit=2.0)
+MAX_SHAPING_RANGE = 2.0  # m
 
 
 def reach(action='joint', reward='dense', terminate_on_success=True, tolerance=TOLERANCE,
-          target_distance=None, action_scale=actions_lib.MAX_STEP, time_limit=TIME_LIMIT,
-          scene=(), random=None, environment_kwargs=None):
+          target_distance=None, shaping_range=rewards.TARGET_RANGE,
+          action_scale=actions_lib.MAX_STEP, time_limit=TIME_LIMIT, scene=(), random=None,
+          environment_kwargs=None):
   """Returns the reach task: the tool point to a random target, tool axis down.
 
   Args:
@@ -52,6 +55,8 @@ def reach(action='joint', reward='dense', terminate_on_success=True, tolerance=T
       in (0, 0.1].
     target_distance: m, the largest distance of a target from where the tool point
       starts (None: anywhere in the sector); above `tolerance`.
+    shaping_range: m from the target at which the dense shaping falls to 0
+      (`rewards.reach_shaping`), above `tolerance` and at most 2.
     action_scale: m the ee_delta reference moves per control step along each axis at a
       full action, within `actions.MAX_STEP_RANGE` (0.001-0.05); ee_delta only.
     time_limit: episode length (s), a whole number of 0.02 s control steps.
@@ -65,6 +70,8 @@ def reach(action='joint', reward='dense', terminate_on_success=True, tolerance=T
   if target_distance is not None:
     target_distance = validation.number_in_range(
         'target_distance', target_distance, tolerance, scenes.SCENE_RADIUS[1] * 2)
+  shaping_range = validation.number_in_range('shaping_range', shaping_range, tolerance,
+                                             MAX_SHAPING_RANGE)
   action_scale = validation.number_in_range('action_scale', action_scale,
                                             *actions_lib.MAX_STEP_RANGE, low_inclusive=True)
   if action == 'joint' and action_scale != actions_lib.MAX_STEP:
@@ -73,8 +80,8 @@ def reach(action='joint', reward='dense', terminate_on_success=True, tolerance=T
         f' are joint targets; pass action=\'ee_delta\', or leave action_scale at its default'
         f' {actions_lib.MAX_STEP!r}', parameter='action_scale', value=action_scale)
   task = Reach(action, reward, validation.boolean('terminate_on_success', terminate_on_success),
-               tolerance=tolerance, target_distance=target_distance, action_scale=action_scale,
-               random=random)
+               tolerance=tolerance, target_distance=target_distance,
+               shaping_range=shaping_range, action_scale=action_scale, random=random)
   physics = common.build_physics((), scene)
   return common.environment(physics, task, common.time_limit(time_limit), environment_kwargs)
 
@@ -91,16 +98,36 @@ class Reach(base.AgentTask):
   tool_axis = model.TOP_DOWN_AXIS
 
   def __init__(self, action='joint', reward='dense', terminate_on_success=True,
-               tolerance=TOLERANCE, target_distance=None, action_scale=actions_lib.MAX_STEP,
-               random=None):
+               tolerance=TOLERANCE, target_distance=None, shaping_range=rewards.TARGET_RANGE,
+               action_scale=actions_lib.MAX_STEP, random=None):
     super().__init__(random=random)
     self.action = action
     self.reward = reward
     self.terminate_on_success = terminate_on_success
     self.tolerance = tolerance
     self.target_distance = target_distance
+    self.shaping_range = shaping_range
     self.action_scale = action_scale
     self.target = np.zeros(3)
+
+  def set_up(self, physics):
+    """Refuses a `target_distance` within which no point of the sector lies (a grid of it,
+    at the tool point's start) beyond the tolerance: no episode could draw its target."""
+    super().set_up(physics)
+    if self.target_distance is None:
+      return
+    common.start_arm(physics, physics.home_arm_pose(), 0.0)
+    physics.forward()
+    start = physics.end_effector_position()
+    for x, y in scenes.scene_points():
+      for z in np.linspace(*TARGET_HEIGHT, 5):
+        if self.tolerance < np.linalg.norm([x, y, z] - start) <= self.target_distance:
+          return
+    raise errors.InvalidParameterError(
+        f'target_distance={self.target_distance!r}: no target of the sector lies within it of'
+        f' the start {np.round(start, 4).tolist()} m and beyond the tolerance {self.tolerance:g}'
+        f' m (the nearest lie about 0.05 m away)', parameter='target_distance',
+        value=self.target_distance)
 
   def action_options(self):
     return {'max_step': self.action_scale} if self.action == 'ee_delta' else {}
@@ -144,8 +171,8 @@ class Reach(base.AgentTask):
     return dict(sorted(obs.items()))
 
   def _paid(self, distance):
-    return rewards.paid(distance < self.tolerance, rewards.reach_shaping(self.reward, distance),
-                        self.terminate_on_success)
+    shaping = rewards.reach_shaping(self.reward, distance, self.shaping_range)
+    return rewards.paid(distance < self.tolerance, shaping, self.terminate_on_success)
 
   def get_reward(self, physics):
     return self._paid(self.distance(physics))

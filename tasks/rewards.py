@@ -79,20 +79,24 @@ def paid(succeeded, shaping, ends_on_success):
 # ---- reach: the tool point to a target ---------------------------------------------------
 #
 #   success = distance < tolerance
-#   dense shaping  = TARGET_WEIGHT max(0, 1 - distance / TARGET_RANGE)   (linear: informative
+#   dense shaping  = TARGET_WEIGHT max(0, 1 - distance / shaping_range)   (linear: informative
 #                    at every distance a target starts from, and below TARGET_WEIGHT)
 #   sparse shaping = 0
+#
+# `shaping_range` covers the distances the task's targets start from, with a margin, and no
+# more: the steeper the shaping, the more a step towards the target pays (reach's targets
+# start 5-30 cm away, TARGET_RANGE; reach_easy's within 15 cm, 0.2 m).
 
 TARGET_WEIGHT = 0.9  # the dense shaping stays below this: with termination a step costs >= 0.1
-TARGET_RANGE = 0.5  # m: a tool point this far from its target or farther is shaped 0
+TARGET_RANGE = 0.5  # m: reach's shaping range
 
 
-def reach_shaping(kind, distance):
+def reach_shaping(kind, distance, shaping_range=TARGET_RANGE):
   """Returns reach's shaping of `kind` ('dense' or 'sparse') with the tool point `distance` (m)
-  from its target."""
+  from its target, falling to 0 at `shaping_range` (m)."""
   if kind == 'sparse':
     return 0.0
-  return TARGET_WEIGHT * max(0.0, 1.0 - distance / TARGET_RANGE)
+  return TARGET_WEIGHT * max(0.0, 1.0 - distance / shaping_range)
 
 
 # ---- hold: the arm at its home pose ------------------------------------------------------
