@@ -10,11 +10,8 @@ The recipe, from the published ones it combines:
   what the demos show before the critic knows better;
 - the critic warmed up on the demos alone before the agent acts.
 
-`DemoSAC` is SAC with that `train`; `demo_transitions` reads the transitions out of a
-Minari dataset recorded by `cx4_suite.demos.record`.
+`DemoSAC` is SAC with that `train`, fed `demo_data.Transitions`.
 """
-
-import typing
 
 import gymnasium
 import numpy as np
@@ -27,41 +24,12 @@ from torch.nn import functional
 ACTION_LIMIT = 0.999  # |a| of the expert's actions as the likelihood sees them: atanh(1) is inf
 
 
-class Transitions(typing.NamedTuple):
-  """Demo transitions as flat arrays, one row a step."""
-  observations: np.ndarray
-  actions: np.ndarray  # what the environment was given (the expert's, plus DART noise)
-  labels: np.ndarray  # the expert's own actions, what behaviour cloning learns
-  rewards: np.ndarray
-  next_observations: np.ndarray
-  dones: np.ndarray  # 1 where the episode terminated (not where it was truncated)
-
-
-def demo_transitions(dataset, space):
-  """Returns the `Transitions` of a Minari dataset of cx4 demos, observations flattened by
-  `gymnasium.spaces.flatten` with `space` (the recovered environment's observation space)."""
-  rows = {name: [] for name in Transitions._fields}
-  for episode in dataset.iterate_episodes():
-    flat = np.stack([gymnasium.spaces.flatten(
-        space, {key: episode.observations[key][step] for key in space.spaces})
-                     for step in range(len(episode) + 1)])
-    labels = episode.infos.get('expert_action') if isinstance(episode.infos, dict) else None
-    rows['observations'].append(flat[:-1])
-    rows['next_observations'].append(flat[1:])
-    rows['actions'].append(np.asarray(episode.actions))
-    rows['labels'].append(np.asarray(episode.actions if labels is None else labels[1:]))
-    rows['rewards'].append(np.asarray(episode.rewards, dtype=np.float32))
-    rows['dones'].append(np.asarray(episode.terminations, dtype=np.float32))
-  return Transitions(**{name: np.concatenate(value).astype(np.float32)
-                        for name, value in rows.items()})
-
-
 class DemoSAC(SAC):
   """SAC whose batches are half demos, whose actor is held near the demos by a cloning term,
   and which starts from a cloned actor and a critic warmed up on the demos.
 
   Args:
-    demos: the `Transitions`, in the (already standardised) observations the policy sees.
+    demos: the `demo_data.Transitions`, in the (standardised) observations the policy sees.
     bc_weight: the cloning term's weight against the Q term (scaled to magnitude 1).
     *args, **kwargs: as SAC's.
   """
@@ -71,8 +39,8 @@ class DemoSAC(SAC):
     self.demos = demos
     self.bc_weight = bc_weight
     self._demo_random = np.random.default_rng(self.seed)
-    self._demo_tensors = Transitions(*(torch.as_tensor(array, device=self.device)
-                                       for array in demos))
+    self._demo_tensors = type(demos)(*(torch.as_tensor(array, dtype=torch.float32,
+                                                       device=self.device) for array in demos))
 
   def clone_actor(self, steps, batch_size=256):
     """Fits the actor to the demos' expert actions by maximum likelihood, `steps` batches."""
@@ -92,7 +60,8 @@ class DemoSAC(SAC):
 
   def warm_up(self, gradient_steps, batch_size=256):
     """Trains the critic and the actor on the demos alone (no step of the agent's yet)."""
-    self.train(gradient_steps, batch_size)
+    self.policy.set_training_mode(True)
+    self._updates(gradient_steps, batch_size)
 
   def _demo_index(self, count):
     return torch.as_tensor(self._demo_random.integers(0, len(self.demos.rewards), count))
@@ -119,6 +88,9 @@ class DemoSAC(SAC):
     if self.ent_coef_optimizer is not None:
       optimizers.append(self.ent_coef_optimizer)
     self._update_learning_rate(optimizers)
+    self._updates(gradient_steps, batch_size)
+
+  def _updates(self, gradient_steps, batch_size):
     labels = self._demo_tensors.labels
     for step in range(gradient_steps):
       batch, demo_index = self._batch(batch_size)

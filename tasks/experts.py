@@ -10,6 +10,14 @@ observations can imitate it (benchmarks/learning.py clones one). Called with
 anything, a dm_env `TimeStep` or a Gymnasium observation, flattened or not, it
 reads the task's observation of the current physics itself.
 
+It is a controller of its own, not the scripted tasks' state machine
+(`fsm.Machine`): the machine counts dwells and grip steps and remembers the
+grasp's offset, which no observation shows, so an agent could not imitate it.
+Changing the machine does not change the experts. An expert demonstrates; it is
+not return-optimal: it cruises at CRUISE_SPEED or REFERENCE_SPEED, and a
+full-speed reach or a push of the cube onto its goal succeeds sooner and earns
+more (tests/test_success_pays_best.py).
+
 Motions are a lead law (`lead_target`): the commanded tool position runs
 ahead of the tool point towards the phase's waypoint by what the servos' lag
 needs for the speed wanted now (speeding up and slowing down at ACCELERATION,
