@@ -25,8 +25,8 @@ from cx4_suite import ik
 from cx4_suite import motion
 from cx4_suite import suite
 from cx4_suite import trajectory
-from cx4_suite.sweep import local_executor
-from cx4_suite.sweep import sweep
+from cx4_suite.sweeps import local_executor
+from cx4_suite.sweeps import sweep
 from cx4_suite.tasks import move
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))

@@ -38,8 +38,8 @@ from cx4_suite import episodes
 from cx4_suite import follower
 from cx4_suite import fsm
 from cx4_suite import suite
-from cx4_suite.sweep import local_executor
-from cx4_suite.sweep import sweep
+from cx4_suite.sweeps import local_executor
+from cx4_suite.sweeps import sweep
 from cx4_suite.tasks import common
 from cx4_suite.tasks import segment
 
@@ -219,7 +219,7 @@ def deviations():
 
 def warm_worker(delay):
   """Imports the package in a worker (done once per process) and returns its pid."""
-  import cx4_suite.sweep  # pylint: disable=import-outside-toplevel,unused-import
+  import cx4_suite.sweeps  # pylint: disable=import-outside-toplevel,unused-import
   time.sleep(delay)
   return os.getpid()
 

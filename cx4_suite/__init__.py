@@ -14,8 +14,8 @@ rendering backend is loaded when something first renders, and then, on a Linux
 machine without a display, MUJOCO_GL is set to a headless backend if unset
 (see `cx4_suite._gl`).
 
-`cx4_suite.sweep` is the module `cx4_suite.sweep`, and calling it runs a sweep
-(its function `sweep`), so no function shadows the module's name.
+`cx4_suite.sweep` is the function `cx4_suite.sweeps.sweep`; the module
+`cx4_suite.sweeps` also streams sweeps (`sweeps.stream`) and makes executors.
 """
 
 from cx4_suite import _gl  # pylint: disable=unused-import  # first: defers dm_control's GL backend
@@ -26,7 +26,7 @@ from cx4_suite.evaluation import evaluate
 from cx4_suite.evaluation import run_episode
 from cx4_suite.suite import register
 from cx4_suite.suite import register_task
-from cx4_suite import sweep
+from cx4_suite.sweeps import sweep
 
 __all__ = ['EpisodeResult', 'evaluate', 'expert_policy', 'register', 'register_task',
            'run_episode', 'suite', 'sweep']

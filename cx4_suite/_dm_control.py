@@ -9,6 +9,11 @@
   imported, and whose choice no public name tells.
 * `add_suite_domain` and `suite_domain`: `dm_control.suite._DOMAINS`, the domain
   table `dm_control.suite.load` reads; dm_control has no public registry.
+* `check_not_freed` (and `checked_stepper`'s step): `Physics._data`, which
+  dm_control's `Physics.free()` deletes; no public name tells a freed physics.
+* `Physics._reload_from_data`, the hook dm_control calls whenever a physics gets
+  new model data (construction, copy, unpickling), which `cx4_suite.physics`
+  overrides to look its names up once.
 
 `tests/test_dm_control_adapter.py` checks each against the installed
 dm_control, and names the symbol and the dm_control version when one changes.
@@ -24,11 +29,17 @@ import weakref
 
 import mujoco
 
+from cx4_suite import errors
+
 MUJOCO_GL = 'MUJOCO_GL'  # the variable dm_control's (and MuJoCo's) backend choice reads
 NO_BACKEND = 'disabled'  # a value of MUJOCO_GL for which dm_control loads no backend
 RENDER_MODULE = 'dm_control._render'
 # What dm_control._render defines once it has loaded its backend.
 BACKEND_NAMES = ('BACKEND', 'Renderer', 'USING_GPU')
+
+PHYSICS_DATA = '_data'  # dm_control's Physics attribute that `free()` deletes
+FREED_MESSAGE = ('the physics of this environment was freed (physics.free(), or the Gymnasium'
+                 " env's close()): it cannot step or reset; make a new environment")
 
 _LOAD_LOCK = threading.Lock()
 _before_load = None  # called just before a deferred backend loads (see defer_render_backend)
@@ -45,14 +56,18 @@ def checked_stepper(physics):
   per-step check compares the warning counters as plain ints. The function
   holds the physics' model and data, so make a new one when the physics is
   reloaded, and the physics itself weakly: a physics that keeps its stepper is
-  still freed as soon as it is no longer used.
+  still freed as soon as it is no longer used. A step after `physics.free()` raises
+  `errors.EnvironmentClosedError` (one dict lookup a step).
   """
   model, data = physics.model.ptr, physics.data.ptr
   counts = data.warning.number
   rk4 = model.opt.integrator == mujoco.mjtIntegrator.mjINT_RK4.value
   owner = weakref.ref(physics)
+  attributes = vars(physics)  # the physics' own, which `free()` empties of its data
 
   def step(nstep, legacy_step):
+    if PHYSICS_DATA not in attributes:
+      raise errors.EnvironmentClosedError(FREED_MESSAGE)
     before = counts.tolist()
     if not legacy_step or rk4:
       mujoco.mj_step(model, data, nstep)
@@ -154,3 +169,14 @@ def suite_domain(name):
   when dm_control.suite has not been imported)."""
   dm_suite = sys.modules.get('dm_control.suite')
   return getattr(dm_suite, '_DOMAINS', {}).get(name)
+
+
+def is_freed(physics):
+  """Whether `physics.free()` has been called on the dm_control `physics`."""
+  return PHYSICS_DATA not in vars(physics)
+
+
+def check_not_freed(physics):
+  """Raises `errors.EnvironmentClosedError` if the dm_control `physics` was freed."""
+  if is_freed(physics):
+    raise errors.EnvironmentClosedError(FREED_MESSAGE)

@@ -18,15 +18,18 @@ or of composer dicts:
     cx4-suite eval pick_place --set "scene=[set_object_mass(0.05), set_joint_damping(2.0)]"
     cx4-suite sweep pick_place --grid "scene=[set_object_mass(0.02)],[set_object_mass(0.2)]" ...
 
-A user's mistake prints one line on stderr and exits with a non-zero status. No
---out file that holds anything is overwritten.
+A user's mistake prints one line on stderr and exits with a non-zero status.
+Every --out is checked by the output-file policy (`outputs`) before any work
+starts: no file that holds anything is overwritten, and no device, pipe or
+special file is written to. This module parses and prints; the files, the
+policies and the sweeps are the other modules' (`outputs`, `episodes`,
+`sweeps`).
 """
 
 import argparse
 import contextlib
 import functools
-import importlib
-import json
+import itertools
 import os
 import sys
 import warnings
@@ -37,13 +40,14 @@ from cx4_suite import cli_values
 from cx4_suite import episodes
 from cx4_suite import errors
 from cx4_suite import evaluation
+from cx4_suite import outputs
 from cx4_suite import results as results_lib
 from cx4_suite import suite
+from cx4_suite import sweeps
 from cx4_suite import tables
 from cx4_suite import validation
-from cx4_suite.sweep import dask_executor
-from cx4_suite.sweep import local_executor
-from cx4_suite.sweep import sweep
+from cx4_suite.sweeps import dask_executor
+from cx4_suite.sweeps import local_executor
 
 PROG = 'cx4-suite'
 EXIT_ERROR = 1  # the command could not do its job
@@ -51,8 +55,6 @@ EXIT_USAGE = 2  # the command line itself is wrong
 EXIT_INTERRUPTED = 130  # Ctrl-C, as a shell reports SIGINT
 PROGRESS_DELAY = 2.0  # s a sweep runs before its progress bar appears
 USER_ERRORS = (errors.Cx4Error, OSError, ImportError)
-OUT_MODE = 0o644  # permissions of a new --out file
-EXIT_EXCERPT = 80  # characters of a policy's sys.exit() argument quoted in its error
 
 
 class _Parser(argparse.ArgumentParser):
@@ -66,10 +68,7 @@ def main(argv=None):
   """Runs the command line `argv` (default: sys.argv[1:]) and returns the exit status.
 
   No failure prints a traceback: each is one line on stderr and a non-zero
-  status. One raised in the code of the --policy's module (in this process or
-  in a sweep's worker) is reported as the policy's, and so is a SystemExit: the
-  subcommands return their status, so only the policy's code (sys.exit as a
-  policy, or called by one) exits.
+  status; a --policy that raises is named as the policy's (`errors.PolicyError`).
   """
   try:
     args = build_parser().parse_args(argv)
@@ -84,37 +83,10 @@ def main(argv=None):
   except KeyboardInterrupt:
     print(f'{PROG}: interrupted', file=sys.stderr)
     return EXIT_INTERRUPTED
-  except SystemExit as exit_request:
-    spec = getattr(args, 'policy', None)
-    code = ' '.join(str(exit_request.code).split())
-    if len(code) > EXIT_EXCERPT:
-      code = code[:EXIT_EXCERPT] + '...'
-    raiser = '' if spec is None else f'--policy {spec} raised '
-    message = f'{raiser}SystemExit: {code}'
-    print(f'{PROG}: error: {message}', file=sys.stderr)
-    return EXIT_ERROR
   except Exception as error:  # pylint: disable=broad-except
-    spec = getattr(args, 'policy', None) or ''
-    source = getattr(sys.modules.get(spec.partition(':')[0]), '__file__', None)
-    chain, failure = [], error
-    while failure is not None and failure not in chain:
-      chain.append(failure)
-      failure = failure.__cause__ or failure.__context__
-    raised_by_policy = False
-    while source is not None and chain and not raised_by_policy:
-      failure = chain.pop()
-      frame = failure.__traceback__
-      while frame is not None and frame.tb_frame.f_code.co_filename != source:
-        frame = frame.tb_next
-      # A worker's traceback comes back as the text of the error's cause.
-      raised_by_policy = frame is not None or (failure is not error
-                                               and f'"{source}"' in str(failure))
-    if raised_by_policy:
-      message = f'--policy {spec} raised {type(error).__name__}: {_one_line(error)}'
-    elif isinstance(error, USER_ERRORS):
-      message = _one_line(error)
-    else:
-      message = f'{type(error).__name__}: {_one_line(error)}'
+    message = _one_line(error)
+    if not isinstance(error, USER_ERRORS):
+      message = f'{type(error).__name__}: {message}'
     print(f'{PROG}: error: {message}', file=sys.stderr)
     return EXIT_ERROR
 
@@ -246,103 +218,70 @@ def _list(args):
 
 def _eval(args):
   task_kwargs = cli_values.assignments(args.settings, '--set')
-  policy = _policy(args.policy)
-  with _new_output(args.out) as out:
+  policy = episodes.from_spec(args.policy, '--policy')
+  with outputs.new_file(args.out, '--out') as out:
     results = evaluation.evaluate(args.task, task_kwargs, episodes=args.episodes,
                                   seed=args.seed, policy=policy)
-    records = [dict(result.to_dict(), seed=seed)
-               for seed, result in zip(evaluation.seeds(args.seed, args.episodes), results)]
-    _check_some_action_valid(args.policy, records)
+    tally = _Tally()
+    records = list(tally.counted(
+        dict(result.to_dict(), seed=seed)
+        for seed, result in zip(evaluation.seeds(args.seed, args.episodes), results)))
+    _check_some_action_valid(args.policy, tally)
     summary = evaluation.summarize(records)[0]
     tables.print_episodes(records)
     print()
     tables.print_summary(summary)
     if out is not None:
-      json.dump({'task': args.task, 'task_kwargs': results_lib.json_form(task_kwargs),
-                 'episodes': records,
-                 'summary': summary}, out, indent=2)
-      out.write('\n')
+      outputs.write_json(out, {'task': args.task,
+                               'task_kwargs': results_lib.json_form(task_kwargs),
+                               'episodes': records, 'summary': summary}, '--out')
   if args.out is not None:
     print(f'\nresults written to {args.out}')
   return 0
 
 
-@contextlib.contextmanager
-def _new_output(path):
-  """Yields `path` opened to write text (None for no path), refusing one that holds anything.
-
-  A file created here is removed if the block fails, so a refused command leaves none.
-  A symbolic link is followed, its missing target created.
-
-  Every subcommand's --out goes through here (but sweep's, a `results.Writer`),
-  so none overwrites a file that holds anything.
-
-  Raises:
-    InvalidParameterError: for a file that is not empty, or a path that cannot be
-      written (a folder, or in a folder that is missing or read-only).
-  """
-  if path is None:
-    yield None
-    return
-  target = os.path.realpath(path)  # O_EXCL would not follow a link
-  try:
-    try:
-      descriptor, created = os.open(target, os.O_WRONLY | os.O_CREAT | os.O_EXCL, OUT_MODE), True
-    except FileExistsError:
-      descriptor, created = os.open(target, os.O_WRONLY), False
-  except OSError as failure:
-    raise errors.InvalidParameterError(
-        f'--out {path}: cannot write there ({failure.strerror}): expected a file in an'
-        ' existing, writable folder') from None
-  with os.fdopen(descriptor, 'w', encoding='utf-8') as out:
-    if os.fstat(descriptor).st_size:
-      raise errors.InvalidParameterError(
-          f'--out {path} is not empty: choose a new file (nothing is overwritten)')
-    try:
-      yield out
-    except BaseException:
-      if created:
-        os.unlink(target)
-      raise
-
-
 def _sweep(args):
   grid = cli_values.grid(args.grid)
-  policy = _policy(args.policy)
+  policy = episodes.from_spec(args.policy, '--policy')
+  outputs.check(args.out, '--out', append=True)
   if args.scheduler:
     executor = dask_executor(args.scheduler)
   else:
     executor = local_executor(args.workers)
   progress = functools.partial(tqdm.tqdm, desc=args.task, unit='run', delay=PROGRESS_DELAY,
                                disable=None)
+  tally = _Tally()
+  grid_order = [results_lib.json_form(dict(zip(grid, values)))
+                for values in itertools.product(*grid.values())]
   with executor as pool:
-    records = sweep(args.task, grid, episodes=args.episodes, seed=args.seed, executor=pool,
-                    out=args.out, resume=args.resume, policy=policy,
-                    progress=progress)
-  _check_some_action_valid(args.policy, records)
-  errored = sum(1 for record in records if record['error'] is not None)
-  print(f'{len(records)} runs ({errored} with an error) in {args.out}\n')
-  tables.print_groups(list(grid), evaluation.summarize(records, list(grid)))
+    records = sweeps.stream(args.task, grid, episodes=args.episodes, seed=args.seed,
+                            executor=pool, out=args.out, resume=args.resume, policy=policy,
+                            progress=progress)
+    with contextlib.closing(records):
+      summaries = evaluation.summarize(tally.counted(records), list(grid), grid_order)
+  _check_some_action_valid(args.policy, tally)
+  print(f'{tally.runs} runs ({tally.errors} with an error) in {args.out}\n')
+  tables.print_groups(list(grid), summaries)
   return 0
 
 
 def _render(args):
   from cx4_suite import render  # pylint: disable=import-outside-toplevel
   task_kwargs = dict(cli_values.assignments(args.settings, '--set'), random=args.seed)
+  policy = episodes.from_spec(args.policy, '--policy')
+  outputs.check(args.out, '--out')
   env = suite.load('cx4', args.task, task_kwargs=task_kwargs)
-  policy = _policy(args.policy)
-  with _new_output(args.out):
-    path = render.render_episode(env, camera=args.camera, out=args.out, width=args.width,
-                                 height=args.height, fps=args.fps, policy=policy,
-                                 overlay=args.overlay, progress=True)
+  path = render.render_episode(env, camera=args.camera, out=args.out, width=args.width,
+                               height=args.height, fps=args.fps, policy=policy,
+                               overlay=args.overlay, progress=True)
   print(f'written to {path}')
   return 0
 
 
 def _plot(args):
   from cx4_suite import plots  # pylint: disable=import-outside-toplevel
-  with _new_output(args.out):
-    plots.sweep_figure(args.file, x=args.x, y=args.y, hue=args.hue, out=args.out)
+  outputs.check(args.out, '--out')
+  plots.sweep_figure(args.file, x=args.x, y=args.y, hue=args.hue, out=args.out)
   print(f'written to {args.out}')
   return 0
 
@@ -363,37 +302,33 @@ def _demos(args):
   return 0
 
 
-def _check_some_action_valid(spec, records):
+class _Tally:
+  """Counts the records that pass through `counted`: runs, errors, invalid actions."""
+
+  def __init__(self):
+    self.runs = self.errors = self.invalid_actions = 0
+    self.first_error = None
+
+  def counted(self, records):
+    """Yields `records`, counting each."""
+    invalid = f'{errors.InvalidActionError.__name__}: '
+    for record in records:
+      self.runs += 1
+      if record['error'] is not None:
+        self.errors += 1
+        self.first_error = self.first_error or record['error']
+        self.invalid_actions += record['error'].startswith(invalid)
+      yield record
+
+
+def _check_some_action_valid(spec, tally):
   """Raises `InvalidParameterError` if every episode of `--policy spec` ended on an invalid
-  action: the policy never drives the task (a wrong shape, print as a policy)."""
-  invalid = f'{errors.InvalidActionError.__name__}: '
-  if spec is not None and all((record['error'] or '').startswith(invalid)
-                              for record in records):
+  action: the policy never drives the task (a wrong shape, print as a policy). `tally` is
+  the `_Tally` of the episodes' records."""
+  if spec is not None and tally.runs and tally.invalid_actions == tally.runs:
     raise errors.InvalidParameterError(
-        f'--policy {spec} gave an invalid action in every episode ({len(records)} of'
-        f' {len(records)}), the first: {records[0]["error"]}')
-
-
-def _policy(spec):
-  """Returns the callable named by MODULE:NAME, 'expert' for the task's packaged expert, or
-  None for no policy."""
-  if spec is None or spec == episodes.EXPERT:
-    return spec
-  module_name, colon, name = spec.partition(':')
-  if not colon or not module_name or not name:
-    raise errors.InvalidParameterError(
-        f'--policy expects MODULE:NAME or {episodes.EXPERT}, got {spec!r}')
-  try:
-    policy = getattr(importlib.import_module(module_name), name)
-  except ImportError as missing:
-    raise errors.InvalidParameterError(
-        f'--policy {spec}: cannot import {module_name!r} ({missing})') from None
-  except AttributeError:
-    raise errors.InvalidParameterError(
-        f'--policy {spec}: module {module_name!r} has no {name!r}') from None
-  if not callable(policy):
-    raise errors.InvalidParameterError(f'--policy {spec}: {policy!r} is not callable')
-  return policy
+        f'--policy {spec} gave an invalid action in every episode ({tally.runs} of'
+        f' {tally.runs}), the first: {tally.first_error}')
 
 
 def _integer_at_least(low):

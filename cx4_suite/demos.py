@@ -37,6 +37,7 @@ from cx4_suite import episodes as episodes_lib
 from cx4_suite import errors
 from cx4_suite import evaluation
 from cx4_suite import gym as cx4_gym
+from cx4_suite import outputs
 from cx4_suite import suite
 from cx4_suite import validation
 
@@ -81,11 +82,17 @@ def record(task_name, dataset_id, episodes=1, seed=0, task_kwargs=None, action_n
     MissingExtraError: without the demos extra.
     UnknownNameError: for an unknown task, or one without an expert (hold).
     InvalidParameterError: for a scripted task, a malformed or existing dataset
-      id, bad episodes or seed, or task kwargs as `suite.load` refuses them.
+      id, a dataset folder the output-file policy refuses (`outputs`), bad
+      episodes, seed, action noise or metadata, or task kwargs as `suite.load`
+      refuses them, all before the first episode.
   """
   minari = _minari()
   seeds = evaluation.seeds(seed, episodes)
   action_noise = validation.number_in_range('action_noise', action_noise, 0.0, 1.0, True)
+  for name, value in (('author', author), ('author_email', author_email),
+                      ('code_permalink', code_permalink)):
+    if value is not None and not isinstance(value, str):
+      raise validation.invalid(name, 'must be None or a str', value)
   path = _new_dataset_path(dataset_id)
   kwargs = _task_kwargs(task_name, task_kwargs)
   env = cx4_gym.make_gym_env(task_name, kwargs)
@@ -184,18 +191,17 @@ def _new_dataset_path(dataset_id):
     raise errors.InvalidParameterError(
         f'dataset_id {dataset_id!r} already exists (at {path}): choose a new name or version,'
         ' or delete it with minari.delete_dataset', parameter='dataset_id', value=dataset_id)
+  outputs.check_new_folder(path, f'dataset_id {dataset_id!r}: its folder')
   return path
 
 
 def _task_kwargs(task_name, task_kwargs):
   """Returns `AGENT_DEFAULTS` the task takes, updated with `task_kwargs`."""
-  if task_kwargs is not None and not isinstance(task_kwargs, dict):
-    raise errors.InvalidParameterError(
-        f"task_kwargs must be a dict of the task's parameters, got {task_kwargs!r}")
+  task_kwargs = validation.keyword_dict('task_kwargs', task_kwargs)
   parameters = suite.tunable_parameters(task_name)
   defaults = {key: value for key, value in AGENT_DEFAULTS.items() if key in parameters}
-  kwargs = {**defaults, **(task_kwargs or {})}
-  if kwargs.get('controller', 'agent') != 'agent' and 'action' not in (task_kwargs or {}):
+  kwargs = {**defaults, **task_kwargs}
+  if kwargs.get('controller', 'agent') != 'agent' and 'action' not in task_kwargs:
     del kwargs['action']  # a scripted task takes no action mode: refused below as scripted
   return kwargs
 

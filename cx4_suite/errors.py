@@ -61,7 +61,12 @@ class GLUnavailableError(Cx4Error, RuntimeError):
   """No OpenGL backend can render here; the message names the packages to install."""
 
 
-class ResultsFileError(Cx4Error, OSError):
+class OutputFileError(Cx4Error, OSError):
+  """A file that failed to be written: a full disk, an I/O error. The message names the
+  file; `errno` is the failed call's error number, or None."""
+
+
+class ResultsFileError(OutputFileError):
   """A results file that failed to read or write: a full disk, an I/O error.
 
   Attributes:
@@ -71,6 +76,20 @@ class ResultsFileError(Cx4Error, OSError):
 
 class SweepInterruptedError(Cx4Error, RuntimeError):
   """A worker died or the executor stopped before every run finished."""
+
+
+class EnvironmentClosedError(Cx4Error, RuntimeError):
+  """An environment stepped or reset after `close()`, or whose physics was freed."""
+
+
+class PolicyError(Cx4Error, RuntimeError):
+  """A policy that raised when called, or a `--policy` whose module failed to import; the
+  original error is the cause (`__cause__`) where it is in this process."""
+
+
+class TaskFactoryError(Cx4Error, RuntimeError):
+  """A task's factory that raised an error of its own (the cause) or returned something
+  other than a `dm_control.rl.control.Environment`."""
 
 
 class DisplayUnavailableError(Cx4Error, RuntimeError):

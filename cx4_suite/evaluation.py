@@ -73,9 +73,12 @@ def run_episode(env, policy=None):
       action spec), which is stepped with an empty action.
 
   Raises:
-    InvalidParameterError: for a policy missing on an agent task, or given to a
-      scripted task.
+    InvalidParameterError: for an `env` that is not a cx4 environment, or a policy
+      missing on an agent task, or given to a scripted task.
+    EnvironmentClosedError: for an environment whose physics was freed.
+    PolicyError: for a policy that raised (see `episodes`).
   """
+  episodes_lib.check_environment(env)
   episode = episodes_lib.steps(env, policy)
   steps, sim_time, total, error = -1, 0.0, 0.0, None
   start = time.perf_counter()
@@ -85,6 +88,8 @@ def run_episode(env, policy=None):
       steps += 1
       sim_time = float(env.physics.data.time)
       total += time_step.reward or 0.0
+  except errors.PolicyError:
+    raise
   except EPISODE_FAILURES as failure:
     error = f'{type(failure).__name__}: {failure}'
   wall_time = time.perf_counter() - start
@@ -143,7 +148,7 @@ def seeds(seed, episodes):
     raise errors.InvalidParameterError(
         f'seed must be an integer in [0, {SEED_LIMIT - episodes}] for {episodes}'
         f' episode(s), got {validation.shown(seed)}', parameter='seed', value=seed)
-  return list(range(int(seed), int(seed) + int(episodes)))
+  return range(int(seed), int(seed) + int(episodes))
 
 
 def plain_metrics(metrics):
@@ -179,45 +184,72 @@ def is_numeric(value):
   return value is None or (isinstance(value, numbers.Real) and not isinstance(value, bool))
 
 
-def summarize(records, keys=()):
+def summarize(records, keys=(), order=()):
   """Aggregates run records into one summary per combination of `keys`' values.
 
   Args:
-    records: dicts with 'metrics' (a dict holding 'success'), 'error' (None or a
-      string) and, when `keys` is not empty, 'params' (a dict holding `keys`).
+    records: an iterable of dicts with 'metrics' (a dict holding 'success'),
+      'error' (None or a string) and, when `keys` is not empty, 'params' (a dict
+      holding `keys`). Only the sums a summary needs are kept, so any number of
+      records (a streamed sweep's) summarise in flat memory.
     keys: the parameter names to group by, in the order the summary lists them.
+    order: optional params dicts (of `keys`) of the groups to list first, in this
+      order (a sweep's grid order, whatever order its runs finish in).
 
   Returns:
-    A list, in order of each group's first record, of dicts with 'params' (the
-    group's values of `keys`), 'runs', 'errors', 'successes', 'success_rate'
-    (successes / runs) and 'metrics': for every numeric metric other than 'success', its
-    'mean' and 'worst', the largest value, over the group's runs that report it:
-    the worst run's for an error or a count of failures, but only the highest for
-    the other metrics (peak speeds, cycle times). A metric stored as None (not
-    finite) makes both NaN.
+    A list, in `order` and then in order of each group's first record, of dicts
+    with 'params' (the group's values of `keys`), 'runs', 'errors', 'successes',
+    'success_rate' (successes / runs) and 'metrics': for every numeric metric other
+    than 'success', its 'mean' and 'worst', the largest value, over the group's runs
+    that report it: the worst run's for an error or a count of failures, but only
+    the highest for the other metrics (peak speeds, cycle times). A metric stored
+    as None (not finite) makes both NaN.
   """
-  groups = {}
+  groups = {_group_key(params): _Group(params) for params in order}
   for record in records:
     params = {key: record['params'][key] for key in keys}
-    groups.setdefault(json.dumps(params, sort_keys=True), (params, []))[1].append(record)
-  return [_summarize_group(params, members) for params, members in groups.values()]
+    key = _group_key(params)
+    if key not in groups:
+      groups[key] = _Group(params)
+    groups[key].add(record)
+  return [group.summary() for group in groups.values() if group.runs]
 
 
-def _summarize_group(params, records):
-  successes = sum(1 for r in records if r['error'] is None and r['metrics'].get('success') is True)
-  values = {}
-  for record in records:
+def _group_key(params):
+  return json.dumps(params, sort_keys=True)
+
+
+class _Group:
+  """The running sums of one summary's records."""
+
+  def __init__(self, params):
+    self.params = params
+    self.runs = self.errors = self.successes = 0
+    self.sums, self.counts, self.worst = {}, {}, {}
+
+  def add(self, record):
+    """Counts one run record in."""
+    self.runs += 1
+    if record['error'] is not None:
+      self.errors += 1
+    elif record['metrics'].get('success') is True:
+      self.successes += 1
     for name, value in record['metrics'].items():
       if name != 'success' and is_numeric(value):
-        values.setdefault(name, []).append(math.nan if value is None else float(value))
-  metrics = {name: {'mean': sum(v) / len(v), 'worst': _worst(v)} for name, v in values.items()}
-  return {'params': params, 'runs': len(records),
-          'errors': sum(1 for r in records if r['error'] is not None),
-          'successes': successes, 'success_rate': successes / len(records), 'metrics': metrics}
+        number = math.nan if value is None else float(value)
+        self.sums[name] = self.sums.get(name, 0.0) + number
+        self.counts[name] = self.counts.get(name, 0) + 1
+        worst = self.worst.get(name, -math.inf)
+        self.worst[name] = math.nan if math.isnan(number) or math.isnan(worst) else max(
+            worst, number)
 
-
-def _worst(values):
-  return math.nan if any(math.isnan(v) for v in values) else max(values)
+  def summary(self):
+    """Returns the summary dict `summarize` lists."""
+    metrics = {name: {'mean': total / self.counts[name], 'worst': self.worst[name]}
+               for name, total in self.sums.items()}
+    return {'params': self.params, 'runs': self.runs, 'errors': self.errors,
+            'successes': self.successes, 'success_rate': self.successes / self.runs,
+            'metrics': metrics}
 
 
 def _check_finite(physics):

@@ -36,7 +36,8 @@ Episode ends: `terminated` when the dm_control episode ends with discount 0
 it ends with a non-zero discount (the time limit, or the planned end of `move`
 and `track`, whose tasks end with discount 1). A step after the end, before
 `reset`, raises `gymnasium.error.ResetNeeded`; a diverging simulation raises
-`dm_control.rl.control.PhysicsError`.
+`dm_control.rl.control.PhysicsError`. `close()` frees the physics: a step,
+reset or render after it raises `errors.EnvironmentClosedError`.
 
 Info, at `reset` and every step, with the same keys throughout (as Minari's
 `DataCollector` needs):
@@ -90,8 +91,10 @@ RENDER_MODES = ('rgb_array',)
 RENDER_KWARGS = ('camera', 'width', 'height', 'overlay')  # `render.render_frame`'s options
 GOAL_HOOKS = ('achieved_goal', 'desired_goal', 'goal_info', 'compute_reward')
 SEED_WORD = 2 ** 32  # numpy.random.RandomState seeds are words below this
+CLOSED_MESSAGE = 'this environment was closed (close()): it cannot step or reset; make a new one'
 
 
+@validation.known_keywords('make_gym_env (the kwargs of gymnasium.make of a cx4 id)')
 def make_gym_env(task_name, task_kwargs=None, environment_kwargs=None,
                  flatten_observation=False, goal_conditioned=False, render_mode=None,
                  render_kwargs=None):
@@ -115,9 +118,10 @@ def make_gym_env(task_name, task_kwargs=None, environment_kwargs=None,
 
   Raises:
     UnknownNameError, UnknownParameterError, InvalidParameterError: as
-      `suite.load`, and for arguments without a JSON form, `goal_conditioned`
-      with `flatten_observation` or with a task without goals, or a bad render
-      mode or render kwargs.
+      `suite.load`, and for an argument this function does not take (as
+      `gymnasium.make` passes its kwargs on), arguments without a JSON form,
+      `goal_conditioned` with `flatten_observation` or with a task without goals,
+      or a bad render mode or render kwargs.
   """
   goal_conditioned = validation.boolean('goal_conditioned', goal_conditioned)
   flatten_observation = validation.boolean('flatten_observation', flatten_observation)
@@ -173,11 +177,23 @@ class Cx4Env(gymnasium.Env):
                                    action_spec.maximum.astype(np.float32),
                                    shape=action_spec.shape, dtype=np.float32)
     self._ended = True
+    self._closed = False
     self.time_step = None
 
   def reset(self, *, seed=None, options=None):
-    """Starts an episode; a seed reseeds the task's RandomState (the same seed, the same
-    episode). `options` are not used."""
+    """Starts an episode; a seed (an integer >= 0) reseeds the task's RandomState (the same
+    seed, the same episode). `options` (None or a dict) are not used.
+
+    Raises:
+      EnvironmentClosedError: after `close()`.
+      InvalidParameterError: for a bad seed or options.
+    """
+    if self._closed:
+      raise errors.EnvironmentClosedError(CLOSED_MESSAGE)
+    if seed is not None:
+      validation.integer('seed', seed, 0)
+    if options is not None and not isinstance(options, dict):
+      raise validation.invalid('options', 'must be None or a dict', options)
     del options
     super().reset(seed=seed)
     if seed is not None:
@@ -190,7 +206,9 @@ class Cx4Env(gymnasium.Env):
   def step(self, action):
     """Advances one control step with `action`; returns (observation, reward, terminated,
     truncated, info)."""
-    if self._ended:
+    if self._ended:  # one test a step: the closed case is found behind it
+      if self._closed:
+        raise errors.EnvironmentClosedError(CLOSED_MESSAGE)
       raise gymnasium.error.ResetNeeded(
           'the episode has ended (or not begun): call reset() before step()')
     time_step = self.dm_env.step(action)
@@ -203,14 +221,24 @@ class Cx4Env(gymnasium.Env):
 
   def render(self):
     """Returns the current frame, uint8 (height, width, 3), for render_mode 'rgb_array'
-    (None without a render mode)."""
+    (None without a render mode).
+
+    Raises:
+      EnvironmentClosedError: after `close()`.
+    """
+    if self._closed:
+      raise errors.EnvironmentClosedError(CLOSED_MESSAGE)
     if self.render_mode is None:
       return None
     from cx4_suite import render  # pylint: disable=import-outside-toplevel
     return render.render_frame(self.dm_env, **self._render_kwargs)
 
   def close(self):
-    """Frees the physics and its rendering contexts: the environment cannot step after."""
+    """Frees the physics and its rendering contexts: `step`, `reset` and `render` raise
+    `errors.EnvironmentClosedError` after; closing again does nothing."""
+    if self._closed:
+      return
+    self._closed = self._ended = True
     self.dm_env.close()
     self.dm_env.physics.free()
 

@@ -129,6 +129,11 @@ class Physics(dm_mujoco.Physics):
     self._body_ids = {}
     self._cache_views()
 
+  def reset(self, keyframe_id=None):
+    """As dm_control's `reset`, refusing a freed physics (`_dm_control.check_not_freed`)."""
+    _dm_control.check_not_freed(self)
+    super().reset(keyframe_id)
+
   def step(self, nstep=1):
     """Advances the physics by `nstep` steps, as dm_control's `Physics.step` does
     (`cx4_suite._dm_control.checked_stepper`), at a fraction of its per-step cost."""

@@ -14,6 +14,7 @@ matplotlib comes with the `plot` extra: `pip install cx4_suite[plot]`.
 import dataclasses
 import math
 import numbers
+import os
 import pathlib
 from typing import Optional
 
@@ -23,7 +24,9 @@ from cx4_suite import composers
 from cx4_suite import errors
 from cx4_suite import episodes
 from cx4_suite import motion
+from cx4_suite import outputs
 from cx4_suite import trajectory
+from cx4_suite import validation
 from cx4_suite.results import read_records
 
 FIGURE_WIDTH = 8.0  # inches
@@ -194,8 +197,10 @@ def sweep_figure(records, x, y, hue=None, out=None):
   """Returns a figure of metric `y` against parameter `x`, one line per value of parameter `hue`.
 
   Each point is the mean over the runs (seeds) with those values, with bars
-  from the smallest to the largest; a boolean metric's mean is a rate. Runs
-  that ended with an error are left out, and counted in the title. Values that
+  from the smallest to the largest; a boolean metric's mean is a rate. A run
+  that ended with an error counts as a failure in a rate (False), as the
+  command line's success column counts it, and is left out of a numeric
+  metric's mean (it has none); the title counts them either way. Values that
   are not all numbers are categories, in the order of their labels: a scene is
   labelled by its composers' calls (`set_joint_damping(damping=2.0)`, the
   arguments left at their defaults not shown; the empty scene 'default'), a
@@ -210,19 +215,33 @@ def sweep_figure(records, x, y, hue=None, out=None):
 
   Raises:
     UnknownNameError: for a key no record has; the message lists those there are.
-    InvalidParameterError: for an `out` of another suffix.
+    InvalidParameterError: for no records, an `out` of another suffix or that the
+      output-file policy refuses (`outputs`), or keys that are not strings.
+    errors.OutputFileError: when writing the file fails (a full disk), naming it.
   """
   _check_suffix(out)
-  if isinstance(records, (str, pathlib.Path)):
+  if out is not None:
+    outputs.check(out, 'out')
+  for role, key in (('x', x), ('y', y), ('hue', hue)):
+    if not (isinstance(key, str) or (role == 'hue' and key is None)):
+      raise validation.invalid(role, 'must be the name of a key of the records (a str)', key)
+  source = records
+  if isinstance(records, (str, bytes, os.PathLike)):
     records = read_records(records)
-  usable = [r for r in records if r.get('error') is None]
+  records = list(records)
+  if not records:
+    raise validation.invalid('records', 'must hold at least one run', source,
+                             f'{os.fsdecode(source)!r}, which holds none'
+                             if isinstance(source, (str, bytes, os.PathLike)) else None)
   run_keys = [key for key in RUN_KEYS if any(key in r for r in records)]
   _check_key('x', x, records, 'params', extra=run_keys)
   _check_key('y', y, records, 'metrics')
   if hue is not None:
     _check_key('hue', hue, records, 'params', extra=run_keys)
-  groups = _group(usable, x, y, hue)
+  usable = [r for r in records if r.get('error') is None]
   rate = all(isinstance(r['metrics'].get(y), bool) for r in usable if y in r['metrics'])
+  errored = [r for r in records if r.get('error') is not None]
+  groups = _group(usable + (_as_failures(errored, y) if rate else []), x, y, hue)
   numeric_x = all(_is_number(key[1]) for key in groups)
   categories = sorted({key[1] for key in groups}, key=_order)
   positions = {value: value if numeric_x else categories.index(value) for value in categories}
@@ -246,11 +265,22 @@ def sweep_figure(records, x, y, hue=None, out=None):
   axis.grid(True, alpha=0.3)
   if hue is not None:
     axis.legend()
-  left_out = len(records) - len(usable)
   task = ', '.join(sorted({str(r['task']) for r in records}))
-  axis.set_title(f'{task}: {y} against {x}' + (f' ({left_out} run(s) with an error left out)'
-                                                if left_out else ''))
+  axis.set_title(f'{task}: {y} against {x}' + _errors_note(len(errored), rate))
   return _save(figure, out)
+
+
+def _as_failures(records, y):
+  """Returns errored run records with metric `y` False: a run that failed is no success."""
+  return [{**record, 'metrics': {**record['metrics'], y: False}} for record in records]
+
+
+def _errors_note(count, rate):
+  """Returns the title's note of the `count` runs that ended with an error ('' for none)."""
+  if not count:
+    return ''
+  return (f' ({count} run(s) with an error, counted as failures)' if rate
+          else f' ({count} run(s) with an error left out: no value)')
 
 
 def _record_value(record, key, section):
@@ -382,15 +412,18 @@ def _figure_class():
 
 
 def _save(figure, out):
-  """Writes `figure` to `out` if given (by its suffix) and returns the figure."""
+  """Writes `figure` to `out` if given (by its suffix, by the output-file policy) and
+  returns the figure."""
   _check_suffix(out)
   if out is not None:
-    figure.savefig(out, dpi=DPI)
+    with outputs.new_file(out, 'out') as path:
+      figure.savefig(path, dpi=DPI, format=pathlib.Path(path).suffix[1:].lower())
   return figure
 
 
 def _check_suffix(out):
   """Raises `InvalidParameterError` for an `out` that is not None or a figure file's name."""
-  if out is not None and pathlib.Path(out).suffix.lower() not in FIGURE_SUFFIXES:
+  if out is not None and pathlib.Path(
+      os.fsdecode(validation.path('out', out))).suffix.lower() not in FIGURE_SUFFIXES:
     raise errors.InvalidParameterError(
         f'a figure file must end in one of {", ".join(FIGURE_SUFFIXES)}, got {str(out)!r}')

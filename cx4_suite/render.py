@@ -11,6 +11,7 @@ the `video` extra (imageio, and imageio-ffmpeg for .mp4):
 
 import contextlib
 import math
+import os
 import pathlib
 
 import mujoco
@@ -23,6 +24,7 @@ from cx4_suite import _gl
 from cx4_suite import cameras
 from cx4_suite import errors
 from cx4_suite import episodes
+from cx4_suite import outputs
 from cx4_suite import validation
 
 VIDEO_SUFFIXES = ('.mp4', '.gif')
@@ -65,33 +67,53 @@ def render_episode(env, camera='front', out=None, width=None, height=None, fps=N
     The frames as a uint8 array (frames, height, width, 3) if `out` is None,
     else the path written.
 
+  Every argument is checked, and `out` by the output-file policy (`outputs`:
+  a new or empty regular file in a writable folder), before the episode runs.
+
   Raises:
     UnknownNameError: for an unknown preset or model camera.
-    InvalidParameterError: for a bad size, frame rate or file suffix.
+    InvalidParameterError: for an `env` that is not a cx4 environment, a bad size,
+      frame rate, file suffix, policy, `overlay` or `progress`, or an `out` that the
+      output-file policy refuses.
+    EnvironmentClosedError: for an environment whose physics was freed.
     errors.GLUnavailableError: when no OpenGL backend works.
     errors.MissingExtraError: when writing a file without the `video` extra.
+    errors.OutputFileError: when writing the file fails (a full disk), naming it.
   """
+  episodes.check_environment(env)
   preset = cameras.get(camera)
   width, height = _size(preset, width, height)
   fps = _frame_rate(env, preset.fps if fps is None else fps)
+  overlay = validation.boolean('overlay', overlay)
+  progress = validation.boolean('progress', progress)
   suffix = _output_suffix(out, width, height)
+  if suffix is not None:
+    outputs.check(out, 'out')
   _check_can_render(env.physics, width, height, suffix)
-  if suffix in IMAGE_SUFFIXES:
-    _run_episode(env, policy, progress)
-    _imageio().imwrite(out, render_frame(env, preset, width, height, overlay))
-    return pathlib.Path(out)
   if suffix is None:
     frames = []
     _record(env, policy, fps, progress, preset, width, height, overlay, frames.append)
     return np.stack(frames)
-  with _video_writer(out, fps) as append:
-    _record(env, policy, fps, progress, preset, width, height, overlay, append)
+  with outputs.new_file(out, 'out') as path:
+    if suffix in IMAGE_SUFFIXES:
+      _run_episode(env, policy, progress)
+      _imageio().imwrite(path, render_frame(env, preset, width, height, overlay))
+    else:
+      with _video_writer(path, fps) as append:
+        _record(env, policy, fps, progress, preset, width, height, overlay, append)
   return pathlib.Path(out)
 
 
 def render_frame(env, camera='front', width=None, height=None, overlay=True):
   """Returns the current view of `env` through a camera preset, a uint8 (height, width, 3)
-  array."""
+  array.
+
+  Raises:
+    InvalidParameterError: for an `env` that is not a cx4 environment, or a bad size.
+    EnvironmentClosedError: for an environment whose physics was freed.
+  """
+  episodes.check_environment(env)
+  overlay = validation.boolean('overlay', overlay)
   preset = cameras.get(camera)
   width, height = _size(preset, width, height)
   return _Recorder(env, preset, width, height, overlay).frame()
@@ -192,7 +214,7 @@ def _output_suffix(out, width, height):
   """Returns the lower-case suffix of `out` (None for None) if it is one that can be written."""
   if out is None:
     return None
-  suffix = pathlib.Path(out).suffix.lower()
+  suffix = pathlib.Path(os.fsdecode(validation.path('out', out))).suffix.lower()
   allowed = VIDEO_SUFFIXES + IMAGE_SUFFIXES
   if suffix not in allowed:
     raise errors.InvalidParameterError(

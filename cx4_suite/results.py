@@ -14,8 +14,9 @@ last line; a complete last record that lacks only its newline is a record.
 A write or fsync that fails (a full disk, an I/O error) cuts the file back to
 the records before it and raises `errors.ResultsFileError`. Results live in
 regular files: a device, pipe or folder is refused before anything is read
-from it or written to it. A symbolic link is followed, and a missing target of
-one in an existing folder is created.
+from it or written to it (the writer by the output-file policy, `outputs`). A
+symbolic link is followed, and a missing target of one in an existing folder is
+created.
 """
 
 import fcntl
@@ -27,16 +28,14 @@ import stat
 import numpy as np
 
 from cx4_suite import errors
+from cx4_suite import outputs
+from cx4_suite import validation
 
 NEWLINE = b'\n'
 RECORD_KEYS = ('task', 'params', 'seed', 'metrics')  # every run record has these
 RECORD_START = b'{"task": '  # how every written record begins
-FILE_MODE = 0o644  # permissions of a new results file
 EXCERPT_LENGTH = 80  # bytes of a refused line quoted in its error
 READ_SIZE = 1 << 20  # bytes per read of an existing file
-FILE_KINDS = ((stat.S_ISDIR, 'a folder'), (stat.S_ISCHR, 'a character device'),
-              (stat.S_ISBLK, 'a block device'), (stat.S_ISFIFO, 'a named pipe'),
-              (stat.S_ISSOCK, 'a socket'))  # what a path that is not a regular file is
 
 
 def read_records(path):
@@ -81,9 +80,9 @@ class Writer:
   """
 
   def __init__(self, path, task_name, resume=False):
-    self.path = os.fspath(path)
+    self.path = outputs.check(path, 'out', append=True)
     self.task_name = task_name
-    self.resume = resume
+    self.resume = validation.boolean('resume', resume)
     self.records = []
     self._descriptor = None
     self._created = False
@@ -94,9 +93,9 @@ class Writer:
     self._prefix = b''  # written before the first record: a newline the file lacks
 
   def __enter__(self):
-    self._descriptor, self._created = _open(self._target, self.path)
+    self._descriptor, self._created = outputs.open_output(
+        self.path, 'out', append=True, flags=os.O_RDWR | os.O_APPEND)
     try:
-      _check_regular(self._descriptor, self.path)
       _lock(self._descriptor, self.path)
       self._check(_read_all(self._descriptor, self.path))
     except BaseException:
@@ -171,30 +170,14 @@ class Writer:
       self._prefix = NEWLINE
 
 
-def _open(target, path):
-  """Returns a read-write, appending descriptor of `target` (`path` with its links
-  followed) and whether it was created. A pipe's opening does not wait for a writer."""
-  flags = os.O_RDWR | os.O_APPEND | os.O_NONBLOCK
-  try:
-    try:
-      return os.open(target, flags | os.O_CREAT | os.O_EXCL, FILE_MODE), True
-    except FileExistsError:
-      return os.open(target, flags), False
-  except OSError as failure:
-    raise errors.InvalidParameterError(
-        f'{path}: cannot write results there ({failure.strerror}): expected a file'
-        ' in an existing, writable folder') from None
-
-
 def _check_regular(descriptor, path):
   """Raises `InvalidParameterError` unless `descriptor` is of a regular file: a device
-  such as /dev/zero would be read forever, and /dev/null keeps nothing."""
+  such as /dev/zero would be read forever."""
   mode = os.fstat(descriptor).st_mode
   if not stat.S_ISREG(mode):
-    kind = next((name for test, name in FILE_KINDS if test(mode)), 'not a file')
     raise errors.InvalidParameterError(
-        f'{path} is {kind}, not a regular file: results are kept in a regular file (or'
-        ' a link to one)')
+        f'{path} is {outputs.kind(mode)}, not a regular file: results are kept in a regular'
+        ' file (or a link to one)')
 
 
 def _lock(descriptor, path):

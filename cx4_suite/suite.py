@@ -26,8 +26,10 @@ import importlib.metadata
 import inspect
 import re
 import sys
+import typing
 import warnings
 
+from dm_control.rl import control
 from dm_control.utils import containers
 
 from cx4_suite import _dm_control
@@ -87,11 +89,20 @@ class Tasks(containers.TaggedTasks):
     self.broken = {}
     self._entry_points_loaded = False
     self._warned = set()  # the broken entry points a listing has warned of
+    self._adding = None  # the name `put` is adding
 
   def __getitem__(self, name):
-    if name not in self._tasks:  # TaggedTasks' own table: a name it lacks is looked for
+    if name != self._adding and not self.holds(name):
       self._find(name)
     return super().__getitem__(name)
+
+  def holds(self, name):
+    """Whether the table holds `name` now, looking for no task it lacks."""
+    try:
+      super().__getitem__(name)
+    except (KeyError, TypeError):  # TypeError: a name that cannot be a key
+      return False
+    return True
 
   def __iter__(self):
     self._list()
@@ -121,7 +132,7 @@ class Tasks(containers.TaggedTasks):
     tags = _checked_tags(name, tags)
     if self.registered.get(name) == (factory, tags):
       return
-    if name in self._tasks:
+    if self.holds(name):
       held = self.registered.get(name)
       raise errors.TaskRegistrationError(
           f'task name {name!r} is taken by a built-in task: choose another name' if held is None
@@ -133,10 +144,12 @@ class Tasks(containers.TaggedTasks):
     _update_dm_control()
 
   def put(self, name, factory, tags):
-    """Stores `factory` under `name` with `tags`, as `add` does, without looking `name` up."""
-    self._tasks[name] = factory
-    for tag in tags:
-      self._tags[tag][name] = factory
+    """Stores `factory`, whose `__name__` is `name`, with `tags` (dm_control's `add`)."""
+    self._adding = name  # `add` asks whether the table holds the name: look nothing up
+    try:
+      self.add(*tags)(factory)
+    finally:
+      self._adding = None
 
   def load_entry_points(self):
     """Registers the tasks of the installed packages' entry points, the first time only.
@@ -195,17 +208,27 @@ def _built_in_tasks():
 
 
 def _checked(name, factory):
-  """Returns `factory` wrapped to refuse a keyword argument it does not take, with their list."""
+  """Returns `factory` wrapped to refuse a keyword argument it does not take (naming them
+  and those it takes), to name the task in an error of the factory's own (chained), and to
+  refuse what is not a `control.Environment`."""
   parameters = inspect.signature(factory).parameters
 
   @functools.wraps(factory)
   def checked(**kwargs):
-    unknown = sorted(set(kwargs) - set(parameters))
-    if unknown:
-      raise errors.UnknownParameterError(
-          f'task {name!r} has no parameter {", ".join(map(repr, unknown))};'
-          f' valid parameters: {", ".join(parameters)}')
-    return factory(**kwargs)
+    validation.keywords(f'task {name!r}', kwargs, parameters)
+    try:
+      env = factory(**kwargs)
+    except errors.Cx4Error:
+      raise
+    except Exception as failure:  # a factory of one's own may raise anything
+      raise errors.TaskFactoryError(
+          f'task {name!r}: its factory {_described(factory)} raised'
+          f' {type(failure).__name__}: {failure}') from failure
+    if not isinstance(env, control.Environment):
+      raise errors.TaskFactoryError(
+          f'task {name!r}: its factory {_described(factory)} must return a'
+          f' dm_control.rl.control.Environment, got {validation.shown(env)}')
+    return env
 
   checked.__name__ = name
   return checked
@@ -311,12 +334,15 @@ def load(domain_name, task_name, task_kwargs=None, environment_kwargs=None,
     raise errors.UnknownNameError(
         f'domain {domain_name!r} does not exist; available: {", ".join(_DOMAINS)}')
   factory = task_factory(task_name)
-  if task_kwargs is not None and not isinstance(task_kwargs, dict):
-    raise errors.InvalidParameterError(
-        f'task_kwargs must be a dict of the task\'s parameters, got {task_kwargs!r}')
+  task_kwargs = validation.keyword_dict('task_kwargs', task_kwargs)
   visualize_reward = validation.boolean('visualize_reward', visualize_reward)
-  task_kwargs = dict(task_kwargs or {})
   if environment_kwargs is not None:
+    if task_kwargs.get('environment_kwargs') is not None:
+      raise errors.InvalidParameterError(
+          'environment_kwargs must be given once, as load(..., environment_kwargs=...) or as'
+          f" task_kwargs['environment_kwargs'], got both: {environment_kwargs!r} and"
+          f" {task_kwargs['environment_kwargs']!r}", parameter='environment_kwargs',
+          value=environment_kwargs)
     task_kwargs['environment_kwargs'] = environment_kwargs
   env = factory(**task_kwargs)
   env.task.visualize_reward = visualize_reward
@@ -339,39 +365,33 @@ def task_factory(task_name):
   return SUITE[task_name]
 
 
-def portable_name(task_name):
-  """Returns `task_name` as a worker process should receive it.
+class Registration(typing.NamedTuple):
+  """A task that `register_task` added in this process, as another process receives it:
+  `registered_name` registers it there (its factory travels by reference)."""
+  name: str
+  factory: typing.Callable
+  tags: tuple
 
-  A task that `register_task` added here is unknown to a fresh process: its
-  name comes back as a `str` that, unpickled there, registers the task first,
-  its factory travelling by reference. Built-in, entry point and
-  'module:factory' tasks are found by name alone, and their names, like
-  anything but a task's name, are returned as they are.
-  """
+
+def portable_task(task_name):
+  """Returns what a worker process should receive of the task `task_name`: the
+  `Registration` of one that `register_task` added here (unknown to a fresh process),
+  else the name itself (built-in, entry point and 'module:factory' tasks are found by
+  name alone; anything but a task's name is returned as it is, for `load` to refuse)."""
   if not isinstance(task_name, str) or task_name in SUITE.packaged:
     return task_name
   registration = SUITE.registered.get(task_name)
   if registration is None or not task_name.isidentifier():
     return task_name
-  return _RegisteredName(task_name, *registration)
+  return Registration(task_name, *registration)
 
 
-class _RegisteredName(str):
-  """A task name that registers its task in the process that unpickles it."""
-
-  def __new__(cls, name, factory, tags):
-    self = super().__new__(cls, name)
-    self.factory, self.tags = factory, tags
-    return self
-
-  def __reduce__(self):
-    return _registered, (str(self), self.factory, self.tags)
-
-
-def _registered(name, factory, tags):
-  """Registers a task unpickled from a `_RegisteredName` and returns its name."""
-  register_task(name, factory, tags)
-  return name
+def registered_name(task):
+  """Returns the name of `task` (a `portable_task`), registering a `Registration` first."""
+  if isinstance(task, Registration):
+    register_task(*task)
+    return task.name
+  return task
 
 
 def tunable_parameters(task_name):

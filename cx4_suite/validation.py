@@ -10,8 +10,11 @@ where input enters (a task or composer being made), never per step.
 """
 
 import contextlib
+import functools
+import inspect
 import math
 import numbers
+import os
 import sys
 
 import numpy as np
@@ -194,6 +197,55 @@ def choice(name, value, allowed):
   """Returns `value` if it is one of the strings `allowed`."""
   if not isinstance(value, str) or value not in allowed:
     raise invalid(name, f'must be one of {", ".join(map(repr, allowed))}', value)
+  return value
+
+
+def keyword_dict(name, value):
+  """Returns a copy of `value`, a dict of keyword arguments (str keys), or {} for None."""
+  if value is None:
+    return {}
+  if not isinstance(value, dict):
+    raise invalid(name, 'must be None or a dict of keyword arguments (parameter name ->'
+                        ' value)', value)
+  for key in value:
+    if not isinstance(key, str):
+      raise invalid(name, 'must have parameter names (str) as keys', value,
+                    f'the key {shown(key)}')
+  return dict(value)
+
+
+def keywords(what, kwargs, parameters):
+  """Raises `UnknownParameterError` for a keyword of `kwargs` that is not in `parameters`,
+  naming `what` ("task 'reach'"), the unknown ones and those it takes."""
+  unknown = sorted(key for key in kwargs if key not in parameters)
+  if unknown:
+    raise errors.UnknownParameterError(
+        f'{what} has no parameter {", ".join(map(repr, unknown))};'
+        f' valid parameters: {", ".join(parameters)}')
+
+
+def known_keywords(what):
+  """Returns a decorator that makes a function refuse, by `keywords`, a keyword argument it
+  does not take (naming `what` and the ones it takes) instead of Python's `TypeError`;
+  its signature is kept (`inspect.signature` reads the function's own)."""
+
+  def decorator(function):
+    parameters = inspect.signature(function).parameters
+
+    @functools.wraps(function)
+    def checked(*args, **kwargs):
+      keywords(what, kwargs, parameters)
+      return function(*args, **kwargs)
+
+    return checked
+
+  return decorator
+
+
+def path(name, value):
+  """Returns `value` if it is a path (str, bytes or os.PathLike)."""
+  if not isinstance(value, (str, bytes, os.PathLike)):
+    raise invalid(name, 'must be a path (str, bytes or os.PathLike)', value)
   return value
 
 

@@ -35,15 +35,16 @@ def view(task_name, task_kwargs=None, camera=None):
       the world).
 
   Raises:
+    UnknownNameError, UnknownParameterError, InvalidParameterError: for a bad
+      task, task argument or camera, checked first.
     errors.DisplayUnavailableError: without a display, or with a rendering backend
       other than GLFW.
-    UnknownNameError, UnknownParameterError, InvalidParameterError: for a bad
-      task, task argument or camera, before any window opens.
   """
-  check_display()
+  suite.task_factory(task_name)
   preset = None if camera is None else cameras.get(camera)
   loader = functools.partial(load_environment, task_name, task_kwargs, preset)
   policy = episodes.zeros_policy(loader().action_spec())
+  check_display()
   from dm_control import viewer  # pylint: disable=import-outside-toplevel
   viewer.launch(loader, policy=policy)
 

@@ -187,7 +187,7 @@ def test_sweep_resume_reports_the_whole_sweep(capsys, tmp_path):
     (['eval', 'pick_place', '--seed', '-1'], "must be an integer >= 0, got '-1'"),
     (['eval', 'hold'], "'hold' takes an action of shape (7,)"),
     (['eval', 'hold', '--policy', 'nowhere_at_all:hold'], "cannot import 'nowhere_at_all'"),
-    (['eval', 'hold', '--policy', 'json'], "--policy expects MODULE:NAME or expert, got 'json'"),
+    (['eval', 'hold', '--policy', 'json'], "--policy must be MODULE:NAME or 'expert', got 'json'"),
     (['eval', 'hold', '--policy', 'json:nothing'], "module 'json' has no 'nothing'"),
     (['eval', 'pick_place', '--policy', 'json:dumps'], "'pick_place' is scripted"),
     (['eval', 'pick_place', '--out', '/nonexistent/dir/x.json'],
@@ -266,8 +266,8 @@ def test_a_sweep_into_a_device_is_refused_naming_it_before_any_read(device, extr
   monkeypatch.setattr(os, 'pread', _no_reads)
   status, out, err = _run(capsys, 'sweep', 'track', '--grid', 'kp=800', '--out', device, *extra)
   assert (status, out) == (1, '')
-  assert err == (f'cx4-suite: error: {device} is a character device, not a regular file:'
-                 ' results are kept in a regular file (or a link to one)\n')
+  assert err == (f'cx4-suite: error: --out {device} is a character device, not a regular file:'
+                 ' outputs are written to regular files (or links to them)\n')
 
 
 @pytest.fixture
@@ -289,7 +289,7 @@ def test_a_policy_that_exits_is_reported_as_the_policys_in_one_line(
   status, _, err = _run(capsys, *command, '--policy', policy)
   assert status == 1 and err.count('\n') == 1
   code = '3' if policy.endswith('exits') else 'TimeStep(step_type=<StepType.FIRST: 0>'
-  assert err.startswith(f'cx4-suite: error: --policy {policy} raised SystemExit: {code}')
+  assert err.startswith(f'cx4-suite: error: policy {policy} raised SystemExit: {code}')
   assert len(err) < 200  # a TimeStep's observations are not printed
 
 
@@ -299,7 +299,7 @@ def test_a_policy_that_exits_in_a_sweeps_worker_process_is_reported_as_the_polic
   status, _, err = _run(capsys, 'sweep', 'hold', '--grid', 'time_limit=0.1', '--workers', '1',
                         '--policy', 'sys:exit', '--out', 'runs.jsonl')
   assert status == 1
-  assert err.startswith('cx4-suite: error: --policy sys:exit raised SystemExit: TimeStep(')
+  assert err.startswith('cx4-suite: error: policy sys:exit raised SystemExit: TimeStep(')
   assert err.count('\n') == 1
 
 

@@ -137,11 +137,12 @@ def test_out_of_range_action_is_recorded_not_clipped():
   assert result.error.startswith('InvalidActionError: action[0] = 10.0 is outside its range')
 
 
-def test_other_exceptions_propagate():
+def test_a_policy_that_raises_stops_the_episode_naming_it_the_original_chained():
   def broken(time_step):
     raise KeyError('bug in the policy')
-  with pytest.raises(KeyError, match='bug in the policy'):
+  with pytest.raises(errors.PolicyError, match="raised KeyError: 'bug in the policy'") as raised:
     evaluation.run_episode(_hold(), broken)
+  assert 'broken' in str(raised.value) and isinstance(raised.value.__cause__, KeyError)
 
 
 def test_evaluate_seeds_each_episode_and_matches_single_episodes():

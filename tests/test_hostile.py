@@ -21,9 +21,9 @@ from cx4_suite import ik
 from cx4_suite import model
 from cx4_suite import physics as physics_lib
 from cx4_suite import suite
-from cx4_suite.sweep import local_executor
-from cx4_suite.sweep import plan
-from cx4_suite.sweep import sweep
+from cx4_suite.sweeps import local_executor
+from cx4_suite.sweeps import plan
+from cx4_suite.sweeps import sweep
 from cx4_suite.tasks import checks
 from cx4_suite.tasks import manipulation
 import conftest  # pylint: disable=wrong-import-order
@@ -215,7 +215,7 @@ def test_a_task_name_that_is_not_a_string_is_refused(task_name):
 
 @pytest.mark.parametrize('task_kwargs', ['v_max=0.1', [('v_max', 0.1)], 0.1])
 def test_task_kwargs_that_are_not_a_dict_are_refused(task_kwargs):
-  with pytest.raises(errors.InvalidParameterError, match="^task_kwargs must be a dict"):
+  with pytest.raises(errors.InvalidParameterError, match="^task_kwargs must be None or a dict of keyword arguments"):
     suite.load('cx4', 'pick_place', task_kwargs=task_kwargs)
 
 
@@ -240,8 +240,11 @@ class _NoRuns:
 def test_a_sweep_out_in_a_missing_folder_or_on_a_read_only_filesystem_is_refused(where, tmp_path):
   out = {'missing folder': tmp_path / 'missing' / 'runs.jsonl', 'sysfs': '/sys/runs.jsonl',
          'procfs': '/proc/1/runs.jsonl'}[where]  # read-only for root too
-  with pytest.raises(errors.InvalidParameterError,
-                     match=re.escape(f'{out}: cannot write results there (')):
+  reason = {'missing folder': r'\(No such file or directory\)',
+            'sysfs': 'is on a file system that keeps nothing written to it',
+            'procfs': r'\(/proc/1 is not writable\)'}[where]
+  with pytest.raises(errors.InvalidParameterError, match=re.escape(f'out {out}') + '.*'
+                     + reason):
     sweep('track', {'kp': [800.0]}, executor=_NoRuns(), out=out)
   assert not (tmp_path / 'missing').exists()
 
@@ -318,7 +321,8 @@ def broken_policy(tmp_path, monkeypatch):
 def test_the_cli_reports_a_policy_that_raises_in_one_line(command, broken_policy, capsys):
   status, out, err = _cli(capsys, *command, '--policy', broken_policy)
   assert status == cli.EXIT_ERROR and 'Traceback' not in out + err
-  assert err == f'cx4-suite: error: --policy {broken_policy} raised RuntimeError: the policy broke\n'
+  assert err == (f'cx4-suite: error: policy {broken_policy} raised RuntimeError: the policy broke'
+                 ' (at its first call)\n')
 
 
 def test_the_cli_reports_any_other_failure_in_one_line(capsys, monkeypatch):

@@ -23,8 +23,8 @@ import conftest  # pylint: disable=wrong-import-order
 from cx4_suite import errors
 from cx4_suite import evaluation
 from cx4_suite import suite
-from cx4_suite.sweep import local_executor
-from cx4_suite.sweep import sweep
+from cx4_suite.sweeps import local_executor
+from cx4_suite.sweeps import sweep
 from cx4_suite.tasks import pick_place
 
 SUBPROCESS_TIMEOUT = 120  # s

@@ -197,6 +197,11 @@ def _unwritable(kind, tmp_path):
 
 
 UNWRITABLE = ['missing folder', 'a folder', 'read-only folder', 'system folder']
+# Why the output-file policy refuses each of them, after '<option> <path>'.
+UNWRITABLE_REASONS = (r'(: cannot write there \(.*\): expected a file in an existing, writable'
+                      r' folder| is a folder, not a regular file: outputs are written to regular'
+                      r' files \(or links to them\)| is on a file system that keeps nothing'
+                      r' written to it \(such as /proc or /sys\): choose a regular file)')
 
 
 @pytest.mark.parametrize('kind', UNWRITABLE)
@@ -204,7 +209,7 @@ def test_a_path_that_cannot_be_written_is_refused_naming_it(kind, tmp_path):
   path = _unwritable(kind, tmp_path)
   try:
     with pytest.raises(errors.InvalidParameterError,
-                       match=re.escape(f'{path}: cannot write results there (')):
+                       match=f'^{re.escape(f"out {path}")}{UNWRITABLE_REASONS}$'):
       with results.Writer(path, 'track'):
         pass
   finally:
@@ -239,8 +244,8 @@ def test_eval_out_refuses_a_path_that_cannot_be_written_before_any_episode(
   finally:
     tmp_path.chmod(0o755)
   err = capsys.readouterr().err
-  assert err.startswith(f'cx4-suite: error: --out {path}: cannot write there (')
-  assert err.endswith('): expected a file in an existing, writable folder\n')
+  assert re.fullmatch(f'cx4-suite: error: {re.escape(f"--out {path}")}{UNWRITABLE_REASONS}\n',
+                      err), err
 
 
 def test_a_refused_eval_leaves_no_out_file(capsys, tmp_path):
@@ -270,12 +275,13 @@ def test_a_device_is_refused_naming_it_before_anything_is_read_or_written(device
                                                                           monkeypatch):
   if not os.path.exists(device):
     pytest.skip(f'no {device} here')
-  message = f'{device} is a character device, not a regular file: results are kept in a regular'
+  written = f'out {device} is a character device, not a regular file: outputs are written to'
+  read = f'{device} is a character device, not a regular file: results are kept in a regular'
   monkeypatch.setattr(os, 'pread', _no_reads)
-  with pytest.raises(errors.InvalidParameterError, match=f'^{re.escape(message)}'):
+  with pytest.raises(errors.InvalidParameterError, match=f'^{re.escape(written)}'):
     with results.Writer(device, 'track', resume=resume):
       pass
-  with pytest.raises(errors.InvalidParameterError, match=f'^{re.escape(message)}'):
+  with pytest.raises(errors.InvalidParameterError, match=f'^{re.escape(read)}'):
     results.read_records(device)
 
 
@@ -418,7 +424,7 @@ def test_a_read_only_file_system_refuses_the_file_and_leaves_it(tmp_path, monkey
   monkeypatch.setattr(os, 'open', read_only)
   for resume in (False, True):
     with pytest.raises(errors.InvalidParameterError,
-                       match=re.escape(f'{path}: cannot write results there (Read-only file'
+                       match=re.escape(f'out {path}: cannot write there (Read-only file'
                                        ' system)')):
       with results.Writer(path, 'track', resume=resume):
         pass
@@ -506,7 +512,7 @@ def test_property_a_results_path_is_written_or_refused_naming_it_and_losing_noth
         kept = list(writer.records)
         writer.write(_record(5))
     except errors.Cx4Error as error:
-      assert str(error).startswith(path), str(error)
+      assert str(error).startswith((path, f'out {path}')), str(error)
       assert _bytes(path) == before  # a refused file is left byte for byte
     else:
       assert results.read_records(path) == kept + [_record(5)]

@@ -22,12 +22,12 @@ from cx4_suite import composers
 from cx4_suite import errors
 from cx4_suite import evaluation
 from cx4_suite.results import read_records
-from cx4_suite.sweep import dask_executor
-from cx4_suite.sweep import local_executor
-from cx4_suite.sweep import plan
-from cx4_suite.sweep import run_key
-from cx4_suite.sweep import run_one
-from cx4_suite.sweep import sweep
+from cx4_suite.sweeps import dask_executor
+from cx4_suite.sweeps import local_executor
+from cx4_suite.sweeps import plan
+from cx4_suite.sweeps import run_key
+from cx4_suite.sweeps import run_one
+from cx4_suite.sweeps import sweep
 import conftest  # pylint: disable=wrong-import-order
 
 # Short track episodes whose metrics differ between the grid's points.
@@ -138,15 +138,19 @@ def reference():
     return sweep('track', GRID, episodes=EPISODES, executor=executor)
 
 
-def test_the_package_exports_the_module_and_calling_it_runs_its_sweep(monkeypatch):
+def test_the_package_exports_the_sweep_function_and_the_module_is_a_plain_module():
+  import inspect  # pylint: disable=import-outside-toplevel
+  import types  # pylint: disable=import-outside-toplevel
   import cx4_suite  # pylint: disable=import-outside-toplevel
-  import cx4_suite.sweep as sweep_module  # pylint: disable=import-outside-toplevel
-  assert sweep_module is sys.modules['cx4_suite.sweep'] is cx4_suite.sweep
-  assert sweep_module.sweep is sweep and sweep_module.local_executor is local_executor
-  calls = []
-  monkeypatch.setattr(sweep_module, 'sweep', lambda *args, **kwargs: calls.append((args, kwargs)))
-  assert cx4_suite.sweep('track', GRID, out='runs.jsonl') is None
-  assert calls == [(('track', GRID), {'out': 'runs.jsonl'})]
+  from cx4_suite import sweep as exported  # pylint: disable=import-outside-toplevel
+  from cx4_suite import sweeps  # pylint: disable=import-outside-toplevel
+  assert exported is cx4_suite.sweep is sweeps.sweep is sweep
+  assert inspect.isfunction(cx4_suite.sweep) and type(sweeps) is types.ModuleType
+  assert list(inspect.signature(cx4_suite.sweep).parameters)[:3] == ['task_name', 'grid',
+                                                                     'episodes']
+  with pytest.raises(ModuleNotFoundError):
+    import cx4_suite.sweep  # pylint: disable=import-outside-toplevel,unused-import
+  assert cx4_suite.sweep is sweeps.sweep  # a failed import rebinds nothing
 
 
 def test_plan_is_the_cartesian_product_times_seeds():
@@ -392,12 +396,14 @@ def test_numpy_integers_serve_as_seed_episodes_and_workers():
   assert all(type(r['seed']) is int and r['error'] is None for r in records)
 
 
-@pytest.mark.parametrize('where', ['missing/runs.jsonl', '.'])
-def test_an_out_that_cannot_be_written_fails_before_any_run(where, tmp_path):
+@pytest.mark.parametrize('where, reason', [
+    ('missing/runs.jsonl', ': cannot write there (No such file or directory): expected a file'
+                           ' in an existing, writable folder'),
+    ('.', ' is a folder, not a regular file')])
+def test_an_out_that_cannot_be_written_fails_before_any_run(where, reason, tmp_path):
   out = tmp_path / where
   with pytest.raises(errors.InvalidParameterError,
-                     match=re.escape(f'{out}: cannot write results there (') + '.*'
-                           + re.escape('): expected a file in an existing, writable folder')):
+                     match=re.escape(f'out {out}{reason}')):
     sweep('track', {'kp': [800.0]}, executor=RefusingExecutor(), out=str(out))
   assert not (tmp_path / 'missing').exists()
 

@@ -12,7 +12,7 @@ from cx4_suite import evaluation
 from cx4_suite import suite
 from cx4_suite import trajectory
 from cx4_suite.results import read_records
-from cx4_suite.sweep import sweep
+from cx4_suite.sweeps import sweep
 
 HEAVY = composers.set_object_mass(0.05)
 DAMPED = composers.set_joint_damping(2.0)

@@ -1,18 +1,23 @@
 """Task parameter sweeps on local worker processes or a Dask cluster, streamed to JSON Lines.
 
-    from cx4_suite.sweep import sweep
-    records = sweep('pick_place', {'v_max': [0.05, 0.1]}, episodes=3, out='runs.jsonl')
+    import cx4_suite
+    records = cx4_suite.sweep('pick_place', {'v_max': [0.05, 0.1]}, episodes=3, out='runs.jsonl')
 
-The module itself is callable and runs `sweep`, so that the package exports it
-under its own name: `cx4_suite.sweep(...)` runs a sweep, and `cx4_suite.sweep`
-is this module, however it is imported.
+    from cx4_suite import sweeps
+    for record in sweeps.stream('track', {'kp': [800]}, episodes=10**6, out='runs.jsonl'):
+      ...
+
+`sweep` (also `cx4_suite.sweep`) returns every run's record; `stream` yields
+them as they finish, holding none of them, so a sweep of any number of runs
+runs in flat memory (the command line streams).
 
 A sweep runs every combination of the grid's values, each with every seed, one
 environment per run, in the worker that runs it. The calling process appends
 each finished run to `out` as one line (a `results.Writer`, which locks the
 file for the whole sweep), so a killed sweep leaves only whole lines (at worst
 a torn last line, which `resume=True` drops) and resuming runs exactly the
-runs that are missing.
+runs that are missing. At most `IN_FLIGHT` runs are handed to the executor at
+a time.
 
 A run is identified by its params, seed and policy as the records store them,
 with every number compared as a float: 800 and 800.0 are one value, True and 1
@@ -31,6 +36,7 @@ import ctypes
 import dataclasses
 import itertools
 import json
+import math
 import multiprocessing
 import os
 import pickle
@@ -38,14 +44,13 @@ import signal
 import sys
 import threading
 import time
-import types
 import typing
-
 
 from cx4_suite import composers
 from cx4_suite import episodes
 from cx4_suite import errors
 from cx4_suite import evaluation
+from cx4_suite import outputs
 from cx4_suite import results
 from cx4_suite import suite
 from cx4_suite import validation
@@ -54,6 +59,7 @@ PR_SET_PDEATHSIG = 1  # Linux prctl option: the signal a process gets when its p
 PARENT_POLL_INTERVAL = 1.0  # s between a worker's checks that its parent is alive
 ORPHAN_EXIT_STATUS = 1  # a worker's exit status when its parent has died
 EXECUTOR_METHODS = ('submit', 'map')  # what a sweep uses of its executor
+IN_FLIGHT = 256  # runs handed to the executor ahead of their results: memory stays flat
 
 
 @dataclasses.dataclass(frozen=True)
@@ -81,14 +87,7 @@ def run_key(params, seed, policy=None):
   return _value_key(params), _value_key(seed), policy
 
 
-def policy_name(policy):
-  """Returns the name a record stores of a sweep's `policy`: None, 'expert', or the
-  'module:name' of a function (as --policy takes it), or of the class of a callable
-  object (whose settings the name does not tell)."""
-  if policy is None or isinstance(policy, str):
-    return policy
-  named = policy if hasattr(policy, '__qualname__') else type(policy)
-  return f'{named.__module__}:{named.__qualname__}'
+policy_name = episodes.policy_name  # what a record stores of a sweep's policy
 
 
 def sweep(task_name, grid, episodes=1, seed=0, executor=None, out=None, resume=False,
@@ -106,8 +105,8 @@ def sweep(task_name, grid, episodes=1, seed=0, executor=None, out=None, resume=F
       `distributed.Client`'s `get_executor()`, or `dask_executor`); None runs a
       local process pool with one worker per core.
     out: path of the JSON Lines results file, or None to keep results in memory.
-    resume: with `out`, keep the runs already in the file and run only the others;
-      without it an existing non-empty `out` is an error.
+    resume: True or False; with `out`, keep the runs already in the file and run
+      only the others; without it an existing non-empty `out` is an error.
     policy: a picklable `policy(time_step) -> action` for agent tasks, or 'expert'
       for each run's packaged expert.
     progress: optional factory `progress(total=n)` of an object with `update(n)`
@@ -122,31 +121,67 @@ def sweep(task_name, grid, episodes=1, seed=0, executor=None, out=None, resume=F
 
   Raises:
     UnknownNameError, UnknownParameterError, InvalidParameterError: for a bad task,
-      grid, value, episodes, seed, policy, executor or progress, or an `out` that
-      cannot be used (not a regular file, in a missing or read-only folder, in use
-      by another sweep, or holding anything but runs of this task), before any
-      run starts.
+      grid, value, episodes, seed, resume, policy, executor or progress, or an
+      `out` that the output-file policy refuses (`outputs`: not a regular file, in
+      a missing or read-only folder) or that is in use by another sweep or holds
+      anything but runs of this task, before any run starts.
     errors.SweepInterruptedError: if a worker died; the finished runs are in `out`.
     errors.ResultsFileError: if a record could not be saved (a full disk); the
       runs saved before it are kept.
   """
+  by_key = {_record_key(record): record for record in stream(
+      task_name, grid, episodes, seed, executor, out, resume, policy, progress)}
+  name = policy_name(policy)
+  return [by_key[run_key(params, run_seed, name)]
+          for params, run_seed in _combinations(grid, evaluation.seeds(seed, episodes))]
+
+
+def stream(task_name, grid, episodes=1, seed=0, executor=None, out=None, resume=False,
+           policy=None, progress=None):
+  """Runs the sweep `sweep` runs, yielding each run's record as soon as it is known: those
+  already in `out` first (with `resume`), then each run as it finishes.
+
+  Arguments are as for `sweep`, and checked when `stream` is called; the grid's
+  values are tried, and `out` opened and locked, at the first record asked for. No
+  record is kept: memory stays flat however many runs the grid and `episodes`
+  make. Close the generator (or use it up) to release `out` and the executor.
+
+  Raises:
+    As `sweep`, while iterating.
+  """
   _check_arguments(executor, policy, progress, out)
-  task_name = suite.portable_name(task_name)
+  resume = validation.boolean('resume', resume)
+  seeds = evaluation.seeds(seed, episodes)
+  if out is not None:
+    outputs.check(out, 'out', append=True)
+  elif resume:
+    raise errors.InvalidParameterError('resume=True needs an out file, got out=None',
+                                       parameter='resume', value=resume)
+  return _stream(suite.portable_task(task_name), grid, seeds, executor, out, resume, policy,
+                 progress)
+
+
+def _stream(task, grid, seeds, executor, out, resume, policy, progress):
+  """The generator of `stream`, of the task `task` (a name or a `suite.Registration`)."""
+  task_name = suite.registered_name(task)
   with _results_file(out, task_name, resume) as (existing, write), \
       _executor_or_local(executor) as pool:
     if isinstance(pool, concurrent.futures.ProcessPoolExecutor):
       _check_picklable(policy)
-      _check_sendable(task_name)
-    runs = plan(task_name, grid, episodes, seed, policy, executor=pool)
-    finished = {}
+      _check_sendable(task)
+    _check_runs(task, grid, seeds, policy, pool)
+    belongs = _member_test(grid, seeds, policy_name(policy))
+    done = set()
     for record in existing:
-      finished.setdefault(_record_key(record), record)
-    missing = [run for run in runs if run.key not in finished]
-    if missing:
-      for record in _run_all(pool, task_name, missing, policy, progress):
-        write(record)
-        finished[_record_key(record)] = record
-  return [finished[run.key] for run in runs]
+      key = _record_key(record)
+      if key not in done and belongs(key):
+        done.add(key)
+        yield record
+    missing = (run for run in _runs(grid, seeds, policy) if run.key not in done)
+    total = len(seeds) * math.prod(len(values) for values in grid.values()) - len(done)
+    for record in _run_all(pool, task, missing, total, policy, progress):
+      write(record)
+      yield record
 
 
 def plan(task_name, grid, episodes=1, seed=0, policy=None, executor=None):
@@ -164,26 +199,61 @@ def plan(task_name, grid, episodes=1, seed=0, policy=None, executor=None):
   Raises:
     UnknownNameError, UnknownParameterError, InvalidParameterError: as in `sweep`.
   """
-  seed_list = evaluation.seeds(seed, episodes)
-  task_name = suite.portable_name(task_name)
-  _check_grid_shape(task_name, grid)
+  seeds = evaluation.seeds(seed, episodes)
+  _check_runs(suite.portable_task(task_name), grid, seeds, policy, executor)
+  return list(_runs(grid, seeds, policy))
+
+
+def _check_runs(task, grid, seeds, policy, executor):
+  """Checks the grid's shape, then each of its values as `plan` says, on `executor`."""
+  _check_grid_shape(suite.registered_name(task), grid)
   settings = [(key, value) for key, values in grid.items() for value in values] or [(None, None)]
   count = len(settings)
   apply = executor.map if executor is not None else map
-  for _ in apply(_check_setting, [task_name] * count, settings, [grid] * count,
-                 [seed_list[0]] * count, [policy] * count):
+  for _ in apply(_check_setting, [task] * count, settings, [grid] * count, [seeds[0]] * count,
+                 [policy] * count):
     pass
-  combinations = itertools.product(*grid.values())
-  return [Run(params=dict(zip(grid, values)), seed=s, policy=policy_name(policy))
-          for values in combinations for s in seed_list]
 
 
-def run_one(task_name, params, seed, policy=None):
+def _combinations(grid, seeds):
+  """Yields (params, seed) of every run of the grid, in grid order, seeds innermost."""
+  for values in itertools.product(*grid.values()):
+    for run_seed in seeds:
+      yield dict(zip(grid, values)), run_seed
+
+
+def _runs(grid, seeds, policy):
+  """Yields the `Run`s of the grid, in grid order, one at a time."""
+  name = policy_name(policy)
+  for params, run_seed in _combinations(grid, seeds):
+    yield Run(params=params, seed=run_seed, policy=name)
+
+
+def _member_test(grid, seeds, policy):
+  """Returns whether a run key (`run_key`) is one of the grid's runs, without listing them."""
+  combinations = {_value_key(dict(zip(grid, values))) for values in itertools.product(
+      *grid.values())}
+  first, last = float(seeds[0]), float(seeds[-1])
+
+  def belongs(key):
+    params, seed_text, run_policy = key
+    seed_value = json.loads(seed_text)
+    return (params in combinations and run_policy == policy
+            and isinstance(seed_value, float) and seed_value.is_integer()
+            and first <= seed_value <= last)
+
+  return belongs
+
+
+def run_one(task, params, seed, policy=None):
   """Loads the task with `params` and `seed`, runs one episode and returns its record.
 
-  A task error at load (a combination of values the task rejects) is recorded
-  as the run's error like a failed episode.
+  `task` is a task's name, or the `suite.Registration` of one registered in the
+  process that sent it, which is registered here first. A task error at load (a
+  combination of values the task rejects) is recorded as the run's error like a
+  failed episode.
   """
+  task_name = suite.registered_name(task)
   try:
     env = evaluation.load(task_name, params, seed)
   except errors.Cx4Error as failure:
@@ -273,9 +343,10 @@ def _check_grid_shape(task_name, grid):
     _check_distinct(key, values)
 
 
-def _check_setting(task_name, setting, grid, seed, policy):
+def _check_setting(task, setting, grid, seed, policy):
   """Checks that the grid value `setting` (key, value) loads alone or in one of the grid's
   combinations, and the policy against it; raises the error of the value alone if none does."""
+  task_name = suite.registered_name(task)
   key, value = setting
   if key is None:
     return _try(task_name, {}, seed, policy)
@@ -302,14 +373,14 @@ def _check_picklable(policy):
         " a function defined at a module's top level, or 'expert'") from None
 
 
-def _check_sendable(task_name):
+def _check_sendable(task):
   """Raises `InvalidParameterError` unless a task registered here can travel to a worker
-  process (`suite.portable_name`), its factory pickled by reference."""
+  process (`suite.portable_task`), its factory pickled by reference."""
   try:
-    pickle.dumps(task_name)
+    pickle.dumps(task)
   except (pickle.PicklingError, TypeError, AttributeError) as failure:
     raise errors.InvalidParameterError(
-        f'task {str(task_name)!r} cannot be sent to the sweep\'s worker processes ({failure}):'
+        f'task {suite.registered_name(task)!r} cannot be sent to the sweep\'s worker processes ({failure}):'
         " register a factory defined at a module's top level, or name the task"
         " 'module:factory'") from None
 
@@ -380,8 +451,6 @@ def _full_composer_dict(value):
 def _results_file(out, task_name, resume):
   """Yields (the records already in `out`, `write(record)`), both empty without `out`."""
   if out is None:
-    if resume:
-      raise errors.InvalidParameterError('resume=True needs an out file, got out=None')
     yield [], lambda record: None
     return
   with results.Writer(out, task_name, resume) as writer:
@@ -397,34 +466,48 @@ def _executor_or_local(executor):
     yield pool
 
 
-def _run_all(pool, task_name, runs, policy, progress):
-  """Yields each run's record as it finishes.
+def _run_all(pool, task, runs, total, policy, progress):
+  """Yields the record of each of the `total` runs of the iterator `runs` as it finishes,
+  handing at most `IN_FLIGHT` of them to `pool` at a time.
 
   A run whose worker died is skipped, and once every other run has finished,
-  errors.SweepInterruptedError reports it. Any other exception from a run propagates
-  at once, and the runs not started are cancelled.
+  errors.SweepInterruptedError reports it, with the runs that a pool broken by
+  the death could not take. Any other exception from a run propagates at once,
+  and the runs not started are cancelled.
   """
-  futures = [pool.submit(run_one, task_name, run.params, run.seed, policy) for run in runs]
-  bar = progress(total=len(runs)) if progress is not None else None
-  lost = []
+  bar = progress(total=total) if progress is not None else None
+  runs, pending, lost, finished = iter(runs), set(), [], 0
   try:
-    for future in concurrent.futures.as_completed(futures):
-      try:
-        record = future.result()
-      except _worker_lost_errors() as error:
-        lost.append(error)
-        continue
-      yield record
-      if bar is not None:
-        bar.update(1)
+    while True:
+      for run in itertools.islice(runs, IN_FLIGHT - len(pending)):
+        try:
+          pending.add(pool.submit(run_one, task, run.params, run.seed, policy))
+        except _worker_lost_errors() as error:  # a pool that a dead worker broke
+          lost.append(error)
+          runs = iter(())
+          break
+      if not pending:
+        break
+      done, pending = concurrent.futures.wait(
+          pending, return_when=concurrent.futures.FIRST_COMPLETED)
+      for future in done:
+        try:
+          record = future.result()
+        except _worker_lost_errors() as error:
+          lost.append(error)
+          continue
+        finished += 1
+        yield record
+        if bar is not None:
+          bar.update(1)
   finally:
-    for future in futures:
+    for future in pending:
       future.cancel()
     if bar is not None:
       bar.close()
   if lost:
     raise errors.SweepInterruptedError(
-        f'{len(lost)} of {len(runs)} runs lost their worker'
+        f'{total - finished} of {total} runs lost their worker'
         f' ({type(lost[0]).__name__}: {lost[0] or "no reason given"});'
         ' the finished runs are saved: resume the sweep to run the others')
 
@@ -467,13 +550,3 @@ def _watch_parent(parent_pid):
   while os.getppid() == parent_pid:
     time.sleep(PARENT_POLL_INTERVAL)
   os._exit(ORPHAN_EXIT_STATUS)  # pylint: disable=protected-access
-
-
-class _CallableModule(types.ModuleType):
-  """This module's type: calling the module runs `sweep`."""
-
-  def __call__(self, *args, **kwargs):
-    return sweep(*args, **kwargs)
-
-
-sys.modules[__name__].__class__ = _CallableModule
