@@ -562,7 +562,7 @@ def _over_floor(argument, xyz):
 
 def _condim(argument, condim):
   """Returns `condim` as an int if it is one of CONDIMS."""
-  if isinstance(condim, bool) or condim not in CONDIMS:
+  if not validation.is_real(condim) or condim not in CONDIMS:  # not a bool, nor 3+0j
     raise validation.invalid(argument, f'must be one of {", ".join(map(str, CONDIMS))}', condim)
   return int(condim)
 

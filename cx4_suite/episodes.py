@@ -68,8 +68,10 @@ def expert_policy(env):
   action mode; it is bound to `env` and follows its episodes across resets.
 
   Raises:
+    InvalidParameterError: for an `env` that is not a cx4 environment.
     UnknownNameError: for a task without an expert.
   """
+  check_environment(env)
   return env.task.expert_policy(env.physics)
 
 

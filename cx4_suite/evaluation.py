@@ -122,7 +122,7 @@ def evaluate(task_name, task_kwargs=None, episodes=1, seed=0, policy=None):
     UnknownNameError, UnknownParameterError, InvalidParameterError: for a task,
       keyword argument or value the task does not accept, or bad `episodes`/`seed`.
   """
-  task_kwargs = dict(task_kwargs or {})
+  task_kwargs = validation.keyword_dict('task_kwargs', task_kwargs)
   if 'random' in task_kwargs:
     raise errors.InvalidParameterError(
         f'task_kwargs must not set random (got {task_kwargs["random"]!r}):'
@@ -205,6 +205,8 @@ def summarize(records, keys=(), order=()):
     the highest for the other metrics (peak speeds, cycle times). A metric stored
     as None (not finite) makes both NaN.
   """
+  if not isinstance(keys, (list, tuple)) or not all(isinstance(key, str) for key in keys):
+    raise validation.invalid('keys', 'must be a list or tuple of parameter names (str)', keys)
   groups = {_group_key(params): _Group(params) for params in order}
   for record in records:
     params = {key: record['params'][key] for key in keys}

@@ -197,6 +197,9 @@ class Plan:
   primitives: tuple
 
   def __post_init__(self):
+    if not isinstance(self.primitives, (list, tuple)):
+      raise validation.invalid('plan', 'must be made of a list or tuple of primitives (or'
+                                       ' joined with +: pick() + place())', self.primitives)
     primitives = tuple(self.primitives)
     for entry in primitives:
       if not isinstance(entry, Primitive):
@@ -266,21 +269,34 @@ def _check_holding(primitives):
 
 
 def from_dict(data):
-  """Returns the plan `data` describes: a `Plan.to_dict()` list (or one primitive's dict)."""
+  """Returns the plan `data` describes: a `Plan.to_dict()` list (or one primitive's dict).
+
+  Raises:
+    InvalidParameterError: for anything else (a list of primitives, not dicts, is
+      refused with the advice to join them with +), naming the entry and what a
+      primitive dict must be.
+  """
   entries = [data] if isinstance(data, dict) else data
   if not isinstance(entries, (list, tuple)):
-    raise errors.InvalidParameterError(f'a plan must be a list of primitive dicts, got {data!r}')
+    raise validation.invalid('plan', 'must be a Plan (pick() + place()) or its to_dict() list'
+                                     ' of primitive dicts', data)
+  if entries and all(isinstance(entry, Primitive) for entry in entries):
+    raise validation.invalid('plan', 'must be a Plan: join primitives with + (pick() + place())'
+                                     ' or pass Plan((...)), not a list of them', data)
   primitives = []
-  for entry in entries:
-    if not isinstance(entry, dict) or entry.get('primitive') not in _PRIMITIVES:
-      raise errors.InvalidParameterError(
-          f'a primitive dict must be {{"primitive": NAME, ...}} with NAME one of'
-          f' {", ".join(sorted(_PRIMITIVES))}, got {entry!r}')
+  for index, entry in enumerate(entries):
+    if not isinstance(entry, dict) or not isinstance(entry.get('primitive'), str) or (
+        entry['primitive'] not in _PRIMITIVES):
+      names = ', '.join(sorted(_PRIMITIVES))
+      raise validation.invalid(f'plan[{index}]', 'must be a primitive dict {"primitive": NAME,'
+                                                 f' ...}} with NAME one of {names}', entry)
+    kind = _PRIMITIVES[entry['primitive']]
     arguments = {key: value for key, value in entry.items() if key != 'primitive'}
-    try:
-      primitives.append(_PRIMITIVES[entry['primitive']](**arguments))
-    except TypeError as error:
-      raise errors.InvalidParameterError(f'primitive {entry["primitive"]!r}: {error}') from None
+    fields = [field.name for field in dataclasses.fields(kind)]
+    if any(key not in fields for key in arguments):
+      raise validation.invalid(f'plan[{index}]', f'must give {kind.name} no arguments but'
+                                                 f' {", ".join(fields) or "none"}', entry)
+    primitives.append(kind(**arguments))
   return Plan(tuple(primitives))
 
 

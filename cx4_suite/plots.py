@@ -77,7 +77,12 @@ def record_episode(env, policy=None, label=''):
 
   `policy` is as for `episodes.steps`: None for a scripted task, a callable
   `policy(time_step) -> action`, or 'expert'.
+
+  Raises:
+    InvalidParameterError: for an `env` that is not a cx4 environment, or a policy
+      that does not fit it.
   """
+  episodes.check_environment(env)
   return _trace([_sample(env) for _ in episodes.steps(env, policy)], label, env.task.states)
 
 
@@ -143,6 +148,9 @@ def state_intervals(trace):
 def episode_figure(trace, out=None):
   """Returns a figure of one episode: speed, acceleration, tracking error (where the task
   commands a position) and a timeline of the states and the weld; written to `out` if given."""
+  if not isinstance(trace, Trace):
+    raise validation.invalid('trace', 'must be a plots.Trace (record_episode(env))', trace)
+  _check_suffix(out)
   figure_class = _figure_class()
   error = tracking_error(trace)
   rows = list(state_intervals(trace)) + [WELD_ROW]

@@ -46,7 +46,7 @@ def read_records(path):
       one), or a path that is not a regular file that can be opened.
     ResultsFileError: if reading the file fails.
   """
-  path = os.fspath(path)
+  path = os.fsdecode(os.fspath(validation.path('path', path)))
   try:
     descriptor = os.open(path, os.O_RDONLY | os.O_NONBLOCK)
   except OSError as failure:
@@ -81,6 +81,8 @@ class Writer:
 
   def __init__(self, path, task_name, resume=False):
     self.path = outputs.check(path, 'out', append=True)
+    if not isinstance(task_name, str):
+      raise validation.invalid('task_name', 'must be the name of a task (str)', task_name)
     self.task_name = task_name
     self.resume = validation.boolean('resume', resume)
     self.records = []

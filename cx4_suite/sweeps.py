@@ -286,13 +286,17 @@ def dask_executor(address):
   """Yields an Executor that runs on the Dask scheduler at `address`, closing the client after.
 
   Raises:
-    ImportError: without Dask's distributed package (the `cx4_suite[dask]` extra).
+    InvalidParameterError: for an address that is not a str ('tcp://host:8786').
+    MissingExtraError: without Dask's distributed package (the `cx4_suite[dask]` extra).
     OSError: if the scheduler cannot be reached.
   """
+  if not isinstance(address, str):
+    raise validation.invalid('address', "must be a Dask scheduler's address (a str such as"
+                                        " 'tcp://127.0.0.1:8786')", address)
   try:
     import distributed  # pylint: disable=import-outside-toplevel
   except ImportError as missing:
-    raise ImportError(
+    raise errors.MissingExtraError(
         "a Dask scheduler needs dask's distributed: pip install 'cx4_suite[dask]'") from missing
   with distributed.Client(address) as client:
     yield client.get_executor()

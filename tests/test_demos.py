@@ -161,7 +161,7 @@ def test_a_missing_minari_is_a_missing_extra(datasets, monkeypatch):
 
 
 def test_bad_task_kwargs_and_episodes_are_refused(datasets):
-  with pytest.raises(errors.InvalidParameterError, match='task_kwargs must be a dict'):
+  with pytest.raises(errors.InvalidParameterError, match='task_kwargs must be None or a dict'):
     demos.record('reach', 'cx4/reach/expert-v0', task_kwargs=[('reward', 'sparse')])
   with pytest.raises(errors.InvalidParameterError, match='episodes must be an integer >= 1'):
     demos.record('reach', 'cx4/reach/expert-v0', episodes=0)

@@ -10,6 +10,7 @@ import pytest
 from cx4_suite import cli
 from cx4_suite import composers
 from cx4_suite import errors
+from cx4_suite import evaluation
 from cx4_suite import fsm
 from cx4_suite import motion
 from cx4_suite import plots
@@ -133,9 +134,25 @@ def test_sweep_figure_plots_the_mean_per_value(tmp_path):
     line = curve.lines[0]
     np.testing.assert_allclose(line.get_xdata(), [0.05, 0.1, 0.2])
     np.testing.assert_allclose(line.get_ydata(), [0.55, 0.6, 0.7])  # mean over seeds 0 and 1
-  assert '1 run(s) with an error left out' in axis.get_title()
+  assert '(1 run(s) with an error left out: no value)' in axis.get_title()
   rate = plots.sweep_figure(records, x='kp', y='success').axes[0]
-  np.testing.assert_allclose(rate.containers[0].lines[0].get_ydata(), [0.5, 0.5])
+  # kp=800: 3 successes of 6 runs, and the errored run is a seventh, failed, as the table
+  # counts it; kp=3200: 3 of 6.
+  np.testing.assert_allclose(rate.containers[0].lines[0].get_ydata(), [3 / 7, 0.5])
+  assert rate.get_title().endswith('(1 run(s) with an error, counted as failures)')
+
+
+def test_a_sweep_plot_rate_matches_the_tables_success_rate_with_errored_runs():
+  records = [_record({'kp': 800}, seed, {'success': True}) for seed in range(3)]
+  records.append(_record({'kp': 800}, 3, {'success': False}, error='PhysicsError: diverged'))
+  axis = plots.sweep_figure(records, x='kp', y='success').axes[0]
+  summary, = evaluation.summarize(records, ['kp'])
+  assert summary['success_rate'] == 0.75
+  np.testing.assert_allclose(axis.containers[0].lines[0].get_ydata(), [0.75])
+  assert '1 run(s) with an error, counted as failures' in axis.get_title()
+  clean = plots.sweep_figure(records[:3], x='kp', y='success').axes[0]
+  np.testing.assert_allclose(clean.containers[0].lines[0].get_ydata(), [1.0])
+  assert 'error' not in clean.get_title()
 
 
 def test_sweep_figure_with_categorical_values(tmp_path):
