@@ -186,7 +186,13 @@ def _new_dataset_path(dataset_id):
   except (ValueError, TypeError):  # malformed; TypeError: no version
     raise errors.InvalidParameterError(f'dataset_id {requirement}, got {dataset_id!r}',
                                        parameter='dataset_id', value=dataset_id) from None
-  path = get_dataset_path(dataset_id)
+  try:
+    path = get_dataset_path(dataset_id)  # makes the datasets folder if missing
+  except OSError as failure:
+    raise errors.InvalidParameterError(
+        f'dataset_id {dataset_id!r}: cannot write there: the datasets folder cannot be made'
+        f' ({failure.strerror}: {failure.filename}); set MINARI_DATASETS_PATH to a writable'
+        ' folder', parameter='dataset_id', value=dataset_id) from None
   if path.exists():
     raise errors.InvalidParameterError(
         f'dataset_id {dataset_id!r} already exists (at {path}): choose a new name or version,'

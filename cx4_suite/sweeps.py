@@ -480,21 +480,21 @@ def _run_all(pool, task, runs, total, policy, progress):
   and the runs not started are cancelled.
   """
   bar = progress(total=total) if progress is not None else None
-  runs, pending, lost, finished = iter(runs), set(), [], 0
+  runs, pending, lost, finished = iter(runs), {}, [], 0  # pending: futures in submit order
   try:
     while True:
       for run in itertools.islice(runs, IN_FLIGHT - len(pending)):
         try:
-          pending.add(pool.submit(run_one, task, run.params, run.seed, policy))
+          pending[pool.submit(run_one, task, run.params, run.seed, policy)] = None
         except _worker_lost_errors() as error:  # a pool that a dead worker broke
           lost.append(error)
           runs = iter(())
           break
       if not pending:
         break
-      done, pending = concurrent.futures.wait(
-          pending, return_when=concurrent.futures.FIRST_COMPLETED)
-      for future in done:
+      done, _ = concurrent.futures.wait(pending, return_when=concurrent.futures.FIRST_COMPLETED)
+      for future in [future for future in pending if future in done]:
+        del pending[future]
         try:
           record = future.result()
         except _worker_lost_errors() as error:
