@@ -162,9 +162,12 @@ class Cx4Env(gymnasium.Env):
       render_kwargs: optional dict of `render.render_frame`'s camera, width, height, overlay.
 
     Raises:
-      InvalidParameterError: for a bad flatten_observation or render mode.
+      InvalidParameterError: for a `dm_env` that is not a cx4 environment, a bad
+        flatten_observation or render mode.
       UnknownParameterError: for a render kwarg `render.render_frame` does not take.
+      EnvironmentClosedError: for a `dm_env` whose physics was freed.
     """
+    episodes.check_environment(dm_env, 'dm_env')
     self.dm_env = dm_env
     self._flatten = validation.boolean('flatten_observation', flatten_observation)
     self.render_mode = _render_mode(render_mode)
@@ -270,6 +273,7 @@ class Cx4GoalEnv(Cx4Env):
       InvalidParameterError: for a task without goals, or a bad render mode.
       UnknownParameterError: for a render kwarg `render.render_frame` does not take.
     """
+    episodes.check_environment(dm_env, 'dm_env')
     task = dm_env.task
     if not all(callable(getattr(task, hook, None)) for hook in GOAL_HOOKS):
       raise errors.InvalidParameterError(

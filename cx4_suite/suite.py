@@ -10,7 +10,10 @@ not do that by itself.
 
 `SUITE` is the domain's task table, a `dm_control.utils.containers.TaggedTasks`
 (task name -> factory, with tags such as 'benchmarking', 'scripted' and
-'agent'); `ALL_TASKS`, `BENCHMARKING` and `TASKS_BY_DOMAIN` are read from it.
+'agent'); `ALL_TASKS`, `BENCHMARKING` and `TASKS_BY_DOMAIN` are read from it
+each time they are asked for (the module's `__getattr__`, PEP 562), so that
+they list the installed packages' tasks, which load at the first listing,
+without this module importing every such package when it is imported.
 Tasks of your own reach it three ways (see `register_task`): registered in this
 process, as entry points of the group `cx4_suite.tasks` in an installed
 package's metadata (`sort = mytasks:sort`), which every process finds, and as

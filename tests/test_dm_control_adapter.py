@@ -2,7 +2,8 @@
 
 Each failure names the dm_control symbol and version that changed. The uses
 live in `cx4_suite._dm_control`, but for one checked here too: `cx4_suite.physics`
-overrides `Physics._reload_from_data`.
+overrides `Physics._reload_from_data`. `cx4_suite.suite.Tasks` extends
+`TaggedTasks` through its public methods only, checked here too.
 """
 
 import copy
@@ -22,6 +23,7 @@ from dm_control import mujoco as dm_mujoco
 from dm_control.rl import control
 
 from cx4_suite import _dm_control
+from cx4_suite import errors
 from cx4_suite import physics as physics_lib
 from cx4_suite import suite
 from cx4_suite.tasks import base
@@ -143,6 +145,7 @@ RENDER_FACTS = '''
 import json, sys
 import cx4_suite
 from cx4_suite import _dm_control
+from cx4_suite import errors
 render = sys.modules[_dm_control.RENDER_MODULE]
 facts = {'deferred': sorted(set(vars(render)) & set(_dm_control.BACKEND_NAMES))}
 from dm_control.mujoco import engine
@@ -269,3 +272,37 @@ def test_dm_control_suite_load_finds_a_domain_in_its_domain_table(monkeypatch):
   assert env.task.__class__.__module__ == 'cx4_suite.tasks.hold', (
       f'{DM_CONTROL}: dm_control.suite.load no longer reads dm_control.suite._DOMAINS')
 
+
+
+def test_physics_free_deletes_the_data_that_tells_a_freed_physics():
+  physics = _physics()
+  assert not _dm_control.is_freed(physics)
+  step = _dm_control.checked_stepper(physics)
+  step(1, physics.legacy_step)
+  physics.free()
+  assert _dm_control.is_freed(physics), (
+      f'{DM_CONTROL}: dm_control.mujoco.Physics.free() no longer deletes'
+      f' Physics.{_dm_control.PHYSICS_DATA}, which tells cx4_suite a freed physics')
+  with pytest.raises(errors.EnvironmentClosedError, match='freed'):
+    step(1, physics.legacy_step)
+  with pytest.raises(errors.EnvironmentClosedError, match='freed'):
+    _dm_control.check_not_freed(physics)
+
+
+def test_the_task_table_uses_tagged_tasks_public_api_only():
+  """suite.Tasks stores through TaggedTasks.add (which stores a factory under its __name__
+  and asks `name in self` first) and reads through its Mapping methods and `tagged`."""
+  tasks = suite.Tasks()
+
+  def made(random=None, environment_kwargs=None):
+    del random, environment_kwargs
+  made.__name__ = 'made_here'
+  tasks.put('made_here', made, ('scripted', 'benchmarking'))
+  assert tasks.holds('made_here') and not tasks.holds('other') and not tasks.holds([])
+  assert dict(tasks.tagged('scripted')) == {'made_here': made} == dict(
+      tasks.tagged('benchmarking', 'scripted')), (
+          f'{DM_CONTROL}: TaggedTasks.add no longer stores a factory under its __name__'
+          ' with each tag')
+  assert sorted(tasks.tags()) == ['benchmarking', 'scripted']
+  with pytest.raises(ValueError):  # add refuses a name it holds: suite.Tasks checks first
+    tasks.put('made_here', made, ())
