@@ -32,6 +32,7 @@ NOT_TUNABLE, tunable_parameters, task_description = (
     suite.NOT_TUNABLE, suite.tunable_parameters, suite.task_description)
 DIVERGENCE = (control.PhysicsError, errors.SimulationDivergedError)
 EPISODE_FAILURES = DIVERGENCE + (errors.Cx4Error,)
+RECORD_EXCERPT = 80  # characters of a refused record quoted in its error
 
 
 @dataclasses.dataclass(frozen=True)
@@ -209,12 +210,25 @@ def summarize(records, keys=(), order=()):
     raise validation.invalid('keys', 'must be a list or tuple of parameter names (str)', keys)
   groups = {_group_key(params): _Group(params) for params in order}
   for record in records:
+    _check_record(record, keys)
     params = {key: record['params'][key] for key in keys}
     key = _group_key(params)
     if key not in groups:
       groups[key] = _Group(params)
     groups[key].add(record)
   return [group.summary() for group in groups.values() if group.runs]
+
+
+def _check_record(record, keys):
+  """Raises `InvalidParameterError` unless `record` is a run record `summarize` can count."""
+  if not (isinstance(record, dict) and isinstance(record.get('metrics'), dict)
+          and 'error' in record and (not keys or (isinstance(record.get('params'), dict)
+                                                   and all(key in record['params'] for key in keys)))):
+    text = repr(record)
+    raise validation.invalid(
+        'records', "must be run records: dicts with 'metrics', 'error' and, to group by keys,"
+                   " 'params' holding them", record,
+        f'an entry {text[:RECORD_EXCERPT]}{"..." if len(text) > RECORD_EXCERPT else ""}')
 
 
 def _group_key(params):
