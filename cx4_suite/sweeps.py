@@ -286,9 +286,9 @@ def dask_executor(address):
   """Yields an Executor that runs on the Dask scheduler at `address`, closing the client after.
 
   Raises:
-    InvalidParameterError: for an address that is not a str ('tcp://host:8786').
+    InvalidParameterError: for an address that is not a str ('tcp://host:8786'), or
+      where no scheduler can be reached.
     MissingExtraError: without Dask's distributed package (the `cx4_suite[dask]` extra).
-    OSError: if the scheduler cannot be reached.
   """
   if not isinstance(address, str):
     raise validation.invalid('address', "must be a Dask scheduler's address (a str such as"
@@ -298,7 +298,13 @@ def dask_executor(address):
   except ImportError as missing:
     raise errors.MissingExtraError(
         "a Dask scheduler needs dask's distributed: pip install 'cx4_suite[dask]'") from missing
-  with distributed.Client(address) as client:
+  try:
+    client = distributed.Client(address)
+  except (OSError, ValueError, TypeError) as failure:  # unreachable, or no scheduler address
+    raise errors.InvalidParameterError(
+        f'address {address!r}: no Dask scheduler can be reached there'
+        f' ({type(failure).__name__}: {failure})', parameter='address', value=address) from failure
+  with client:
     yield client.get_executor()
 
 
