@@ -371,11 +371,8 @@ def expert_policy(gym_env):
 def make_agent_env(task_name, task_kwargs=None, **kwargs):
   """Returns `make_gym_env` of the agent variant of `task_name`: `task_kwargs` over
   AGENT_DEFAULTS (controller='agent', action='ee_delta'), the other arguments as given."""
-  if task_kwargs is not None and not isinstance(task_kwargs, dict):
-    raise errors.InvalidParameterError(
-        f'task_kwargs must be a dict of the task\'s keyword arguments, got {task_kwargs!r}',
-        parameter='task_kwargs', value=task_kwargs)
-  return make_gym_env(task_name, {**AGENT_DEFAULTS, **(task_kwargs or {})}, **kwargs)
+  task_kwargs = validation.keyword_dict('task_kwargs', task_kwargs)
+  return make_gym_env(task_name, {**AGENT_DEFAULTS, **task_kwargs}, **kwargs)
 
 
 def register_gym_envs():

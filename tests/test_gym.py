@@ -445,5 +445,5 @@ def test_agent_ids_carry_the_agents_own_episode_length_and_its_action_mode(task_
   assert task.actions.mode == 'ee_delta' and task.randomize and env.action_space.shape == (5,)
   joint = gymnasium.make(f'cx4/{task_name}_agent-v0', task_kwargs={'action': 'joint'})
   assert joint.unwrapped.dm_env.task.actions.mode == 'joint'
-  with pytest.raises(errors.InvalidParameterError, match='task_kwargs must be a dict'):
+  with pytest.raises(errors.InvalidParameterError, match='task_kwargs must be None or a dict'):
     cx4_gym.make_agent_env(task_name, task_kwargs=['randomize'])

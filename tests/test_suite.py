@@ -33,7 +33,8 @@ def _trajectory(task, seed, episodes=2):
 
 def test_task_tables():
   assert set(TASKS) == {'pick_place', 'pick_place_friction', 'stack', 'sort', 'move', 'move_step',
-                        'move_linear', 'move_trapezoid', 'track', 'hold', 'reach'}
+                        'move_linear', 'move_trapezoid', 'track', 'hold', 'reach',
+                        'reach_easy'}
   assert set(suite.BENCHMARKING) <= set(suite.ALL_TASKS)
   assert ('cx4', 'pick_place') in suite.BENCHMARKING
   assert suite.TASKS_BY_DOMAIN['cx4'] == tuple(TASKS)
@@ -80,8 +81,9 @@ def test_time_steps_conform_to_specs(task):
       observation_spec[name].validate(value)
     if time_step.first():
       assert time_step.reward is None and time_step.discount is None
-    else:
-      assert isinstance(time_step.reward, float) and 0.0 <= time_step.reward <= 1.0
+    else:  # an agent that ends on success is paid one less a step (rewards.paid): in [-1, 0]
+      low, high = (-1.0, 0.0) if getattr(env.task, 'terminate_on_success', False) else (0.0, 1.0)
+      assert isinstance(time_step.reward, float) and low <= time_step.reward <= high
       assert isinstance(time_step.discount, float) and 0.0 <= time_step.discount <= 1.0
 
 
