@@ -32,6 +32,7 @@ NOT_TUNABLE, tunable_parameters, task_description = (
     suite.NOT_TUNABLE, suite.tunable_parameters, suite.task_description)
 DIVERGENCE = (control.PhysicsError, errors.SimulationDivergedError)
 EPISODE_FAILURES = DIVERGENCE + (errors.Cx4Error,)
+RECORD_EXCERPT = 80  # characters of a refused record quoted in its error
 
 
 @dataclasses.dataclass(frozen=True)
@@ -73,9 +74,12 @@ def run_episode(env, policy=None):
       action spec), which is stepped with an empty action.
 
   Raises:
-    InvalidParameterError: for a policy missing on an agent task, or given to a
-      scripted task.
+    InvalidParameterError: for an `env` that is not a cx4 environment, or a policy
+      missing on an agent task, or given to a scripted task.
+    EnvironmentClosedError: for an environment whose physics was freed.
+    PolicyError: for a policy that raised (see `episodes`).
   """
+  episodes_lib.check_environment(env)
   episode = episodes_lib.steps(env, policy)
   steps, sim_time, total, error = -1, 0.0, 0.0, None
   start = time.perf_counter()
@@ -85,6 +89,8 @@ def run_episode(env, policy=None):
       steps += 1
       sim_time = float(env.physics.data.time)
       total += time_step.reward or 0.0
+  except errors.PolicyError:
+    raise
   except EPISODE_FAILURES as failure:
     error = f'{type(failure).__name__}: {failure}'
   wall_time = time.perf_counter() - start
@@ -117,7 +123,7 @@ def evaluate(task_name, task_kwargs=None, episodes=1, seed=0, policy=None):
     UnknownNameError, UnknownParameterError, InvalidParameterError: for a task,
       keyword argument or value the task does not accept, or bad `episodes`/`seed`.
   """
-  task_kwargs = dict(task_kwargs or {})
+  task_kwargs = validation.keyword_dict('task_kwargs', task_kwargs)
   if 'random' in task_kwargs:
     raise errors.InvalidParameterError(
         f'task_kwargs must not set random (got {task_kwargs["random"]!r}):'
@@ -143,7 +149,7 @@ def seeds(seed, episodes):
     raise errors.InvalidParameterError(
         f'seed must be an integer in [0, {SEED_LIMIT - episodes}] for {episodes}'
         f' episode(s), got {validation.shown(seed)}', parameter='seed', value=seed)
-  return list(range(int(seed), int(seed) + int(episodes)))
+  return range(int(seed), int(seed) + int(episodes))
 
 
 def plain_metrics(metrics):
@@ -179,45 +185,87 @@ def is_numeric(value):
   return value is None or (isinstance(value, numbers.Real) and not isinstance(value, bool))
 
 
-def summarize(records, keys=()):
+def summarize(records, keys=(), order=()):
   """Aggregates run records into one summary per combination of `keys`' values.
 
   Args:
-    records: dicts with 'metrics' (a dict holding 'success'), 'error' (None or a
-      string) and, when `keys` is not empty, 'params' (a dict holding `keys`).
+    records: an iterable of dicts with 'metrics' (a dict holding 'success'),
+      'error' (None or a string) and, when `keys` is not empty, 'params' (a dict
+      holding `keys`). Only the sums a summary needs are kept, so any number of
+      records (a streamed sweep's) summarise in flat memory.
     keys: the parameter names to group by, in the order the summary lists them.
+    order: optional params dicts (of `keys`) of the groups to list first, in this
+      order (a sweep's grid order, whatever order its runs finish in).
 
   Returns:
-    A list, in order of each group's first record, of dicts with 'params' (the
-    group's values of `keys`), 'runs', 'errors', 'successes', 'success_rate'
-    (successes / runs) and 'metrics': for every numeric metric other than 'success', its
-    'mean' and 'worst', the largest value, over the group's runs that report it:
-    the worst run's for an error or a count of failures, but only the highest for
-    the other metrics (peak speeds, cycle times). A metric stored as None (not
-    finite) makes both NaN.
+    A list, in `order` and then in order of each group's first record, of dicts
+    with 'params' (the group's values of `keys`), 'runs', 'errors', 'successes',
+    'success_rate' (successes / runs) and 'metrics': for every numeric metric other
+    than 'success', its 'mean' and 'worst', the largest value, over the group's runs
+    that report it: the worst run's for an error or a count of failures, but only
+    the highest for the other metrics (peak speeds, cycle times). A metric stored
+    as None (not finite) makes both NaN.
   """
-  groups = {}
+  if not isinstance(keys, (list, tuple)) or not all(isinstance(key, str) for key in keys):
+    raise validation.invalid('keys', 'must be a list or tuple of parameter names (str)', keys)
+  groups = {_group_key(params): _Group(params) for params in order}
   for record in records:
+    _check_record(record, keys)
     params = {key: record['params'][key] for key in keys}
-    groups.setdefault(json.dumps(params, sort_keys=True), (params, []))[1].append(record)
-  return [_summarize_group(params, members) for params, members in groups.values()]
+    key = _group_key(params)
+    if key not in groups:
+      groups[key] = _Group(params)
+    groups[key].add(record)
+  return [group.summary() for group in groups.values() if group.runs]
 
 
-def _summarize_group(params, records):
-  successes = sum(1 for r in records if r['error'] is None and r['metrics'].get('success') is True)
-  values = {}
-  for record in records:
+def _check_record(record, keys):
+  """Raises `InvalidParameterError` unless `record` is a run record `summarize` can count."""
+  if not (isinstance(record, dict) and isinstance(record.get('metrics'), dict)
+          and 'error' in record and (not keys or (isinstance(record.get('params'), dict)
+                                                   and all(key in record['params'] for key in keys)))):
+    text = repr(record)
+    raise validation.invalid(
+        'records', "must be run records: dicts with 'metrics', 'error' and, to group by keys,"
+                   " 'params' holding them", record,
+        f'an entry {text[:RECORD_EXCERPT]}{"..." if len(text) > RECORD_EXCERPT else ""}')
+
+
+def _group_key(params):
+  return json.dumps(params, sort_keys=True)
+
+
+class _Group:
+  """The running sums of one summary's records."""
+
+  def __init__(self, params):
+    self.params = params
+    self.runs = self.errors = self.successes = 0
+    self.sums, self.counts, self.worst = {}, {}, {}
+
+  def add(self, record):
+    """Counts one run record in."""
+    self.runs += 1
+    if record['error'] is not None:
+      self.errors += 1
+    elif record['metrics'].get('success') is True:
+      self.successes += 1
     for name, value in record['metrics'].items():
       if name != 'success' and is_numeric(value):
-        values.setdefault(name, []).append(math.nan if value is None else float(value))
-  metrics = {name: {'mean': sum(v) / len(v), 'worst': _worst(v)} for name, v in values.items()}
-  return {'params': params, 'runs': len(records),
-          'errors': sum(1 for r in records if r['error'] is not None),
-          'successes': successes, 'success_rate': successes / len(records), 'metrics': metrics}
+        number = math.nan if value is None else float(value)
+        self.sums[name] = self.sums.get(name, 0.0) + number
+        self.counts[name] = self.counts.get(name, 0) + 1
+        worst = self.worst.get(name, -math.inf)
+        self.worst[name] = math.nan if math.isnan(number) or math.isnan(worst) else max(
+            worst, number)
 
-
-def _worst(values):
-  return math.nan if any(math.isnan(v) for v in values) else max(values)
+  def summary(self):
+    """Returns the summary dict `summarize` lists."""
+    metrics = {name: {'mean': total / self.counts[name], 'worst': self.worst[name]}
+               for name, total in self.sums.items()}
+    return {'params': self.params, 'runs': self.runs, 'errors': self.errors,
+            'successes': self.successes, 'success_rate': self.successes / self.runs,
+            'metrics': metrics}
 
 
 def _check_finite(physics):
