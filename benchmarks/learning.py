@@ -213,7 +213,7 @@ def clone_ladder(recipe, folder, scale=1.0):
 
 def learn_from_demos(recipe, folder, scale=1.0):
   """Trains `recipe`'s `demo_sac.DemoSAC` and returns (its `CurveRun`, the clone of the same
-  demos' `Evaluation`, the actor's cloning losses)."""
+  demos' `Evaluation`, the number of demos)."""
   # pylint: disable=import-outside-toplevel
   from stable_baselines3.common.monitor import Monitor
   import demo_sac
@@ -232,7 +232,7 @@ def learn_from_demos(recipe, folder, scale=1.0):
   model = demo_sac.DemoSAC('MlpPolicy', train_env, seed=SEED, verbose=0, demos=demos,
                            bc_weight=recipe.bc_weight, **recipe.sac_kwargs)
   start = time.perf_counter()
-  clone_losses = model.clone_actor(max(1, round(recipe.clone_steps * scale)))
+  model.clone_actor(max(1, round(recipe.clone_steps * scale)))
   model.warm_up(max(1, round(recipe.warm_up_steps * scale)))
   pretrain_seconds = time.perf_counter() - start
   curve, train_seconds, evaluation_seconds = _curve(
@@ -245,7 +245,7 @@ def learn_from_demos(recipe, folder, scale=1.0):
   bc = evaluate(recording.env, demo_data.flat_policy(recording.env, clone))
   run = CurveRun(curve, train_seconds + pretrain_seconds, evaluation_seconds,
                  len(train_env.get_episode_rewards()), eval_env.spec.max_episode_steps)
-  return run, bc, clone_losses, pretrain_seconds
+  return run, bc, recording.episodes
 
 
 def machine():
@@ -398,11 +398,11 @@ def clone_section(runs, figure):
   return lines
 
 
-def demo_section(recipe, run, bc, figure):
+def demo_section(recipe, run, bc, demos, figure):
   lines = [f'## Reinforcement learning from demos on `{recipe.task}`', '',
            f'`make_gym_env({recipe.task!r}, {recipe.task_kwargs}, flatten_observation=True)`,'
            f' observations standardised by the demos\' statistics; `benchmarks/demo_sac.py`:'
-           f" stable-baselines3's SAC (`{recipe.sac_kwargs}`, seed {SEED}) with {recipe.demos}"
+           f" stable-baselines3's SAC (`{recipe.sac_kwargs}`, seed {SEED}) with {demos}"
            f' demos (DART noise {recipe.noise:g}) in half of every batch (RLPD\'s symmetric'
            f' sampling), its actor first cloned from them by maximum likelihood'
            f' ({recipe.clone_steps} batches), its critic warmed up on them alone'
@@ -451,11 +451,11 @@ def main():
       plot_clones(runs, out.parent / figure)
       sections += clone_section(runs, figure) + ['']
     if 'demos' in parts:
-      run, bc, _, _ = learn_from_demos(DEMO_RECIPE, folder, args.scale)
+      run, bc, demos = learn_from_demos(DEMO_RECIPE, folder, args.scale)
       figure = f'{args.figures}/learning_demos_{DEMO_RECIPE.task}.png'
       plot_curve(run, f'SAC from demos on {DEMO_RECIPE.task}', DEMO_GOAL, out.parent / figure,
                  baselines=[('clone of the demos', bc)])
-      sections += demo_section(DEMO_RECIPE, run, bc, figure) + ['']
+      sections += demo_section(DEMO_RECIPE, run, bc, demos, figure) + ['']
   command = ' '.join(['python', 'benchmarks/learning.py'] + sys.argv[1:])
   lines = ['# Learning', '',
            f'Written by `{command}` (`make learning`) in {time.perf_counter() - start:.0f} s.'

@@ -201,7 +201,7 @@ def test_the_packaged_expert_succeeds_on_randomised_scenes(task_name, kwargs):
 
 
 def test_the_expert_follows_a_reset_environment():
-  env = _load('reach', {})
+  env = _load('reach', {}, random=0)  # seeded: two targets drawn close would prove nothing
   expert = cx4_suite.expert_policy(env)
   first = evaluation.run_episode(env, expert)
   first_target = env.task.target.copy()
