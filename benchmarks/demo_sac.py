@@ -1,8 +1,11 @@
 """Reinforcement learning from demonstrations: stable-baselines3's SAC fed with expert demos.
 
 The recipe, from the published ones it combines:
-- the actor initialised by behaviour cloning, maximum likelihood of the expert's own actions
-  (the demos' `expert_action` infos) under SAC's tanh-Gaussian policy;
+- the actor initialised by behaviour cloning: its mean action fitted to the expert's own
+  actions (the demos' `expert_action` infos) by mean squared error, its spread to
+  CLONE_STD (maximum likelihood instead shrank the spread to nothing and fitted the mean
+  in tanh's saturated range, where the expert's actions sit: its deterministic actor
+  succeeded on none of 20 pick_place seeds);
 - the demos kept in a replay buffer of their own, every batch half demos and half the
   agent's own steps (RLPD's symmetric sampling, Ball et al. 2023);
 - a behaviour-cloning term in the actor's loss on the demo half, the Q term scaled by its
@@ -21,7 +24,7 @@ from stable_baselines3.common.type_aliases import ReplayBufferSamples
 from stable_baselines3.common.utils import polyak_update
 from torch.nn import functional
 
-ACTION_LIMIT = 0.999  # |a| of the expert's actions as the likelihood sees them: atanh(1) is inf
+CLONE_STD = 0.1  # the cloned actor's spread before tanh: exploration near the demos
 
 
 class DemoSAC(SAC):
@@ -43,15 +46,16 @@ class DemoSAC(SAC):
                                                        device=self.device) for array in demos))
 
   def clone_actor(self, steps, batch_size=256):
-    """Fits the actor to the demos' expert actions by maximum likelihood, `steps` batches."""
-    labels = self._demo_tensors.labels.clamp(-ACTION_LIMIT, ACTION_LIMIT)
+    """Fits the actor's mean action to the demos' expert actions by mean squared error and
+    its spread to CLONE_STD, `steps` batches; returns the losses."""
+    labels = self._demo_tensors.labels
+    log_std_wanted = float(np.log(CLONE_STD))
     losses = []
     for _ in range(steps):
       index = self._demo_index(batch_size)
-      mean, log_std, extra = self.actor.get_action_dist_params(
-          self._demo_tensors.observations[index])
-      distribution = self.actor.action_dist.proba_distribution(mean, log_std, **extra)
-      loss = -distribution.log_prob(labels[index]).mean()
+      mean, log_std, _ = self.actor.get_action_dist_params(self._demo_tensors.observations[index])
+      loss = (functional.mse_loss(torch.tanh(mean), labels[index])
+              + functional.mse_loss(log_std, torch.full_like(log_std, log_std_wanted)))
       self.actor.optimizer.zero_grad()
       loss.backward()
       self.actor.optimizer.step()

@@ -326,12 +326,22 @@ class Cx4GoalEnv(Cx4Env):
     goal = {key: spaces.Box(-np.inf, np.inf, shape=np.shape(value), dtype=np.float64)
             for key, value in (('achieved_goal', task.achieved_goal(physics)),
                                ('desired_goal', task.desired_goal(physics)))}
-    return spaces.Dict(collections.OrderedDict(observation=_flat_box(observation_spec), **goal))
+    return spaces.Dict(collections.OrderedDict(
+        observation=_flat_box(self._without_goal(observation_spec)), **goal))
+
+  def _without_goal(self, observation):
+    """Returns `observation` (or its spec) without the entries that show the desired goal
+    (the task's `goal_observations`): the goal is 'desired_goal', which hindsight relabelling
+    replaces, and an 'observation' that still showed the episode's own goal would contradict
+    every relabelled one."""
+    hidden = self.dm_env.task.goal_observations
+    return collections.OrderedDict((key, value) for key, value in observation.items()
+                                   if key not in hidden)
 
   def _observation(self, observation):
     task, physics = self.dm_env.task, self.dm_env.physics
     return collections.OrderedDict(
-        observation=_flatten(observation),
+        observation=_flatten(self._without_goal(observation)),
         achieved_goal=np.asarray(task.achieved_goal(physics), dtype=np.float64),
         desired_goal=np.asarray(task.desired_goal(physics), dtype=np.float64))
 

@@ -33,6 +33,10 @@ class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
   switches off once the commanded opening passes AGENT_OPEN_FRACTION.
   """
 
+  # The observations that show the goal: the goal-conditioned form leaves them out of its
+  # 'observation', its 'desired_goal' being where the object rests once placed.
+  goal_observations = ('goal_xy', 'object_to_goal')
+
   def __init__(self, params, tolerance, action='joint', reward='dense',
                terminate_on_success=True, randomize=False, support=None, random=None,
                plan=None, separation=scenes.MIN_SEPARATION):

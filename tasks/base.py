@@ -87,6 +87,9 @@ class Task(control.Task):
 
   # Every state `state` can name, in the order figures list and colour them.
   states = ()
+  # The observations that show the desired goal, which a goal-conditioned form leaves out of
+  # its 'observation' (tasks with goals name theirs).
+  goal_observations = ()
 
   @property
   def state(self):

@@ -96,6 +96,9 @@ class Reach(base.AgentTask):
   """Bring the tool point to the target."""
 
   tool_axis = model.TOP_DOWN_AXIS
+  # The observations that show the target: the goal-conditioned form leaves them out of its
+  # 'observation', its 'desired_goal' being the target.
+  goal_observations = ('end_effector_to_target', 'target_position')
 
   def __init__(self, action='joint', reward='dense', terminate_on_success=True,
                tolerance=TOLERANCE, target_distance=None, shaping_range=rewards.TARGET_RANGE,

@@ -447,3 +447,20 @@ def test_agent_ids_carry_the_agents_own_episode_length_and_its_action_mode(task_
   assert joint.unwrapped.dm_env.task.actions.mode == 'joint'
   with pytest.raises(errors.InvalidParameterError, match='task_kwargs must be None or a dict'):
     cx4_gym.make_agent_env(task_name, task_kwargs=['randomize'])
+
+
+def test_the_goal_conditioned_observation_leaves_out_what_shows_the_goal():
+  """HER relabels 'desired_goal'; an 'observation' that still showed the episode's own target
+  would contradict every relabelled goal. At reset two reach episodes differ in the target
+  alone: their 'observation's are equal, their desired goals not."""
+  env = cx4_gym.make_gym_env('reach', {'action': 'ee_delta'}, goal_conditioned=True)
+  first, _ = env.reset(seed=0)
+  second, _ = env.reset(seed=1)
+  np.testing.assert_array_equal(first['observation'], second['observation'])
+  assert np.linalg.norm(first['desired_goal'] - second['desired_goal']) > 0.01
+  full = cx4_gym.make_gym_env('reach', {'action': 'ee_delta'}, flatten_observation=True)
+  assert env.observation_space['observation'].shape[0] == full.observation_space.shape[0] - 6
+  place = cx4_gym.make_gym_env('pick_place', agent_kwargs('pick_place'), goal_conditioned=True)
+  flat = cx4_gym.make_gym_env('pick_place', agent_kwargs('pick_place'), flatten_observation=True)
+  # goal_xy (2) and object_to_goal (3) are left out
+  assert place.observation_space['observation'].shape[0] == flat.observation_space.shape[0] - 5
