@@ -10,22 +10,26 @@ KNOT_SPACING = 0.01  # m between the IK knots of a motion (see IkFollower)
 class IkFollower:
   """Turns the machine's commands into the arm's joint targets through DLS IK.
 
+  A motion's joint targets are known when it starts: its segment fixes every
+  step's command, and each solve starts from the solutions before it, not from
+  the measured joints. So the first command of a segment solves the whole
+  segment at once (`follow_segment`) into a table of joint targets, one row a
+  control step, and every command of it after reads its row.
+
   Along a motion, IK is solved at knots no more than `knot_spacing` apart on the
-  segment, one knot ahead, and the joint targets of the steps in between are
-  interpolated linearly in the segment's fraction between the knots' solutions:
-  the tool point then leaves the straight line by the chord error of the joint
-  path, which benchmarks/run_benchmarks.py measures. Every knot lands exactly,
-  the segment's end included. Each knot's solve starts from a prediction: with
-  the tool axis kept, the joints extrapolated along the last knots; for
-  position only, the last knot's solution moved by the last Jacobian's damped
+  segment, and the joint targets of the steps in between are interpolated
+  linearly in the segment's fraction between the knots' solutions: the tool
+  point then leaves the straight line by the chord error of the joint path,
+  which benchmarks/run_benchmarks.py measures. Every knot lands exactly, the
+  segment's end included. Each knot's solve starts from a prediction: with the
+  tool axis kept, the joints extrapolated along the last knots; for position
+  only, the last knot's solution moved by the last Jacobian's damped
   pseudo-inverse of the knot's displacement (extrapolating the joints would
   repeat the null-space pull). With `knot_spacing` None every step is solved,
   from the last solution plus its change.
 
   Attributes:
-    joints: the current joint targets (rad).
-    ik_failures: solves that did not converge.
-    worst_ik_error: the largest remaining IK position error (m).
+    joints: the current joint targets (rad; read-only).
   """
 
   def __init__(self, solver, tool_axis, knot_spacing=KNOT_SPACING):
@@ -37,79 +41,134 @@ class IkFollower:
     self._tracker = ik.TrackingSolver(solver, predict=self._predict)
     self._solver = solver
     self.joints = np.zeros(solver.n_joints)
-    self._behind = np.zeros(solver.n_joints)  # the joints at the knot behind
-    self._span = np.zeros(solver.n_joints)  # the knot ahead's joints less the one behind's
-    self._slope = np.zeros(solver.n_joints)  # of the joints in the fraction, between the last two
-    self._guess = np.zeros(solver.n_joints)
-    self._knot_step = np.zeros(solver.n_joints)  # the position-only prediction's joint change
     self._segment = None
-    self._knot = 0
-    self._fractions = (0.0, 0.0)  # of the knots behind and ahead
-    self._previous_fraction = None  # of the knot before the one behind, once there is one
-    self.ik_failures = 0
-    self.worst_ik_error = 0.0
+    self._table = None  # the current segment's joint targets, a row for each of its steps
+    self._failures = None  # of its solves that did not converge, up to each step
+    self._worst = None  # of its solves' remaining position errors (m), up to each step
+    self._reached = 0  # the last step of it commanded
+    self._committed = (0, 0.0)  # (failures, worst error) of the segments before it
 
   def reset(self, joints):
     """Starts an episode at `joints` (rad), as if none had run before."""
     self._tracker.reset(joints)
     self._solver.forget()
-    np.copyto(self.joints, joints)
+    self.joints = np.array(joints, dtype=float)
     self._segment = None
-    self.ik_failures = 0
-    self.worst_ik_error = 0.0
+    self._committed = (0, 0.0)
+
+  @property
+  def ik_failures(self):
+    """The solves so far that did not converge."""
+    failures = self._committed[0]
+    return failures if self._segment is None else failures + self._failures[self._reached]
+
+  @property
+  def worst_ik_error(self):
+    """The largest remaining IK position error (m) of the solves so far."""
+    worst = self._committed[1]
+    if self._segment is not None and self._worst[self._reached] > worst:
+      return self._worst[self._reached]
+    return worst
 
   def follow(self, command):
-    """Returns the joint targets (rad, a view kept up to date) for `command`."""
-    if command.new_segment:
-      self._tracker.settle()
-      self._segment = None
+    """Returns the joint targets (rad, read-only) for `command`."""
     if command.solve:
-      if self._spacing is None or command.segment is None:
-        result = self._tracker.solve(command.position, self._tool_axis, command.finger_axis)
-        self._count(result)
-        np.copyto(self.joints, result.joint_positions)
-      else:
-        self._interpolate(command)
+      if command.segment is not self._segment:
+        self.follow_segment(command.segment, command.finger_axis)
+      self._reached = step = command.step
+      self.joints = self._table[step]
     return self.joints
 
-  def _count(self, result):
-    if not result.converged:
-      self.ik_failures += 1
-    if result.position_error > self.worst_ik_error:
-      self.worst_ik_error = result.position_error
+  def follow_segment(self, segment, finger_axis):
+    """Solves `segment` from the current joint targets, with the fingers along `finger_axis`
+    (None: any), and returns its joint targets: a read-only (n_steps + 1, joints) table whose
+    row k is step k's (row 0 the targets it starts from). Its solves count towards
+    `ik_failures` and `worst_ik_error` as far as `follow` has reached along it."""
+    self._committed = (self.ik_failures, self.worst_ik_error)
+    table = np.empty((segment.n_steps + 1, self._solver.n_joints))
+    table[0] = self.joints
+    failures = np.zeros(segment.n_steps + 1, dtype=int)
+    errors = np.zeros(segment.n_steps + 1)
+    if self._spacing is None:
+      self._solve_every_step(segment, finger_axis, table, failures, errors)
+    else:
+      _Knots(self, segment, finger_axis).fill(table, failures, errors)
+    table.setflags(write=False)
+    self._segment, self._table, self._reached = segment, table, 0
+    self._failures = np.cumsum(failures).tolist()
+    self._worst = np.maximum.accumulate(errors).tolist()
+    return table
 
-  def _interpolate(self, command):
-    """Sets `joints` for the command's step of its segment, solving the next knot if due."""
-    segment, step = command.segment, command.step
-    if segment is not self._segment:
-      self._segment, self._knot = segment, 0
-      self._fractions = (0.0, 0.0)
-      self._previous_fraction = None
-      np.copyto(self._behind, self.joints)  # the segment starts from the current targets
-      self._span[:] = 0.0
-    if step > self._knot:
-      self._next_knot(segment, step, command.finger_axis)
-    behind, ahead = self._fractions
-    weight = 1.0 if ahead == behind else (segment.fraction(step) - behind) / (ahead - behind)
-    np.multiply(self._span, weight, out=self.joints)
-    self.joints += self._behind
+  def _solve_every_step(self, segment, finger_axis, table, failures, errors):
+    """Fills `table` with a solve every step, each from the last solution plus its change."""
+    self._tracker.settle()
+    for step, position in enumerate(segment.positions()[1:], start=1):
+      result = self._tracker.solve(position, self._tool_axis, finger_axis)
+      failures[step] = not result.converged
+      errors[step] = result.position_error
+      table[step] = result.joint_positions
 
-  def _next_knot(self, segment, step, finger_axis):
-    """Solves the knot after `step`: it becomes the one ahead, the last one the one behind.
+
+class _Knots:
+  """The knots of one segment, solved in order, and the joint targets interpolated between.
+
+  Each knot is solved at the step after the one before it: its failures and errors
+  count from there.
+  """
+
+  def __init__(self, follower, segment, finger_axis):
+    n = follower._solver.n_joints  # pylint: disable=protected-access
+    self._follower = follower
+    self._segment = segment
+    self._finger_axis = finger_axis
+    self._behind = np.array(follower.joints)  # the joints at the knot behind
+    self._span = np.zeros(n)  # the knot ahead's joints less the one behind's
+    self._slope = np.zeros(n)  # of the joints in the fraction, between the last two
+    self._guess = np.zeros(n)
+    self._knot_step = np.zeros(n)  # the position-only prediction's joint change
+    self._knot = 0
+    self._fractions = (0.0, 0.0)  # of the knots behind and ahead
+    self._previous_fraction = None  # of the knot before the one behind, once there is one
+
+  def fill(self, table, failures, errors):
+    """Writes every step's joint targets into `table`, each knot's solve into `failures` and
+    `errors` at the step it is solved in."""
+    segment = self._segment
+    fractions = np.array(segment.fractions())
+    step = 1
+    while step <= segment.n_steps:
+      result = self._next_knot(step)
+      failures[step] = not result.converged
+      errors[step] = result.position_error
+      behind, ahead = self._fractions
+      steps = slice(step, self._knot + 1)
+      if ahead == behind:
+        weights = np.ones(self._knot + 1 - step)
+      else:
+        weights = (fractions[steps] - behind) / (ahead - behind)
+      np.multiply(self._span, weights[:, np.newaxis], out=table[steps])
+      table[steps] += self._behind
+      step = self._knot + 1
+
+  def _next_knot(self, step):
+    """Solves the knot after `step`: it becomes the one ahead, the last one the one behind;
+    returns its `IkResult`.
 
     With the tool axis kept, the solve starts from the joints extrapolated along
     the last knots: a quadratic in the fraction through the last three (a line
     through two); for position only, from the first-order step of the last Jacobian.
     """
+    follower, segment = self._follower, self._segment
+    solver = follower._solver  # pylint: disable=protected-access
     first, behind = self._fractions
     if self._knot:
       self._behind += self._span
-    self._knot, ahead = segment.knot_after(step, behind, self._spacing)
+    self._knot, ahead = segment.knot_after(step, behind, follower._spacing)  # pylint: disable=protected-access
     np.copyto(self._guess, self._behind)
-    if not self._predict:
-      self._solver.position_step((ahead - behind) * segment.delta, self._knot_step)
+    if not follower._predict:  # pylint: disable=protected-access
+      solver.position_step((ahead - behind) * segment.delta, self._knot_step)
       self._guess += self._knot_step
-    elif self._predict and behind > first:
+    elif behind > first:
       slope = self._span / (behind - first)
       self._guess += slope * (ahead - behind)
       if self._previous_fraction is not None:
@@ -118,7 +177,7 @@ class IkFollower:
       np.copyto(self._slope, slope)
       self._previous_fraction = first
     position = segment.start + ahead * segment.delta
-    result = self._solver.solve(self._guess, position, self._tool_axis, finger_axis)
-    self._count(result)
+    result = solver.solve(self._guess, position, follower._tool_axis, self._finger_axis)  # pylint: disable=protected-access
     np.subtract(result.joint_positions, self._behind, out=self._span)
     self._fractions = (behind, ahead)
+    return result

@@ -88,7 +88,6 @@ class Command(NamedTuple):
   """What the machine asks of the arm for the next control step."""
   position: np.ndarray  # m, the tool point's target (the last one through dwells and grips)
   solve: bool  # a new target this step: follow it through IK; else hold the joint targets
-  new_segment: bool  # the first step of a motion: forget the predicted joint motion
   segment: Optional[motion.Segment]  # the motion being followed, or None
   step: int  # control steps into `segment` (1 on its first)
   finger_axis: Optional[np.ndarray]  # world direction for the fingers to separate along
@@ -102,19 +101,25 @@ class _Stage(NamedTuple):
   """One state of a plan, as the machine runs it."""
   state: str
   primitive: Optional[plans.Primitive]  # None for DONE
-  steps: int  # control steps a dwell or a wait lasts (a conditional wait: at most)
+  steps: int  # control steps a dwell, a grip or a wait lasts (a conditional wait: at most)
   grasp: Optional[grasp_lib.Grasp]  # a pick's strategy, on its states; else None
 
 
 class Machine:
   """Runs a plan's states, one `step` per control step.
 
+  What a state will command is worked out when it starts: a motion's commands
+  for every step of its segment, a grip's openings; a control step then takes
+  the next one and reads from the physics only what can end the state early
+  (a grasp that holds or is lost, an object come to rest).
+
   Attributes:
     plan: the `plans.Plan` it runs.
     state: the current state's name.
     visited: the states entered so far, in order.
-    commanded_position: the tool-point position (m) the last motion step asked
-      for; it stays at the end of the last segment through dwells and grips.
+    moving: whether the current state is a motion.
+    commanded_position: the tool-point position (m, read-only) the last motion step
+      asked for; it stays at the end of the last segment through dwells and grips.
     failure_reason: why the machine entered FAILED ('kind: detail'), else None.
     grasp: the grasp strategy of the object being picked or carried.
   """
@@ -123,8 +128,7 @@ class Machine:
     self.params = params
     self.plan = plans.pick_and_place() if plan is None else plan
     self._dt = control_timestep
-    dwell_steps = motion.steps_of(params.dwell, control_timestep)
-    self._grip_steps = max(motion.steps_of(params.grip_time, control_timestep), 1)
+    self._grip_steps = plans.grip_steps(params, control_timestep)
     self._hold_timeout_steps = motion.steps_of(grasp_lib.GRASPS[params.grasp].hold_timeout,
                                                control_timestep)
     self._stages = []
@@ -134,13 +138,18 @@ class Machine:
       if isinstance(primitive, plans.Pick):
         strategy = grasp_lib.make(params.grasp, primitive.object)
         self._strategies.append(strategy)
-      steps = (motion.steps_of(primitive.seconds, control_timestep)
-               if isinstance(primitive, plans.Wait) else dwell_steps)
-      self._stages += [_Stage(state, primitive, steps, strategy) for state in primitive.states]
+      self._stages += [_Stage(state, primitive,
+                              plans.state_steps(state, primitive, params, control_timestep),
+                              strategy) for state in primitive.states]
     self._stages.append(_Stage(DONE, None, 0, None))
     self._first_grasp = (self._strategies[0] if self._strategies
                          else grasp_lib.make(params.grasp))
+    self._steppers = {state: self._step_motion for state in MOTIONS}
+    self._steppers.update({state: self._step_timed for state in _TIMED})
+    self._steppers.update({GRASP: self._step_grasp, RELEASE: self._step_release,
+                           DONE: self._step_hold, FAILED: self._step_hold})
     self._open_width = 0.0
+    self._closing = self._opening = ()
     self._clear()
 
   def reset(self, physics, open_width):
@@ -148,7 +157,15 @@ class Machine:
     self._clear()
     self._open_width = open_width
     self._gripper = open_width
-    self.commanded_position = physics.end_effector_position()
+    # The grip's openings, by control step into GRASP (its last repeated while it waits for
+    # a hold) and into RELEASE.
+    grip = self._grip_steps
+    self._closing = [open_width * (1.0 - trajectory.smoothstep(min(k / grip, 1.0)))
+                     for k in range(grip + 1)]
+    self._opening = [open_width * trajectory.smoothstep(k / grip) for k in range(grip + 1)]
+    position = physics.end_effector_position()
+    position.setflags(write=False)
+    self.commanded_position = position
     for strategy in self._strategies:
       strategy.reset(physics)
     self._finger_axis = self.grasp.finger_axis(physics)
@@ -156,18 +173,25 @@ class Machine:
   def _clear(self):
     """Sets the per-episode state to that of an episode not yet begun."""
     self._index = 0
-    self.state = self._stages[0].state
+    self._enter(self._stages[0].state)
     self.visited = [self.state]
     self.failure_reason = None
     self.commanded_position = None
     self._gripper = self._open_width
-    self._segment = None
-    self._counter = 0
     self._holding = False  # from a grasp that held to its RELEASE
     self._grasp_offset = None
     self._grasp_heights = None
     self._finger_axis = None
     self.grasp = self._first_grasp
+
+  def _enter(self, state):
+    """Makes `state` the current one, with nothing of it run yet."""
+    self.state = state
+    self.moving = state in MOTIONS
+    self._step_stage = self._steppers[state]
+    self._commands = None  # a motion's, one a step, made at its first step
+    self._hold = None  # the command that holds still, made at its first use
+    self._counter = 0
 
   @property
   def done(self):
@@ -178,53 +202,65 @@ class Machine:
     return self.state == FAILED
 
   @property
-  def moving(self):
-    """Whether the machine is in one of the motion states."""
-    return self.state in MOTIONS
-
-  @property
   def finger_axis(self):
     """The world direction the fingers are kept along, or None."""
     return self._finger_axis
 
   def step(self, physics):
     """Advances the machine by one control step and returns the `Command` for it."""
-    activate = release = solve = new_segment = False
-    segment, step = None, 0
-    state = self.state
-    if state in MOTIONS:
-      if self._segment is None:
-        self._start_segment(physics, self._motion_target(physics, state))
-        new_segment = True
-      segment = self._segment
-      solve = self._counter < segment.n_steps
-      finished = self._follow_segment()
-      step = self._counter
-      if finished and (state != LIFT or self._object_came_along(physics)):
-        self._advance(physics)
-    elif state in _TIMED:
-      self._counter += 1
-      stage = self._stages[self._index]
-      if state == WAIT and stage.primitive.until is not None:
-        self._wait_for(physics, stage)
-      elif self._counter >= stage.steps:
-        self._advance(physics)
-    elif state == GRASP:
-      activate = self._grasp(physics)
-    elif state == RELEASE:
-      release = self._counter == 0 and self.grasp.welds
-      self._counter += 1
-      fraction = self._counter / self._grip_steps
-      self._gripper = self._open_width * trajectory.smoothstep(fraction)
-      if fraction >= 1.0:
-        self._advance(physics)
+    command = self._step_stage(physics)
     if self._holding and self.state != FAILED:
       lost = self.grasp.lost(physics)
       if lost is not None:
         self._fail(self._never_lifted(physics) or f'{lost} in {self.state}')
-    return Command(self.commanded_position, solve, new_segment, segment, step,
-                   self._finger_axis, self._gripper, activate, release,
-                   self.grasp.object_name)
+    return command
+
+  def _step_hold(self, physics):
+    """Returns the command that holds the arm and the gripper where they are."""
+    del physics
+    if self._hold is None:
+      self._hold = Command(self.commanded_position, False, None, 0, self._finger_axis,
+                           self._gripper, False, False, self.grasp.object_name)
+    return self._hold
+
+  def _step_motion(self, physics):
+    """Commands the next point of the motion's segment; ends the motion at its last."""
+    commands = self._commands
+    if commands is None:
+      commands = self._commands = self._motion_commands(physics)
+    command = commands[self._counter]
+    self._counter += 1
+    self.commanded_position = command.position
+    if self._counter == len(commands) and (self.state != LIFT
+                                           or self._object_came_along(physics)):
+      self._advance(physics)
+    return command
+
+  def _motion_commands(self, physics):
+    """Returns the commands of every step of the current motion, from the tool point now to
+    its `plans.motion_target`: one that moves nothing for a segment too short to travel."""
+    stage = self._stages[self._index]
+    start = physics.end_effector_position()
+    target = plans.motion_target(stage.state, stage.primitive, self.params, physics, start,
+                                 self._grasp_offset)
+    segment = plans.segment(start, target, self.params, self._dt)
+    axis, gripper, name = self._finger_axis, self._gripper, self.grasp.object_name
+    if segment.travelled:
+      return [Command(self.commanded_position, False, segment, segment.n_steps, axis, gripper,
+                      False, False, name)]
+    positions = segment.positions()
+    return [Command(positions[step], True, segment, step, axis, gripper, False, False, name)
+            for step in range(1, segment.n_steps + 1)]
+
+  def _step_timed(self, physics):
+    """Counts a step of a dwell or a wait; ends it at its time or its condition."""
+    self._counter += 1
+    stage = self._stages[self._index]
+    if stage.state == WAIT and stage.primitive.until is not None:
+      self._wait_for(physics, stage)
+    elif self._counter >= stage.steps:
+      self._advance(physics)
+    return self._step_hold(physics)
 
   def _wait_for(self, physics, stage):
     """Ends a conditional wait once its condition holds; fails it once its time is up."""
@@ -236,30 +272,41 @@ class Machine:
       self._fail(f'wait_timeout: {primitive!r} did not end within {primitive.seconds:g} s'
                  f' (the object moves at {speed:.3f} m/s)')
 
-  def _grasp(self, physics):
-    """Closes the gripper; returns True on the step the weld should switch on.
+  def _step_grasp(self, physics):
+    """Closes the gripper; welds on the step the grasp holds.
 
     The grasp holds once the fingers have closed for grip_time and the strategy
     says they hold; it fails if they do not within the strategy's hold timeout.
     """
     self._counter += 1
-    fraction = min(self._counter / self._grip_steps, 1.0)
-    self._gripper = self._open_width * (1.0 - trajectory.smoothstep(fraction))
+    counter = self._counter
+    self._gripper = self._closing[min(counter, self._grip_steps)]
+    self._hold = None
     holding = self.grasp.holding(physics, self._dt)
-    if fraction < 1.0:
-      return False
+    if counter < self._grip_steps:
+      return self._step_hold(physics)
     if not holding:
-      if self._counter >= self._grip_steps + self._hold_timeout_steps:
-        self._fail(f'{self.grasp.missed(physics)} after {self._counter * self._dt:.2f} s')
-      return False
+      if counter >= self._grip_steps + self._hold_timeout_steps:
+        self._fail(f'{self.grasp.missed(physics)} after {counter * self._dt:.2f} s')
+      return self._step_hold(physics)
     name = self.grasp.object_name
     self._grasp_offset = physics.end_effector_position() - physics.object_position(name)
     self._grasp_heights = (physics.end_effector_position()[2],
                            physics.object_position(name)[2])
     self._holding = True
     self._advance(physics)
-    return self.grasp.welds
+    return self._step_hold(physics)._replace(activate_weld=self.grasp.welds)
 
+  def _step_release(self, physics):
+    """Opens the gripper, switching a weld off at the first step."""
+    release = self._counter == 0 and self.grasp.welds
+    self._counter += 1
+    self._gripper = self._opening[self._counter]
+    self._hold = None
+    if self._counter >= self._grip_steps:
+      self._advance(physics)
+    command = self._step_hold(physics)
+    return command._replace(release_weld=True) if release else command
   def _rises(self, physics):
     """Returns how far (m) the tool point and the held object have risen since the grasp."""
     return (physics.end_effector_position()[2] - self._grasp_heights[0],
@@ -285,18 +332,16 @@ class Machine:
 
   def _fail(self, reason):
     self.failure_reason = reason
-    self._segment = None
-    self.state = FAILED
+    self._enter(FAILED)
     self.visited.append(FAILED)
 
   def _advance(self, physics):
     """Enters the next stage, skipping dwells and waits of no steps."""
     self._index += 1
     stage = self._stages[self._index]
-    state = self.state = stage.state
+    state = stage.state
+    self._enter(state)
     self.visited.append(state)
-    self._segment = None
-    self._counter = 0
     if state == RELEASE:
       self._holding = False
     elif state == APPROACH and stage.grasp is not self.grasp:
@@ -304,46 +349,6 @@ class Machine:
       self._finger_axis = self.grasp.finger_axis(physics)
     if state in _TIMED and stage.steps == 0:
       self._advance(physics)  # a conditional wait has time: its seconds are above 0
-
-  def _motion_target(self, physics, state):
-    """Returns where the tool point should be at the end of motion `state`."""
-    p = self.params
-    primitive = self._stages[self._index].primitive
-    if state == APPROACH:
-      return physics.object_position(primitive.object) + p.approach_height * UP
-    if state == DESCEND:
-      return physics.object_position(primitive.object) + p.grasp_height * UP
-    if state == LIFT:
-      return physics.end_effector_position() + p.lift_height * UP
-    if state == MOVE:
-      return self._place_target(physics, primitive) + p.carry_height * UP
-    if state == PLACE:  # lower the object until its bottom face reaches the target's height
-      object_half = physics.object_half_size(primitive.object)
-      return self._place_target(physics, primitive) + object_half * UP + self._grasp_offset
-    if state == MOVE_TO:
-      return np.array(primitive.position)
-    height = p.approach_height if primitive.height is None else primitive.height
-    return physics.end_effector_position() + height * UP  # RETREAT
-
-  def _place_target(self, physics, primitive):
-    """Where a `place` sets its object's bottom: its goal, or the top of the object below."""
-    if primitive.on is None:
-      return physics.goal_position(primitive.goal)
-    return physics.object_position(primitive.on) + physics.object_half_size(primitive.on) * UP
-
-  def _start_segment(self, physics, target):
-    start = physics.end_effector_position()
-    self._segment = motion.Segment(start, target - start, self.params.profile,
-                                   self.params.limits, self._dt)
-    self._counter = self._segment.n_steps if self._segment.travelled else 0
-
-  def _follow_segment(self):
-    """Commands the next point of the current segment; returns True when it is finished."""
-    segment = self._segment
-    if self._counter < segment.n_steps:
-      self._counter += 1
-      self.commanded_position = segment.position(self._counter)
-    return self._counter >= segment.n_steps
 
 
 PickPlaceMachine = Machine  # the chapter's machine: a Machine of the default plan

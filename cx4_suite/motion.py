@@ -66,17 +66,36 @@ class Segment:
 
   def fraction(self, step):
     """Returns the fraction of the segment travelled `step` control steps after the start."""
-    if self._fractions is None:
-      # One vectorised sample of every step: the machine, the IK follower and its
-      # look-ahead for the next knot all ask for the same steps.
-      self._fractions = self.profile.sample(np.arange(self.n_steps + 1) * self._dt)[0].tolist()
     if 0 <= step <= self.n_steps:
-      return self._fractions[step]
+      return self.fractions()[step]
     return self.profile.sample(step * self._dt)[0]
+
+  def fractions(self):
+    """Returns the fractions travelled at steps 0 .. n_steps, a list of floats.
+
+    One vectorised sample of every step, the first time it is asked for: the machine,
+    the IK follower and its knots all read the same steps.
+    """
+    if self._fractions is None:
+      self._fractions = self.profile.sample(np.arange(self.n_steps + 1) * self._dt)[0].tolist()
+    return self._fractions
 
   def position(self, step):
     """Returns the commanded position `step` control steps after the start."""
     return self.start + self.fraction(step) * self.delta
+
+  def positions(self, count=None):
+    """Returns the commanded positions of steps 0 .. count - 1 (None: 0 .. n_steps) as one
+    read-only (count, 3) array, row for row equal to `position` of each step."""
+    count = self.n_steps + 1 if count is None else count
+    fractions = np.empty(count)
+    known = min(count, self.n_steps + 1)
+    fractions[:known] = self.fractions()[:known]
+    if count > known:
+      fractions[known:] = self.profile.sample(np.arange(known, count) * self._dt)[0]
+    positions = self.start + fractions[:, np.newaxis] * self.delta
+    positions.setflags(write=False)
+    return positions
 
   def knot_after(self, step, fraction, spacing):
     """Returns the last step (from `step` on, at most `n_steps`) whose position lies within

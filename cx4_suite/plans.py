@@ -11,9 +11,12 @@ fourteen states (DONE ends every plan). Like composers, primitives and plans
 are frozen values with a readable repr; they compare by value and round-trip
 through plain JSON (`Plan.to_dict`, `from_dict`), so a sweep can record them.
 
-`waypoints` walks a plan through a layout of the scene (where each object
-starts and each goal lies) the way the machine will, so the load-time checks
-can judge every leg's reach, clearance and time before an episode runs.
+The plan's geometry and timing live here once: `motion_target` (where the tool
+goes at the end of each motion), `segment` (how a motion is timed) and
+`state_steps` (how long every other state lasts). The machine (`fsm.Machine`)
+runs them on the physics; `waypoints` and `planned_steps` run them on a layout
+of the scene (where each object starts and each goal lies), so the load-time
+checks judge every leg's reach, clearance and time by what the machine will do.
 """
 
 import dataclasses
@@ -306,9 +309,26 @@ def pick_and_place(obj=None, goal=None):
 
 
 class Layout(NamedTuple):
-  """Where a plan's things are before it runs: each object's centre and half-size, each goal."""
+  """Where a plan's things are before it runs: each object's centre and half-size, each goal.
+
+  It answers the scene questions the plan's geometry asks (`motion_target`) by the
+  names the physics answers them, so the load-time checks walk a plan through a
+  layout by the same geometry as the machine walks it through the physics.
+  """
   objects: dict  # name -> (centre (3,), half-size), m
   goals: dict  # name -> position (3,), m
+
+  def object_position(self, name=None):
+    """Returns object `name`'s centre (m; None: the default object)."""
+    return np.asarray(self.objects[object_name(name)][0], dtype=float)
+
+  def object_half_size(self, name=None):
+    """Returns object `name`'s half-size (m)."""
+    return self.objects[object_name(name)][1]
+
+  def goal_position(self, name=None):
+    """Returns goal `name`'s position (m; None: the default goal)."""
+    return np.asarray(self.goals[goal_name(name)], dtype=float)
 
 
 def layout(physics, plan):
@@ -317,6 +337,74 @@ def layout(physics, plan):
   objects = {name: (physics.object_position(name), physics.object_half_size(name))
              for name in names}
   return Layout(objects, {name: physics.goal_position(name) for name in plan.goals()})
+
+
+def motion_target(state, primitive, params, scene, tool, grasp_offset):
+  """Returns where the tool point should be at the end of motion `state` of `primitive` (m).
+
+  Args:
+    state: a name of MOTIONS.
+    primitive: the primitive whose state it is.
+    params: the `fsm.PickPlaceParams` of the heights.
+    scene: where the objects and goals are when the motion starts: the physics (the
+      machine's), or a `Layout` (the load-time checks'); both answer `object_position`,
+      `object_half_size` and `goal_position` by name.
+    tool: the tool point where the motion starts (m).
+    grasp_offset: the tool point less the held object's centre (m), for PLACE: the
+      machine's is measured when the grasp closes, a plan's is `planned_grasp_offset`.
+  """
+  if state == APPROACH:
+    return scene.object_position(primitive.object) + params.approach_height * UP
+  if state == DESCEND:
+    return scene.object_position(primitive.object) + params.grasp_height * UP
+  if state == LIFT:
+    return tool + params.lift_height * UP
+  if state == MOVE:
+    return place_target(primitive, scene) + params.carry_height * UP
+  if state == PLACE:  # lower the object until its bottom face reaches the target's height
+    object_half = scene.object_half_size(primitive.object)
+    return place_target(primitive, scene) + object_half * UP + grasp_offset
+  if state == MOVE_TO:
+    return np.array(primitive.position)
+  height = params.approach_height if primitive.height is None else primitive.height
+  return tool + height * UP  # RETREAT
+
+
+def place_target(primitive, scene):
+  """Returns where `primitive` (a `Place`) sets its object's bottom (m) in `scene` (a physics
+  or a `Layout`): its goal, or the top face of the object it goes on."""
+  if primitive.on is None:
+    return scene.goal_position(primitive.goal)
+  return scene.object_position(primitive.on) + scene.object_half_size(primitive.on) * UP
+
+
+def planned_grasp_offset(params):
+  """The grasp offset a plan is walked with: `grasp_height` straight up (m)."""
+  return params.grasp_height * UP
+
+
+def segment(start, target, params, control_timestep):
+  """Returns the `motion.Segment` of a motion from `start` to `target` (m), as the machine
+  times it: the plan's profile and limits, sampled every `control_timestep` s."""
+  return motion.Segment(start, target - start, params.profile, params.limits, control_timestep)
+
+
+def grip_steps(params, control_timestep):
+  """Returns the control steps the gripper takes to close or to open (at least one)."""
+  return max(motion.steps_of(params.grip_time, control_timestep), 1)
+
+
+def state_steps(state, primitive, params, control_timestep):
+  """Returns the control steps state `state` of `primitive` lasts as timed ahead: a dwell's,
+  a grip's, a wait's (a conditional wait: at most); 0 for a motion (its segment times it)
+  and DONE."""
+  if state in DWELLS:
+    return motion.steps_of(params.dwell, control_timestep)
+  if state in (GRASP, RELEASE):
+    return grip_steps(params, control_timestep)
+  if state == WAIT:
+    return motion.steps_of(primitive.seconds, control_timestep)
+  return 0
 
 
 class Waypoint(NamedTuple):
@@ -330,64 +418,37 @@ class Waypoint(NamedTuple):
 def waypoints(plan, params, where):
   """Returns the `Waypoint`s of `plan` run through `where` (a `Layout`), in order.
 
-  The grasp offset is taken as `grasp_height` straight up, as planned; the machine
-  itself uses the offset measured when the grasp closes. A placed object is taken to
-  rest centred on its target.
+  Each motion's end is `motion_target`'s, as the machine computes it, from the end of
+  the motion before; the grasp offset is the planned one (`planned_grasp_offset`), and
+  a placed object is taken to rest centred on its target from its release on.
   """
-  objects = {name: (np.asarray(centre, float), half) for name, (centre, half)
-             in where.objects.items()}
+  offset = planned_grasp_offset(params)
   tool, held, points = None, None, []
   for primitive in plan:
-    if isinstance(primitive, Pick):
-      name = object_name(primitive.object)
-      centre = objects[name][0]
-      grasp = centre + params.grasp_height * UP
-      points += [Waypoint(APPROACH, centre + params.approach_height * UP, None, primitive),
-                 Waypoint(DESCEND, grasp, None, primitive),
-                 Waypoint(LIFT, grasp + params.lift_height * UP, name, primitive)]
-      held = name
-    elif isinstance(primitive, Place):
-      name = object_name(primitive.object)
-      target = place_target(primitive, where.goals, objects)
-      half = objects[name][1]
-      points += [Waypoint(MOVE, target + params.carry_height * UP, name, primitive),
-                 Waypoint(PLACE, target + (half + params.grasp_height) * UP, name, primitive)]
-      objects[name] = (target + half * UP, half)
-      held = None
-    elif isinstance(primitive, MoveTo):
-      points.append(Waypoint(MOVE_TO, np.array(primitive.position), held, primitive))
-    elif isinstance(primitive, Retreat):
-      height = params.approach_height if primitive.height is None else primitive.height
-      points.append(Waypoint(RETREAT, tool + height * UP, held, primitive))
-    if points:
-      tool = points[-1].point
+    for state in primitive.states:
+      if state in MOTIONS:
+        tool = motion_target(state, primitive, params, where, tool, offset)
+        points.append(Waypoint(state, tool, held, primitive))
+      elif state == GRASP:
+        held = object_name(primitive.object)
+      elif state == RELEASE:
+        resting = place_target(primitive, where) + where.object_half_size(held) * UP
+        where = where._replace(objects={**where.objects,
+                                        held: (resting, where.object_half_size(held))})
+        held = None
   return points
-
-
-def place_target(primitive, goals, objects):
-  """Returns where `primitive` (a `Place`) sets its object's bottom (m): the goal, or the
-  top face of the object it goes on; `objects` maps names to (centre, half-size)."""
-  if primitive.on is not None:
-    centre, half = objects[object_name(primitive.on)]
-    return np.asarray(centre, float) + half * UP
-  return np.asarray(goals[goal_name(primitive.goal)], float)
 
 
 def planned_steps(plan, params, start, points, control_timestep, settle_time=0.0):
   """Returns the control steps `plan` takes from tool position `start` through its `points`
-  (`waypoints`): each motion as the machine times it, the dwells, the grips, the waits and
-  `settle_time` (s); a friction grasp's wait for the fingers to hold is not counted."""
+  (`waypoints`): each motion as the machine times it (`segment`), every other state as
+  `state_steps` times it, and `settle_time` (s); a friction grasp's wait for the fingers
+  to hold is not counted."""
   steps = 0
   previous = np.asarray(start, dtype=float)
   for waypoint in points:
-    steps += motion.Segment(previous, waypoint.point - previous, params.profile, params.limits,
-                            control_timestep).n_steps
+    steps += segment(previous, waypoint.point, params, control_timestep).n_steps
     previous = waypoint.point
-  dwell = motion.steps_of(params.dwell, control_timestep)
-  grip = max(motion.steps_of(params.grip_time, control_timestep), 1)
-  for primitive in plan:
-    steps += sum(dwell for state in primitive.states if state in DWELLS)
-    steps += sum(grip for state in primitive.states if state in (GRASP, RELEASE))
-    if isinstance(primitive, Wait):
-      steps += motion.steps_of(primitive.seconds, control_timestep)
+  steps += sum(state_steps(state, primitive, params, control_timestep)
+               for primitive in plan for state in primitive.states)
   return steps + motion.steps_of(settle_time, control_timestep)

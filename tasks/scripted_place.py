@@ -35,6 +35,7 @@ class ScriptedPickPlace(manipulation.PickPlaceTask):
     self._settle_steps = motion.steps_of(settle_time, common.CONTROL_TIMESTEP)
     self._machine = fsm.Machine(params, common.CONTROL_TIMESTEP, self.plan)
     self._follower = None
+    self._gripper_opening = None  # m, the fingers' target last set
     self._settled = 0
     self._worst_tracking = 0.0
     self._done_time = None
@@ -69,6 +70,7 @@ class ScriptedPickPlace(manipulation.PickPlaceTask):
       checks.check_plan_reachable(self.solver, self.params, physics, checks.Origins(), self.plan)
     self._follower.reset(physics.arm_joint_positions())
     self._machine.reset(physics, self.open_width(physics))
+    self._gripper_opening = self.open_width(physics)  # as the episode's start set it
     self._settled = 0
     self._worst_tracking = 0.0
     self._done_time = None
@@ -79,8 +81,11 @@ class ScriptedPickPlace(manipulation.PickPlaceTask):
   def before_step(self, action, physics):
     common.CHECK_NO_ACTION(action)
     command = self._machine.step(physics)
-    physics.set_arm_targets(self._follower.follow(command))
-    physics.set_gripper_opening(command.gripper_opening)
+    if command.solve:  # else the servos keep their targets
+      physics.set_arm_targets(self._follower.follow(command))
+    if command.gripper_opening != self._gripper_opening:
+      self._gripper_opening = command.gripper_opening
+      physics.set_gripper_opening(command.gripper_opening)
     if command.activate_weld:
       physics.activate_weld(command.object_name)
     if command.release_weld:

@@ -105,8 +105,7 @@ class SegmentTask(base.Task):
     step, segment = self._step, self._segment
     self._commanded = segment.position(step)
     moving = 1 <= step <= segment.n_steps
-    command = fsm.Command(self._commanded, moving, step == 1, segment, step, None, 0.0, False,
-                          False)
+    command = fsm.Command(self._commanded, moving, segment, step, None, 0.0, False, False)
     physics.set_arm_targets(self._follower.follow(command))
 
   def after_step(self, physics):

@@ -151,7 +151,7 @@ def test_commands_solve_only_while_moving_and_weld_once_each_way():
   log = _run(machine, physics)
   for state, command in log:
     assert command.solve == (state in fsm.MOTIONS)
-  starts = [i for i, (_, command) in enumerate(log) if command.new_segment]
+  starts = [i for i, (_, command) in enumerate(log) if command.step == 1]
   assert [log[i][0] for i in starts] == [state for state in fsm.STATES if state in fsm.MOTIONS]
   activations = [state for state, command in log if command.activate_weld]
   releases = [state for state, command in log if command.release_weld]
@@ -206,7 +206,7 @@ def test_a_zero_length_segment_finishes_at_once_without_a_solve():
   machine.reset(physics, OPEN)
   state, command = machine.state, machine.step(physics)
   assert state == fsm.APPROACH and machine.state == fsm.DWELL_A
-  assert command.new_segment and not command.solve
+  assert command.segment.travelled and not command.solve
 
 
 def test_an_object_left_behind_by_the_lift_fails_it():
