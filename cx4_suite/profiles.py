@@ -371,8 +371,8 @@ def _piecewise(t, phase_ends, phases, parameters):
     InvalidParameterError (a ValueError): if `t` is not real or contains NaN.
   """
   # Two paths: the scalar one runs once per control step, so it uses plain
-  # floats and branches; the array one evaluates every phase and selects.
-  # Both call the same phase functions on the same values, so they agree.
+  # floats and branches; the array one evaluates each phase on the times that lie
+  # in it. Both call the same phase functions on the same values, so they agree.
   time = validation.real_scalar('t', t)
   if time is not None:
     if time < 0.0:
@@ -382,17 +382,25 @@ def _piecewise(t, phase_ends, phases, parameters):
     # The phase that `time` lies in is the first whose end is past it.
     return phases[bisect.bisect_right(phase_ends, time)](parameters, time)
   times = validation.real_array('t', t)
-  duration = phase_ends[-1]
-  before = times < 0.0
-  if not np.any(~before & (times < duration)):
-    return _outside_only(before)
-  # Clipping keeps infinities out of the phase formulas; in-span times are unchanged.
-  inside = np.clip(times, 0.0, duration)
-  conditions = [before] + [times < end for end in phase_ends]
-  values = [phase(parameters, inside) for phase in phases]
-  return tuple(
-      np.select(conditions, [not_started] + [value[i] for value in values], finished)
-      for i, (not_started, finished) in enumerate(zip(_NOT_STARTED, _FINISHED)))
+  # In time order each phase is one run of the times: its bounds are where its start and
+  # end fall, the scalar path's comparisons (a time at an end belongs to the next phase).
+  order = np.argsort(times, axis=None, kind='stable')
+  ordered = times.ravel()[order]
+  bounds = np.searchsorted(ordered, (0.0,) + tuple(phase_ends), side='left').tolist()
+  states = [np.empty(ordered.size) for _ in range(3)]
+  for state, not_started, finished in zip(states, _NOT_STARTED, _FINISHED):
+    state[:bounds[0]] = not_started
+    state[bounds[-1]:] = finished
+  for phase, low, high in zip(phases, bounds, bounds[1:]):
+    if high > low:
+      for state, value in zip(states, phase(parameters, ordered[low:high])):
+        state[low:high] = value
+  results = []
+  for state in states:
+    result = np.empty(times.shape)
+    result.ravel()[order] = state
+    results.append(result)
+  return tuple(results)
 
 
 def _outside_only(before):

@@ -34,7 +34,9 @@ class ScriptedPickPlace(manipulation.PickPlaceTask):
     super().__init__(params, tolerance, randomize, support, random, plan, separation)
     self._settle_steps = motion.steps_of(settle_time, common.CONTROL_TIMESTEP)
     self._machine = fsm.Machine(params, common.CONTROL_TIMESTEP, self.plan)
+    self._one_placement = len(self.placements) == 1
     self._follower = None
+    self._obstacles = False  # whether the scene has obstacles to watch
     self._gripper_opening = None  # m, the fingers' target last set
     self._settled = 0
     self._worst_tracking = 0.0
@@ -64,6 +66,7 @@ class ScriptedPickPlace(manipulation.PickPlaceTask):
   def set_up(self, physics):
     super().set_up(physics)
     self._follower = follower.IkFollower(self.solver, self.params.tool_axis)
+    self._obstacles = bool(physics.obstacle_geom_ids)
 
   def start_episode(self, physics):
     if self.randomize:  # a fixed scene was checked when the task was made
@@ -92,7 +95,7 @@ class ScriptedPickPlace(manipulation.PickPlaceTask):
       physics.release_weld(command.object_name)
 
   def after_step(self, physics):
-    if physics.obstacle_geom_ids:
+    if self._obstacles:
       self.watch_obstacles(physics)
     machine = self._machine
     if machine.moving:
@@ -100,11 +103,12 @@ class ScriptedPickPlace(manipulation.PickPlaceTask):
       error = (x * x + y * y + z * z) ** 0.5
       if error > self._worst_tracking:
         self._worst_tracking = error
-    if machine.done:
+    elif machine.done:
       if self._done_time is None:
         self._done_time = round(float(physics.data.time), 9)
       self._settled += 1
-    super().after_step(physics)
+    if self.visualize_reward:
+      super().after_step(physics)
 
   def get_observation(self, physics):
     obs = self.scene_observations(physics)
@@ -115,7 +119,7 @@ class ScriptedPickPlace(manipulation.PickPlaceTask):
   def get_reward(self, physics):
     """The object on its goal (`rewards.object_on_goal`); with several placements, the mean
     of each object's, measured from where it rests once placed."""
-    if len(self.placements) == 1:
+    if self._one_placement:
       return rewards.object_on_goal(physics.object_goal_distance(),
                                     manipulation.SUCCESS_DISTANCE)
     total = 0.0
