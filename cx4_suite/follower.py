@@ -75,8 +75,14 @@ class IkFollower:
     if command.solve:
       if command.segment is not self._segment:
         self.follow_segment(command.segment, command.finger_axis)
-      self._reached = step = command.step
-      self.joints = self._table[step]
+      return self.reach(command.step)
+    return self.joints
+
+  def reach(self, step):
+    """Returns the joint targets (rad, read-only) of step `step` of the segment last solved
+    (`follow_segment`), which become the current ones."""
+    self._reached = step
+    self.joints = self._table[step]
     return self.joints
 
   def follow_segment(self, segment, finger_axis):

@@ -123,10 +123,10 @@ class ScriptedPickPlace(manipulation.PickPlaceTask):
       return rewards.object_on_goal(physics.object_goal_distance(),
                                     manipulation.SUCCESS_DISTANCE)
     total = 0.0
-    for index in range(len(self.placements)):
-      facts = self.facts(physics, index)
-      total += rewards.object_on_goal(math.dist(facts.object, facts.desired),
-                                      manipulation.SUCCESS_DISTANCE)
+    for placement in self.placements:  # as `facts` finds each object and where it rests
+      distance = math.dist(physics.object_position(placement[0]).tolist(),
+                           manipulation._desired_of(physics, placement))  # pylint: disable=protected-access
+      total += rewards.object_on_goal(distance, manipulation.SUCCESS_DISTANCE)
     return total / len(self.placements)
 
   def get_termination(self, physics):

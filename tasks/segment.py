@@ -11,7 +11,6 @@ chapter's does (REPRODUCTION.md compares the two).
 import numpy as np
 
 from cx4_suite import follower
-from cx4_suite import fsm
 from cx4_suite import ik
 from cx4_suite import motion
 from cx4_suite.tasks import base
@@ -53,10 +52,10 @@ class SegmentTask(base.Task):
     self.start_position = np.zeros(3)  # m, set when an episode starts
     self.end_position = np.zeros(3)
     self._commanded = np.zeros(3)
+    self._commands = None  # m, commanded at each step: worked out when an episode starts
     self._step = 0
     # Recorded every step, the metrics computed from them at the end.
     self._positions = np.zeros((self.total_steps + 1, 3))  # m, after the reset and each step
-    self._commands = np.zeros((self.total_steps, 3))  # m, commanded at each step
     self._joint_velocities = np.zeros((self.total_steps, 6))  # rad/s, after each step
 
   @property
@@ -87,10 +86,13 @@ class SegmentTask(base.Task):
     physics.forward()
     self.start_position = physics.end_effector_position()
     self.end_position = self.start_position + self._offset
-    self._commanded = self.start_position.copy()
     self._segment = motion.Segment(self.start_position, self._offset, self._profile,
                                    self._limits, common.CONTROL_TIMESTEP, self._duration)
+    # The whole episode's commands and the motion's joint targets are known now.
+    self._commands = self._segment.positions(self.total_steps + 1)
+    self._commanded = self._commands[0]
     self._follower.reset(pose)
+    self._follower.follow_segment(self._segment, None)
     self._step = 0
     super().initialize_episode(physics)
     # After the base class, whose colour update runs `after_step` once.
@@ -102,18 +104,16 @@ class SegmentTask(base.Task):
 
   def before_step(self, action, physics):
     common.CHECK_NO_ACTION(action)
-    step, segment = self._step, self._segment
-    self._commanded = segment.position(step)
-    moving = 1 <= step <= segment.n_steps
-    command = fsm.Command(self._commanded, moving, segment, step, None, 0.0, False, False)
-    physics.set_arm_targets(self._follower.follow(command))
+    step = self._step
+    self._commanded = self._commands[step]
+    if 1 <= step <= self._segment.n_steps:  # else the servos keep their targets
+      physics.set_arm_targets(self._follower.reach(step))
 
   def after_step(self, physics):
     step = self._step
     if step < self.total_steps:
       views = physics.views
       self._positions[step + 1] = views.end_effector_position
-      self._commands[step] = self._commanded
       self._joint_velocities[step] = views.arm_joint_velocities
     self._step = step + 1
     super().after_step(physics)
