@@ -35,6 +35,8 @@ import timing
 TASK = 'pick_place'
 POLICIES = ('random', 'expert')
 IK_REPEATS = 15  # replays of an episode's IK calls alone
+JOINT_GOAL = 1.4  # joint mode's episode at most this times its physics
+EE_DELTA_GOAL = 1.15  # ee_delta's ratio at most this times joint mode's
 # (label, action mode, ee_delta's IK method)
 MODES = (('joint', 'joint', None), ('ee_delta', 'ee_delta', 'differential'),
          ('ee_delta converged (before)', 'ee_delta', 'converged'))
@@ -159,10 +161,16 @@ def report(repeats):
         ' (replayed within the printed gap), the medians of the times and of each'
         ' repetition\'s ratios')
   print(f'  {"mode":<28} {"policy":<7} {"steps":>5} {"episode":>9} {"physics":>9}'
-        f' {"episode/physics":>16} {"vs joint":>9} {"gap":>8}')
+        f' {"episode/physics":>16} {"vs joint":>9} {"gap":>8}   goal')
   for name, policy, steps, episode, physics, ratio, to_joint, gap in rows:
+    goal = ''
+    if name == 'joint':
+      goal = f'<= {JOINT_GOAL:g}x physics: {"met" if ratio <= JOINT_GOAL else "NOT met"}'
+    elif name == 'ee_delta':
+      goal = (f'<= {EE_DELTA_GOAL:g}x joint\'s: '
+              f'{"met" if to_joint <= EE_DELTA_GOAL else "NOT met"}')
     print(f'  {name:<28} {policy:<7} {steps:>5} {episode * 1000:>7.1f}ms {physics * 1000:>7.1f}ms'
-          f' {ratio:>15.2f}x {to_joint:>8.2f}x {gap:>8.1g}')
+          f' {ratio:>15.2f}x {to_joint:>8.2f}x {gap:>8.1g}   {goal}')
   print('  ee_delta\'s IK and tracking, one more episode each: iterations per control step,'
         f' the IK\'s CPU time per control step (the episode\'s IK calls replayed alone, median'
         f' of {IK_REPEATS}); the servo targets\' tool point from the reference (their forward'

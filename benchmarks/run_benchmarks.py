@@ -2,26 +2,27 @@
 
     .venv/bin/python benchmarks/run_benchmarks.py [--repeats 7]    (or: make benchmark)
 
-Per scripted task (pick_place, pick_place_friction, stack, move, track), three
+Per scripted task (pick_place, pick_place_friction, stack, sort, move, track), three
 timings, CPU time, interleaved so that a change in the machine's load falls on all alike:
   episode   the episode through `suite.load` and `env.step`: everything a user pays;
   physics   its own controls and weld switches replayed through bare `mj_step`;
   floor     the same replay through dm_control's `control.Environment` with a
             task that only writes the recorded controls: dm_control's own cost.
-Medians are printed with the ratios episode / physics and floor / physics.
+Medians are printed with the ratios episode / physics, floor / physics and episode /
+floor (the median of each repetition's own), the last against its goal.
 Then the agent pick_place in its two action modes (benchmarks/agents.py: joint and
 ee_delta, the latter's IK before and after, under its expert and a random policy);
 the chapter's own algorithm on the same model (CPU time too); a cProfile table of the
 scripted pick_place's per-step costs; how far the joint targets of the IK
 knots' interpolation put the tool point from its command, per profile; the bytes
-our per-step code allocates (tracemalloc); sweep throughput on 1 and 2 workers;
-memory per environment.
+our per-step code allocates (tracemalloc); every built-in task's load time against its
+episode, and a sweep's throughput on 1 and 2 workers and a Dask LocalCluster of 2
+(benchmarks/scaling.py); memory per environment; and last every goal beside its figure.
 """
 
 import argparse
 import collections
 import cProfile
-import os
 import pathlib
 import pstats
 import statistics
@@ -38,8 +39,6 @@ from cx4_suite import episodes
 from cx4_suite import follower
 from cx4_suite import fsm
 from cx4_suite import suite
-from cx4_suite.sweeps import local_executor
-from cx4_suite.sweeps import sweep
 from cx4_suite.tasks import common
 from cx4_suite.tasks import segment
 
@@ -47,6 +46,7 @@ sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 # pylint: disable=wrong-import-position
 import agents
 import chapter_baseline
+import scaling
 from timing import Replay, SUBSTEPS, machine, make_policy, run, timed
 # pylint: enable=wrong-import-position
 
@@ -54,11 +54,11 @@ TASKS = [
     ('pick_place', {}, None),
     ('pick_place_friction', {}, None),
     ('stack', {}, None),
+    ('sort', {}, None),
     ('move', {}, None),
     ('track', {}, None),
 ]
-SWEEP_GRID = {'kp': [800, 1600, 3200, 6400], 'v_max': [0.07, 0.12]}  # 8 track runs
-SWEEP_REPEATS = 3
+FLOOR_GOAL = 1.1  # a scripted episode at most this times dm_control's floor
 MEMORY_EPISODES = 20
 PROFILE_EPISODES = 5
 PROFILE_ROWS = 10
@@ -116,7 +116,8 @@ def run_floor(env):
 
 
 def task_timings(repeats):
-  """Returns {label: (steps, episode s, physics s, floor s, replay gap m)}, interleaved."""
+  """Returns {label: (steps, episode s, physics s, floor s, episode / floor, replay gap m)},
+  interleaved: the times' medians, and the median of each repetition's own ratio."""
   setups = []
   for task, kwargs, policy in TASKS:
     env = suite.load('cx4', task, task_kwargs=kwargs)
@@ -133,7 +134,8 @@ def task_timings(repeats):
       episode.append(timed(lambda: run(env, act)))
       physics.append(timed(replay.physics_only))
       floored.append(timed(lambda: run_floor(floor)))
-  return {name: (len(replay.inputs), *(statistics.median(t) for t in times[name]), gap)
+  return {name: (len(replay.inputs), *(statistics.median(t) for t in times[name]),
+                 statistics.median(e / f for e, _, f in zip(*times[name])), gap)
           for name, env, act, replay, floor, gap in setups}
 
 
@@ -217,26 +219,6 @@ def deviations():
   return rows
 
 
-def warm_worker(delay):
-  """Imports the package in a worker (done once per process) and returns its pid."""
-  import cx4_suite.sweeps  # pylint: disable=import-outside-toplevel,unused-import
-  time.sleep(delay)
-  return os.getpid()
-
-
-def sweep_rate(workers):
-  """Returns the episodes per second of an 8-run track sweep on a warm pool of `workers`."""
-  with local_executor(workers) as pool:
-    pids = set()
-    while len(pids) < workers:
-      pids.update(pool.map(warm_worker, [0.05] * workers))
-    start = time.perf_counter()
-    records = sweep('track', SWEEP_GRID, executor=pool)
-    elapsed = time.perf_counter() - start
-  assert not any(record['error'] for record in records)
-  return len(records) / elapsed
-
-
 MEMORY_SCRIPT = """
 from cx4_suite import episodes, suite
 def rss_mb():
@@ -278,14 +260,24 @@ def main():
   timings = task_timings(args.repeats)
   print(f'medians of {args.repeats} interleaved runs; each replay ends within the printed'
         ' gap (largest qpos difference) of its episode')
-  print(f'  {"task":<40} {"steps":>5} {"episode":>9} {"physics":>9} {"floor":>9}'
-        f' {"episode/physics":>16} {"floor/physics":>14} {"gap":>8}')
-  for name, (steps, episode, physics, floor, gap) in timings.items():
-    print(f'  {name:<40} {steps:>5} {episode * 1000:>7.1f}ms {physics * 1000:>7.1f}ms'
+  print(f'  {"task":<22} {"steps":>5} {"episode":>9} {"physics":>9} {"floor":>9}'
+        f' {"episode/physics":>16} {"floor/physics":>14} {"episode/floor":>14} {"gap":>8}'
+        f'   goal <= {FLOOR_GOAL:g}x floor')
+  goals = []
+  for name, (steps, episode, physics, floor, ratio, gap) in timings.items():
+    met = ratio <= FLOOR_GOAL
+    goals.append((f'scripted {name} at most {FLOOR_GOAL:g}x the floor', f'{ratio:.2f}x', met))
+    print(f'  {name:<22} {steps:>5} {episode * 1000:>7.1f}ms {physics * 1000:>7.1f}ms'
           f' {floor * 1000:>7.1f}ms {episode / physics:>15.2f}x {floor / physics:>13.2f}x'
-          f' {gap:>8.1g}')
+          f' {ratio:>13.2f}x {gap:>8.1g}   {"met" if met else "NOT met"}')
 
-  agents.report(args.repeats)
+  for label_, policy, _, _, _, ratio, to_joint, _ in agents.report(args.repeats):
+    if label_ == 'joint':
+      goals.append((f'agent joint mode, {policy} policy, at most {agents.JOINT_GOAL:g}x its'
+                    ' physics', f'{ratio:.2f}x', ratio <= agents.JOINT_GOAL))
+    elif label_ == 'ee_delta':
+      goals.append((f'ee_delta, {policy} policy, at most {agents.EE_DELTA_GOAL:g}x joint'
+                    " mode's ratio", f'{to_joint:.2f}x', to_joint <= agents.EE_DELTA_GOAL))
 
   scripted = timings['pick_place'][1]
   chapter_times, chapter = [], None
@@ -311,14 +303,18 @@ def main():
   for name, (mean, median) in allocations().items():
     print(f'  {name:<16} {mean:8.0f} {median:8.0f}')
 
-  rates = {workers: statistics.median(sweep_rate(workers) for _ in range(SWEEP_REPEATS))
-           for workers in (1, 2)}
-  print(f'sweep of 8 track runs, median of {SWEEP_REPEATS}: {rates[1]:.2f} episodes/s on 1'
-        f' worker, {rates[2]:.2f} on 2 ({rates[2] / rates[1]:.2f}x)')
+  rates = scaling.report(scaling.LOAD_REPEATS)
+  for setting in ('2 workers', 'Dask LocalCluster of 2'):
+    speedup = rates[setting] / rates['1 worker']
+    goals.append((f'sweep speed-up on {setting} at least {scaling.SPEEDUP_GOAL:g}x one'
+                  " worker's", f'{speedup:.2f}x', speedup >= scaling.SPEEDUP_GOAL))
   base, each, growth = memory()
   print(f'memory: {base:.0f} MB resident after one pick_place episode; each further'
         f' environment adds {each:.1f} MB; {MEMORY_ENVIRONMENTS} of them grow by {growth:.1f} MB'
         f' over {MEMORY_EPISODES} more episodes each')
+  print('goals, on this machine:')
+  for goal, figure, met in goals:
+    print(f'  {goal:<66} {figure:>7}   {"met" if met else "NOT met"}')
 
 
 if __name__ == '__main__':
