@@ -138,23 +138,36 @@ class _Knots:
 
   def fill(self, table, failures, errors):
     """Writes every step's joint targets into `table`, each knot's solve into `failures` and
-    `errors` at the step it is solved in."""
+    `errors` at the step it is solved in.
+
+    The knots are solved in order; then every step's targets are interpolated at once,
+    between the knots behind and ahead of it, linearly in the segment's fraction.
+    """
     segment = self._segment
-    fractions = np.array(segment.fractions())
+    n = segment.n_steps
+    firsts, behinds, aheads, joints, spans = [], [], [], [], []
     step = 1
-    while step <= segment.n_steps:
+    while step <= n:
       result = self._next_knot(step)
       failures[step] = not result.converged
       errors[step] = result.position_error
       behind, ahead = self._fractions
-      steps = slice(step, self._knot + 1)
-      if ahead == behind:
-        weights = np.ones(self._knot + 1 - step)
-      else:
-        weights = (fractions[steps] - behind) / (ahead - behind)
-      np.multiply(self._span, weights[:, np.newaxis], out=table[steps])
-      table[steps] += self._behind
+      firsts.append(step)
+      behinds.append(behind)
+      aheads.append(ahead)
+      joints.append(self._behind.copy())
+      spans.append(self._span.copy())
       step = self._knot + 1
+    # Each step's knot interval, and its weight there (1 where the interval has no length).
+    interval = np.repeat(np.arange(len(firsts)), np.diff(firsts + [n + 1]))
+    behind, ahead = np.array(behinds)[interval], np.array(aheads)[interval]
+    length = ahead - behind
+    flat = length == 0.0
+    length[flat] = 1.0
+    weights = (np.array(segment.fractions()[1:]) - behind) / length
+    weights[flat] = 1.0
+    np.multiply(np.array(spans)[interval], weights[:, np.newaxis], out=table[1:])
+    table[1:] += np.array(joints)[interval]
 
   def _next_knot(self, step):
     """Solves the knot after `step`: it becomes the one ahead, the last one the one behind;

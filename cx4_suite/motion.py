@@ -101,13 +101,12 @@ class Segment:
     """Returns the last step (from `step` on, at most `n_steps`) whose position lies within
     `spacing` (m) along the segment of the one at `fraction`, and that step's fraction."""
     reach = fraction + spacing / self.profile.distance if self.profile.distance else math.inf
-    knot, knot_fraction = step, self.fraction(step)
-    while knot < self.n_steps:
-      following = self.fraction(knot + 1)
-      if following > reach:
-        break
-      knot, knot_fraction = knot + 1, following
-    return knot, knot_fraction
+    if step > self.n_steps:
+      return step, self.fraction(step)
+    fractions, knot = self.fractions(), step
+    while knot < self.n_steps and fractions[knot + 1] <= reach:
+      knot += 1
+    return knot, fractions[knot]
 
 
 def steps_of(seconds, control_timestep):
