@@ -19,6 +19,7 @@ from cx4_suite.tasks import scenes
 
 AGENT_CLOSED_FRACTION = 0.2  # fingers closing past this fraction of the travel grasp
 AGENT_OPEN_FRACTION = 0.5  # a commanded opening above this fraction of the travel releases
+_FLAGS = {False: np.zeros(1), True: np.ones(1)}  # a flag's observation, copied
 
 
 class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
@@ -128,12 +129,14 @@ class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
     views = physics.views
     facts = self._current(physics)
     obs = self._robot_observations(physics)
-    obs.update(goal_xy=views.goal_position[:2].copy(),
-               gripper_to_object=views.object_position - views.end_effector_position,
-               object_orientation=views.object_quaternion.copy(),
-               object_position=views.object_position.copy(),
-               object_to_goal=views.goal_position - views.object_position)
+    obs['goal_xy'] = views.goal_position[:2].copy()
+    obs['gripper_to_object'] = views.object_position - views.end_effector_position
+    obs['object_orientation'] = views.object_quaternion.copy()
+    obs['object_position'] = views.object_position.copy()
+    obs['object_to_goal'] = views.goal_position - views.object_position
     return self._with_grasp_and_actions(obs, facts)
+
+  _observation_order = None  # the observations' names in alphabetical order, once known
 
   def _robot_observations(self, physics):
     """Returns the arm's and the gripper's observations, each a new array."""
@@ -150,11 +153,14 @@ class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
     each pad's contact) and the action mode's references, in the alphabetical order of the
     names."""
     if self.params.grasp == 'weld':
-      obs['weld_active'] = np.array([facts.welded], dtype=float)
+      obs['weld_active'] = _FLAGS[facts.welded].copy()
     else:
       obs['finger_contacts'] = np.array(facts.contacts, dtype=float)
     obs.update(self._actions.observations())
-    return dict(sorted(obs.items()))
+    order = self._observation_order
+    if order is None:  # the names are the same every step: sorted once
+      order = self._observation_order = tuple(sorted(obs))
+    return {name: obs[name] for name in order}
 
   def get_reward(self, physics):
     facts = self._current(physics)
