@@ -23,6 +23,7 @@ references, each step), and the tool itself (servo lag included).
 import argparse
 import copy
 import statistics
+import time
 
 import mujoco
 import numpy as np
@@ -79,6 +80,44 @@ def timings(repeats):
            statistics.median(times[i][1]), statistics.median(ratios[i]),
            statistics.median(r / j for r, j in zip(ratios[i], joint[policy])), gap)
           for i, (name, policy, _, _, replay, gap) in enumerate(setups)]
+
+
+PARTS = ('before_step', 'physics step', 'after_step', 'get_reward', 'get_observation',
+         'get_termination')
+
+
+def parts(policy, repeats):
+  """Returns {part: us per step} of joint mode's step under `policy`, the smallest of
+  `repeats` episodes (the recorded actions replayed): each of the task's hooks and the
+  physics step timed on its own, in wall time (`time.perf_counter`: the CPU-time clock's
+  own call costs about a microsecond, a part's size), its cost (about 0.1 us) in each."""
+  env = load('joint', None)
+  replay = timing.Replay(env, timing.make_policy(env, policy))
+  task, physics = env.task, env.physics
+  spent = dict.fromkeys(PARTS, 0.0)
+
+  def timed_part(part, function):
+    clock = time.perf_counter
+
+    def wrapped(*args):
+      start = clock()
+      result = function(*args)
+      spent[part] += clock() - start
+      return result
+
+    return wrapped
+
+  for part in PARTS:
+    owner, name = (physics, 'step') if part == 'physics step' else (task, part)
+    setattr(owner, name, timed_part(part, getattr(owner, name)))
+  best = dict.fromkeys(PARTS, float('inf'))
+  for _ in range(repeats):
+    for part in PARTS:
+      spent[part] = 0.0
+    timing.steps_of(env, replay.actions)()
+    for part in PARTS:
+      best[part] = min(best[part], spent[part] / len(replay.actions) * 1e6)
+  return best
 
 
 class _Recorder:
@@ -171,6 +210,12 @@ def report(repeats):
               f'{"met" if to_joint <= EE_DELTA_GOAL else "NOT met"}')
     print(f'  {name:<28} {policy:<7} {steps:>5} {episode * 1000:>7.1f}ms {physics * 1000:>7.1f}ms'
           f' {ratio:>15.2f}x {to_joint:>8.2f}x {gap:>8.1g}   {goal}')
+  print(f'  joint mode\'s step in parts: us per control step (wall time), the least of'
+        f' {repeats} episodes (the recorded actions replayed), each part timed on its own')
+  print(f'  {"policy":<8}' + ''.join(f' {part:>16}' for part in PARTS))
+  for policy in POLICIES:
+    costs = parts(policy, repeats)
+    print(f'  {policy:<8}' + ''.join(f' {costs[part]:>16.1f}' for part in PARTS))
   print('  ee_delta\'s IK and tracking, one more episode each: iterations per control step,'
         f' the IK\'s CPU time per control step (the episode\'s IK calls replayed alone, median'
         f' of {IK_REPEATS}); the servo targets\' tool point from the reference (their forward'
