@@ -42,7 +42,7 @@ class IkFollower:
     self._solver = solver
     self.joints = np.zeros(solver.n_joints)
     self._segment = None
-    self._table = None  # the current segment's joint targets, a row for each of its steps
+    self._rows = None  # the current segment's joint targets, a row (a view) for each step
     self._failures = None  # of its solves that did not converge, up to each step
     self._worst = None  # of its solves' remaining position errors (m), up to each step
     self._reached = 0  # the last step of it commanded
@@ -82,7 +82,7 @@ class IkFollower:
     """Returns the joint targets (rad, read-only) of step `step` of the segment last solved
     (`follow_segment`), which become the current ones."""
     self._reached = step
-    self.joints = self._table[step]
+    self.joints = self._rows[step]
     return self.joints
 
   def follow_segment(self, segment, finger_axis):
@@ -100,7 +100,7 @@ class IkFollower:
     else:
       _Knots(self, segment, finger_axis).fill(table, failures, errors)
     table.setflags(write=False)
-    self._segment, self._table, self._reached = segment, table, 0
+    self._segment, self._rows, self._reached = segment, list(table), 0
     self._failures = np.cumsum(failures).tolist()
     self._worst = np.maximum.accumulate(errors).tolist()
     return table

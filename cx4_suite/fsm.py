@@ -118,8 +118,10 @@ class Machine:
     state: the current state's name.
     visited: the states entered so far, in order.
     moving: whether the current state is a motion.
+    done, failed: whether it is DONE, FAILED.
     commanded_position: the tool-point position (m, read-only) the last motion step
       asked for; it stays at the end of the last segment through dwells and grips.
+    commanded_values: the same as a list of three floats.
     failure_reason: why the machine entered FAILED ('kind: detail'), else None.
     grasp: the grasp strategy of the object being picked or carried.
   """
@@ -166,6 +168,7 @@ class Machine:
     position = physics.end_effector_position()
     position.setflags(write=False)
     self.commanded_position = position
+    self.commanded_values = position.tolist()
     for strategy in self._strategies:
       strategy.reset(physics)
     self._finger_axis = self.grasp.finger_axis(physics)
@@ -176,9 +179,10 @@ class Machine:
     self._enter(self._stages[0].state)
     self.visited = [self.state]
     self.failure_reason = None
-    self.commanded_position = None
+    self.commanded_position = self.commanded_values = None
+    self._commanded_values = None  # of the current motion's steps, as lists
     self._gripper = self._open_width
-    self._holding = False  # from a grasp that held to its RELEASE
+    self._watching = False  # whether a held object may be lost: from its grasp to its RELEASE
     self._grasp_offset = None
     self._grasp_heights = None
     self._finger_axis = None
@@ -188,18 +192,14 @@ class Machine:
     """Makes `state` the current one, with nothing of it run yet."""
     self.state = state
     self.moving = state in MOTIONS
+    self.done = state == DONE
+    self.failed = state == FAILED
+    if self.failed:
+      self._watching = False
     self._step_stage = self._steppers[state]
     self._commands = None  # a motion's, one a step, made at its first step
     self._hold = None  # the command that holds still, made at its first use
     self._counter = 0
-
-  @property
-  def done(self):
-    return self.state == DONE
-
-  @property
-  def failed(self):
-    return self.state == FAILED
 
   @property
   def finger_axis(self):
@@ -209,7 +209,7 @@ class Machine:
   def step(self, physics):
     """Advances the machine by one control step and returns the `Command` for it."""
     command = self._step_stage(physics)
-    if self._holding and self.state != FAILED:
+    if self._watching:
       lost = self.grasp.lost(physics)
       if lost is not None:
         self._fail(self._never_lifted(physics) or f'{lost} in {self.state}')
@@ -229,6 +229,7 @@ class Machine:
     if commands is None:
       commands = self._commands = self._motion_commands(physics)
     command = commands[self._counter]
+    self.commanded_values = self._commanded_values[self._counter]
     self._counter += 1
     self.commanded_position = command.position
     if self._counter == len(commands) and (self.state != LIFT
@@ -246,9 +247,11 @@ class Machine:
     segment = plans.segment(start, target, self.params, self._dt)
     axis, gripper, name = self._finger_axis, self._gripper, self.grasp.object_name
     if segment.travelled:
+      self._commanded_values = [self.commanded_values]
       return [Command(self.commanded_position, False, segment, segment.n_steps, axis, gripper,
                       False, False, name)]
     positions = segment.positions()
+    self._commanded_values = positions[1:].tolist()
     return [Command(positions[step], True, segment, step, axis, gripper, False, False, name)
             for step in range(1, segment.n_steps + 1)]
 
@@ -293,7 +296,7 @@ class Machine:
     self._grasp_offset = physics.end_effector_position() - physics.object_position(name)
     self._grasp_heights = (physics.end_effector_position()[2],
                            physics.object_position(name)[2])
-    self._holding = True
+    self._watching = self.grasp.can_lose
     self._advance(physics)
     return self._step_hold(physics)._replace(activate_weld=self.grasp.welds)
 
@@ -343,7 +346,7 @@ class Machine:
     self._enter(state)
     self.visited.append(state)
     if state == RELEASE:
-      self._holding = False
+      self._watching = False
     elif state == APPROACH and stage.grasp is not self.grasp:
       self.grasp = stage.grasp  # a later pick's: the fingers turn for its object
       self._finger_axis = self.grasp.finger_axis(physics)

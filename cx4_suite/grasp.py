@@ -22,6 +22,7 @@ class Grasp:
 
   name = ''
   welds = False  # whether the object's weld switches on when the grasp closes, off at release
+  can_lose = False  # whether `lost` can find a carried object no longer held
   hold_timeout = 0.0  # s GRASP may wait, after closing, for the fingers to hold
 
   def __init__(self, object_name=None):
@@ -71,6 +72,7 @@ class FrictionGrasp(Grasp):
 
   name = 'friction'
   hold_timeout = HOLD_TIMEOUT
+  can_lose = True
 
   def __init__(self, object_name=None):
     super().__init__(object_name)

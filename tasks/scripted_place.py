@@ -99,7 +99,9 @@ class ScriptedPickPlace(manipulation.PickPlaceTask):
       self.watch_obstacles(physics)
     machine = self._machine
     if machine.moving:
-      x, y, z = (physics.views.end_effector_position - machine.commanded_position).tolist()
+      x, y, z = physics.views.end_effector_position.tolist()
+      cx, cy, cz = machine.commanded_values
+      x, y, z = x - cx, y - cy, z - cz
       error = (x * x + y * y + z * z) ** 0.5
       if error > self._worst_tracking:
         self._worst_tracking = error
