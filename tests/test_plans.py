@@ -82,3 +82,41 @@ def test_planned_steps_count_every_motion_dwell_grip_and_wait():
                               PARAMS.limits, DT).n_steps
     previous = waypoint.point
   assert plans.planned_steps(plan, PARAMS, start, points, DT) == motions + 6 * 25 + 2 * 30 + 25
+
+
+def test_a_layout_answers_the_scene_questions_by_the_physics_names():
+  where = plans.Layout({'target_object': (np.array([0.18, 0.30, 0.0075]), 0.0075),
+                        'red': ([0.1, 0.2, 0.01], 0.01)},
+                       {'goal_position': np.array([0.18, 0.0, 0.0]), 'bin_a': [0.3, 0.0, 0.0]})
+  np.testing.assert_array_equal(where.object_position(), [0.18, 0.30, 0.0075])  # None: default
+  np.testing.assert_array_equal(where.object_position('red'), [0.1, 0.2, 0.01])
+  assert where.object_half_size() == 0.0075 and where.object_half_size('red') == 0.01
+  np.testing.assert_array_equal(where.goal_position(), [0.18, 0.0, 0.0])
+  np.testing.assert_array_equal(where.goal_position('bin_a'), [0.3, 0.0, 0.0])
+  with pytest.raises(KeyError):
+    where.object_position('blue')
+
+
+def test_the_machine_ends_every_motion_where_the_checked_waypoints_lie():
+  # The machine on its kinematic stand-in (the tool lands where commanded), and the
+  # waypoints the load-time checks walk through the same scene: one geometry.
+  from test_fsm import GOAL, HALF, OBJECT, KinematicPhysics, OPEN  # pylint: disable=import-outside-toplevel
+  plan = (plans.pick_and_place() + plans.wait(0.1) + plans.move_to((0.25, 0.1, 0.2))
+          + plans.retreat(0.05))
+  machine = fsm.Machine(PARAMS, DT, plan)
+  physics = KinematicPhysics()
+  machine.reset(physics, OPEN)
+  ends = []
+  while not machine.done:
+    assert not machine.failed
+    state, command = machine.state, machine.step(physics)
+    physics.apply(command)
+    if state in plans.MOTIONS and machine.state != state:
+      ends.append((state, command.position))
+  where = plans.Layout({'target_object': (OBJECT, HALF)}, {'goal_position': GOAL})
+  points = plans.waypoints(plan, PARAMS, where)
+  assert [state for state, _ in ends] == [point.state for point in points]
+  for (state, end), point in zip(ends, points):
+    # The machine's grasp offset is measured (the tool less the object when the grasp
+    # closes), the plan's is grasp_height up: they differ by rounding alone here.
+    np.testing.assert_allclose(end, point.point, atol=1e-12, err_msg=state)

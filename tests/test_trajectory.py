@@ -407,3 +407,12 @@ def test_make_profile_refuses_bad_durations(name, duration):
   with pytest.raises(errors.InvalidParameterError, match=message):
     trajectory.make_profile(name, *REFERENCE_SEGMENT, duration=duration)
 
+
+
+@pytest.mark.parametrize('name', ['trapezoid', 'scurve', 'quintic', 'linear'])
+def test_an_array_of_any_shape_and_order_samples_as_its_entries_do(name):
+  profile = trajectory.make_profile(name, 0.2, 0.07, 0.9, 5.0)
+  times = np.array([[profile.duration, -1.0, 0.3], [0.0, profile.duration / 2, 1e9]])
+  for values, entries in zip(profile.sample(times), zip(*map(profile.sample, times.ravel()))):
+    assert values.shape == times.shape
+    assert values.ravel().tolist() == list(entries)
