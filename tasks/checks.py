@@ -19,7 +19,6 @@ from cx4_suite import errors
 from cx4_suite import feasibility
 from cx4_suite import fsm
 from cx4_suite import model
-from cx4_suite import motion
 from cx4_suite import plans
 from cx4_suite import trajectory
 
@@ -164,8 +163,7 @@ def check_lift(params, control_timestep):
   is then decided by noise.
   """
   def lift_steps(height):
-    lift = motion.Segment(np.zeros(3), height * fsm.UP, params.profile, params.limits,
-                          control_timestep)
+    lift = plans.segment(np.zeros(3), height * plans.UP, params, control_timestep)
     return 0 if lift.travelled else lift.n_steps
 
   steps = lift_steps(params.lift_height)

@@ -66,13 +66,14 @@ def check_plan(physics, params, layouts, plan=None):
   plan = plans.pick_and_place() if plan is None else plan
   gripper = _gripper_extent(physics)
   start = physics.end_effector_position()
+  offset = plans.planned_grasp_offset(params)  # the held object's centre below the tool
   for where in layouts:
     points = plans.waypoints(plan, params, where)
     for waypoint in points:
       if waypoint.state != plans.PLACE:
         continue
       half = where.objects[waypoint.carried][1]
-      resting = waypoint.point - [0.0, 0.0, params.grasp_height]
+      resting = waypoint.point - offset
       for name, centre, extent in obstacles:
         if _near(resting, (half * math.sqrt(2.0), -half, half), centre, extent):
           raise errors.InvalidParameterError(
@@ -89,7 +90,7 @@ def check_plan(physics, params, layouts, plan=None):
         for name, centre, extent in obstacles:
           hit = _near(tool, gripper, centre, extent)
           if not hit and carried is not None:
-            hit = _near(tool - [0.0, 0.0, params.grasp_height], carried, centre, extent)
+            hit = _near(tool - offset, carried, centre, extent)
           if hit:
             raise errors.InvalidParameterError(
                 f'obstacle {name!r} stands in the way of {waypoint.state}'
