@@ -11,6 +11,13 @@ trapezoid by default); a dwell holds the last joint targets; the gripper
 closes and opens along a smoothstep. How an object is held (the chapter's
 weld, or friction) is a strategy of `cx4_suite.grasp`, one per picked object.
 
+Where each motion goes and how long every state lasts is the plan's geometry
+(`plans.motion_target`, `plans.segment`, `plans.state_steps`), which the
+load-time checks walk too. A motion's commands are worked out when it starts,
+from the physics then; a control step takes the next and reads from the physics
+only what can end its state early (a grasp that holds or is lost, the lift's
+judgement, an object come to rest).
+
 The machine reads the physics and returns a Cartesian `Command` each control
 step; it writes nothing. `follower.IkFollower` turns commands into joint
 targets, so the machine serves the scripted tasks, and as an expert policy,
