@@ -118,8 +118,9 @@ class IkFollower:
 class _Knots:
   """The knots of one segment, solved in order, and the joint targets interpolated between.
 
-  Each knot is solved at the step after the one before it: its failures and errors
-  count from there.
+  Knot i's joints are `behinds[i]` and the next knot's less them `spans[i]`, a row each
+  (a segment has at most one knot a step). Each knot is solved at the step after the
+  one before it: its failures and errors count from there.
   """
 
   def __init__(self, follower, segment, finger_axis):
@@ -127,8 +128,10 @@ class _Knots:
     self._follower = follower
     self._segment = segment
     self._finger_axis = finger_axis
-    self._behind = np.array(follower.joints)  # the joints at the knot behind
-    self._span = np.zeros(n)  # the knot ahead's joints less the one behind's
+    self._behinds = np.empty((segment.n_steps, n))
+    self._behinds[0] = follower.joints  # the segment starts from the current targets
+    self._spans = np.zeros((segment.n_steps, n))
+    self._count = 0  # knots solved
     self._slope = np.zeros(n)  # of the joints in the fraction, between the last two
     self._guess = np.zeros(n)
     self._knot_step = np.zeros(n)  # the position-only prediction's joint change
@@ -145,7 +148,7 @@ class _Knots:
     """
     segment = self._segment
     n = segment.n_steps
-    firsts, behinds, aheads, joints, spans = [], [], [], [], []
+    firsts, behinds, aheads = [], [], []
     step = 1
     while step <= n:
       result = self._next_knot(step)
@@ -155,8 +158,6 @@ class _Knots:
       firsts.append(step)
       behinds.append(behind)
       aheads.append(ahead)
-      joints.append(self._behind.copy())
-      spans.append(self._span.copy())
       step = self._knot + 1
     # Each step's knot interval, and its weight there (1 where the interval has no length).
     interval = np.repeat(np.arange(len(firsts)), np.diff(firsts + [n + 1]))
@@ -166,8 +167,8 @@ class _Knots:
     length[flat] = 1.0
     weights = (np.array(segment.fractions()[1:]) - behind) / length
     weights[flat] = 1.0
-    np.multiply(np.array(spans)[interval], weights[:, np.newaxis], out=table[1:])
-    table[1:] += np.array(joints)[interval]
+    np.multiply(self._spans[interval], weights[:, np.newaxis], out=table[1:])
+    table[1:] += self._behinds[interval]
 
   def _next_knot(self, step):
     """Solves the knot after `step`: it becomes the one ahead, the last one the one behind;
@@ -180,23 +181,27 @@ class _Knots:
     follower, segment = self._follower, self._segment
     solver = follower._solver  # pylint: disable=protected-access
     first, behind = self._fractions
-    if self._knot:
-      self._behind += self._span
+    index = self._count
+    joints = self._behinds[index]
+    if index:
+      span = self._spans[index - 1]
+      np.add(self._behinds[index - 1], span, out=joints)
     self._knot, ahead = segment.knot_after(step, behind, follower._spacing)  # pylint: disable=protected-access
-    np.copyto(self._guess, self._behind)
+    np.copyto(self._guess, joints)
     if not follower._predict:  # pylint: disable=protected-access
       solver.position_step((ahead - behind) * segment.delta, self._knot_step)
       self._guess += self._knot_step
     elif behind > first:
-      slope = self._span / (behind - first)
+      slope = span / (behind - first)
       self._guess += slope * (ahead - behind)
       if self._previous_fraction is not None:
         curvature = (slope - self._slope) / (behind - self._previous_fraction)
         self._guess += curvature * ((ahead - behind) * (ahead - first))
       np.copyto(self._slope, slope)
       self._previous_fraction = first
-    position = segment.start + ahead * segment.delta
+    position = segment.positions()[self._knot]  # start + ahead * delta
     result = solver.solve(self._guess, position, follower._tool_axis, self._finger_axis)  # pylint: disable=protected-access
-    np.subtract(result.joint_positions, self._behind, out=self._span)
+    np.subtract(result.joint_positions, joints, out=self._spans[index])
     self._fractions = (behind, ahead)
+    self._count = index + 1
     return result

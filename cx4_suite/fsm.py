@@ -257,10 +257,11 @@ class Machine:
       self._commanded_values = [self.commanded_values]
       return [Command(self.commanded_position, False, segment, segment.n_steps, axis, gripper,
                       False, False, name)]
-    positions = segment.positions()
-    self._commanded_values = positions[1:].tolist()
-    return [Command(positions[step], True, segment, step, axis, gripper, False, False, name)
-            for step in range(1, segment.n_steps + 1)]
+    positions = segment.positions()[1:]
+    self._commanded_values = positions.tolist()
+    make = tuple.__new__  # Command's own __new__, without its Python-level argument handling
+    return [make(Command, (position, True, segment, step, axis, gripper, False, False, name))
+            for step, position in enumerate(positions, start=1)]
 
   def _step_timed(self, physics):
     """Counts a step of a dwell or a wait; ends it at its time or its condition."""

@@ -58,6 +58,7 @@ class Segment:
     self._dt = control_timestep
     self.n_steps = max(math.ceil(self.profile.duration / control_timestep), 1)
     self._fractions = None  # of steps 0 .. n_steps, sampled at the first `fraction` asked for
+    self._positions = None  # of steps 0 .. n_steps, made at the first `positions` asked for
 
   @property
   def travelled(self):
@@ -85,9 +86,12 @@ class Segment:
     return self.start + self.fraction(step) * self.delta
 
   def positions(self, count=None):
-    """Returns the commanded positions of steps 0 .. count - 1 (None: 0 .. n_steps) as one
-    read-only (count, 3) array, row for row equal to `position` of each step."""
-    count = self.n_steps + 1 if count is None else count
+    """Returns the commanded positions of steps 0 .. count - 1 (None: 0 .. n_steps, made
+    once) as one read-only (count, 3) array, row for row equal to `position` of each step."""
+    if count is None:
+      if self._positions is None:
+        self._positions = self.positions(self.n_steps + 1)
+      return self._positions
     fractions = np.empty(count)
     known = min(count, self.n_steps + 1)
     fractions[:known] = self.fractions()[:known]
