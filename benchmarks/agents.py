@@ -13,7 +13,8 @@ load falls on all alike. An episode's time is its `env.step` calls' alone: the p
 recorded actions are replayed (the same episode, bit for bit), so neither the joint
 expert's own IK nor a random policy's sampling counts as the environment's. The ratio
 episode / physics of each `ee_delta` row is then set against the `joint` row's under the
-same policy. Then, in one more episode of each
+same policy; joint mode's step is then timed in its parts (each of the task's hooks and
+the physics step, the least of the repetitions). Then, in one more episode of each
 `ee_delta` row: the IK's iterations per control step and its CPU time per control step
 (the episode's IK calls, recorded, replayed alone on a copy of the solver), how far the
 servo targets leave the tool from the references (their forward kinematics against the
