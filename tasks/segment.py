@@ -52,7 +52,7 @@ class SegmentTask(base.Task):
     self.start_position = np.zeros(3)  # m, set when an episode starts
     self.end_position = np.zeros(3)
     self._commanded = np.zeros(3)
-    self._commands = None  # m, commanded at each step: worked out when an episode starts
+    self._commands = np.zeros((self.total_steps + 1, 3))  # m, each step's command, made anew
     self._step = 0
     # Recorded every step, the metrics computed from them at the end.
     self._positions = np.zeros((self.total_steps + 1, 3))  # m, after the reset and each step
