@@ -266,18 +266,18 @@ def main():
   goals = []
   for name, (steps, episode, physics, floor, ratio, gap) in timings.items():
     met = ratio <= FLOOR_GOAL
-    goals.append((f'scripted {name} at most {FLOOR_GOAL:g}x the floor', f'{ratio:.2f}x', met))
+    goals.append((f'scripted {name} at most {FLOOR_GOAL:g}x the floor', f'{ratio:.3f}x', met))
     print(f'  {name:<22} {steps:>5} {episode * 1000:>7.1f}ms {physics * 1000:>7.1f}ms'
           f' {floor * 1000:>7.1f}ms {episode / physics:>15.2f}x {floor / physics:>13.2f}x'
-          f' {ratio:>13.2f}x {gap:>8.1g}   {"met" if met else "NOT met"}')
+          f' {ratio:>13.3f}x {gap:>8.1g}   {"met" if met else "NOT met"}')
 
   for label_, policy, _, _, _, ratio, to_joint, _ in agents.report(args.repeats):
     if label_ == 'joint':
       goals.append((f'agent joint mode, {policy} policy, at most {agents.JOINT_GOAL:g}x its'
-                    ' physics', f'{ratio:.2f}x', ratio <= agents.JOINT_GOAL))
+                    ' physics', f'{ratio:.3f}x', ratio <= agents.JOINT_GOAL))
     elif label_ == 'ee_delta':
       goals.append((f'ee_delta, {policy} policy, at most {agents.EE_DELTA_GOAL:g}x joint'
-                    " mode's ratio", f'{to_joint:.2f}x', to_joint <= agents.EE_DELTA_GOAL))
+                    " mode's ratio", f'{to_joint:.3f}x', to_joint <= agents.EE_DELTA_GOAL))
 
   scripted = timings['pick_place'][1]
   chapter_times, chapter = [], None
@@ -307,14 +307,14 @@ def main():
   for setting in ('2 workers', 'Dask LocalCluster of 2'):
     speedup = rates[setting] / rates['1 worker']
     goals.append((f'sweep speed-up on {setting} at least {scaling.SPEEDUP_GOAL:g}x one'
-                  " worker's", f'{speedup:.2f}x', speedup >= scaling.SPEEDUP_GOAL))
+                  " worker's", f'{speedup:.3f}x', speedup >= scaling.SPEEDUP_GOAL))
   base, each, growth = memory()
   print(f'memory: {base:.0f} MB resident after one pick_place episode; each further'
         f' environment adds {each:.1f} MB; {MEMORY_ENVIRONMENTS} of them grow by {growth:.1f} MB'
         f' over {MEMORY_EPISODES} more episodes each')
   print('goals, on this machine:')
   for goal, figure, met in goals:
-    print(f'  {goal:<66} {figure:>7}   {"met" if met else "NOT met"}')
+    print(f'  {goal:<68} {figure:>7}   {"met" if met else "NOT met"}')
 
 
 if __name__ == '__main__':

@@ -100,11 +100,17 @@ def dask_rate(workers):
   """Returns the sweep's episodes per second on a warm Dask LocalCluster of `workers`
   processes of one thread each."""
   import distributed  # pylint: disable=import-outside-toplevel
-  with distributed.LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                                dashboard_address=None, silence_logs=logging.ERROR) as cluster, \
-      distributed.Client(cluster) as client:
-    client.run(_warm, 0.0)
-    return _timed_sweep(client.get_executor())
+  logger = logging.getLogger('distributed')  # the scheduler's, in this process
+  level = logger.level
+  logger.setLevel(logging.ERROR)
+  try:
+    with distributed.LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                  dashboard_address=None, silence_logs=logging.ERROR) as cluster, \
+        distributed.Client(cluster) as client:
+      client.run(_warm, 0.0)
+      return _timed_sweep(client.get_executor())
+  finally:
+    logger.setLevel(level)
 
 
 def sweep_rates():
@@ -129,7 +135,7 @@ def report(repeats):
         ' episode a seed), warm workers, wall time:')
   for setting, rate in rates.items():
     goal = f'   goal >= {SPEEDUP_GOAL:g}x on 2: {"met" if rate / one >= SPEEDUP_GOAL else "NOT met"}'
-    print(f'  {setting:<24} {rate:6.2f} episodes/s {rate / one:5.2f}x'
+    print(f'  {setting:<24} {rate:6.2f} episodes/s {rate / one:6.3f}x'
           + (goal if setting != '1 worker' else ''))
   return rates
 
