@@ -34,6 +34,7 @@ SWEEP_GRID = {'randomize': [True]}
 SWEEP_RUNS = 64  # episodes, one a seed
 SPEEDUP_GOAL = 1.8  # on 2 workers against 1
 LOAD_REPEATS = 3  # loads of each task and variant
+WORKER_LOGGING = 'DASK_LOGGING__DISTRIBUTED'  # the level of a Dask worker's own log
 
 
 def _episode_policy(env):
@@ -101,8 +102,9 @@ def dask_rate(workers):
   processes of one thread each."""
   import distributed  # pylint: disable=import-outside-toplevel
   logger = logging.getLogger('distributed')  # the scheduler's, in this process
-  level = logger.level
+  level, environment = logger.level, os.environ.get(WORKER_LOGGING)
   logger.setLevel(logging.ERROR)
+  os.environ[WORKER_LOGGING] = 'error'  # the workers', which they read as they start
   try:
     with distributed.LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                                   dashboard_address=None, silence_logs=logging.ERROR) as cluster, \
@@ -111,6 +113,10 @@ def dask_rate(workers):
       return _timed_sweep(client.get_executor())
   finally:
     logger.setLevel(level)
+    if environment is None:
+      del os.environ[WORKER_LOGGING]
+    else:
+      os.environ[WORKER_LOGGING] = environment
 
 
 def sweep_rates():
