@@ -3,7 +3,8 @@
     .venv/bin/python benchmarks/scaling.py [--repeats 3]    (also part of make benchmark)
 
 Load: `suite.load` of every built-in task, with its defaults and, where it takes
-`randomize`, randomised (seeds 0, 1, ...: each a scene of its own), each timed
+`randomize`, randomised (seeds 0, 1, ...: each a scene of its own), and `sort` of three
+objects randomised (MORE_VARIANTS), each timed
 against one episode of the environment it made (scripted tasks alone, agent tasks
 under their packaged expert, or zero actions without one). Medians of `repeats`
 loads, after one load that pays the process's first imports. CPU time.
@@ -29,6 +30,8 @@ from cx4_suite.sweeps import sweep
 
 from timing import machine  # pylint: disable=wrong-import-order
 
+# Variants loaded besides each task's defaults and its randomised form.
+MORE_VARIANTS = {'sort': (('3, randomised', {'objects': 3, 'randomize': True}),)}
 SWEEP_TASK = 'pick_place'
 SWEEP_GRID = {'randomize': [True]}
 SWEEP_RUNS = 64  # episodes, one a seed
@@ -56,6 +59,7 @@ def load_times(repeats):
     variants = [('fixed', {})]
     if 'randomize' in suite.tunable_parameters(name):
       variants.append(('randomised', {'randomize': True}))
+    variants += MORE_VARIANTS.get(name, ())
     for variant, kwargs in variants:
       loads, runs, steps = [], [], 0
       for seed in range(repeats):
@@ -130,10 +134,10 @@ def report(repeats):
   """Prints the load times and the sweep's scaling, each goal beside its figure."""
   print(f'load against episode: suite.load of every built-in task, median of {repeats} loads'
         ' (randomised: seeds 0 ..), against one episode of what it loaded; CPU time')
-  print(f'  {"task":<22} {"variant":<11} {"load":>9} {"episode":>9} {"steps":>6}'
+  print(f'  {"task":<22} {"variant":<13} {"load":>9} {"episode":>9} {"steps":>6}'
         f' {"load/episode":>13}')
   for name, variant, load, run, steps in load_times(repeats):
-    print(f'  {name:<22} {variant:<11} {load * 1000:7.0f}ms {run * 1000:7.0f}ms {steps:>6}'
+    print(f'  {name:<22} {variant:<13} {load * 1000:7.0f}ms {run * 1000:7.0f}ms {steps:>6}'
           f' {load / run:12.2f}x')
   rates = sweep_rates()
   one = rates['1 worker']
