@@ -13,7 +13,8 @@ load falls on all alike. An episode's time is its `env.step` calls' alone: the p
 recorded actions are replayed (the same episode, bit for bit), so neither the joint
 expert's own IK nor a random policy's sampling counts as the environment's. The ratio
 episode / physics of each `ee_delta` row is then set against the `joint` row's under the
-same policy. Then, in one more episode of each
+same policy; joint mode's step is then timed in its parts (each of the task's hooks and
+the physics step, the least of the repetitions). Then, in one more episode of each
 `ee_delta` row: the IK's iterations per control step and its CPU time per control step
 (the episode's IK calls, recorded, replayed alone on a copy of the solver), how far the
 servo targets leave the tool from the references (their forward kinematics against the
@@ -23,6 +24,7 @@ references, each step), and the tool itself (servo lag included).
 import argparse
 import copy
 import statistics
+import time
 
 import mujoco
 import numpy as np
@@ -35,6 +37,8 @@ import timing
 TASK = 'pick_place'
 POLICIES = ('random', 'expert')
 IK_REPEATS = 15  # replays of an episode's IK calls alone
+JOINT_GOAL = 1.4  # joint mode's episode at most this times its physics
+EE_DELTA_GOAL = 1.15  # ee_delta's ratio at most this times joint mode's
 # (label, action mode, ee_delta's IK method)
 MODES = (('joint', 'joint', None), ('ee_delta', 'ee_delta', 'differential'),
          ('ee_delta converged (before)', 'ee_delta', 'converged'))
@@ -77,6 +81,44 @@ def timings(repeats):
            statistics.median(times[i][1]), statistics.median(ratios[i]),
            statistics.median(r / j for r, j in zip(ratios[i], joint[policy])), gap)
           for i, (name, policy, _, _, replay, gap) in enumerate(setups)]
+
+
+PARTS = ('before_step', 'physics step', 'after_step', 'get_reward', 'get_observation',
+         'get_termination')
+
+
+def parts(policy, repeats):
+  """Returns {part: us per step} of joint mode's step under `policy`, the smallest of
+  `repeats` episodes (the recorded actions replayed): each of the task's hooks and the
+  physics step timed on its own, in wall time (`time.perf_counter`: the CPU-time clock's
+  own call costs about a microsecond, a part's size), its cost (about 0.1 us) in each."""
+  env = load('joint', None)
+  replay = timing.Replay(env, timing.make_policy(env, policy))
+  task, physics = env.task, env.physics
+  spent = dict.fromkeys(PARTS, 0.0)
+
+  def timed_part(part, function):
+    clock = time.perf_counter
+
+    def wrapped(*args):
+      start = clock()
+      result = function(*args)
+      spent[part] += clock() - start
+      return result
+
+    return wrapped
+
+  for part in PARTS:
+    owner, name = (physics, 'step') if part == 'physics step' else (task, part)
+    setattr(owner, name, timed_part(part, getattr(owner, name)))
+  best = dict.fromkeys(PARTS, float('inf'))
+  for _ in range(repeats):
+    for part in PARTS:
+      spent[part] = 0.0
+    timing.steps_of(env, replay.actions)()
+    for part in PARTS:
+      best[part] = min(best[part], spent[part] / len(replay.actions) * 1e6)
+  return best
 
 
 class _Recorder:
@@ -159,10 +201,22 @@ def report(repeats):
         ' (replayed within the printed gap), the medians of the times and of each'
         ' repetition\'s ratios')
   print(f'  {"mode":<28} {"policy":<7} {"steps":>5} {"episode":>9} {"physics":>9}'
-        f' {"episode/physics":>16} {"vs joint":>9} {"gap":>8}')
+        f' {"episode/physics":>16} {"vs joint":>9} {"gap":>8}   goal')
   for name, policy, steps, episode, physics, ratio, to_joint, gap in rows:
+    goal = ''
+    if name == 'joint':
+      goal = f'<= {JOINT_GOAL:g}x physics: {"met" if ratio <= JOINT_GOAL else "NOT met"}'
+    elif name == 'ee_delta':
+      goal = (f'<= {EE_DELTA_GOAL:g}x joint\'s: '
+              f'{"met" if to_joint <= EE_DELTA_GOAL else "NOT met"}')
     print(f'  {name:<28} {policy:<7} {steps:>5} {episode * 1000:>7.1f}ms {physics * 1000:>7.1f}ms'
-          f' {ratio:>15.2f}x {to_joint:>8.2f}x {gap:>8.1g}')
+          f' {ratio:>15.2f}x {to_joint:>8.2f}x {gap:>8.1g}   {goal}')
+  print(f'  joint mode\'s step in parts: us per control step (wall time), the least of'
+        f' {repeats} episodes (the recorded actions replayed), each part timed on its own')
+  print(f'  {"policy":<8}' + ''.join(f' {part:>16}' for part in PARTS))
+  for policy in POLICIES:
+    costs = parts(policy, repeats)
+    print(f'  {policy:<8}' + ''.join(f' {costs[part]:>16.1f}' for part in PARTS))
   print('  ee_delta\'s IK and tracking, one more episode each: iterations per control step,'
         f' the IK\'s CPU time per control step (the episode\'s IK calls replayed alone, median'
         f' of {IK_REPEATS}); the servo targets\' tool point from the reference (their forward'

@@ -58,6 +58,7 @@ class Segment:
     self._dt = control_timestep
     self.n_steps = max(math.ceil(self.profile.duration / control_timestep), 1)
     self._fractions = None  # of steps 0 .. n_steps, sampled at the first `fraction` asked for
+    self._positions = None  # of steps 0 .. n_steps, made at the first `positions` asked for
 
   @property
   def travelled(self):
@@ -66,29 +67,50 @@ class Segment:
 
   def fraction(self, step):
     """Returns the fraction of the segment travelled `step` control steps after the start."""
-    if self._fractions is None:
-      # One vectorised sample of every step: the machine, the IK follower and its
-      # look-ahead for the next knot all ask for the same steps.
-      self._fractions = self.profile.sample(np.arange(self.n_steps + 1) * self._dt)[0].tolist()
     if 0 <= step <= self.n_steps:
-      return self._fractions[step]
+      return self.fractions()[step]
     return self.profile.sample(step * self._dt)[0]
+
+  def fractions(self):
+    """Returns the fractions travelled at steps 0 .. n_steps, a list of floats.
+
+    One vectorised sample of every step, the first time it is asked for: the machine,
+    the IK follower and its knots all read the same steps.
+    """
+    if self._fractions is None:
+      self._fractions = self.profile.sample(np.arange(self.n_steps + 1) * self._dt)[0].tolist()
+    return self._fractions
 
   def position(self, step):
     """Returns the commanded position `step` control steps after the start."""
     return self.start + self.fraction(step) * self.delta
 
+  def positions(self, count=None):
+    """Returns the commanded positions of steps 0 .. count - 1 (None: 0 .. n_steps, made
+    once) as one read-only (count, 3) array, row for row equal to `position` of each step."""
+    if count is None:
+      if self._positions is None:
+        self._positions = self.positions(self.n_steps + 1)
+      return self._positions
+    fractions = np.empty(count)
+    known = min(count, self.n_steps + 1)
+    fractions[:known] = self.fractions()[:known]
+    if count > known:
+      fractions[known:] = self.profile.sample(np.arange(known, count) * self._dt)[0]
+    positions = self.start + fractions[:, np.newaxis] * self.delta
+    positions.setflags(write=False)
+    return positions
+
   def knot_after(self, step, fraction, spacing):
     """Returns the last step (from `step` on, at most `n_steps`) whose position lies within
     `spacing` (m) along the segment of the one at `fraction`, and that step's fraction."""
     reach = fraction + spacing / self.profile.distance if self.profile.distance else math.inf
-    knot, knot_fraction = step, self.fraction(step)
-    while knot < self.n_steps:
-      following = self.fraction(knot + 1)
-      if following > reach:
-        break
-      knot, knot_fraction = knot + 1, following
-    return knot, knot_fraction
+    if step > self.n_steps:
+      return step, self.fraction(step)
+    fractions, knot = self.fractions(), step
+    while knot < self.n_steps and fractions[knot + 1] <= reach:
+      knot += 1
+    return knot, fractions[knot]
 
 
 def steps_of(seconds, control_timestep):

@@ -34,7 +34,10 @@ class ScriptedPickPlace(manipulation.PickPlaceTask):
     super().__init__(params, tolerance, randomize, support, random, plan, separation)
     self._settle_steps = motion.steps_of(settle_time, common.CONTROL_TIMESTEP)
     self._machine = fsm.Machine(params, common.CONTROL_TIMESTEP, self.plan)
+    self._one_placement = len(self.placements) == 1
     self._follower = None
+    self._obstacles = False  # whether the scene has obstacles to watch
+    self._gripper_opening = None  # m, the fingers' target last set
     self._settled = 0
     self._worst_tracking = 0.0
     self._done_time = None
@@ -63,12 +66,14 @@ class ScriptedPickPlace(manipulation.PickPlaceTask):
   def set_up(self, physics):
     super().set_up(physics)
     self._follower = follower.IkFollower(self.solver, self.params.tool_axis)
+    self._obstacles = bool(physics.obstacle_geom_ids)
 
   def start_episode(self, physics):
     if self.randomize:  # a fixed scene was checked when the task was made
       checks.check_plan_reachable(self.solver, self.params, physics, checks.Origins(), self.plan)
     self._follower.reset(physics.arm_joint_positions())
     self._machine.reset(physics, self.open_width(physics))
+    self._gripper_opening = self.open_width(physics)  # as the episode's start set it
     self._settled = 0
     self._worst_tracking = 0.0
     self._done_time = None
@@ -79,27 +84,33 @@ class ScriptedPickPlace(manipulation.PickPlaceTask):
   def before_step(self, action, physics):
     common.CHECK_NO_ACTION(action)
     command = self._machine.step(physics)
-    physics.set_arm_targets(self._follower.follow(command))
-    physics.set_gripper_opening(command.gripper_opening)
+    if command.solve:  # else the servos keep their targets
+      physics.set_arm_targets(self._follower.follow(command))
+    if command.gripper_opening != self._gripper_opening:
+      self._gripper_opening = command.gripper_opening
+      physics.set_gripper_opening(command.gripper_opening)
     if command.activate_weld:
       physics.activate_weld(command.object_name)
     if command.release_weld:
       physics.release_weld(command.object_name)
 
   def after_step(self, physics):
-    if physics.obstacle_geom_ids:
+    if self._obstacles:
       self.watch_obstacles(physics)
     machine = self._machine
     if machine.moving:
-      x, y, z = (physics.views.end_effector_position - machine.commanded_position).tolist()
+      x, y, z = physics.views.end_effector_position.tolist()
+      cx, cy, cz = machine.commanded_values
+      x, y, z = x - cx, y - cy, z - cz
       error = (x * x + y * y + z * z) ** 0.5
       if error > self._worst_tracking:
         self._worst_tracking = error
-    if machine.done:
+    elif machine.done:
       if self._done_time is None:
         self._done_time = round(float(physics.data.time), 9)
       self._settled += 1
-    super().after_step(physics)
+    if self.visualize_reward:
+      super().after_step(physics)
 
   def get_observation(self, physics):
     obs = self.scene_observations(physics)
@@ -110,14 +121,14 @@ class ScriptedPickPlace(manipulation.PickPlaceTask):
   def get_reward(self, physics):
     """The object on its goal (`rewards.object_on_goal`); with several placements, the mean
     of each object's, measured from where it rests once placed."""
-    if len(self.placements) == 1:
+    if self._one_placement:
       return rewards.object_on_goal(physics.object_goal_distance(),
                                     manipulation.SUCCESS_DISTANCE)
     total = 0.0
-    for index in range(len(self.placements)):
-      facts = self.facts(physics, index)
-      total += rewards.object_on_goal(math.dist(facts.object, facts.desired),
-                                      manipulation.SUCCESS_DISTANCE)
+    for placement in self.placements:  # as `facts` finds each object and where it rests
+      distance = math.dist(physics.object_position(placement[0]).tolist(),
+                           manipulation._desired_of(physics, placement))  # pylint: disable=protected-access
+      total += rewards.object_on_goal(distance, manipulation.SUCCESS_DISTANCE)
     return total / len(self.placements)
 
   def get_termination(self, physics):
