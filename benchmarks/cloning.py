@@ -2,10 +2,12 @@
 
 A 3x256 ReLU MLP, inputs centred and scaled by their spread over the training demos (at
 least MIN_STD), fitted with Adam at LEARNING_RATE decayed along a cosine to a hundredth of
-it, batches of BATCH; a VALIDATION_FRACTION of the episodes held out, the weights of the
-epoch with the lowest validation error kept.
+it over a number of batches of BATCH (whole epochs: more demos, fewer epochs, the same
+cost); a VALIDATION_FRACTION of the episodes held out, the weights of the epoch with the
+lowest validation error kept.
 """
 
+import math
 import typing
 
 import numpy as np
@@ -49,10 +51,11 @@ def standardisation(observations):
   return observations.mean(axis=0), np.maximum(observations.std(axis=0), MIN_STD)
 
 
-def fit_clone(transitions, action_space, epochs, seed):
+def fit_clone(transitions, action_space, batches, seed):
   """Fits the MLP to the demo `transitions` (`demo_data.Transitions`: observations to expert
-  labels), a VALIDATION_FRACTION of the episodes held out; returns the `Clone` of the epoch
-  with the lowest validation error, and its `Fit`."""
+  labels) for about `batches` batches, in whole epochs, a VALIDATION_FRACTION of the episodes
+  held out; returns the `Clone` of the epoch with the lowest validation error, and its
+  `Fit`."""
   import torch  # pylint: disable=import-outside-toplevel
   torch.manual_seed(seed)
   rng = np.random.default_rng(seed)
@@ -69,6 +72,7 @@ def fit_clone(transitions, action_space, epochs, seed):
   train_x, train_y = tensor((observations[~validation] - mean) / std), tensor(labels[~validation])
   val_x, val_y = tensor((observations[validation] - mean) / std), tensor(labels[validation])
   network = _network(torch, observations.shape[1], labels.shape[1])
+  epochs = max(1, round(batches / math.ceil(len(train_x) / BATCH)))
   optimiser = torch.optim.Adam(network.parameters(), lr=LEARNING_RATE)
   schedule = torch.optim.lr_scheduler.CosineAnnealingLR(optimiser, epochs, LEARNING_RATE / 100)
   loss = torch.nn.MSELoss()

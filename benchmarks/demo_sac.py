@@ -11,7 +11,9 @@ The recipe, from the published ones it combines:
 - a behaviour-cloning term in the actor's loss on the demo half, the Q term scaled by its
   mean magnitude (TD3+BC, Fujimoto and Gu 2021), so fine-tuning cannot wander far from
   what the demos show before the critic knows better;
-- the critic warmed up on the demos alone before the agent acts.
+- the critic warmed up on the demos alone, the actor held, before the agent acts (warming
+  both up together let an untrained critic's gradient pull the cloned actor from 95% success
+  on pick_place to none in 5000 steps).
 
 `DemoSAC` is SAC with that `train`, fed `demo_data.Transitions`.
 """
@@ -63,9 +65,15 @@ class DemoSAC(SAC):
     return losses
 
   def warm_up(self, gradient_steps, batch_size=256):
-    """Trains the critic and the actor on the demos alone (no step of the agent's yet)."""
+    """Trains the critic on the demos alone, the actor held (no step of the agent's yet):
+    it learns the values of the cloned actor's actions before they steer the actor."""
     self.policy.set_training_mode(True)
-    self._updates(gradient_steps, batch_size)
+    for _ in range(gradient_steps):
+      batch, _ = self._batch(batch_size)
+      ent_coef = (self.ent_coef_tensor if self.ent_coef_optimizer is None
+                  else torch.exp(self.log_ent_coef.detach()))
+      self._critic_step(batch, ent_coef)
+      polyak_update(self.critic.parameters(), self.critic_target.parameters(), self.tau)
 
   def _demo_index(self, count):
     return torch.as_tensor(self._demo_random.integers(0, len(self.demos.rewards), count))

@@ -85,7 +85,7 @@ class CloneRecipe(typing.NamedTuple):
   task: str
   task_kwargs: dict
   noise: float  # DART action noise of the demos
-  epochs: int
+  batches: int = 40_000  # the fit's budget (stack's clone of 160 demos still improved at 30k)
 
 
 # The demos' action noise: reach's clone, cloned from clean demos, drifted around its target
@@ -93,13 +93,15 @@ class CloneRecipe(typing.NamedTuple):
 # differential IK: 70% from clean demos, 85% at noise 0.02, 95% at 0.03, 90% at 0.05, 60% at
 # 0.1 (one run each, before the weld waited for the fingers to close).
 CLONE_RECIPES = (
-    CloneRecipe('pick_place', PICK_PLACE_AGENT, 0.03, 200),
-    CloneRecipe('pick_place_friction', PICK_PLACE_AGENT, 0.03, 200),
-    CloneRecipe('stack', PICK_PLACE_AGENT, 0.03, 200),
-    CloneRecipe('sort', PICK_PLACE_AGENT, 0.03, 200),
-    CloneRecipe('reach', {'action': 'ee_delta'}, 0.1, 200),
+    CloneRecipe('pick_place', PICK_PLACE_AGENT, 0.03),
+    CloneRecipe('pick_place_friction', PICK_PLACE_AGENT, 0.03),
+    CloneRecipe('stack', PICK_PLACE_AGENT, 0.03),
+    CloneRecipe('sort', PICK_PLACE_AGENT, 0.03),
+    CloneRecipe('reach', {'action': 'ee_delta'}, 0.1),
 )
-CLONE_LADDER = (20, 40, 80, 160, 320)  # demo counts tried, in turn, until a clone meets its goal
+# Demo counts tried, in turn, until a clone meets its goal (stack's clone: 30% from 80 demos,
+# 40-45% from 160, 75% from 320, in trial runs).
+CLONE_LADDER = (20, 40, 80, 160, 320, 640)
 
 
 class DemoRecipe(typing.NamedTuple):
@@ -189,7 +191,7 @@ def clone_expert(recipe, demos, folder, scale=1.0):
   env = recording.env
   start = time.perf_counter()
   clone, fit = cloning.fit_clone(recording.transitions, env.action_space,
-                                 max(1, round(recipe.epochs * scale)), SEED)
+                                 max(1, round(recipe.batches * scale)), SEED)
   train_seconds = time.perf_counter() - start
   run = CloneRun(recipe, demos, recording.successes, fit, recording.seconds, train_seconds,
                  evaluate(env, demo_data.flat_policy(env, clone)),
@@ -239,9 +241,9 @@ def learn_from_demos(recipe, folder, scale=1.0):
       model, eval_env, lambda observation: model.predict(observation, deterministic=True)[0],
       max(1, round(recipe.steps * scale)), max(1, round(recipe.eval_every * scale)),
       f'SAC from demos {recipe.task}')
-  clone_recipe = CloneRecipe(recipe.task, recipe.task_kwargs, recipe.noise, 200)
+  clone_recipe = CloneRecipe(recipe.task, recipe.task_kwargs, recipe.noise)
   clone, _ = cloning.fit_clone(recording.transitions, recording.env.action_space,
-                               max(1, round(clone_recipe.epochs * scale)), SEED)
+                               max(1, round(clone_recipe.batches * scale)), SEED)
   bc = evaluate(recording.env, demo_data.flat_policy(recording.env, clone))
   run = CurveRun(curve, train_seconds + pretrain_seconds, evaluation_seconds,
                  len(train_env.get_episode_rewards()), eval_env.spec.max_episode_steps)
@@ -372,7 +374,8 @@ def clone_section(runs, figure):
            f' {len(cloning.HIDDEN)} hidden layers of {cloning.HIDDEN[0]} ReLU units, inputs'
            f' centred and scaled by their spread over the demos (at least {cloning.MIN_STD}),'
            f' fitted by mean squared error with Adam (learning rate {cloning.LEARNING_RATE},'
-           f' decayed along a cosine to a hundredth, batches of {cloning.BATCH}, seed {SEED}),'
+           f' decayed along a cosine to a hundredth over about {CLONE_RECIPES[0].batches}'
+           f' batches of {cloning.BATCH} in whole epochs, seed {SEED}),'
            f' the weights of the epoch with the lowest validation error kept'
            f' ({cloning.VALIDATION_FRACTION:.0%} of the episodes held out). Observations'
            f' flattened by `gymnasium.spaces.flatten` with the dataset\'s recovered'

@@ -395,14 +395,16 @@ def main():
       '', *section_profiles(), '',
       '## Agents: the packaged expert, a random policy, and the staged reward', '',
       f'Randomised scenes (`randomize=True`), seeds 0-{args.seeds - 1}, `controller=\'agent\'`,'
-      ' dense reward, ending on success (which pays 1 and the 1 of every step left: a'
-      ' return counts the steps left when success came, plus the dense reward before it).'
-      ' The expert decides from the observation alone (`tasks/experts.py`); the default'
-      ' time limit is about twice its longest episode.', '', *section_experts(args.seeds), '',
+      ' dense reward, ending on success: every step before success costs 1 less its'
+      ' shaping and success costs nothing (`rewards.paid`), so a return is the less'
+      ' negative the sooner success came. The expert decides from the observation alone'
+      ' (`tasks/experts.py`); the default time limit is about twice its longest episode.',
+      '', *section_experts(args.seeds), '',
       f'A uniform random policy in joint mode on the same scenes, seeds 0-{RANDOM_SEEDS - 1}:',
       '', *section_random(RANDOM_SEEDS), '',
       'The expert\'s dense reward where each stage of its episode begins and ends, by its'
-      ' phases, and what the step that succeeds pays (the default scene, joint mode):', '',
+      ' phases, and what the step that succeeds pays (the default scene, joint mode, ending'
+      ' on success: the shaping less 1):', '',
       *section_stages(), '']
   pathlib.Path(args.out).write_text('\n'.join(lines))
   print('\n'.join(lines))
