@@ -10,6 +10,7 @@ import functools
 import importlib.resources
 import math
 import pathlib
+from typing import NamedTuple
 
 import numpy as np
 from dm_control import mjcf
@@ -30,10 +31,13 @@ FLOOR_GEOM = 'floor'
 GRIPPER_BODY = 'gripper_mount'
 ROBOT_ROOT_BODY = 'base_link'  # the arm's root: its subtree's geoms are the robot's
 OBJECT_BODY = 'target_object'
+OBJECT_JOINT = 'object_joint'
 OBJECT_GEOM = 'object_geom'
 OBJECT_SITE = 'object_center'
 GOAL_SITE = 'goal_position'
 WELD = 'grasp'  # the equality constraint that welds the object to the gripper
+# An added object's free joint, geom, centre site and grasp weld: its body's name and these.
+ADDED_OBJECT_SUFFIXES = ('_joint', '_geom', '_center', '_grasp')
 HOME_KEY = 'home'  # the keyframe of the chapter's start pose
 
 TOOL_AXIS_LOCAL = (-1.0, 0.0, 0.0)  # the tool axis in the end_effector site's frame
@@ -60,6 +64,28 @@ def data_dir(name):
   if installed.is_dir():
     return installed
   return pathlib.Path(__file__).resolve().parent.parent / name
+
+
+class ObjectParts(NamedTuple):
+  """The names of one free object's parts in the model."""
+  body: str
+  joint: str  # its free joint
+  geom: str  # its box
+  site: str  # at its centre
+  weld: str  # its grasp weld to the gripper
+
+
+def object_parts(name=OBJECT_BODY):
+  """Returns the `ObjectParts` of object `name` (None: the scene's own cube), the one table
+  by which composers and the physics name every object's parts.
+
+  The scene's cube keeps the chapter's names (object_joint, object_geom, object_center,
+  grasp), which the chapter's code indexes; an added object's are its body's name with
+  ADDED_OBJECT_SUFFIXES.
+  """
+  if name is None or name == OBJECT_BODY:
+    return ObjectParts(OBJECT_BODY, OBJECT_JOINT, OBJECT_GEOM, OBJECT_SITE, WELD)
+  return ObjectParts(name, *(name + suffix for suffix in ADDED_OBJECT_SUFFIXES))
 
 
 def xml_path(filename=SCENE_XML):

@@ -45,6 +45,7 @@ class ObjectIds(NamedTuple):
   site: int
   weld: int  # its grasp weld's equality id
   dof: int  # its free joint's first dof address
+  qpos: int  # its free joint's first qpos address
 
 
 class Physics(dm_mujoco.Physics):
@@ -67,35 +68,30 @@ class Physics(dm_mujoco.Physics):
 
   def _reload_from_data(self, data):
     super()._reload_from_data(data)
-    raw = self.model.ptr
-    obj = mujoco.mjtObj
+    self._resolve_robot()
+    self._resolve_scene()
+    self._cache_views()
 
-    def id_of(kind, name):
-      return mujoco.mj_name2id(raw, kind, name)
+  def _id(self, kind, name):
+    return mujoco.mj_name2id(self.model.ptr, kind, name)
 
-    self.end_effector_id = id_of(obj.mjOBJ_SITE, model.END_EFFECTOR_SITE)
-    self.object_site_id = id_of(obj.mjOBJ_SITE, model.OBJECT_SITE)
-    self.goal_site_id = id_of(obj.mjOBJ_SITE, model.GOAL_SITE)
-    self.object_body_id = id_of(obj.mjOBJ_BODY, model.OBJECT_BODY)
-    self.gripper_body_id = id_of(obj.mjOBJ_BODY, model.GRIPPER_BODY)
-    self.finger_body_ids = [id_of(obj.mjOBJ_BODY, n) for n in model.FINGER_BODIES]
-    self.finger_geom_ids = [id_of(obj.mjOBJ_GEOM, n) for n in model.FINGER_GEOMS]
-    self.palm_geom_id = id_of(obj.mjOBJ_GEOM, model.PALM_GEOM)
-    self.object_geom_id = id_of(obj.mjOBJ_GEOM, model.OBJECT_GEOM)
-    self.weld_id = id_of(obj.mjOBJ_EQUALITY, model.WELD)
-    self.home_key_id = id_of(obj.mjOBJ_KEY, model.HOME_KEY)
-    arm_joints = [id_of(obj.mjOBJ_JOINT, n) for n in model.ARM_JOINTS]
-    finger_joints = [id_of(obj.mjOBJ_JOINT, n) for n in model.FINGER_JOINTS]
-    self.arm_qpos_adr = np.array([raw.jnt_qposadr[j] for j in arm_joints])
-    self.arm_dof_adr = np.array([raw.jnt_dofadr[j] for j in arm_joints])
-    self.finger_qpos_adr = np.array([raw.jnt_qposadr[j] for j in finger_joints])
-    object_joint = raw.body_jntadr[self.object_body_id]
-    self.object_qpos_adr = int(raw.jnt_qposadr[object_joint])
-    self.object_dof_adr = int(raw.jnt_dofadr[object_joint])
-    self.arm_joint_range = raw.jnt_range[arm_joints].copy()
-    self.finger_joint_range = raw.jnt_range[finger_joints].copy()
-    self.arm_actuator_ids = [id_of(obj.mjOBJ_ACTUATOR, n) for n in model.ARM_ACTUATORS]
-    self.finger_actuator_ids = [id_of(obj.mjOBJ_ACTUATOR, n) for n in model.FINGER_ACTUATORS]
+  def _resolve_robot(self):
+    """Finds the arm's and the gripper's ids and addresses, and the facts of the pads."""
+    raw, obj = self.model.ptr, mujoco.mjtObj
+    self.end_effector_id = self._id(obj.mjOBJ_SITE, model.END_EFFECTOR_SITE)
+    self.gripper_body_id = self._id(obj.mjOBJ_BODY, model.GRIPPER_BODY)
+    self.finger_body_ids = [self._id(obj.mjOBJ_BODY, n) for n in model.FINGER_BODIES]
+    self.finger_geom_ids = [self._id(obj.mjOBJ_GEOM, n) for n in model.FINGER_GEOMS]
+    self.palm_geom_id = self._id(obj.mjOBJ_GEOM, model.PALM_GEOM)
+    self.home_key_id = self._id(obj.mjOBJ_KEY, model.HOME_KEY)
+    self._arm_joints = [self._id(obj.mjOBJ_JOINT, n) for n in model.ARM_JOINTS]
+    self._finger_joints = [self._id(obj.mjOBJ_JOINT, n) for n in model.FINGER_JOINTS]
+    self.arm_qpos_adr = np.array([raw.jnt_qposadr[j] for j in self._arm_joints])
+    self.arm_dof_adr = np.array([raw.jnt_dofadr[j] for j in self._arm_joints])
+    self.finger_qpos_adr = np.array([raw.jnt_qposadr[j] for j in self._finger_joints])
+    self.arm_actuator_ids = [self._id(obj.mjOBJ_ACTUATOR, n) for n in model.ARM_ACTUATORS]
+    self.finger_actuator_ids = [self._id(obj.mjOBJ_ACTUATOR, n) for n in model.FINGER_ACTUATORS]
+    self.read_joint_ranges()
     # The finger pads' extent along the tool axis, in the gripper frame: a finger
     # body sits directly in gripper_mount, its pad geom centred on it.
     left_body, left_geom = self.finger_body_ids[0], self.finger_geom_ids[0]
@@ -104,30 +100,46 @@ class Physics(dm_mujoco.Physics):
     self.pad_span = (pad_centre - pad_half_length, pad_centre + pad_half_length)
     self.pad_half_width = float(raw.geom_size[left_geom][1])
     self.pad_half_thickness = float(raw.geom_size[left_geom][2])
-    robot = id_of(obj.mjOBJ_BODY, model.ROBOT_ROOT_BODY)
+    robot = self._id(obj.mjOBJ_BODY, model.ROBOT_ROOT_BODY)
     self.robot_geom_ids = frozenset(
         int(g) for g in np.flatnonzero(raw.body_rootid[raw.geom_bodyid] == robot))
-    self.obstacle_geom_ids = tuple(id_of(obj.mjOBJ_GEOM, name) for name in self._listed(
-        composers_lib.OBSTACLES_TEXT))
 
-    def object_ids(body, geom, site, weld):
-      body = id_of(obj.mjOBJ_BODY, body)
-      joint = raw.body_jntadr[body]
-      return ObjectIds(body, id_of(obj.mjOBJ_GEOM, geom), id_of(obj.mjOBJ_SITE, site),
-                       id_of(obj.mjOBJ_EQUALITY, weld), int(raw.jnt_dofadr[joint]))
+  def read_joint_ranges(self):
+    """Reads the arm's and the fingers' joint ranges from the model (again after a change)."""
+    raw = self.model.ptr
+    self.arm_joint_range = raw.jnt_range[self._arm_joints].copy()
+    self.finger_joint_range = raw.jnt_range[self._finger_joints].copy()
 
-    suffixes = composers_lib.ADDED_OBJECT_SUFFIXES[1:]  # geom, centre site, weld
-    self._objects = {model.OBJECT_BODY: object_ids(model.OBJECT_BODY, model.OBJECT_GEOM,
-                                                   model.OBJECT_SITE, model.WELD)}
-    for name in self._listed(composers_lib.OBJECTS_TEXT):
-      self._objects[name] = object_ids(name, *(name + suffix for suffix in suffixes))
-    self._objects[None] = self._objects[model.OBJECT_BODY]
-    self._goals = {name: id_of(obj.mjOBJ_SITE, name)
+  def _resolve_scene(self):
+    """Finds every object's and goal's ids, the scene's own first, through one table each."""
+    obj = mujoco.mjtObj
+    self._objects = {name: self._object_ids(name) for name in
+                     (model.OBJECT_BODY,) + self._listed(composers_lib.OBJECTS_TEXT)}
+    self._goals = {name: self._id(obj.mjOBJ_SITE, name)
                    for name in (model.GOAL_SITE,) + self._listed(composers_lib.GOALS_TEXT)}
-    self._goals[None] = self.goal_site_id
+    self._object_names, self._goal_names = tuple(self._objects), tuple(self._goals)
+    # None names the scene's own object and goal, as a plan's primitives do.
+    self._objects[None] = self._objects[model.OBJECT_BODY]
+    self._goals[None] = self._goals[model.GOAL_SITE]
+    default = self._objects[None]
+    self.object_body_id, self.object_geom_id, self.object_site_id = (
+        default.body, default.geom, default.site)
+    self.weld_id, self.goal_site_id = default.weld, self._goals[None]
     self.object_geom_ids = frozenset(ids.geom for ids in self._objects.values())
+    self.obstacle_geom_ids = tuple(self._id(obj.mjOBJ_GEOM, name) for name in self._listed(
+        composers_lib.OBSTACLES_TEXT))
     self._body_ids = {}
-    self._cache_views()
+
+  def _object_ids(self, name):
+    """Returns the `ObjectIds` of object `name`, found by its parts' names."""
+    raw, obj = self.model.ptr, mujoco.mjtObj
+    parts = model.object_parts(name)
+    body = self._id(obj.mjOBJ_BODY, parts.body)
+    joint = raw.body_jntadr[body]
+    return ObjectIds(body, self._id(obj.mjOBJ_GEOM, parts.geom),
+                     self._id(obj.mjOBJ_SITE, parts.site),
+                     self._id(obj.mjOBJ_EQUALITY, parts.weld), int(raw.jnt_dofadr[joint]),
+                     int(raw.jnt_qposadr[joint]))
 
   def reset(self, keyframe_id=None):
     """As dm_control's `reset`, refusing a freed physics (`_dm_control.check_not_freed`)."""
@@ -160,7 +172,6 @@ class Physics(dm_mujoco.Physics):
     self._xmat = raw_data.xmat
     self._xquat = raw_data.xquat
     self._eq_active = raw_data.eq_active
-    self._object_velocity = raw_data.qvel[self.object_dof_adr:self.object_dof_adr + 3]
     self._joint_qpos = raw_data.qpos[:len(arm) + len(fingers)]
     self._joint_qvel = raw_data.qvel[:len(arm) + len(fingers)]
     self._arm_ctrl = raw_data.ctrl[self.arm_actuator_ids[0]:self.arm_actuator_ids[-1] + 1]
@@ -244,26 +255,35 @@ class Physics(dm_mujoco.Physics):
 
   def object_names(self):
     """Returns the names of the scene's objects, the default (`target_object`) first."""
-    return tuple(name for name in self._objects if name is not None)
+    return self._object_names
 
   def goal_names(self):
     """Returns the names of the scene's goal sites, the default (`goal_position`) first."""
-    return tuple(name for name in self._goals if name is not None)
+    return self._goal_names
 
   def object_ids(self, name=None):
-    """Returns the `ObjectIds` of object `name` (None: the default object)."""
+    """Returns the `ObjectIds` of object `name` (None: the default object).
+
+    Raises:
+      UnknownNameError: for a name that is not an object's, naming the scene's objects.
+    """
     try:
       return self._objects[name]
     except KeyError:
-      raise KeyError(f'the scene has no object {name!r}; its objects:'
-                     f' {", ".join(self.object_names())}') from None
+      raise errors.UnknownNameError(f'the scene has no object {name!r}; its objects:'
+                                    f' {", ".join(self._object_names)}') from None
 
-  def _goal_id(self, name):
+  def goal_id(self, name=None):
+    """Returns the site id of goal `name` (None: the default goal).
+
+    Raises:
+      UnknownNameError: for a name that is not a goal's, naming the scene's goals.
+    """
     try:
       return self._goals[name]
     except KeyError:
-      raise KeyError(f'the scene has no goal {name!r}; its goals:'
-                     f' {", ".join(self.goal_names())}') from None
+      raise errors.UnknownNameError(f'the scene has no goal {name!r}; its goals:'
+                                    f' {", ".join(self._goal_names)}') from None
 
   def object_between_fingers(self, name=None):
     """Returns whether object `name` (None: the default) overlaps the space between the pads.
@@ -348,8 +368,6 @@ class Physics(dm_mujoco.Physics):
 
   def object_position(self, name=None):
     """Returns the world position (m) of object `name`'s centre (None: the default object)."""
-    if name is None:
-      return self._site_xpos[self.object_site_id].copy()
     return self._site_xpos[self.object_ids(name).site].copy()
 
   def object_quaternion(self, name=None):
@@ -358,9 +376,7 @@ class Physics(dm_mujoco.Physics):
 
   def goal_position(self, name=None):
     """Returns the world position (m) of goal `name` (None: the default goal)."""
-    if name is None:
-      return self._goal.copy()
-    return self._site_xpos[self._goal_id(name)].copy()
+    return self._site_xpos[self.goal_id(name)].copy()
 
   def object_goal_distance(self):
     """Returns the distance from the object centre to the goal (m)."""
@@ -373,22 +389,19 @@ class Physics(dm_mujoco.Physics):
 
   def set_object_pose(self, position, yaw, name=None):
     """Puts object `name` at `position` (m), turned by `yaw` (rad) about the vertical."""
-    self.set_body_pose(name or model.OBJECT_BODY, position, yaw)
+    _set_free_pose(self.data.qpos, self.object_ids(name).qpos, position, yaw)
 
   def set_goal_position(self, position, name=None):
     """Moves goal site `name` to `position` (m) (a model change: it lasts until set again).
 
     The site's world position follows at the next kinematics update.
     """
-    self.model.site_pos[self._goal_id(name)] = position
+    self.model.site_pos[self.goal_id(name)] = position
 
   def object_speed(self, name=None):
     """Returns object `name`'s linear speed (m/s)."""
-    if name is None:
-      vx, vy, vz = self._object_velocity.tolist()
-    else:
-      dof = self.object_ids(name).dof
-      vx, vy, vz = self._raw_data.qvel[dof:dof + 3].tolist()
+    dof = self.object_ids(name).dof
+    vx, vy, vz = self._raw_data.qvel[dof:dof + 3].tolist()
     return (vx * vx + vy * vy + vz * vz) ** 0.5
 
   def home_arm_pose(self):
@@ -399,24 +412,16 @@ class Physics(dm_mujoco.Physics):
     """Returns the world position (m) of body `name`'s frame."""
     return self._xpos[self._body_id(name)].copy()
 
-  def set_body_pose(self, name, position, yaw):
-    """Puts the free body `name` at `position` (m), turned by `yaw` (rad) about the vertical."""
-    adr = self.model.jnt_qposadr[self.model.body_jntadr[self._body_id(name)]]
-    self.data.qpos[adr:adr + 3] = position
-    self.data.qpos[adr + 3:adr + 7] = [np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)]
-
   def _body_id(self, name):
     if name not in self._body_ids:
       body = mujoco.mj_name2id(self.model.ptr, mujoco.mjtObj.mjOBJ_BODY, name)
       if body < 0:
-        raise KeyError(f'the scene has no body {name!r}')
+        raise errors.UnknownNameError(f'the scene has no body {name!r}')
       self._body_ids[name] = body
     return self._body_ids[name]
 
   def weld_active(self, name=None):
     """Returns whether object `name`'s grasp weld is on."""
-    if name is None:
-      return bool(self._eq_active[self.weld_id])
     return bool(self._eq_active[self.object_ids(name).weld])
 
   def activate_weld(self, name=None):
@@ -445,8 +450,8 @@ class Physics(dm_mujoco.Physics):
 
   def release_welds(self):
     """Switches every object's grasp weld off."""
-    for ids in self._objects.values():
-      self._eq_active[ids.weld] = 0
+    for name in self._object_names:
+      self._eq_active[self._objects[name].weld] = 0
 
   def set_arm_targets(self, joint_targets):
     """Sets the six arm servos' target angles (rad)."""
@@ -455,6 +460,13 @@ class Physics(dm_mujoco.Physics):
   def set_gripper_opening(self, opening):
     """Sets both fingers' target opening (m)."""
     self._finger_ctrl[:] = opening
+
+
+def _set_free_pose(qpos, adr, position, yaw):
+  """Writes a free joint's pose at qpos address `adr`: `position` (m), `yaw` (rad) about the
+  vertical."""
+  qpos[adr:adr + 3] = position
+  qpos[adr + 3:adr + 7] = [np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)]
 
 
 def build_physics(composers=()):

@@ -190,7 +190,7 @@ def check_lift(params, control_timestep):
 def check_goal_supported(physics, support_top, names, support='the floor', goal=None):
   """Raises `InvalidParameterError` unless goal `goal` (None: the default) lies on its support
   (height `support_top`, m)."""
-  name = names.goal if goal is None else f'goal {goal!r} (add_goal xyz)'
+  name = names.goal if goal in (None, model.GOAL_SITE) else f'goal {goal!r} (add_goal xyz)'
   goal = physics.goal_position(goal)
   if abs(goal[2] - support_top) > SUPPORT_TOLERANCE:
     raise errors.InvalidParameterError(

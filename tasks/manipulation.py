@@ -55,19 +55,12 @@ class StepFacts(NamedTuple):
   welded: bool  # the grasp weld is on
   speed: float  # m/s, the object's
   between: bool  # the object lies between the finger pads
-  name: Optional[str] = None  # the object's, None for the scene's default
+  name: str = model.OBJECT_BODY  # the object's
 
   @property
   def released(self):
     """Whether neither the weld nor a finger pad holds the object."""
     return not self.welded and not (self.contacts[0] or self.contacts[1])
-
-
-def _desired(physics):
-  """Where the object's centre rests once placed (m, three floats)."""
-  desired = physics.views.goal_position.tolist()
-  desired[2] += physics.object_half_size()
-  return desired
 
 
 def _desired_of(physics, placement):
@@ -81,19 +74,6 @@ def _desired_of(physics, placement):
     desired[2] += physics.object_half_size(on)
   desired[2] += physics.object_half_size(obj)
   return desired
-
-
-def fast_name(name, default):
-  """None for the default object or goal (the physics' fast path), else `name`."""
-  return None if name == default else name
-
-
-def plan_placements(plan):
-  """The plan's placements (object, goal, object it goes on), the default object and goal as
-  None (see `fast_name`); `on` is None for a placement on a goal."""
-  return tuple((fast_name(obj, model.OBJECT_BODY),
-                None if goal is None else fast_name(goal, model.GOAL_SITE), on)
-               for obj, goal, on in plan.placements)
 
 
 class PickPlaceTask(base.Task):
@@ -119,10 +99,8 @@ class PickPlaceTask(base.Task):
     self.support = support
     self.plan = plans.pick_and_place() if plan is None else plan
     self.separation = separation
-    self._placements = plan_placements(self.plan)
-    # The chapter's one placement, the scene's object onto its goal: read on the fast path.
-    self._chapter_placement = self._placements == ((None, None, None),)
-    self._picked = tuple(dict.fromkeys(obj for obj, _, _ in self._placements))
+    self._placements = self.plan.placements
+    self._picked = self.plan.objects()
     self._ik = None
     self._weld_data = None
     self._goals = None
@@ -150,10 +128,7 @@ class PickPlaceTask(base.Task):
     for name, position in self._goals.items():
       physics.set_goal_position(position, name)
     if self.randomize:
-      if len(self._placements) == 1:
-        self._randomize(physics)
-      else:
-        self._randomize_layout(physics)
+      self._randomize(physics)
     common.start_arm(physics, physics.home_arm_pose(), self.open_width(physics))
     physics.forward()
     self._collision = None
@@ -183,14 +158,6 @@ class PickPlaceTask(base.Task):
             f' ({self._obstacle_steps} control steps in contact)')
 
   def _randomize(self, physics):
-    object_xy, yaw, goal_xy = scenes.sample_scene(self.random)
-    obj, goal, _ = self._placements[0]
-    physics.set_object_pose([*object_xy, physics.object_half_size(obj)], yaw, obj)
-    if self.support is not None:
-      physics.set_body_pose(self.support, [*goal_xy, self._support_pose[2]], 0.0)
-    physics.set_goal_position([*goal_xy, self._goals[plans.goal_name(goal)][2]], goal)
-
-  def _randomize_layout(self, physics):
     """Draws every picked object's start and yaw, and every goal (a support goes with the
     default goal), at least `separation` apart."""
     goals = self.plan.goals()
@@ -200,12 +167,13 @@ class PickPlaceTask(base.Task):
     for goal, xy in ends.items():
       physics.set_goal_position([*xy, self._goals[goal][2]], goal)
       if self.support is not None and goal == model.GOAL_SITE:
-        physics.set_body_pose(self.support, [*xy, self._support_pose[2]], 0.0)
+        physics.set_object_pose([*xy, self._support_pose[2]], 0.0, self.support)
 
   @property
   def placements(self):
-    """The (object, goal, object it goes on) of each placement success judges, in order;
-    None names the scene's default object and goal."""
+    """The (object, goal, object it goes on) of each placement success judges, in order
+    (`plans.Plan.placements`: goal None for a placement on an object, `on` None for one on a
+    goal)."""
     return self._placements
 
   def current_facts(self, physics):
@@ -243,13 +211,6 @@ class PickPlaceTask(base.Task):
   def facts(self, physics, index=None):
     """Returns the `StepFacts` of placement `index` (None: the current one) now, as plain
     values."""
-    if self._chapter_placement:
-      left, right, _ = physics.pad_contacts()
-      views = physics.views
-      return StepFacts(object=views.object_position.tolist(), desired=_desired(physics),
-                       tool=views.end_effector_position.tolist(), contacts=(left, right),
-                       welded=physics.weld_active(), speed=physics.object_speed(),
-                       between=physics.object_between_fingers())
     if index is None:
       return self.current_facts(physics)[1]
     placement = self._placements[index]
@@ -259,8 +220,7 @@ class PickPlaceTask(base.Task):
                      desired=_desired_of(physics, placement),
                      tool=physics.views.end_effector_position.tolist(), contacts=(left, right),
                      welded=physics.weld_active(obj), speed=physics.object_speed(obj),
-                     between=physics.object_between_fingers(obj),
-                     name=plans.object_name(obj))
+                     between=physics.object_between_fingers(obj), name=obj)
 
   def placed(self, physics):
     """Whether the object's centre lies within the tolerance of where it rests once placed."""
@@ -272,8 +232,6 @@ class PickPlaceTask(base.Task):
     return self.facts(physics).released
 
   def success(self, physics):
-    if len(self._placements) == 1:
-      return self._succeeded(self.facts(physics))
     return self._collision is None and all(self.placements_done(physics))
 
   def _rests(self, facts):
@@ -296,7 +254,7 @@ class PickPlaceTask(base.Task):
       return ''
     if self._collision is not None:
       return self._collision_reason()
-    the = 'the object' if facts.name is None else f'object {facts.name!r}'
+    the = 'the object' if facts.name == model.OBJECT_BODY else f'object {facts.name!r}'
     if not facts.released:
       return f'not_released: {the} is still held'
     if facts.speed >= rewards.REST_SPEED:

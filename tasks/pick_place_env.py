@@ -43,8 +43,8 @@ def _check_goals_apart(physics, tolerance, placements):
     start, end = physics.object_position(obj), physics.goal_position(goal)
     apart = float(np.hypot(*(end - start)[:2]))
     if apart <= tolerance.xy:
-      parameter = 'goal' if goal is None else f'goal {goal!r}'
-      whose = "the object's" if obj is None else f'object {obj!r}\'s'
+      parameter = 'goal' if goal == model.GOAL_SITE else f'goal {goal!r}'
+      whose = "the object's" if obj == model.OBJECT_BODY else f'object {obj!r}\'s'
       raise errors.InvalidParameterError(
           f'the {parameter} {np.round(end, 4).tolist()} m lies {apart:.4f} m from {whose} start'
           f' {np.round(start, 4).tolist()} m, within the success'
@@ -87,9 +87,8 @@ def build(physics, params, tolerance, names, controller, action, reward, termina
                       terminate_on_success=(terminate_on_success, True))
   randomize = validation.boolean('randomize', randomize)
   common.check_environment_kwargs(environment_kwargs)
-  for name in plan.objects():
-    obj = manipulation.fast_name(name, model.OBJECT_BODY)
-    origin = names if obj is None else checks.object_origins(name)
+  for obj in plan.objects():
+    origin = names if obj == model.OBJECT_BODY else checks.object_origins(obj)
     checks.check_grasp(physics, params.grasp, origin, obj)
     checks.check_clearances(params, physics, origin, obj)
   checks.check_lift(params, common.CONTROL_TIMESTEP)
@@ -99,8 +98,8 @@ def build(physics, params, tolerance, names, controller, action, reward, termina
           physics.model.name2id(f'{support}_geom', 'geom')][2]
       checks.check_goal_supported(physics, top, names, f'the top of {support}')
     else:
-      checks.check_goal_supported(physics, 0.0, names, goal=manipulation.fast_name(goal, model.GOAL_SITE))
-  placements = manipulation.plan_placements(plan)
+      checks.check_goal_supported(physics, 0.0, names, goal=goal)
+  placements = plan.placements
   if not randomize:
     _check_goals_apart(physics, tolerance, placements)
   kinds = dict(randomize=randomize, support=support, random=random, plan=plan,

@@ -8,6 +8,9 @@ same sector. A randomised task's plan is checked at load through the layouts
 of `random_layouts`.
 """
 
+import functools
+import math
+
 import numpy as np
 
 from cx4_suite import errors
@@ -17,8 +20,12 @@ from cx4_suite import plans
 SCENE_RADIUS = (0.31, 0.36)  # m from the base axis
 SCENE_ANGLE = 0.8  # rad either side of -X
 SCENE_YAW = np.pi / 4  # rad either side of 0
-MIN_SEPARATION = 0.15  # m between the object's start and the goal
+MIN_SEPARATION = 0.15  # m between the object's start and the goal, the tasks' default
 LAYOUT_SAMPLES = 64  # randomised layouts of several objects a task's plan is checked through
+DRAWS_PER_POINT = 32  # draws of a point from the region before it is drawn from the grid
+GRID_SPACING = 0.01  # m between the region's grid points
+GRID_TRIES = 32  # grid points tried for a point before its layout starts over
+MAX_RESTARTS = 100  # layouts started over before the things are refused as too many
 _LAYOUT_SEED = 0
 
 
@@ -33,39 +40,94 @@ def _sample_floor_point(random):
   return model.workspace_point(*sample_polar(random), 0.0)[:2]
 
 
-def sample_scene(random):
-  """Returns (object xy, object yaw, goal xy) drawn with `random` from the scene region."""
-  object_xy = _sample_floor_point(random)
-  yaw = random.uniform(-SCENE_YAW, SCENE_YAW)
-  goal_xy = _sample_floor_point(random)
-  while np.linalg.norm(goal_xy - object_xy) < MIN_SEPARATION:
-    goal_xy = _sample_floor_point(random)
-  return object_xy, yaw, goal_xy
-
-
 def sample_layout(random, objects, goals, separation):
   """Returns ({object: (xy, yaw)}, {goal: xy}) drawn with `random` from the scene region, every
   two points at least `separation` (m) apart.
 
+  The points are drawn one at a time, in order: each object's start and then its yaw, then
+  each goal. A point is drawn from the region again while it lies nearer than `separation`
+  to one drawn before, or leaves no room for the points still to come (`_Region.room`);
+  after DRAWS_PER_POINT draws it is drawn among the points of the region's grid that do
+  neither, and if none does, the layout starts over.
+
   Raises:
-    InvalidParameterError: if 1000 tries find no such layout (too many things, too far apart).
+    InvalidParameterError: if MAX_RESTARTS layouts end with no room (too many things, too far
+      apart).
   """
   count = len(objects) + len(goals)
-  for _ in range(1000):
-    points = []
-    for _ in range(20 * count):
-      point = _sample_floor_point(random)
-      if all(np.linalg.norm(point - other) >= separation for other in points):
-        points.append(point)
-        if len(points) == count:
-          break
-    if len(points) == count:
-      placed = {name: (points[i], random.uniform(-SCENE_YAW, SCENE_YAW))
-                for i, name in enumerate(objects)}
+  region = _region(separation)
+  for _ in range(MAX_RESTARTS):
+    free = region.everywhere()
+    points, yaws = [], []
+    for index in range(count):
+      point = region.next_point(random, points, free, count - index - 1)
+      if point is None:
+        break
+      points.append(point)
+      free &= region.far_from(point)
+      if index < len(objects):
+        yaws.append(random.uniform(-SCENE_YAW, SCENE_YAW))
+    else:
+      placed = {name: (points[i], yaws[i]) for i, name in enumerate(objects)}
       return placed, {name: points[len(objects) + i] for i, name in enumerate(goals)}
   raise errors.InvalidParameterError(
       f'{_things(len(objects), "object")} and {_things(len(goals), "goal")} cannot be laid out'
       f' {separation:g} m apart in the randomised scenes\' region ({model.workspace_text()})')
+
+
+class _Region:
+  """The scene region's floor points GRID_SPACING apart, in the order of their angle, and
+  which of them lie nearer than `separation` (m) to each other."""
+
+  def __init__(self, separation):
+    self.separation = separation
+    radii = np.arange(SCENE_RADIUS[0], SCENE_RADIUS[1] + 1e-9, GRID_SPACING)
+    polar = sorted(((radius, angle) for radius in radii
+                    for angle in np.linspace(-SCENE_ANGLE, SCENE_ANGLE,
+                                             int(2 * SCENE_ANGLE * radius / GRID_SPACING) + 1)),
+                   key=lambda entry: (entry[1], entry[0]))
+    self.grid = np.array([model.workspace_point(radius, angle, 0.0)[:2]
+                          for radius, angle in polar])
+    offsets = self.grid[:, None, :] - self.grid[None, :, :]
+    self._far = np.sum(offsets ** 2, axis=2) >= separation * separation
+
+  def everywhere(self):
+    """Returns a mask of every grid point."""
+    return np.ones(len(self.grid), bool)
+
+  def far_from(self, point):
+    """Returns the mask of the grid points at least the separation from `point`."""
+    return np.sum((self.grid - point) ** 2, axis=1) >= self.separation * self.separation
+
+  def room(self, free, count):
+    """Whether the grid points of mask `free` hold `count` points the separation apart,
+    taken greedily in the order of their angle."""
+    free = free.copy()
+    for _ in range(count):
+      first = np.argmax(free)
+      if not free[first]:
+        return False
+      free &= self._far[first]
+    return True
+
+  def next_point(self, random, points, free, remaining):
+    """Returns a point the separation from every one of `points` that leaves room for
+    `remaining` more among the grid points `free`, or None if the grid has none."""
+    for _ in range(DRAWS_PER_POINT):
+      point = _sample_floor_point(random)
+      x, y = point.tolist()
+      if all(math.hypot(x - px, y - py) >= self.separation for px, py in points) and (
+          not remaining or self.room(free & self.far_from(point), remaining)):
+        return point
+    for index in random.permutation(np.flatnonzero(free))[:GRID_TRIES]:
+      if self.room(free & self._far[index], remaining):
+        return self.grid[index].copy()
+    return None
+
+
+@functools.lru_cache(maxsize=8)
+def _region(separation):
+  return _Region(separation)
 
 
 def scene_points(radii=8, angles=17):

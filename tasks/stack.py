@@ -22,6 +22,7 @@ from cx4_suite.tasks import manipulation
 from cx4_suite.tasks import pick_place
 from cx4_suite.tasks import pick_place_env
 from cx4_suite.tasks import rewards
+from cx4_suite.tasks import scenes
 
 BASE = 'base_cube'  # the lower cube's body
 BASE_CUBE_XY = model.GOAL_XY  # m, where the lower cube stands: the scene's goal
@@ -35,7 +36,9 @@ MAX_CUBES = 4
 # Where the third and fourth cubes start: on the scene's ring about the base, 0.335 m out.
 EXTRA_CUBE_XY = ((0.145, 0.15), (0.2466, 0.3903))
 RETREAT_HEIGHT = 0.08  # m the tool rises after each release before fetching the next cube
-CUBE_SEPARATION = 0.1  # m between the cubes and the goal of a randomised tower
+# m between the cubes and the goal of a randomised tower: a tower of two keeps pick_place's
+# 0.15 between its cube and the goal, taller ones need the room.
+CUBE_SEPARATION = 0.1
 # What the load-time checks call the scene facts the task fixes: a scene composer may change
 # them (and is then named instead); the grasp height is the task's own.
 ORIGINS = dict(object_xy="the top cube's start (place_object in scene)",
@@ -91,7 +94,7 @@ def stack(profile='trapezoid', grasp='weld', cubes=2, controller='scripted', act
           'settle_time', settle_time, pick_place.MAX_SETTLE_TIME, allow_zero=True),
       time_limit=pick_place.episode_time_limit(time_limit, controller, cubes - 1),
       random=random, environment_kwargs=environment_kwargs, support=BASE, plan=plan,
-      separation=CUBE_SEPARATION)
+      separation=scenes.MIN_SEPARATION if cubes == 2 else CUBE_SEPARATION)
 
 
 def tower_plan(names):

@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 from cx4_suite import composers
+from cx4_suite import errors
 from cx4_suite import physics as physics_lib
 
 
@@ -21,9 +22,10 @@ def test_each_added_object_has_a_weld_of_its_own_found_by_name():
   assert not physics.weld_active() and not physics.held()
   physics.release_welds()
   assert not physics.weld_active('red') and not physics.held('red')
-  with pytest.raises(KeyError, match="no object 'green'; its objects: target_object, red"):
+  with pytest.raises(errors.UnknownNameError,
+                     match="no object 'green'; its objects: target_object, red"):
     physics.object_position('green')
-  with pytest.raises(KeyError, match="no goal 'bin_b'"):
+  with pytest.raises(errors.UnknownNameError, match="no goal 'bin_b'"):
     physics.goal_position('bin_b')
 
 

@@ -22,7 +22,9 @@ def _in_sector(xy):
 def test_random_scenes_stay_in_the_documented_region():
   random = np.random.RandomState(0)
   for _ in range(200):
-    object_xy, yaw, goal_xy = scenes.sample_scene(random)
+    starts, ends = scenes.sample_layout(random, ('target_object',), ('goal_position',),
+                                        scenes.MIN_SEPARATION)
+    (object_xy, yaw), goal_xy = starts['target_object'], ends['goal_position']
     assert _in_sector(object_xy) and _in_sector(goal_xy)
     assert abs(yaw) <= scenes.SCENE_YAW
     assert np.linalg.norm(goal_xy - object_xy) >= scenes.MIN_SEPARATION
