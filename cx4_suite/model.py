@@ -88,6 +88,55 @@ def object_parts(name=OBJECT_BODY):
   return ObjectParts(name, *(name + suffix for suffix in ADDED_OBJECT_SUFFIXES))
 
 
+def parse_starts(text):
+  """Returns {object: where it starts} of a starts text (`format_starts`): the name of the
+  object it sits on, or the height (m) of its bottom; an object not listed rests on the
+  floor."""
+  starts = {}
+  for entry in text.split():
+    if ':' in entry:
+      name, below = entry.split(':')
+      starts[name] = below
+    else:
+      name, bottom = entry.split('@')
+      starts[name] = float(bottom)
+  return starts
+
+
+def format_starts(starts):
+  """Returns the text of `starts` ({object: object below, or bottom height in m}), the form
+  a model's custom text keeps it in."""
+  return ' '.join(f'{name}:{where}' if isinstance(where, str) else f'{name}@{where!r}'
+                  for name, where in starts.items())
+
+
+def seat(positions, halves, starts):
+  """Returns {object: centre (x, y, z), m} of cubes of half-sizes `halves` that start as
+  `starts` says (`parse_starts`): on the floor or at their bottom's height at their own
+  `positions` (x, y), or centred on the top of the cube below.
+
+  The one arithmetic of a start's height, which the composers use on the MJCF and the
+  physics on the compiled model, so both give a start the same floats.
+  """
+  centres = {}
+
+  def centre(name, chain):
+    if name not in centres:
+      where = starts.get(name, 0.0)
+      if isinstance(where, str):
+        if where in chain:
+          raise ValueError(f'the objects {" on ".join(chain + (where,))} rest on each other')
+        below = centre(where, chain + (where,))
+        centres[name] = (below[0], below[1], below[2] + halves[where] + halves[name])
+      else:
+        centres[name] = (positions[name][0], positions[name][1], where + halves[name])
+    return centres[name]
+
+  for name in positions:
+    centre(name, (name,))
+  return centres
+
+
 def xml_path(filename=SCENE_XML):
   """Returns the path of one of the model files."""
   return str(data_dir('xml') / filename)

@@ -15,6 +15,7 @@ from typing import NamedTuple, Optional
 
 import numpy as np
 
+from cx4_suite import composers
 from cx4_suite import errors
 from cx4_suite import feasibility
 from cx4_suite import fsm
@@ -43,24 +44,37 @@ class Origins(NamedTuple):
   grasp_height: Optional[str] = 'grasp_height'
 
 
-def object_origins(name):
-  """Returns the `Origins` of an object a composer added (`add_object`), as errors name it."""
-  return Origins(object_xy=f'the start of object {name!r} (add_object xy)',
-                 object_half=f'object {name!r} half_size (add_object)')
+def object_origins(name, scene=()):
+  """Returns the `Origins` of an object a composer added (`add_object`), as errors name it;
+  a composer of the user's `scene` that sets one of its facts later takes its place."""
+  fields = Origins(object_xy=f'the start of object {name!r} (add_object xy)',
+                   object_half=f'object {name!r} half_size (add_object)')._asdict()
+  return Origins(**_named_by(fields, scene, name))
 
 
 def origins(scene, **names):
   """Returns the `Origins` of a task whose user scene is `scene` (resolved composers).
 
   `names` overrides the default parameter names (a task without `goal` passes
-  goal='the goal'); a scene composer that sets a fact (its `changes`) takes its place as
-  `scene[i]`.
+  goal='the goal'); a scene composer that sets a fact of the scene's own object or goal
+  (its `changes`) takes its place as `scene[i]`.
   """
-  fields = Origins(**names)._asdict()
+  return Origins(**_named_by(Origins(**names)._asdict(), scene, None))
+
+
+def _named_by(fields, scene, subject):
+  """Returns `fields` with each fact that a composer of `scene` sets for `subject` (None: the
+  scene's own object and goal) named by that composer, `scene[i] (its repr)`."""
+  own = (None, model.OBJECT_BODY, model.GOAL_SITE)
   for index, composer in enumerate(scene):
+    if composer.subject != subject and not (subject is None and composer.subject in own):
+      continue
+    if isinstance(composer, composers.AddObject):
+      continue  # it adds the object its fields name already
     for field in composer.changes:
-      fields[field] = f'scene[{index}] ({composer!r})'
-  return Origins(**fields)
+      if field in fields:
+        fields[field] = f'scene[{index}] ({composer!r})'
+  return fields
 
 
 def check_grasp(physics, grasp, names, object_name=None):

@@ -24,6 +24,7 @@ MIN_SEPARATION = 0.15  # m between the object's start and the goal, the tasks' d
 LAYOUT_SAMPLES = 64  # randomised layouts of several objects a task's plan is checked through
 DRAWS_PER_POINT = 32  # draws of a point from the region before it is drawn from the grid
 GRID_SPACING = 0.01  # m between the region's grid points
+MIN_FREE = 0.125  # of the grid's points free, below which a point is drawn among them
 GRID_TRIES = 32  # grid points tried for a point before its layout starts over
 MAX_RESTARTS = 100  # layouts started over before the things are refused as too many
 _LAYOUT_SEED = 0
@@ -37,7 +38,10 @@ def sample_polar(random):
 
 
 def _sample_floor_point(random):
-  return model.workspace_point(*sample_polar(random), 0.0)[:2]
+  """Returns (x, y), m: a point drawn with `random` from the region (`model.workspace_point`'s
+  arithmetic, without its array)."""
+  radius, angle = sample_polar(random)
+  return model.BASE_XY[0] - radius * math.cos(angle), model.BASE_XY[1] + radius * math.sin(angle)
 
 
 def sample_layout(random, objects, goals, separation):
@@ -113,12 +117,13 @@ class _Region:
   def next_point(self, random, points, free, remaining):
     """Returns a point the separation from every one of `points` that leaves room for
     `remaining` more among the grid points `free`, or None if the grid has none."""
-    for _ in range(DRAWS_PER_POINT):
-      point = _sample_floor_point(random)
-      x, y = point.tolist()
-      if all(math.hypot(x - px, y - py) >= self.separation for px, py in points) and (
-          not remaining or self.room(free & self.far_from(point), remaining)):
-        return point
+    draws = DRAWS_PER_POINT if np.count_nonzero(free) >= MIN_FREE * len(free) else 0
+    for _ in range(draws):
+      x, y = _sample_floor_point(random)
+      if all(math.hypot(x - px, y - py) >= self.separation for px, py in points):
+        point = np.array([x, y])
+        if not remaining or self.room(free & self.far_from(point), remaining):
+          return point
     for index in random.permutation(np.flatnonzero(free))[:GRID_TRIES]:
       if self.room(free & self._far[index], remaining):
         return self.grid[index].copy()

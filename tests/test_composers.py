@@ -272,5 +272,5 @@ def test_a_composer_that_declares_what_it_changes_is_named_by_the_load_time_chec
                      match=r"^scene\[1\] \(_GrowObject\(half_size=0.04\)\) = 0.04 m"):
     suite.load('cx4', 'pick_place', task_kwargs={
         'scene': [composers.set_object_mass(0.05), _GrowObject(0.04)]})
-  assert composers.shrink_object.changes == ('object_half',)
-  assert composers.set_object_mass.changes == ()
+  assert composers.shrink_object.changes == ('object_half', 'object_mass')
+  assert composers.set_object_mass.changes == ('object_mass',)
