@@ -135,6 +135,7 @@ class Physics(dm_mujoco.Physics):
     self.object_geom_ids = frozenset(ids.geom for ids in self._objects.values())
     self.obstacle_geom_ids = tuple(self._id(obj.mjOBJ_GEOM, name) for name in self._listed(
         composers_lib.OBSTACLES_TEXT))
+    self._starts = model.parse_starts(' '.join(self._listed(composers_lib.STARTS_TEXT)))
     self._body_ids = {}
     self._scratch = None  # the MjData that settle_model's mj_setConst works in
 
@@ -399,6 +400,32 @@ class Physics(dm_mujoco.Physics):
     """Puts object `name` at `position` (m), turned by `yaw` (rad) about the vertical."""
     _set_free_pose(self.data.qpos, self.object_ids(name).qpos, position, yaw)
 
+  def object_starts(self):
+    """Returns {object: the object it starts on, or its bottom's height (m)} of the objects
+    that do not start on the floor (`model.parse_starts`)."""
+    return dict(self._starts)
+
+  def object_start(self, name=None):
+    """Returns where object `name`'s centre starts (m): its body's place in the model."""
+    return self.model.body_pos[self.object_ids(name).body].copy()
+
+  def tower(self, name=None):
+    """Returns object `name` and every object that starts on it, or on those, bottom up."""
+    tower = [model.object_parts(name).body]
+    for below in tower:
+      tower += [upper for upper in self._object_names if self._starts.get(upper) == below]
+    return tower
+
+  def place_tower(self, name, xy, yaw):
+    """Puts object `name` on the floor at `xy` (m), turned by `yaw` (rad), and the objects that
+    start on it (`tower`) centred on top of it, turned alike."""
+    tower = self.tower(name)
+    centres = model.seat({upper: xy for upper in tower},
+                         {upper: self.object_half_size(upper) for upper in tower},
+                         {upper: self._starts[upper] for upper in tower[1:]})
+    for upper in tower:
+      self.set_object_pose(centres[upper], yaw, upper)
+
   def set_goal_position(self, position, name=None):
     """Moves goal site `name` to `position` (m) (a model change: it lasts until set again).
 
@@ -538,7 +565,7 @@ class Physics(dm_mujoco.Physics):
     centres = model.seat(
         {name: raw.body_pos[self._objects[name].body][:2].tolist() for name in names},
         {name: float(raw.geom_size[self._objects[name].geom][0]) for name in names},
-        model.parse_starts(' '.join(self._listed(composers_lib.STARTS_TEXT))))
+        self._starts)
     for name, centre in centres.items():
       ids = self._objects[name]
       raw.body_pos[ids.body] = centre

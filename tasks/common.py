@@ -44,10 +44,16 @@ def environment(physics, task, time_limit, environment_kwargs):
   Raises:
     InvalidParameterError: for environment kwargs that are not a dict, name a
       setting the task fixes (time_limit, control_timestep, n_sub_steps), or
-      have a value of the wrong type.
+      have a value of the wrong type; for a scene that varies per episode (a composer
+      with a distribution) given to a task that does not draw it (`varies_scene`).
     UnknownParameterError: for a name `control.Environment` does not take.
   """
   kwargs = check_environment_kwargs(environment_kwargs)
+  if physics.variation and not getattr(task, 'varies_scene', False):
+    raise errors.InvalidParameterError(
+        f'{", ".join(map(repr, physics.variation.composers))} would vary per episode, which'
+        f' {type(task).__name__} does not draw (the pick-and-place tasks do): give it fixed'
+        ' values (a sweep over fixed values varies them from run to run)', parameter='scene')
   task.horizon = time_limit
   task.set_up(physics)
   return control.Environment(physics, task, control_timestep=CONTROL_TIMESTEP,

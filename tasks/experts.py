@@ -29,11 +29,14 @@ the last decision's phase (`PICK_PLACE_PHASES`, `REACH_PHASES`).
 """
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
+from cx4_suite import errors
 from cx4_suite import ik
 from cx4_suite import model
+from cx4_suite import plans
 
 CRUISE_SPEED = 0.1  # m/s the lead law asks for; the tool overshoots it early in a motion
 REFERENCE_SPEED = 0.15  # m/s a Cartesian reference cruises at (3 mm a step)
@@ -57,6 +60,7 @@ PLACED_HEIGHT = 0.002  # m from the resting height at which the object is let go
 CARRY_SLACK = 0.01  # m below the carry height at which the carry climbs again
 LIFTED = 0.003  # m: an object this far above the floor has left it
 LOWERING = 0.002  # m below the carry height: a carried object near the goal is on its way down
+ROUTE_REACHED = 0.01  # m from a move_to position within which the tool has passed it
 UP = (0.0, 0.0, 1.0)
 
 PICK_PLACE_PHASES = ('approach', 'descend', 'close', 'reopen', 'lift', 'carry', 'lower',
@@ -219,6 +223,76 @@ class _Expert:
     raise NotImplementedError
 
 
+def check_followable(plan):
+  """Refuses a plan the packaged expert cannot follow, naming the primitive: a `wait` (the
+  expert has no clock) and a `move_to` after the last `place` (the expert's episode ends
+  with its last placement).
+
+  Raises:
+    InvalidParameterError: naming the plan step.
+  """
+  last_place = max(index for index, primitive in enumerate(plan)
+                   if isinstance(primitive, plans.Place))
+  for index, primitive in enumerate(plan):
+    if isinstance(primitive, plans.Wait) or (isinstance(primitive, plans.MoveTo)
+                                             and index > last_place):
+      raise errors.InvalidParameterError(
+          f"plan step {index} ({primitive!r}) cannot be followed by the agents' expert, which"
+          ' decides from the observation without a clock and ends with the last placement:'
+          " leave it out of a plan with controller='agent'", parameter='plan', value=primitive)
+
+
+class _Route(NamedTuple):
+  """The plan's points between two of the expert's own phases, where they include a move_to:
+  each (state, point), the tool's, m; and the point the expert's phase after them heads for."""
+  points: tuple
+  after: tuple
+
+
+def routes(plan, params, layout):
+  """Returns ([carry route of each placement], [approach route of each]) of `plan` through
+  `layout` (`plans.waypoints`): a carry's LIFT and move_to positions before its MOVE, an
+  approach's RETREAT and move_to positions before its APPROACH; None for one without a
+  move_to (the expert's own phases then take it)."""
+  carries, approaches = [], []
+  points = []
+  for waypoint in plans.waypoints(plan, params, layout):
+    state, point = waypoint.state, tuple(waypoint.point.tolist())
+    if state in (plans.MOVE, plans.APPROACH):
+      followed = any(kind == plans.MOVE_TO for kind, _ in points)
+      (carries if state == plans.MOVE else approaches).append(
+          _Route(tuple(points), point) if followed else None)
+      points = []
+    elif state in (plans.LIFT, plans.RETREAT, plans.MOVE_TO):
+      points.append((state, point))
+  return carries, approaches
+
+
+def route_target(route, tool):
+  """Returns (state, tool target) of the first point of `route` the tool has not passed, or
+  None once it has passed them all: a LIFT or RETREAT point once the tool is as high, a
+  move_to position once the tool is within ROUTE_REACHED of it or beyond the plane through it
+  across the way to the next point."""
+  if route is None:
+    return None
+  passed = -1
+  nexts = [point for _, point in route.points[1:]] + [route.after]
+  for index, ((state, point), following) in enumerate(zip(route.points, nexts)):
+    if state == plans.MOVE_TO:
+      offset = [t - p for t, p in zip(tool, point)]
+      across = sum(o * (f - p) for o, f, p in zip(offset, following, point))
+      if math.sqrt(sum(o * o for o in offset)) <= ROUTE_REACHED or across > 0.0:
+        passed = index
+    elif tool[2] >= point[2] - CARRY_SLACK:
+      passed = index
+  if passed + 1 == len(route.points):
+    return None
+  state, point = route.points[passed + 1]
+  if state == plans.MOVE_TO:
+    return state, list(point)
+  return state, [tool[0], tool[1], point[2]]  # straight up, as the plan's LIFT or RETREAT
+
+
 class PickPlaceExpert(_Expert):
   """Picks the object up, carries it over the goal, sets it down and lets go.
 
@@ -228,6 +302,12 @@ class PickPlaceExpert(_Expert):
   settled there), `reopen` (fingers that closed on nothing), `lift` (straight up
   to the carry height), `carry` (over the goal), `lower` (until the object
   rests where it should), `open` (let go), `retreat` (straight up).
+
+  A plan with `move_to` positions is followed through them: a carry that passes some
+  first rises as the plan's LIFT does and passes each in turn (`carry`), an approach
+  that passes some first rises as the plan's RETREAT does (`retreat`) and passes each
+  (`approach`); which it has passed follows from where the tool is (`route_target`),
+  the route from the plan through the episode's start (`routes`).
   """
 
   phases = PICK_PLACE_PHASES
@@ -249,14 +329,27 @@ class PickPlaceExpert(_Expert):
     # nine tenths of it where the arm cannot bring it nearer (a reference out of reach).
     self._tolerance_xy = task.tolerance.xy
     self._place_xy = max(PLACED_XY, self._tolerance_xy / 2)
+    self._routed = any(isinstance(primitive, plans.MoveTo) for primitive in task.plan)
+    self._layout = self._routes = None
+
+  def _route(self, index, carrying):
+    """The carry (or approach) route of placement `index` in this episode (None: none)."""
+    layout = self._task.start_layout
+    if layout is not self._layout:
+      self._layout = layout
+      self._routes = routes(self._task.plan, self._task.params, layout)
+    carries, approaches = self._routes
+    return (carries if carrying else approaches)[index]
 
   def decide(self, observation):
     tool = observation['end_effector_position'].tolist()
     obj = observation['object_position'].tolist()
     to_goal = observation['object_to_goal'].tolist()
     half = self._half
+    index = 0
     if self._halves is not None:
-      half = self._halves[int(sum(observation['objects_placed']))]
+      index = int(sum(observation['objects_placed']))
+      half = self._halves[index]
     desired = [obj[0] + to_goal[0], obj[1] + to_goal[1], obj[2] + to_goal[2] + half]
     opening = float(observation['finger_opening'][0])
     fingers = observation['joint_velocities'][6:8].tolist()
@@ -283,6 +376,9 @@ class PickPlaceExpert(_Expert):
         return 'close', tool, None, max(0.0, opening - CLOSE_STEP)  # still squeezing
       if placed:
         return 'open', tool, None, open_width
+      via = self._routed and route_target(self._route(index, True), tool)
+      if via:
+        return ('lift' if via[0] == plans.LIFT else 'carry'), via[1], None, closed
       if off_goal <= ALIGNED or descending:
         return 'lower', [t + d - o for t, d, o in zip(tool, desired, obj)], None, closed
       if climb > CARRY_SLACK:
@@ -290,6 +386,9 @@ class PickPlaceExpert(_Expert):
       return 'carry', [tool[0] + off_x, tool[1] + off_y, tool[2] + climb], None, closed
     if placed:
       return 'retreat', [tool[0], tool[1], obj[2] + self._approach], None, open_width
+    via = self._routed and route_target(self._route(index, False), tool)
+    if via:
+      return ('retreat' if via[0] == plans.RETREAT else 'approach'), via[1], None, open_width
     return self._pick(observation, tool, obj, opening)
 
   def _pick(self, observation, tool, obj, opening):

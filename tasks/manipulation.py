@@ -104,18 +104,23 @@ class PickPlaceTask(base.Task):
     self._ik = None
     self._weld_data = None
     self._goals = None
-    self._support_pose = None
+    self._variation = None
+    self._drawn = {}  # the values the episode's variation drew, by label
+    self.start_layout = None  # the episode's `plans.Layout` as it starts
     self._collision = None  # (obstacle, other geom, state, time) of the first contact
     self._obstacle_steps = 0
 
+  # It draws its scene's distributions every episode (`common.environment` asks).
+  varies_scene = True
+
   def set_up(self, physics):
-    """Builds the arm's IK solver; keeps the model's pristine welds and goals."""
+    """Builds the arm's IK solver; keeps the model's pristine welds and goals, and what of the
+    scene varies."""
     super().set_up(physics)
     self._ik = ik.arm_solver(physics)
     self._weld_data = physics.model.eq_data.copy()
     self._goals = {name: physics.goal_position(name) for name in physics.goal_names()}
-    if self.support is not None:
-      self._support_pose = physics.body_position(self.support)
+    self._variation = physics.variation
 
   @property
   def solver(self):
@@ -127,10 +132,15 @@ class PickPlaceTask(base.Task):
     physics.release_welds()
     for name, position in self._goals.items():
       physics.set_goal_position(position, name)
+    if self._variation:
+      fixed, self._drawn = self._variation.draw(self.random)
+      self._variation.apply(physics, fixed)
+      physics.reset()  # the data starts again from the drawn model's start
     if self.randomize:
       self._randomize(physics)
     common.start_arm(physics, physics.home_arm_pose(), self.open_width(physics))
     physics.forward()
+    self.start_layout = plans.layout(physics, self.plan)
     self._collision = None
     self._obstacle_steps = 0
     self.start_episode(physics)
@@ -158,16 +168,24 @@ class PickPlaceTask(base.Task):
             f' ({self._obstacle_steps} control steps in contact)')
 
   def _randomize(self, physics):
-    """Draws every picked object's start and yaw, and every goal (a support goes with the
-    default goal), at least `separation` apart."""
+    """Draws the start and yaw of every tower of picked objects (the objects on its bottom
+    cube go with it) and every goal (a support goes with the default goal), at least
+    `separation` apart. A tower whose bottom starts off the floor keeps its place."""
+    starts = physics.object_starts()
+    bottoms = []
+    for obj in self._picked:
+      while isinstance(starts.get(obj), str):
+        obj = starts[obj]
+      if obj not in starts and obj not in bottoms:
+        bottoms.append(obj)
     goals = self.plan.goals()
-    starts, ends = scenes.sample_layout(self.random, self._picked, goals, self.separation)
-    for obj, (xy, yaw) in starts.items():
-      physics.set_object_pose([*xy, physics.object_half_size(obj)], yaw, obj)
+    drawn, ends = scenes.sample_layout(self.random, bottoms, goals, self.separation)
+    for obj, (xy, yaw) in drawn.items():
+      physics.place_tower(obj, xy, yaw)
     for goal, xy in ends.items():
       physics.set_goal_position([*xy, self._goals[goal][2]], goal)
       if self.support is not None and goal == model.GOAL_SITE:
-        physics.set_object_pose([*xy, self._support_pose[2]], 0.0, self.support)
+        physics.place_tower(self.support, xy, 0.0)
 
   @property
   def placements(self):
@@ -278,7 +296,9 @@ class PickPlaceTask(base.Task):
             'object_to_goal': views.goal_position - views.object_position}
 
   def episode_metrics(self, physics):
+    """The episode's success, final distance, failure reason, obstacle contacts, and each value
+    the episode's variation drew (by its label, `variation.Variation.draw`)."""
     success = bool(self.success(physics))
     return {'success': success, 'final_distance': physics.object_goal_distance(),
             'failure_reason': self.failure_reason(physics),
-            'obstacle_contacts': self._obstacle_steps}
+            'obstacle_contacts': self._obstacle_steps, **self._drawn}

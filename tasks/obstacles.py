@@ -64,7 +64,7 @@ def check_plan(physics, params, layouts, plan=None):
   if not obstacles:
     return
   plan = plans.pick_and_place() if plan is None else plan
-  gripper = _gripper_extent(physics)
+  gripper = gripper_extent(physics)
   start = physics.end_effector_position()
   offset = plans.planned_grasp_offset(params)  # the held object's centre below the tool
   for where in layouts:
@@ -116,7 +116,7 @@ def check_region(physics, points):
             parameter='scene', value=name)
 
 
-def _gripper_extent(physics):
+def gripper_extent(physics):
   """Returns (radius, low, high), m: the upright cylinder about the tool point that bounds
   the gripper's geoms now, whatever the wrist's turn, widened by CLEARANCE; low and high
   are its bottom and top relative to the tool point."""

@@ -7,6 +7,9 @@ makes the `control.Environment` of a `scripted_place.ScriptedPickPlace` or of
 an `agent_place.AgentPickPlace` (`AgentPlaceSequence` for several placements).
 """
 
+import contextlib
+import copy
+
 import numpy as np
 
 from cx4_suite import errors
@@ -18,7 +21,9 @@ from cx4_suite.tasks import agent_place
 from cx4_suite.tasks import checks
 from cx4_suite.tasks import common
 from cx4_suite.tasks import manipulation
+from cx4_suite.tasks import experts
 from cx4_suite.tasks import obstacles
+from cx4_suite.tasks import overlaps
 from cx4_suite.tasks import rewards
 from cx4_suite.tasks import scenes
 from cx4_suite.tasks import scripted_place
@@ -55,8 +60,12 @@ def _check_goals_apart(physics, tolerance, placements):
 
 def build(physics, params, tolerance, names, controller, action, reward, terminate_on_success,
           randomize, settle_time, time_limit, random, environment_kwargs, support=None,
-          plan=None, separation=scenes.MIN_SEPARATION):
+          plan=None, separation=scenes.MIN_SEPARATION, scene=()):
   """Checks the plan on `physics` and returns the pick-and-place environment.
+
+  A scene that varies per episode is checked at every combination of the extremes of
+  the starts, sizes and goals it varies (`variation.Variation.corners`), an error then
+  naming the values at which it fails.
 
   Args:
     physics: the task's composed physics.
@@ -73,10 +82,12 @@ def build(physics, params, tolerance, names, controller, action, reward, termina
     support: None when the goal lies on the floor, else the free body it lies on.
     plan: the `plans.Plan` (None: the chapter's pick and place of the scene's object).
     separation: m between every two objects and goals of a randomised scene.
+    scene: the user's composers, which the errors about added objects name.
 
   Raises:
-    InfeasibleGraspError, InvalidParameterError, UnreachableTargetError: for a
-      plan that cannot succeed (see `tasks.checks`).
+    InfeasibleGraspError, InvalidParameterError, UnknownNameError, UnreachableTargetError:
+      for a plan that cannot succeed (see `tasks.checks`, `tasks.overlaps`,
+      `tasks.obstacles`, `plans.check_in_scene`).
   """
   plan = plans.pick_and_place() if plan is None else plan
   validation.choice('action', action, actions_lib.MODES)
@@ -87,40 +98,107 @@ def build(physics, params, tolerance, names, controller, action, reward, termina
                       terminate_on_success=(terminate_on_success, True))
   randomize = validation.boolean('randomize', randomize)
   common.check_environment_kwargs(environment_kwargs)
-  for obj in plan.objects():
-    origin = names if obj == model.OBJECT_BODY else checks.object_origins(obj)
-    checks.check_grasp(physics, params.grasp, origin, obj)
-    checks.check_clearances(params, physics, origin, obj)
+  plans.check_in_scene(plan, physics.object_names(), physics.goal_names(),
+                       physics.object_starts(), common.CONTROL_TIMESTEP)
+  if controller == 'agent':
+    experts.check_followable(plan)
   checks.check_lift(params, common.CONTROL_TIMESTEP)
-  for goal in plan.goals():
-    if goal == model.GOAL_SITE and support is not None:
-      top = physics.body_position(support)[2] + physics.model.geom_size[
-          physics.model.name2id(f'{support}_geom', 'geom')][2]
-      checks.check_goal_supported(physics, top, names, f'the top of {support}')
-    else:
-      checks.check_goal_supported(physics, 0.0, names, goal=goal)
-  placements = plan.placements
-  if not randomize:
-    _check_goals_apart(physics, tolerance, placements)
+  _check_variation(physics.variation, randomize)
   kinds = dict(randomize=randomize, support=support, random=random, plan=plan,
                separation=separation)
   if controller == 'scripted':
     task = scripted_place.ScriptedPickPlace(params, tolerance, settle_time=settle_time, **kinds)
-  elif len(placements) == 1:
+  elif len(plan.placements) == 1:
     task = agent_place.AgentPickPlace(params, tolerance, action, reward, terminate_on_success, **kinds)
   else:
     task = agent_place.AgentPlaceSequence(params, tolerance, action, reward, terminate_on_success, **kinds)
   env = common.environment(physics, task, time_limit, environment_kwargs)
-  common.start_arm(physics, physics.home_arm_pose(), task.open_width(physics))
-  physics.forward()
+
+  def origins(name):
+    return names if name == model.OBJECT_BODY else checks.object_origins(name, scene)
+
+  for corner, values in physics.variation.corners() or [(None, {})]:
+    with _at_corner(physics, task, corner, values):
+      _check_scene(physics, params, tolerance, names, origins, plan, task, randomize, support,
+                   separation)
+      if controller == 'scripted':
+        checks.check_plan_time(params, physics, _layouts(physics, plan, randomize, separation),
+                               time_limit, settle_time, common.CONTROL_TIMESTEP, plan)
+  return env
+
+
+def _check_scene(physics, params, tolerance, names, origins, plan, task, randomize, support,
+                 separation):
+  """Checks every object the plan picks, every goal it places on, where everything starts
+  and the plan's path, in the physics' start pose."""
+  for obj in plan.objects():
+    checks.check_grasp(physics, params.grasp, origins(obj), obj)
+    checks.check_clearances(params, physics, origins(obj), obj)
+  for goal in plan.goals():
+    if goal == model.GOAL_SITE and support is not None:
+      top = physics.body_position(support)[2] + physics.object_half_size(support)
+      checks.check_goal_supported(physics, top, names, f'the top of {support}')
+    else:
+      checks.check_goal_supported(physics, 0.0, names, goal=goal)
+  if not randomize:
+    _check_goals_apart(physics, tolerance, plan.placements)
+  overlaps.check_starts(physics, origins)
+  overlaps.check_goals(physics, plan, origins, randomize)
+  overlaps.check_positions(physics, plan)
   checks.check_plan_reachable(task.solver, params, physics, names, plan)
-  layouts = [plans.layout(physics, plan)]
   if randomize:
-    layouts = scenes.random_layouts(physics, plan, separation)
     obstacles.check_region(physics, scenes.scene_points())
   obstacles.check_start(physics, support)
-  obstacles.check_plan(physics, params, layouts, plan)
-  if controller == 'scripted':
-    checks.check_plan_time(params, physics, layouts, time_limit, settle_time,
-                           common.CONTROL_TIMESTEP, plan)
-  return env
+  obstacles.check_plan(physics, params, _layouts(physics, plan, randomize, separation), plan)
+
+
+def _layouts(physics, plan, randomize, separation):
+  """The `plans.Layout`s the plan is checked through: the scene as it starts, or for a
+  randomised one its region's (`scenes.random_layouts`)."""
+  if randomize:
+    return scenes.random_layouts(physics, plan, separation)
+  return [plans.layout(physics, plan)]
+
+
+def _check_variation(variation, randomize):
+  """Refuses a scene that varies a start or a goal per episode in a randomised task, which
+  draws them itself."""
+  if not randomize:
+    return
+  for composer in variation.composers:
+    if set(composer.changes) & {'object_xy', 'goal'}:
+      raise errors.InvalidParameterError(
+          f'{composer!r} varies a start or a goal per episode, which randomize=True draws'
+          ' itself: give one or the other', parameter='randomize', value=randomize)
+
+
+@contextlib.contextmanager
+def _at_corner(physics, task, corner, values):
+  """Puts the scene at `corner` (fixed composers of its variation; None: as it is) and the arm
+  at its start pose for the checks in the block, whose errors then name `values`; restores
+  the scene's nominal values after."""
+  variation = physics.variation
+  if corner is not None:
+    variation.apply(physics, corner)
+    physics.reset()
+  _start(physics, task)
+  try:
+    yield
+  except errors.Cx4Error as error:
+    if not values:
+      raise
+    at = ', '.join(f'{label} = {value:g}' for label, value in values.items())
+    renamed = copy.copy(error)
+    renamed.args = (f'at the end of the scene\'s range where {at}: {error}',)
+    raise renamed from None
+  finally:
+    if corner is not None:
+      variation.apply(physics, variation.nominal())
+      physics.reset()
+      _start(physics, task)
+
+
+def _start(physics, task):
+  """Puts the arm at its start pose, the fingers open as the task approaches."""
+  common.start_arm(physics, physics.home_arm_pose(), task.open_width(physics))
+  physics.forward()

@@ -70,8 +70,10 @@ def test_every_goal_a_plan_uses_is_checked_at_load_naming_it():
 
 
 def test_every_object_a_plan_picks_is_checked_for_the_grasp_naming_it():
-  plan = plans.pick_and_place() + plans.retreat() + plans.pick('big') + plans.place('big')
-  scene = [composers.add_object('big', 0.04, (0.2466, 0.3903))]
+  plan = (plans.pick_and_place() + plans.retreat() + plans.pick('big')
+          + plans.place('big', 'bin'))
+  scene = [composers.add_object('big', 0.04, (0.2466, 0.3903)),
+           composers.add_goal('bin', (0.2466, -0.0903, 0.0))]
   with pytest.raises(errors.InfeasibleGraspError, match="object 'big' half_size"):
     pick_place.plan_task(plan, scene)
 
