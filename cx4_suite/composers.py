@@ -320,15 +320,16 @@ class Composer:
     return self._with(one, labelled=True), drawn
 
   def corners(self):
-    """Returns this composer at every combination of its distributions' extremes, the
-    values the load-time checks hold a scene to (itself alone when nothing varies)."""
+    """Returns (this composer, {label: value}) at every combination of its distributions'
+    extremes, the values the load-time checks hold a scene to (itself alone, with no values,
+    when nothing varies); labels as `draw`'s."""
     slots = self.distributions_in()
     if not slots:
-      return [self]
+      return [(self, {})]
     corners = []
     for values in itertools.product(*(slot[1].extremes for slot in slots)):
       chosen = dict(zip((label for label, _ in slots), values))
-      corners.append(self._with(lambda _, label: chosen[label], labelled=True))
+      corners.append((self._with(lambda _, label: chosen[label], labelled=True), chosen))
     return corners
 
   def distributions_in(self):

@@ -90,9 +90,9 @@ class Variation:
     return [composer.nominal() for composer in self.composers]
 
   def corners(self):
-    """Returns the lists of fixed composers the load-time checks hold the scene to: every
-    combination of the extremes of the composers that vary GEOMETRIC_FACTS (the others at
-    their nominal values); none when no such composer varies.
+    """Returns the (fixed composers, {label: value}) the load-time checks hold the scene to:
+    every combination of the extremes of the composers that vary GEOMETRIC_FACTS (the others
+    at their nominal values), with the values taken; none when no such composer varies.
 
     Raises:
       InvalidParameterError: for more than MAX_CORNERS combinations.
@@ -102,7 +102,8 @@ class Variation:
     if not geometric:
       return []
     choices = [self.composers[index].corners() if index in geometric
-               else [self.composers[index].nominal()] for index in range(len(self.composers))]
+               else [(self.composers[index].nominal(), {})]
+               for index in range(len(self.composers))]
     count = 1
     for options in choices:
       count *= len(options)
@@ -111,7 +112,12 @@ class Variation:
           f'the scene varies {count} combinations of extremes of starts, sizes and goals'
           f' ({", ".join(repr(self.composers[i]) for i in geometric)}); the load-time checks'
           f' hold a scene to each, up to {MAX_CORNERS}: vary fewer of them')
-    return [list(corner) for corner in itertools.product(*choices)]
+    corners = []
+    for corner in itertools.product(*choices):
+      values = {_label(original, field): value for original, (_, taken) in
+                zip(self.composers, corner) for field, value in taken.items()}
+      corners.append(([fixed for fixed, _ in corner], values))
+    return corners
 
   def _labels(self, composer):
     return [_label(composer, label) for label, _ in composer.distributions_in()]

@@ -60,7 +60,7 @@ PLACED_HEIGHT = 0.002  # m from the resting height at which the object is let go
 CARRY_SLACK = 0.01  # m below the carry height at which the carry climbs again
 LIFTED = 0.003  # m: an object this far above the floor has left it
 LOWERING = 0.002  # m below the carry height: a carried object near the goal is on its way down
-ROUTE_REACHED = 0.01  # m from a move_to position within which the tool has passed it
+ROUTE_REACHED = 0.01  # m short of a move_to position's plane at which the tool has passed it
 UP = (0.0, 0.0, 1.0)
 
 PICK_PLACE_PHASES = ('approach', 'descend', 'close', 'reopen', 'lift', 'carry', 'lower',
@@ -244,44 +244,48 @@ def check_followable(plan):
 
 class _Route(NamedTuple):
   """The plan's points between two of the expert's own phases, where they include a move_to:
-  each (state, point), the tool's, m; and the point the expert's phase after them heads for."""
+  each (state, point), the tool's, m, and the point the tool leaves for the first."""
   points: tuple
-  after: tuple
+  before: tuple
 
 
-def routes(plan, params, layout):
+def routes(plan, params, layout, start):
   """Returns ([carry route of each placement], [approach route of each]) of `plan` through
-  `layout` (`plans.waypoints`): a carry's LIFT and move_to positions before its MOVE, an
-  approach's RETREAT and move_to positions before its APPROACH; None for one without a
-  move_to (the expert's own phases then take it)."""
+  `layout` (`plans.waypoints`) from the tool point `start` (m): a carry's LIFT and move_to
+  positions before its MOVE, an approach's RETREAT and move_to positions before its
+  APPROACH; None for one without a move_to (the expert's own phases then take it)."""
   carries, approaches = [], []
-  points = []
+  points, before = [], tuple(start)
   for waypoint in plans.waypoints(plan, params, layout):
     state, point = waypoint.state, tuple(waypoint.point.tolist())
     if state in (plans.MOVE, plans.APPROACH):
       followed = any(kind == plans.MOVE_TO for kind, _ in points)
       (carries if state == plans.MOVE else approaches).append(
-          _Route(tuple(points), point) if followed else None)
+          _Route(tuple(points), before) if followed else None)
       points = []
     elif state in (plans.LIFT, plans.RETREAT, plans.MOVE_TO):
+      if not points:
+        before = previous
       points.append((state, point))
+    previous = point
   return carries, approaches
 
 
 def route_target(route, tool):
-  """Returns (state, tool target) of the first point of `route` the tool has not passed, or
-  None once it has passed them all: a LIFT or RETREAT point once the tool is as high, a
-  move_to position once the tool is within ROUTE_REACHED of it or beyond the plane through it
-  across the way to the next point."""
+  """Returns (state, tool target) of the point of `route` after the last the tool has passed,
+  or None once it has passed them all: a LIFT or RETREAT point once the tool is as high
+  (within CARRY_SLACK), a move_to position once the tool is beyond, or within ROUTE_REACHED
+  of, the plane through it across the way it is reached."""
   if route is None:
     return None
   passed = -1
-  nexts = [point for _, point in route.points[1:]] + [route.after]
-  for index, ((state, point), following) in enumerate(zip(route.points, nexts)):
+  froms = [route.before] + [point for _, point in route.points[:-1]]
+  for index, ((state, point), source) in enumerate(zip(route.points, froms)):
     if state == plans.MOVE_TO:
-      offset = [t - p for t, p in zip(tool, point)]
-      across = sum(o * (f - p) for o, f, p in zip(offset, following, point))
-      if math.sqrt(sum(o * o for o in offset)) <= ROUTE_REACHED or across > 0.0:
+      way = [p - s for p, s in zip(point, source)]
+      length = math.sqrt(sum(w * w for w in way))
+      along = sum((t - p) * w for t, p, w in zip(tool, point, way))
+      if along > -ROUTE_REACHED * length:
         passed = index
     elif tool[2] >= point[2] - CARRY_SLACK:
       passed = index
@@ -337,7 +341,8 @@ class PickPlaceExpert(_Expert):
     layout = self._task.start_layout
     if layout is not self._layout:
       self._layout = layout
-      self._routes = routes(self._task.plan, self._task.params, layout)
+      self._routes = routes(self._task.plan, self._task.params, layout,
+                            self._task.start_tool)
     carries, approaches = self._routes
     return (carries if carrying else approaches)[index]
 

@@ -107,6 +107,7 @@ class PickPlaceTask(base.Task):
     self._variation = None
     self._drawn = {}  # the values the episode's variation drew, by label
     self.start_layout = None  # the episode's `plans.Layout` as it starts
+    self.start_tool = None  # m, the tool point as the episode starts
     self._collision = None  # (obstacle, other geom, state, time) of the first contact
     self._obstacle_steps = 0
 
@@ -141,6 +142,7 @@ class PickPlaceTask(base.Task):
     common.start_arm(physics, physics.home_arm_pose(), self.open_width(physics))
     physics.forward()
     self.start_layout = plans.layout(physics, self.plan)
+    self.start_tool = physics.end_effector_position()
     self._collision = None
     self._obstacle_steps = 0
     self.start_episode(physics)
