@@ -328,7 +328,8 @@ class Machine:
     tool_rise, object_rise = self._rises(physics)
     if object_rise >= LIFT_FOLLOW_FRACTION * tool_rise:
       return True
-    self._fail(f'not_lifted: the object rose {object_rise * 1000:.1f} mm of the gripper\'s'
+    self._fail(f'not_lifted: the object {"rose" if object_rise >= 0 else "sank"}'
+               f' {abs(object_rise) * 1000:.1f} mm while the gripper rose'
                f' {tool_rise * 1000:.1f} mm in LIFT')
     return False
 
@@ -338,7 +339,8 @@ class Machine:
     tool_rise, object_rise = self._rises(physics)
     if tool_rise <= 0.0 or object_rise >= LIFT_FOLLOW_FRACTION * tool_rise:
       return None
-    return (f'not_lifted: the object rose {object_rise * 1000:.1f} mm of the gripper\'s'
+    return (f'not_lifted: the object {"rose" if object_rise >= 0 else "sank"}'
+            f' {abs(object_rise) * 1000:.1f} mm while the gripper rose'
             f' {tool_rise * 1000:.1f} mm in {self.state} before it left the grasp')
 
   def _fail(self, reason):

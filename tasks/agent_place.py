@@ -179,7 +179,7 @@ class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
 
   def failure_reason(self, physics):
     reason = super().failure_reason(physics)
-    if reason and not self.steps_left(physics):
+    if reason and not self.steps_left(physics) and self._collision is None:
       return f'timeout: the time limit ended the episode at {physics.time():.2f} s; {reason}'
     return reason
 

@@ -110,6 +110,10 @@ class PickPlaceTask(base.Task):
     self.start_tool = None  # m, the tool point as the episode starts
     self._collision = None  # (obstacle, other geom, state, time) of the first contact
     self._obstacle_steps = 0
+    self._furthest = 0  # the furthest placement under way so far
+    self._moved = {}  # placement index -> (s, object being placed) when found undone
+    self._watched_state = None
+    self._index_of = {obj: index for index, (obj, _, _) in enumerate(self._placements)}
 
   # It draws its scene's distributions every episode (`common.environment` asks).
   varies_scene = True
@@ -145,6 +149,7 @@ class PickPlaceTask(base.Task):
     self.start_tool = physics.end_effector_position()
     self._collision = None
     self._obstacle_steps = 0
+    self._furthest, self._moved, self._watched_state = 0, {}, None
     self.start_episode(physics)
     super().initialize_episode(physics)
 
@@ -198,13 +203,34 @@ class PickPlaceTask(base.Task):
 
   def current_facts(self, physics):
     """Returns (index, `StepFacts`) of the first placement whose object does not yet rest
-    released on its target (the last once all earlier ones do)."""
+    released on its target (the last once all earlier ones do).
+
+    A placement found undone after a later one was under way is noted, with the time and
+    the object then being placed, for the failure reason to say what moved it.
+    """
     last = len(self._placements) - 1
-    for index in range(last):
-      facts = self.facts(physics, index)
+    index = last
+    for earlier in range(last):
+      facts = self.facts(physics, earlier)
       if not self._rests(facts):
-        return index, facts
-    return last, self.facts(physics, last)
+        index = earlier
+        break
+    else:
+      facts = self.facts(physics, last)
+    for again in [earlier for earlier in self._moved if earlier < index]:
+      del self._moved[again]  # it rests on its target again
+    if index < self._furthest:
+      self._moved.setdefault(index, (physics.time(), self._placements[self._furthest][0]))
+    self._furthest = max(self._furthest, index)
+    return index, facts
+
+  def after_step(self, physics):
+    """With several placements, looks for one undone (`current_facts`) whenever the task's
+    state changes."""
+    if len(self._placements) > 1 and self.state != self._watched_state:
+      self._watched_state = self.state
+      self.current_facts(physics)
+    super().after_step(physics)
 
   def current_placement(self, physics):
     """Returns the index of the first placement whose object does not yet rest released on
@@ -279,10 +305,22 @@ class PickPlaceTask(base.Task):
       return f'not_released: {the} is still held'
     if facts.speed >= rewards.REST_SPEED:
       return f'moving: {the} still moves at {facts.speed:.3f} m/s'
+    index = self._index_of[facts.name]
+    on = self._placements[index][2]
+    target = 'the goal' if on is None else f'its target, the top of {on!r},'
     d_xy, dz = rewards.offsets(facts.object, facts.desired)
-    return (f'off_goal: {the} rests {d_xy:.4f} m from the goal horizontally (allowed'
+    return (f'off_goal: {the} rests {d_xy:.4f} m from {target} horizontally (allowed'
             f' {self.tolerance.xy:g}) and {dz:+.4f} m from its resting height (allowed'
-            f' {self.tolerance.z:g})')
+            f' {self.tolerance.z:g}){self._moved_text(index)}')
+
+  def _moved_text(self, index):
+    """'; ...' saying when the object of placement `index` was found moved off its target,
+    and while which object was being placed ('' if it never rested there)."""
+    if index not in self._moved:
+      return ''
+    time, by = self._moved[index]
+    return f'; it had rested there, and was found moved at {time:.2f} s, while {by!r} was placed'
+
 
   def scene_observations(self, physics):
     """Returns the scripted variant's observations of the scene, each a new array, in the
