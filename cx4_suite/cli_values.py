@@ -7,8 +7,9 @@ arguments, as a scene is written:
 
     --set "scene=[set_object_mass(0.05), set_joint_damping(2.0, joints=('joint_j5',))]"
 
-A call is always a composer's: an unknown one, or one whose arguments are not
-literals, is refused naming it. A `--grid` lists values at its top-level
+A call is always a composer's, or a distribution's as a composer's value
+(`set_object_mass(Uniform(0.02, 0.5))`): an unknown one, or one whose arguments
+are not literals, is refused naming it. A `--grid` lists values at its top-level
 commas.
 """
 
@@ -93,13 +94,13 @@ def parse_value(text, where):
 
 
 def _composer_call(node, where):
-  """Returns the composer that the call `node` makes; a call of anything but a composer's
-  name (np.array(...)) is no literal."""
+  """Returns the composer (or distribution) that the call `node` makes; a call of anything
+  but such a name (np.array(...)) is no literal."""
   if not isinstance(node.func, ast.Name):
     raise _NotALiteral()
   name = node.func.id
   try:
-    factory = composers.factory(name)
+    factory = composers.call_factory(name)
   except errors.UnknownNameError as unknown:
     raise errors.UnknownNameError(f'{where}: {unknown}') from None
   if any(isinstance(argument, ast.Starred) for argument in node.args) or any(

@@ -417,7 +417,7 @@ class ResizeObject(Composer):
   varies: typing.ClassVar[tuple] = ('half_size',)
   quiet: typing.ClassVar[tuple] = ('object',)
   half_size: float
-  object: Optional[str] = None
+  object: Optional[str] = dataclasses.field(default=None, kw_only=True)
 
   def check(self):
     self._check('half_size', _object_half)
@@ -453,7 +453,7 @@ class SetObjectMass(Composer):
   varies: typing.ClassVar[tuple] = ('mass',)
   quiet: typing.ClassVar[tuple] = ('object',)
   mass: float
-  object: Optional[str] = None
+  object: Optional[str] = dataclasses.field(default=None, kw_only=True)
 
   def check(self):
     self._check('mass', validation.number_in_range, MIN_OBJECT_MASS, MAX_OBJECT_MASS,
@@ -486,7 +486,7 @@ class SetObjectFriction(Composer):
   sliding: float
   torsional: float = model.OBJECT_FRICTION[1]
   rolling: float = model.OBJECT_FRICTION[2]
-  object: Optional[str] = None
+  object: Optional[str] = dataclasses.field(default=None, kw_only=True)
 
   def check(self):
     self._check('sliding', validation.positive, MAX_FRICTION)
@@ -690,9 +690,9 @@ class PlaceObject(Composer):
   varies: typing.ClassVar[tuple] = ('xy',)
   quiet: typing.ClassVar[tuple] = ('object', 'z', 'on')
   xy: Optional[tuple] = None
-  object: Optional[str] = None
-  z: float = 0.0
-  on: Optional[str] = None
+  object: Optional[str] = dataclasses.field(default=None, kw_only=True)
+  z: float = dataclasses.field(default=0.0, kw_only=True)
+  on: Optional[str] = dataclasses.field(default=None, kw_only=True)
 
   def check(self):
     _check_start(self)
@@ -753,8 +753,8 @@ class AddObject(Composer):
   rgba: tuple = ADDED_OBJECT_RGBA
   friction: tuple = model.OBJECT_FRICTION
   condim: int = model.OBJECT_CONDIM
-  z: float = 0.0
-  on: Optional[str] = None
+  z: float = dataclasses.field(default=0.0, kw_only=True)
+  on: Optional[str] = dataclasses.field(default=None, kw_only=True)
 
   def check(self):
     _check_new_name(self._argument('body'), self.body, ADDED_OBJECT_SUFFIXES)

@@ -111,7 +111,7 @@ def pick_place(profile=_PARAMS.profile, grasp=_PARAMS.grasp, controller='scripte
       terminate_on_success=terminate_on_success, randomize=randomize,
       settle_time=common.duration('settle_time', settle_time, MAX_SETTLE_TIME, allow_zero=True),
       time_limit=episode_time_limit(time_limit, controller), random=random,
-      environment_kwargs=environment_kwargs)
+      environment_kwargs=environment_kwargs, scene=user_scene)
 
 
 def episode_time_limit(time_limit, controller, placements=1):
@@ -223,4 +223,5 @@ def plan_task(plan, scene=(), grasp=_PARAMS.grasp, profile=_PARAMS.profile,
       randomize=randomize, settle_time=common.duration(
           'settle_time', settle_time, MAX_SETTLE_TIME, allow_zero=True),
       time_limit=episode_time_limit(time_limit, controller, len(plan.placements)),
-      random=random, environment_kwargs=environment_kwargs, plan=plan, separation=separation)
+      random=random, environment_kwargs=environment_kwargs, plan=plan, separation=separation,
+      scene=user_scene)

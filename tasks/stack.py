@@ -94,7 +94,7 @@ def stack(profile='trapezoid', grasp='weld', cubes=2, controller='scripted', act
           'settle_time', settle_time, pick_place.MAX_SETTLE_TIME, allow_zero=True),
       time_limit=pick_place.episode_time_limit(time_limit, controller, cubes - 1),
       random=random, environment_kwargs=environment_kwargs, support=BASE, plan=plan,
-      separation=scenes.MIN_SEPARATION if cubes == 2 else CUBE_SEPARATION)
+      separation=scenes.MIN_SEPARATION if cubes == 2 else CUBE_SEPARATION, scene=user_scene)
 
 
 def tower_plan(names):
