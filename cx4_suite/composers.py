@@ -68,7 +68,7 @@ OBSTACLE_RGBA = (0.45, 0.45, 0.5, 1.0)
 OBJECTS_TEXT = 'cx4_objects'  # the added objects' bodies
 GOALS_TEXT = 'cx4_goals'  # the added goals' sites
 OBSTACLES_TEXT = 'cx4_obstacles'  # the obstacles' geoms
-STARTS_TEXT = 'cx4_starts'  # where each object not on the floor starts (model.parse_starts)
+STARTS_TEXT = 'cx4_starts'  # the object each object not on the floor starts on
 ENTRY_POINTS = 'cx4_suite.composers'  # the entry-point group of installed packages' composers
 # The scene facts a composer can set (`Composer.changes`): of an object (its `subject`), of a
 # goal, of the robot, of the contacts, or an obstacle.
@@ -680,18 +680,16 @@ class SetContactSolver(Composer):
 @dataclasses.dataclass(frozen=True, repr=False)
 class PlaceObject(Composer):
   """Moves an object's start (`object` None: the scene's cube) to floor coordinates `xy` (m),
-  its bottom at height `z` (m: 0 on the floor, else on an obstacle's top), or with `on` (and
-  no xy) centred on top of that object; the cubes on top of it come along.
+  or with `on` (and no xy) centred on top of that object; the cubes on top of it come along.
 
-  The load-time checks refuse a start that overlaps anything or rests on nothing.
+  The load-time checks refuse a start that overlaps anything.
   """
   name: typing.ClassVar[str] = 'place_object'
   changes: typing.ClassVar[tuple] = ('object_xy',)
   varies: typing.ClassVar[tuple] = ('xy',)
-  quiet: typing.ClassVar[tuple] = ('object', 'z', 'on')
+  quiet: typing.ClassVar[tuple] = ('object', 'on')
   xy: Optional[tuple] = None
   object: Optional[str] = dataclasses.field(default=None, kw_only=True)
-  z: float = dataclasses.field(default=0.0, kw_only=True)
   on: Optional[str] = dataclasses.field(default=None, kw_only=True)
 
   def check(self):
@@ -700,7 +698,7 @@ class PlaceObject(Composer):
 
   def apply(self, root):
     body = _object_element(root, self, 'body')
-    _set_start(root, body, model.object_parts(self.object).body, self.xy, self.z, self.on)
+    _set_start(root, body, model.object_parts(self.object).body, self.xy, self.on)
 
   def update(self, physics, densities):
     del densities
@@ -731,8 +729,7 @@ class PlaceGoal(Composer):
 @dataclasses.dataclass(frozen=True, repr=False)
 class AddObject(Composer):
   """Adds a free cube, `body`, with a grasp weld of its own, starting on the floor at `xy`
-  (m), with its bottom at height `z` (m; on an obstacle's top), or with `on` (and no xy)
-  centred on top of another object.
+  (m), or with `on` (and no xy) centred on top of another object.
 
   Its free joint is `<body>_joint`, its geom `<body>_geom`, its centre site
   `<body>_center` and its weld to the gripper `<body>_grasp` (off, made like the
@@ -745,7 +742,7 @@ class AddObject(Composer):
   name: typing.ClassVar[str] = 'add_object'
   changes: typing.ClassVar[tuple] = ('object', 'object_xy', 'object_half', 'object_mass',
                                      'object_friction')
-  quiet: typing.ClassVar[tuple] = ('z', 'on')
+  quiet: typing.ClassVar[tuple] = ('on',)
   body: str
   half_size: float
   xy: Optional[tuple] = None
@@ -753,7 +750,6 @@ class AddObject(Composer):
   rgba: tuple = ADDED_OBJECT_RGBA
   friction: tuple = model.OBJECT_FRICTION
   condim: int = model.OBJECT_CONDIM
-  z: float = dataclasses.field(default=0.0, kw_only=True)
   on: Optional[str] = dataclasses.field(default=None, kw_only=True)
 
   def check(self):
@@ -783,7 +779,7 @@ class AddObject(Composer):
     root.equality.add('weld', name=parts.weld, body1=self.body, body2=grasp.body2,
                       active=False, solref=grasp.solref)
     _list(root, OBJECTS_TEXT, self.body)
-    _set_start(root, body, self.body, self.xy, self.z, self.on)
+    _set_start(root, body, self.body, self.xy, self.on)
 
 
 @register
@@ -874,9 +870,9 @@ def object_names(root):
   return (model.OBJECT_BODY,) + (tuple(listed.data.split()) if listed is not None else ())
 
 
-def _set_start(root, body, name, xy, z, on):
-  """Records where object `name` starts (its body `body`): at `xy` with its bottom at `z`,
-  or on the object `on`; then seats every object (`_seat`)."""
+def _set_start(root, body, name, xy, on):
+  """Records where object `name` starts (its body `body`): on the floor at `xy`, or on the
+  object `on`; then seats every object (`_seat`)."""
   starts = _starts(root)
   starts.pop(name, None)
   if on is not None:
@@ -887,8 +883,6 @@ def _set_start(root, body, name, xy, z, on):
     starts[name] = on
   else:
     body.pos = [xy[0], xy[1], body.pos[2]]
-    if z:
-      starts[name] = float(z)
   _write_starts(root, starts)
   _seat(root)
 
@@ -909,8 +903,8 @@ def _write_starts(root, starts):
 
 
 def _seat(root):
-  """Puts every object's body where it starts (`model.seat`): its bottom on the floor or at
-  its height, or on top of the object below.
+  """Puts every object's body where it starts (`model.seat`): on the floor, or on top of the
+  object below.
 
   Raises:
     InvalidParameterError: for objects that rest on each other in a ring.
@@ -928,25 +922,22 @@ def _seat(root):
 
 
 def _check_start(composer):
-  """Checks a start's `xy`, `z` and `on`: xy on the floor, or `on` another object instead
-  (with z 0)."""
+  """Checks a start's `xy` and `on`: xy on the floor, or `on` another object instead."""
   argument = composer._argument  # pylint: disable=protected-access
   if composer.on is None:
     if composer.xy is None:
       raise validation.invalid(argument('xy'), 'must be 2 finite real numbers, or give on=',
                                composer.xy)
     composer._check('xy', _floor_xy)  # pylint: disable=protected-access
-    composer._check('z', validation.number_in_range, 0.0,  # pylint: disable=protected-access
-                    WORKSPACE_HEIGHT_MAX, True)
     return
   if not isinstance(composer.on, str) or not composer.on.isidentifier():
     raise validation.invalid(argument('on'), 'must be the name of an object in the scene',
                              composer.on)
-  if composer.xy is not None or composer.z:
+  if composer.xy is not None:
     raise errors.InvalidParameterError(
         f'{composer.name} on={composer.on!r} sits the object centred on {composer.on!r}:'
-        f' give no xy or z with it (got xy={composer.xy!r}, z={composer.z!r})',
-        parameter=argument('on'), value=composer.on)
+        f' give no xy with it (got xy={composer.xy!r})', parameter=argument('on'),
+        value=composer.on)
 
 
 def _check_object_name(composer):

@@ -89,31 +89,21 @@ def object_parts(name=OBJECT_BODY):
 
 
 def parse_starts(text):
-  """Returns {object: where it starts} of a starts text (`format_starts`): the name of the
-  object it sits on, or the height (m) of its bottom; an object not listed rests on the
-  floor."""
-  starts = {}
-  for entry in text.split():
-    if ':' in entry:
-      name, below = entry.split(':')
-      starts[name] = below
-    else:
-      name, bottom = entry.split('@')
-      starts[name] = float(bottom)
-  return starts
+  """Returns {object: the object it starts on} of a starts text (`format_starts`); an object
+  not listed starts on the floor."""
+  return dict(entry.split(':') for entry in text.split())
 
 
 def format_starts(starts):
-  """Returns the text of `starts` ({object: object below, or bottom height in m}), the form
-  a model's custom text keeps it in."""
-  return ' '.join(f'{name}:{where}' if isinstance(where, str) else f'{name}@{where!r}'
-                  for name, where in starts.items())
+  """Returns the text of `starts` ({object: the object below}), the form a model's custom
+  text keeps it in."""
+  return ' '.join(f'{name}:{below}' for name, below in starts.items())
 
 
 def seat(positions, halves, starts):
   """Returns {object: centre (x, y, z), m} of cubes of half-sizes `halves` that start as
-  `starts` says (`parse_starts`): on the floor or at their bottom's height at their own
-  `positions` (x, y), or centred on the top of the cube below.
+  `starts` says (`parse_starts`): on the floor at their own `positions` (x, y), or centred on
+  the top of the cube below.
 
   The one arithmetic of a start's height, which the composers use on the MJCF and the
   physics on the compiled model, so both give a start the same floats.
@@ -122,14 +112,14 @@ def seat(positions, halves, starts):
 
   def centre(name, chain):
     if name not in centres:
-      where = starts.get(name, 0.0)
-      if isinstance(where, str):
-        if where in chain:
-          raise ValueError(f'the objects {" on ".join(chain + (where,))} rest on each other')
-        below = centre(where, chain + (where,))
-        centres[name] = (below[0], below[1], below[2] + halves[where] + halves[name])
+      below = starts.get(name)
+      if below is None:
+        centres[name] = (positions[name][0], positions[name][1], 0.0 + halves[name])
+      elif below in chain:
+        raise ValueError(f'the objects {" on ".join(chain + (below,))} rest on each other')
       else:
-        centres[name] = (positions[name][0], positions[name][1], where + halves[name])
+        lower = centre(below, chain + (below,))
+        centres[name] = (lower[0], lower[1], lower[2] + halves[below] + halves[name])
     return centres[name]
 
   for name in positions:

@@ -401,8 +401,8 @@ class Physics(dm_mujoco.Physics):
     _set_free_pose(self.data.qpos, self.object_ids(name).qpos, position, yaw)
 
   def object_starts(self):
-    """Returns {object: the object it starts on, or its bottom's height (m)} of the objects
-    that do not start on the floor (`model.parse_starts`)."""
+    """Returns {object: the object it starts on} of the objects that do not start on the
+    floor (`model.parse_starts`)."""
     return dict(self._starts)
 
   def object_start(self, name=None):

@@ -312,15 +312,14 @@ def check_in_scene(plan, objects, goals, starts, control_timestep):
   Args:
     plan: the `Plan`.
     objects, goals: the names of the scene's objects and goals.
-    starts: {object: the object it starts on} of the objects that start on others (others
-      may be listed with their height, as `model.parse_starts` gives them).
+    starts: {object: the object it starts on} of the objects that start on others.
     control_timestep: s.
 
   Raises:
     UnknownNameError: for a name the scene lacks.
     InvalidParameterError: for the rest.
   """
-  resting_on = {name: below for name, below in starts.items() if isinstance(below, str)}
+  resting_on = dict(starts)
   set_on = {}  # object -> the step that set another object on it
   filled, placed = {}, {}  # goal -> step placing on it; object -> step placing it
   for index, primitive in enumerate(plan):

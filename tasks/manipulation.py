@@ -177,13 +177,13 @@ class PickPlaceTask(base.Task):
   def _randomize(self, physics):
     """Draws the start and yaw of every tower of picked objects (the objects on its bottom
     cube go with it) and every goal (a support goes with the default goal), at least
-    `separation` apart. A tower whose bottom starts off the floor keeps its place."""
+    `separation` apart."""
     starts = physics.object_starts()
     bottoms = []
     for obj in self._picked:
-      while isinstance(starts.get(obj), str):
+      while obj in starts:
         obj = starts[obj]
-      if obj not in starts and obj not in bottoms:
+      if obj not in bottoms:
         bottoms.append(obj)
     goals = self.plan.goals()
     drawn, ends = scenes.sample_layout(self.random, bottoms, goals, self.separation)

@@ -1,10 +1,8 @@
 """The whole scene checked when a task is made: where things start, and where they go.
 
 Refused, naming both parts: an object that overlaps another object or a robot geom
-(the pedestal, the arm at its start pose), by MuJoCo's own geom distance; an object
-that starts above the floor on nothing (neither an obstacle's top nor another
-object); a goal where an object placed on it would overlap an object that starts
-there; a goal or a `move_to` position inside the robot's base (the pedestal and the
+(the pedestal, the arm at its start pose), by MuJoCo's own geom distance; a goal
+where an object placed on it would overlap an object that starts there; a goal or a `move_to` position inside the robot's base (the pedestal and the
 turret on it, which the arm's geoms pass through: they do not collide). Obstacles
 against the start and the plan are `tasks.obstacles`'.
 """
@@ -21,14 +19,13 @@ from cx4_suite import plans
 from cx4_suite.tasks import obstacles
 
 OVERLAP_TOLERANCE = 5e-4  # m two things may sink into each other (resting cubes touch)
-SUPPORT_TOLERANCE = 0.001  # m between an object's bottom and the top it rests on
 BASE_BODIES = (model.ROBOT_ROOT_BODY, 'link1')  # the pedestal and the turret on it
 _MEASURE_RANGE = 1.0  # m: mj_geomDistance's horizon, beyond any overlap
 
 
 def check_starts(physics, origins):
   """Refuses objects that overlap each other or a robot geom where the task starts (the
-  physics at its start pose), or that start above the floor on nothing.
+  physics at its start pose).
 
   Args:
     physics: the task's physics at its start pose.
@@ -55,26 +52,6 @@ def check_starts(physics, origins):
             f'{_object(name, origins)} overlaps the robot\'s {physics.model.id2name(geom, "geom")}'
             f' by {depth * 1000:.1f} mm at the start pose: move it clear of the pedestal and'
             ' the arm', parameter=origins(name).object_xy, value=name)
-  starts = physics.object_starts()
-  for name, where in starts.items():
-    if not isinstance(where, str):
-      _check_rests_on_an_obstacle(physics, name, where, origins)
-
-
-def _check_rests_on_an_obstacle(physics, name, bottom, origins):
-  """Refuses object `name`, whose bottom starts `bottom` (m) above the floor, unless an
-  obstacle's top face lies under its centre at that height."""
-  centre = physics.object_start(name)
-  for _, box_centre, extent in obstacles.boxes(physics):
-    top = box_centre[2] + extent[2]
-    if (abs(top - bottom) <= SUPPORT_TOLERANCE and abs(centre[0] - box_centre[0]) <= extent[0]
-        and abs(centre[1] - box_centre[1]) <= extent[1]):
-      return
-  raise errors.InvalidParameterError(
-      f'{_object(name, origins)} starts with its bottom {bottom:g} m above the floor on'
-      f' nothing (no obstacle\'s top lies under {np.round(centre[:2], 4).tolist()} m at that'
-      ' height): it would fall; start it on the floor, on an obstacle (z = its top) or on an'
-      ' object (on=)', parameter=origins(name).object_xy, value=name)
 
 
 def check_goals(physics, plan, origins, randomize):

@@ -4,7 +4,9 @@
 parameters, every object the plan picks and every goal it places on (grasp,
 clearances, reach, obstacles, time: `tasks.checks`, `tasks.obstacles`), then
 makes the `control.Environment` of a `scripted_place.ScriptedPickPlace` or of
-an `agent_place.AgentPickPlace` (`AgentPlaceSequence` for several placements).
+an `agent_place.AgentPickPlace` (which observes the scene's own object and goal:
+`AgentPlaceSequence`, which observes the object whose turn it is, for any other
+plan).
 """
 
 import contextlib
@@ -27,6 +29,10 @@ from cx4_suite.tasks import overlaps
 from cx4_suite.tasks import rewards
 from cx4_suite.tasks import scenes
 from cx4_suite.tasks import scripted_place
+
+
+# The chapter's one placement: the scene's own object onto its own goal.
+CHAPTER_PLACEMENT = ((model.OBJECT_BODY, model.GOAL_SITE, None),)
 
 
 def _check_agent_only(**values):
@@ -108,7 +114,7 @@ def build(physics, params, tolerance, names, controller, action, reward, termina
                separation=separation)
   if controller == 'scripted':
     task = scripted_place.ScriptedPickPlace(params, tolerance, settle_time=settle_time, **kinds)
-  elif len(plan.placements) == 1:
+  elif plan.placements == CHAPTER_PLACEMENT:  # its observations are the scene's own object's
     task = agent_place.AgentPickPlace(params, tolerance, action, reward, terminate_on_success, **kinds)
   else:
     task = agent_place.AgentPlaceSequence(params, tolerance, action, reward, terminate_on_success, **kinds)

@@ -274,3 +274,83 @@ def test_a_composer_that_declares_what_it_changes_is_named_by_the_load_time_chec
         'scene': [composers.set_object_mass(0.05), _GrowObject(0.04)]})
   assert composers.shrink_object.changes == ('object_half', 'object_mass')
   assert composers.set_object_mass.changes == ('object_mass',)
+
+
+def test_every_composer_declares_the_scene_facts_it_changes():
+  for name in composers.available():
+    changes = composers.factory(name).changes
+    assert changes and set(changes) <= set(composers.FACTS), name
+
+
+def test_the_object_composers_change_the_object_they_name():
+  physics = physics_lib.build_physics([
+      composers.add_object('red_1', 0.01, (0.25, 0.35)),
+      composers.set_object_mass(0.2, object='red_1'),
+      composers.set_object_friction(0.4, object='red_1'),
+      composers.resize_object(0.012, object='red_1'),
+      composers.place_object((0.26, 0.36), object='red_1')])
+  raw = physics.model.ptr
+  assert raw.body('red_1').mass[0] == 0.2
+  assert raw.body('target_object').mass[0] == pytest.approx(0.032)  # its density's, untouched
+  assert raw.geom('red_1_geom').friction[0] == 0.4 and raw.geom('object_geom').friction[0] == 1.0
+  np.testing.assert_allclose(physics.object_position('red_1'), [0.26, 0.36, 0.012])
+  with pytest.raises(errors.InvalidParameterError, match="the scene has no object 'ghost'"):
+    physics_lib.build_physics([composers.set_object_mass(0.2, object='ghost')])
+  with pytest.raises(TypeError):
+    composers.set_object_mass(0.05, 0.1)  # object= is a keyword
+
+
+def test_an_object_starts_on_another_and_rises_with_it():
+  physics = physics_lib.build_physics([
+      composers.add_object('cap', 0.008, on='target_object'),
+      composers.add_object('lid', 0.005, on='cap'),
+      composers.resize_object(0.03)])
+  np.testing.assert_allclose(physics.object_position('cap'), [0.18, 0.30, 0.068])
+  np.testing.assert_allclose(physics.object_position('lid'), [0.18, 0.30, 0.081])
+  assert physics.object_starts() == {'cap': 'target_object', 'lid': 'cap'}
+  assert physics.tower() == ['target_object', 'cap', 'lid']
+  composer = composers.add_object('cap', 0.008, on='target_object')
+  assert composers.from_dict(json.loads(json.dumps(composer.to_dict()))) == composer
+  with pytest.raises(errors.InvalidParameterError, match='give no xy with it'):
+    composers.add_object('cap', 0.008, (0.2, 0.3), on='target_object')
+  with pytest.raises(errors.InvalidParameterError, match='rest on each other'):
+    physics_lib.build_physics([composers.add_object('a', 0.01, (0.25, 0.35)),
+                               composers.add_object('b', 0.01, on='a'),
+                               composers.place_object(object='a', on='b')])
+
+
+@dataclasses.dataclass(frozen=True)
+class _TiltGoal(composers.Composer):
+  """A composer of a user's own: raises the scene's goal by `height` (m)."""
+  name: typing.ClassVar[str] = 'raise_goal'
+  changes: typing.ClassVar[tuple] = ('goal',)
+  height: float
+
+  def apply(self, root):
+    site = root.find('site', model.GOAL_SITE)
+    site.pos = [site.pos[0], site.pos[1], self.height]
+
+
+def test_a_registered_composer_of_ones_own_is_a_value_like_the_built_in_ones(monkeypatch):
+  monkeypatch.setattr(composers, '_COMPOSERS', dict(composers._COMPOSERS))  # pylint: disable=protected-access
+  assert composers.register(_TiltGoal) is _TiltGoal
+  assert composers.register(_TiltGoal) is _TiltGoal  # again: nothing happens
+  composer = _TiltGoal(0.02)
+  assert composers.from_dict(json.loads(json.dumps(composer.to_dict()))) == composer
+  from cx4_suite import cli_values  # pylint: disable=import-outside-toplevel
+  assert cli_values.parse_value('[raise_goal(0.02)]', '--set scene') == [composer]
+  assert physics_lib.build_physics([composer]).goal_position()[2] == 0.02
+  assert 'raise_goal' in composers.available()
+
+
+@pytest.mark.parametrize('cls, message', [
+    (dict, 'register takes a frozen dataclass deriving from composers.Composer'),
+    (dataclasses.dataclass(frozen=True)(type('Taken', (composers.Composer,), {
+        'name': 'set_object_mass', '__annotations__': {}})), "composer name 'set_object_mass' is taken"),
+    (dataclasses.dataclass(frozen=True)(type('Odd', (composers.Composer,), {
+        'name': 'odd', 'changes': ('weather',), '__annotations__': {}})), "changes 'weather'"),
+])
+def test_a_composer_that_cannot_be_registered_is_refused(cls, message, monkeypatch):
+  monkeypatch.setattr(composers, '_COMPOSERS', dict(composers._COMPOSERS))  # pylint: disable=protected-access
+  with pytest.raises(errors.InvalidParameterError, match=message):
+    composers.register(cls)

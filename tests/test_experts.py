@@ -1,6 +1,7 @@
 """The expert's motion maths (property tests) and its observation-only decisions."""
 
 import math
+import re
 
 import hypothesis
 from hypothesis import strategies as st
@@ -8,8 +9,14 @@ import numpy as np
 import pytest
 
 import cx4_suite
+from cx4_suite import composers
+from cx4_suite import errors
+from cx4_suite import evaluation
+from cx4_suite import plans
 from cx4_suite import suite
+from cx4_suite.distributions import Uniform
 from cx4_suite.tasks import experts
+from cx4_suite.tasks import pick_place
 
 POINTS = st.tuples(*[st.floats(-0.5, 0.5)] * 3)
 SPEEDS = st.tuples(*[st.floats(-0.3, 0.3)] * 3)
@@ -83,3 +90,64 @@ def test_the_expert_decides_from_the_observation_alone(task_name, kwargs):
     time_step = env.step(action)
   assert env.task.success(env.physics)
   assert phases <= set(expert.phases) and len(phases) >= (1 if task_name == 'reach' else 7)
+
+
+ROUTE = experts._Route(points=((plans.LIFT, (0.18, 0.0, 0.1425)),  # pylint: disable=protected-access
+                               (plans.MOVE_TO, (0.18, 0.2, 0.16)),
+                               (plans.MOVE_TO, (0.18, 0.3, 0.16))), before=(0.18, 0.0, 0.0225))
+
+
+@pytest.mark.parametrize('tool, target', [
+    ((0.18, 0.0, 0.03), (plans.LIFT, [0.18, 0.0, 0.1425])),  # straight up first
+    ((0.18, 0.0, 0.1326), (plans.MOVE_TO, [0.18, 0.2, 0.16])),  # 1 cm short of the lift: risen
+    ((0.18, 0.17, 0.15), (plans.MOVE_TO, [0.18, 0.2, 0.16])),  # short of the first via's plane
+    ((0.18, 0.191, 0.15), (plans.MOVE_TO, [0.18, 0.3, 0.16])),  # within 1 cm of it: passed
+    ((0.18, 0.29, 0.16), (plans.MOVE_TO, [0.18, 0.3, 0.16])),
+    ((0.18, 0.3, 0.13), None),  # lowering below the last via: passed, the expert's own phases
+])
+def test_the_route_heads_for_the_point_after_the_last_one_passed(tool, target):
+  assert experts.route_target(ROUTE, list(tool)) == target
+
+
+@pytest.mark.parametrize('plan, refused', [
+    (plans.pick() + plans.place() + plans.wait(1.0), 'plan step 2 (wait(seconds=1.0))'),
+    (plans.pick() + plans.place() + plans.move_to((0.18, 0.1, 0.1)), 'plan step 2 (move_to('),
+    (plans.move_to((0.15, 0.1, 0.1)) + plans.pick() + plans.move_to((0.18, 0.1, 0.1))
+     + plans.place() + plans.retreat(), None),
+])
+def test_the_agents_refuse_a_plan_their_expert_cannot_follow_naming_the_step(plan, refused):
+  if refused is None:
+    experts.check_followable(plan)
+    return
+  with pytest.raises(errors.InvalidParameterError, match=re.escape(refused)):
+    pick_place.plan_task(plan, controller='agent')
+
+
+# A wall between the start and the goal, too tall to carry the cube over at the carry height:
+# refused at load for pick() + place(), and routed over it with two move_to positions. Each
+# episode draws the cube's start within 1 cm and its mass.
+WALL = [composers.place_object((Uniform(0.17, 0.19), Uniform(-0.01, 0.01))),
+        composers.place_goal((0.18, 0.30, 0.0)), composers.set_object_mass(Uniform(0.005, 0.1)),
+        composers.add_obstacle('wall', (0.02, 0.01, 0.055), (0.18, 0.20, 0.055))]
+OVER_THE_WALL = (plans.pick() + plans.move_to((0.18, 0.20, 0.16))
+                 + plans.move_to((0.18, 0.30, 0.16)) + plans.place())
+
+
+def test_the_wall_is_in_the_way_of_the_direct_plan_and_the_scripted_route_clears_it():
+  with pytest.raises(errors.InvalidParameterError, match="obstacle 'wall' stands in the way of"
+                                                         r' MOVE \(place\(\)\)'):
+    pick_place.plan_task(plans.pick() + plans.place(), WALL)
+  result = evaluation.run_episode(pick_place.plan_task(OVER_THE_WALL, WALL, random=0))
+  assert result.success and result.metrics['obstacle_contacts'] == 0
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize('action', ['joint', 'ee_delta'])
+def test_the_expert_follows_the_route_over_the_wall_on_50_seeds(action):
+  """The README's >= 95%: 50 episodes, each drawing its start and mass."""
+  env = pick_place.plan_task(OVER_THE_WALL, WALL, controller='agent', action=action, random=0)
+  results = [evaluation.run_episode(env, cx4_suite.expert_policy(env)) for _ in range(50)]
+  succeeded = sum(result.success for result in results)
+  assert succeeded >= 48, [r.metrics['failure_reason'] for r in results if not r.success]
+  assert sum(result.metrics['obstacle_contacts'] for result in results) == 0
+  assert len({result.metrics['set_object_mass.mass'] for result in results}) == 50

@@ -73,3 +73,25 @@ def test_unrandomised_scene_ignores_the_seed():
   second = _scene(suite.load('cx4', 'pick_place', task_kwargs={'random': 2}))
   for a, b in zip(first, second):
     np.testing.assert_array_equal(a, b)
+
+
+@pytest.mark.parametrize('separation', [0.2, 0.3])
+def test_the_separation_holds_for_one_placement_too(separation):
+  from cx4_suite import plans  # pylint: disable=import-outside-toplevel
+  from cx4_suite.tasks import pick_place  # pylint: disable=import-outside-toplevel
+  env = pick_place.plan_task(plans.pick() + plans.place(), randomize=True,
+                             separation=separation, random=0)
+  for _ in range(15):
+    env.reset()
+    apart = np.linalg.norm(env.physics.object_position()[:2] - env.physics.goal_position()[:2])
+    assert apart >= separation
+
+
+def test_a_tight_layout_is_drawn_with_every_point_apart():
+  """Six things 0.1 m apart nearly fill the region: each layout is drawn point by point."""
+  random = np.random.RandomState(0)
+  for _ in range(10):
+    starts, ends = scenes.sample_layout(random, ('a', 'b', 'c'), ('x', 'y', 'z'), 0.1)
+    points = [xy for xy, _ in starts.values()] + list(ends.values())
+    assert all(_in_sector(point) for point in points)
+    assert all(np.linalg.norm(p - q) >= 0.1 for i, p in enumerate(points) for q in points[:i])

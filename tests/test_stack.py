@@ -3,11 +3,14 @@
 import numpy as np
 import pytest
 
+import cx4_suite
 from cx4_suite import composers
 from cx4_suite import errors
 from cx4_suite import evaluation
 from cx4_suite import fsm
+from cx4_suite import plans
 from cx4_suite import suite
+from cx4_suite.tasks import pick_place
 from cx4_suite.tasks import stack
 
 
@@ -83,3 +86,52 @@ def test_a_stack_the_fingers_cannot_close_on_is_refused():
         'grasp': 'friction', 'scene': [composers.resize_object(0.01)]})
   with pytest.raises(errors.InvalidParameterError, match="grasp must be one of 'weld', 'friction'"):
     suite.load('cx4', 'stack', task_kwargs={'grasp': 'glue'})
+
+
+UNSTACK = plans.pick('red') + plans.place('red')  # the top cube of a tower onto the goal
+
+
+def _unstack(**kwargs):
+  scene = [composers.add_object('red', 0.0075, on='target_object',
+                                **pick_place.grasp_contacts('weld'))]
+  return pick_place.plan_task(UNSTACK, scene, **kwargs)
+
+
+def test_a_tower_is_unstacked_and_a_randomised_one_moves_together():
+  assert evaluation.run_episode(_unstack()).success
+  env = _unstack(randomize=True, random=3)
+  for _ in range(3):
+    env.reset()
+    bottom, top = env.physics.object_position(), env.physics.object_position('red')
+    np.testing.assert_array_equal(top[:2], bottom[:2])
+    assert top[2] == pytest.approx(bottom[2] + 2 * 0.0075)
+    np.testing.assert_allclose(env.physics.object_quaternion('red'),
+                               env.physics.object_quaternion())
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize('action', ['joint', 'ee_delta'])
+def test_the_expert_unstacks_randomised_towers(action):
+  env = _unstack(controller='agent', action=action, randomize=True, random=1)
+  results = [evaluation.run_episode(env, cx4_suite.expert_policy(env)) for _ in range(10)]
+  assert all(result.success for result in results), [r.metrics['failure_reason'] for r in results]
+
+
+def test_a_tower_knocked_over_names_the_cube_that_moved_and_what_was_being_placed():
+  """The lowest cube of a three-cube tower is pushed off the base while the third is carried:
+  the failure names it, when it was found moved and which cube was being placed then."""
+  env = suite.load('cx4', 'stack', task_kwargs={'cubes': 3})
+  time_step = env.reset()
+  pushed = False
+  while not time_step.last():
+    if not pushed and env.task.state == 'MOVE' and env.physics.weld_active('cube_3'):
+      xyz = env.physics.object_position()
+      env.physics.set_object_pose(xyz + [0.06, 0.0, 0.0], 0.0)
+      pushed = True
+    time_step = env.step(np.zeros(0))
+  reason = env.task.episode_metrics(env.physics)['failure_reason']
+  assert pushed and reason.startswith('off_goal: the object rests'), reason
+  assert "from the goal horizontally" in reason
+  assert "found moved at" in reason and "while 'cube_3' was placed" in reason
+  top = [index for index, (_, _, on) in enumerate(env.task.placements) if on is not None]
+  assert top == [1]
