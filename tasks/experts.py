@@ -6,7 +6,10 @@ task's observation at that step (`act(observation)`): which phase it is in
 follows from conditions the observation shows (the tool over the object, the
 arm settled, the fingers closed, the weld on, the object on the goal), never
 from a timer or a memory of earlier steps, so a policy that sees the same
-observations can imitate it (benchmarks/learning.py clones one). Called with
+observations can imitate it (benchmarks/learning.py clones one). A plan with
+`move_to` positions adds the one fact it reads besides: the plan's route
+through the episode's start (`routes`), which of whose points the tool has
+passed follows from where it is (`route_target`). Called with
 anything, a dm_env `TimeStep` or a Gymnasium observation, flattened or not, it
 reads the task's observation of the current physics itself.
 

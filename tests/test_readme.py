@@ -46,8 +46,8 @@ def test_compose_your_own_task_runs_and_prints_what_it_says(tmp_path, monkeypatc
 
 
 @pytest.mark.parametrize('line', [
-    line for line in _section('Compose your own task').splitlines()
-    if line.startswith('cx4-suite ')])
+    line for title in ('Compose your own task', 'Vary a task per episode')
+    for line in _section(title).splitlines() if line.startswith('cx4-suite ')])
 def test_the_command_lines_of_compose_your_own_task_run(line, tmp_path, monkeypatch, capsys):
   from cx4_suite import cli  # pylint: disable=import-outside-toplevel
   import shlex  # pylint: disable=import-outside-toplevel
@@ -108,3 +108,15 @@ def test_write_your_own_task_runs_in_a_module_of_its_own_and_prints_what_it_says
   assert output.getvalue() == printed[0]
   assert ('cx4', 'two_bins') == suite.ALL_TASKS[-1]
   assert (tmp_path / 'bins.png').stat().st_size > 0
+
+
+@pytest.mark.golden
+def test_vary_a_task_per_episode_runs_and_prints_what_it_says():
+  blocks = _blocks(_section('Vary a task per episode'))
+  python = [code for language, code in blocks if language == 'python']
+  printed = [code for language, code in blocks if language == 'text']
+  assert len(python) == 1 and len(printed) == 1
+  output = io.StringIO()
+  with contextlib.redirect_stdout(output):
+    exec(python[0], {})  # pylint: disable=exec-used
+  assert output.getvalue() == printed[0]
