@@ -21,7 +21,7 @@ FACTS), and the object composers take `object=` (None: the scene's cube). A
 value of a field named in `Composer.varies` may be a distribution
 (`cx4_suite.distributions`: Uniform, LogUniform, Choice): the model is compiled
 with its nominal value, every episode draws its own from the task's random, and
-`update(physics)` writes a drawn composer into the compiled model the way the
+`update(editor)` writes a drawn composer into the compiled model the way the
 compiler would have (see `cx4_suite.variation`). `register` makes a composer of
 one's own a value like these: `from_dict`, sweeps and the command line's
 composer calls find it.
@@ -288,11 +288,10 @@ class Composer:
     """Edits `root` in place."""
     raise NotImplementedError
 
-  def update(self, physics, densities):
-    """Writes this composer's (fixed) values of the fields of `varies` into `physics`'
-    compiled model, as `apply` and the compiler would have made them; the caller then has
-    the physics derive the rest (`Physics.settle_model`). `densities` maps each object to
-    its density (kg/m^3), or None where its mass is set."""
+  def update(self, editor):
+    """Writes this composer's (fixed) values of the fields of `varies` into a compiled model
+    through `editor` (a `variation.ModelEditor`), as `apply` and the compiler would have made
+    them; the editor then derives the rest."""
     raise NotImplementedError(f'{self.name} has no field that varies per episode')
 
   @property
@@ -427,9 +426,8 @@ class ResizeObject(Composer):
     _object_element(root, self, 'geom').size = [self.half_size] * 3
     _seat(root)
 
-  def update(self, physics, densities):
-    physics.set_object_half(self.object, self.half_size,
-                            densities[model.object_parts(self.object).body])
+  def update(self, editor):
+    editor.resize_object(self.object, self.half_size)
 
 
 @register
@@ -463,9 +461,8 @@ class SetObjectMass(Composer):
   def apply(self, root):
     _object_element(root, self, 'geom').mass = self.mass
 
-  def update(self, physics, densities):
-    del densities
-    physics.set_object_mass(self.object, self.mass)
+  def update(self, editor):
+    editor.set_object_mass(self.object, self.mass)
 
 
 @register
@@ -497,10 +494,8 @@ class SetObjectFriction(Composer):
   def apply(self, root):
     _object_element(root, self, 'geom').friction = [self.sliding, self.torsional, self.rolling]
 
-  def update(self, physics, densities):
-    del densities
-    physics.set_geom_friction([physics.object_ids(self.object).geom],
-                              (self.sliding, self.torsional, self.rolling))
+  def update(self, editor):
+    editor.set_object_friction(self.object, (self.sliding, self.torsional, self.rolling))
 
 
 @register
@@ -540,9 +535,8 @@ class _SetKp(Composer):
     for actuator in self.actuators:
       root.find('actuator', actuator).kp = self.kp
 
-  def update(self, physics, densities):
-    del densities
-    physics.set_servo_kp(self.actuators, self.kp)
+  def update(self, editor):
+    editor.set_servo_kp(self.actuators, self.kp)
 
 
 @register
@@ -587,9 +581,8 @@ class SetJointDamping(Composer):
     for joint in self.joints:
       root.find('joint', joint).damping = self.damping
 
-  def update(self, physics, densities):
-    del densities
-    physics.set_joint_damping(self.joints, self.damping)
+  def update(self, editor):
+    editor.set_joint_damping(self.joints, self.damping)
 
 
 @register
@@ -612,9 +605,8 @@ class SetArmForceLimits(Composer):
       actuator.forcelimited = True
       actuator.forcerange = [-self.limit, self.limit]
 
-  def update(self, physics, densities):
-    del densities
-    physics.set_force_limits(self.actuators, self.limit)
+  def update(self, editor):
+    editor.set_force_limits(self.actuators, self.limit)
 
 
 @register
@@ -647,10 +639,8 @@ class SetGraspContacts(Composer):
       element.friction = [self.friction, self.torsional_friction, rolling]
       element.condim = self.condim
 
-  def update(self, physics, densities):
-    del densities
-    physics.set_geom_friction(physics.finger_geom_ids + [physics.object_ids().geom],
-                              (self.friction, self.torsional_friction, None))
+  def update(self, editor):
+    editor.set_grasp_friction(self.friction, self.torsional_friction)
 
 
 @register
@@ -700,9 +690,8 @@ class PlaceObject(Composer):
     body = _object_element(root, self, 'body')
     _set_start(root, body, model.object_parts(self.object).body, self.xy, self.on)
 
-  def update(self, physics, densities):
-    del densities
-    physics.set_object_start(self.object, self.xy)
+  def update(self, editor):
+    editor.set_object_start(self.object, self.xy)
 
 
 @register
@@ -720,9 +709,8 @@ class PlaceGoal(Composer):
   def apply(self, root):
     root.find('site', model.GOAL_SITE).pos = list(self.xyz)
 
-  def update(self, physics, densities):
-    del densities
-    physics.set_goal_position(self.xyz)
+  def update(self, editor):
+    editor.set_goal_position(self.xyz)
 
 
 @register
@@ -812,9 +800,8 @@ class AddGoal(Composer):
                        size=goal.size, rgba=list(self.rgba))
     _list(root, GOALS_TEXT, self.site)
 
-  def update(self, physics, densities):
-    del densities
-    physics.set_goal_position(self.xyz, self.site)
+  def update(self, editor):
+    editor.set_goal_position(self.xyz, self.site)
 
 
 @register

@@ -8,7 +8,6 @@ Every accessor returns a copy, never a view.
 """
 
 import copy
-import math
 from typing import NamedTuple
 
 import numpy as np
@@ -137,7 +136,6 @@ class Physics(dm_mujoco.Physics):
         composers_lib.OBSTACLES_TEXT))
     self._starts = model.parse_starts(' '.join(self._listed(composers_lib.STARTS_TEXT)))
     self._body_ids = {}
-    self._scratch = None  # the MjData that settle_model's mj_setConst works in
 
   def _object_ids(self, name):
     """Returns the `ObjectIds` of object `name`, found by its parts' names."""
@@ -495,133 +493,6 @@ class Physics(dm_mujoco.Physics):
   def set_gripper_opening(self, opening):
     """Sets both fingers' target opening (m)."""
     self._finger_ctrl[:] = opening
-
-  # Edits of the compiled model, each writing what the compiler derives from the MJCF
-  # attribute it stands for (the composers' `update`); `settle_model` derives the rest.
-
-  def set_object_mass(self, name, mass):
-    """Sets object `name`'s mass (kg), and its cube's inertia for that mass."""
-    raw, ids = self.model.ptr, self.object_ids(name)
-    raw.body_mass[ids.body] = mass
-    raw.body_inertia[ids.body] = _box_inertia(mass, raw.geom_size[ids.geom])
-
-  def set_object_half(self, name, half, density):
-    """Resizes object `name`'s cube to half-size `half` (m): its geom's size and bounds, and
-    its mass (the new volume's at `density`, kg/m^3, or for None the mass it has) and
-    inertia; `settle_model` then seats it and the cubes on it."""
-    raw, ids = self.model.ptr, self.object_ids(name)
-    raw.geom_size[ids.geom] = half
-    raw.geom_rbound[ids.geom] = math.sqrt(half * half + half * half + half * half)
-    raw.geom_aabb[ids.geom][3:] = half
-    mass = raw.body_mass[ids.body] if density is None else density * (half * half * half * 8)
-    self.set_object_mass(name, mass)
-
-  def set_object_start(self, name, xy):
-    """Moves where object `name` starts to floor coordinates `xy` (m); `settle_model` then
-    seats it and the cubes on it."""
-    self.model.ptr.body_pos[self.object_ids(name).body][:2] = xy
-
-  def set_geom_friction(self, geoms, friction):
-    """Sets the (sliding, torsional, rolling) friction of the geoms of ids `geoms`; an entry
-    None keeps a geom's own."""
-    raw = self.model.ptr
-    for geom in geoms:
-      for index, value in enumerate(friction):
-        if value is not None:
-          raw.geom_friction[geom][index] = value
-
-  def set_servo_kp(self, actuators, kp):
-    """Sets the position gain of the servos named `actuators`, and the bias that keeps each a
-    position servo (gainprm[0] = kp, biasprm[1] = -kp, as MJCF's kp)."""
-    raw = self.model.ptr
-    for name in actuators:
-      actuator = self._id(mujoco.mjtObj.mjOBJ_ACTUATOR, name)
-      raw.actuator_gainprm[actuator][0] = kp
-      raw.actuator_biasprm[actuator][1] = -kp
-
-  def set_joint_damping(self, joints, damping):
-    """Sets the damping of the (one-dof) joints named `joints`."""
-    raw = self.model.ptr
-    for name in joints:
-      raw.dof_damping[raw.jnt_dofadr[self._id(mujoco.mjtObj.mjOBJ_JOINT, name)]] = damping
-
-  def set_force_limits(self, actuators, limit):
-    """Limits the force of the actuators named `actuators` to [-limit, limit]."""
-    raw = self.model.ptr
-    for name in actuators:
-      actuator = self._id(mujoco.mjtObj.mjOBJ_ACTUATOR, name)
-      raw.actuator_forcelimited[actuator] = 1
-      raw.actuator_forcerange[actuator] = (-limit, limit)
-
-  def settle_model(self):
-    """Derives from the edited model what the compiler derives: every object's start
-    (`model.seat`, from the composers' record of where each starts) as its body's position
-    and its free joint's qpos0, qpos_spring and keyframe values; then `mj_setConst`'s
-    constants at qpos0 (subtree masses, inverse weights, dof_M0, dof lengths, the welds'
-    relative poses, ...) and the compiler's stat.meanmass, stat.meaninertia and
-    stat.meansize."""
-    raw = self.model.ptr
-    names = self._object_names
-    centres = model.seat(
-        {name: raw.body_pos[self._objects[name].body][:2].tolist() for name in names},
-        {name: float(raw.geom_size[self._objects[name].geom][0]) for name in names},
-        self._starts)
-    for name, centre in centres.items():
-      ids = self._objects[name]
-      raw.body_pos[ids.body] = centre
-      pose = np.concatenate([centre, raw.body_quat[ids.body]])
-      raw.qpos0[ids.qpos:ids.qpos + 7] = pose
-      raw.qpos_spring[ids.qpos:ids.qpos + 7] = pose
-      raw.key_qpos[:, ids.qpos:ids.qpos + 7] = pose
-    if self._scratch is None:
-      self._scratch = mujoco.MjData(raw)
-    mujoco.mj_setConst(raw, self._scratch)
-    raw.stat.meanmass = _mean(raw.body_mass[1:].tolist())
-    raw.stat.meaninertia = _mean(raw.dof_M0.tolist())
-    raw.stat.meansize = _mean_size(raw, self._scratch)
-
-
-def _box_inertia(mass, half):
-  """The principal inertia (kg m^2) of a box of `mass` (kg) and half-sizes `half` (m), as the
-  compiler computes it."""
-  x, y, z = half.tolist()
-  return (mass * (y * y + z * z) / 3, mass * (x * x + z * z) / 3, mass * (x * x + y * y) / 3)
-
-
-def _mean(values):
-  """The mean of `values` summed in order, as the compiler sums its statistics."""
-  total = 0.0
-  for value in values:
-    total += value
-  return total / len(values)
-
-
-def _mean_size(raw, data):
-  """Returns stat.meansize as the compiler computes it from `data` at qpos0: the mean over
-  the bodies of the farthest of the joint anchors of the body and its children from its
-  centre of mass, and of its geoms' bounding spheres, at least 1e-5 m each."""
-  xipos, xanchor, geom_xpos = data.xipos.tolist(), data.xanchor.tolist(), data.geom_xpos.tolist()
-  size = [0.0] * raw.nbody
-  for joint, body in enumerate(raw.jnt_bodyid.tolist()):
-    for owner in (body, int(raw.body_parentid[body])):
-      size[owner] = max(size[owner], _distance(xipos[owner], xanchor[joint]))
-  size[0] = 0.0
-  rbound = raw.geom_rbound.tolist()
-  for body in range(1, raw.nbody):
-    first = int(raw.body_geomadr[body])
-    for geom in range(first, first + int(raw.body_geomnum[body])):
-      if rbound[geom] > 0:
-        size[body] = max(size[body], rbound[geom] + _distance(xipos[body], geom_xpos[geom]))
-  total = 0.0
-  for body in range(1, raw.nbody):
-    total += max(size[body], 1e-5) / (raw.nbody - 1)
-  return total
-
-
-def _distance(a, b):
-  """The distance of two points (m) in the compiler's arithmetic (mju_dist3)."""
-  dx, dy, dz = a[0] - b[0], a[1] - b[1], a[2] - b[2]
-  return math.sqrt(dx * dx + dy * dy + dz * dz)
 
 
 def _set_free_pose(qpos, adr, position, yaw):

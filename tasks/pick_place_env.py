@@ -114,10 +114,8 @@ def build(physics, params, tolerance, names, controller, action, reward, termina
                separation=separation)
   if controller == 'scripted':
     task = scripted_place.ScriptedPickPlace(params, tolerance, settle_time=settle_time, **kinds)
-  elif plan.placements == CHAPTER_PLACEMENT:  # its observations are the scene's own object's
-    task = agent_place.AgentPickPlace(params, tolerance, action, reward, terminate_on_success, **kinds)
   else:
-    task = agent_place.AgentPlaceSequence(params, tolerance, action, reward, terminate_on_success, **kinds)
+    task = _agent_task(params, tolerance, action, reward, terminate_on_success, kinds)
   env = common.environment(physics, task, time_limit, environment_kwargs)
 
   def origins(name):
@@ -131,6 +129,16 @@ def build(physics, params, tolerance, names, controller, action, reward, termina
         checks.check_plan_time(params, physics, _layouts(physics, plan, randomize, separation),
                                time_limit, settle_time, common.CONTROL_TIMESTEP, plan)
   return env
+
+
+def _agent_task(params, tolerance, action, reward, terminate_on_success, kinds):
+  """The agents' task of the plan in `kinds`: `AgentPickPlace` for the chapter's placement,
+  whose observations are the scene's own object's, else `AgentPlaceSequence`."""
+  if kinds['plan'].placements == CHAPTER_PLACEMENT:
+    return agent_place.AgentPickPlace(params, tolerance, action, reward, terminate_on_success,
+                                      **kinds)
+  return agent_place.AgentPlaceSequence(params, tolerance, action, reward, terminate_on_success,
+                                        **kinds)
 
 
 def _check_scene(physics, params, tolerance, names, origins, plan, task, randomize, support,
