@@ -73,7 +73,8 @@ def test_a_collision_is_counted_and_fails_the_episode_naming_the_obstacle():
   assert result.metrics['obstacle_contacts'] > 0
   assert not result.success
   reason = result.metrics['failure_reason']
-  assert reason.startswith('timeout: ') and "collision: palm_geom touched obstacle 'post'" in reason
+  # The collision came first: the time limit that ended the episode after it is not its reason.
+  assert reason.startswith("collision: palm_geom touched obstacle 'post'"), reason
   assert env.task.reward_terms(env.physics).collided
   env.reset()  # the next episode starts with a clean record
   assert env.task.episode_metrics(env.physics)['obstacle_contacts'] == 0
