@@ -123,11 +123,12 @@ def build(physics, params, tolerance, names, controller, action, reward, termina
 
   for corner, values in physics.variation.corners() or [(None, {})]:
     with _at_corner(physics, task, corner, values):
+      layouts = _layouts(physics, plan, randomize, separation)
       _check_scene(physics, params, tolerance, names, origins, plan, task, randomize, support,
-                   separation)
+                   layouts)
       if controller == 'scripted':
-        checks.check_plan_time(params, physics, _layouts(physics, plan, randomize, separation),
-                               time_limit, settle_time, common.CONTROL_TIMESTEP, plan)
+        checks.check_plan_time(params, physics, layouts, time_limit, settle_time,
+                               common.CONTROL_TIMESTEP, plan)
   return env
 
 
@@ -142,9 +143,9 @@ def _agent_task(params, tolerance, action, reward, terminate_on_success, kinds):
 
 
 def _check_scene(physics, params, tolerance, names, origins, plan, task, randomize, support,
-                 separation):
+                 layouts):
   """Checks every object the plan picks, every goal it places on, where everything starts
-  and the plan's path, in the physics' start pose."""
+  and the plan's path through `layouts`, in the physics' start pose."""
   for obj in plan.objects():
     checks.check_grasp(physics, params.grasp, origins(obj), obj)
     checks.check_clearances(params, physics, origins(obj), obj)
@@ -163,7 +164,7 @@ def _check_scene(physics, params, tolerance, names, origins, plan, task, randomi
   if randomize:
     obstacles.check_region(physics, scenes.scene_points())
   obstacles.check_start(physics, support)
-  obstacles.check_plan(physics, params, _layouts(physics, plan, randomize, separation), plan)
+  obstacles.check_plan(physics, params, layouts, plan)
 
 
 def _layouts(physics, plan, randomize, separation):
