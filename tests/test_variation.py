@@ -15,7 +15,7 @@ from cx4_suite import errors
 from cx4_suite import evaluation
 from cx4_suite import physics as physics_lib
 from cx4_suite import suite
-from cx4_suite.sweep import sweep
+from cx4_suite.sweeps import sweep
 import conftest  # pylint: disable=wrong-import-order
 
 Uniform, LogUniform, Choice = distributions.Uniform, distributions.LogUniform, distributions.Choice
