@@ -13,7 +13,7 @@ and vertically within `tolerance.z` of the goal plus its half-size, so the
 judgement holds for every object size the task accepts.
 """
 
-from typing import NamedTuple, Optional
+from typing import NamedTuple
 
 import numpy as np
 

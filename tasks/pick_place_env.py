@@ -22,7 +22,6 @@ from cx4_suite.tasks import actions as actions_lib
 from cx4_suite.tasks import agent_place
 from cx4_suite.tasks import checks
 from cx4_suite.tasks import common
-from cx4_suite.tasks import manipulation
 from cx4_suite.tasks import experts
 from cx4_suite.tasks import obstacles
 from cx4_suite.tasks import overlaps
