@@ -1,8 +1,9 @@
 """Carry an object to a goal and set it down: what the scripted and the agent tasks share.
 
-`PickPlaceTask` holds the scene (restored, or drawn at random from
-`scenes`, every episode), where each object must come to rest, and the
-judgement of success; `scripted_place.ScriptedPickPlace` runs the chapter's
+`PickPlaceTask` holds the scene (restored every episode, its distributions
+drawn anew (`cx4_suite.variation`), its layout drawn at random from `scenes`
+when randomised), where each object must come to rest, and the judgement of
+success, the same for one placement and several; `scripted_place.ScriptedPickPlace` runs the chapter's
 state machine on it, `agent_place.AgentPickPlace` takes an agent's actions,
 and `pick_place_env.build` checks a plan and makes the environment of either.
 
