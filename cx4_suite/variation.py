@@ -17,13 +17,16 @@ then derives what the compiler derives from them (`ModelEditor.settle`):
 | force limit | actuator_forcelimited, actuator_forcerange | nothing |
 | goal position | site_pos | nothing |
 
-This follows MuJoCo's documentation on changing mjModel fields at runtime: fields
-the simulation reads as they are may be written directly; constants the compiler
-derives at qpos0 are recomputed with `mj_setConst`; stat.meanmass and
-stat.meaninertia, which the compiler computes beside it, are recomputed here, and
-stat.meansize (the renderer's length unit) keeps its compiled value. Nothing is
-recompiled: `tests/test_variation.py` holds the edited model to a fresh compile
-of the drawn values, array by array, and their episodes hash for hash.
+This follows MuJoCo's documentation of changes to an mjModel between steps
+(https://mujoco.readthedocs.io, Programming > Simulation > mjModel changes): a
+field the simulation reads as it is may be written directly, and a constant the
+compiler derives from others is not updated by MuJoCo until recomputed, here with
+`mj_setConst` ("set constant fields of mjModel, corresponding to qpos0
+configuration") where it computes them, and by the compiler's own arithmetic for
+the rest (a box's mass and inertia, its bounds, the starts, stat.meanmass,
+meaninertia and meansize). Nothing is recompiled: `tests/test_variation.py` holds
+the edited model to a fresh compile of the drawn values, array by array, and
+their episodes hash for hash.
 """
 
 import itertools
