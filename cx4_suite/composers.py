@@ -83,7 +83,9 @@ CHAPTER_FINGER_TRAVEL = 0.012  # m
 CHAPTER_ARM_KP = 3200.0  # N m/rad, 21.6's conclusion
 
 _COMPOSERS = {}  # name -> class, filled by `register`
-_entry_points_loaded = False
+# The installed packages' composers: whether they were read, and name -> reason of those that
+# failed to load.
+_ENTRY_POINTS = {'read': False, 'broken': {}}
 
 
 def compose(root, composers):
@@ -170,6 +172,8 @@ def factory(name):
   """
   if name not in _COMPOSERS:
     _load_entry_points()
+  if name in _ENTRY_POINTS['broken']:
+    raise errors.UnknownNameError(_ENTRY_POINTS['broken'][name])
   if name not in _COMPOSERS:
     raise errors.UnknownNameError(
         f'composer {name!r} does not exist; available: {", ".join(sorted(_COMPOSERS))}')
@@ -231,18 +235,18 @@ def register(cls):
 
 
 def _load_entry_points():
-  """Registers the composers installed packages list in ENTRY_POINTS, once a process."""
-  global _entry_points_loaded
-  if _entry_points_loaded:
+  """Registers the composers installed packages list in ENTRY_POINTS, once a process; one that
+  fails to load is kept with its reason, for `factory` to give when its name is asked for."""
+  if _ENTRY_POINTS['read']:
     return
-  _entry_points_loaded = True
+  _ENTRY_POINTS['read'] = True
   for entry_point in importlib.metadata.entry_points(group=ENTRY_POINTS):
     try:
       register(entry_point.load())
     except Exception as error:  # pylint: disable=broad-except
-      raise errors.UnknownNameError(
+      _ENTRY_POINTS['broken'][entry_point.name] = (
           f'the composer entry point {entry_point.name} = {entry_point.value} does not load:'
-          f' {type(error).__name__}: {error}') from None
+          f' {type(error).__name__}: {error}')
 
 
 @dataclasses.dataclass(frozen=True)

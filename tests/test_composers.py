@@ -354,3 +354,29 @@ def test_a_composer_that_cannot_be_registered_is_refused(cls, message, monkeypat
   monkeypatch.setattr(composers, '_COMPOSERS', dict(composers._COMPOSERS))  # pylint: disable=protected-access
   with pytest.raises(errors.InvalidParameterError, match=message):
     composers.register(cls)
+
+
+class _EntryPoint:
+  """An installed package's entry point, as importlib.metadata gives it."""
+
+  def __init__(self, name, value, loaded):
+    self.name, self.value, self._loaded = name, value, loaded
+
+  def load(self):
+    if isinstance(self._loaded, Exception):
+      raise self._loaded
+    return self._loaded
+
+
+def test_an_installed_packages_composers_are_found_and_a_broken_one_named(monkeypatch):
+  monkeypatch.setattr(composers, '_COMPOSERS', dict(composers._COMPOSERS))  # pylint: disable=protected-access
+  monkeypatch.setattr(composers, '_ENTRY_POINTS', {'read': False, 'broken': {}})
+  points = [_EntryPoint('raise_goal', 'mypackage:TiltGoal', _TiltGoal),
+            _EntryPoint('bend_arm', 'mypackage:BendArm', ImportError('no module mypackage'))]
+  monkeypatch.setattr(composers.importlib.metadata, 'entry_points',
+                      lambda group: points if group == 'cx4_suite.composers' else [])
+  assert composers.factory('raise_goal') is _TiltGoal
+  with pytest.raises(errors.UnknownNameError,
+                     match='bend_arm = mypackage:BendArm does not load: ImportError'):
+    composers.factory('bend_arm')
+  assert composers.factory('set_arm_kp') is composers.SetArmKp
