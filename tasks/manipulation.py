@@ -115,6 +115,7 @@ class PickPlaceTask(base.Task):
     self._moved = {}  # placement index -> (s, object being placed) when found undone
     self._watched_state = None
     self._index_of = {obj: index for index, (obj, _, _) in enumerate(self._placements)}
+    self.several_placements = len(self._placements) > 1
 
   # It draws its scene's distributions every episode (`common.environment` asks).
   varies_scene = True
@@ -225,13 +226,13 @@ class PickPlaceTask(base.Task):
     self._furthest = max(self._furthest, index)
     return index, facts
 
-  def after_step(self, physics):
-    """With several placements, looks for one undone (`current_facts`) whenever the task's
-    state changes."""
-    if len(self._placements) > 1 and self.state != self._watched_state:
+  def watch_placements(self, physics):
+    """Looks for a placement undone (`current_facts`) when the task's state has changed since
+    the last look; a task of several placements that does not find its current one every
+    step calls it after every step."""
+    if self.state != self._watched_state:
       self._watched_state = self.state
       self.current_facts(physics)
-    super().after_step(physics)
 
   def current_placement(self, physics):
     """Returns the index of the first placement whose object does not yet rest released on

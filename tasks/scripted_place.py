@@ -109,6 +109,8 @@ class ScriptedPickPlace(manipulation.PickPlaceTask):
       if self._done_time is None:
         self._done_time = round(float(physics.data.time), 9)
       self._settled += 1
+    if self.several_placements:
+      self.watch_placements(physics)
     if self.visualize_reward:
       super().after_step(physics)
 
