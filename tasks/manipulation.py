@@ -1,8 +1,9 @@
 """Carry an object to a goal and set it down: what the scripted and the agent tasks share.
 
-`PickPlaceTask` holds the scene (restored, or drawn at random from
-`scenes`, every episode), where each object must come to rest, and the
-judgement of success; `scripted_place.ScriptedPickPlace` runs the chapter's
+`PickPlaceTask` holds the scene (restored every episode, its distributions
+drawn anew (`cx4_suite.variation`), its layout drawn at random from `scenes`
+when randomised), where each object must come to rest, and the judgement of
+success, the same for one placement and several; `scripted_place.ScriptedPickPlace` runs the chapter's
 state machine on it, `agent_place.AgentPickPlace` takes an agent's actions,
 and `pick_place_env.build` checks a plan and makes the environment of either.
 
@@ -13,7 +14,7 @@ and vertically within `tolerance.z` of the goal plus its half-size, so the
 judgement holds for every object size the task accepts.
 """
 
-from typing import NamedTuple, Optional
+from typing import NamedTuple
 
 import numpy as np
 
@@ -55,19 +56,12 @@ class StepFacts(NamedTuple):
   welded: bool  # the grasp weld is on
   speed: float  # m/s, the object's
   between: bool  # the object lies between the finger pads
-  name: Optional[str] = None  # the object's, None for the scene's default
+  name: str = model.OBJECT_BODY  # the object's
 
   @property
   def released(self):
     """Whether neither the weld nor a finger pad holds the object."""
     return not self.welded and not (self.contacts[0] or self.contacts[1])
-
-
-def _desired(physics):
-  """Where the object's centre rests once placed (m, three floats)."""
-  desired = physics.views.goal_position.tolist()
-  desired[2] += physics.object_half_size()
-  return desired
 
 
 def _desired_of(physics, placement):
@@ -81,19 +75,6 @@ def _desired_of(physics, placement):
     desired[2] += physics.object_half_size(on)
   desired[2] += physics.object_half_size(obj)
   return desired
-
-
-def fast_name(name, default):
-  """None for the default object or goal (the physics' fast path), else `name`."""
-  return None if name == default else name
-
-
-def plan_placements(plan):
-  """The plan's placements (object, goal, object it goes on), the default object and goal as
-  None (see `fast_name`); `on` is None for a placement on a goal."""
-  return tuple((fast_name(obj, model.OBJECT_BODY),
-                None if goal is None else fast_name(goal, model.GOAL_SITE), on)
-               for obj, goal, on in plan.placements)
 
 
 class PickPlaceTask(base.Task):
@@ -119,25 +100,34 @@ class PickPlaceTask(base.Task):
     self.support = support
     self.plan = plans.pick_and_place() if plan is None else plan
     self.separation = separation
-    self._placements = plan_placements(self.plan)
-    # The chapter's one placement, the scene's object onto its goal: read on the fast path.
-    self._chapter_placement = self._placements == ((None, None, None),)
-    self._picked = tuple(dict.fromkeys(obj for obj, _, _ in self._placements))
+    self._placements = self.plan.placements
+    self._picked = self.plan.objects()
     self._ik = None
     self._weld_data = None
     self._goals = None
-    self._support_pose = None
+    self._variation = None
+    self._drawn = {}  # the values the episode's variation drew, by label
+    self.start_layout = None  # the episode's `plans.Layout` as it starts
+    self.start_tool = None  # m, the tool point as the episode starts
     self._collision = None  # (obstacle, other geom, state, time) of the first contact
     self._obstacle_steps = 0
+    self._furthest = 0  # the furthest placement under way so far
+    self._moved = {}  # placement index -> (s, object being placed) when found undone
+    self._watched_state = None
+    self._index_of = {obj: index for index, (obj, _, _) in enumerate(self._placements)}
+    self.several_placements = len(self._placements) > 1
+
+  # It draws its scene's distributions every episode (`common.environment` asks).
+  varies_scene = True
 
   def set_up(self, physics):
-    """Builds the arm's IK solver; keeps the model's pristine welds and goals."""
+    """Builds the arm's IK solver; keeps the model's pristine welds and goals, and what of the
+    scene varies."""
     super().set_up(physics)
     self._ik = ik.arm_solver(physics)
     self._weld_data = physics.model.eq_data.copy()
     self._goals = {name: physics.goal_position(name) for name in physics.goal_names()}
-    if self.support is not None:
-      self._support_pose = physics.body_position(self.support)
+    self._variation = physics.variation
 
   @property
   def solver(self):
@@ -149,15 +139,19 @@ class PickPlaceTask(base.Task):
     physics.release_welds()
     for name, position in self._goals.items():
       physics.set_goal_position(position, name)
+    if self._variation:
+      fixed, self._drawn = self._variation.draw(self.random)
+      self._variation.apply(physics, fixed)
+      physics.reset()  # the data starts again from the drawn model's start
     if self.randomize:
-      if len(self._placements) == 1:
-        self._randomize(physics)
-      else:
-        self._randomize_layout(physics)
+      self._randomize(physics)
     common.start_arm(physics, physics.home_arm_pose(), self.open_width(physics))
     physics.forward()
+    self.start_layout = plans.layout(physics, self.plan)
+    self.start_tool = physics.end_effector_position()
     self._collision = None
     self._obstacle_steps = 0
+    self._furthest, self._moved, self._watched_state = 0, {}, None
     self.start_episode(physics)
     super().initialize_episode(physics)
 
@@ -183,40 +177,62 @@ class PickPlaceTask(base.Task):
             f' ({self._obstacle_steps} control steps in contact)')
 
   def _randomize(self, physics):
-    object_xy, yaw, goal_xy = scenes.sample_scene(self.random)
-    obj, goal, _ = self._placements[0]
-    physics.set_object_pose([*object_xy, physics.object_half_size(obj)], yaw, obj)
-    if self.support is not None:
-      physics.set_body_pose(self.support, [*goal_xy, self._support_pose[2]], 0.0)
-    physics.set_goal_position([*goal_xy, self._goals[plans.goal_name(goal)][2]], goal)
-
-  def _randomize_layout(self, physics):
-    """Draws every picked object's start and yaw, and every goal (a support goes with the
-    default goal), at least `separation` apart."""
+    """Draws the start and yaw of every tower of picked objects (the objects on its bottom
+    cube go with it) and every goal (a support goes with the default goal), at least
+    `separation` apart."""
+    starts = physics.object_starts()
+    bottoms = []
+    for obj in self._picked:
+      while obj in starts:
+        obj = starts[obj]
+      if obj not in bottoms:
+        bottoms.append(obj)
     goals = self.plan.goals()
-    starts, ends = scenes.sample_layout(self.random, self._picked, goals, self.separation)
-    for obj, (xy, yaw) in starts.items():
-      physics.set_object_pose([*xy, physics.object_half_size(obj)], yaw, obj)
+    drawn, ends = scenes.sample_layout(self.random, bottoms, goals, self.separation)
+    for obj, (xy, yaw) in drawn.items():
+      physics.place_tower(obj, xy, yaw)
     for goal, xy in ends.items():
       physics.set_goal_position([*xy, self._goals[goal][2]], goal)
       if self.support is not None and goal == model.GOAL_SITE:
-        physics.set_body_pose(self.support, [*xy, self._support_pose[2]], 0.0)
+        physics.place_tower(self.support, xy, 0.0)
 
   @property
   def placements(self):
-    """The (object, goal, object it goes on) of each placement success judges, in order;
-    None names the scene's default object and goal."""
+    """The (object, goal, object it goes on) of each placement success judges, in order
+    (`plans.Plan.placements`: goal None for a placement on an object, `on` None for one on a
+    goal)."""
     return self._placements
 
   def current_facts(self, physics):
     """Returns (index, `StepFacts`) of the first placement whose object does not yet rest
-    released on its target (the last once all earlier ones do)."""
+    released on its target (the last once all earlier ones do).
+
+    A placement found undone after a later one was under way is noted, with the time and
+    the object then being placed, for the failure reason to say what moved it.
+    """
     last = len(self._placements) - 1
-    for index in range(last):
-      facts = self.facts(physics, index)
+    index = last
+    for earlier in range(last):
+      facts = self.facts(physics, earlier)
       if not self._rests(facts):
-        return index, facts
-    return last, self.facts(physics, last)
+        index = earlier
+        break
+    else:
+      facts = self.facts(physics, last)
+    for again in [earlier for earlier in self._moved if earlier < index]:
+      del self._moved[again]  # it rests on its target again
+    if index < self._furthest:
+      self._moved.setdefault(index, (physics.time(), self._placements[self._furthest][0]))
+    self._furthest = max(self._furthest, index)
+    return index, facts
+
+  def watch_placements(self, physics):
+    """Looks for a placement undone (`current_facts`) when the task's state has changed since
+    the last look; a task of several placements that does not find its current one every
+    step calls it after every step."""
+    if self.state != self._watched_state:
+      self._watched_state = self.state
+      self.current_facts(physics)
 
   def current_placement(self, physics):
     """Returns the index of the first placement whose object does not yet rest released on
@@ -243,13 +259,6 @@ class PickPlaceTask(base.Task):
   def facts(self, physics, index=None):
     """Returns the `StepFacts` of placement `index` (None: the current one) now, as plain
     values."""
-    if self._chapter_placement:
-      left, right, _ = physics.pad_contacts()
-      views = physics.views
-      return StepFacts(object=views.object_position.tolist(), desired=_desired(physics),
-                       tool=views.end_effector_position.tolist(), contacts=(left, right),
-                       welded=physics.weld_active(), speed=physics.object_speed(),
-                       between=physics.object_between_fingers())
     if index is None:
       return self.current_facts(physics)[1]
     placement = self._placements[index]
@@ -259,8 +268,7 @@ class PickPlaceTask(base.Task):
                      desired=_desired_of(physics, placement),
                      tool=physics.views.end_effector_position.tolist(), contacts=(left, right),
                      welded=physics.weld_active(obj), speed=physics.object_speed(obj),
-                     between=physics.object_between_fingers(obj),
-                     name=plans.object_name(obj))
+                     between=physics.object_between_fingers(obj), name=obj)
 
   def placed(self, physics):
     """Whether the object's centre lies within the tolerance of where it rests once placed."""
@@ -272,8 +280,6 @@ class PickPlaceTask(base.Task):
     return self.facts(physics).released
 
   def success(self, physics):
-    if len(self._placements) == 1:
-      return self._succeeded(self.facts(physics))
     return self._collision is None and all(self.placements_done(physics))
 
   def _rests(self, facts):
@@ -296,15 +302,27 @@ class PickPlaceTask(base.Task):
       return ''
     if self._collision is not None:
       return self._collision_reason()
-    the = 'the object' if facts.name is None else f'object {facts.name!r}'
+    the = 'the object' if facts.name == model.OBJECT_BODY else f'object {facts.name!r}'
     if not facts.released:
       return f'not_released: {the} is still held'
     if facts.speed >= rewards.REST_SPEED:
       return f'moving: {the} still moves at {facts.speed:.3f} m/s'
+    index = self._index_of[facts.name]
+    on = self._placements[index][2]
+    target = 'the goal' if on is None else f'its target, the top of {on!r},'
     d_xy, dz = rewards.offsets(facts.object, facts.desired)
-    return (f'off_goal: {the} rests {d_xy:.4f} m from the goal horizontally (allowed'
+    return (f'off_goal: {the} rests {d_xy:.4f} m from {target} horizontally (allowed'
             f' {self.tolerance.xy:g}) and {dz:+.4f} m from its resting height (allowed'
-            f' {self.tolerance.z:g})')
+            f' {self.tolerance.z:g}){self._moved_text(index)}')
+
+  def _moved_text(self, index):
+    """'; ...' saying when the object of placement `index` was found moved off its target,
+    and while which object was being placed ('' if it never rested there)."""
+    if index not in self._moved:
+      return ''
+    time, by = self._moved[index]
+    return f'; it had rested there, and was found moved at {time:.2f} s, while {by!r} was placed'
+
 
   def scene_observations(self, physics):
     """Returns the scripted variant's observations of the scene, each a new array, in the
@@ -320,7 +338,9 @@ class PickPlaceTask(base.Task):
             'object_to_goal': views.goal_position - views.object_position}
 
   def episode_metrics(self, physics):
+    """The episode's success, final distance, failure reason, obstacle contacts, and each value
+    the episode's variation drew (by its label, `variation.Variation.draw`)."""
     success = bool(self.success(physics))
     return {'success': success, 'final_distance': physics.object_goal_distance(),
             'failure_reason': self.failure_reason(physics),
-            'obstacle_contacts': self._obstacle_steps}
+            'obstacle_contacts': self._obstacle_steps, **self._drawn}
