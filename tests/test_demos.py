@@ -87,8 +87,9 @@ def test_the_demos_command_records_expert_episodes_that_a_fresh_process_replays(
 
 
 def test_a_recorded_dataset_flattens_as_every_live_form_of_the_environment(datasets):
-  """Minari's dataset, recover_environment(), flatten_observation=True, the goal-conditioned
-  'observation' and dm_control's flat_observation give one vector for the same state."""
+  """Minari's dataset, recover_environment(), flatten_observation=True and dm_control's
+  flat_observation give one vector for the same state; the goal-conditioned 'observation' is
+  that vector less the entries that show the goal (goal_xy, object_to_goal)."""
   task_kwargs = {'controller': 'agent', 'randomize': True, 'action': 'ee_delta'}
   demos.record('pick_place', DATASET_ID, episodes=1, seed=SEED, task_kwargs=task_kwargs)
   dataset = minari.load_dataset(DATASET_ID)
@@ -99,13 +100,16 @@ def test_a_recorded_dataset_flattens_as_every_live_form_of_the_environment(datas
   live = [gymnasium.spaces.flatten(recovered.observation_space, recovered.reset(seed=SEED)[0]),
           cx4_gym.make_gym_env('pick_place', task_kwargs,
                                flatten_observation=True).reset(seed=SEED)[0],
-          cx4_gym.make_gym_env('pick_place', task_kwargs,
-                               goal_conditioned=True).reset(seed=SEED)[0]['observation'],
           suite.load('cx4', 'pick_place', task_kwargs={**task_kwargs, 'random': SEED},
                      environment_kwargs={'flat_observation': True}).reset().observation[
                          'observations']]
   for vector in live:
     np.testing.assert_array_equal(vector, recorded)
+  goal_conditioned = cx4_gym.make_gym_env('pick_place', task_kwargs, goal_conditioned=True)
+  without_goal = np.concatenate([np.ravel(value) for key, value in first.items()
+                                 if key not in ('goal_xy', 'object_to_goal')])
+  np.testing.assert_array_equal(goal_conditioned.reset(seed=SEED)[0]['observation'],
+                                without_goal)
 
 
 def test_record_returns_what_it_wrote_with_the_metadata_given(datasets):

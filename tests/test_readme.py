@@ -85,7 +85,7 @@ def test_the_python_of_each_section_runs_as_written(title, tmp_path, monkeypatch
   if title == 'Agents':
     assert namespace['result'].success and all(r.success for r in namespace['results'])
   if title == 'Gymnasium':
-    assert namespace['policy'](namespace['env'].reset(seed=0)[0]).shape == (7,)
+    assert namespace['policy'](namespace['env'].reset(seed=0)[0]).shape == (5,)  # ee_delta
 
 
 @pytest.mark.slow
