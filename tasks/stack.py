@@ -35,7 +35,10 @@ CARRY_HEIGHT = 0.10  # m: the lower cube raises the goal, so the carry is lower 
 MAX_CUBES = 4
 # Where the third and fourth cubes start: on the scene's ring about the base, 0.335 m out.
 EXTRA_CUBE_XY = ((0.145, 0.15), (0.2466, 0.3903))
-RETREAT_HEIGHT = 0.08  # m the tool rises after each release before fetching the next cube
+# m the tool rises after each release before fetching the next cube, per grasp: from 0.08 m
+# the way down to the next 4.6 cm friction cube clipped the tower on 3 of seeds 0-49
+# (randomised, three cubes); from 0.15 m, none.
+RETREAT_HEIGHTS = {'weld': 0.08, 'friction': 0.15}
 # m between the cubes and the goal of a randomised tower: a tower of two keeps pick_place's
 # 0.15 between its cube and the goal, taller ones need the room.
 CUBE_SEPARATION = 0.1
@@ -79,7 +82,7 @@ def stack(profile='trapezoid', grasp='weld', cubes=2, controller='scripted', act
   names = [f'cube_{k}' for k in range(3, cubes + 1)]
   edits += [composers.add_object(name, top, xy, **pick_place.grasp_contacts(grasp))
             for name, xy in zip(names, EXTRA_CUBE_XY)]
-  plan = tower_plan(names)
+  plan = tower_plan(names, RETREAT_HEIGHTS[grasp])
   user_scene = composers.resolve(scene)
   physics = common.build_physics(edits, user_scene)
   params = fsm.PickPlaceParams(profile=profile, grasp=grasp, carry_height=CARRY_HEIGHT,
@@ -97,12 +100,12 @@ def stack(profile='trapezoid', grasp='weld', cubes=2, controller='scripted', act
       separation=scenes.MIN_SEPARATION if cubes == 2 else CUBE_SEPARATION, scene=user_scene)
 
 
-def tower_plan(names):
+def tower_plan(names, retreat_height):
   """Returns the plan that sets the scene's object on the lower cube, then each cube of
-  `names` on the one before."""
+  `names` on the one before, the tool rising `retreat_height` (m) after each release."""
   plan = plans.pick_and_place()
   below = model.OBJECT_BODY
   for name in names:
-    plan += plans.retreat(RETREAT_HEIGHT) + plans.pick(name) + plans.place(name, on=below)
+    plan += plans.retreat(retreat_height) + plans.pick(name) + plans.place(name, on=below)
     below = name
   return plan

@@ -135,3 +135,13 @@ def test_a_tower_knocked_over_names_the_cube_that_moved_and_what_was_being_place
   assert "found moved at" in reason and "while 'cube_3' was placed" in reason
   top = [index for index, (_, _, on) in enumerate(env.task.placements) if on is not None]
   assert top == [1]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize('seed', [1, 32, 46])
+def test_a_friction_tower_of_three_is_not_knocked_by_the_way_to_its_next_cube(seed):
+  """Seeds on which the tool, rising only 0.08 m after a release, clipped the tower on its way
+  down to the third 4.6 cm cube (it rises 0.15 m under a friction grasp)."""
+  result, = evaluation.evaluate('stack', {'cubes': 3, 'grasp': 'friction', 'randomize': True},
+                                episodes=1, seed=seed)
+  assert result.success, result.metrics['failure_reason']
