@@ -61,8 +61,8 @@ reproduction: $(VENV)/.test
 figures: $(VENV)/.test
 	$(BIN)/python docs/make_figures.py
 
-# Not part of `make test`: trains SAC and behaviour clones (tens of minutes on 2 cores).
-# LEARNING_ARGS passes options, e.g. make learning LEARNING_ARGS='--sac-steps 2000 --demos 5'.
+# Not part of `make test`: trains the learning recipes (hours on 2 cores). LEARNING_ARGS
+# passes options, e.g. a smoke run: make learning LEARNING_ARGS='--scale 0.02 --out /tmp/LEARNING.md'.
 learning: $(VENV)/.learning
 	$(BIN)/python benchmarks/learning.py --out LEARNING.md $(LEARNING_ARGS)
 

@@ -25,8 +25,10 @@ Troubleshooting).
 """
 
 import argparse
+import concurrent.futures
 import datetime
 import importlib.metadata
+import multiprocessing
 import os
 import pathlib
 import platform
@@ -254,13 +256,11 @@ def machine():
   """Returns the lines that describe this machine and the software versions."""
   with open('/proc/cpuinfo', encoding='utf-8') as cpuinfo:
     models = [line.split(':', 1)[1].strip() for line in cpuinfo if line.startswith('model name')]
-  import torch  # pylint: disable=import-outside-toplevel
   versions = ', '.join(f'{name} {importlib.metadata.version(name)}' for name in VERSIONED)
   commit = subprocess.run(['git', 'describe', '--always', '--dirty'], cwd=ROOT,
                           capture_output=True, text=True, check=False).stdout.strip()
-  threads = torch.get_num_threads()
   return [f'- {os.cpu_count()} cores (nproc), {models[0] if models else platform.machine()},'
-          f' torch on {threads} thread{"" if threads == 1 else "s"}, no GPU used',
+          ' torch on 1 thread in each recipe\'s process, no GPU used',
           f'- Python {platform.python_version()}, {versions}',
           f'- cx4_suite {commit or "(not a git checkout)"}',
           f'- MUJOCO_GL={os.environ.get("MUJOCO_GL")}, run {datetime.date.today().isoformat()}']
@@ -417,54 +417,70 @@ def demo_section(recipe, run, bc, demos, figure):
                                       _costs(run)]
 
 
+def run_part(kind, recipe, scale, folder, out_parent, figures):
+  """Runs one recipe of `kind` ('sac', 'clones' or 'demos') and returns its report lines,
+  its figure saved under `out_parent / figures`."""
+  import torch  # pylint: disable=import-outside-toplevel
+  torch.set_num_threads(1)
+  if kind == 'sac':
+    run = train_sac(recipe, scale)
+    figure = f'{figures}/learning_sac_{recipe.name}.png'
+    plot_curve(run, f'SAC on {recipe.name}', GOAL, out_parent / figure)
+    return sac_section(recipe, run, figure)
+  if kind == 'clones':
+    return clone_ladder(recipe, folder, scale)
+  run, bc, demos = learn_from_demos(recipe, folder, scale)
+  figure = f'{figures}/learning_demos_{recipe.task}.png'
+  plot_curve(run, f'SAC from demos on {recipe.task}', DEMO_GOAL, out_parent / figure,
+             baselines=[('clone of the demos', bc)])
+  return demo_section(recipe, run, bc, demos, figure)
+
+
 def main():
   parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
   parser.add_argument('--scale', type=float, default=1.0,
-                      help='fraction of every budget (steps, demos, epochs) to run: a smoke run'
-                      ' at 0.02 (default: %(default)s)')
+                      help='fraction of every budget (steps, demos, batches) to run: a smoke'
+                      ' run at 0.02 (default: %(default)s)')
   parser.add_argument('--only', default='sac,clones,demos',
                       help='which parts to run, of sac, clones, demos (default: %(default)s)')
-  parser.add_argument('--threads', type=int, default=1,
-                      help='torch threads (default: %(default)s; on 2 cores, 2 threads trained'
-                      ' SAC about as fast as 1 on a quiet machine, 6x slower on a busy one)')
+  parser.add_argument('--workers', type=int, default=2,
+                      help='recipes run at once, each in a process of its own with torch on one'
+                      ' thread (default: %(default)s, one a core here)')
   parser.add_argument('--out', default='LEARNING.md', help='the report (default: %(default)s)')
   parser.add_argument('--figures', default='docs',
                       help='folder of the PNG curves, relative to the report (default: %(default)s)')
   args = parser.parse_args()
-  parts = set(args.only.split(','))
-  if not 0.0 < args.scale <= 1.0 or args.threads < 1 or not parts <= {'sac', 'clones', 'demos'}:
-    parser.error('--scale must be in (0, 1], --threads positive, --only of sac, clones, demos')
-  import torch  # pylint: disable=import-outside-toplevel
-  torch.set_num_threads(args.threads)
+  parts = args.only.split(',')
+  if not 0.0 < args.scale <= 1.0 or args.workers < 1 or not set(parts) <= {'sac', 'clones',
+                                                                            'demos'}:
+    parser.error('--scale must be in (0, 1], --workers positive, --only of sac, clones, demos')
   out = pathlib.Path(args.out)
-  figures = out.parent / args.figures
-  figures.mkdir(parents=True, exist_ok=True)
+  (out.parent / args.figures).mkdir(parents=True, exist_ok=True)
+  jobs = ([('sac', recipe) for recipe in SAC_RECIPES if 'sac' in parts]
+          + [('clones', recipe) for recipe in CLONE_RECIPES if 'clones' in parts]
+          + [('demos', DEMO_RECIPE)] * ('demos' in parts))
   start = time.perf_counter()
-  sections = []
-  if 'sac' in parts:
-    for recipe in SAC_RECIPES:
-      run = train_sac(recipe, args.scale)
-      figure = f'{args.figures}/learning_sac_{recipe.name}.png'
-      plot_curve(run, f'SAC on {recipe.name}', GOAL, out.parent / figure)
-      sections += sac_section(recipe, run, figure) + ['']
   with tempfile.TemporaryDirectory(prefix='cx4-learning-') as folder:
-    if 'clones' in parts:
-      runs = [run for recipe in CLONE_RECIPES for run in clone_ladder(recipe, folder, args.scale)]
-      figure = f'{args.figures}/learning_bc.png'
-      plot_clones(runs, out.parent / figure)
-      sections += clone_section(runs, figure) + ['']
-    if 'demos' in parts:
-      run, bc, demos = learn_from_demos(DEMO_RECIPE, folder, args.scale)
-      figure = f'{args.figures}/learning_demos_{DEMO_RECIPE.task}.png'
-      plot_curve(run, f'SAC from demos on {DEMO_RECIPE.task}', DEMO_GOAL, out.parent / figure,
-                 baselines=[('clone of the demos', bc)])
-      sections += demo_section(DEMO_RECIPE, run, bc, demos, figure) + ['']
+    context = multiprocessing.get_context('spawn')
+    with concurrent.futures.ProcessPoolExecutor(args.workers, mp_context=context) as pool:
+      futures = [pool.submit(run_part, kind, recipe, args.scale, folder, out.parent,
+                             args.figures) for kind, recipe in jobs]
+      results = [future.result() for future in futures]
+  sections = []
+  for (kind, _), result in zip(jobs, results):
+    if kind != 'clones':
+      sections += result + ['']
+  clones = [run for (kind, _), result in zip(jobs, results) if kind == 'clones' for run in result]
+  if clones:
+    figure = f'{args.figures}/learning_bc.png'
+    plot_clones(clones, out.parent / figure)
+    sections += clone_section(clones, figure) + ['']
   command = ' '.join(['python', 'benchmarks/learning.py'] + sys.argv[1:])
   lines = ['# Learning', '',
-           f'Written by `{command}` (`make learning`) in {time.perf_counter() - start:.0f} s.'
-           ' Seeds are fixed; torch on the CPU is not bit for bit repeatable across machines'
-           ' or thread counts, so expect numbers near these, not equal.', '',
-           '## Machine', ''] + machine() + [''] + sections
+           f'Written by `{command}` (`make learning`) in {time.perf_counter() - start:.0f} s,'
+           f' {args.workers} recipes at a time. Seeds are fixed; torch on the CPU is not bit'
+           ' for bit repeatable across machines or thread counts, so expect numbers near'
+           ' these, not equal.', '', '## Machine', ''] + machine() + [''] + sections
   out.write_text('\n'.join(lines).rstrip() + '\n', encoding='utf-8')
   print(f'wrote {out}')
 
