@@ -48,7 +48,8 @@ ROOT = pathlib.Path(__file__).resolve().parent.parent
 SEED = 0  # of SAC, of the clones' initialisation and batches; demos use seeds 0 .. N-1
 GOAL = 0.9  # the success every SAC recipe aims at, within its `goal_steps`
 CLONE_GOAL = 0.8  # success a clone aims at
-DEMO_GOAL = 0.8  # success reinforcement learning from demos aims at, within its steps
+DEMO_GOAL = 0.8  # success reinforcement learning from demos aims at, within DEMO_GOAL_STEPS
+DEMO_GOAL_STEPS = 200_000
 PICK_PLACE_AGENT = {'controller': 'agent', 'action': 'ee_delta', 'randomize': True}
 VERSIONED = ('torch', 'stable-baselines3', 'mujoco', 'dm-control', 'gymnasium', 'minari',
              'numpy')
@@ -74,10 +75,17 @@ SAC_RECIPES = (
               " at 3e-4 a step, so from 1 it takes about 10k steps to fall where rewards of"
               " a few tenths a step can outweigh it (on reach_easy, with the defaults, SAC"
               " met nothing before 10k steps; started at 0.1, it met 100% at 5k)"),
+    SacRecipe('reach_easy_her', 'reach_easy', {'reward': 'sparse'}, 20_000, 2_000,
+              {'ent_coef': 'auto_0.1', 'learning_starts': 200},
+              'the entropy coefficient as for reach; learning starts after 200 steps, above'
+              " the 100-step episode (HER's buffer cannot sample before an episode ends)",
+              her=True),
     SacRecipe('reach_her', 'reach', {'action': 'ee_delta', 'reward': 'sparse'}, 20_000, 2_000,
-              {'ent_coef': 'auto_0.1', 'learning_starts': 1_000},
+              {'ent_coef': 'auto_0.1', 'learning_starts': 1_000, 'gamma': 0.95,
+               'learning_rate': 1e-3},
               'the entropy coefficient as for reach; learning starts after 1000 steps, above'
-              " the 300-step episode (HER's buffer cannot sample before an episode ends)",
+              ' the 300-step episode; gamma 0.95 and learning rate 1e-3, as the SB3 zoo\'s'
+              ' recipe for Gymnasium-Robotics\' FetchReach',
               her=True),
 )
 
@@ -120,8 +128,10 @@ class DemoRecipe(typing.NamedTuple):
   sac_kwargs: dict
 
 
-DEMO_RECIPE = DemoRecipe('pick_place', PICK_PLACE_AGENT, demos=80, noise=0.03, steps=200_000,
-                         eval_every=10_000, clone_steps=20_000, warm_up_steps=5_000,
+# 50k of the goal's 200k steps: in a trial run the fine-tuned actor fell from the clone's 95% to
+# 65% in its first 10k steps and was back at 90% by 15k.
+DEMO_RECIPE = DemoRecipe('pick_place', PICK_PLACE_AGENT, demos=80, noise=0.03, steps=50_000,
+                         eval_every=5_000, clone_steps=20_000, warm_up_steps=5_000,
                          bc_weight=1.0, sac_kwargs={'ent_coef': 'auto_0.01',
                                                     'learning_starts': 1_000})
 
@@ -208,8 +218,8 @@ def clone_ladder(recipe, folder, scale=1.0):
   """Returns the `CloneRun`s of the recipe over CLONE_LADDER's demo counts, up to the first
   whose clone meets CLONE_GOAL."""
   runs = []
-  for demos in CLONE_LADDER:
-    runs.append(clone_expert(recipe, max(2, round(demos * scale)), folder, scale))
+  for demos in sorted({max(2, round(demos * scale)) for demos in CLONE_LADDER}):
+    runs.append(clone_expert(recipe, demos, folder, scale))
     if runs[-1].clone.success >= CLONE_GOAL:
       break
   return runs
@@ -331,8 +341,12 @@ def _verdict(run, goal, budget):
   trained = run.curve[-1].steps
   met = [point.steps for point in run.curve
          if point.evaluation.success >= goal and point.steps <= budget]
+  last, worst = run.curve[-1], min(run.curve, key=lambda point: point.evaluation.success)
+  spread = (f' The last evaluation: {last.evaluation.success:.0%} at {last.steps} steps; the'
+            f' lowest {worst.evaluation.success:.0%} at {worst.steps}.')
   if met:
-    return f'The goal, {goal:.0%} success within {budget} steps, is met at {met[0]} steps.'
+    return (f'The goal, {goal:.0%} success within {budget} steps, is met at {met[0]} steps.'
+            + spread)
   if trained < budget:
     return (f'This run trained {trained} steps, fewer than the goal\'s {budget}: it shows the'
             ' harness runs, not whether the goal is met.')
@@ -411,9 +425,10 @@ def demo_section(recipe, run, bc, demos, figure):
            f' ({recipe.clone_steps} batches), its critic warmed up on them alone'
            f' ({recipe.warm_up_steps} gradient steps), and a cloning term of weight'
            f' {recipe.bc_weight:g} beside the Q term (scaled to magnitude 1, as TD3+BC) in the'
-           f' actor\'s loss. The dotted line is the MLP clone of the same demos'
-           f' ({describe(bc)}).', '', f'![RL from demos on {recipe.task}]({figure})', '']
-  return lines + _curve_table(run) + ['', _verdict(run, DEMO_GOAL, recipe.steps), '',
+           f' actor\'s loss. The row of 0 steps is that start: the cloned actor after the'
+           f' warm-up. The dotted line is the MLP clone of the same demos ({describe(bc)}).',
+           '', f'![RL from demos on {recipe.task}]({figure})', '']
+  return lines + _curve_table(run) + ['', _verdict(run, DEMO_GOAL, DEMO_GOAL_STEPS), '',
                                       _costs(run)]
 
 
@@ -422,6 +437,9 @@ def run_part(kind, recipe, scale, folder, out_parent, figures):
   its figure saved under `out_parent / figures`."""
   import torch  # pylint: disable=import-outside-toplevel
   torch.set_num_threads(1)
+  # Minari's datasets of one job apart from another's: the clones of a task and its RL from
+  # demos record datasets of the same name.
+  folder = pathlib.Path(folder) / f'{kind}-{getattr(recipe, "name", recipe.task)}'
   if kind == 'sac':
     run = train_sac(recipe, scale)
     figure = f'{figures}/learning_sac_{recipe.name}.png'
