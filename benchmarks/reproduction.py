@@ -64,29 +64,43 @@ def section_21_1():
 
 
 class MeasuredStart:
-  """An IK follower that solves every control step, holds included, from the measured joints,
-  as the chapter does."""
+  """An IK follower that solves every control step of a motion from the measured joints, as
+  the chapter does, where `follower.IkFollower` solves a segment ahead from its own
+  solutions."""
 
   def __init__(self, physics, max_iterations):
     self._solver = ik.arm_solver(physics, max_iterations=max_iterations)
     self._physics = physics
-    self._joints = np.zeros(6)
+    self._positions = None
 
   def reset(self, joints):
-    self._joints = np.array(joints, dtype=float)
+    del joints  # every solve starts from the measured joints
+    self._positions = None
 
-  def follow(self, command):
-    self._joints = self._solver.solve(self._physics.arm_joint_positions(),
-                                      command.position).joint_positions
-    return self._joints
+  def follow_segment(self, segment, finger_axis):
+    del finger_axis  # the move tasks solve for position only
+    self._positions = segment.positions()
+
+  def reach(self, step):
+    """Returns the joint targets (rad) of the motion's step `step` (its last: a hold's)."""
+    step = min(step, len(self._positions) - 1)
+    return self._solver.solve(self._physics.arm_joint_positions(),
+                              self._positions[step]).joint_positions
 
 
 def measured_start_final_error():
   """Returns the step move's final error (mm) when the IK starts from the measured joints."""
   env = suite.load('cx4', 'move_step')
   env.reset()
-  env.task._follower = MeasuredStart(env.physics, move.IK_ITERATIONS)  # pylint: disable=protected-access
-  evaluation.run_episode(env)
+  follower = MeasuredStart(env.physics, move.IK_ITERATIONS)
+  env.task._follower = follower  # pylint: disable=protected-access
+  time_step, step = env.reset(), 0
+  while not time_step.last():
+    step += 1
+    # The task sets the motion's targets; in its holds, which keep the last targets, the
+    # chapter solves on from the measured joints.
+    env.physics.set_arm_targets(follower.reach(step))
+    time_step = env.step(np.zeros(0))
   return 1000 * env.task.motion_summary()['final_error']
 
 
