@@ -9,8 +9,8 @@ fixed seeds, goes through the public API only (`cx4_suite.gym.make_gym_env`,
 seeds `policy_evaluation.EVALUATION_SEEDS`:
 
 1. SAC (`SAC_RECIPES`): stable-baselines3's SAC on `reach_easy` with its defaults, on
-   `reach` and, goal-conditioned with hindsight experience replay, on `reach` again, with
-   the changes each names (and why), evaluated every so many steps.
+   `reach` and, goal-conditioned with hindsight experience replay, on `reach_easy` and
+   `reach`, with the changes each names (and why), evaluated every so many steps.
 2. Behaviour cloning (`CLONE_RECIPES`, `cloning.py`) of every agent pick-and-place task:
    demos recorded with DART noise, doubled from CLONE_LADDER[0] until the clone meets
    CLONE_GOAL (the demos each task needs) or CLONE_LADDER runs out.
