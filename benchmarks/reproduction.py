@@ -288,24 +288,28 @@ def section_experts(seeds):
 def section_random(seeds):
   """A uniform random policy against the expert on the same randomised scenes."""
   rows = ['| task | seeds | random successes | random mean dense return |'
-          ' expert mean dense return | ratio |', '|---|---|---|---|---|---|']
+          ' expert mean dense return | random mean shaping a step | expert mean shaping a step |',
+          '|---|---|---|---|---|---|---|']
   for task, kwargs in AGENT_TASKS:
     task_kwargs = {'controller': 'agent', 'randomize': True, **kwargs}
-    random_returns, expert_returns, wins = [], [], 0
+    random_returns, expert_returns, random_shaping, expert_shaping, wins = [], [], [], [], 0
     for seed in range(seeds):
       random = np.random.RandomState(seed)
       env = suite.load('cx4', task, task_kwargs={**task_kwargs, 'random': seed})
       spec = env.action_spec()
       result = evaluation.run_episode(
           env, lambda time_step: random.uniform(spec.minimum, spec.maximum))
+      expert = evaluation.run_episode(
+          suite.load('cx4', task, task_kwargs={**task_kwargs, 'random': seed}), 'expert')
       wins += result.success
-      random_returns.append(result.episode_return)
-      expert_returns.append(evaluation.run_episode(
-          suite.load('cx4', task, task_kwargs={**task_kwargs, 'random': seed}),
-          'expert').episode_return)
-    ratio = np.mean(random_returns) / np.mean(expert_returns)
+      for run, returns, shaping in ((result, random_returns, random_shaping),
+                                    (expert, expert_returns, expert_shaping)):
+        returns.append(run.episode_return)
+        # Ending on success, every step is paid its shaping less 1 (success: 1 less 1).
+        shaping.append(run.episode_return / run.steps + 1.0)
     rows.append(f'| `{task}` | {seeds} | {wins} | {np.mean(random_returns):.1f} |'
-                f' {np.mean(expert_returns):.1f} | {ratio:.1%} |')
+                f' {np.mean(expert_returns):.1f} | {np.mean(random_shaping):.3f} |'
+                f' {np.mean(expert_shaping):.3f} |')
   return rows
 
 
