@@ -262,13 +262,11 @@ def learn_from_demos(recipe, folder, scale=1.0):
   return run, bc, recording.episodes
 
 
-def machine():
-  """Returns the lines that describe this machine and the software versions."""
+def machine(commit):
+  """Returns the lines that describe this machine, the software versions and `commit`."""
   with open('/proc/cpuinfo', encoding='utf-8') as cpuinfo:
     models = [line.split(':', 1)[1].strip() for line in cpuinfo if line.startswith('model name')]
   versions = ', '.join(f'{name} {importlib.metadata.version(name)}' for name in VERSIONED)
-  commit = subprocess.run(['git', 'describe', '--always', '--dirty'], cwd=ROOT,
-                          capture_output=True, text=True, check=False).stdout.strip()
   return [f'- {os.cpu_count()} cores (nproc), {models[0] if models else platform.machine()},'
           ' torch on 1 thread in each recipe\'s process, no GPU used',
           f'- Python {platform.python_version()}, {versions}',
@@ -477,6 +475,9 @@ def main():
   jobs = ([('sac', recipe) for recipe in SAC_RECIPES if 'sac' in parts]
           + [('clones', recipe) for recipe in CLONE_RECIPES if 'clones' in parts]
           + [('demos', DEMO_RECIPE)] * ('demos' in parts))
+  # The tree that trains, read before the run writes its figures over the committed ones.
+  commit = subprocess.run(['git', 'describe', '--always', '--dirty'], cwd=ROOT,
+                          capture_output=True, text=True, check=False).stdout.strip()
   start = time.perf_counter()
   with tempfile.TemporaryDirectory(prefix='cx4-learning-') as folder:
     context = multiprocessing.get_context('spawn')
@@ -498,7 +499,7 @@ def main():
            f'Written by `{command}` (`make learning`) in {time.perf_counter() - start:.0f} s,'
            f' {args.workers} recipes at a time. Seeds are fixed; torch on the CPU is not bit'
            ' for bit repeatable across machines or thread counts, so expect numbers near'
-           ' these, not equal.', '', '## Machine', ''] + machine() + [''] + sections
+           ' these, not equal.', '', '## Machine', ''] + machine(commit) + [''] + sections
   out.write_text('\n'.join(lines).rstrip() + '\n', encoding='utf-8')
   print(f'wrote {out}')
 
