@@ -30,6 +30,7 @@ from typing import NamedTuple, Optional
 import numpy as np
 
 from cx4_suite import errors
+from cx4_suite import failures
 from cx4_suite import grasp as grasp_lib
 from cx4_suite import motion
 from cx4_suite import plans
@@ -280,8 +281,9 @@ class Machine:
     if speed < plans.AT_REST_SPEED:  # 'at_rest', the one condition
       self._advance(physics)
     elif self._counter >= stage.steps:
-      self._fail(f'wait_timeout: {primitive!r} did not end within {primitive.seconds:g} s'
-                 f' (the object moves at {speed:.3f} m/s)')
+      self._fail(failures.reason(
+          failures.WAIT_TIMEOUT, f'{primitive!r} did not end within {primitive.seconds:g} s'
+                                 f' (the object moves at {speed:.3f} m/s)'))
 
   def _step_grasp(self, physics):
     """Closes the gripper; welds on the step the grasp holds.
@@ -328,9 +330,10 @@ class Machine:
     tool_rise, object_rise = self._rises(physics)
     if object_rise >= LIFT_FOLLOW_FRACTION * tool_rise:
       return True
-    self._fail(f'not_lifted: the object {"rose" if object_rise >= 0 else "sank"}'
-               f' {abs(object_rise) * 1000:.1f} mm while the gripper rose'
-               f' {tool_rise * 1000:.1f} mm in LIFT')
+    self._fail(failures.reason(
+        failures.NOT_LIFTED, f'the object {"rose" if object_rise >= 0 else "sank"}'
+                             f' {abs(object_rise) * 1000:.1f} mm while the gripper rose'
+                             f' {tool_rise * 1000:.1f} mm in LIFT'))
     return False
 
   def _never_lifted(self, physics):
@@ -339,9 +342,11 @@ class Machine:
     tool_rise, object_rise = self._rises(physics)
     if tool_rise <= 0.0 or object_rise >= LIFT_FOLLOW_FRACTION * tool_rise:
       return None
-    return (f'not_lifted: the object {"rose" if object_rise >= 0 else "sank"}'
-            f' {abs(object_rise) * 1000:.1f} mm while the gripper rose'
-            f' {tool_rise * 1000:.1f} mm in {self.state} before it left the grasp')
+    return failures.reason(
+        failures.NOT_LIFTED, f'the object {"rose" if object_rise >= 0 else "sank"}'
+                             f' {abs(object_rise) * 1000:.1f} mm while the gripper rose'
+                             f' {tool_rise * 1000:.1f} mm in {self.state} before it left the'
+                             ' grasp')
 
   def _fail(self, reason):
     self.failure_reason = reason

@@ -8,6 +8,8 @@ itself has no weld or friction branches.
 
 import numpy as np
 
+from cx4_suite import failures
+
 HOLD_TIMEOUT = 0.5  # s a friction GRASP may wait, after closing, for the fingers to hold
 STALL_SPEED = 1e-3  # m/s: fingers slower than this have stalled
 MIN_HOLD_OPENING = 5e-4  # m: fingers stalled wider than this are blocked by the object
@@ -45,7 +47,7 @@ class Grasp:
   def missed(self, physics):
     """Returns why the grasp did not hold, once the hold timeout has passed."""
     del physics
-    return f'grasp_missed: the {self.name} grasp did not close'
+    return failures.reason(failures.GRASP_MISSED, f'the {self.name} grasp did not close')
 
   def lost(self, physics):
     """Returns why a carried object is no longer held, or None while it is."""
@@ -104,18 +106,22 @@ class FrictionGrasp(Grasp):
 
   def missed(self, physics):
     left, right = physics.finger_contacts(self.object_name)
-    return (f'grasp_missed: the fingers do not hold the object (opening'
-            f' {physics.finger_opening() * 1000:.1f} mm, contact left {left}, right {right})')
+    return failures.reason(
+        failures.GRASP_MISSED, f'the fingers do not hold the object (opening'
+                               f' {physics.finger_opening() * 1000:.1f} mm, contact left'
+                               f' {left}, right {right})')
 
   def lost(self, physics):
     name = self.object_name
     if not physics.object_between_fingers(name):
-      return (f'dropped: the object left the grasp at'
-              f' {np.round(physics.object_position(name), 4).tolist()} m')
+      return failures.reason(failures.DROPPED, f'the object left the grasp at'
+                             f' {np.round(physics.object_position(name), 4).tolist()} m')
     depth, allowed = physics.finger_penetration(name), physics.pad_half_thickness
     if depth > allowed:
-      return (f'fingers_in_object: a finger pad is {depth * 1000:.1f} mm inside the object'
-              f' (allowed {allowed * 1000:g} mm, half the pad\'s thickness)')
+      return failures.reason(
+          failures.FINGERS_IN_OBJECT, f'a finger pad is {depth * 1000:.1f} mm inside the object'
+                                      f' (allowed {allowed * 1000:g} mm, half the pad\'s'
+                                      ' thickness)')
     return None
 
 

@@ -11,6 +11,7 @@ so a cube pushed onto its goal and left there succeeds too.
 
 import numpy as np
 
+from cx4_suite import failures
 from cx4_suite.tasks import base
 from cx4_suite.tasks import experts
 from cx4_suite.tasks import manipulation
@@ -180,7 +181,8 @@ class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
   def failure_reason(self, physics):
     reason = super().failure_reason(physics)
     if reason and not self.steps_left(physics) and self._collision is None:
-      return f'timeout: the time limit ended the episode at {physics.time():.2f} s; {reason}'
+      return failures.reason(
+          failures.TIMEOUT, f'the time limit ended the episode at {physics.time():.2f} s; {reason}')
     return reason
 
   def success_measures(self, physics):

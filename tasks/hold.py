@@ -3,6 +3,7 @@
 import numpy as np
 
 from cx4_suite import composers
+from cx4_suite import failures
 from cx4_suite import model
 from cx4_suite import validation
 from cx4_suite.tasks import actions as actions_lib
@@ -80,8 +81,9 @@ class Hold(base.AgentTask):
   def failure_reason(self, physics):
     if self.success(physics):
       return ''
-    return (f'off_goal: the arm ends {self.joint_error(physics):.4f} rad from the home pose on'
-            f' average (allowed {SUCCESS_ERROR:g})')
+    return failures.reason(
+        failures.OFF_GOAL, f'the arm ends {self.joint_error(physics):.4f} rad from the home pose'
+                           f' on average (allowed {SUCCESS_ERROR:g})')
 
   def episode_metrics(self, physics):
     """Returns the mean joint error (rad) and success (under 0.01 rad)."""

@@ -18,6 +18,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from cx4_suite import failures
 from cx4_suite import ik
 from cx4_suite import model
 from cx4_suite import plans
@@ -30,21 +31,6 @@ SETTLE_TIME = 3.0  # s after DONE before success is judged (the chapter's 150 st
 SUCCESS_DISTANCE = 0.03  # m, object centre to goal horizontally: the chapter's threshold
 PLACE_HEIGHT_TOLERANCE = 0.005  # m, the object's bottom to the goal's height
 TRACKING_LIMIT = 0.02  # m: a tool point farther than this behind its command has not kept up
-
-# Why an episode did not succeed: the kind before the colon of `failure_reason`.
-FAILURES = {
-    'grasp_missed': 'the closed fingers did not hold the object',
-    'not_lifted': 'the object did not rise with the gripper in LIFT',
-    'dropped': 'the object left the grasp while it was carried',
-    'fingers_in_object': 'a finger pad sank into the object',
-    'tracking': f'the tool point fell more than {TRACKING_LIMIT * 1000:g} mm behind its command',
-    'timeout': 'the time limit ended the episode (in the state named)',
-    'off_goal': 'the object came to rest off the goal (by the distance given)',
-    'not_released': 'the episode ended with the object still held',
-    'moving': 'the episode ended with the object still moving',
-    'collision': 'the robot or an object touched an obstacle (named, with the part and state)',
-    'wait_timeout': "a plan's wait(until=...) did not see its condition within its seconds",
-}
 
 
 class StepFacts(NamedTuple):
@@ -173,8 +159,9 @@ class PickPlaceTask(base.Task):
       return ''
     obstacle, other, state, time = self._collision
     where = f' in {state}' if state is not None else ''
-    return (f'collision: {other} touched obstacle {obstacle!r}{where} at {time:.2f} s'
-            f' ({self._obstacle_steps} control steps in contact)')
+    return failures.reason(
+        failures.COLLISION, f'{other} touched obstacle {obstacle!r}{where} at {time:.2f} s'
+                            f' ({self._obstacle_steps} control steps in contact)')
 
   def _randomize(self, physics):
     """Draws the start and yaw of every tower of picked objects (the objects on its bottom
@@ -304,16 +291,17 @@ class PickPlaceTask(base.Task):
       return self._collision_reason()
     the = 'the object' if facts.name == model.OBJECT_BODY else f'object {facts.name!r}'
     if not facts.released:
-      return f'not_released: {the} is still held'
+      return failures.reason(failures.NOT_RELEASED, f'{the} is still held')
     if facts.speed >= rewards.REST_SPEED:
-      return f'moving: {the} still moves at {facts.speed:.3f} m/s'
+      return failures.reason(failures.MOVING, f'{the} still moves at {facts.speed:.3f} m/s')
     index = self._index_of[facts.name]
     on = self._placements[index][2]
     target = 'the goal' if on is None else f'its target, the top of {on!r},'
     d_xy, dz = rewards.offsets(facts.object, facts.desired)
-    return (f'off_goal: {the} rests {d_xy:.4f} m from {target} horizontally (allowed'
-            f' {self.tolerance.xy:g}) and {dz:+.4f} m from its resting height (allowed'
-            f' {self.tolerance.z:g}){self._moved_text(index)}')
+    return failures.reason(
+        failures.OFF_GOAL, f'{the} rests {d_xy:.4f} m from {target} horizontally (allowed'
+                           f' {self.tolerance.xy:g}) and {dz:+.4f} m from its resting height'
+                           f' (allowed {self.tolerance.z:g}){self._moved_text(index)}')
 
   def _moved_text(self, index):
     """'; ...' saying when the object of placement `index` was found moved off its target,

@@ -11,6 +11,7 @@ the end point is held for 250 control steps (5 s) after.
 
 import numpy as np
 
+from cx4_suite import failures
 from cx4_suite import motion
 from cx4_suite.tasks import common
 from cx4_suite.tasks import segment
@@ -72,8 +73,9 @@ class Move(segment.SegmentTask):
   def failure_reason(self, physics):
     if self.success(physics):
       return ''
-    return (f'off_goal: the tool point ended {self.motion_summary()["final_error"] * 1000:.2f} mm'
-            f' from the end point (allowed {MAX_FINAL_ERROR * 1000:g} mm)')
+    return failures.reason(
+        failures.OFF_GOAL, f'the tool point ended {self.motion_summary()["final_error"] * 1000:.2f}'
+                           f' mm from the end point (allowed {MAX_FINAL_ERROR * 1000:g} mm)')
 
   def episode_metrics(self, physics):
     """Returns peak_speed (m/s), peak_acceleration (m/s^2), peak_joint_speed (rad/s),

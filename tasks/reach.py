@@ -21,6 +21,7 @@ import math
 import numpy as np
 
 from cx4_suite import errors
+from cx4_suite import failures
 from cx4_suite import model
 from cx4_suite import validation
 from cx4_suite.tasks import actions as actions_lib
@@ -220,9 +221,9 @@ class Reach(base.AgentTask):
   def failure_reason(self, physics):
     if self.success(physics):
       return ''
-    kind = 'off_goal' if self.steps_left(physics) else 'timeout'
-    return (f'{kind}: the tool point ends {self.distance(physics):.4f} m from the target'
-            f' (allowed {self.tolerance:g})')
+    return failures.reason(failures.OFF_GOAL if self.steps_left(physics) else failures.TIMEOUT,
+                           f'the tool point ends {self.distance(physics):.4f} m from the target'
+                           f' (allowed {self.tolerance:g})')
 
   def episode_metrics(self, physics):
     return {'success': self.success(physics), 'final_distance': self.distance(physics),

@@ -11,6 +11,7 @@ import math
 
 import numpy as np
 
+from cx4_suite import failures
 from cx4_suite import follower
 from cx4_suite import fsm
 from cx4_suite import motion
@@ -152,10 +153,11 @@ class ScriptedPickPlace(manipulation.PickPlaceTask):
     if machine.failed:
       return machine.failure_reason
     if self._worst_tracking > manipulation.TRACKING_LIMIT:
-      return (f'tracking: the tool point fell {self._worst_tracking * 1000:.1f} mm behind its'
-              f' command (allowed {manipulation.TRACKING_LIMIT * 1000:g} mm)')
+      return failures.reason(
+          failures.TRACKING, f'the tool point fell {self._worst_tracking * 1000:.1f} mm behind'
+                             f' its command (allowed {manipulation.TRACKING_LIMIT * 1000:g} mm)')
     if not self._finished:
-      return f'timeout: in {machine.state} at {physics.data.time:.2f} s'
+      return failures.reason(failures.TIMEOUT, f'in {machine.state} at {physics.data.time:.2f} s')
     return self._failure(facts)
 
   def episode_metrics(self, physics):

@@ -8,6 +8,7 @@ for 60 control steps (1.2 s).
 import numpy as np
 
 from cx4_suite import composers
+from cx4_suite import failures
 from cx4_suite import ik
 from cx4_suite import model
 from cx4_suite import motion
@@ -57,8 +58,9 @@ class Track(segment.SegmentTask):
   def failure_reason(self, physics):
     if self.success(physics):
       return ''
-    return (f'off_goal: the tool point ended {self.motion_summary()["final_error"] * 1000:.2f} mm'
-            f' from the end point (allowed {MAX_FINAL_ERROR_MM:g} mm)')
+    return failures.reason(
+        failures.OFF_GOAL, f'the tool point ended {self.motion_summary()["final_error"] * 1000:.2f}'
+                           f' mm from the end point (allowed {MAX_FINAL_ERROR_MM:g} mm)')
 
   def episode_metrics(self, physics):
     """Returns max_tracking_error_mm (worst during the move), final_error_mm, success

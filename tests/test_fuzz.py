@@ -19,9 +19,9 @@ import numpy as np
 
 from cx4_suite import composers
 from cx4_suite import errors
+from cx4_suite import failures
 from cx4_suite import suite
 from cx4_suite.tasks import common
-from cx4_suite.tasks import manipulation
 
 MAX_EXAMPLES = 200  # draws per run: about 10 s
 STEPS = 3  # control steps run in each environment that loads
@@ -196,7 +196,7 @@ def _run_a_few_steps(env):
   if metrics['success']:
     assert reason == ''
   else:
-    assert reason.partition(':')[0] in manipulation.FAILURES, reason
+    assert reason.partition(':')[0] in failures.KINDS, reason
 
 
 @FUZZ

@@ -17,6 +17,7 @@ from cx4_suite import cli
 from cx4_suite import composers
 from cx4_suite import errors
 from cx4_suite import evaluation
+from cx4_suite import failures
 from cx4_suite import ik
 from cx4_suite import model
 from cx4_suite import physics as physics_lib
@@ -25,7 +26,6 @@ from cx4_suite.sweeps import local_executor
 from cx4_suite.sweeps import plan
 from cx4_suite.sweeps import sweep
 from cx4_suite.tasks import checks
-from cx4_suite.tasks import manipulation
 import conftest  # pylint: disable=wrong-import-order
 
 FAST = conftest.FAST_PICK_PLACE  # a 111-step scripted pick_place that succeeds
@@ -459,7 +459,7 @@ def test_an_episode_that_times_out_or_fails_says_why_in_a_documented_kind(make, 
   result = evaluation.run_episode(env, policy)
   assert result.error is None and not result.success
   reason = env.task.failure_reason(env.physics)
-  assert reason.partition(':')[0] in manipulation.FAILURES, reason
+  assert reason.partition(':')[0] in failures.KINDS, reason
   assert reason.partition(':')[2].strip()
 
 
