@@ -213,6 +213,6 @@ def _task_kwargs(task_name, task_kwargs):
 
 
 def _description(task_name, task_kwargs, seeds):
-  return (f"{len(seeds)} episodes of cx4_suite's packaged expert (the scripted state machine"
-          f' acting through the action mode) on task {task_name!r}, task_kwargs'
+  return (f"{len(seeds)} episodes of cx4_suite's packaged expert (a controller deciding from"
+          f' the observation, acting through the action mode) on task {task_name!r}, task_kwargs'
           f' {json.dumps(task_kwargs)}, reset with seeds {seeds[0]} to {seeds[-1]}')

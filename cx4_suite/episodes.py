@@ -64,8 +64,10 @@ def check_environment(env, parameter='env'):
 def expert_policy(env):
   """Returns the packaged expert of `env`'s task, `policy(time_step) -> action`.
 
-  The expert is the task's scripted state machine acting through the task's
-  action mode; it is bound to `env` and follows its episodes across resets.
+  The expert is a controller of its own (`tasks.experts`), not the scripted
+  tasks' state machine: it decides from the task's observation alone and acts
+  through the task's action mode; it is bound to `env` and follows its episodes
+  across resets.
 
   Raises:
     InvalidParameterError: for an `env` that is not a cx4 environment.

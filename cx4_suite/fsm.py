@@ -1,11 +1,12 @@
-"""The scripted machine: runs a plan (`cx4_suite.plans`), state by state, one control step at a time.
+"""The scripted machine: runs a plan (`cx4_suite.plans`) state by state, a control step at a time.
 
 The chapter's pick-and-place is the plan `pick() + place()`: fourteen states,
 seven motions and gripper actions (APPROACH, DESCEND, GRASP, LIFT, MOVE, PLACE,
 RELEASE), six dwells (DWELL_A .. DWELL_F) between them, and DONE. Other plans
 run the same states for each object they pick and place, and MOVE_TO, RETREAT
 and WAIT for their other primitives; FAILED ends an episode whose grasp did not
-hold or whose object was lost. Each motion is a straight Cartesian
+hold, whose object did not rise in LIFT or was lost, or whose wait(until=...)
+ran out of time (`failure_reason` says which). Each motion is a straight Cartesian
 `motion.Segment` timed by a profile of `trajectory.PROFILES` (the chapter's
 trapezoid by default); a dwell holds the last joint targets; the gripper
 closes and opens along a smoothstep. How an object is held (the chapter's
@@ -20,8 +21,10 @@ judgement, an object come to rest).
 
 The machine reads the physics and returns a Cartesian `Command` each control
 step; it writes nothing. `follower.IkFollower` turns commands into joint
-targets, so the machine serves the scripted tasks, and as an expert policy,
-agents acting in joint space or in Cartesian steps alike.
+targets. It drives the scripted tasks only: the agent tasks' packaged expert is a
+controller of its own (`tasks.experts`), which decides from the observation
+alone, since the machine counts dwells and grip steps and remembers the grasp's
+offset, which no observation shows. Changing the machine changes no expert.
 """
 
 import dataclasses
@@ -41,7 +44,7 @@ from cx4_suite.plans import (APPROACH, DWELL_A, DESCEND, DWELL_B, GRASP, DWELL_C
                              RETREAT, WAIT, UP)
 
 STATES = plans.pick_and_place().states  # the chapter's fourteen
-FAILED = 'FAILED'  # a grasp that did not hold or an object that was lost; see failure_reason
+FAILED = 'FAILED'  # a grasp missed, an object not lifted or lost, a wait timed out
 # The chapter's states keep their indices; the other primitives' follow FAILED.
 STATE_INDEX = {name: i for i, name in enumerate(STATES + (FAILED, MOVE_TO, RETREAT, WAIT))}
 MOTIONS = plans.MOTIONS

@@ -69,7 +69,8 @@ class PickPlaceTask(base.Task):
   def __init__(self, params, tolerance, randomize=False, support=None, random=None, plan=None,
                separation=scenes.MIN_SEPARATION):
     """Args:
-      params: the `fsm.PickPlaceParams` of the motions (and of the expert).
+      params: the `fsm.PickPlaceParams` of the machine's motions, whose heights and grasp
+        the agents' expert reads too.
       tolerance: the `rewards.Tolerance` of where each object must rest.
       randomize: whether to draw the objects' starts, their yaws and the goals every episode.
       support: None when the goal lies on the floor, else the name of the free body

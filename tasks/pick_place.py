@@ -2,7 +2,9 @@
 
 Scripted (the default), `before_step` runs the fourteen-state machine and the
 action spec is empty. With `controller='agent'` an agent acts instead (see
-`tasks.actions` and `tasks.rewards`), and the machine is its expert.
+`tasks.actions` and `tasks.rewards`); its packaged expert is not the machine but
+`experts.PickPlaceExpert`, a controller that decides from the observation alone
+(see `tasks.experts`).
 
 The scene parameters (`object_half`, `object_xy`, `goal`, `finger_travel`,
 `kp`, `finger_kp`, `friction`) are shorthands for composers, applied before the
