@@ -2,8 +2,10 @@
 that evaluation, sweeps, rendering and plots rely on.
 
 Importing `dm_control.suite` imports every domain of dm_control's own suite
-(scipy among them): about 60 MB and 0.9 s in every process, sweep workers
-included. This class keeps the same contract without that import: `random`,
+(206 modules, scipy among them), in every process, sweep workers included:
+measured in a process that had imported cx4_suite (dm_control 1.0.53, two shared
+cores), 0.25-0.30 s of CPU time (0.46-0.63 s wall) and 20 MB more resident
+memory. This class keeps the same contract without that import: `random`,
 `visualize_reward` (the self/effector/target materials blend towards their
 _highlight variants as the reward rises, reward ** 4, as in dm_control), the
 action spec of the physics' actuators, and `before_step` writing the action to

@@ -47,7 +47,8 @@ class ScriptedPickPlace(manipulation.PickPlaceTask):
 
   @property
   def state(self):
-    """The state machine's state ('APPROACH' before the first episode)."""
+    """The state machine's state (before the first episode, the plan's first: 'APPROACH'
+    for a plan that starts with a pick, 'WAIT' for one that starts with a wait)."""
     return self._machine.state
 
   @property
