@@ -29,6 +29,7 @@ import time
 import mujoco
 import numpy as np
 
+from cx4_suite import model
 from cx4_suite import suite
 from cx4_suite.tasks import actions
 
@@ -183,7 +184,7 @@ def ik_and_tracking(policy, method):
     mujoco.mj_kinematics(physics.model.ptr, data)
     matrix = data.site_xmat[site].reshape(3, 3)
     targets.append(np.linalg.norm(data.site_xpos[site] - reference))
-    axes.append(max(np.linalg.norm(np.cross(-matrix[:, 0], (0.0, 0.0, -1.0))),
+    axes.append(max(np.linalg.norm(np.cross(-matrix[:, 0], model.TOP_DOWN_AXIS)),
                     np.linalg.norm(np.cross(matrix[:, 2], mode.finger_reference))))
     tool.append(np.linalg.norm(physics.end_effector_position() - reference))
   steps = len(targets)

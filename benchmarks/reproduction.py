@@ -27,6 +27,7 @@ from cx4_suite import suite
 from cx4_suite import trajectory
 from cx4_suite.sweeps import local_executor
 from cx4_suite.sweeps import sweep
+from cx4_suite.tasks import common
 from cx4_suite.tasks import move
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
@@ -262,11 +263,12 @@ def section_experts(seeds):
       failures = collections.Counter(r.error or r.metrics.get('failure_reason')
                                      for r in results if not r.success)
       steps = [r.steps for r in results]
+      longest = max(steps) * common.CONTROL_TIMESTEP  # s
       horizon = suite.load('cx4', task, task_kwargs=task_kwargs).task.horizon
       name = f'`{task}`' + ''.join(f' {key}={value!r}' for key, value in kwargs.items())
       rows.append(f'| {name} | {action} | {len(results)} | {wins / len(results):.0%} |'
                   f' {np.mean([r.episode_return for r in results]):.1f} |'
-                  f' {np.mean(steps):.0f} | {max(steps) * 0.02:.2f} | {horizon:g} |'
+                  f' {np.mean(steps):.0f} | {longest:.2f} | {horizon:g} |'
                   f' {"; ".join(f"{n} x {why}" for why, n in failures.items()) or "none"} |')
   return rows
 

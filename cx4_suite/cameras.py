@@ -204,21 +204,6 @@ def make_camera(physics, preset, width=None, height=None):
   return camera
 
 
-def mjv_camera(physics, preset):
-  """Returns a `mujoco.MjvCamera` showing `preset`'s view."""
-  camera = mujoco.MjvCamera()
-  if preset.free is None:
-    camera.type = mujoco.mjtCamera.mjCAMERA_FIXED
-    camera.fixedcamid = camera_id(physics, preset)
-    return camera
-  camera.type = mujoco.mjtCamera.mjCAMERA_FREE
-  camera.lookat[:] = preset.free.lookat
-  camera.distance = preset.free.distance
-  camera.azimuth = preset.free.azimuth
-  camera.elevation = preset.free.elevation
-  return camera
-
-
 def free_camera(physics, preset):
   """Returns the `FreeCamera` that shows the same view as `preset` in the physics' current state.
 

@@ -14,8 +14,6 @@ from typing import NamedTuple
 
 import mujoco
 
-from cx4_suite import errors
-
 DEFAULT_MARGIN = 0.002  # m required on each side of the comparison
 
 
@@ -96,23 +94,6 @@ def check_grasp(physics, open_opening=None, margin=DEFAULT_MARGIN, object_name=N
   closed = finger_gap(physics, 0.0)
   opened = finger_gap(physics, open_opening)
   return GraspCheck(width, closed, opened, width - closed, opened - width, margin)
-
-
-def require_grasp(physics, grasp, open_opening=None, margin=DEFAULT_MARGIN):
-  """Returns the `GraspCheck` if a grasp of mode `grasp` can close on the object, else raises.
-
-  Raises:
-    InfeasibleGraspError: naming the object size, the gaps and the margins.
-  """
-  check = check_grasp(physics, open_opening, margin)
-  if not check.feasible(grasp):
-    raise errors.InfeasibleGraspError(f'{grasp} grasp: {check.verdict(grasp)}')
-  return check
-
-
-def require_friction_grasp(physics, open_opening=None, margin=DEFAULT_MARGIN):
-  """Returns the `GraspCheck` if a friction grasp is feasible, else raises."""
-  return require_grasp(physics, 'friction', open_opening, margin)
 
 
 class ToolReach(NamedTuple):

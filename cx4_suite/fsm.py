@@ -35,13 +35,14 @@ import numpy as np
 from cx4_suite import errors
 from cx4_suite import failures
 from cx4_suite import grasp as grasp_lib
+from cx4_suite import model
 from cx4_suite import motion
 from cx4_suite import plans
 from cx4_suite import trajectory
 from cx4_suite import validation
 from cx4_suite.plans import (APPROACH, DWELL_A, DESCEND, DWELL_B, GRASP, DWELL_C, LIFT,
                              DWELL_D, MOVE, DWELL_E, PLACE, DWELL_F, RELEASE, DONE, MOVE_TO,
-                             RETREAT, WAIT, UP)
+                             RETREAT, WAIT)
 
 STATES = plans.pick_and_place().states  # the chapter's fourteen
 FAILED = 'FAILED'  # a grasp missed, an object not lifted or lost, a wait timed out
@@ -70,7 +71,7 @@ class PickPlaceParams:
   carry_height: float = 0.12  # m, tool point above the goal at the end of MOVE
   dwell: float = 0.5  # s, length of each dwell
   grip_time: float = 0.6  # s, to close or open the gripper
-  tool_axis: Optional[tuple] = (0.0, 0.0, -1.0)  # world direction of the tool; None: any
+  tool_axis: Optional[tuple] = model.TOP_DOWN_AXIS  # world direction of the tool; None: any
   grasp: str = 'weld'  # 'weld' (the chapter's) or 'friction': the fingers squeeze the object
 
   def __post_init__(self):
@@ -323,6 +324,7 @@ class Machine:
       self._advance(physics)
     command = self._step_hold(physics)
     return command._replace(release_weld=True) if release else command
+
   def _rises(self, physics):
     """Returns how far (m) the tool point and the held object have risen since the grasp."""
     return (physics.end_effector_position()[2] - self._grasp_heights[0],
@@ -370,6 +372,3 @@ class Machine:
       self._finger_axis = self.grasp.finger_axis(physics)
     if state in _TIMED and stage.steps == 0:
       self._advance(physics)  # a conditional wait has time: its seconds are above 0
-
-
-PickPlaceMachine = Machine  # the chapter's machine: a Machine of the default plan

@@ -385,28 +385,6 @@ class TrackingSolver:
     return result
 
 
-def check_reachable(solver, initial_joints, targets, target_axis=None):
-  """Raises `UnreachableTargetError` unless every named target can be reached.
-
-  Args:
-    solver: a `DlsIkSolver`.
-    initial_joints: where the first solve starts (rad); each later one starts
-      from the previous solution, as a trajectory through the targets would.
-    targets: sequence of (name, position) pairs.
-    target_axis: the tool axis required at every target, or None.
-  """
-  joints = np.asarray(initial_joints, dtype=float)
-  for name, position in targets:
-    result = solver.solve(joints, position, target_axis)
-    if not result.converged:
-      raise errors.UnreachableTargetError(
-          f'{name} target {np.round(position, 4).tolist()} m is unreachable'
-          f' with tool axis {target_axis}: remaining position error'
-          f' {result.position_error:.4f} m (allowed {solver.position_tolerance:g}),'
-          f' axis error {result.axis_error:.4f} (allowed {solver.axis_tolerance:g})')
-    joints = result.joint_positions
-
-
 def arm_solver(physics, **options):
   """Returns a `DlsIkSolver` for the arm's six joints and tool point of a cx4 `Physics`."""
   return DlsIkSolver(physics.model.ptr, physics.end_effector_id, physics.arm_qpos_adr,

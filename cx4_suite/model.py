@@ -1,8 +1,8 @@
 """The CX4 A601C model files, the names code relies on, and the facts read from them.
 
-Numbers that the XML states (the home pose, the finger travel, the pad sizes,
-the servos' gain, the object's friction and density, where the pedestal and the
-goal stand) are read from it, not copied here; what is here is names, and the
+Numbers that the XML states (the home pose, the finger travel, the pad sizes
+and friction, the servos' gains, the object's friction and density, where the
+pedestal and the goal stand) are read from it, not copied here; what is here is names, and the
 workspace that the model's kinematics give a top-down tool.
 """
 
@@ -15,7 +15,6 @@ from typing import NamedTuple
 import numpy as np
 from dm_control import mjcf
 
-ROBOT_XML = 'cx4_a601c.xml'
 SCENE_XML = 'cx4_a601c_simulation.xml'
 
 ARM_JOINTS = tuple(f'joint_j{i}' for i in range(1, 7))
@@ -40,7 +39,6 @@ WELD = 'grasp'  # the equality constraint that welds the object to the gripper
 ADDED_OBJECT_SUFFIXES = ('_joint', '_geom', '_center', '_grasp')
 HOME_KEY = 'home'  # the keyframe of the chapter's start pose
 
-TOOL_AXIS_LOCAL = (-1.0, 0.0, 0.0)  # the tool axis in the end_effector site's frame
 TOP_DOWN_AXIS = (0.0, 0.0, -1.0)  # the world direction of a top-down tool
 
 # Where a top-down tool reaches from the floor up to 0.16 m, starting the IK from
@@ -180,6 +178,10 @@ def _floats(values):
 # Facts of the scene, read from its XML once, on import (every task reads the XML when it
 # loads anyway); tests/test_model.py holds each to the compiled model.
 ARM_KP = float(inherited_value(_scene().find('actuator', ARM_ACTUATORS[0]), 'kp'))  # N m/rad, each arm servo's
+FINGER_KP = float(inherited_value(_scene().find('actuator', FINGER_ACTUATORS[0]), 'kp'))  # N/m
+# The finger pads' sliding, torsional (m) and rolling (m) friction, and their contacts' condim.
+PAD_FRICTION = _floats(inherited_value(_scene().find('geom', FINGER_GEOMS[0]), 'friction'))
+PAD_CONDIM = int(inherited_value(_scene().find('geom', FINGER_GEOMS[0]), 'condim'))
 # The object's sliding, torsional (m) and rolling (m) friction coefficients.
 OBJECT_FRICTION = _floats(_scene().find('geom', OBJECT_GEOM).friction)
 OBJECT_DENSITY = float(_scene().find('geom', OBJECT_GEOM).density)  # kg/m^3

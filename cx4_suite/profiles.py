@@ -403,12 +403,6 @@ def _piecewise(t, phase_ends, phases, parameters):
   return tuple(results)
 
 
-def _outside_only(before):
-  """Returns the state arrays when no time lies inside the segment's span."""
-  fraction = np.where(before, _NOT_STARTED[0], _FINISHED[0])
-  return fraction, np.zeros(before.shape), np.zeros(before.shape)
-
-
 def _accelerating(profile, t):
   """State in the trapezoid's acceleration phase."""
   return 0.5 * profile.a_max * t * t / profile.distance, profile.a_max * t, profile.a_max

@@ -55,7 +55,6 @@ class Task(control.Task):
     """Args: random, an integer seed, a `numpy.random.RandomState`, or None."""
     self._random = random_state(random)
     self._visualize_reward = False
-    self._episode_index = -1
 
   @property
   def random(self):
@@ -73,11 +72,6 @@ class Task(control.Task):
           f'visualize_reward must be True or False, got {value!r}',
           parameter='visualize_reward', value=value)
     self._visualize_reward = bool(value)
-
-  @property
-  def episode_index(self):
-    """How many episodes began before the current one (-1 before the first)."""
-    return self._episode_index
 
   def set_up(self, physics):
     """Derives what the task needs of the compiled model of `physics`.
@@ -138,8 +132,7 @@ class Task(control.Task):
     return dm_mujoco.action_spec(physics)
 
   def initialize_episode(self, physics):
-    """Subclasses call this last: it counts the episode and sets the first colours."""
-    self._episode_index += 1
+    """Subclasses call this last: it sets the first colours."""
     self.after_step(physics)
 
   def before_step(self, action, physics):

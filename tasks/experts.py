@@ -40,6 +40,7 @@ from cx4_suite import errors
 from cx4_suite import ik
 from cx4_suite import model
 from cx4_suite import plans
+from cx4_suite.tasks import common
 
 CRUISE_SPEED = 0.1  # m/s the lead law asks for; the tool overshoots it early in a motion
 REFERENCE_SPEED = 0.15  # m/s a Cartesian reference cruises at (3 mm a step)
@@ -64,7 +65,6 @@ CARRY_SLACK = 0.01  # m below the carry height at which the carry climbs again
 LIFTED = 0.003  # m: an object this far above the floor has left it
 LOWERING = 0.002  # m below the carry height: a carried object near the goal is on its way down
 ROUTE_REACHED = 0.01  # m short of a move_to position's plane at which the tool has passed it
-UP = (0.0, 0.0, 1.0)
 
 PICK_PLACE_PHASES = ('approach', 'descend', 'close', 'reopen', 'lift', 'carry', 'lower',
                      'open', 'retreat')
@@ -104,13 +104,14 @@ def lead_target(tool, velocity, waypoint, lag):
   return [tool[0] + dx * scale, tool[1] + dy * scale, tool[2] + dz * scale]
 
 
-def reference_step(reference, waypoint, control_timestep=0.02):
-  """Returns where the tool point's reference (m, three floats) moves this step: towards
-  `waypoint` at REFERENCE_SPEED, or at the speed from which ACCELERATION stops it there, and
-  onto it once it is nearer than a step. The servos then bring the tool point after it."""
+def reference_step(reference, waypoint):
+  """Returns where the tool point's reference (m, three floats) moves this control step:
+  towards `waypoint` at REFERENCE_SPEED, or at the speed from which ACCELERATION stops it
+  there, and onto it once it is nearer than a step. The servos then bring the tool point
+  after it."""
   dx, dy, dz = (w - r for w, r in zip(waypoint, reference))
   distance = math.sqrt(dx * dx + dy * dy + dz * dz)
-  step = min(REFERENCE_SPEED, math.sqrt(2.0 * ACCELERATION * distance)) * control_timestep
+  step = min(REFERENCE_SPEED, math.sqrt(2.0 * ACCELERATION * distance)) * common.CONTROL_TIMESTEP
   if distance <= step:
     return [float(w) for w in waypoint]
   scale = step / distance

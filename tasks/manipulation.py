@@ -28,8 +28,10 @@ from cx4_suite.tasks import rewards
 from cx4_suite.tasks import scenes
 
 SETTLE_TIME = 3.0  # s after DONE before success is judged (the chapter's 150 steps)
-SUCCESS_DISTANCE = 0.03  # m, object centre to goal horizontally: the chapter's threshold
-PLACE_HEIGHT_TOLERANCE = 0.005  # m, the object's bottom to the goal's height
+# The chapter's success (pick_place's, pick_place_friction's and plan_task's): the object's
+# centre within 0.03 m of the goal horizontally, the chapter's threshold, and within 5 mm of
+# its resting height. Every scripted task's reward falls off beyond its 0.03 m.
+TOLERANCE = rewards.Tolerance(xy=0.03, z=0.005)
 TRACKING_LIMIT = 0.02  # m: a tool point farther than this behind its command has not kept up
 
 
@@ -222,11 +224,6 @@ class PickPlaceTask(base.Task):
       self._watched_state = self.state
       self.current_facts(physics)
 
-  def current_placement(self, physics):
-    """Returns the index of the first placement whose object does not yet rest released on
-    its target (the last once all earlier ones do)."""
-    return self.current_facts(physics)[0]
-
   def placements_done(self, physics):
     """Returns one flag a placement, in order: whether its object rests released on its
     target."""
@@ -277,7 +274,7 @@ class PickPlaceTask(base.Task):
 
   def _succeeded(self, facts):
     """Whether the current placement's `facts` make the episode a success: it is the last,
-    its object rests on its target (`current_placement` then says every earlier one does),
+    its object rests on its target (`current_facts` then says every earlier one does),
     and nothing touched an obstacle."""
     return self._collision is None and self._rests(facts)
 

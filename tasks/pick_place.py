@@ -13,13 +13,14 @@ user's own `scene`; the defaults are the chapter's 21.5 composition.
 
 from cx4_suite import composers
 from cx4_suite import fsm
+from cx4_suite import grasp as grasp_lib
+from cx4_suite import model
 from cx4_suite import plans
 from cx4_suite import validation
 from cx4_suite.tasks import checks
 from cx4_suite.tasks import common
 from cx4_suite.tasks import manipulation
 from cx4_suite.tasks import pick_place_env
-from cx4_suite.tasks import rewards
 from cx4_suite.tasks import scenes
 
 TIME_LIMIT = 30.0  # s, a scripted episode's default
@@ -29,6 +30,13 @@ AGENT_TIME_LIMIT = 12.0  # s, an agent's: about twice the expert's longest episo
 SEQUENCE_TIME_LIMIT = 40.0
 MAX_SETTLE_TIME = 60.0  # s
 CONTROLLERS = ('scripted', 'agent')
+# What the scenes of several cubes (sort, stack) share: how far the tool rises after each
+# release before it fetches the next cube, how far apart a randomised scene draws every two
+# cubes and goals, and a start for a further cube on the scene's ring about the base, 0.335 m
+# out.
+RETREAT_HEIGHT = 0.08  # m
+SEPARATION = 0.1  # m
+RING_CUBE_XY = (0.2466, 0.3903)  # m
 _PARAMS = fsm.PickPlaceParams()  # the chapter's motion parameters, the defaults below
 
 # A friction grasp needs 2 mm more than the fully closed gap (so each finger can
@@ -39,9 +47,8 @@ _PARAMS = fsm.PickPlaceParams()  # the chapter's motion parameters, the defaults
 # pass around the object).
 FRICTION_CONTACTS = dict(torsional_friction=0.02, condim=4)  # pads hold against twisting
 FRICTION_SOLVER = dict(cone='elliptic', impratio=10.0)  # stiff friction, no creep
-WELD_CONTACTS = dict(torsional_friction=0.005, condim=3)
-TOLERANCE = rewards.Tolerance(xy=manipulation.SUCCESS_DISTANCE,
-                              z=manipulation.PLACE_HEIGHT_TOLERANCE)
+# A weld grasp keeps the pads' contacts as the XML gives them.
+WELD_CONTACTS = dict(torsional_friction=model.PAD_FRICTION[1], condim=model.PAD_CONDIM)
 
 
 def pick_place(profile=_PARAMS.profile, grasp=_PARAMS.grasp, controller='scripted',
@@ -49,8 +56,8 @@ def pick_place(profile=_PARAMS.profile, grasp=_PARAMS.grasp, controller='scripte
                scene=(), object_half=composers.CHAPTER_OBJECT_HALF,
                object_xy=composers.CHAPTER_OBJECT_XY, goal=None,
                finger_travel=composers.CHAPTER_FINGER_TRAVEL, kp=composers.CHAPTER_ARM_KP,
-               finger_kp=200.0, friction=1.0, v_max=_PARAMS.v_max, a_max=_PARAMS.a_max,
-               j_max=_PARAMS.j_max, approach_height=_PARAMS.approach_height,
+               finger_kp=model.FINGER_KP, friction=model.PAD_FRICTION[0], v_max=_PARAMS.v_max,
+               a_max=_PARAMS.a_max, j_max=_PARAMS.j_max, approach_height=_PARAMS.approach_height,
                grasp_height=_PARAMS.grasp_height, lift_height=_PARAMS.lift_height,
                carry_height=_PARAMS.carry_height, dwell=_PARAMS.dwell,
                grip_time=_PARAMS.grip_time, settle_time=manipulation.SETTLE_TIME,
@@ -109,7 +116,8 @@ def pick_place(profile=_PARAMS.profile, grasp=_PARAMS.grasp, controller='scripte
   physics = common.build_physics(edits, user_scene)
   names = checks.origins(user_scene)
   return pick_place_env.build(
-      physics, params, TOLERANCE, names, controller=controller, action=action, reward=reward,
+      physics, params, manipulation.TOLERANCE, names, controller=controller, action=action,
+      reward=reward,
       terminate_on_success=terminate_on_success, randomize=randomize,
       settle_time=common.duration('settle_time', settle_time, MAX_SETTLE_TIME, allow_zero=True),
       time_limit=episode_time_limit(time_limit, controller), random=random,
@@ -164,7 +172,7 @@ def grasp_settings(grasp):
   if grasp == 'friction':
     return dict(FRICTION_SETTINGS)
   return dict(object_half=composers.CHAPTER_OBJECT_HALF, grasp_height=_PARAMS.grasp_height,
-              finger_kp=200.0, friction=1.0)
+              finger_kp=model.FINGER_KP, friction=model.PAD_FRICTION[0])
 
 
 def object_half(grasp):
@@ -207,7 +215,7 @@ def plan_task(plan, scene=(), grasp=_PARAMS.grasp, profile=_PARAMS.profile,
     edits: a task's own composers, applied before `scene` (which errors then name as the
       user's `scene[i]`).
   """
-  validation.choice('grasp', grasp, ('weld', 'friction'))
+  validation.choice('grasp', grasp, tuple(grasp_lib.GRASPS))
   settings = grasp_settings(grasp)
   controller = validation.choice('controller', controller, CONTROLLERS)
   if not isinstance(plan, plans.Plan):
@@ -220,7 +228,7 @@ def plan_task(plan, scene=(), grasp=_PARAMS.grasp, profile=_PARAMS.profile,
   params = fsm.PickPlaceParams(profile=profile, grasp=grasp,
                                grasp_height=settings['grasp_height'])
   return pick_place_env.build(
-      physics, params, TOLERANCE, checks.origins(user_scene), controller=controller,
+      physics, params, manipulation.TOLERANCE, checks.origins(user_scene), controller=controller,
       action=action, reward=reward, terminate_on_success=terminate_on_success,
       randomize=randomize, settle_time=common.duration(
           'settle_time', settle_time, MAX_SETTLE_TIME, allow_zero=True),

@@ -126,13 +126,12 @@ class ScriptedPickPlace(manipulation.PickPlaceTask):
     """The object on its goal (`rewards.object_on_goal`); with several placements, the mean
     of each object's, measured from where it rests once placed."""
     if self._one_placement:
-      return rewards.object_on_goal(physics.object_goal_distance(),
-                                    manipulation.SUCCESS_DISTANCE)
+      return rewards.object_on_goal(physics.object_goal_distance(), manipulation.TOLERANCE.xy)
     total = 0.0
     for placement in self.placements:  # as `facts` finds each object and where it rests
       distance = math.dist(physics.object_position(placement[0]).tolist(),
                            manipulation._desired_of(physics, placement))  # pylint: disable=protected-access
-      total += rewards.object_on_goal(distance, manipulation.SUCCESS_DISTANCE)
+      total += rewards.object_on_goal(distance, manipulation.TOLERANCE.xy)
     return total / len(self.placements)
 
   def get_termination(self, physics):

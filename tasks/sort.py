@@ -10,6 +10,7 @@ own goal within the chapter's 3 cm and 5 mm, and nothing touched an obstacle.
 """
 
 from cx4_suite import composers
+from cx4_suite import grasp as grasp_lib
 from cx4_suite import plans
 from cx4_suite import validation
 from cx4_suite.tasks import manipulation
@@ -18,11 +19,9 @@ from cx4_suite.tasks import pick_place
 MAX_OBJECTS = 3
 # On the scene's ring about the base, 0.335 m out: the objects on one side, their goals
 # mirrored on the other; the first of each is the scene's own.
-OBJECT_XY = (composers.CHAPTER_OBJECT_XY, (0.2466, 0.3903), (0.1455, 0.2003))
+OBJECT_XY = (composers.CHAPTER_OBJECT_XY, pick_place.RING_CUBE_XY, (0.1455, 0.2003))
 GOAL_XYZ = (None, (0.2466, -0.0903, 0.0), (0.1455, 0.0997, 0.0))  # None: the scene's goal
 COLOURS = ((0.85, 0.45, 0.15), (0.3, 0.7, 0.3))  # of cube_2 and goal_2, cube_3 and goal_3
-RETREAT_HEIGHT = 0.08  # m the tool rises after each release before fetching the next cube
-SEPARATION = 0.1  # m between every two cubes and goals of a randomised scene
 
 
 def sort(objects=2, profile='trapezoid', grasp='weld', controller='scripted', action='joint',
@@ -36,7 +35,7 @@ def sort(objects=2, profile='trapezoid', grasp='weld', controller='scripted', ac
     profile: the profile of every motion, a name of `trajectory.PROFILES` other than 'step'.
     grasp: 'weld' (1.5 cm cubes) or 'friction' (4.6 cm cubes, no weld).
     controller, action, reward, terminate_on_success, randomize: as for `pick_place`;
-      randomised, every cube and goal is drawn at least SEPARATION apart.
+      randomised, every cube and goal is drawn at least `pick_place.SEPARATION` apart.
     scene: composers (or their dicts) applied after the task's own.
     settle_time, time_limit: s, whole numbers of 0.02 s control steps; time_limit None
       is the controller's default: `pick_place.SEQUENCE_TIME_LIMIT` (scripted) or
@@ -45,7 +44,7 @@ def sort(objects=2, profile='trapezoid', grasp='weld', controller='scripted', ac
     environment_kwargs: passed to `control.Environment`.
   """
   objects = validation.integer('objects', objects, 2, MAX_OBJECTS)
-  validation.choice('grasp', grasp, ('weld', 'friction'))
+  validation.choice('grasp', grasp, tuple(grasp_lib.GRASPS))
   half = pick_place.object_half(grasp)
   edits, plan = [], plans.pick_and_place()
   for k in range(1, objects):
@@ -53,11 +52,12 @@ def sort(objects=2, profile='trapezoid', grasp='weld', controller='scripted', ac
     edits += [composers.add_object(cube, half, OBJECT_XY[k], rgba=(*COLOURS[k - 1], 1.0),
                                    **pick_place.grasp_contacts(grasp)),
               composers.add_goal(goal, GOAL_XYZ[k], rgba=(*COLOURS[k - 1], 0.5))]
-    plan += plans.retreat(RETREAT_HEIGHT) + plans.pick(cube) + plans.place(cube, goal)
+    plan += plans.retreat(pick_place.RETREAT_HEIGHT) + plans.pick(cube) + plans.place(cube, goal)
   return pick_place.plan_task(
       plan, scene, edits=edits, grasp=grasp, profile=profile,
       controller=controller, action=action, reward=reward,
-      terminate_on_success=terminate_on_success, randomize=randomize, separation=SEPARATION,
+      terminate_on_success=terminate_on_success, randomize=randomize,
+      separation=pick_place.SEPARATION,
       settle_time=settle_time, time_limit=time_limit, random=random,
       environment_kwargs=environment_kwargs)
 

@@ -34,14 +34,11 @@ CUBES = {grasp: (pick_place.object_half(grasp), lower)
 CARRY_HEIGHT = 0.10  # m: the lower cube raises the goal, so the carry is lower than 0.12
 MAX_CUBES = 4
 # Where the third and fourth cubes start: on the scene's ring about the base, 0.335 m out.
-EXTRA_CUBE_XY = ((0.145, 0.15), (0.2466, 0.3903))
-# m the tool rises after each release before fetching the next cube, per grasp: from 0.08 m
-# the way down to the next 4.6 cm friction cube clipped the tower on 3 of seeds 0-49
-# (randomised, three cubes); from 0.15 m, none.
-RETREAT_HEIGHTS = {'weld': 0.08, 'friction': 0.15}
-# m between the cubes and the goal of a randomised tower: a tower of two keeps pick_place's
-# 0.15 between its cube and the goal, taller ones need the room.
-CUBE_SEPARATION = 0.1
+EXTRA_CUBE_XY = ((0.145, 0.15), pick_place.RING_CUBE_XY)
+# m the tool rises after each release before fetching the next cube, per grasp: from
+# pick_place's 0.08 m the way down to the next 4.6 cm friction cube clipped the tower on 3 of
+# seeds 0-49 (randomised, three cubes); from 0.15 m, none.
+RETREAT_HEIGHTS = {'weld': pick_place.RETREAT_HEIGHT, 'friction': 0.15}
 # What the load-time checks call the scene facts the task fixes: a scene composer may change
 # them (and is then named instead); the grasp height is the task's own.
 ORIGINS = dict(object_xy="the top cube's start (place_object in scene)",
@@ -89,15 +86,17 @@ def stack(profile='trapezoid', grasp='weld', cubes=2, controller='scripted', act
                                grasp_height=settings['grasp_height'])
   tolerance = rewards.Tolerance(xy=(lower if cubes == 2 else top) / 2, z=HEIGHT_TOLERANCE)
   controller = validation.choice('controller', controller, pick_place.CONTROLLERS)
+  # A randomised tower of two keeps pick_place's separation of its cube and the goal; a taller
+  # one needs the room of the scenes of several cubes.
+  separation = scenes.MIN_SEPARATION if cubes == 2 else pick_place.SEPARATION
   return pick_place_env.build(
-      physics, params, tolerance, checks.origins(user_scene, **ORIGINS),
-      controller=controller,
+      physics, params, tolerance, checks.origins(user_scene, **ORIGINS), controller=controller,
       action=action, reward=reward, terminate_on_success=terminate_on_success,
       randomize=randomize, settle_time=common.duration(
           'settle_time', settle_time, pick_place.MAX_SETTLE_TIME, allow_zero=True),
       time_limit=pick_place.episode_time_limit(time_limit, controller, cubes - 1),
       random=random, environment_kwargs=environment_kwargs, support=BASE, plan=plan,
-      separation=scenes.MIN_SEPARATION if cubes == 2 else CUBE_SEPARATION, scene=user_scene)
+      separation=separation, scene=user_scene)
 
 
 def tower_plan(names, retreat_height):

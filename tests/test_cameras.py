@@ -2,7 +2,6 @@
 
 import json
 
-import mujoco
 import numpy as np
 import pytest
 
@@ -106,18 +105,6 @@ def test_preset_naming_a_camera_the_model_lacks_lists_the_model_cameras(physics)
   preset = cameras.parse('ghost', dict(SIZE, camera='ghost_camera'))
   with pytest.raises(errors.UnknownNameError, match='ghost_camera.*front, side, top'):
     cameras.camera_id(physics, preset)
-
-
-def test_mjv_camera_of_a_model_camera_and_of_a_free_camera(physics):
-  fixed = cameras.mjv_camera(physics, cameras.get('side'))
-  assert fixed.type == mujoco.mjtCamera.mjCAMERA_FIXED
-  assert fixed.fixedcamid == physics.model.name2id('side', 'camera')
-  preset = cameras.get('free_perspective')
-  free = cameras.mjv_camera(physics, preset)
-  assert free.type == mujoco.mjtCamera.mjCAMERA_FREE
-  np.testing.assert_allclose(free.lookat, preset.free.lookat)
-  assert (free.distance, free.azimuth, free.elevation) == (
-      preset.free.distance, preset.free.azimuth, preset.free.elevation)
 
 
 def test_make_camera_poses_a_free_camera_as_the_preset_says(physics):

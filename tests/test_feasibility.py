@@ -1,9 +1,10 @@
 """The chapter's 21.4 gap check, measured on the compiled model."""
 
+import re
+
 import pytest
 
 from cx4_suite import composers
-from cx4_suite import errors
 from cx4_suite import feasibility
 from cx4_suite import physics as physics_lib
 
@@ -26,8 +27,7 @@ def test_default_cube_is_the_zero_margin_limit_case(base_physics):
   assert check.squeeze == pytest.approx(0.0, abs=1e-9)
   assert not check.friction_feasible
   assert 'zero squeeze margin' in check.verdict()
-  with pytest.raises(errors.InfeasibleGraspError, match='object 40.0 mm, closed gap 40.0 mm'):
-    feasibility.require_friction_grasp(base_physics)
+  assert 'object 40.0 mm, closed gap 40.0 mm' in check.verdict()
 
 
 def test_chapter_small_cube_is_too_narrow_to_squeeze(chapter_physics):
@@ -40,7 +40,8 @@ def test_chapter_small_cube_is_too_narrow_to_squeeze(chapter_physics):
 def test_a_wider_cube_with_room_to_pass_is_feasible():
   physics = physics_lib.build_physics([composers.resize_object(0.0225),
                                        composers.limit_finger_travel(0.012)])
-  check = feasibility.require_friction_grasp(physics)
+  check = feasibility.check_grasp(physics)
+  assert check.friction_feasible and check.verdict().startswith('friction grasp feasible')
   assert check.squeeze == pytest.approx(0.005)
   assert check.clearance == pytest.approx(0.019)
 
@@ -56,5 +57,6 @@ def test_a_grasp_mode_is_weld_or_friction(chapter_physics, grasp, feasible):
 def test_a_cube_wider_than_the_open_fingers_is_rejected():
   physics = physics_lib.build_physics([composers.resize_object(0.031),
                                        composers.limit_finger_travel(0.01)])
-  with pytest.raises(errors.InfeasibleGraspError, match='too wide.*open gap 60.0 mm'):
-    feasibility.require_friction_grasp(physics)
+  check = feasibility.check_grasp(physics)
+  assert not check.feasible('weld') and not check.feasible('friction')
+  assert re.search('too wide.*open gap 60.0 mm', check.verdict())

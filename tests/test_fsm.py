@@ -90,7 +90,7 @@ class KinematicPhysics:
 
 
 def _machine(**params):
-  machine = fsm.PickPlaceMachine(fsm.PickPlaceParams(**params), DT)
+  machine = fsm.Machine(fsm.PickPlaceParams(**params), DT)
   physics = KinematicPhysics()
   machine.reset(physics, OPEN)
   return machine, physics
@@ -132,13 +132,13 @@ def test_the_fourteen_states_follow_each_other_each_for_its_time():
   grip = round(params.grip_time / DT)
   assert all(durations[state] == dwell for state in fsm.STATES if state.startswith('DWELL'))
   assert durations[fsm.GRASP] == grip and durations[fsm.RELEASE] == grip
-  approach_end = OBJECT + params.approach_height * fsm.UP
-  grasp_point = OBJECT + params.grasp_height * fsm.UP
+  approach_end = OBJECT + params.approach_height * plans.UP
+  grasp_point = OBJECT + params.grasp_height * plans.UP
   assert durations[fsm.APPROACH] == _segment_steps(START, approach_end, params)
   assert durations[fsm.DESCEND] == _segment_steps(approach_end, grasp_point, params)
-  lifted = grasp_point + params.lift_height * fsm.UP
+  lifted = grasp_point + params.lift_height * plans.UP
   assert durations[fsm.LIFT] == _segment_steps(grasp_point, lifted, params)
-  carried = GOAL + params.carry_height * fsm.UP
+  carried = GOAL + params.carry_height * plans.UP
   assert durations[fsm.MOVE] == _segment_steps(lifted, carried, params)
   plan = plans.pick_and_place()
   where = plans.Layout({'target_object': (OBJECT, HALF)}, {'goal_position': GOAL})

@@ -20,6 +20,7 @@ from cx4_suite import composers
 from cx4_suite import errors
 from cx4_suite import gym as cx4_gym
 from cx4_suite import suite
+from cx4_suite.tasks import manipulation
 from cx4_suite.tasks import pick_place
 from cx4_suite.tasks import reach
 import conftest  # pylint: disable=wrong-import-order
@@ -199,7 +200,7 @@ def test_the_gym_expert_succeeds_on_pick_place_and_a_random_policy_does_not(acti
   _, _, infos, end = run(env, expert)
   assert end == (True, False)
   assert infos[-1]['is_success'] and infos[-1]['failure_reason'] == ''
-  assert infos[-1]['goal_distance_xy'] <= pick_place.TOLERANCE.xy
+  assert infos[-1]['goal_distance_xy'] <= manipulation.TOLERANCE.xy
   randomly = cx4_gym.make_gym_env('pick_place', dict(AGENT, action=action, randomize=True,
                                                      time_limit=RANDOM_TIME))
   randomly.action_space.seed(0)

@@ -108,15 +108,6 @@ def test_memory_per_solve_does_not_grow_with_iterations(solver):
   assert many <= few + 512
 
 
-def test_check_reachable_names_the_unreachable_waypoint(solver):
-  ik.check_reachable(solver, conftest.HOME_POSE, [('A', [0.2, 0.2, 0.06])], DOWN)
-  with pytest.raises(errors.UnreachableTargetError,
-                     match=r'far target \[1.5, 1.5, 0.1\] m is unreachable.*remaining'
-                           r' position error \d+\.\d+ m'):
-    ik.check_reachable(solver, conftest.HOME_POSE,
-                       [('A', [0.2, 0.2, 0.06]), ('far', [1.5, 1.5, 0.1])], DOWN)
-
-
 def test_finger_axis_fixes_the_gripper_yaw(base_physics, solver):
   finger = np.array([np.cos(0.5), np.sin(0.5), 0.0])
   result = solver.solve(conftest.HOME_POSE, [0.2, 0.25, 0.05], DOWN, finger)

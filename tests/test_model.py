@@ -193,6 +193,13 @@ def test_scene_facts_agree_with_the_compiled_model(raw_model):
   arm = [raw_model.actuator(name).id for name in model.ARM_ACTUATORS]
   np.testing.assert_array_equal(raw_model.actuator_gainprm[arm, 0], model.ARM_KP)
   np.testing.assert_array_equal(raw_model.actuator_biasprm[arm, 1], -model.ARM_KP)
+  fingers = [raw_model.actuator(name).id for name in model.FINGER_ACTUATORS]
+  assert model.FINGER_KP == 200.0
+  np.testing.assert_array_equal(raw_model.actuator_gainprm[fingers, 0], model.FINGER_KP)
+  for pad in model.FINGER_GEOMS:
+    np.testing.assert_array_equal(raw_model.geom(pad).friction, model.PAD_FRICTION)
+    assert raw_model.geom(pad).condim == model.PAD_CONDIM
+  assert model.PAD_FRICTION == (1.0, 0.005, 0.0001) and model.PAD_CONDIM == 3
   geom = raw_model.geom(model.OBJECT_GEOM)
   np.testing.assert_array_equal(geom.friction, model.OBJECT_FRICTION)
   assert geom.condim == model.OBJECT_CONDIM

@@ -28,7 +28,7 @@ def test_sort_succeeds_only_once_every_cube_rests_on_its_own_goal():
   half = physics.object_half_size('cube_2')
   _place(task, physics, None, [*physics.goal_position()[:2], half])
   assert task.placements_done(physics) == [True, False]
-  assert task.current_placement(physics) == 1 and not task.success(physics)
+  assert task.current_facts(physics)[0] == 1 and not task.success(physics)
   observation = task.get_observation(physics)
   np.testing.assert_array_equal(observation['objects_placed'], [1.0, 0.0])
   np.testing.assert_allclose(observation['object_position'], physics.object_position('cube_2'))
@@ -39,7 +39,7 @@ def test_sort_succeeds_only_once_every_cube_rests_on_its_own_goal():
   assert task.placements_done(physics) == [True, True] and task.success(physics)
   _place(task, physics, None, [*physics.goal_position('goal_2')[:2] + [0.0, 0.08], half])
   assert task.placements_done(physics) == [False, True] and not task.success(physics)
-  assert task.current_placement(physics) == 0
+  assert task.current_facts(physics)[0] == 0
 
 
 @pytest.mark.parametrize('kwargs, message', [
