@@ -726,7 +726,7 @@ class AddObject(Composer):
   Its free joint is `<body>_joint`, its geom `<body>_geom`, its centre site
   `<body>_center` and its weld to the gripper `<body>_grasp` (off, made like the
   scene's `grasp`); the free joint follows every joint of the scene in qpos. The
-  physics answers for it by name (`physics.object_position(body)`, `held(body)`), and
+  physics answers for it by name (`physics.object_position(body)`, `weld_active(body)`), and
   the object composers change it with `object=body`. `friction` is its (sliding,
   torsional, rolling) triple and `condim` its contacts'; they and `density` default to
   the scene object's.

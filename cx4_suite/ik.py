@@ -6,6 +6,12 @@ from joint limits) projected into the Jacobian's null space so they never fight
 the task error. It solves either for position alone (3 DOF) or for position and
 tool axis (6 DOF, e.g. top-down with axis (0, 0, -1)).
 
+`DlsIkSolver` iterates to the tolerances (the scripted tasks' knots, the load-time
+checks, the joint-mode expert); `DifferentialSolver` takes one damped step a control
+step towards a moving target (the ee_delta action mode); `TrackingSolver` starts each
+of a `DlsIkSolver`'s solves from a prediction. Both solvers work on a scratch copy of
+the arm's data that they own.
+
 Written for the per-step path: the scratch `MjData` and every work array are made
 once; an iteration runs only the kinematics the Jacobian needs (`mj_kinematics`
 and `mj_comPos`, not a full `mj_forward`) and allocates no arrays.
@@ -44,66 +50,36 @@ class IkResult(NamedTuple):
   iterations: int
 
 
-class DlsIkSolver:
-  """Solves IK for one site of a model on a scratch `MjData` that it owns.
+class _ScratchArm:
+  """One site's joints on a scratch `MjData` the solver owns: what both solvers share.
 
   The simulation's own data is never touched: callers pass joint angles in and
-  get joint angles out.
+  get joint angles out. It holds the joints' limits, the tolerances a solve is
+  judged by, the scratch data with views into it, and the last directions it
+  normalised.
   """
 
-  def __init__(self, mj_model, site_id, qpos_adr, dof_adr, joint_range,
-               damping=DAMPING, step_size=STEP_SIZE, max_iterations=MAX_ITERATIONS,
-               position_tolerance=POSITION_TOLERANCE, axis_tolerance=AXIS_TOLERANCE,
-               stall_ratio=None):
-    """Builds a solver for the joints at `qpos_adr`/`dof_adr`, limited to `joint_range`.
-
-    Args:
-      mj_model: a `mujoco.MjModel`.
-      site_id: id of the site whose position (and -X axis) is controlled.
-      qpos_adr: the controlled joints' qpos addresses, contiguous.
-      dof_adr: the controlled joints' dof addresses, contiguous.
-      joint_range: (n, 2) array of joint limits (rad).
-      damping, step_size, max_iterations, position_tolerance, axis_tolerance: see
-        the module constants.
-      stall_ratio: None, or a number in (0, 1): a solve then also stops, not
-        converged, once an iteration leaves every error still above its tolerance
-        above `stall_ratio` times its value before: the target is out of reach and
-        the iteration has come as near as it will. A reachable target's errors fall
-        by far more per iteration.
-    """
+  def __init__(self, mj_model, site_id, qpos_adr, dof_adr, joint_range, damping,
+               position_tolerance, axis_tolerance):
+    """Builds the scratch arm for the joints at `qpos_adr`/`dof_adr` (contiguous), limited
+    to `joint_range` ((n, 2) rad), whose site `site_id` is controlled; see `DlsIkSolver`."""
     self._damping = validation.positive('damping', damping)
-    self._step_size = validation.number_in_range('step_size', step_size, 0.0, 1.0)
-    self._max_iterations = int(validation.positive('max_iterations', max_iterations))
     self.position_tolerance = validation.positive('position_tolerance', position_tolerance)
     self.axis_tolerance = validation.positive('axis_tolerance', axis_tolerance)
-    self._stall_ratio = (None if stall_ratio is None else
-                         validation.number_in_range('stall_ratio', stall_ratio, 0.0, 1.0,
-                                                    high_inclusive=False))
     qpos_adr, dof_adr = np.asarray(qpos_adr), np.asarray(dof_adr)
-    n = len(qpos_adr)
     if np.any(np.diff(qpos_adr) != 1) or np.any(np.diff(dof_adr) != 1):
       raise ValueError(f'IK joints must be contiguous, got qpos {qpos_adr}, dofs {dof_adr}')
     self._model = mj_model
     self._site_id = site_id
     self._first_qpos = int(qpos_adr[0])
     self._first_dof = int(dof_adr[0])
-    self.n_joints = n
+    self.n_joints = len(qpos_adr)
     self.lower = np.array(joint_range[:, 0], dtype=float)
     self.upper = np.array(joint_range[:, 1], dtype=float)
-    self._centers = (self.lower + self.upper) / 2
     self._lower_values = self.lower.tolist()
-    self._span_values = (self.upper - self.lower).tolist()
     self._make_scratch()
     self._error = np.zeros(6)
-    self._target_values = [0.0, 0.0, 0.0]
-    self._error_values = (0.0,) * 6
-    self._target_axis_values = (0.0, 0.0, -1.0)
-    self._finger_axis_values = None
     self._recent_units = []
-    self._work = {rows: _Workspace(rows, n, self._damping) for rows in (3, 6)}
-    self._bias = np.zeros(n)
-    self._scratch = np.zeros(n)
-    self._step = np.zeros(n)
 
   def _make_scratch(self):
     """Makes the scratch `MjData`, the Jacobian buffers, and the views into both.
@@ -137,6 +113,65 @@ class DlsIkSolver:
   def __setstate__(self, state):
     self.__dict__.update(state)
     self._make_scratch()
+
+  def _unit(self, direction):
+    """Returns `direction` normalised, as a tuple of floats.
+
+    The last two directions are remembered: the callers pass the same tool and
+    finger axes every control step, and normalising costs more than comparing.
+    """
+    direction = tuple(_floats(direction))
+    for known, unit in self._recent_units:
+      if known == direction:
+        return unit
+    x, y, z = direction
+    norm = math.sqrt(x * x + y * y + z * z)
+    unit = (x / norm, y / norm, z / norm)
+    self._recent_units = [(direction, unit)] + self._recent_units[:1]
+    return unit
+
+
+class DlsIkSolver(_ScratchArm):
+  """Solves IK for one site of a model by damped least squares, iterated to convergence."""
+
+  def __init__(self, mj_model, site_id, qpos_adr, dof_adr, joint_range,
+               damping=DAMPING, step_size=STEP_SIZE, max_iterations=MAX_ITERATIONS,
+               position_tolerance=POSITION_TOLERANCE, axis_tolerance=AXIS_TOLERANCE,
+               stall_ratio=None):
+    """Builds a solver for the joints at `qpos_adr`/`dof_adr`, limited to `joint_range`.
+
+    Args:
+      mj_model: a `mujoco.MjModel`.
+      site_id: id of the site whose position (and -X axis) is controlled.
+      qpos_adr: the controlled joints' qpos addresses, contiguous.
+      dof_adr: the controlled joints' dof addresses, contiguous.
+      joint_range: (n, 2) array of joint limits (rad).
+      damping, step_size, max_iterations, position_tolerance, axis_tolerance: see
+        the module constants.
+      stall_ratio: None, or a number in (0, 1): a solve then also stops, not
+        converged, once an iteration leaves every error still above its tolerance
+        above `stall_ratio` times its value before: the target is out of reach and
+        the iteration has come as near as it will. A reachable target's errors fall
+        by far more per iteration.
+    """
+    super().__init__(mj_model, site_id, qpos_adr, dof_adr, joint_range, damping,
+                     position_tolerance, axis_tolerance)
+    self._step_size = validation.number_in_range('step_size', step_size, 0.0, 1.0)
+    self._max_iterations = int(validation.positive('max_iterations', max_iterations))
+    self._stall_ratio = (None if stall_ratio is None else
+                         validation.number_in_range('stall_ratio', stall_ratio, 0.0, 1.0,
+                                                    high_inclusive=False))
+    n = self.n_joints
+    self._centers = (self.lower + self.upper) / 2
+    self._span_values = (self.upper - self.lower).tolist()
+    self._target_values = [0.0, 0.0, 0.0]
+    self._error_values = (0.0,) * 6
+    self._target_axis_values = None  # of the last solve with a tool axis
+    self._finger_axis_values = None
+    self._work = {rows: _Workspace(rows, n, self._damping) for rows in (3, 6)}
+    self._bias = np.zeros(n)
+    self._scratch = np.zeros(n)
+    self._step = np.zeros(n)
 
   def solve(self, initial_joints, target_position, target_axis=None, finger_axis=None):
     """Returns the joint angles that put the site at `target_position`.
@@ -217,22 +252,6 @@ class DlsIkSolver:
     np.copyto(work.rhs, displacement)
     work.solve(work.rhs)
     np.matmul(work.jacobian.T, work.solution, out=out)
-
-  def _unit(self, direction):
-    """Returns `direction` normalised, as a tuple of floats.
-
-    The last two directions are remembered: the callers pass the same tool and
-    finger axes every control step, and normalising costs more than comparing.
-    """
-    direction = tuple(_floats(direction))
-    for known, unit in self._recent_units:
-      if known == direction:
-        return unit
-    x, y, z = direction
-    norm = math.sqrt(x * x + y * y + z * z)
-    unit = (x / norm, y / norm, z / norm)
-    self._recent_units = [(direction, unit)] + self._recent_units[:1]
-    return unit
 
   def _compute_error(self, with_axis):
     """Returns (position error, axis error) norms; keeps the error vector's entries.
@@ -399,7 +418,7 @@ DIFFERENTIAL_DAMPING = 0.01
 DIFFERENTIAL_MAX_DAMPING = 0.15
 
 
-class DifferentialSolver(DlsIkSolver):
+class DifferentialSolver(_ScratchArm):
   """Differential IK: one damped-least-squares step a control step towards a moving target.
 
   For a reference that moves a few millimetres a control step (the `ee_delta` action
@@ -436,8 +455,8 @@ class DifferentialSolver(DlsIkSolver):
       shrink_ratio, grow_ratio: the share of the last step's error that it left, below
         which the damping falls, and above which it grows.
     """
-    super().__init__(mj_model, site_id, qpos_adr, dof_adr, joint_range, damping=damping,
-                     position_tolerance=position_tolerance, axis_tolerance=axis_tolerance)
+    super().__init__(mj_model, site_id, qpos_adr, dof_adr, joint_range, damping,
+                     position_tolerance, axis_tolerance)
     self._min_lambda2 = self._damping ** 2
     self._max_lambda2 = validation.positive('max_damping', max_damping) ** 2
     if self._max_lambda2 < self._min_lambda2:

@@ -30,7 +30,6 @@ class Views(NamedTuple):
   """
   joint_positions: np.ndarray
   joint_velocities: np.ndarray
-  finger_positions: np.ndarray
   end_effector_position: np.ndarray
   object_position: np.ndarray
   object_quaternion: np.ndarray
@@ -97,7 +96,7 @@ class Physics(dm_mujoco.Physics):
     self.finger_qpos_adr = np.array([raw.jnt_qposadr[j] for j in self._finger_joints])
     self.arm_actuator_ids = [self._id(obj.mjOBJ_ACTUATOR, n) for n in model.ARM_ACTUATORS]
     self.finger_actuator_ids = [self._id(obj.mjOBJ_ACTUATOR, n) for n in model.FINGER_ACTUATORS]
-    self.read_joint_ranges()
+    self._read_joint_ranges()
     # The finger pads' extent along the tool axis, in the gripper frame: a finger
     # body sits directly in gripper_mount, its pad geom centred on it.
     left_body, left_geom = self.finger_body_ids[0], self.finger_geom_ids[0]
@@ -110,8 +109,8 @@ class Physics(dm_mujoco.Physics):
     self.robot_geom_ids = frozenset(
         int(g) for g in np.flatnonzero(raw.body_rootid[raw.geom_bodyid] == robot))
 
-  def read_joint_ranges(self):
-    """Reads the arm's and the fingers' joint ranges from the model (again after a change)."""
+  def _read_joint_ranges(self):
+    """Reads the arm's and the fingers' joint ranges from the model."""
     raw = self.model.ptr
     self.arm_joint_range = raw.jnt_range[self._arm_joints].copy()
     self.finger_joint_range = raw.jnt_range[self._finger_joints].copy()
@@ -189,7 +188,6 @@ class Physics(dm_mujoco.Physics):
     self._site_velocity = np.zeros(6)  # mj_objectVelocity's (angular, linear) result
     self.views = Views(
         joint_positions=self._joint_qpos, joint_velocities=self._joint_qvel,
-        finger_positions=self._finger_qpos,
         end_effector_position=raw_data.site_xpos[self.end_effector_id],
         object_position=raw_data.site_xpos[self.object_site_id],
         object_quaternion=raw_data.xquat[self.object_body_id], goal_position=self._goal,
@@ -238,10 +236,6 @@ class Physics(dm_mujoco.Physics):
   def arm_joint_velocities(self):
     """Returns the six arm joint velocities (rad/s)."""
     return self._arm_qvel.copy()
-
-  def finger_positions(self):
-    """Returns the left and right finger openings (m), 0 when closed."""
-    return self._finger_qpos.copy()
 
   def finger_opening(self):
     """Returns the mean opening of the two fingers (m)."""
@@ -317,14 +311,6 @@ class Physics(dm_mujoco.Physics):
   def finger_penetration(self, name=None):
     """Returns how deep (m) a finger pad has sunk into object `name`: 0 without contact."""
     return self.pad_contacts(name)[2]
-
-  def held(self, name=None):
-    """Returns whether the gripper holds object `name`: its weld is on, or both pads touch
-    it with it between them."""
-    if self.weld_active(name):
-      return True
-    left, right, _ = self.pad_contacts(name)
-    return left and right and self.object_between_fingers(name)
 
   def pad_contacts(self, name=None):
     """Returns (left touches, right touches, deepest penetration in m) of the finger pads

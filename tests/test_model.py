@@ -234,6 +234,6 @@ def test_dm_control_style_model_and_assets_compile_to_the_scene():
 def test_finger_accessors_follow_the_finger_joints(base_physics):
   base_physics.data.qpos[6:8] = [0.004, 0.010]
   base_physics.forward()
-  np.testing.assert_allclose(base_physics.finger_positions(), [0.004, 0.010])
+  np.testing.assert_allclose(base_physics.joint_positions()[6:8], [0.004, 0.010])
   assert base_physics.finger_opening() == pytest.approx(0.007)
   assert base_physics.finger_gap() == pytest.approx(0.040 + 0.014, abs=1e-9)

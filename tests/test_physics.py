@@ -18,10 +18,9 @@ def test_each_added_object_has_a_weld_of_its_own_found_by_name():
   np.testing.assert_allclose(physics.goal_position('bin_a'), [0.2, 0.0, 0.0])
   assert physics.object_half_size('red') == 0.01
   physics.activate_weld('red')
-  assert physics.weld_active('red') and physics.held('red')
-  assert not physics.weld_active() and not physics.held()
+  assert physics.weld_active('red') and not physics.weld_active()
   physics.release_welds()
-  assert not physics.weld_active('red') and not physics.held('red')
+  assert not physics.weld_active('red')
   with pytest.raises(errors.UnknownNameError,
                      match="no object 'green'; its objects: target_object, red"):
     physics.object_position('green')
@@ -38,7 +37,7 @@ def test_an_added_goal_is_a_visible_site_shaped_as_the_scenes_goal():
   assert model.site_rgba[added][3] > 0 and model.site_group[added] == model.site_group[scene]
 
 
-@pytest.mark.parametrize('accessor', ['joint_positions', 'arm_joint_positions', 'finger_positions',
+@pytest.mark.parametrize('accessor', ['joint_positions', 'arm_joint_positions',
                                       'end_effector_position', 'object_position',
                                       'object_quaternion', 'goal_position', 'finger_axis',
                                       'object_rotation'])
