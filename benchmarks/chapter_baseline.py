@@ -146,6 +146,11 @@ class ChapterController:
     d.eq_active[0] = 1
 
   def step(self):  # pylint: disable=too-many-branches
+    """Advances the chapter's state machine by one control step; returns its state.
+
+    One function of one branch a state, as the chapter writes its machine: this is the
+    chapter's algorithm transcribed to compare against, so it keeps the chapter's shape.
+    """
     d = self.d
     obj = d.site_xpos[self.oc].copy()
     goal = self.m.site_pos[self.goal_site].copy()

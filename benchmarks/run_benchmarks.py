@@ -251,14 +251,10 @@ def memory():
   return base, (loaded - base) / MEMORY_ENVIRONMENTS, last - loaded
 
 
-def main():
-  parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-  parser.add_argument('--repeats', type=int, default=7)
-  args = parser.parse_args()
-
-  print(machine())
-  timings = task_timings(args.repeats)
-  print(f'medians of {args.repeats} interleaved runs; each replay ends within the printed'
+def report_scripted(timings, repeats):
+  """Prints the scripted tasks' timings (`task_timings`); returns their goals as (goal,
+  figure, met)."""
+  print(f'medians of {repeats} interleaved runs; each replay ends within the printed'
         ' gap (largest qpos difference) of its episode')
   print(f'  {"task":<22} {"steps":>5} {"episode":>9} {"physics":>9} {"floor":>9}'
         f' {"episode/physics":>16} {"floor/physics":>14} {"episode/floor":>14} {"gap":>8}'
@@ -270,16 +266,12 @@ def main():
     print(f'  {name:<22} {steps:>5} {episode * 1000:>7.1f}ms {physics * 1000:>7.1f}ms'
           f' {floor * 1000:>7.1f}ms {episode / physics:>15.2f}x {floor / physics:>13.2f}x'
           f' {ratio:>13.3f}x {gap:>8.1g}   {"met" if met else "NOT met"}')
+  return goals
 
-  for label_, policy, _, _, _, ratio, to_joint, _ in agents.report(args.repeats):
-    if label_ == 'joint':
-      goals.append((f'agent joint mode, {policy} policy, at most {agents.JOINT_GOAL:g}x its'
-                    ' physics', f'{ratio:.3f}x', ratio <= agents.JOINT_GOAL))
-    elif label_ == 'ee_delta':
-      goals.append((f'ee_delta, {policy} policy, at most {agents.EE_DELTA_GOAL:g}x joint'
-                    " mode's ratio", f'{to_joint:.3f}x', to_joint <= agents.EE_DELTA_GOAL))
 
-  scripted = timings['pick_place'][1]
+def report_chapter(scripted):
+  """Prints the chapter's algorithm's episode time (median of three) against `scripted`, our
+  pick_place's (s)."""
   chapter_times, chapter = [], None
   for _ in range(3):
     start = time.process_time()
@@ -288,6 +280,25 @@ def main():
   chapter_s = statistics.median(chapter_times)
   print(f'chapter algorithm on the same model: {chapter_s * 1000:.1f} ms, {chapter_s / scripted:.2f}x'
         f' ours (it succeeds={chapter[2]} at {chapter[1]:.4f} m in {chapter[0]} steps)')
+
+
+def main():
+  parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+  parser.add_argument('--repeats', type=int, default=7)
+  args = parser.parse_args()
+
+  print(machine())
+  timings = task_timings(args.repeats)
+  goals = report_scripted(timings, args.repeats)
+  for label_, policy, _, _, _, ratio, to_joint, _ in agents.report(args.repeats):
+    if label_ == 'joint':
+      goals.append((f'agent joint mode, {policy} policy, at most {agents.JOINT_GOAL:g}x its'
+                    ' physics', f'{ratio:.3f}x', ratio <= agents.JOINT_GOAL))
+    elif label_ == 'ee_delta':
+      goals.append((f'ee_delta, {policy} policy, at most {agents.EE_DELTA_GOAL:g}x joint'
+                    " mode's ratio", f'{to_joint:.3f}x', to_joint <= agents.EE_DELTA_GOAL))
+
+  report_chapter(timings['pick_place'][1])
 
   print(f'cProfile of the scripted pick_place, {PROFILE_EPISODES} episodes, top {PROFILE_ROWS}'
         ' by own time:')

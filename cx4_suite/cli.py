@@ -112,10 +112,14 @@ def build_parser():
   """Returns the parser of every subcommand."""
   parser = _Parser(prog=PROG, description='Viewer-free evaluation of the cx4 tasks.')
   commands = parser.add_subparsers(title='commands', metavar='COMMAND', required=True)
-
   listing = commands.add_parser('list', help='the tasks and their tunable parameters')
   listing.set_defaults(run=_list)
+  for add in (_add_eval, _add_sweep, _add_render, _add_plot, _add_view, _add_demos):
+    add(commands)
+  return parser
 
+
+def _add_eval(commands):
   evaluating = commands.add_parser('eval', help='run episodes of one task')
   evaluating.add_argument('task', metavar='TASK')
   _add_episodes(evaluating)
@@ -125,6 +129,8 @@ def build_parser():
   evaluating.add_argument('--out', metavar='FILE', help='also write the results as JSON')
   evaluating.set_defaults(run=_eval)
 
+
+def _add_sweep(commands):
   sweeping = commands.add_parser('sweep', help='run a grid of task parameters')
   sweeping.add_argument('task', metavar='TASK')
   sweeping.add_argument('--grid', action='append', default=[], metavar='KEY=V1,V2,...',
@@ -143,6 +149,8 @@ def build_parser():
                         help='run only the runs missing from --out')
   sweeping.set_defaults(run=_sweep)
 
+
+def _add_render(commands):
   rendering = commands.add_parser('render', help='record an episode: .mp4, .gif, or .png'
                                                  ' (its last frame)')
   rendering.add_argument('task', metavar='TASK')
@@ -162,6 +170,8 @@ def build_parser():
                          help='.mp4 or .gif (cx4_suite[video]), or .png for the last frame')
   rendering.set_defaults(run=_render)
 
+
+def _add_plot(commands):
   plotting = commands.add_parser('plot', help="plot a sweep's metric against a parameter")
   plotting.add_argument('file', metavar='FILE.jsonl')
   plotting.add_argument('--x', required=True, metavar='KEY', help='a task parameter, or seed')
@@ -170,12 +180,16 @@ def build_parser():
   plotting.add_argument('--out', required=True, metavar='FILE.png')
   plotting.set_defaults(run=_plot)
 
+
+def _add_view(commands):
   viewing = commands.add_parser('view', help="dm_control's interactive viewer (needs a display)")
   viewing.add_argument('task', metavar='TASK')
   viewing.add_argument('--camera', metavar='NAME', help='camera preset to start from')
   _add_settings(viewing)
   viewing.set_defaults(run=_view)
 
+
+def _add_demos(commands):
   recording = commands.add_parser('demos', help="record the task's expert as a Minari dataset"
                                                 ' (cx4_suite[demos])')
   recording.add_argument('task', metavar='TASK')
@@ -185,7 +199,6 @@ def build_parser():
   recording.add_argument('--out', required=True, metavar='DATASET_ID',
                          help='a new Minari dataset id, such as cx4/pick_place/expert-v0')
   recording.set_defaults(run=_demos)
-  return parser
 
 
 def _add_episodes(parser):

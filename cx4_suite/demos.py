@@ -101,25 +101,10 @@ def record(task_name, dataset_id, episodes=1, seed=0, task_kwargs=None, action_n
         f'task {task_name!r} with task_kwargs {kwargs!r} is scripted (its action space is'
         ' empty): demonstrations need an agent task, such as pick_place with'
         " controller='agent', or reach")
-  policy = cx4_gym.expert_policy(env)
-  labelled = _ExpertInfo(env, policy)
+  labelled = _ExpertInfo(env, cx4_gym.expert_policy(env))
   collector = minari.DataCollector(labelled, record_infos=True)
-  low, high = env.action_space.low, env.action_space.high
   try:
-    steps, successes = 0, 0
-    for episode_seed in seeds:
-      noise = np.random.RandomState(episode_seed)
-      observation, info = collector.reset(seed=episode_seed)
-      terminated = truncated = False
-      while not (terminated or truncated):
-        labelled.expert_action = policy(observation)
-        action = labelled.expert_action
-        if action_noise:
-          action = np.clip(action + noise.normal(0.0, action_noise, action.shape), low,
-                           high).astype(action.dtype)
-        observation, _, terminated, truncated, info = collector.step(action)
-        steps += 1
-      successes += info['is_success']
+    steps, successes = _run_episodes(collector, labelled, seeds, action_noise)
     with warnings.catch_warnings():
       warnings.filterwarnings('ignore', message=OPTIONAL_METADATA_ADVICE, category=UserWarning)
       collector.create_dataset(
@@ -133,13 +118,36 @@ def record(task_name, dataset_id, episodes=1, seed=0, task_kwargs=None, action_n
                    env.spec.kwargs['task_kwargs'].get('action', 'joint'))
 
 
+def _run_episodes(collector, labelled, seeds, action_noise):
+  """Runs the expert of `labelled` (an `_ExpertInfo`) for an episode a seed through the
+  Minari `collector`, each action with `action_noise`; returns (steps, successes)."""
+  space = labelled.action_space
+  steps, successes = 0, 0
+  for episode_seed in seeds:
+    noise = np.random.RandomState(episode_seed)
+    observation, info = collector.reset(seed=episode_seed)
+    terminated = truncated = False
+    while not (terminated or truncated):
+      labelled.expert_action = labelled.policy(observation)
+      action = labelled.expert_action
+      if action_noise:
+        action = np.clip(action + noise.normal(0.0, action_noise, action.shape), space.low,
+                         space.high).astype(action.dtype)
+      observation, _, terminated, truncated, info = collector.step(action)
+      steps += 1
+    successes += info['is_success']
+  return steps, successes
+
+
 class _ExpertInfo(gymnasium.Wrapper):
   """Adds the expert's decision to every info: 'expert_phase', the phase whose decision chose
   the step's action ('' at a reset, before any decision), and 'expert_action', the action
-  the expert chose (zeros at a reset), which `record` sets before each step."""
+  the expert chose (zeros at a reset), which `_run_episodes` sets before each step from
+  `policy`, the expert (`cx4_gym.expert_policy`)."""
 
   def __init__(self, env, policy):
     super().__init__(env)
+    self.policy = policy
     self._expert = policy.expert
     self.expert_action = None
 

@@ -539,22 +539,11 @@ class DifferentialSolver(_ScratchArm):
     dx, dy, dz = finger_axis
     norm = math.sqrt(dx * dx + dy * dy + dz * dz)
     dx, dy, dz = dx / norm, dy / norm, dz / norm
-    model, data = self._model, self._data
-    mujoco.mj_kinematics(model, data)
-    sx, sy, sz = self._site_position.tolist()
-    xx, m01, zx, xy, m11, zy, xz, m21, zz = self._site_matrix.tolist()
-    last = self._last_targets
-    if last is not None:  # judge the last step by its own targets
-      (px, py, pz), (qx, qy, qz), (fx, fy, fz) = last
-      ex, ey, ez = px - sx, py - sy, pz - sz
-      rx = qy * xz - qz * xy + zy * fz - zz * fy
-      ry = qz * xx - qx * xz + zz * fx - zx * fz
-      rz = qx * xy - qy * xx + zx * fy - zy * fx
-      ratio2 = (ex * ex + ey * ey + ez * ez + rx * rx + ry * ry + rz * rz) / self._last_error2
-      if ratio2 > self._grow2 and self.lambda2 < self._max_lambda2:
-        self._set_lambda2(min(self._max_lambda2, self.lambda2 * self._factor))
-      elif ratio2 < self._shrink2 and self.lambda2 > self._min_lambda2:
-        self._set_lambda2(max(self._min_lambda2, self.lambda2 / self._factor))
+    mujoco.mj_kinematics(self._model, self._data)
+    site = sx, sy, sz = self._site_position.tolist()
+    matrix = xx, _, zx, xy, _, zy, xz, _, zz = self._site_matrix.tolist()
+    if self._last_targets is not None:
+      self._adapt_damping(site, matrix)
     ex, ey, ez = tx - sx, ty - sy, tz - sz
     ax, ay, az = by * xz - bz * xy, bz * xx - bx * xz, bx * xy - by * xx
     fx, fy, fz = zy * dz - zz * dy, zz * dx - zx * dz, zx * dy - zy * dx
@@ -568,8 +557,33 @@ class DifferentialSolver(_ScratchArm):
         or not math.isfinite(position_error + axis_error)):
       return self._qpos
     rx, ry, rz = ax + fx, ay + fy, az + fz
-    # dq = J^T (J J^T + lambda^2 I)^-1 e: a square J leaves no null space. MuJoCo's own
-    # matrix functions: for 6x6 they cost less than numpy's calls.
+    self._error[:] = (ex, ey, ez, rx, ry, rz)
+    self._last_targets = ((tx, ty, tz), (bx, by, bz), (dx, dy, dz))
+    self._last_error2 = error2 + rx * rx + ry * ry + rz * rz
+    return self._take_step()
+
+  def _adapt_damping(self, site, matrix):
+    """Judges the last step by its own targets, from the site's position and rotation
+    matrix (row-major) it reached: grows the damping where it left more than `grow_ratio`
+    of its error, lets it fall where it left less than `shrink_ratio`."""
+    sx, sy, sz = site
+    xx, _, zx, xy, _, zy, xz, _, zz = matrix
+    (px, py, pz), (qx, qy, qz), (fx, fy, fz) = self._last_targets
+    ex, ey, ez = px - sx, py - sy, pz - sz
+    rx = qy * xz - qz * xy + zy * fz - zz * fy
+    ry = qz * xx - qx * xz + zz * fx - zx * fz
+    rz = qx * xy - qy * xx + zx * fy - zy * fx
+    ratio2 = (ex * ex + ey * ey + ez * ez + rx * rx + ry * ry + rz * rz) / self._last_error2
+    if ratio2 > self._grow2 and self.lambda2 < self._max_lambda2:
+      self._set_lambda2(min(self._max_lambda2, self.lambda2 * self._factor))
+    elif ratio2 < self._shrink2 and self.lambda2 > self._min_lambda2:
+      self._set_lambda2(max(self._min_lambda2, self.lambda2 / self._factor))
+
+  def _take_step(self):
+    """Moves the joints by dq = J^T (J J^T + lambda^2 I)^-1 e for the error `_error` (a
+    square J leaves no null space), within their limits; returns them."""
+    # MuJoCo's own matrix functions: for 6x6 they cost less than numpy's calls.
+    model, data = self._model, self._data
     jacobian, damped, solution = self._jacobian, self._damped, self._solution
     mujoco.mj_comPos(model, data)
     mujoco.mj_jacSite(model, data, self._jacobian_position, self._jacobian_rotation,
@@ -577,9 +591,7 @@ class DifferentialSolver(_ScratchArm):
     mujoco.mju_mulMatMatT(damped, jacobian, jacobian)
     mujoco.mju_addTo(self._damped_flat, self._diagonal)
     mujoco.mju_cholFactor(damped, 0.0)
-    error = self._error
-    error[:] = (ex, ey, ez, rx, ry, rz)
-    mujoco.mju_cholSolve(solution, damped, error)
+    mujoco.mju_cholSolve(solution, damped, self._error)
     mujoco.mju_mulMatTVec(self._full_step, jacobian, solution)
     qpos = self._qpos
     mujoco.mju_addTo(qpos, self._arm_step)
@@ -592,8 +604,6 @@ class DifferentialSolver(_ScratchArm):
         qpos[i] = high
       i += 1
     self.stepped = True
-    self._last_targets = ((tx, ty, tz), (bx, by, bz), (dx, dy, dz))
-    self._last_error2 = error2 + rx * rx + ry * ry + rz * rz
     return qpos
 
 

@@ -227,25 +227,7 @@ def sweep_figure(records, x, y, hue=None, out=None):
       output-file policy refuses (`outputs`), or keys that are not strings.
     errors.OutputFileError: when writing the file fails (a full disk), naming it.
   """
-  _check_suffix(out)
-  if out is not None:
-    outputs.check(out, 'out')
-  for role, key in (('x', x), ('y', y), ('hue', hue)):
-    if not (isinstance(key, str) or (role == 'hue' and key is None)):
-      raise validation.invalid(role, 'must be the name of a key of the records (a str)', key)
-  source = records
-  if isinstance(records, (str, bytes, os.PathLike)):
-    records = read_records(records)
-  records = list(records)
-  if not records:
-    raise validation.invalid('records', 'must hold at least one run', source,
-                             f'{os.fsdecode(source)!r}, which holds none'
-                             if isinstance(source, (str, bytes, os.PathLike)) else None)
-  run_keys = [key for key in RUN_KEYS if any(key in r for r in records)]
-  _check_key('x', x, records, 'params', extra=run_keys)
-  _check_key('y', y, records, 'metrics')
-  if hue is not None:
-    _check_key('hue', hue, records, 'params', extra=run_keys)
+  records = _checked_sweep(records, x, y, hue, out)
   usable = [r for r in records if r.get('error') is None]
   rate = all(isinstance(r['metrics'].get(y), bool) for r in usable if y in r['metrics'])
   errored = [r for r in records if r.get('error') is not None]
@@ -266,6 +248,38 @@ def sweep_figure(records, x, y, hue=None, out=None):
                   marker='o', capsize=3, label=label)
   if not numeric_x:
     axis.set_xticks(range(len(categories)), [str(c) for c in categories])
+  _label_sweep_axis(axis, records, x, y, hue, rate, len(errored))
+  return _save(figure, out)
+
+
+def _checked_sweep(records, x, y, hue, out):
+  """Returns `records` (read from their file if a path) as a list, after checking the
+  arguments of `sweep_figure`."""
+  _check_suffix(out)
+  if out is not None:
+    outputs.check(out, 'out')
+  for role, key in (('x', x), ('y', y), ('hue', hue)):
+    if not (isinstance(key, str) or (role == 'hue' and key is None)):
+      raise validation.invalid(role, 'must be the name of a key of the records (a str)', key)
+  source = records
+  if isinstance(records, (str, bytes, os.PathLike)):
+    records = read_records(records)
+  records = list(records)
+  if not records:
+    raise validation.invalid('records', 'must hold at least one run', source,
+                             f'{os.fsdecode(source)!r}, which holds none'
+                             if isinstance(source, (str, bytes, os.PathLike)) else None)
+  run_keys = [key for key in RUN_KEYS if any(key in r for r in records)]
+  _check_key('x', x, records, 'params', extra=run_keys)
+  _check_key('y', y, records, 'metrics')
+  if hue is not None:
+    _check_key('hue', hue, records, 'params', extra=run_keys)
+  return records
+
+
+def _label_sweep_axis(axis, records, x, y, hue, rate, errors_count):
+  """Labels a sweep figure's axis: its axes, a rate's range, the grid, the legend, the title
+  with the runs that ended with an error."""
   axis.set_xlabel(x)
   axis.set_ylabel(f'{y} (rate)' if rate else f'{y} (mean, min to max)')
   if rate:
@@ -274,8 +288,7 @@ def sweep_figure(records, x, y, hue=None, out=None):
   if hue is not None:
     axis.legend()
   task = ', '.join(sorted({str(r['task']) for r in records}))
-  axis.set_title(f'{task}: {y} against {x}' + _errors_note(len(errored), rate))
-  return _save(figure, out)
+  axis.set_title(f'{task}: {y} against {x}' + _errors_note(errors_count, rate))
 
 
 def _as_failures(records, y):
