@@ -4,7 +4,9 @@
 follows its commands through IK (`follower.IkFollower`); the action spec is
 empty. An episode ends once the machine is done and the object has settled
 for the settle time, or when the machine fails, and is judged as
-`manipulation.PickPlaceTask` judges it, with the machine's own failures first.
+`manipulation.PickPlaceTask` judges it, its failures named in order: an obstacle
+touched, the machine's own failure, the tool falling behind its command, the time
+limit, and then where the object rests.
 """
 
 import math
