@@ -184,9 +184,8 @@ def grasp_contacts(grasp):
   """Returns the `add_object` contact arguments that make an added cube grip as the scene's
   object does under `grasp` (friction triple, condim)."""
   contacts = FRICTION_CONTACTS if grasp == 'friction' else WELD_CONTACTS
-  rolling = composers.SetObjectFriction.rolling
   return dict(friction=(grasp_settings(grasp)['friction'], contacts['torsional_friction'],
-                        rolling), condim=contacts['condim'])
+                        model.OBJECT_FRICTION[2]), condim=contacts['condim'])
 
 
 def plan_task(plan, scene=(), grasp=_PARAMS.grasp, profile=_PARAMS.profile,
