@@ -370,12 +370,11 @@ class TrackingSolver:
   Each solve starts from the previous solution, and with `predict` from the
   previous solution plus its change, a first-order prediction: along a smooth
   Cartesian path it leaves the iteration a fraction of the step's motion to
-  correct, so most solves take no iteration or one (93% of them, 0.37 iterations
-  a solve, over five randomised scripted pick_place episodes solved every step; 86%,
-  0.88 a solve, as ee_delta's 'converged' IK under the expert, whose iterations
-  benchmarks/agents.py counts per control step). Predict only fully constrained
-  solves (position and tool axis): in a redundant one the change also carries the
-  null-space pull, which the prediction would repeat and grow into a drift.
+  correct, so a solve takes few iterations: benchmarks/agents.py counts 0.84-0.85
+  a control step for ee_delta's 'converged' IK under the expert, against 3.03 under
+  a random policy (BENCHMARKS.md). Predict only fully constrained solves (position
+  and tool axis): in a redundant one the change also carries the null-space pull,
+  which the prediction would repeat and grow into a drift.
   """
 
   def __init__(self, solver, predict=True):

@@ -1,20 +1,19 @@
 """The base of the cx4 tasks: dm_control.suite's `base.Task` contract, and the interface
 that evaluation, sweeps, rendering and plots rely on.
 
-Importing `dm_control.suite` imports every domain of dm_control's own suite
-(206 modules, scipy among them), in every process, sweep workers included:
-measured in a process that had imported cx4_suite (dm_control 1.0.53, two shared
-cores), 0.25-0.30 s of CPU time (0.46-0.63 s wall) and 20 MB more resident
-memory. This class keeps the same contract without that import: `random`,
-`visualize_reward` (the self/effector/target materials blend towards their
-_highlight variants as the reward rises, reward ** 4, as in dm_control), the
-action spec of the physics' actuators, and `before_step` writing the action to
-the controls, all through dm_control's public API
-(`tests/test_dm_control_adapter.py` checks it against `dm_control.suite.base.Task`
-of the installed release). On top of it every cx4 task has `set_up`, `state`,
+Importing `dm_control.suite` imports every domain of dm_control's own suite (206
+modules, scipy among them), in every process, sweep workers included: measured in a
+process that had imported cx4_suite (dm_control 1.0.53, two shared cores), 0.25-0.31 s
+of CPU time and 18-20 MB more resident memory (VmRSS). This class keeps the same
+contract without that import: `random`, `visualize_reward` (the self/effector/target
+materials blend towards their _highlight variants as the reward rises, reward ** 4, as
+in dm_control), the action spec of the physics' actuators, and `before_step` writing the
+action to the controls, all through dm_control's public API
+(`tests/test_dm_control_adapter.py` checks it against `dm_control.suite.base.Task` of
+the installed release). On top of it every cx4 task has `set_up`, `state`,
 `commanded_position`, `success`, `failure_reason`, `episode_metrics` and
-`expert_policy`, with the defaults below. `AgentTask` is the base of the tasks
-an agent acts in, in one of `actions.MODES`.
+`expert_policy`, with the defaults below. `AgentTask` is the base of the tasks an agent
+acts in, in one of `actions.MODES`.
 """
 
 import math

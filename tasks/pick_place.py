@@ -64,6 +64,8 @@ def pick_place(profile=_PARAMS.profile, grasp=_PARAMS.grasp, controller='scripte
                time_limit=None, random=None, environment_kwargs=None):
   """Returns the chapter's pick-and-place: a 1.5 cm cube carried 0.30 m with a weld grasp.
 
+  Over 60 lines for its 28 parameters' documentation; the body is a dozen statements.
+
   Args:
     profile: the profile of every motion, a name of `trajectory.PROFILES` other than
       'step' (a LIFT of one control step cannot show the object rising with the gripper).
@@ -117,8 +119,7 @@ def pick_place(profile=_PARAMS.profile, grasp=_PARAMS.grasp, controller='scripte
   names = checks.origins(user_scene)
   return pick_place_env.build(
       physics, params, manipulation.TOLERANCE, names, controller=controller, action=action,
-      reward=reward,
-      terminate_on_success=terminate_on_success, randomize=randomize,
+      reward=reward, terminate_on_success=terminate_on_success, randomize=randomize,
       settle_time=common.duration('settle_time', settle_time, MAX_SETTLE_TIME, allow_zero=True),
       time_limit=episode_time_limit(time_limit, controller), random=random,
       environment_kwargs=environment_kwargs, scene=user_scene)

@@ -95,20 +95,9 @@ def build(physics, params, tolerance, names, controller, action, reward, termina
       `tasks.obstacles`, `plans.check_in_scene`).
   """
   plan = plans.pick_and_place() if plan is None else plan
-  validation.choice('action', action, actions_lib.MODES)
-  validation.choice('reward', reward, rewards.REWARDS)
-  terminate_on_success = validation.boolean('terminate_on_success', terminate_on_success)
-  if controller == 'scripted':
-    _check_agent_only(action=(action, 'joint'), reward=(reward, 'dense'),
-                      terminate_on_success=(terminate_on_success, True))
-  randomize = validation.boolean('randomize', randomize)
-  common.check_environment_kwargs(environment_kwargs)
-  plans.check_in_scene(plan, physics.object_names(), physics.goal_names(),
-                       physics.object_starts(), common.CONTROL_TIMESTEP)
-  if controller == 'agent':
-    experts.check_followable(plan)
-  checks.check_lift(params, common.CONTROL_TIMESTEP)
-  _check_variation(physics.variation, randomize)
+  terminate_on_success, randomize = _check_arguments(
+      physics, params, plan, controller, action, reward, terminate_on_success, randomize,
+      environment_kwargs)
   kinds = dict(randomize=randomize, support=support, random=random, plan=plan,
                separation=separation)
   if controller == 'scripted':
@@ -129,6 +118,27 @@ def build(physics, params, tolerance, names, controller, action, reward, termina
         checks.check_plan_time(params, physics, layouts, time_limit, settle_time,
                                common.CONTROL_TIMESTEP, plan)
   return env
+
+
+def _check_arguments(physics, params, plan, controller, action, reward, terminate_on_success,
+                     randomize, environment_kwargs):
+  """Checks `build`'s arguments and the plan against the scene's names and the lift's
+  timing, before any task is made; returns (terminate_on_success, randomize) as bools."""
+  validation.choice('action', action, actions_lib.MODES)
+  validation.choice('reward', reward, rewards.REWARDS)
+  terminate_on_success = validation.boolean('terminate_on_success', terminate_on_success)
+  if controller == 'scripted':
+    _check_agent_only(action=(action, 'joint'), reward=(reward, 'dense'),
+                      terminate_on_success=(terminate_on_success, True))
+  randomize = validation.boolean('randomize', randomize)
+  common.check_environment_kwargs(environment_kwargs)
+  plans.check_in_scene(plan, physics.object_names(), physics.goal_names(),
+                       physics.object_starts(), common.CONTROL_TIMESTEP)
+  if controller == 'agent':
+    experts.check_followable(plan)
+  checks.check_lift(params, common.CONTROL_TIMESTEP)
+  _check_variation(physics.variation, randomize)
+  return terminate_on_success, randomize
 
 
 def _agent_task(params, tolerance, action, reward, terminate_on_success, kinds):

@@ -13,6 +13,7 @@ height within 3 mm.
 
 from cx4_suite import composers
 from cx4_suite import fsm
+from cx4_suite import grasp as grasp_lib
 from cx4_suite import model
 from cx4_suite import plans
 from cx4_suite import validation
@@ -67,7 +68,7 @@ def stack(profile='trapezoid', grasp='weld', cubes=2, controller='scripted', act
     random: seed or `numpy.random.RandomState`.
     environment_kwargs: passed to `control.Environment`.
   """
-  validation.choice('grasp', grasp, tuple(CUBES))
+  validation.choice('grasp', grasp, tuple(grasp_lib.GRASPS))
   cubes = validation.integer('cubes', cubes, 2, MAX_CUBES)
   top, lower = CUBES[grasp]
   settings = pick_place.grasp_settings(grasp)
