@@ -1,11 +1,12 @@
-"""The scripted machine: runs a plan (`cx4_suite.plans`), state by state, one control step at a time.
+"""The scripted machine: runs a plan (`cx4_suite.plans`) state by state, a control step at a time.
 
 The chapter's pick-and-place is the plan `pick() + place()`: fourteen states,
 seven motions and gripper actions (APPROACH, DESCEND, GRASP, LIFT, MOVE, PLACE,
 RELEASE), six dwells (DWELL_A .. DWELL_F) between them, and DONE. Other plans
 run the same states for each object they pick and place, and MOVE_TO, RETREAT
 and WAIT for their other primitives; FAILED ends an episode whose grasp did not
-hold or whose object was lost. Each motion is a straight Cartesian
+hold, whose object did not rise in LIFT or was lost, or whose wait(until=...)
+ran out of time (`failure_reason` says which). Each motion is a straight Cartesian
 `motion.Segment` timed by a profile of `trajectory.PROFILES` (the chapter's
 trapezoid by default); a dwell holds the last joint targets; the gripper
 closes and opens along a smoothstep. How an object is held (the chapter's
@@ -20,8 +21,10 @@ judgement, an object come to rest).
 
 The machine reads the physics and returns a Cartesian `Command` each control
 step; it writes nothing. `follower.IkFollower` turns commands into joint
-targets, so the machine serves the scripted tasks, and as an expert policy,
-agents acting in joint space or in Cartesian steps alike.
+targets. It drives the scripted tasks only: the agent tasks' packaged expert is a
+controller of its own (`tasks.experts`), which decides from the observation
+alone, since the machine counts dwells and grip steps and remembers the grasp's
+offset, which no observation shows. Changing the machine changes no expert.
 """
 
 import dataclasses
@@ -30,17 +33,19 @@ from typing import NamedTuple, Optional
 import numpy as np
 
 from cx4_suite import errors
+from cx4_suite import failures
 from cx4_suite import grasp as grasp_lib
+from cx4_suite import model
 from cx4_suite import motion
 from cx4_suite import plans
 from cx4_suite import trajectory
 from cx4_suite import validation
 from cx4_suite.plans import (APPROACH, DWELL_A, DESCEND, DWELL_B, GRASP, DWELL_C, LIFT,
                              DWELL_D, MOVE, DWELL_E, PLACE, DWELL_F, RELEASE, DONE, MOVE_TO,
-                             RETREAT, WAIT, UP)
+                             RETREAT, WAIT)
 
 STATES = plans.pick_and_place().states  # the chapter's fourteen
-FAILED = 'FAILED'  # a grasp that did not hold or an object that was lost; see failure_reason
+FAILED = 'FAILED'  # a grasp missed, an object not lifted or lost, a wait timed out
 # The chapter's states keep their indices; the other primitives' follow FAILED.
 STATE_INDEX = {name: i for i, name in enumerate(STATES + (FAILED, MOVE_TO, RETREAT, WAIT))}
 MOTIONS = plans.MOTIONS
@@ -66,7 +71,7 @@ class PickPlaceParams:
   carry_height: float = 0.12  # m, tool point above the goal at the end of MOVE
   dwell: float = 0.5  # s, length of each dwell
   grip_time: float = 0.6  # s, to close or open the gripper
-  tool_axis: Optional[tuple] = (0.0, 0.0, -1.0)  # world direction of the tool; None: any
+  tool_axis: Optional[tuple] = model.TOP_DOWN_AXIS  # world direction of the tool; None: any
   grasp: str = 'weld'  # 'weld' (the chapter's) or 'friction': the fingers squeeze the object
 
   def __post_init__(self):
@@ -280,8 +285,9 @@ class Machine:
     if speed < plans.AT_REST_SPEED:  # 'at_rest', the one condition
       self._advance(physics)
     elif self._counter >= stage.steps:
-      self._fail(f'wait_timeout: {primitive!r} did not end within {primitive.seconds:g} s'
-                 f' (the object moves at {speed:.3f} m/s)')
+      self._fail(failures.reason(
+          failures.WAIT_TIMEOUT, f'{primitive!r} did not end within {primitive.seconds:g} s'
+                                 f' (the object moves at {speed:.3f} m/s)'))
 
   def _step_grasp(self, physics):
     """Closes the gripper; welds on the step the grasp holds.
@@ -318,6 +324,7 @@ class Machine:
       self._advance(physics)
     command = self._step_hold(physics)
     return command._replace(release_weld=True) if release else command
+
   def _rises(self, physics):
     """Returns how far (m) the tool point and the held object have risen since the grasp."""
     return (physics.end_effector_position()[2] - self._grasp_heights[0],
@@ -328,9 +335,10 @@ class Machine:
     tool_rise, object_rise = self._rises(physics)
     if object_rise >= LIFT_FOLLOW_FRACTION * tool_rise:
       return True
-    self._fail(f'not_lifted: the object {"rose" if object_rise >= 0 else "sank"}'
-               f' {abs(object_rise) * 1000:.1f} mm while the gripper rose'
-               f' {tool_rise * 1000:.1f} mm in LIFT')
+    self._fail(failures.reason(
+        failures.NOT_LIFTED, f'the object {"rose" if object_rise >= 0 else "sank"}'
+                             f' {abs(object_rise) * 1000:.1f} mm while the gripper rose'
+                             f' {tool_rise * 1000:.1f} mm in LIFT'))
     return False
 
   def _never_lifted(self, physics):
@@ -339,9 +347,11 @@ class Machine:
     tool_rise, object_rise = self._rises(physics)
     if tool_rise <= 0.0 or object_rise >= LIFT_FOLLOW_FRACTION * tool_rise:
       return None
-    return (f'not_lifted: the object {"rose" if object_rise >= 0 else "sank"}'
-            f' {abs(object_rise) * 1000:.1f} mm while the gripper rose'
-            f' {tool_rise * 1000:.1f} mm in {self.state} before it left the grasp')
+    return failures.reason(
+        failures.NOT_LIFTED, f'the object {"rose" if object_rise >= 0 else "sank"}'
+                             f' {abs(object_rise) * 1000:.1f} mm while the gripper rose'
+                             f' {tool_rise * 1000:.1f} mm in {self.state} before it left the'
+                             ' grasp')
 
   def _fail(self, reason):
     self.failure_reason = reason
@@ -362,6 +372,3 @@ class Machine:
       self._finger_axis = self.grasp.finger_axis(physics)
     if state in _TIMED and stage.steps == 0:
       self._advance(physics)  # a conditional wait has time: its seconds are above 0
-
-
-PickPlaceMachine = Machine  # the chapter's machine: a Machine of the default plan

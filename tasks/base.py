@@ -1,18 +1,19 @@
 """The base of the cx4 tasks: dm_control.suite's `base.Task` contract, and the interface
 that evaluation, sweeps, rendering and plots rely on.
 
-Importing `dm_control.suite` imports every domain of dm_control's own suite
-(scipy among them): about 60 MB and 0.9 s in every process, sweep workers
-included. This class keeps the same contract without that import: `random`,
-`visualize_reward` (the self/effector/target materials blend towards their
-_highlight variants as the reward rises, reward ** 4, as in dm_control), the
-action spec of the physics' actuators, and `before_step` writing the action to
-the controls, all through dm_control's public API
-(`tests/test_dm_control_adapter.py` checks it against `dm_control.suite.base.Task`
-of the installed release). On top of it every cx4 task has `set_up`, `state`,
+Importing `dm_control.suite` imports every domain of dm_control's own suite (206
+modules, scipy among them), in every process, sweep workers included: measured in a
+process that had imported cx4_suite (dm_control 1.0.53, two shared cores), 0.25-0.31 s
+of CPU time and 18-20 MB more resident memory (VmRSS). This class keeps the same
+contract without that import: `random`, `visualize_reward` (the self/effector/target
+materials blend towards their _highlight variants as the reward rises, reward ** 4, as
+in dm_control), the action spec of the physics' actuators, and `before_step` writing the
+action to the controls, all through dm_control's public API
+(`tests/test_dm_control_adapter.py` checks it against `dm_control.suite.base.Task` of
+the installed release). On top of it every cx4 task has `set_up`, `state`,
 `commanded_position`, `success`, `failure_reason`, `episode_metrics` and
-`expert_policy`, with the defaults below. `AgentTask` is the base of the tasks
-an agent acts in, in one of `actions.MODES`.
+`expert_policy`, with the defaults below. `AgentTask` is the base of the tasks an agent
+acts in, in one of `actions.MODES`.
 """
 
 import math
@@ -53,7 +54,6 @@ class Task(control.Task):
     """Args: random, an integer seed, a `numpy.random.RandomState`, or None."""
     self._random = random_state(random)
     self._visualize_reward = False
-    self._episode_index = -1
 
   @property
   def random(self):
@@ -71,11 +71,6 @@ class Task(control.Task):
           f'visualize_reward must be True or False, got {value!r}',
           parameter='visualize_reward', value=value)
     self._visualize_reward = bool(value)
-
-  @property
-  def episode_index(self):
-    """How many episodes began before the current one (-1 before the first)."""
-    return self._episode_index
 
   def set_up(self, physics):
     """Derives what the task needs of the compiled model of `physics`.
@@ -136,8 +131,7 @@ class Task(control.Task):
     return dm_mujoco.action_spec(physics)
 
   def initialize_episode(self, physics):
-    """Subclasses call this last: it counts the episode and sets the first colours."""
-    self._episode_index += 1
+    """Subclasses call this last: it sets the first colours."""
     self.after_step(physics)
 
   def before_step(self, action, physics):

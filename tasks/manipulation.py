@@ -18,6 +18,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from cx4_suite import failures
 from cx4_suite import ik
 from cx4_suite import model
 from cx4_suite import plans
@@ -27,24 +28,11 @@ from cx4_suite.tasks import rewards
 from cx4_suite.tasks import scenes
 
 SETTLE_TIME = 3.0  # s after DONE before success is judged (the chapter's 150 steps)
-SUCCESS_DISTANCE = 0.03  # m, object centre to goal horizontally: the chapter's threshold
-PLACE_HEIGHT_TOLERANCE = 0.005  # m, the object's bottom to the goal's height
+# The chapter's success (pick_place's, pick_place_friction's and plan_task's): the object's
+# centre within 0.03 m of the goal horizontally, the chapter's threshold, and within 5 mm of
+# its resting height. Every scripted task's reward falls off beyond its 0.03 m.
+TOLERANCE = rewards.Tolerance(xy=0.03, z=0.005)
 TRACKING_LIMIT = 0.02  # m: a tool point farther than this behind its command has not kept up
-
-# Why an episode did not succeed: the kind before the colon of `failure_reason`.
-FAILURES = {
-    'grasp_missed': 'the closed fingers did not hold the object',
-    'not_lifted': 'the object did not rise with the gripper in LIFT',
-    'dropped': 'the object left the grasp while it was carried',
-    'fingers_in_object': 'a finger pad sank into the object',
-    'tracking': f'the tool point fell more than {TRACKING_LIMIT * 1000:g} mm behind its command',
-    'timeout': 'the time limit ended the episode (in the state named)',
-    'off_goal': 'the object came to rest off the goal (by the distance given)',
-    'not_released': 'the episode ended with the object still held',
-    'moving': 'the episode ended with the object still moving',
-    'collision': 'the robot or an object touched an obstacle (named, with the part and state)',
-    'wait_timeout': "a plan's wait(until=...) did not see its condition within its seconds",
-}
 
 
 class StepFacts(NamedTuple):
@@ -83,7 +71,8 @@ class PickPlaceTask(base.Task):
   def __init__(self, params, tolerance, randomize=False, support=None, random=None, plan=None,
                separation=scenes.MIN_SEPARATION):
     """Args:
-      params: the `fsm.PickPlaceParams` of the motions (and of the expert).
+      params: the `fsm.PickPlaceParams` of the machine's motions, whose heights and grasp
+        the agents' expert reads too.
       tolerance: the `rewards.Tolerance` of where each object must rest.
       randomize: whether to draw the objects' starts, their yaws and the goals every episode.
       support: None when the goal lies on the floor, else the name of the free body
@@ -173,8 +162,9 @@ class PickPlaceTask(base.Task):
       return ''
     obstacle, other, state, time = self._collision
     where = f' in {state}' if state is not None else ''
-    return (f'collision: {other} touched obstacle {obstacle!r}{where} at {time:.2f} s'
-            f' ({self._obstacle_steps} control steps in contact)')
+    return failures.reason(
+        failures.COLLISION, f'{other} touched obstacle {obstacle!r}{where} at {time:.2f} s'
+                            f' ({self._obstacle_steps} control steps in contact)')
 
   def _randomize(self, physics):
     """Draws the start and yaw of every tower of picked objects (the objects on its bottom
@@ -234,11 +224,6 @@ class PickPlaceTask(base.Task):
       self._watched_state = self.state
       self.current_facts(physics)
 
-  def current_placement(self, physics):
-    """Returns the index of the first placement whose object does not yet rest released on
-    its target (the last once all earlier ones do)."""
-    return self.current_facts(physics)[0]
-
   def placements_done(self, physics):
     """Returns one flag a placement, in order: whether its object rests released on its
     target."""
@@ -289,7 +274,7 @@ class PickPlaceTask(base.Task):
 
   def _succeeded(self, facts):
     """Whether the current placement's `facts` make the episode a success: it is the last,
-    its object rests on its target (`current_placement` then says every earlier one does),
+    its object rests on its target (`current_facts` then says every earlier one does),
     and nothing touched an obstacle."""
     return self._collision is None and self._rests(facts)
 
@@ -304,16 +289,17 @@ class PickPlaceTask(base.Task):
       return self._collision_reason()
     the = 'the object' if facts.name == model.OBJECT_BODY else f'object {facts.name!r}'
     if not facts.released:
-      return f'not_released: {the} is still held'
+      return failures.reason(failures.NOT_RELEASED, f'{the} is still held')
     if facts.speed >= rewards.REST_SPEED:
-      return f'moving: {the} still moves at {facts.speed:.3f} m/s'
+      return failures.reason(failures.MOVING, f'{the} still moves at {facts.speed:.3f} m/s')
     index = self._index_of[facts.name]
     on = self._placements[index][2]
     target = 'the goal' if on is None else f'its target, the top of {on!r},'
     d_xy, dz = rewards.offsets(facts.object, facts.desired)
-    return (f'off_goal: {the} rests {d_xy:.4f} m from {target} horizontally (allowed'
-            f' {self.tolerance.xy:g}) and {dz:+.4f} m from its resting height (allowed'
-            f' {self.tolerance.z:g}){self._moved_text(index)}')
+    return failures.reason(
+        failures.OFF_GOAL, f'{the} rests {d_xy:.4f} m from {target} horizontally (allowed'
+                           f' {self.tolerance.xy:g}) and {dz:+.4f} m from its resting height'
+                           f' (allowed {self.tolerance.z:g}){self._moved_text(index)}')
 
   def _moved_text(self, index):
     """'; ...' saying when the object of placement `index` was found moved off its target,

@@ -4,13 +4,16 @@
 follows its commands through IK (`follower.IkFollower`); the action spec is
 empty. An episode ends once the machine is done and the object has settled
 for the settle time, or when the machine fails, and is judged as
-`manipulation.PickPlaceTask` judges it, with the machine's own failures first.
+`manipulation.PickPlaceTask` judges it, its failures named in order: an obstacle
+touched, the machine's own failure, the tool falling behind its command, the time
+limit, and then where the object rests.
 """
 
 import math
 
 import numpy as np
 
+from cx4_suite import failures
 from cx4_suite import follower
 from cx4_suite import fsm
 from cx4_suite import motion
@@ -46,7 +49,8 @@ class ScriptedPickPlace(manipulation.PickPlaceTask):
 
   @property
   def state(self):
-    """The state machine's state ('APPROACH' before the first episode)."""
+    """The state machine's state (before the first episode, the plan's first: 'APPROACH'
+    for a plan that starts with a pick, 'WAIT' for one that starts with a wait)."""
     return self._machine.state
 
   @property
@@ -124,13 +128,12 @@ class ScriptedPickPlace(manipulation.PickPlaceTask):
     """The object on its goal (`rewards.object_on_goal`); with several placements, the mean
     of each object's, measured from where it rests once placed."""
     if self._one_placement:
-      return rewards.object_on_goal(physics.object_goal_distance(),
-                                    manipulation.SUCCESS_DISTANCE)
+      return rewards.object_on_goal(physics.object_goal_distance(), manipulation.TOLERANCE.xy)
     total = 0.0
     for placement in self.placements:  # as `facts` finds each object and where it rests
       distance = math.dist(physics.object_position(placement[0]).tolist(),
                            manipulation._desired_of(physics, placement))  # pylint: disable=protected-access
-      total += rewards.object_on_goal(distance, manipulation.SUCCESS_DISTANCE)
+      total += rewards.object_on_goal(distance, manipulation.TOLERANCE.xy)
     return total / len(self.placements)
 
   def get_termination(self, physics):
@@ -152,10 +155,11 @@ class ScriptedPickPlace(manipulation.PickPlaceTask):
     if machine.failed:
       return machine.failure_reason
     if self._worst_tracking > manipulation.TRACKING_LIMIT:
-      return (f'tracking: the tool point fell {self._worst_tracking * 1000:.1f} mm behind its'
-              f' command (allowed {manipulation.TRACKING_LIMIT * 1000:g} mm)')
+      return failures.reason(
+          failures.TRACKING, f'the tool point fell {self._worst_tracking * 1000:.1f} mm behind'
+                             f' its command (allowed {manipulation.TRACKING_LIMIT * 1000:g} mm)')
     if not self._finished:
-      return f'timeout: in {machine.state} at {physics.data.time:.2f} s'
+      return failures.reason(failures.TIMEOUT, f'in {machine.state} at {physics.data.time:.2f} s')
     return self._failure(facts)
 
   def episode_metrics(self, physics):
