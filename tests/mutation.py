@@ -1,0 +1,262 @@
+"""`make mutation`: mutmut 3 over the modules that hold rules, each against the tests that
+cover it, on the committed tree; writes TESTING.md.
+
+Each module is mutated in a copy of `git archive HEAD` laid out as the package installs
+(tasks/ inside cx4_suite/, as cx4_suite.tasks), so the mutants are the modules the tests
+import. mutmut records which of the module's tests call each function and runs, for each
+mutant, only those (fastest first, stopping at the first failure). A surviving mutant is
+either killed by a new test or listed in tests/mutation_equivalents.py with the reason it
+cannot change behaviour; TESTING.md says which.
+
+mutmut 3 mutates code inside functions only: the numbers at the top of a module are pinned
+by tests/test_stated_numbers.py (the README's and the docstrings' numbers, each asserted as
+that number), which this script runs as a check of its own on the same tree.
+
+  .venv-mutation/bin/python tests/mutation.py [--modules grasp,rewards] [--out TESTING.md]
+"""
+
+import argparse
+import configparser
+import datetime
+import json
+import os
+import pathlib
+import platform
+import shutil
+import subprocess
+import sys
+import tarfile
+import time
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+WORK = ROOT / 'out' / 'mutation'
+MODULE_TIMEOUT = 1800  # s, one module's mutmut run at most
+
+# module (its path in the installed package) -> the test files that cover it
+MODULES = {
+    'cx4_suite/tasks/rewards.py': ['tests/test_rewards.py', 'tests/test_rewards_units.py'],
+    'cx4_suite/grasp.py': ['tests/test_grasp_units.py', 'tests/test_grasp.py'],
+    'cx4_suite/validation.py': ['tests/test_validation.py', 'tests/test_validation_units.py'],
+    'cx4_suite/results.py': ['tests/test_results.py', 'tests/test_results_units.py'],
+    'cx4_suite/sweeps.py': ['tests/test_sweep.py', 'tests/test_sweeps_units.py'],
+    'cx4_suite/suite.py': ['tests/test_suite.py', 'tests/test_suite_units.py'],
+    'cx4_suite/tasks/obstacles.py': ['tests/test_obstacles.py'],
+    'cx4_suite/tasks/scenes.py': ['tests/test_scenes.py'],
+    'cx4_suite/tasks/experts.py': ['tests/test_experts.py'],
+    'cx4_suite/tasks/manipulation.py': ['tests/test_manipulation.py'],
+    'cx4_suite/plans.py': ['tests/test_plans.py', 'tests/test_plan_units.py'],
+    'cx4_suite/fsm.py': ['tests/test_fsm.py'],
+}
+MUTMUT_STATUSES = ('killed', 'timeout', 'survived', 'no tests', 'suspicious', 'segfault',
+                   'not checked')
+
+
+def short_name(module):
+  """Returns the module's name without folders and suffix: 'rewards' for its tasks path."""
+  return pathlib.Path(module).stem
+
+
+def committed_tree(destination):
+  """Extracts HEAD into `destination`, laid out as installed; returns HEAD's commit."""
+  commit = subprocess.run(['git', 'rev-parse', 'HEAD'], cwd=ROOT, check=True,
+                          capture_output=True, text=True).stdout.strip()
+  archive = subprocess.run(['git', 'archive', '--format=tar', 'HEAD'], cwd=ROOT, check=True,
+                           capture_output=True).stdout
+  tree = destination / 'tree'
+  tree.mkdir(parents=True)
+  (destination / 'head.tar').write_bytes(archive)
+  with tarfile.open(destination / 'head.tar') as tar:
+    tar.extractall(tree, filter='data')
+  for folder in ('tasks', 'xml', 'viewer_configs'):
+    shutil.move(str(tree / folder), str(tree / 'cx4_suite' / folder))
+  return commit
+
+
+def write_config(tree, module, tests):
+  """Writes the tree's setup.cfg: the project's pytest settings and mutmut's for `module`."""
+  config = configparser.ConfigParser(interpolation=None)
+  config.read(tree / 'setup.cfg')
+  kept = {section: dict(config[section]) for section in ('tool:pytest',)}
+  config = configparser.ConfigParser(interpolation=None)
+  config.read_dict(kept)
+  config['mutmut'] = {
+      'source_paths': 'cx4_suite',
+      'only_mutate': module,
+      'pytest_add_cli_args_test_selection': '\n' + '\n'.join(tests),
+      'pytest_add_cli_args': '\n-p\nno:cacheprovider\n-p\nno:xdist',
+      'use_git_change_detection': 'false',
+  }
+  with open(tree / 'setup.cfg', 'w', encoding='utf-8') as out:
+    config.write(out)
+  for name in ('pyproject.toml',):
+    (tree / name).unlink(missing_ok=True)
+
+
+def run_module(base, module, tests, workers):
+  """Runs mutmut over `module` in a copy of the tree; returns its folder and the wall time."""
+  folder = WORK / short_name(module)
+  shutil.rmtree(folder, ignore_errors=True)
+  shutil.copytree(base / 'tree', folder)
+  write_config(folder, module, tests)
+  env = dict(os.environ, MUJOCO_GL=os.environ.get('MUJOCO_GL', 'egl'), PYTHONHASHSEED='0')
+  mutmut = pathlib.Path(sys.executable).parent / 'mutmut'
+  start = time.monotonic()
+  with open(folder / 'mutmut.log', 'w', encoding='utf-8') as log:
+    completed = subprocess.run([str(mutmut), 'run', '--max-children', str(workers)], cwd=folder,
+                               env=env, stdout=log, stderr=subprocess.STDOUT,
+                               timeout=MODULE_TIMEOUT, check=False)
+  elapsed = time.monotonic() - start
+  if completed.returncode != 0:
+    raise RuntimeError(f'mutmut failed on {module} (status {completed.returncode}): see'
+                       f' {folder / "mutmut.log"}')
+  return folder, elapsed
+
+
+def mutant_results(folder, module):
+  """Returns {mutant name: status} of `module`'s run in `folder`."""
+  sys.path.insert(0, str(folder))
+  from mutmut.stats import status_by_exit_code  # pylint: disable=import-outside-toplevel
+  meta = json.loads((folder / 'mutants' / (module + '.meta')).read_text(encoding='utf-8'))
+  return {name: status_by_exit_code[code] for name, code in meta['exit_code_by_key'].items()}
+
+
+def mutant_diff(folder, name):
+  """Returns the diff mutmut shows for mutant `name`, run in `folder`."""
+  mutmut = pathlib.Path(sys.executable).parent / 'mutmut'
+  shown = subprocess.run([str(mutmut), 'show', name], cwd=folder, capture_output=True,
+                         text=True, check=False).stdout
+  return '\n'.join(line for line in shown.splitlines()[1:] if line.strip())
+
+
+def changed_line(diff):
+  """Returns the mutated line of a diff, stripped: what an equivalent is matched by."""
+  added = [line[1:].strip() for line in diff.splitlines()
+           if line.startswith('+') and not line.startswith('+++')]
+  return added[0] if added else ''
+
+
+def function_of(name):
+  """Returns the function a mutant name belongs to: 'x_holding' of '...x_holding__mutmut_3'."""
+  mangled = name.rpartition('.')[2].partition('__mutmut_')[0]
+  if mangled.startswith('x_'):
+    return mangled[2:]
+  return mangled[1:].strip('\u01c1').replace('\u01c1', '.')  # xǁClassǁmethod
+
+
+def load_equivalents():
+  """Returns {(module, function, mutated line): reason} from tests/mutation_equivalents.py."""
+  sys.path.insert(0, str(ROOT / 'tests'))
+  import mutation_equivalents  # pylint: disable=import-outside-toplevel
+  return {(module, function, line): reason
+          for module, function, line, reason in mutation_equivalents.EQUIVALENTS}
+
+
+def summarise(module, folder, equivalents):
+  """Returns the module's counts and its survivors, each with its diff and any reason."""
+  statuses = mutant_results(folder, module)
+  counts = {status: sum(1 for s in statuses.values() if s == status)
+            for status in MUTMUT_STATUSES}
+  survivors = []
+  for name, status in sorted(statuses.items()):
+    if status in ('killed', 'timeout'):
+      continue
+    diff = mutant_diff(folder, name)
+    function = function_of(name)
+    reason = equivalents.get((module, function, changed_line(diff)))
+    survivors.append({'name': name, 'status': status, 'function': function, 'diff': diff,
+                      'equivalent': reason})
+  return counts, survivors
+
+
+def score(counts, survivors):
+  """Returns (made, killed, equivalent, survived, the killed share of the non-equivalent)."""
+  made = sum(counts.values())
+  killed = counts['killed'] + counts['timeout']
+  equivalent = sum(1 for s in survivors if s['equivalent'])
+  survived = len(survivors) - equivalent
+  share = killed / (made - equivalent) if made > equivalent else 1.0
+  return made, killed, equivalent, survived, share
+
+
+def report(commit, rows, seconds, stated_numbers, out):
+  """Writes TESTING.md from the modules' rows."""
+  lines = [
+      '# Mutation testing', '',
+      f'Written by `make mutation` (tests/mutation.py) on {datetime.date.today()} from commit',
+      f'`{commit}` (its `git archive`, so the run is of the committed tree), mutmut'
+      f' {mutmut_version()}, Python {platform.python_version()}, {os.cpu_count()} cores,'
+      f' in {seconds / 60:.1f} min of wall time.', '',
+      'Each module is mutated on its own and its mutants run against the tests that cover it'
+      ' (the files in the table; of those, mutmut runs for a mutant only the tests that call'
+      ' its function). A mutant is killed when a test fails or times out. Every survivor is'
+      ' below: killed by a test since, or equivalent (no input can tell it from the'
+      ' original), with the reason (tests/mutation_equivalents.py). The score is killed'
+      ' over made less equivalent; the goal is 90% in every module.', '',
+      'mutmut 3 mutates code inside functions only. The numbers at the top of the modules'
+      ' are pinned by tests/test_stated_numbers.py, each as the number the README or a'
+      f' docstring states: {stated_numbers}.', '',
+      '| module | tests | mutants | killed | equivalent | survived | score | wall time |',
+      '|---|---|---|---|---|---|---|---|',
+  ]
+  for module, tests, counts, survivors, elapsed in rows:
+    made, killed, equivalent, survived, share = score(counts, survivors)
+    names = ', '.join(pathlib.Path(t).name for t in tests)
+    lines.append(f'| {module} | {names} | {made} | {killed} | {equivalent} | {survived} |'
+                 f' {100 * share:.1f}% | {elapsed:.0f} s |')
+  for module, _, _, survivors, _ in rows:
+    if not survivors:
+      continue
+    lines += ['', f'## {module}: survivors', '']
+    for survivor in survivors:
+      verdict = (f'equivalent: {survivor["equivalent"]}' if survivor['equivalent']
+                 else f'{survivor["status"]}')
+      lines += [f'`{survivor["name"]}` ({survivor["function"]}), {verdict}', '', '```diff',
+                survivor['diff'], '```', '']
+  out.write_text('\n'.join(lines) + '\n', encoding='utf-8')
+
+
+def mutmut_version():
+  """Returns the installed mutmut's version."""
+  from importlib import metadata  # pylint: disable=import-outside-toplevel
+  return metadata.version('mutmut')
+
+
+def stated_numbers_check(base):
+  """Runs tests/test_stated_numbers.py on the committed tree; returns what it printed last."""
+  completed = subprocess.run(
+      [sys.executable, '-m', 'pytest', '-q', '-p', 'no:cacheprovider', '-p', 'no:xdist',
+       'tests/test_stated_numbers.py'], cwd=base / 'tree', capture_output=True, text=True,
+      check=False, env=dict(os.environ, PYTHONPATH=str(base / 'tree')))
+  last = completed.stdout.strip().splitlines()[-1] if completed.stdout.strip() else ''
+  if completed.returncode != 0:
+    raise RuntimeError(f'tests/test_stated_numbers.py failed on the committed tree: {last}')
+  return last
+
+
+def main(argv=None):
+  parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+  parser.add_argument('--modules', help='comma-separated module names (default: all)')
+  parser.add_argument('--workers', type=int, default=os.cpu_count() or 1)
+  parser.add_argument('--out', default=str(ROOT / 'TESTING.md'))
+  args = parser.parse_args(argv)
+  chosen = {module: tests for module, tests in MODULES.items()
+            if not args.modules or short_name(module) in args.modules.split(',')}
+  if not chosen:
+    parser.error(f'--modules: none of {args.modules!r} is one of'
+                 f' {sorted(short_name(m) for m in MODULES)}')
+  shutil.rmtree(WORK, ignore_errors=True)
+  start = time.monotonic()
+  commit = committed_tree(WORK)
+  stated = stated_numbers_check(WORK)
+  equivalents = load_equivalents()
+  rows = []
+  for module, tests in chosen.items():
+    folder, elapsed = run_module(WORK, module, tests, args.workers)
+    counts, survivors = summarise(module, folder, equivalents)
+    rows.append((module, tests, counts, survivors, elapsed))
+    print(f'{module}: {score(counts, survivors)} in {elapsed:.0f} s', flush=True)
+  report(commit, rows, time.monotonic() - start, stated, pathlib.Path(args.out))
+
+
+if __name__ == '__main__':
+  main()
