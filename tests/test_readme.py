@@ -27,6 +27,7 @@ def _blocks(section):
   return [(language, code) for language, code in BLOCK.findall(section)]
 
 
+@pytest.mark.slow
 @pytest.mark.golden
 def test_compose_your_own_task_runs_and_prints_what_it_says(tmp_path, monkeypatch):
   blocks = _blocks(_section('Compose your own task'))
@@ -45,6 +46,7 @@ def test_compose_your_own_task_runs_and_prints_what_it_says(tmp_path, monkeypatc
   assert (tmp_path / 'scenes.jsonl').read_text().count('\n') == 4
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize('line', [
     line for title in ('Compose your own task', 'Vary a task per episode')
     for line in _section(title).splitlines() if line.startswith('cx4-suite ')])
