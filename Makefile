@@ -7,7 +7,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 export MUJOCO_GL ?= egl
 
-.PHONY: run test test-fast test-oldest benchmark reproduction figures learning clean
+.PHONY: run test test-fast test-oldest mutation benchmark reproduction figures learning clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -32,11 +32,15 @@ $(VENV)/.learning: setup.cfg pyproject.toml | $(BIN)/python
 run: $(VENV)/.core
 	$(BIN)/cx4-suite eval pick_place
 
+# One pytest-xdist worker per core, each module's tests on one worker (its module fixtures
+# made once). TEST_ARGS passes more, e.g. make test TEST_ARGS='tests/test_fsm.py -x'.
+PARALLEL := -n auto --dist loadscope
+
 test: $(VENV)/.test
-	$(BIN)/pytest
+	$(BIN)/pytest $(PARALLEL) $(TEST_ARGS)
 
 test-fast: $(VENV)/.test
-	$(BIN)/pytest -m 'not slow'
+	$(BIN)/pytest $(PARALLEL) -m 'not slow' $(TEST_ARGS)
 
 # The golden numbers and dm_control's non-public API on the oldest versions setup.cfg
 # allows (constraints-oldest.txt), in a venv of their own; `make test` has the newest.
@@ -51,6 +55,21 @@ $(OLDEST)/.test: setup.cfg pyproject.toml constraints-oldest.txt Makefile
 test-oldest: $(OLDEST)/.test
 	$(OLDEST)/bin/pytest -m golden tests/test_reliability.py tests/test_readme.py
 	$(OLDEST)/bin/pytest tests/test_dm_control_adapter.py
+
+# Not part of `make test`: mutmut 3 over the modules that hold rules, each against the tests
+# that cover it, on the committed tree (git archive HEAD); writes TESTING.md. In a venv of
+# its own, so that mutmut's dependencies stay out of the test venv. MUTATION_ARGS passes
+# options, e.g. make mutation MUTATION_ARGS='--modules grasp,rewards --out /tmp/TESTING.md'.
+MUTATION := .venv-mutation
+
+$(MUTATION)/.mutation: setup.cfg pyproject.toml
+	$(PYTHON) -m venv $(MUTATION)
+	$(MUTATION)/bin/python -m pip install --quiet --upgrade pip
+	$(MUTATION)/bin/pip install --quiet -e '.[test,mutation]'
+	touch $@
+
+mutation: $(MUTATION)/.mutation
+	$(MUTATION)/bin/python tests/mutation.py $(MUTATION_ARGS)
 
 benchmark: $(VENV)/.test
 	$(BIN)/python benchmarks/run_benchmarks.py
@@ -67,4 +86,4 @@ learning: $(VENV)/.learning
 	$(BIN)/python benchmarks/learning.py --out LEARNING.md $(LEARNING_ARGS)
 
 clean:
-	rm -rf $(VENV) $(OLDEST) build dist *.egg-info .pytest_cache .hypothesis
+	rm -rf $(VENV) $(OLDEST) $(MUTATION) out/mutation build dist *.egg-info .pytest_cache .hypothesis

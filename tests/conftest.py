@@ -1,7 +1,9 @@
 """Shared fixtures and helpers: physics of the base scene and of the chapter's 21.5
-composition, the home pose, and the joint action that holds it."""
+composition, the home pose, the joint action that holds it, and the default scripted
+pick_place episode, run once for the tests that only read it."""
 
 import os
+import typing
 
 os.environ.setdefault('MUJOCO_GL', 'egl')
 
@@ -9,7 +11,9 @@ import numpy as np  # pylint: disable=wrong-import-position
 import pytest  # pylint: disable=wrong-import-position
 
 from cx4_suite import composers  # pylint: disable=wrong-import-position
+from cx4_suite import evaluation  # pylint: disable=wrong-import-position
 from cx4_suite import physics as physics_lib  # pylint: disable=wrong-import-position
+from cx4_suite import suite  # pylint: disable=wrong-import-position
 
 
 @pytest.fixture
@@ -43,3 +47,28 @@ FAST_STEPS = 111
 def settings(kwargs):
   """Returns `kwargs` as the CLI's --set arguments."""
   return [item for key, value in kwargs.items() for item in ('--set', f'{key}={value!r}')]
+
+
+class DefaultEpisode(typing.NamedTuple):
+  """The default scripted pick_place episode: its environment after the episode,
+  `run_episode`'s result, and (state, weld on, object position) after every control step."""
+  env: object
+  result: evaluation.EpisodeResult
+  trace: list
+
+
+@pytest.fixture(scope='session')
+def default_pick_place():
+  """The default scripted pick_place episode (`random=0`: the default scene draws nothing),
+  run once for every test that only reads it."""
+  env = suite.load('cx4', 'pick_place', task_kwargs={'random': 0})
+  trace = []
+  step = env.step
+
+  def traced_step(action):
+    time_step = step(action)
+    trace.append((env.task.state, env.physics.weld_active(), env.physics.object_position()))
+    return time_step
+
+  env.step = traced_step
+  return DefaultEpisode(env, evaluation.run_episode(env), trace)

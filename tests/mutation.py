@@ -8,9 +8,9 @@ mutant, only those (fastest first, stopping at the first failure). A surviving m
 either killed by a new test or listed in tests/mutation_equivalents.py with the reason it
 cannot change behaviour; TESTING.md says which.
 
-mutmut 3 mutates code inside functions only: the numbers at the top of a module are pinned
-by tests/test_stated_numbers.py (the README's and the docstrings' numbers, each asserted as
-that number), which this script runs as a check of its own on the same tree.
+mutmut 3 mutates code inside functions only: the numbers at the top of a module (its
+constants) are pinned by the module's tests, each as the number the README or a docstring
+states.
 
   .venv-mutation/bin/python tests/mutation.py [--modules grasp,rewards] [--out TESTING.md]
 """
@@ -178,7 +178,7 @@ def score(counts, survivors):
   return made, killed, equivalent, survived, share
 
 
-def report(commit, rows, seconds, stated_numbers, out):
+def report(commit, rows, seconds, out):
   """Writes TESTING.md from the modules' rows."""
   lines = [
       '# Mutation testing', '',
@@ -192,9 +192,9 @@ def report(commit, rows, seconds, stated_numbers, out):
       ' below: killed by a test since, or equivalent (no input can tell it from the'
       ' original), with the reason (tests/mutation_equivalents.py). The score is killed'
       ' over made less equivalent; the goal is 90% in every module.', '',
-      'mutmut 3 mutates code inside functions only. The numbers at the top of the modules'
-      ' are pinned by tests/test_stated_numbers.py, each as the number the README or a'
-      f' docstring states: {stated_numbers}.', '',
+      'mutmut 3 mutates code inside functions only: the numbers at the top of a module'
+      ' (its constants) are pinned by the module\'s tests, each as the number the README'
+      ' or a docstring states, with the rule tested just inside and just outside it.', '',
       '| module | tests | mutants | killed | equivalent | survived | score | wall time |',
       '|---|---|---|---|---|---|---|---|',
   ]
@@ -221,18 +221,6 @@ def mutmut_version():
   return metadata.version('mutmut')
 
 
-def stated_numbers_check(base):
-  """Runs tests/test_stated_numbers.py on the committed tree; returns what it printed last."""
-  completed = subprocess.run(
-      [sys.executable, '-m', 'pytest', '-q', '-p', 'no:cacheprovider', '-p', 'no:xdist',
-       'tests/test_stated_numbers.py'], cwd=base / 'tree', capture_output=True, text=True,
-      check=False, env=dict(os.environ, PYTHONPATH=str(base / 'tree')))
-  last = completed.stdout.strip().splitlines()[-1] if completed.stdout.strip() else ''
-  if completed.returncode != 0:
-    raise RuntimeError(f'tests/test_stated_numbers.py failed on the committed tree: {last}')
-  return last
-
-
 def main(argv=None):
   parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
   parser.add_argument('--modules', help='comma-separated module names (default: all)')
@@ -247,7 +235,6 @@ def main(argv=None):
   shutil.rmtree(WORK, ignore_errors=True)
   start = time.monotonic()
   commit = committed_tree(WORK)
-  stated = stated_numbers_check(WORK)
   equivalents = load_equivalents()
   rows = []
   for module, tests in chosen.items():
@@ -255,7 +242,7 @@ def main(argv=None):
     counts, survivors = summarise(module, folder, equivalents)
     rows.append((module, tests, counts, survivors, elapsed))
     print(f'{module}: {score(counts, survivors)} in {elapsed:.0f} s', flush=True)
-  report(commit, rows, time.monotonic() - start, stated, pathlib.Path(args.out))
+  report(commit, rows, time.monotonic() - start, pathlib.Path(args.out))
 
 
 if __name__ == '__main__':

@@ -118,6 +118,7 @@ def test_eval_runs_every_other_scripted_task(task_name, capsys):
   assert ', 0 with an error' in out
 
 
+@pytest.mark.slow
 def test_eval_and_sweep_take_the_packaged_expert(capsys, tmp_path):
   status, out, err = _run(capsys, 'eval', 'reach', '--episodes', '2', '--policy', 'expert')
   assert status == 0, err
@@ -137,6 +138,7 @@ def test_eval_of_an_agent_task_with_a_policy(capsys, policy_module):
   assert _rows(out, '0')[0][:3] == ['0', 'yes', '25']
 
 
+@pytest.mark.slow
 def test_sweep_prints_a_summary_grouped_by_the_grid(capsys, tmp_path):
   out_file = tmp_path / 'runs.jsonl'
   fixed = dict(conftest.FAST_PICK_PLACE)
@@ -161,6 +163,7 @@ def test_sweep_prints_a_summary_grouped_by_the_grid(capsys, tmp_path):
     assert row[-1] == f'{summary["metrics"]["cycle_time"]["worst"]:.4g}'
 
 
+@pytest.mark.slow
 def test_sweep_resume_reports_the_whole_sweep(capsys, tmp_path):
   out_file = tmp_path / 'runs.jsonl'
   argv = ['sweep', 'track', '--grid', 'kp=1600', '--workers', '1', '--out', str(out_file)]
@@ -447,6 +450,7 @@ def _files_for_the_command_line(folder):
                              'wall_time': 0.1, 'error': None}) + '\n')
 
 
+@pytest.mark.slow
 @CLI_PROPERTY
 @hypothesis.given(argv=command_lines())
 def test_property_a_command_line_succeeds_or_prints_one_error_line(

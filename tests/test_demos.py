@@ -53,6 +53,7 @@ def fixture_datasets(tmp_path, monkeypatch):
   return tmp_path
 
 
+@pytest.mark.slow
 def test_the_demos_command_records_expert_episodes_that_a_fresh_process_replays(datasets,
                                                                                 capsys):
   assert cli.main(['demos', 'pick_place', '--episodes', str(EPISODES), '--seed', str(SEED),
@@ -86,6 +87,7 @@ def test_the_demos_command_records_expert_episodes_that_a_fresh_process_replays(
       'info': ['failure_reason', 'goal_distance_xy', 'goal_height_error', 'is_success']}
 
 
+@pytest.mark.slow
 def test_a_recorded_dataset_flattens_as_every_live_form_of_the_environment(datasets):
   """Minari's dataset, recover_environment(), flatten_observation=True and dm_control's
   flat_observation give one vector for the same state; the goal-conditioned 'observation' is

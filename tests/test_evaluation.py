@@ -57,8 +57,8 @@ def test_an_agent_episode_runs_to_its_time_limit_and_says_why_it_failed():
   assert -SHORT_STEPS < result.episode_return < -SHORT_STEPS * 0.7
 
 
-def test_full_pick_place_succeeds_with_plain_metrics():
-  result = evaluation.run_episode(suite.load('cx4', 'pick_place', task_kwargs={'random': 0}))
+def test_full_pick_place_succeeds_with_plain_metrics(default_pick_place):
+  result = default_pick_place.result
   assert result.error is None
   assert result.success is True
   assert result.metrics['final_state'] == 'DONE'
@@ -145,6 +145,7 @@ def test_a_policy_that_raises_stops_the_episode_naming_it_the_original_chained()
   assert 'broken' in str(raised.value) and isinstance(raised.value.__cause__, KeyError)
 
 
+@pytest.mark.slow
 def test_evaluate_seeds_each_episode_and_matches_single_episodes():
   results = evaluation.evaluate('reach', episodes=3, seed=7, policy='expert')
   assert len(results) == 3

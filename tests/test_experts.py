@@ -69,6 +69,7 @@ def test_turning_towards_an_axis_turns_by_at_most_the_limit(axis, target, limit)
       experts.turn_between(axis, target)) + 1e-9
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize('task_name, kwargs', [
     ('pick_place', {'controller': 'agent', 'action': 'ee_delta', 'randomize': True}),
     ('pick_place_friction', {'controller': 'agent', 'randomize': True}),

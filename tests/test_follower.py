@@ -10,7 +10,8 @@ from cx4_suite import follower
 from cx4_suite import ik
 from cx4_suite import motion
 
-from test_fsm import DT, START, _machine  # the machine on its kinematic stand-in
+from kinematic import DT, START  # pylint: disable=wrong-import-order
+from kinematic import new_machine as _machine  # the machine on its kinematic stand-in
 
 
 class LinearSolver:

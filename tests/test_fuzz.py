@@ -16,6 +16,7 @@ import re
 import hypothesis
 from hypothesis import strategies as st
 import numpy as np
+import pytest
 
 from cx4_suite import composers
 from cx4_suite import errors
@@ -199,6 +200,7 @@ def _run_a_few_steps(env):
     assert reason.partition(':')[0] in failures.KINDS, reason
 
 
+@pytest.mark.slow
 @FUZZ
 @hypothesis.given(draws())
 def test_every_draw_loads_and_runs_or_is_refused_naming_a_parameter(draw):

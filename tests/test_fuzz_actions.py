@@ -45,6 +45,7 @@ def env(request):
   return environment
 
 
+@pytest.mark.slow
 def test_property_an_action_is_taken_within_the_spec_or_refused(env):
   spec = env.action_spec()
 
@@ -76,6 +77,7 @@ def _infos(info):
                    st.just([{}]), st.just(None))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize('task_name', ['pick_place', 'reach'])
 def test_property_compute_reward_answers_row_for_row_or_refuses(task_name):
   kwargs = {'controller': 'agent'} if task_name == 'pick_place' else {}

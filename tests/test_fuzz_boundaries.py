@@ -197,6 +197,7 @@ def _environment(kind):
   return kind
 
 
+@pytest.mark.slow
 @SLOW_PROPERTY
 @hypothesis.given(env=st.sampled_from(ENVIRONMENTS), policy=st.sampled_from(POLICIES))
 def test_property_run_episode_runs_or_refuses_its_arguments(env, policy):
@@ -208,6 +209,7 @@ def test_property_run_episode_runs_or_refuses_its_arguments(env, policy):
   assert env in ('track', 'reach') and isinstance(result, evaluation.EpisodeResult)
 
 
+@pytest.mark.slow
 @SLOW_PROPERTY
 @hypothesis.given(env=st.sampled_from(ENVIRONMENTS), policy=st.sampled_from(POLICIES),
                   width=st.sampled_from([None, 64, 0, -1, 1.5, 10**6, 'wide']),
@@ -283,6 +285,7 @@ GYM_KWARGS = {
 }
 
 
+@pytest.mark.slow
 @SLOW_PROPERTY
 @hypothesis.given(kwargs=st.fixed_dictionaries({}, optional=GYM_KWARGS))
 def test_property_gymnasium_make_kwargs_make_an_env_or_are_refused_by_name(kwargs):

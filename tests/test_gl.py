@@ -47,6 +47,7 @@ def _run(script, mujoco_gl, extra_environ=()):
                         text=True, timeout=300)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize('mujoco_gl', ['egl', UNSET])
 def test_importing_loading_and_stepping_load_no_gl_driver(mujoco_gl):
   script = LIBRARIES + LOAD_AND_STEP + '''

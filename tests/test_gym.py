@@ -67,6 +67,7 @@ def run(env, policy, seed=SEED):
   return observations, np.array(rewards), infos, (terminated, truncated)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize('task_name', list(suite.SUITE.keys()))
 def test_every_task_passes_the_env_checker(task_name):
   env = cx4_gym.make_gym_env(task_name, TASK_KWARGS.get(task_name, {}))
@@ -74,6 +75,7 @@ def test_every_task_passes_the_env_checker(task_name):
   assert isinstance(env.observation_space, gymnasium.spaces.Dict)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize('form', list(FORMS))
 @pytest.mark.parametrize('reward', ['dense', 'sparse'])
 @pytest.mark.parametrize('action', ['joint', 'ee_delta'])
@@ -351,6 +353,7 @@ def test_registered_ids_make_environments_that_truncate_at_the_time_limit():
   env.close()
 
 
+@pytest.mark.slow
 def test_importing_cx4_suite_gym_registers_every_task_in_a_fresh_process():
   code = ('import gymnasium, dm_control.suite, cx4_suite;'
           ' before = [i for i in gymnasium.registry if i.startswith("cx4/")];'
@@ -366,6 +369,7 @@ def test_importing_cx4_suite_gym_registers_every_task_in_a_fresh_process():
                                    'False)']
 
 
+@pytest.mark.slow
 def test_async_vector_env_with_spawned_workers_steps():
   make = functools.partial(gymnasium.make, 'cx4_suite.gym:cx4/reach-v0',
                            task_kwargs={'time_limit': SHORT}, goal_conditioned=True)

@@ -125,6 +125,7 @@ def test_a_numpy_bool_is_a_bool():
   assert env.task.randomize is True
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize('task', sorted(suite.SUITE.tagged('scripted').keys()))
 def test_a_scripted_task_refuses_any_action_but_an_empty_one(task):
   env = _load(task)
@@ -154,6 +155,7 @@ def test_errors_name_the_parameter_not_an_internal_description(kwargs, start):
     assert internal not in str(error)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize('kwargs, name', [
     ({'object_xy': OUT_OF_REACH_XY}, 'object_xy'),
     ({'goal': (*OUT_OF_REACH_XY, 0.0)}, 'goal'),
@@ -165,6 +167,7 @@ def test_an_unreachable_object_xy_or_goal_names_it_and_the_region_the_arm_reache
   assert str(error).endswith(f'the arm reaches {model.workspace_text()}')
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize('task, value, bound', [
     ('pick_place', -0.02, 'at least 0.0086'), ('pick_place', 0.0, 'at least 0.0086'),
     ('pick_place_friction', 0.1, 'at most 0.0359')])
@@ -188,6 +191,7 @@ def test_a_tiny_object_half_is_refused_by_the_package_not_by_the_mujoco_compiler
       composers.MIN_OBJECT_HALF)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize('task', ['pick_place', 'move', 'hold'])
 @pytest.mark.parametrize('environment_kwargs, error, message', [
     ({'foo': 1}, errors.UnknownParameterError,
@@ -254,6 +258,7 @@ def _hold_still(time_step):
   return conftest.HOME_ACTION
 
 
+@pytest.mark.slow
 def test_numpy_integers_are_accepted_wherever_an_int_is():
   targets = set()
   for seed in (3, np.int64(3), np.uint32(3), np.int8(3)):
@@ -315,6 +320,7 @@ def broken_policy(tmp_path, monkeypatch):
   return 'hostile_policy:broken'
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize('command', [
     ['eval', 'hold', '--set', 'time_limit=0.1'],
     ['sweep', 'hold', '--grid', 'time_limit=0.1', '--workers', '1', '--out', 'runs.jsonl']])
@@ -351,6 +357,7 @@ def test_a_weld_grasp_of_a_cube_the_open_fingers_cannot_pass_around_is_refused()
 _ADVICE = re.compile(r'(object_half|finger_travel) (?:must be )?at (?:least|most) ([0-9.]+) m')
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize('grasp, half, travel', [
     ('weld', 0.025, 0.001), ('weld', 0.0203, 0.001), ('weld', 0.045, 0.012), ('weld', 0.05, 0.03),
     ('friction', 0.01, 0.012), ('friction', 0.02, 0.012), ('friction', 0.0315, 0.012),
@@ -549,6 +556,7 @@ ENVIRONMENTS = [  # (task, task kwargs, environment kwargs): every task, action 
     ('stack', {'controller': 'agent', 'action': 'joint'}, None)]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize('task, kwargs, environment_kwargs', ENVIRONMENTS)
 def test_every_environment_survives_deepcopy_and_pickle_and_runs_the_same_episode(
     task, kwargs, environment_kwargs):

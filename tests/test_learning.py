@@ -24,6 +24,7 @@ TASK_KWARGS = {'action': 'ee_delta'}
 EPISODES = 2
 
 
+@pytest.mark.slow
 def test_demo_rows_are_the_live_observations_flattened_as_the_clone_sees_them(tmp_path,
                                                                              monkeypatch):
   monkeypatch.setenv('MINARI_DATASETS_PATH', str(tmp_path))

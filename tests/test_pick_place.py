@@ -11,25 +11,11 @@ from cx4_suite import suite
 NO_ACTION = np.zeros(0)
 
 
-def _run(env, on_step=None):
-  time_step = env.reset()
-  steps = 0
-  while not time_step.last():
-    time_step = env.step(NO_ACTION)
-    steps += 1
-    if on_step:
-      on_step(env)
-  return steps
-
-
 @pytest.fixture(scope='module')
-def scripted_episode():
-  """One scripted episode, with the state and weld flag after every control step."""
-  env = suite.load('cx4', 'pick_place')
-  trace = []
-  steps = _run(env, lambda e: trace.append((e.task.state, e.physics.weld_active(),
-                                            e.physics.object_position())))
-  return env, steps, trace
+def scripted_episode(default_pick_place):
+  """The default scripted episode (conftest's, shared), with the state, weld flag and object
+  position after every control step."""
+  return default_pick_place.env, default_pick_place.result.steps, default_pick_place.trace
 
 
 def test_scripted_episode_succeeds_like_the_chapter(scripted_episode):

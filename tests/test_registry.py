@@ -203,6 +203,7 @@ def test_register_task_after_register_reaches_dm_control():
     dm_suite.load('cx4', 'quick', task_kwargs={'gain': 1})
 
 
+@pytest.mark.slow
 @pytest.mark.usefixtures('registry')
 def test_sweep_registers_a_task_of_this_process_in_its_spawned_workers(tmp_path):
   cx4_suite.register_task('quick', quick_pick_place, tags=('scripted',))
@@ -227,6 +228,7 @@ def test_sweep_refuses_a_registered_task_its_workers_cannot_import():
 # 'module:factory'
 
 
+@pytest.mark.slow
 def test_module_factory_is_a_task_name_everywhere(tmp_path, monkeypatch, registry):  # pylint: disable=redefined-outer-name,unused-argument
   site = _write_package(tmp_path / 'site', {})
   monkeypatch.syspath_prepend(str(site))
@@ -262,6 +264,7 @@ def test_module_factory_that_cannot_be_loaded_is_named(name, message):
     suite.load('cx4', name)
 
 
+@pytest.mark.slow
 def test_module_factory_on_the_command_line(tmp_path):
   site = _write_package(tmp_path / 'site', {})
   result = _python(site, '-m', 'cx4_suite.cli', 'eval', 'sortdemo:sort_demo', '--set',
@@ -292,6 +295,7 @@ SCRIPT = textwrap.dedent('''\
 ''')
 
 
+@pytest.mark.slow
 def test_entry_point_task_in_a_fresh_process(site):  # pylint: disable=redefined-outer-name
   result = _python(site, '-c', SCRIPT)
   assert result.returncode == 0, result.stderr
@@ -302,6 +306,7 @@ def test_entry_point_task_in_a_fresh_process(site):  # pylint: disable=redefined
       'dm_listed': True, 'dm_success': True, 'evaluate': [True, True]}
 
 
+@pytest.mark.slow
 def test_entry_point_task_on_the_command_line(site, tmp_path):  # pylint: disable=redefined-outer-name
   listing = _python(site, '-m', 'cx4_suite.cli', 'list')
   assert listing.returncode == 0 and listing.stderr == ''
@@ -319,6 +324,7 @@ def test_entry_point_task_on_the_command_line(site, tmp_path):  # pylint: disabl
   assert '2 runs (0 with an error)' in swept.stdout
 
 
+@pytest.mark.slow
 def test_entry_point_task_sweeps_on_spawned_workers(installed, tmp_path):  # pylint: disable=redefined-outer-name,unused-argument
   with local_executor(2) as pool:
     records = sweep('sort_demo', {'v_max': [0.4, 0.5]}, episodes=2, executor=pool,
@@ -328,6 +334,7 @@ def test_entry_point_task_sweeps_on_spawned_workers(installed, tmp_path):  # pyl
       ({'v_max': v_max}, seed, None, True) for v_max in (0.4, 0.5) for seed in (0, 1)]
 
 
+@pytest.mark.slow
 def test_entry_point_task_sweeps_on_a_dask_worker(installed, tmp_path):  # pylint: disable=redefined-outer-name,unused-argument
   distributed = pytest.importorskip('distributed')
   try:
@@ -354,6 +361,7 @@ GYM_SCRIPT = textwrap.dedent('''\
 ''')
 
 
+@pytest.mark.slow
 def test_entry_point_task_has_a_gymnasium_id(site):  # pylint: disable=redefined-outer-name
   pytest.importorskip('gymnasium')
   result = _python(site, '-c', GYM_SCRIPT)
@@ -361,6 +369,7 @@ def test_entry_point_task_has_a_gymnasium_id(site):  # pylint: disable=redefined
   assert result.stdout.split() == ['cx4/sort_demo-v0', '150', 'True']
 
 
+@pytest.mark.slow
 def test_broken_entry_point_is_named_and_costs_no_other_task(tmp_path, monkeypatch, registry):  # pylint: disable=redefined-outer-name,unused-argument
   site = _write_package(tmp_path / 'site', {'sort_demo': 'sortdemo:sort_demo',
                                             'ghost': 'no_such_module:factory',
@@ -392,6 +401,7 @@ def test_broken_entry_point_is_named_and_costs_no_other_task(tmp_path, monkeypat
   assert (evaluated.returncode, evaluated.stderr) == (1, f'cx4-suite: error: {reasons[1]}\n')
 
 
+@pytest.mark.slow
 def test_package_installed_by_pip_from_its_setup_cfg(tmp_path):
   package = tmp_path / 'sortdemo'
   package.mkdir()

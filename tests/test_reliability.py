@@ -73,6 +73,7 @@ def test_reset_of_a_move_task_replays_it():
   _assert_identical(_episode(env), _episode(env))
 
 
+@pytest.mark.slow
 @pytest.mark.golden
 @pytest.mark.parametrize('task', sorted(PINNED_EPISODES))
 def test_the_default_scripted_episodes_are_what_they_were(task):

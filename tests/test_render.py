@@ -91,6 +91,7 @@ def test_the_object_moves_between_the_first_and_the_last_frame():
   assert np.linalg.norm(_centroid(first) - _centroid(last)) > MIN_OBJECT_SHIFT
 
 
+@pytest.mark.slow
 def test_frames_follow_the_frame_rate():
   env = _short()
   frames = render.render_episode(env, 'front', width=WIDTH, height=HEIGHT, fps=25, policy=_hold)
@@ -122,6 +123,7 @@ def test_mp4_has_the_expected_frame_count_and_size(tmp_path):
     reader.close()
 
 
+@pytest.mark.slow
 def test_gif_and_png_are_written(tmp_path):
   env = _short()
   gif = render.render_episode(env, 'side', out=tmp_path / 'episode.gif', width=WIDTH,

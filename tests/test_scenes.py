@@ -40,6 +40,7 @@ def test_a_layout_keeps_every_two_points_apart_inside_the_region():
     assert all(abs(yaw) <= scenes.SCENE_YAW for _, yaw in starts.values())
 
 
+@pytest.mark.slow
 def test_a_layout_that_cannot_fit_is_refused_by_its_counts_and_separation():
   with pytest.raises(errors.InvalidParameterError, match='3 objects and 3 goals cannot be laid'
                      ' out 0.2 m apart'):

@@ -145,6 +145,7 @@ def test_each_regime_matches_ruckig(distance, v_max, a_max, j_max, a_reached, v_
       pytest.approx(_ruckig_duration(distance, v_max, a_max, j_max), rel=DURATION_TOLERANCE))
 
 
+@pytest.mark.slow
 @RUCKIG_SETTINGS
 @given(segments())
 @example((0.30, 0.18, 0.9, 10.0))
@@ -177,6 +178,7 @@ def test_duration_matches_closed_form_and_limits_hold(segment):
     assert profile.peak_velocity == pytest.approx(v_max, rel=1e-12)
 
 
+@pytest.mark.slow
 @PROPERTY_SETTINGS
 @given(segments(), st.floats(1.0, 10.0))
 def test_samples_are_the_integrated_jerk_phases(segment, stretch):
@@ -194,6 +196,7 @@ def test_samples_are_the_integrated_jerk_phases(segment, stretch):
                              atol=1e-9 * profile.peak_acceleration)
 
 
+@pytest.mark.slow
 @PROPERTY_SETTINGS
 @given(segments(), st.floats(1.0, 10.0))
 def test_acceleration_is_continuous_with_jerk_within_the_limit(segment, stretch):

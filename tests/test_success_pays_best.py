@@ -235,6 +235,7 @@ def test_on_pick_and_place_succeeding_beats_every_exploit_from_the_same_carry(ta
     _assert_success_pays_best(branches, terminate)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize('terminate', [True, False])
 def test_every_step_short_of_success_pays_less_than_every_succeeding_step(terminate):
   """With termination: at most -0.1 short of success (the shaping tops out at 0.9), 0 on it;
@@ -254,6 +255,7 @@ def test_every_step_short_of_success_pays_less_than_every_succeeding_step(termin
   assert max(seen[False]) <= top - 0.1 and min(seen[False]) >= top - 1.0
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize('task_name', ['reach', 'reach_easy'])
 def test_a_full_speed_reach_succeeds_sooner_and_out_earns_the_expert(task_name):
   """The expert is scripted (0.15 m/s), not return-optimal: a faster success earns more, as a
@@ -287,6 +289,7 @@ def test_an_oscillation_in_and_out_of_the_tolerance_earns_less_than_holding_it()
   assert returns['oscillate'] < returns['expert']
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize('seed', [0, 1])
 def test_a_closed_finger_push_never_welds_and_succeeds_only_where_the_cube_rests_on_the_goal(
     seed):

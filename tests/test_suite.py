@@ -71,6 +71,7 @@ def test_components_have_names(task):
   assert raw.ncam >= 2
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize('task', TASKS)
 def test_time_steps_conform_to_specs(task):
   env = suite.load('cx4', task)
@@ -87,6 +88,7 @@ def test_time_steps_conform_to_specs(task):
       assert isinstance(time_step.discount, float) and 0.0 <= time_step.discount <= 1.0
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize('task', TASKS)
 def test_identical_seeds_give_identical_trajectories(task):
   for first, second in zip(_trajectory(task, seed=3), _trajectory(task, seed=3)):

@@ -160,6 +160,7 @@ def test_plan_is_the_cartesian_product_times_seeds():
       for k in (800.0, 1600.0) for v in (0.07, 0.12) for s in (5, 6)]
 
 
+@pytest.mark.slow
 def test_records_match_evaluate_and_have_the_documented_fields(reference):
   assert len(reference) == RUNS
   assert len({json.dumps(r['metrics'], sort_keys=True) for r in reference}) > 1
@@ -171,6 +172,7 @@ def test_records_match_evaluate_and_have_the_documented_fields(reference):
     assert record['metrics'] == result.metrics
 
 
+@pytest.mark.slow
 def test_tuple_values_are_stored_as_lists():
   with concurrent.futures.ThreadPoolExecutor(max_workers=1) as executor:
     grid = {'object_xy': [(0.2, 0.28)], **{k: [v] for k, v in conftest.FAST_PICK_PLACE.items()}}
@@ -179,6 +181,7 @@ def test_tuple_values_are_stored_as_lists():
   assert record['error'] is None and record['metrics']['success']
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize('workers', [1, 2])
 def test_local_workers_give_the_same_records_as_one_process(reference, workers, tmp_path):
   out = tmp_path / 'runs.jsonl'
@@ -192,6 +195,7 @@ def test_local_workers_give_the_same_records_as_one_process(reference, workers, 
       reference)
 
 
+@pytest.mark.slow
 def test_dask_local_cluster_gives_the_same_records(reference, tmp_path, capsys):
   distributed = pytest.importorskip('distributed')
   out = tmp_path / 'dask.jsonl'
@@ -261,6 +265,7 @@ def test_unknown_task_fails_before_any_run():
     sweep('pick', {}, executor=RefusingExecutor())
 
 
+@pytest.mark.slow
 def test_agent_sweep_runs_its_policy_in_workers():
   with local_executor(2) as executor:
     records = sweep('hold', {'kp': [400.0, 800.0]}, episodes=2, executor=executor,
@@ -269,6 +274,7 @@ def test_agent_sweep_runs_its_policy_in_workers():
   assert all(r['error'] is None and r['metrics']['success'] for r in records)
 
 
+@pytest.mark.slow
 def test_resume_runs_only_the_missing_runs_and_drops_a_torn_line(reference, tmp_path):
   out = tmp_path / 'runs.jsonl'
   kept = b''.join(json.dumps(r).encode() + b'\n' for r in reference[:3])
@@ -368,6 +374,7 @@ def test_resume_finds_a_run_whatever_the_type_of_its_numbers(tmp_path):
   assert len(_lines(out)) == 1
 
 
+@pytest.mark.slow
 def test_values_with_to_dict_are_stored_as_their_dicts(monkeypatch, tmp_path):
   load = evaluation.load
 
@@ -389,6 +396,7 @@ def test_values_with_to_dict_are_stored_as_their_dicts(monkeypatch, tmp_path):
   assert again == records[::-1]
 
 
+@pytest.mark.slow
 def test_numpy_integers_serve_as_seed_episodes_and_workers():
   with local_executor(np.int64(1)) as executor:
     records = sweep('track', {}, episodes=np.int64(2), seed=np.int32(3), executor=executor)
@@ -408,6 +416,7 @@ def test_an_out_that_cannot_be_written_fails_before_any_run(where, reason, tmp_p
   assert not (tmp_path / 'missing').exists()
 
 
+@pytest.mark.slow
 def test_divergence_is_recorded_and_the_sweep_goes_on(monkeypatch, tmp_path):
   load = evaluation.load
 
@@ -432,6 +441,7 @@ def test_divergence_is_recorded_and_the_sweep_goes_on(monkeypatch, tmp_path):
   assert sorted(_keys(read_records(str(out)))) == sorted(_keys(records))
 
 
+@pytest.mark.slow
 def test_a_dead_worker_interrupts_the_sweep_and_resume_finishes_it(tmp_path):
   out = tmp_path / 'runs.jsonl'
   policy = DieOnEpisode(str(tmp_path / 'episodes'), fatal=3)
@@ -463,6 +473,7 @@ def _wait_for_lines(process, out, count):
   raise AssertionError(f'the sweep ended or stalled before writing {count} lines')
 
 
+@pytest.mark.slow
 def test_a_sweep_killed_mid_run_resumes_with_every_run_exactly_once(tmp_path):
   out = tmp_path / 'runs.jsonl'
   total = 20  # 5 x 2 values x 2 seeds
@@ -509,6 +520,7 @@ def _sweep_process(command, cwd):
     process.stderr.close()
 
 
+@pytest.mark.slow
 def test_a_second_cli_sweep_on_the_same_file_refuses_at_once(tmp_path):
   out = tmp_path / 'runs.jsonl'
   with _sweep_process(_long_track_command(out, '--workers', '1'), tmp_path) as first:
@@ -563,6 +575,7 @@ def _wait_for_helpers(process, workers):
   raise AssertionError(f'the sweep ended or stalled before starting {workers} workers')
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(not sys.platform.startswith('linux'), reason='lists processes in /proc')
 def test_killing_a_cli_sweep_ends_its_workers_and_resource_tracker(tmp_path):
   out = tmp_path / 'runs.jsonl'
@@ -623,6 +636,7 @@ def full_speed(time_step):
 REACH_GRID = {'time_limit': [0.1, 0.2]}
 
 
+@pytest.mark.slow
 def test_records_name_their_policy_and_a_resume_with_another_policy_reuses_none_of_its_runs(
     tmp_path):
   out = tmp_path / 'runs.jsonl'
@@ -732,6 +746,7 @@ grids = st.dictionaries(
             st.just([]), grid_values)), max_size=2)
 
 
+@pytest.mark.slow
 @GRID_PROPERTY
 @hypothesis.given(grid=grids,
                   episodes=st.sampled_from([1] * 6 + [2, 0, -1, 1.5, True, 10**400]),

@@ -264,6 +264,7 @@ def test_profile_outputs_have_the_shape_of_t(name, shape):
     assert tuple(float(np.ravel(value)[0]) for value in values) == profile.sample(0.4)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize('name', PROFILE_NAMES)
 @PROPERTY_SETTINGS
 @given(data=st.data())

@@ -18,6 +18,7 @@ HEAVY = composers.set_object_mass(0.05)
 DAMPED = composers.set_joint_damping(2.0)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize('task_name', [name for _, name in suite.ALL_TASKS])
 def test_every_task_takes_a_scene_of_composers_or_dicts(task_name):
   for scene in ([DAMPED], [DAMPED.to_dict()]):
@@ -32,12 +33,13 @@ def test_the_scene_applies_after_the_tasks_own_edits():
   assert env.physics.model.body('target_object').mass[0] == pytest.approx(0.05)
 
 
-def test_a_heavier_cube_with_more_damping_and_a_quintic_profile_is_still_placed():
+def test_a_heavier_cube_with_more_damping_and_a_quintic_profile_is_still_placed(
+    default_pick_place):
   """The researcher's request from the issue, said in one call."""
   result = evaluation.run_episode(suite.load('cx4', 'pick_place', task_kwargs={
       'profile': 'quintic', 'scene': [HEAVY, DAMPED]}))
   assert result.success, result.metrics
-  plain = evaluation.run_episode(suite.load('cx4', 'pick_place'))
+  plain = default_pick_place.result
   assert result.metrics['cycle_time'] > plain.metrics['cycle_time']  # the quintic is slower
 
 
@@ -64,6 +66,7 @@ def test_evaluate_takes_a_scene():
   assert result.metrics != plain.metrics  # damping changes the tracking
 
 
+@pytest.mark.slow
 def test_a_sweep_over_scene_variants_records_them_as_dicts(tmp_path):
   out = tmp_path / 'scenes.jsonl'
   variants = [[], [DAMPED], [composers.set_joint_damping(5.0), composers.set_arm_kp(1600)]]
@@ -80,6 +83,7 @@ def test_a_sweep_over_scene_variants_records_them_as_dicts(tmp_path):
   assert [r['metrics'] for r in again] == [r['metrics'] for r in records]
 
 
+@pytest.mark.slow
 def test_the_command_line_takes_a_scene_of_composer_calls(capsys, tmp_path):
   status = cli.main(['eval', 'track', '--set', 'scene=[set_joint_damping(2.0)]',
                      '--out', str(tmp_path / 'eval.json')])
@@ -106,6 +110,7 @@ def test_pick_place_succeeds_with_every_smooth_profile(profile):
   assert result.success, result.metrics
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize('task_name', ['move', 'track'])
 def test_move_and_track_follow_the_profile_they_are_given(task_name):
   durations = {}
