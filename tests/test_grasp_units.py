@@ -64,10 +64,16 @@ class NamedPhysics:
 
 def _closing(strategy, physics, openings):
   """Returns what `strategy.holding` answers at each finger opening in turn."""
+  return _closing_over(strategy, physics, openings, DT)
+
+
+def _closing_over(strategy, physics, openings, control_timestep):
+  """Returns what `strategy.holding` answers at each finger opening in turn, a control step
+  of `control_timestep` (s) apart."""
   answers = []
   for opening in openings:
     physics.opening = opening
-    answers.append(strategy.holding(physics, DT))
+    answers.append(strategy.holding(physics, control_timestep))
   return answers
 
 
@@ -148,6 +154,15 @@ def test_fingers_stall_just_below_the_stall_speed_and_not_just_above():
   assert _closing(wider, physics, [0.010, 0.010 + 1.01 * STALL_STEP]) == [False, False]
 
 
+def test_fingers_at_exactly_the_stall_speed_still_move():
+  physics = NamedPhysics('red')
+  strategy = grasp.make('friction', 'red')
+  step = 2.0  # s: a control step that makes the numbers exact in binary
+  stall = grasp.STALL_SPEED * step
+  assert _closing_over(strategy, physics, [2 * stall, stall], step) == [False, False]
+  assert abs(stall - 2 * stall) == stall
+
+
 def test_the_stall_speed_scales_with_the_control_step():
   physics = NamedPhysics('red')
   strategy = grasp.make('friction', 'red')
@@ -159,9 +174,10 @@ def test_the_stall_speed_scales_with_the_control_step():
 
 def test_a_stall_holds_only_wider_than_the_least_hold_opening():
   physics = NamedPhysics('red')
-  wide, shut = grasp.make('friction', 'red'), grasp.make('friction', 'red')
+  wide, shut, at = (grasp.make('friction', 'red') for _ in range(3))
   assert _closing(wide, physics, [5.1e-4, 5.1e-4]) == [False, True]
   assert _closing(shut, physics, [4.9e-4, 4.9e-4]) == [False, False]
+  assert _closing(at, physics, [5e-4, 5e-4]) == [False, False]
 
 
 def test_the_first_look_is_never_a_stall_and_reset_forgets():
@@ -179,6 +195,8 @@ def test_the_first_look_is_never_a_stall_and_reset_forgets():
     (0.0, (-0.9, 0.1, 0.0), (-1.0, 0.0, 0.0)),
     (0.0, (0.1, -0.9, 0.0), (0.0, -1.0, 0.0)),
     (0.0, (0.2, 0.8, 0.0), (0.0, 1.0, 0.0)),
+    (0.0, (-0.8, 0.5, 0.0), (-1.0, 0.0, 0.0)),
+    (0.0, (0.5, -0.8, 0.0), (0.0, -1.0, 0.0)),
     (np.pi / 4, (1.0, 0.0, 0.0), (np.sqrt(0.5), np.sqrt(0.5), 0.0)),
     (np.pi / 4, (0.0, 1.0, 0.0), (-np.sqrt(0.5), np.sqrt(0.5), 0.0)),
 ])
@@ -219,6 +237,8 @@ def test_a_missed_friction_grasp_names_the_opening_and_the_named_objects_pads():
   assert grasp.make('friction', 'red').missed(physics) == (
       'grasp_missed: the fingers do not hold the object (opening 7.3 mm, contact left True,'
       ' right False)')
+  physics.opening = 0.0999  # m to mm, where a factor off by a thousandth would show
+  assert '(opening 99.9 mm,' in grasp.make('friction', 'red').missed(physics)
 
 
 def test_an_object_that_left_the_pads_is_dropped_where_it_is():
@@ -242,3 +262,5 @@ def test_a_pad_may_sink_half_its_thickness_and_no_more():
   physics.objects['red'].penetration = PAD_HALF_THICKNESS + 1e-5
   assert strategy.lost(physics) == ('fingers_in_object: a finger pad is 6.0 mm inside the'
                                     ' object (allowed 6 mm, half the pad\'s thickness)')
+  physics.objects['red'].penetration = 0.0999
+  assert strategy.lost(physics).startswith('fingers_in_object: a finger pad is 99.9 mm inside')
