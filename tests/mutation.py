@@ -32,20 +32,22 @@ ROOT = pathlib.Path(__file__).resolve().parent.parent
 WORK = ROOT / 'out' / 'mutation'
 MODULE_TIMEOUT = 1800  # s, one module's mutmut run at most
 
-# module (its path in the installed package) -> the test files that cover it
+# module (its path in the installed package) -> the test files that cover it, and the marks
+# of those that run (a mutant runs each covering test of the selection until one fails)
 MODULES = {
-    'cx4_suite/tasks/rewards.py': ['tests/test_rewards.py', 'tests/test_rewards_units.py'],
-    'cx4_suite/grasp.py': ['tests/test_grasp_units.py', 'tests/test_grasp.py'],
-    'cx4_suite/validation.py': ['tests/test_validation.py', 'tests/test_validation_units.py'],
-    'cx4_suite/results.py': ['tests/test_results.py', 'tests/test_results_units.py'],
-    'cx4_suite/sweeps.py': ['tests/test_sweep.py', 'tests/test_sweeps_units.py'],
-    'cx4_suite/suite.py': ['tests/test_suite.py', 'tests/test_suite_units.py'],
-    'cx4_suite/tasks/obstacles.py': ['tests/test_obstacles.py'],
-    'cx4_suite/tasks/scenes.py': ['tests/test_scenes.py'],
-    'cx4_suite/tasks/experts.py': ['tests/test_experts.py'],
-    'cx4_suite/tasks/manipulation.py': ['tests/test_manipulation.py'],
-    'cx4_suite/plans.py': ['tests/test_plans.py', 'tests/test_plan_units.py'],
-    'cx4_suite/fsm.py': ['tests/test_fsm.py'],
+    'cx4_suite/tasks/rewards.py': (['tests/test_rewards.py', 'tests/test_rewards_units.py'], ''),
+    'cx4_suite/grasp.py': (['tests/test_grasp_units.py', 'tests/test_grasp.py'], ''),
+    'cx4_suite/validation.py': (['tests/test_validation.py', 'tests/test_validation_units.py'],
+                                ''),
+    'cx4_suite/results.py': (['tests/test_results.py'], ''),
+    'cx4_suite/sweeps.py': (['tests/test_sweep.py'], 'not slow'),
+    'cx4_suite/suite.py': (['tests/test_suite.py', 'tests/test_registry.py'], 'not slow'),
+    'cx4_suite/tasks/obstacles.py': (['tests/test_obstacles.py'], ''),
+    'cx4_suite/tasks/scenes.py': (['tests/test_scenes.py'], ''),
+    'cx4_suite/tasks/experts.py': (['tests/test_experts.py'], ''),
+    'cx4_suite/tasks/manipulation.py': (['tests/test_manipulation.py'], ''),
+    'cx4_suite/plans.py': (['tests/test_plans.py'], ''),
+    'cx4_suite/fsm.py': (['tests/test_fsm.py'], ''),
 }
 MUTMUT_STATUSES = ('killed', 'timeout', 'survived', 'no tests', 'suspicious', 'segfault',
                    'not checked')
@@ -72,8 +74,9 @@ def committed_tree(destination):
   return commit
 
 
-def write_config(tree, module, tests):
-  """Writes the tree's setup.cfg: the project's pytest settings and mutmut's for `module`."""
+def write_config(tree, module, tests, marks):
+  """Writes the tree's setup.cfg: the project's pytest settings and mutmut's for `module`,
+  whose mutants run `tests` (those of `marks`, a -m expression, where it is not empty)."""
   config = configparser.ConfigParser(interpolation=None)
   config.read(tree / 'setup.cfg')
   kept = {section: dict(config[section]) for section in ('tool:pytest',)}
@@ -83,7 +86,8 @@ def write_config(tree, module, tests):
       'source_paths': 'cx4_suite',
       'only_mutate': module,
       'pytest_add_cli_args_test_selection': '\n' + '\n'.join(tests),
-      'pytest_add_cli_args': '\n-p\nno:cacheprovider\n-p\nno:xdist',
+      'pytest_add_cli_args': '\n'.join(['', '-p', 'no:cacheprovider', '-p', 'no:xdist']
+                                       + (['-m', marks] if marks else [])),
       'use_git_change_detection': 'false',
   }
   with open(tree / 'setup.cfg', 'w', encoding='utf-8') as out:
@@ -92,12 +96,12 @@ def write_config(tree, module, tests):
     (tree / name).unlink(missing_ok=True)
 
 
-def run_module(base, module, tests, workers):
+def run_module(base, module, tests, marks, workers):
   """Runs mutmut over `module` in a copy of the tree; returns its folder and the wall time."""
   folder = WORK / short_name(module)
   shutil.rmtree(folder, ignore_errors=True)
   shutil.copytree(base / 'tree', folder)
-  write_config(folder, module, tests)
+  write_config(folder, module, tests, marks)
   env = dict(os.environ, MUJOCO_GL=os.environ.get('MUJOCO_GL', 'egl'), PYTHONHASHSEED='0')
   mutmut = pathlib.Path(sys.executable).parent / 'mutmut'
   start = time.monotonic()
@@ -198,12 +202,12 @@ def report(commit, rows, seconds, out):
       '| module | tests | mutants | killed | equivalent | survived | score | wall time |',
       '|---|---|---|---|---|---|---|---|',
   ]
-  for module, tests, counts, survivors, elapsed in rows:
+  for module, tests, marks, counts, survivors, elapsed in rows:
     made, killed, equivalent, survived, share = score(counts, survivors)
-    names = ', '.join(pathlib.Path(t).name for t in tests)
+    names = ', '.join(pathlib.Path(t).name for t in tests) + (f' (-m {marks!r})' if marks else '')
     lines.append(f'| {module} | {names} | {made} | {killed} | {equivalent} | {survived} |'
                  f' {100 * share:.1f}% | {elapsed:.0f} s |')
-  for module, _, _, survivors, _ in rows:
+  for module, _, _, _, survivors, _ in rows:
     if not survivors:
       continue
     lines += ['', f'## {module}: survivors', '']
@@ -227,7 +231,7 @@ def main(argv=None):
   parser.add_argument('--workers', type=int, default=os.cpu_count() or 1)
   parser.add_argument('--out', default=str(ROOT / 'TESTING.md'))
   args = parser.parse_args(argv)
-  chosen = {module: tests for module, tests in MODULES.items()
+  chosen = {module: settings for module, settings in MODULES.items()
             if not args.modules or short_name(module) in args.modules.split(',')}
   if not chosen:
     parser.error(f'--modules: none of {args.modules!r} is one of'
@@ -237,10 +241,10 @@ def main(argv=None):
   commit = committed_tree(WORK)
   equivalents = load_equivalents()
   rows = []
-  for module, tests in chosen.items():
-    folder, elapsed = run_module(WORK, module, tests, args.workers)
+  for module, (tests, marks) in chosen.items():
+    folder, elapsed = run_module(WORK, module, tests, marks, args.workers)
     counts, survivors = summarise(module, folder, equivalents)
-    rows.append((module, tests, counts, survivors, elapsed))
+    rows.append((module, tests, marks, counts, survivors, elapsed))
     print(f'{module}: {score(counts, survivors)} in {elapsed:.0f} s', flush=True)
   report(commit, rows, time.monotonic() - start, pathlib.Path(args.out))
 
