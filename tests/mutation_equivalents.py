@@ -2,5 +2,65 @@
 the original. Each is (module, function, the mutated line as mutmut writes it, stripped,
 the reason); tests/mutation.py matches survivors by the first three."""
 
+_REWARDS = 'cx4_suite/tasks/rewards.py'
+_VALIDATION = 'cx4_suite/validation.py'
+_RESULTS = 'cx4_suite/results.py'
+
+_BATCH_DTYPE = ('batch reads its rows through .tolist(), which gives the same Python numbers'
+                ' for an array of any real dtype, and its one caller (compute_reward, through'
+                " gym's _goals) hands it float arrays already")
+_FLOAT_FAST_PATH = ('the fast path for a float: the general path after it answers the same for'
+                    ' every float')
+_SET_ON_ENTER = ('__enter__ sets it before any use: open_output gives the descriptor and'
+                 ' whether it made the file, and _check sets the size')
+
 EQUIVALENTS = (
+    (_REWARDS, 'batch',
+     'achieved, desired = np.asarray(achieved, dtype=None), np.asarray(desired, dtype=float)',
+     _BATCH_DTYPE),
+    (_REWARDS, 'batch',
+     'achieved, desired = np.asarray(achieved, ), np.asarray(desired, dtype=float)',
+     _BATCH_DTYPE),
+    (_REWARDS, 'batch',
+     'achieved, desired = np.asarray(achieved, dtype=float), np.asarray(desired, dtype=None)',
+     _BATCH_DTYPE),
+    (_REWARDS, 'batch',
+     'achieved, desired = np.asarray(achieved, dtype=float), np.asarray(desired, )',
+     _BATCH_DTYPE),
+    (_REWARDS, 'gaussian_tolerance', 'if x < upper:',
+     'at x == upper the formula gives exp(-0) = 1.0, what the bound returns'),
+    (_VALIDATION, 'duration',
+     "nearest = ' or '.join(f'{t:g}' for t in (below, above) if (t >= 0 or allow_zero) and"
+     ' t <= high)',
+     'without allow_zero a duration under one step is refused as out of range first, so the'
+     ' nearest duration below is a whole step or more, never 0'),
+    (_VALIDATION, 'finite_number',
+     'if type(None) is float:  # the common case, without the checks below', _FLOAT_FAST_PATH),
+    (_VALIDATION, 'real_scalar',
+     'if type(None) is float:  # the common case, without the check of the type',
+     _FLOAT_FAST_PATH),
+    (_VALIDATION, 'is_real', 'return type(None) is float or (',
+     'a float is a numbers.Real and not a bool: the rest of the expression answers True for it'),
+    (_VALIDATION, 'real_array', 'array = array.astype(None, copy=False)',
+     "numpy's astype(None) is astype(float64)"),
+    (_VALIDATION, 'real_array', 'array = array.astype(np.float64, copy=None)',
+     'copy=None copies only where the dtype changes, as copy=False does'),
+    (_RESULTS, 'Writer.__enter__', 'self.path, append=True, flags=os.O_RDWR | os.O_APPEND)',
+     "'out' is open_output's default parameter name"),
+    (_RESULTS, 'Writer.__init__', 'self.path = outputs.check(path, append=True)',
+     "'out' is outputs.check's default parameter name"),
+    (_RESULTS, 'Writer.__init__', 'self._descriptor = ""', _SET_ON_ENTER),
+    (_RESULTS, 'Writer.__init__', 'self._created = None', _SET_ON_ENTER),
+    (_RESULTS, 'Writer.__init__', 'self._created = True', _SET_ON_ENTER),
+    (_RESULTS, 'Writer.__init__',
+     'self._size = None  # bytes in the file once the repairs due are made', _SET_ON_ENTER),
+    (_RESULTS, 'Writer.__init__',
+     'self._size = 1  # bytes in the file once the repairs due are made', _SET_ON_ENTER),
+    (_RESULTS, 'Writer.write',
+     "raise OSError(f'only {written} of {len(line)} bytes of the line were written')",
+     "the message is the same (_file_error takes the error's strerror, or its text where it"
+     ' has none) and its errno is None either way'),
+    (_RESULTS, '_is_torn', 'return True',
+     'an empty last line is what content ending in a newline leaves, and _parse returns'
+     ' (records, 0) for it whether or not it counts as torn'),
 )

@@ -75,6 +75,15 @@ def test_offsets_are_the_horizontal_distance_and_the_signed_height():
   d_xy, dz = rewards.offsets(_at(0.03, -0.04, -0.002), DESIRED)
   assert d_xy == pytest.approx(0.05)
   assert dz == pytest.approx(-0.002)
+  d_xy, dz = rewards.offsets((0.3, 0.5, 0.1), (0.0, 0.1, 0.0))  # a goal off the x axis
+  assert d_xy == pytest.approx(0.5)
+  assert dz == pytest.approx(0.1)
+
+
+def test_placed_at_exactly_the_tolerance():
+  origin = (0.0, 0.0, 0.0)
+  assert rewards.placed((0.03, 0.0, 0.005), origin, TOLERANCE) is True
+  assert rewards.placed((0.0, -0.03, -0.005), origin, TOLERANCE) is True
 
 
 @pytest.mark.parametrize('offset, placed', [

@@ -4,6 +4,7 @@ and the value."""
 
 import math
 import pathlib
+import sys
 
 import numpy as np
 import pytest
@@ -35,6 +36,8 @@ def test_invalid_names_the_parameter_the_requirement_and_the_value():
     (10**400 - 1, 'an integer of 400 digits'),
     (10**309, 'an integer of 310 digits'),
     (10**308, '1' + '0' * 308),
+    (int(sys.float_info.max), repr(int(sys.float_info.max))),
+    (int(sys.float_info.max) + 1, 'an integer of 309 digits'),
     ([1, 10**400], '[1, an integer of 401 digits]'),
     ((10**400,), '(an integer of 401 digits,)'),
     ((1, 2), '(1, 2)'),
@@ -180,15 +183,24 @@ def test_real_array_takes_real_arrays_and_names_what_it_refuses():
   np.testing.assert_array_equal(validation.real_array('a', np.array([1, 2], np.uint8)), [1, 2])
   assert str(_refusal(validation.real_array, 'a', [[1.0], [1.0, 2.0]])).startswith(
       'a must be a real number or an array of real numbers without NaN, got [[1.0], [1.0, 2.0]]')
-  assert str(_refusal(validation.real_array, 'a', ['x'])) == (
+  error = _refusal(validation.real_array, 'a', ['x'])
+  assert str(error) == (
       "a must be a real number or an array of real numbers without NaN, got ['x'] (dtype <U1)")
+  assert error.value == ['x']
   assert str(_refusal(validation.real_array, 'a', [True, False])).endswith('(dtype bool)')
   assert str(_refusal(validation.real_array, 'a', [1j])).endswith('(dtype complex128)')
   assert str(_refusal(validation.real_array, 'a', np.full((2, 3), math.nan))) == (
       'a must be a real number or an array of real numbers without NaN, got 6 NaN value(s) in'
       ' an array of shape (2, 3)')
-  assert str(_refusal(validation.real_array, 'a', [0.0, math.nan])).endswith(
-      'got 1 NaN value(s) in an array of shape (2,)')
+  error = _refusal(validation.real_array, 'a', [0.0, math.nan])
+  assert str(error).endswith('got 1 NaN value(s) in an array of shape (2,)')
+  assert error.value[0] == 0.0 and math.isnan(error.value[1])
+
+
+def test_real_array_does_not_copy_an_array_already_of_float64():
+  given = np.array([0.5, 1.5])
+  assert validation.real_array('a', given) is given
+  assert validation.real_array('a', given.astype(np.float32)) is not given
 
 
 def test_boolean_takes_bools_only():
@@ -218,10 +230,14 @@ def test_vector_takes_sized_real_sequences_within_bounds():
 ])
 def test_vector_refuses_what_is_not_three_finite_reals(value):
   error = _refusal(validation.vector, 'v', value, 3)
-  assert str(error).startswith('v must be 3 finite real numbers, got ')
+  assert str(error) == f'v must be 3 finite real numbers, got {validation.shown(value)}'
+  assert error.value is value
 
 
 def test_vector_of_any_size_states_so():
+  error = _refusal(validation.vector, 'v', 1.0, None)
+  assert str(error) == 'v must be a 1-D sequence of finite real numbers, got 1.0'
+  assert error.value == 1.0
   assert str(_refusal(validation.vector, 'v', [[1.0]], None)) == (
       'v must be a 1-D sequence of finite real numbers, got [[1.0]]')
   assert str(_refusal(validation.vector, 'v', [1.0, 'a'], None)).startswith(
@@ -271,8 +287,10 @@ def test_keyword_dict_copies_and_refuses_what_is_no_keyword_dict():
   assert str(_refusal(validation.keyword_dict, 'task_kwargs', [('kp', 1)])) == (
       "task_kwargs must be None or a dict of keyword arguments (parameter name -> value), got"
       " [('kp', 1)]")
-  error = _refusal(validation.keyword_dict, 'task_kwargs', {'kp': 1, 2: 3})
+  given = {'kp': 1, 2: 3}
+  error = _refusal(validation.keyword_dict, 'task_kwargs', given)
   assert str(error) == 'task_kwargs must have parameter names (str) as keys, got the key 2'
+  assert error.value is given
 
 
 def test_keywords_names_each_unknown_one_and_those_taken():
@@ -319,6 +337,12 @@ def test_duration_takes_whole_steps_and_names_the_nearest_when_not():
   assert str(_refusal(validation.duration, 'dwell', 0.0601, 0.02, 10.0)) == (
       'dwell must be a whole number of 0.02 s control steps (for example 0.06 or 0.08), got'
       ' 0.0601')
+
+
+def test_duration_allows_a_millionth_of_a_step_off_a_whole_number_and_no_more():
+  assert validation.duration('d', 1e-6, 1.0, 10.0, allow_zero=True) == 1e-6
+  with pytest.raises(errors.InvalidParameterError, match='whole number of 1 s control steps'):
+    validation.duration('d', 1.1e-6, 1.0, 10.0, allow_zero=True)
 
 
 def test_duration_is_at_least_one_step_unless_zero_is_allowed():
