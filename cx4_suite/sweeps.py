@@ -518,7 +518,7 @@ def _run_all(pool, task, runs, total, policy, progress):
   if lost:
     raise errors.SweepInterruptedError(
         f'{total - finished} of {total} runs lost their worker'
-        f' ({type(lost[0]).__name__}: {lost[0] or "no reason given"});'
+        f' ({type(lost[0]).__name__}: {str(lost[0]) or "no reason given"});'
         ' the finished runs are saved: resume the sweep to run the others')
 
 
