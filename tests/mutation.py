@@ -40,7 +40,7 @@ MODULES = {
     'cx4_suite/validation.py': (['tests/test_validation.py', 'tests/test_validation_units.py'],
                                 ''),
     'cx4_suite/results.py': (['tests/test_results.py', 'tests/test_results_units.py'], ''),
-    'cx4_suite/sweeps.py': (['tests/test_sweep.py'], 'not slow'),
+    'cx4_suite/sweeps.py': (['tests/test_sweeps_units.py', 'tests/test_sweep.py'], 'not slow'),
     'cx4_suite/suite.py': (['tests/test_suite.py', 'tests/test_registry.py'], 'not slow'),
     'cx4_suite/tasks/obstacles.py': (['tests/test_obstacles.py'], ''),
     'cx4_suite/tasks/scenes.py': (['tests/test_scenes.py'], ''),

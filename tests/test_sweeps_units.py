@@ -1,0 +1,465 @@
+"""The sweep's parts at their edges, in this process: run records field by field, the runs
+handed out a batch at a time, lost workers counted, a grid's membership test at its seed
+bounds, each refusal's whole message, and the workers' tie to their parent.
+
+Runs go to an executor that runs each one as it is submitted, here (`InProcess`), so every
+line of cx4_suite/sweeps.py that a run takes runs in this process.
+"""
+
+import concurrent.futures
+import json
+import os
+import sys
+
+import numpy as np
+import pytest
+
+from cx4_suite import errors
+from cx4_suite import evaluation
+from cx4_suite import sweeps
+import conftest  # pylint: disable=wrong-import-order
+
+HOLD = {'time_limit': 0.1}  # s: a hold episode of 5 control steps
+HOLD_POLICY = f'{__name__}:hold_still'
+
+
+def hold_still(time_step):
+  """A `hold` policy: the home pose, fingers closed."""
+  del time_step
+  return conftest.HOME_ACTION
+
+
+class InProcess(concurrent.futures.Executor):
+  """An executor that runs each call as it is submitted, in this process."""
+
+  def __init__(self):
+    self.submitted = 0
+
+  def submit(self, fn, *args, **kwargs):
+    self.submitted += 1
+    future = concurrent.futures.Future()
+    try:
+      future.set_result(fn(*args, **kwargs))
+    except Exception as failure:  # pylint: disable=broad-except
+      future.set_exception(failure)
+    return future
+
+  def map(self, fn, *iterables, timeout=None, chunksize=1):
+    del timeout, chunksize
+    return map(fn, *iterables)
+
+
+class Outcomes(concurrent.futures.Executor):
+  """A pool whose futures are done at once with what `outcome(i)` gives for the i-th run
+  submitted (a record, or an exception to raise), without running anything."""
+
+  def __init__(self, outcome):
+    self.outcome = outcome
+    self.submitted = []
+
+  def submit(self, fn, *args, **kwargs):
+    del fn, kwargs
+    index = len(self.submitted)
+    self.submitted.append(args)
+    future = concurrent.futures.Future()
+    result = self.outcome(index)
+    if isinstance(result, BaseException):
+      future.set_exception(result)
+    else:
+      future.set_result(result)
+    return future
+
+
+class Bar:
+  """A progress bar that counts what it is told."""
+
+  def __init__(self, total):
+    self.total, self.updates, self.closed = total, 0, False
+
+  def update(self, n):
+    self.updates += n
+
+  def close(self):
+    self.closed = True
+
+
+def _runs(count):
+  return [sweeps.Run(params={'kp': float(i)}, seed=0) for i in range(count)]
+
+
+# One run's record
+
+def test_a_run_records_its_episode_field_by_field():
+  record = sweeps.run_one('hold', HOLD, 3, hold_still)
+  result = evaluation.run_episode(evaluation.load('hold', HOLD, 3), hold_still)
+  assert set(record) == {'task', 'params', 'seed', 'policy', 'metrics', 'episode_return',
+                         'wall_time', 'error'}
+  assert (record['task'], record['params'], record['seed'], record['policy']) == (
+      'hold', {'time_limit': 0.1}, 3, HOLD_POLICY)
+  assert record['metrics'] == evaluation.json_ready(result.metrics)
+  assert record['episode_return'] == result.episode_return != 0.0
+  assert record['wall_time'] > 0.0 and record['error'] is None
+
+
+def test_a_run_the_task_refuses_records_the_error_and_nothing_else():
+  record = sweeps.run_one('hold', {'time_limit': -1.0}, 4, hold_still)
+  assert record == {
+      'task': 'hold', 'params': {'time_limit': -1.0}, 'seed': 4, 'policy': HOLD_POLICY,
+      'metrics': {'success': False}, 'episode_return': 0.0, 'wall_time': 0.0,
+      'error': record['error']}
+  assert record['error'].startswith('InvalidParameterError: time_limit must be')
+
+
+def test_a_record_stores_its_params_and_seed_in_their_json_form():
+  record = sweeps._record('hold', {'kp': np.float32(0.5), 'v': (1, 2)}, np.int64(7), None,  # pylint: disable=protected-access
+                          {'success': True}, 0.25, None, 1.5)
+  assert record == {'task': 'hold', 'params': {'kp': 0.5, 'v': [1, 2]}, 'seed': 7,
+                    'policy': None, 'metrics': {'success': True}, 'episode_return': 1.5,
+                    'wall_time': 0.25, 'error': None}
+  assert type(record['seed']) is int
+  assert sweeps._record('hold', {}, 0, 'expert', {}, 0.0, 'x')['episode_return'] == 0.0  # pylint: disable=protected-access
+
+
+def test_a_record_without_a_policy_is_a_scripted_runs():
+  key = sweeps._record_key({'params': {'kp': 800}, 'seed': 2})  # pylint: disable=protected-access
+  assert key == sweeps.run_key({'kp': 800.0}, 2.0, None)
+  assert sweeps._record_key({'params': {}, 'seed': 2, 'policy': 'expert'}) == (  # pylint: disable=protected-access
+      sweeps.run_key({}, 2, 'expert'))
+
+
+# A sweep in this process
+
+def test_a_sweep_gives_its_records_in_grid_order_seeds_innermost(tmp_path):
+  grid = {'time_limit': [0.1, 0.06]}
+  records = sweeps.sweep('hold', grid, episodes=2, seed=5, executor=InProcess(),
+                         out=tmp_path / 'runs.jsonl', policy=hold_still)
+  assert [(r['params']['time_limit'], r['seed']) for r in records] == [
+      (0.1, 5), (0.1, 6), (0.06, 5), (0.06, 6)]
+  assert {r['policy'] for r in records} == {HOLD_POLICY}
+  again = sweeps.sweep('hold', grid, episodes=2, seed=5, executor=InProcess(),
+                       out=tmp_path / 'runs.jsonl', resume=True, policy=hold_still)
+  assert [{k: v for k, v in r.items() if k != 'wall_time'} for r in again] == [
+      {k: v for k, v in r.items() if k != 'wall_time'} for r in records]
+
+
+def test_a_resume_runs_only_the_runs_missing(tmp_path):
+  out = tmp_path / 'runs.jsonl'
+  sweeps.sweep('hold', {'time_limit': [0.1]}, episodes=1, executor=InProcess(), out=out,
+               policy=hold_still)
+  executor = InProcess()
+  records = sweeps.sweep('hold', {'time_limit': [0.1]}, episodes=3, executor=executor,
+                         out=out, resume=True, policy=hold_still)
+  assert [r['seed'] for r in records] == [0, 1, 2]
+  assert executor.submitted == 2  # runs only: the grid's checks go through map
+
+
+def test_stream_yields_the_records_already_in_the_file_first(tmp_path):
+  out = tmp_path / 'runs.jsonl'
+  first = sweeps.sweep('hold', {'time_limit': [0.1]}, seed=1, executor=InProcess(), out=out,
+                       policy=hold_still)
+  streamed = list(sweeps.stream('hold', {'time_limit': [0.1]}, episodes=2, executor=InProcess(),
+                                out=out, resume=True, policy=hold_still))
+  assert streamed[0] == first[0]
+  assert [r['seed'] for r in streamed] == [1, 0]
+
+
+def test_resume_needs_an_out_file():
+  with pytest.raises(errors.InvalidParameterError) as refused:
+    sweeps.stream('hold', {}, resume=True, policy=hold_still)
+  assert str(refused.value) == 'resume=True needs an out file, got out=None'
+  assert refused.value.parameter == 'resume' and refused.value.value is True
+
+
+def test_plan_lists_one_run_of_seed_zero_by_default_with_its_policy():
+  assert sweeps.plan('hold', {}, policy=hold_still) == [
+      sweeps.Run(params={}, seed=0, policy=HOLD_POLICY)]
+  assert sweeps.plan('hold', {'time_limit': [0.1, 0.2]}, episodes=2, seed=3,
+                     policy=hold_still) == [
+      sweeps.Run({'time_limit': 0.1}, 3, HOLD_POLICY), sweeps.Run({'time_limit': 0.1}, 4, HOLD_POLICY),
+      sweeps.Run({'time_limit': 0.2}, 3, HOLD_POLICY), sweeps.Run({'time_limit': 0.2}, 4, HOLD_POLICY)]
+
+
+def test_plan_checks_the_policy_against_the_task():
+  with pytest.raises(errors.InvalidParameterError, match='policy'):
+    sweeps.plan('hold', {})
+  with pytest.raises(errors.InvalidParameterError, match='policy'):
+    sweeps.plan('track', {}, policy=hold_still)
+
+
+def test_plan_tries_the_grid_on_the_executor_it_is_given():
+  executor = InProcess()
+  executor.map = lambda fn, *iterables: [executor.submit(fn, *args).result()
+                                         for args in zip(*iterables)]
+  sweeps.plan('hold', {'time_limit': [0.1, 0.2, 0.3]}, policy=hold_still, executor=executor)
+  assert executor.submitted == 3
+
+
+def test_a_value_refused_alone_is_taken_in_a_combination_of_the_grid_that_loads():
+  # A time limit too short for the default speed, long enough for a faster one.
+  grid = {'time_limit': [3.0], 'v_max': [0.5], 'a_max': [5.0], 'dwell': [0.0],
+          'grip_time': [0.1], 'settle_time': [0.0]}
+  runs = sweeps.plan('pick_place', grid)
+  assert len(runs) == 1
+  with pytest.raises(errors.InvalidParameterError, match='time_limit'):
+    sweeps.plan('pick_place', {'time_limit': [3.0], 'v_max': [0.07]})
+
+
+# Run identity and membership
+
+def test_run_keys_take_numbers_as_floats_keep_bools_and_sort_keys():
+  assert sweeps.run_key({'kp': 800, 'v': [1, 2]}, 3) == sweeps.run_key({'v': [1.0, 2.0],
+                                                                      'kp': 800.0}, 3.0)
+  assert sweeps.run_key({'randomize': True}, 0) != sweeps.run_key({'randomize': 1}, 0)
+  assert sweeps.run_key({}, 0, 'expert') != sweeps.run_key({}, 0)
+  params, seed, policy = sweeps.run_key({'b': 1, 'a': None}, 2, 'm:p')
+  assert json.loads(params) == {'a': None, 'b': 1.0} and params.index('"a"') < params.index('"b"')
+  assert (seed, policy) == ('2.0', 'm:p')
+  assert sweeps.run_key({'scene': [{'composer': 'set_joint_damping', 'damping': 2}]}, 0) == (
+      sweeps.run_key({'scene': [{'composer': 'set_joint_damping', 'damping': 2.0,
+                                 'joints': [f'joint_j{i}' for i in range(1, 7)]}]}, 0))
+
+
+@pytest.mark.parametrize('seed_text, belongs', [
+    ('2.0', False), ('3.0', True), ('5.0', True), ('6.0', False), ('4.5', False),
+    ('"4"', False), ('4', False)])
+def test_a_run_belongs_to_the_grid_by_its_params_seed_in_range_and_policy(seed_text, belongs):
+  """A key's seed is the JSON text of a float (`run_key`): a whole one in the seeds' range."""
+  test = sweeps._member_test({'kp': [800, 1600]}, range(3, 6), 'expert')  # pylint: disable=protected-access
+  params, _, _ = sweeps.run_key({'kp': 800}, 0)
+  assert test((params, seed_text, 'expert')) is belongs
+
+
+def test_a_run_of_other_params_or_policy_does_not_belong():
+  test = sweeps._member_test({'kp': [800, 1600]}, range(3, 6), 'expert')  # pylint: disable=protected-access
+  assert test(sweeps.run_key({'kp': 1600}, 4, 'expert'))
+  assert not test(sweeps.run_key({'kp': 400}, 4, 'expert'))
+  assert not test(sweeps.run_key({'kp': 800}, 4, None))
+  assert not test(sweeps.run_key({'kp': 800}, 4, 'm:p'))
+
+
+# Runs handed to the pool a batch at a time
+
+def test_runs_go_to_the_pool_in_flight_at_most_and_in_their_order():
+  assert sweeps.IN_FLIGHT == 256
+  count = sweeps.IN_FLIGHT + 44
+  pool = Outcomes(lambda i: {'run': i})
+  records = sweeps._run_all(pool, 'track', iter(_runs(count)), count, None, None)  # pylint: disable=protected-access
+  assert next(records) == {'run': 0}
+  assert len(pool.submitted) == sweeps.IN_FLIGHT
+  assert [r['run'] for r in records] == list(range(1, count))
+  assert len(pool.submitted) == count
+  assert [args[1] for args in pool.submitted] == [{'kp': float(i)} for i in range(count)]
+  assert pool.submitted[0] == ('track', {'kp': 0.0}, 0, None)
+
+
+def test_progress_counts_each_finished_run_and_closes():
+  bars = []
+  progress = lambda total: bars.append(Bar(total)) or bars[-1]  # pylint: disable=unnecessary-lambda-assignment
+  list(sweeps._run_all(Outcomes(lambda i: {}), 'track', iter(_runs(5)), 5, None, progress))  # pylint: disable=protected-access
+  assert (bars[0].total, bars[0].updates, bars[0].closed) == (5, 5, True)
+
+
+def test_runs_that_lost_their_worker_are_counted_after_the_others_finish():
+  bars = []
+  progress = lambda total: bars.append(Bar(total)) or bars[-1]  # pylint: disable=unnecessary-lambda-assignment
+  lost = lambda i: concurrent.futures.process.BrokenProcessPool('gone') if i in (1, 3) else {'run': i}  # pylint: disable=unnecessary-lambda-assignment
+  records = []
+  with pytest.raises(errors.SweepInterruptedError) as interrupted:
+    for record in sweeps._run_all(Outcomes(lost), 'track', iter(_runs(6)), 6, None, progress):  # pylint: disable=protected-access
+      records.append(record)
+  assert [r['run'] for r in records] == [0, 2, 4, 5]
+  assert str(interrupted.value) == (
+      '2 of 6 runs lost their worker (BrokenProcessPool: gone); the finished runs are saved:'
+      ' resume the sweep to run the others')
+  assert (bars[0].updates, bars[0].closed) == (4, True)
+
+
+def test_a_worker_lost_without_a_reason_says_so():
+  lost = lambda i: concurrent.futures.CancelledError()  # pylint: disable=unnecessary-lambda-assignment
+  with pytest.raises(errors.SweepInterruptedError, match=r'^1 of 1 runs lost their worker'
+                     r' \(CancelledError: no reason given\)'):
+    list(sweeps._run_all(Outcomes(lost), 'track', iter(_runs(1)), 1, None, None))  # pylint: disable=protected-access
+
+
+def test_a_pool_broken_at_submit_stops_handing_out_runs():
+  class Broken(Outcomes):
+    def submit(self, fn, *args, **kwargs):
+      if len(self.submitted) == 2:
+        raise concurrent.futures.process.BrokenProcessPool('pool broken')
+      return super().submit(fn, *args, **kwargs)
+
+  pool = Broken(lambda i: {'run': i})
+  with pytest.raises(errors.SweepInterruptedError, match=r'^3 of 5 runs lost their worker'
+                     r' \(BrokenProcessPool: pool broken\)'):
+    list(sweeps._run_all(pool, 'track', iter(_runs(5)), 5, None, None))  # pylint: disable=protected-access
+  assert len(pool.submitted) == 2
+
+
+def test_a_run_that_raises_stops_the_sweep_and_cancels_the_runs_not_started():
+  futures = []
+
+  class Pending(concurrent.futures.Executor):
+    def submit(self, fn, *args, **kwargs):
+      future = concurrent.futures.Future()
+      if not futures:
+        future.set_exception(ValueError('a bug'))
+      futures.append(future)
+      return future
+
+  bars = []
+  progress = lambda total: bars.append(Bar(total)) or bars[-1]  # pylint: disable=unnecessary-lambda-assignment
+  with pytest.raises(ValueError, match='a bug'):
+    list(sweeps._run_all(Pending(), 'track', iter(_runs(4)), 4, None, progress))  # pylint: disable=protected-access
+  assert [f.cancelled() for f in futures] == [False, True, True, True]
+  assert bars[0].closed
+
+
+def test_the_errors_of_a_lost_worker(monkeypatch):
+  distributed = pytest.importorskip('distributed')
+  lost = sweeps._worker_lost_errors()  # pylint: disable=protected-access
+  assert lost == (concurrent.futures.BrokenExecutor, concurrent.futures.CancelledError,
+                  distributed.KilledWorker)
+  monkeypatch.delitem(sys.modules, 'distributed')
+  assert sweeps._worker_lost_errors() == lost[:2]  # pylint: disable=protected-access
+
+
+# What is refused before any run, by name
+
+@pytest.mark.parametrize('kwargs, text', [
+    ({'executor': object()}, 'executor must be a concurrent.futures.Executor (local_executor(),'
+                             " a Dask client's get_executor()) or None for a local process pool,"
+                             ' got <object object at'),
+    ({'policy': 3}, "policy must be a callable policy(time_step) -> action, 'expert' or None,"
+                    ' got 3'),
+    ({'progress': 3}, 'progress must be a callable progress(total=n), such as tqdm.tqdm, or'
+                      ' None, got 3'),
+    ({'out': 3}, 'out must be the path of a results file or None, got 3'),
+])
+def test_the_arguments_no_task_checks_are_refused_by_name(kwargs, text):
+  with pytest.raises(errors.InvalidParameterError) as refused:
+    sweeps.stream('hold', {}, **kwargs)
+  assert str(refused.value).startswith(text)
+
+
+def test_an_executor_needs_both_submit_and_map():
+  class SubmitOnly:
+    def submit(self):
+      pass
+
+  with pytest.raises(errors.InvalidParameterError, match='^executor must be'):
+    sweeps.stream('hold', {}, executor=SubmitOnly())
+  sweeps.stream('hold', {}, executor=InProcess(), policy='expert', progress=Bar, out=None)
+
+
+@pytest.mark.parametrize('grid, error, text', [
+    ([], errors.InvalidParameterError, 'grid must be a dict of parameter name -> list of values,'
+                                       ' got []'),
+    ({'random': [1]}, errors.InvalidParameterError, "'random' cannot be a grid key: seeds come"
+                                                    " from seed and episodes; tunable parameters"
+                                                    " of 'hold': kp, action, time_limit, scene"),
+    ({'speed': [1]}, errors.UnknownParameterError, "task 'hold' has no parameter 'speed';"
+                                                   ' tunable parameters: kp, action, time_limit,'
+                                                   ' scene'),
+    ({'kp': []}, errors.InvalidParameterError, "grid['kp'] must be a non-empty list of values,"
+                                               ' got []'),
+    ({'kp': (1,)}, errors.InvalidParameterError, "grid['kp'] must be a non-empty list of values,"
+                                                 ' got (1,)'),
+    ({'kp': [800, 800.0]}, errors.InvalidParameterError, "grid['kp'] lists 800.0 more than once"),
+    ({'kp': [{1}]}, errors.InvalidParameterError, "grid['kp'] value {1} must be a finite number,"
+                                                  ' string, bool, None, composer (an object with'
+                                                  ' to_dict()), or a list, tuple or dict of them'),
+])
+def test_a_grid_is_refused_naming_its_key(grid, error, text):
+  with pytest.raises(error) as refused:
+    sweeps.plan('hold', grid, policy=hold_still)
+  assert str(refused.value) == text
+
+
+def test_a_policy_or_task_that_cannot_reach_the_workers_is_named(monkeypatch):
+  unpicklable = lambda time_step: conftest.HOME_ACTION  # pylint: disable=unnecessary-lambda-assignment
+  with pytest.raises(errors.InvalidParameterError) as refused:
+    sweeps._check_picklable(unpicklable)  # pylint: disable=protected-access
+  assert str(refused.value).startswith(f'policy {unpicklable!r} cannot be sent to the sweep\'s'
+                                       ' worker processes (')
+  assert str(refused.value).endswith("pass a function defined at a module's top level, or"
+                                     " 'expert'")
+  sweeps._check_picklable(hold_still)  # pylint: disable=protected-access
+  monkeypatch.setattr(sweeps.suite, 'SUITE', sweeps.suite._built_in_tasks())  # pylint: disable=protected-access
+
+  def mine(random=None, environment_kwargs=None):
+    """A task factory of this test's own, which no other process can import."""
+    return sweeps.suite.load('cx4', 'hold', {'random': random},
+                             environment_kwargs=environment_kwargs)
+
+  task = sweeps.suite.Registration('mine', mine, ())
+  with pytest.raises(errors.InvalidParameterError) as refused:
+    sweeps._check_sendable(task)  # pylint: disable=protected-access
+  assert str(refused.value).startswith("task 'mine' cannot be sent to the sweep's worker"
+                                       ' processes (')
+  assert str(refused.value).endswith("register a factory defined at a module's top level, or"
+                                     " name the task 'module:factory'")
+  sweeps._check_sendable('hold')  # pylint: disable=protected-access
+
+
+# The local pool and its workers' tie to their parent
+
+def test_the_local_pool_spawns_workers_tied_to_this_process():
+  with sweeps.local_executor(workers=3) as pool:
+    assert pool._max_workers == 3  # pylint: disable=protected-access
+    assert pool._mp_context.get_start_method() == 'spawn'  # pylint: disable=protected-access
+    assert pool._initializer is sweeps._exit_with_parent  # pylint: disable=protected-access
+    assert pool._initargs == (os.getpid(),)  # pylint: disable=protected-access
+  with sweeps.local_executor() as pool:
+    assert pool._max_workers == os.cpu_count()  # pylint: disable=protected-access
+  with sweeps.local_executor(workers=np.int64(1)) as pool:
+    assert pool._max_workers == 1  # pylint: disable=protected-access
+  for workers in (0, 1.0, True):
+    with pytest.raises(errors.InvalidParameterError) as refused:
+      sweeps.local_executor(workers=workers)
+    assert str(refused.value) == f'workers must be an integer >= 1, got {workers!r}'
+
+
+def test_a_worker_asks_the_kernel_to_end_it_with_its_parent_and_watches_too(monkeypatch):
+  calls, threads = [], []
+
+  class Libc:
+    def prctl(self, option, value):
+      calls.append((option, value.value))
+
+  class Thread:
+    def __init__(self, target, args, name, daemon):
+      threads.append((target, args, name, daemon))
+
+    def start(self):
+      threads.append('started')
+
+  monkeypatch.setattr(sweeps.ctypes, 'CDLL', lambda name: Libc())
+  monkeypatch.setattr(sweeps.threading, 'Thread', Thread)
+  monkeypatch.setattr(sweeps.sys, 'platform', 'linux')
+  sweeps._exit_with_parent(1234)  # pylint: disable=protected-access
+  assert sweeps.PR_SET_PDEATHSIG == 1
+  assert calls == [(1, sweeps.signal.SIGKILL)]
+  assert threads == [(sweeps._watch_parent, (1234,), 'parent-watch', True), 'started']  # pylint: disable=protected-access
+  calls.clear()
+  threads.clear()
+  monkeypatch.setattr(sweeps.sys, 'platform', 'darwin')
+  sweeps._exit_with_parent(1234)  # pylint: disable=protected-access
+  assert not calls and threads[-1] == 'started'
+
+
+def test_a_worker_whose_parent_died_exits_with_status_one(monkeypatch):
+  class Exited(Exception):
+    pass
+
+  def exit_(status):
+    raise Exited(status)
+
+  parents = iter([7, 7, 1])
+  sleeps = []
+  monkeypatch.setattr(sweeps.os, '_exit', exit_)
+  monkeypatch.setattr(sweeps.os, 'getppid', lambda: next(parents))
+  monkeypatch.setattr(sweeps.time, 'sleep', sleeps.append)
+  with pytest.raises(Exited) as exited:
+    sweeps._watch_parent(7)  # pylint: disable=protected-access
+  assert exited.value.args == (1,) and sweeps.ORPHAN_EXIT_STATUS == 1
+  assert sleeps == [1.0, 1.0] and sweeps.PARENT_POLL_INTERVAL == 1.0
