@@ -31,6 +31,7 @@ import time
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 WORK = ROOT / 'out' / 'mutation'
 MODULE_TIMEOUT = 1800  # s, one module's mutmut run at most
+TEST_TIMEOUT = 60  # s a test may take under a mutant (the slowest it covers take about 10 s)
 
 # module (its path in the installed package) -> the test files that cover it, and the marks
 # of those that run (a mutant runs each covering test of the selection until one fails)
@@ -87,7 +88,8 @@ def write_config(tree, module, tests, marks):
       'source_paths': 'cx4_suite',
       'only_mutate': module,
       'pytest_add_cli_args_test_selection': '\n' + '\n'.join(tests),
-      'pytest_add_cli_args': '\n'.join(['', '-p', 'no:cacheprovider', '-p', 'no:xdist']
+      'pytest_add_cli_args': '\n'.join(['', '-p', 'no:cacheprovider', '-p', 'no:xdist',
+                                        f'--timeout={TEST_TIMEOUT}']
                                        + (['-m', marks] if marks else [])),
       'use_git_change_detection': 'false',
   }
