@@ -48,8 +48,8 @@ MODULES = {
     'cx4_suite/tasks/scenes.py': (['tests/test_scenes.py'], ''),
     'cx4_suite/tasks/experts.py': (['tests/test_experts.py'], ''),
     'cx4_suite/tasks/manipulation.py': (['tests/test_manipulation.py'], ''),
-    'cx4_suite/plans.py': (['tests/test_plans.py'], ''),
-    'cx4_suite/fsm.py': (['tests/test_fsm.py'], ''),
+    'cx4_suite/plans.py': (['tests/test_plan_units.py', 'tests/test_plans.py'], ''),
+    'cx4_suite/fsm.py': (['tests/test_fsm.py', 'tests/test_plan_units.py'], ''),
 }
 MUTMUT_STATUSES = ('killed', 'timeout', 'survived', 'no tests', 'suspicious', 'segfault',
                    'not checked')
