@@ -5,6 +5,7 @@ the reason); tests/mutation.py matches survivors by the first three."""
 _REWARDS = 'cx4_suite/tasks/rewards.py'
 _VALIDATION = 'cx4_suite/validation.py'
 _RESULTS = 'cx4_suite/results.py'
+_SWEEPS = 'cx4_suite/sweeps.py'
 
 _BATCH_DTYPE = ('batch reads its rows through .tolist(), which gives the same Python numbers'
                 ' for an array of any real dtype, and its one caller (compute_reward, through'
@@ -63,4 +64,12 @@ EQUIVALENTS = (
     (_RESULTS, '_is_torn', 'return True',
      'an empty last line is what content ending in a newline leaves, and _parse returns'
      ' (records, 0) for it whether or not it counts as torn'),
+    (_SWEEPS, 'stream', 'outputs.check(out, append=True)',
+     "'out' is outputs.check's default parameter name"),
+    (_SWEEPS, '_run_all',
+     'pending[pool.submit(run_one, task, run.params, run.seed, policy)] = ""',
+     "pending is a dict for its keys' order (submit order): its values are never read"),
+    (_SWEEPS, '_run_all', 'break',
+     'the done futures that the break leaves stay pending and are taken at the next wait, in'
+     ' submit order, before any run submitted after them: the same records, in the same order'),
 )

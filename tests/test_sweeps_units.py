@@ -20,6 +20,7 @@ from cx4_suite import sweeps
 import conftest  # pylint: disable=wrong-import-order
 
 HOLD = {'time_limit': 0.1}  # s: a hold episode of 5 control steps
+HOLD_GRID = {'time_limit': [0.1]}
 HOLD_POLICY = f'{__name__}:hold_still'
 
 
@@ -463,3 +464,135 @@ def test_a_worker_whose_parent_died_exits_with_status_one(monkeypatch):
     sweeps._watch_parent(7)  # pylint: disable=protected-access
   assert exited.value.args == (1,) and sweeps.ORPHAN_EXIT_STATUS == 1
   assert sleeps == [1.0, 1.0] and sweeps.PARENT_POLL_INTERVAL == 1.0
+
+
+def wrong_shape(time_step):
+  """A `hold` policy whose actions have the wrong shape."""
+  del time_step
+  return np.zeros(3)
+
+
+class Tracked(concurrent.futures.Future):
+  """A future that counts when its result is taken."""
+
+  def __init__(self, pool):
+    super().__init__()
+    self.pool = pool
+
+  def result(self, timeout=None):
+    self.pool.taken += 1
+    return super().result(timeout)
+
+
+class SlowFirst(concurrent.futures.Executor):
+  """A pool whose first run finishes only once `release_at` runs are submitted, the others at
+  once; it keeps the most runs ever handed to it and not yet taken back."""
+
+  def __init__(self, release_at):
+    self.release_at = release_at
+    self.futures, self.taken, self.most_in_flight = [], 0, 0
+
+  def submit(self, fn, *args, **kwargs):
+    del fn, kwargs
+    future = Tracked(self)
+    if self.futures:
+      future.set_result({'run': len(self.futures)})
+    self.futures.append(future)
+    if len(self.futures) == self.release_at:
+      self.futures[0].set_result({'run': 0})
+    self.most_in_flight = max(self.most_in_flight, len(self.futures) - self.taken)
+    return future
+
+
+def test_never_more_than_in_flight_runs_are_out_at_once():
+  count = 3 * sweeps.IN_FLIGHT
+  pool = SlowFirst(release_at=2 * sweeps.IN_FLIGHT)
+  records = list(sweeps._run_all(pool, 'track', iter(_runs(count)), count, None, None))  # pylint: disable=protected-access
+  assert sorted(r['run'] for r in records) == list(range(count))
+  assert pool.most_in_flight == sweeps.IN_FLIGHT
+
+
+def test_stream_runs_one_episode_of_seed_zero_by_default_and_tells_progress(tmp_path):
+  bars = []
+  progress = lambda total: bars.append(Bar(total)) or bars[-1]  # pylint: disable=unnecessary-lambda-assignment
+  out = tmp_path / 'runs.jsonl'
+  records = list(sweeps.stream('hold', HOLD_GRID, executor=InProcess(), out=out,
+                               policy=hold_still, progress=progress))
+  assert [(r['params'], r['seed']) for r in records] == [({'time_limit': 0.1}, 0)]
+  assert (bars[0].total, bars[0].updates) == (1, 1)
+  records = list(sweeps.stream('hold', {'time_limit': [0.1, 0.06]}, episodes=2, executor=InProcess(),
+                               out=out, resume=True, policy=hold_still, progress=progress))
+  assert len(records) == 4
+  assert (bars[1].total, bars[1].updates) == (3, 3)  # one of the four was in the file
+
+
+def test_a_resume_yields_only_the_runs_of_its_own_policy(tmp_path):
+  out = tmp_path / 'runs.jsonl'
+  sweeps.sweep('hold', HOLD_GRID, executor=InProcess(), out=out, policy=hold_still)
+  streamed = list(sweeps.stream('hold', HOLD_GRID, executor=InProcess(), out=out, resume=True,
+                                policy=wrong_shape))
+  assert [r['policy'] for r in streamed] == [f'{__name__}:wrong_shape']
+
+
+def test_stream_checks_resume_and_out_when_called(tmp_path):
+  with pytest.raises(errors.InvalidParameterError) as refused:
+    sweeps.stream('hold', HOLD_GRID, resume='yes', policy=hold_still)
+  assert str(refused.value) == "resume must be True or False, got 'yes'"
+  missing = tmp_path / 'no folder' / 'runs.jsonl'
+  with pytest.raises(errors.InvalidParameterError) as refused:
+    sweeps.stream('hold', HOLD_GRID, out=missing, policy=hold_still)
+  assert refused.value.parameter == 'out' and str(missing.parent) in str(refused.value)
+
+
+def test_stream_tries_the_grid_on_its_executor():
+  executor = InProcess()
+  mapped = []
+  executor.map = lambda fn, *iterables: mapped.append(fn) or list(map(fn, *iterables))
+  list(sweeps.stream('hold', {'time_limit': [0.1, 0.06]}, executor=executor,
+                     policy=hold_still))
+  assert mapped == [sweeps._check_setting]  # pylint: disable=protected-access
+
+
+def test_a_task_of_this_process_that_cannot_travel_is_refused_with_a_local_pool(monkeypatch):
+  monkeypatch.setattr(sweeps.suite, 'SUITE', sweeps.suite._built_in_tasks())  # pylint: disable=protected-access
+
+  def local(random=None, environment_kwargs=None):
+    """A task only this process has."""
+    return sweeps.suite.load('cx4', 'hold', {'random': random},
+                             environment_kwargs=environment_kwargs)
+
+  sweeps.suite.register_task('local', local)
+  with sweeps.local_executor(1) as pool, pytest.raises(
+      errors.InvalidParameterError, match="^task 'local' cannot be sent to the sweep's worker"):
+    list(sweeps.stream('local', {}, executor=pool, policy=hold_still))
+
+
+def test_a_run_is_seeded_and_keeps_its_episodes_error():
+  kwargs = {'time_limit': 0.1}
+  for seed in (3, 4):
+    record = sweeps.run_one('reach', kwargs, seed, hold_still_reach)
+    result, = evaluation.evaluate('reach', kwargs, seed=seed, policy=hold_still_reach)
+    assert record['metrics'] == evaluation.json_ready(result.metrics)
+  assert (sweeps.run_one('reach', kwargs, 3, hold_still_reach)['metrics']
+          != sweeps.run_one('reach', kwargs, 4, hold_still_reach)['metrics'])
+  record = sweeps.run_one('hold', HOLD, 0, wrong_shape)
+  assert record['error'].startswith('InvalidActionError: action must have shape (7,)')
+  assert record['metrics'] == {'success': False}
+
+
+def test_a_value_refused_alone_is_tried_with_every_combination_of_the_others():
+  grid = {'time_limit': [3.0], 'v_max': [0.07, 0.5], 'a_max': [5.0], 'dwell': [0.0],
+          'grip_time': [0.1], 'settle_time': [0.0]}
+  assert len(sweeps.plan('pick_place', grid)) == 2  # 3 s suits v_max 0.5, the second
+
+
+def test_a_run_key_refuses_what_is_not_finite():
+  for value in (float('nan'), float('inf')):
+    with pytest.raises(ValueError):
+      sweeps.run_key({'kp': value}, 0)
+
+
+def hold_still_reach(time_step):
+  """A `reach` policy that holds the arm where it starts (joint mode)."""
+  del time_step
+  return conftest.HOME_ACTION
