@@ -6,6 +6,9 @@ _REWARDS = 'cx4_suite/tasks/rewards.py'
 _VALIDATION = 'cx4_suite/validation.py'
 _RESULTS = 'cx4_suite/results.py'
 _SWEEPS = 'cx4_suite/sweeps.py'
+_SUITE = 'cx4_suite/suite.py'
+_NO_NAME = ("'' is no task's name (register_task refuses it): a lookup of it fails either way,"
+            ' the entry points then loading at the next listing or lookup instead')
 
 _BATCH_DTYPE = ('batch reads its rows through .tolist(), which gives the same Python numbers'
                 ' for an array of any real dtype, and its one caller (compute_reward, through'
@@ -72,4 +75,11 @@ EQUIVALENTS = (
     (_SWEEPS, '_run_all', 'break',
      'the done futures that the break leaves stay pending and are taken at the next wait, in'
      ' submit order, before any run submitted after them: the same records, in the same order'),
+    (_SUITE, 'load',
+     'f\'domain {domain_name!r} does not exist; available: {"XX, XX".join(_DOMAINS)}\')',
+     '_DOMAINS holds one domain, cx4: a join of one name has no separator'),
+    (_SUITE, 'Tasks.__init__', 'self._entry_points_loaded = None',
+     'None is false, as False is: the entry points load at the first listing either way'),
+    (_SUITE, 'Tasks.__init__', 'self._adding = ""  # the name `put` is adding', _NO_NAME),
+    (_SUITE, 'Tasks.put', 'self._adding = ""', _NO_NAME),
 )

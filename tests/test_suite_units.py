@@ -2,6 +2,11 @@
 whole message, what travels to a worker of a registered task, the tables read when asked
 for, and `load`'s checks of its own arguments."""
 
+import functools
+import importlib.metadata
+import types
+import warnings
+
 import pytest
 
 from cx4_suite import errors
@@ -16,6 +21,18 @@ def short_hold(kp=800.0, time_limit=0.1, random=None, environment_kwargs=None):
   """
   return hold.hold(kp=kp, time_limit=time_limit, random=random,
                    environment_kwargs=environment_kwargs)
+
+
+class Factories:
+  """Task factories as a class's static methods, named 'module:Class.method'."""
+
+  @staticmethod
+  def tagged(random=None, environment_kwargs=None):
+    """A hold of its own, with tags of its own."""
+    return short_hold(random=random, environment_kwargs=environment_kwargs)
+
+
+Factories.tagged.tags = ('agent', 'benchmarking')
 
 
 def undocumented(random=None, environment_kwargs=None):  # pylint: disable=missing-function-docstring
@@ -170,8 +187,15 @@ def test_a_factory_is_checked_for_what_load_and_sweeps_pass():
       ' environment_kwargs), as the built-in factories do')
   def neither():
     pass
-  assert 'must take random=None and environment_kwargs=None (' in str(
-      _refusal(errors.TaskRegistrationError, suite.register_task, 'f', neither))
+  assert str(_refusal(errors.TaskRegistrationError, suite.register_task, 'f', neither)) == (
+      "the factory of task 'f', test_suite_units:test_a_factory_is_checked_for_what_load_and_"
+      "sweeps_pass.<locals>.neither, must take random=None and environment_kwargs=None"
+      ' (evaluate and sweeps pass random, load passes environment_kwargs), as the built-in'
+      ' factories do')
+  def more_after(random=None, environment_kwargs=None, **more):
+    del random, environment_kwargs, more
+  assert ', takes **more: every parameter' in str(
+      _refusal(errors.TaskRegistrationError, suite.register_task, 'f', more_after))
   assert str(_refusal(errors.TaskRegistrationError, suite.register_task, 'f', max)) == (
       "the factory of task 'f', builtins:max, has no signature to read (no signature found for"
       ' builtin <built-in function max>)')
@@ -273,3 +297,84 @@ def test_with_appends_only_the_tasks_not_held():
 def test_a_factory_is_described_by_its_module_and_qualified_name():
   assert suite._described(short_hold) == 'test_suite_units:short_hold'  # pylint: disable=protected-access
   assert suite._described(3) == '3'  # pylint: disable=protected-access
+  partial = functools.partial(short_hold)  # a module, no qualified name
+  assert suite._described(partial) == repr(partial)  # pylint: disable=protected-access
+
+
+def test_a_module_factory_name_reaches_a_static_method_and_keeps_its_tags():
+  suite.task_factory('test_suite_units:Factories.tagged')
+  assert suite.SUITE.registered['test_suite_units:Factories.tagged'] == (
+      Factories.tagged, ('agent', 'benchmarking'))
+  assert ('cx4', 'test_suite_units:Factories.tagged') in suite.BENCHMARKING
+
+
+# Installed packages' entry points, faked
+
+class EntryPoints:
+  """A stand-in for importlib.metadata.entry_points that counts its calls."""
+
+  def __init__(self, *entry_points):
+    self.entry_points, self.groups = entry_points, []
+
+  def __call__(self, group):
+    self.groups.append(group)
+    return list(self.entry_points)
+
+
+def _entry_point(name, value, package=None):
+  entry = importlib.metadata.EntryPoint(name=name, value=value, group=suite.ENTRY_POINT_GROUP)
+  if package is None:
+    return entry
+  return types.SimpleNamespace(name=name, value=value, load=entry.load,
+                               dist=types.SimpleNamespace(name=package))
+
+
+@pytest.fixture(name='entry_points')
+def fake_entry_points(monkeypatch):
+  fake = EntryPoints(_entry_point('good', 'test_suite_units:Factories.tagged'),
+                     _entry_point('gone', 'no_such_module_here:f'),
+                     _entry_point('two words', 'test_suite_units:short_hold', package='pkg'))
+  monkeypatch.setattr(suite.importlib.metadata, 'entry_points', fake)
+  return fake
+
+
+def test_building_the_table_reads_no_entry_points(entry_points):
+  tasks = suite._built_in_tasks()  # pylint: disable=protected-access
+  assert entry_points.groups == []
+  assert 'hold' in tasks.keys() and tasks.holds('hold')
+  suite.register_task('short_hold', short_hold)
+  assert entry_points.groups == []
+
+
+GONE = ("task 'gone' of entry point 'gone' = 'no_such_module_here:f' in group"
+        " 'cx4_suite.tasks' failed to load: ModuleNotFoundError: No module named"
+        " 'no_such_module_here'")
+TWO_WORDS = ("task 'two words' of entry point 'two words' = 'test_suite_units:short_hold' in"
+             " group 'cx4_suite.tasks' of package 'pkg' failed to load: TaskRegistrationError:"
+             ' a task name must be a Python identifier (letters, digits and _), got'
+             " 'two words'")
+
+
+def test_the_first_listing_loads_the_entry_points_once_and_warns_of_each_broken_one(
+    entry_points):
+  with warnings.catch_warnings(record=True) as caught:
+    warnings.simplefilter('always')
+    names = list(suite.SUITE)
+    again = list(suite.SUITE)
+  assert entry_points.groups == ['cx4_suite.tasks']
+  assert names == again and names[-1] == 'good'
+  assert suite.SUITE.registered['good'] == (Factories.tagged, ('agent', 'benchmarking'))
+  assert suite.SUITE.packaged == {'good'}
+  assert suite.SUITE.broken == {'gone': GONE, 'two words': TWO_WORDS}
+  assert [(w.category, str(w.message), w.filename) for w in caught] == [
+      (errors.TaskEntryPointWarning, GONE, __file__),
+      (errors.TaskEntryPointWarning, TWO_WORDS, __file__)]
+
+
+def test_a_lookup_of_a_broken_entry_point_raises_its_reason(entry_points):
+  assert str(_refusal(errors.TaskRegistrationError, suite.SUITE.__getitem__, 'gone')) == GONE
+  assert suite.portable_task('good') == 'good'  # a packaged task: found by name everywhere
+  assert entry_points.groups == ['cx4_suite.tasks']
+  with pytest.raises(KeyError):
+    suite.SUITE['absent']
+  assert entry_points.groups == ['cx4_suite.tasks']
