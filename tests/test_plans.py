@@ -9,6 +9,8 @@ from cx4_suite import errors
 from cx4_suite import fsm
 from cx4_suite import motion
 from cx4_suite import plans
+from kinematic import GOAL, HALF, OBJECT, OPEN  # pylint: disable=wrong-import-order
+from kinematic import KinematicPhysics  # pylint: disable=wrong-import-order
 
 PARAMS = fsm.PickPlaceParams()
 DT = 0.02
@@ -100,7 +102,6 @@ def test_a_layout_answers_the_scene_questions_by_the_physics_names():
 def test_the_machine_ends_every_motion_where_the_checked_waypoints_lie():
   # The machine on its kinematic stand-in (the tool lands where commanded), and the
   # waypoints the load-time checks walk through the same scene: one geometry.
-  from test_fsm import GOAL, HALF, OBJECT, KinematicPhysics, OPEN  # pylint: disable=import-outside-toplevel
   plan = (plans.pick_and_place() + plans.wait(0.1) + plans.move_to((0.25, 0.1, 0.2))
           + plans.retreat(0.05))
   machine = fsm.Machine(PARAMS, DT, plan)
