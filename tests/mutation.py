@@ -41,15 +41,15 @@ MODULES = {
     'cx4_suite/validation.py': (['tests/test_validation.py', 'tests/test_validation_units.py'],
                                 ''),
     'cx4_suite/results.py': (['tests/test_results.py', 'tests/test_results_units.py'], ''),
-    'cx4_suite/sweeps.py': (['tests/test_sweeps_units.py', 'tests/test_sweep.py'], 'not slow'),
     'cx4_suite/suite.py': (['tests/test_suite_units.py', 'tests/test_suite.py',
                             'tests/test_registry.py'], 'not slow'),
-    'cx4_suite/tasks/obstacles.py': (['tests/test_obstacles.py'], ''),
-    'cx4_suite/tasks/scenes.py': (['tests/test_scenes.py'], ''),
-    'cx4_suite/tasks/experts.py': (['tests/test_experts.py'], ''),
-    'cx4_suite/tasks/manipulation.py': (['tests/test_manipulation.py'], ''),
     'cx4_suite/plans.py': (['tests/test_plan_units.py', 'tests/test_plans.py'], ''),
     'cx4_suite/fsm.py': (['tests/test_fsm.py', 'tests/test_plan_units.py'], ''),
+    'cx4_suite/tasks/scenes.py': (['tests/test_scenes.py'], ''),
+    'cx4_suite/tasks/manipulation.py': (['tests/test_manipulation.py'], ''),
+    'cx4_suite/tasks/obstacles.py': (['tests/test_obstacles.py'], ''),
+    'cx4_suite/tasks/experts.py': (['tests/test_experts.py'], ''),
+    'cx4_suite/sweeps.py': (['tests/test_sweeps_units.py', 'tests/test_sweep.py'], 'not slow'),
 }
 MUTMUT_STATUSES = ('killed', 'timeout', 'survived', 'no tests', 'suspicious', 'segfault',
                    'not checked')
@@ -185,8 +185,8 @@ def score(counts, survivors):
   return made, killed, equivalent, survived, share
 
 
-def report(commit, rows, seconds, out):
-  """Writes TESTING.md from the modules' rows."""
+def report(commit, rows, seconds, out, unmeasured=()):
+  """Writes TESTING.md from the modules' rows; `unmeasured` names the modules still to run."""
   lines = [
       '# Mutation testing', '',
       f'Written by `make mutation` (tests/mutation.py) on {datetime.date.today()} from commit',
@@ -210,6 +210,8 @@ def report(commit, rows, seconds, out):
     names = ', '.join(pathlib.Path(t).name for t in tests) + (f' (-m {marks!r})' if marks else '')
     lines.append(f'| {module} | {names} | {made} | {killed} | {equivalent} | {survived} |'
                  f' {100 * share:.1f}% | {elapsed:.0f} s |')
+  if unmeasured:
+    lines += ['', f'Not measured yet (the run goes on, or was cut off): {", ".join(unmeasured)}.']
   for module, _, _, _, survivors, _ in rows:
     if not survivors:
       continue
@@ -249,7 +251,9 @@ def main(argv=None):
     counts, survivors = summarise(module, folder, equivalents)
     rows.append((module, tests, marks, counts, survivors, elapsed))
     print(f'{module}: {score(counts, survivors)} in {elapsed:.0f} s', flush=True)
-  report(commit, rows, time.monotonic() - start, pathlib.Path(args.out))
+    # written after each module, so a run cut off keeps the modules it measured
+    unmeasured = [short_name(m) for m in chosen if m not in {row[0] for row in rows}]
+    report(commit, rows, time.monotonic() - start, pathlib.Path(args.out), unmeasured)
 
 
 if __name__ == '__main__':
