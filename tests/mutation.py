@@ -47,7 +47,8 @@ MODULES = {
     'cx4_suite/fsm.py': (['tests/test_fsm.py', 'tests/test_plan_units.py'], ''),
     'cx4_suite/tasks/scenes.py': (['tests/test_scenes.py'], ''),
     'cx4_suite/tasks/manipulation.py': (['tests/test_manipulation.py'], ''),
-    'cx4_suite/tasks/obstacles.py': (['tests/test_obstacles.py'], ''),
+    'cx4_suite/tasks/obstacles.py': (['tests/test_obstacles_units.py', 'tests/test_obstacles.py'],
+                                     ''),
     'cx4_suite/tasks/experts.py': (['tests/test_experts.py'], ''),
     'cx4_suite/sweeps.py': (['tests/test_sweeps_units.py', 'tests/test_sweep.py'], 'not slow'),
 }
