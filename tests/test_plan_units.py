@@ -1,9 +1,11 @@
 """Plans and their primitives at their edges: values equal but in one field, a wait on a named
-object on a stand-in physics that answers by name, and a plan's dict refused by its unknown
-key as well as its unknown name."""
+object on a stand-in physics that answers by name, a plan's dict refused by its unknown
+key as well as its unknown name, and a plan checked against a scene's names, each refusal
+by its whole message, beside what is accepted."""
 
 import dataclasses
 
+import numpy as np
 import pytest
 
 from cx4_suite import errors
@@ -168,3 +170,118 @@ def test_the_longest_wait():
   with pytest.raises(errors.InvalidParameterError, match=r'^wait seconds must be a finite'
                      r' number in \[0, 60\], got 60.02'):
     plans.wait(60.02)
+
+
+# A plan checked against a scene (check_in_scene), each refusal by its whole message
+
+OBJECTS = ('red', 'blue')
+GOALS = ('bin', 'tray')
+
+
+def _refusal(plan, kind=errors.InvalidParameterError, starts=None):
+  with pytest.raises(kind) as refused:
+    plans.check_in_scene(plan, OBJECTS, GOALS, starts or {}, DT)
+  return str(refused.value)
+
+
+def _accepted(plan, starts=None):
+  plans.check_in_scene(plan, OBJECTS, GOALS, starts or {}, DT)
+
+
+def test_a_plan_naming_an_object_or_goal_the_scene_lacks_is_refused_listing_what_it_has():
+  assert _refusal(plans.pick('red') + plans.place('red', 'bin') + plans.pick('ghost')
+                  + plans.place('ghost', 'tray'), errors.UnknownNameError) == (
+      "plan step 2 (pick(object='ghost')) names object 'ghost', which the scene lacks; its"
+      ' objects: red, blue (add one with add_object)')
+  assert _refusal(plans.pick('red') + plans.place('red', 'nowhere'), errors.UnknownNameError) == (
+      "plan step 1 (place(object='red', goal='nowhere')) names goal 'nowhere', which the scene"
+      ' lacks; its goals: bin, tray (add one with add_goal)')
+  assert _refusal(plans.pick('red') + plans.place('red', on='ghost'),
+                  errors.UnknownNameError).startswith(
+                      "plan step 1 (place(object='red', on='ghost')) names object 'ghost'")
+  assert _refusal(plans.Plan((plans.wait(1.0, until='at_rest', object='ghost'),)),
+                  errors.UnknownNameError).startswith("plan step 0 (wait(seconds=1.0, until="
+                                                      "'at_rest', object='ghost')) names object")
+  # The default object and goal are names like any other: this scene has neither.
+  assert "names object 'target_object'" in _refusal(plans.pick_and_place(),
+                                                     errors.UnknownNameError)
+  assert "names goal 'goal_position'" in _refusal(plans.pick('red') + plans.place('red'),
+                                                   errors.UnknownNameError)
+
+
+def test_a_plan_naming_only_what_the_scene_has_is_accepted():
+  """A place on an object names no goal, a place on a goal no object under it, and a wait
+  without `until` no object: the scene's lack of the defaults does not matter."""
+  _accepted(plans.pick('red') + plans.place('red', 'bin') + plans.wait(0.5) + plans.pick('blue')
+            + plans.place('blue', on='red'))
+
+
+@pytest.mark.parametrize('wait', [plans.wait(0.0), plans.wait(0.04), plans.wait(60.0),
+                                  plans.wait(DT, until='at_rest', object='red')])
+def test_a_wait_of_whole_control_steps_is_accepted(wait):
+  _accepted(plans.Plan((wait,)))
+
+
+def test_a_wait_between_control_steps_is_refused_naming_its_step_and_the_nearest():
+  with pytest.raises(errors.InvalidParameterError) as refused:
+    plans.check_in_scene(plans.pick('red') + plans.place('red', 'bin') + plans.wait(0.03),
+                         OBJECTS, GOALS, {}, DT)
+  assert str(refused.value) == ('plan step 2 (wait(seconds=0.03)): wait seconds must be a whole'
+                                ' number of 0.02 s control steps (for example 0.02 or 0.04),'
+                                ' got 0.03')
+  assert refused.value.parameter == 'wait seconds' and refused.value.value == 0.03
+  # A conditional wait needs one step at least.
+  assert _refusal(plans.Plan((plans.wait(0.01, until='at_rest', object='red'),))) == (
+      "plan step 0 (wait(seconds=0.01, until='at_rest', object='red')): wait seconds must be a"
+      ' finite number in [0.02, 60], got 0.01')
+
+
+def test_an_object_placed_twice_or_a_goal_filled_twice_is_refused_naming_both_steps():
+  assert _refusal(plans.pick('red') + plans.place('red', 'bin') + plans.pick('red')
+                  + plans.place('red', 'tray')) == (
+      "plan step 3 (place(object='red', goal='tray')) places 'red' again, after plan step 1:"
+      ' success needs every placement to hold at the end, and one object rests in one place')
+  assert _refusal(plans.pick('red') + plans.place('red', 'bin') + plans.pick('blue')
+                  + plans.place('blue', 'bin')) == (
+      "plan step 3 (place(object='blue', goal='bin')) places on goal 'bin', which plan step 1"
+      ' fills already: give each placement a goal of its own (add_goal)')
+  _accepted(plans.pick('red') + plans.place('red', 'bin') + plans.pick('blue')
+            + plans.place('blue', 'tray'))
+
+
+def test_an_object_picked_from_under_another_is_refused_saying_how_it_got_there():
+  assert _refusal(plans.pick('red') + plans.place('red', 'bin'), starts={'blue': 'red'}) == (
+      "plan step 0 (pick(object='red')) picks 'red' from under 'blue' (where it starts): move"
+      " 'blue' off first, or set it on 'red' once 'red' is where it stays")
+  assert _refusal(plans.pick('blue') + plans.place('blue', on='red') + plans.pick('red')
+                  + plans.place('red', 'bin')) == (
+      "plan step 2 (pick(object='red')) picks 'red' from under 'blue' (set on it in plan step"
+      " 1): move 'blue' off first, or set it on 'red' once 'red' is where it stays")
+  # Once the upper one is picked off, the lower one is free.
+  _accepted(plans.pick('blue') + plans.place('blue', 'tray') + plans.pick('red')
+            + plans.place('red', 'bin'), starts={'blue': 'red'})
+  _accepted(plans.pick('red') + plans.place('red', 'bin') + plans.pick('blue')
+            + plans.place('blue', on='red'), starts={'red': 'blue'})
+
+
+class _Scene:
+  """Answers where each object and goal is, by name."""
+
+  def object_position(self, name):
+    return {'red': np.array([0.1, 0.2, 0.01]), 'blue': np.array([0.2, 0.1, 0.02])}[name]
+
+  def object_half_size(self, name):
+    return {'red': 0.01, 'blue': 0.02}[name]
+
+  def goal_position(self, name):
+    return {'bin': np.array([0.3, 0.0, 0.0]), 'tray': np.array([0.3, 0.1, 0.0])}[name]
+
+
+def test_a_layout_holds_the_objects_a_plan_picks_or_sets_things_on_and_its_goals():
+  layout = plans.layout(_Scene(), plans.pick('red') + plans.place('red', on='blue'))
+  assert sorted(layout.objects) == ['blue', 'red'] and layout.goals == {}
+  np.testing.assert_array_equal(layout.objects['blue'][0], [0.2, 0.1, 0.02])
+  assert layout.objects['blue'][1] == 0.02 and layout.objects['red'][1] == 0.01
+  layout = plans.layout(_Scene(), plans.pick('red') + plans.place('red', 'tray'))
+  assert list(layout.objects) == ['red'] and list(layout.goals) == ['tray']
+  np.testing.assert_array_equal(layout.goals['tray'], [0.3, 0.1, 0.0])
