@@ -86,7 +86,7 @@ class KinematicPhysics:
 
 def new_machine(**params):
   """Returns a machine of `params` reset on a new stand-in, and the stand-in."""
-  machine = fsm.PickPlaceMachine(fsm.PickPlaceParams(**params), DT)
+  machine = fsm.Machine(fsm.PickPlaceParams(**params), DT)
   physics = KinematicPhysics()
   machine.reset(physics, OPEN)
   return machine, physics
