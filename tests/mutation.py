@@ -44,7 +44,8 @@ MODULES = {
     'cx4_suite/suite.py': (['tests/test_suite_units.py', 'tests/test_suite.py',
                             'tests/test_registry.py'], 'not slow'),
     'cx4_suite/plans.py': (['tests/test_plan_units.py', 'tests/test_plans.py'], ''),
-    'cx4_suite/fsm.py': (['tests/test_fsm.py', 'tests/test_plan_units.py'], ''),
+    'cx4_suite/fsm.py': (['tests/test_fsm_units.py', 'tests/test_fsm.py',
+                          'tests/test_plan_units.py'], ''),
     'cx4_suite/tasks/scenes.py': (['tests/test_scenes.py'], ''),
     'cx4_suite/tasks/manipulation.py': (['tests/test_manipulation.py'], ''),
     'cx4_suite/tasks/obstacles.py': (['tests/test_obstacles_units.py', 'tests/test_obstacles.py'],
@@ -128,12 +129,17 @@ def mutant_results(folder, module):
   return {name: status_by_exit_code[code] for name, code in meta['exit_code_by_key'].items()}
 
 
-def mutant_diff(folder, name):
-  """Returns the diff mutmut shows for mutant `name`, run in `folder`."""
-  mutmut = pathlib.Path(sys.executable).parent / 'mutmut'
-  shown = subprocess.run([str(mutmut), 'show', name], cwd=folder, capture_output=True,
-                         text=True, check=False).stdout
-  return '\n'.join(line for line in shown.splitlines()[1:] if line.strip())
+def mutant_diff(folder, module, name):
+  """Returns the diff `mutmut show` gives for mutant `name` of `module`, run in `folder`
+  (read in this process: a `mutmut show` a survivor took a second or two)."""
+  from mutmut.mutation.diff_apply import get_diff_for_mutant  # pylint: disable=import-outside-toplevel
+  here = os.getcwd()
+  os.chdir(folder)
+  try:
+    shown = get_diff_for_mutant(name, path=module)
+  finally:
+    os.chdir(here)
+  return '\n'.join(line for line in shown.splitlines() if line.strip())
 
 
 def changed_line(diff):
@@ -168,7 +174,7 @@ def summarise(module, folder, equivalents):
   for name, status in sorted(statuses.items()):
     if status in ('killed', 'timeout'):
       continue
-    diff = mutant_diff(folder, name)
+    diff = mutant_diff(folder, module, name)
     function = function_of(name)
     reason = equivalents.get((module, function, changed_line(diff)))
     survivors.append({'name': name, 'status': status, 'function': function, 'diff': diff,
