@@ -7,6 +7,7 @@ _VALIDATION = 'cx4_suite/validation.py'
 _RESULTS = 'cx4_suite/results.py'
 _SWEEPS = 'cx4_suite/sweeps.py'
 _SUITE = 'cx4_suite/suite.py'
+_PLANS = 'cx4_suite/plans.py'
 _NO_NAME = ("'' is no task's name (register_task refuses it): a lookup of it fails either way,"
             ' the entry points then loading at the next listing or lookup instead')
 
@@ -15,6 +16,13 @@ _BATCH_DTYPE = ('batch reads its rows through .tolist(), which gives the same Py
                 " gym's _goals) hands it float arrays already")
 _FLOAT_FAST_PATH = ('the fast path for a float: the general path after it answers the same for'
                     ' every float')
+_IMPORT_TIME = ('it runs once, as the module is imported, before mutmut chooses the mutant a'
+                ' test process runs: no test sees it (a registry of None would fail every'
+                ' from_dict of the primitive)')
+_EVERY_KIND_HAS_FIELDS = ('every primitive has a field (pick and place an object, move_to a'
+                          ' position, retreat a height, wait seconds): the "none" is never shown')
+_START_AS_FLOATS = ('the start is only subtracted from and handed to motion.Segment with the'
+                    ' difference: an integer start gives the same floats and steps')
 _SET_ON_ENTER = ('__enter__ sets it before any use: open_output gives the descriptor and'
                  ' whether it made the file, and _check sets the size')
 
@@ -82,4 +90,9 @@ EQUIVALENTS = (
      'None is false, as False is: the entry points load at the first listing either way'),
     (_SUITE, 'Tasks.__init__', 'self._adding = ""  # the name `put` is adding', _NO_NAME),
     (_SUITE, 'Tasks.put', 'self._adding = ""', _NO_NAME),
+    (_PLANS, '_register', '_PRIMITIVES[cls.name] = None', _IMPORT_TIME),
+    (_PLANS, 'from_dict', 'f\' {", ".join(fields) or "XXnoneXX"}\', entry)', _EVERY_KIND_HAS_FIELDS),
+    (_PLANS, 'from_dict', 'f\' {", ".join(fields) or "NONE"}\', entry)', _EVERY_KIND_HAS_FIELDS),
+    (_PLANS, 'planned_steps', 'previous = np.asarray(start, dtype=None)', _START_AS_FLOATS),
+    (_PLANS, 'planned_steps', 'previous = np.asarray(start, )', _START_AS_FLOATS),
 )

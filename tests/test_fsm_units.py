@@ -1,13 +1,12 @@
 """The state machine's rules at their edges, on the kinematic stand-in: its parameters at
 each bound (the bound accepted, just past it refused by name), the lift's judgement on both
-sides of half the gripper's rise, and the grasp's and release's steps counted."""
+sides of half the gripper's rise, and the release's steps counted."""
 
 import numpy as np
 import pytest
 
 from cx4_suite import errors
 from cx4_suite import fsm
-from cx4_suite import plans
 from kinematic import DT, OPEN  # pylint: disable=wrong-import-order
 from kinematic import KinematicPhysics  # pylint: disable=wrong-import-order
 from kinematic import new_machine  # pylint: disable=wrong-import-order
@@ -111,11 +110,6 @@ def test_an_object_that_rises_less_is_not_lifted_by_how_far(share, moved):
   assert machine.failed and machine.visited[-2:] == [fsm.LIFT, fsm.FAILED]
   assert machine.failure_reason == (f'not_lifted: the object {moved} mm while the gripper rose'
                                     ' 119.9 mm in LIFT')
-
-
-def test_the_grip_takes_its_time_in_steps_and_at_least_one():
-  assert plans.grip_steps(fsm.PickPlaceParams(grip_time=0.6), DT) == 30
-  assert plans.grip_steps(fsm.PickPlaceParams(grip_time=0.001), DT) == 1
 
 
 def test_the_release_opens_along_the_grip_and_unwelds_at_its_first_step():

@@ -285,3 +285,149 @@ def test_a_layout_holds_the_objects_a_plan_picks_or_sets_things_on_and_its_goals
   layout = plans.layout(_Scene(), plans.pick('red') + plans.place('red', 'tray'))
   assert list(layout.objects) == ['red'] and list(layout.goals) == ['tray']
   np.testing.assert_array_equal(layout.goals['tray'], [0.3, 0.1, 0.0])
+
+
+# Values and their refusals, each by its whole message and the value it keeps
+
+def _refused(build):
+  with pytest.raises(errors.InvalidParameterError) as refused:
+    build()
+  return refused.value
+
+
+def test_a_plan_of_anything_but_primitives_is_refused_naming_what_it_got():
+  error = _refused(lambda: plans.Plan('pick'))
+  assert str(error) == ("plan must be made of a list or tuple of primitives (or joined with +:"
+                        " pick() + place()), got 'pick'")
+  assert error.parameter == 'plan' and error.value == 'pick'
+  assert str(_refused(lambda: plans.Plan([plans.pick(), 'place']))) == (
+      "a plan is made of primitives (move_to, pick, place, retreat, wait), got 'place'")
+  assert str(_refused(lambda: plans.pick('red') + plans.pick('blue'))) == (
+      "plan step 1 (pick(object='blue')) picks while 'red' is still held: place it first")
+
+
+def test_a_plan_of_a_list_holds_a_tuple_and_hashes():
+  plan = plans.Plan([plans.pick(), plans.place()])
+  assert plan.primitives == (plans.pick(), plans.place())
+  assert isinstance(plan.primitives, tuple)
+  assert hash(plan) == hash(plans.pick_and_place())
+
+
+def test_plans_and_primitives_join_in_order():
+  first = plans.pick('red') + plans.place('red', 'bin')
+  second = plans.retreat(0.08) + plans.wait(0.5)
+  assert (first + second).primitives == first.primitives + second.primitives
+  assert (plans.retreat(0.08) + first).primitives == (plans.retreat(0.08),) + first.primitives
+  assert (first + plans.wait(0.5)).primitives == first.primitives + (plans.wait(0.5),)
+  with pytest.raises(TypeError):
+    first + 3  # pylint: disable=pointless-statement
+  with pytest.raises(TypeError):
+    plans.pick() + 3  # pylint: disable=pointless-statement
+
+
+def test_the_chapters_plan_of_named_things():
+  assert plans.pick_and_place('red', 'bin') == plans.pick('red') + plans.place('red', 'bin')
+  assert plans.pick_and_place() == plans.pick() + plans.place()
+
+
+def test_a_dict_that_is_no_plan_is_refused_keeping_it():
+  error = _refused(lambda: plans.from_dict('pick'))
+  assert str(error) == ("plan must be a Plan (pick() + place()) or its to_dict() list of"
+                        " primitive dicts, got 'pick'")
+  assert error.parameter == 'plan' and error.value == 'pick'
+  listed = [plans.pick(), plans.place()]
+  assert _refused(lambda: plans.from_dict(listed)).value == listed
+
+
+def test_each_primitive_refuses_by_name_keeping_the_value():
+  error = _refused(lambda: plans.pick('two words'))
+  assert str(error) == "pick object must be None or a name in the scene, got 'two words'"
+  assert error.parameter == 'pick object' and error.value == 'two words'
+  error = _refused(lambda: plans.wait(0.0, until='at_rest'))
+  assert str(error) == ("wait seconds must be above 0 with until='at_rest': it is how long the"
+                        ' condition may take, got 0.0')
+  assert error.parameter == 'wait seconds' and error.value == 0.0
+
+
+def test_a_retreat_rises_at_most_half_a_metre_and_holds_a_float():
+  assert plans.retreat(0.5).height == 0.5
+  error = _refused(lambda: plans.retreat(0.5 + 1e-9))
+  assert str(error).startswith('retreat height must be a finite number in (0, 0.5], got 0.5')
+  assert type(plans.retreat(np.float32(0.25)).height) is float  # pylint: disable=unidiomatic-typecheck
+  assert type(plans.wait(1).seconds) is float  # pylint: disable=unidiomatic-typecheck
+  assert repr(plans.wait(1)) == 'wait(seconds=1.0)'
+
+
+@pytest.mark.parametrize('position, ok', [
+    ((-1.5, -1.5, 0.0), True), ((1.5, 1.5, 1.0), True),
+    ((-1.5 - 1e-9, 0.0, 0.5), False), ((1.5 + 1e-9, 0.0, 0.5), False),
+    ((0.0, -1.5 - 1e-9, 0.5), False), ((0.0, 1.5 + 1e-9, 0.5), False),
+    ((0.0, 0.0, -1e-9), False), ((0.0, 0.0, 1.0 + 1e-9), False),
+])
+def test_a_move_to_stays_over_the_floor_and_under_a_metre(position, ok):
+  """The floor reaches 1.5 m from the origin each way (model.FLOOR_HALF_EXTENT)."""
+  if ok:
+    assert plans.move_to(position).position == position
+    moved = plans.move_to(np.array(position))
+    assert type(moved.position[0]) is float  # pylint: disable=unidiomatic-typecheck
+    return
+  error = _refused(lambda: plans.move_to(position))
+  assert str(error) == ('move_to position must lie within [-1.5, 1.5], [-1.5, 1.5], [0, 1] per'
+                        f' entry, got {position!r}')
+  assert error.parameter == 'move_to position'
+
+
+# The plan's geometry, on a layout of hand-set numbers
+
+PARAMS = fsm.PickPlaceParams()
+WHERE = plans.Layout({'target_object': ([0.2, 0.3, 0.0075], 0.0075),
+                      'red': ([0.1, 0.2, 0.01], 0.01)},
+                     {'goal_position': [0.2, 0.0, 0.0], 'bin': [0.3, 0.1, 0.05]})
+
+
+def test_a_layout_answers_floats_from_any_numbers():
+  where = plans.Layout({'red': ([1, 2, 0], 0.01)}, {'bin': [3, 4, 0]})
+  assert where.object_position('red').dtype == np.float64
+  assert where.goal_position('bin').dtype == np.float64
+
+
+@pytest.mark.parametrize('state, primitive, expected', [
+    (plans.APPROACH, plans.pick(), [0.2, 0.3, 0.0075 + 0.055]),
+    (plans.APPROACH, plans.pick('red'), [0.1, 0.2, 0.01 + 0.055]),
+    (plans.DESCEND, plans.pick('red'), [0.1, 0.2, 0.01 + 0.015]),
+    (plans.LIFT, plans.pick('red'), [0.5, 0.5, 0.1 + 0.12]),
+    (plans.MOVE, plans.place('red', 'bin'), [0.3, 0.1, 0.05 + 0.12]),
+    (plans.MOVE, plans.place('red', on='target_object'), [0.2, 0.3, 0.015 + 0.12]),
+    (plans.PLACE, plans.place('red', 'bin'), [0.3 + 0.001, 0.1, 0.05 + 0.01 + 0.02]),
+    (plans.PLACE, plans.place('target_object', on='red'),
+     [0.1 + 0.001, 0.2, 0.02 + 0.0075 + 0.02]),
+    (plans.MOVE_TO, plans.move_to((0.25, 0.1, 0.2)), [0.25, 0.1, 0.2]),
+    (plans.RETREAT, plans.retreat(), [0.5, 0.5, 0.1 + 0.055]),
+    (plans.RETREAT, plans.retreat(0.08), [0.5, 0.5, 0.1 + 0.08]),
+])
+def test_each_motion_ends_at_the_chapters_heights(state, primitive, expected):
+  """From a tool point at (0.5, 0.5, 0.1), a grasp offset 1 mm off centre and 2 cm up."""
+  target = plans.motion_target(state, primitive, PARAMS, WHERE, np.array([0.5, 0.5, 0.1]),
+                               np.array([0.001, 0.0, 0.02]))
+  np.testing.assert_allclose(target, expected, atol=1e-15)
+
+
+def test_the_waypoints_name_the_primitive_of_each_motion():
+  plan = plans.pick('red') + plans.place('red', 'bin') + plans.retreat(0.08)
+  points = plans.waypoints(plan, PARAMS, WHERE)
+  assert [p.primitive for p in points] == [plan.primitives[0]] * 3 + [plan.primitives[1]] * 2 + [
+      plan.primitives[2]]
+
+
+def test_planned_steps_add_the_settling_time():
+  start = [0.2, 0.3, 0.2]
+  points = plans.waypoints(plans.pick_and_place(), PARAMS, WHERE)
+  without = plans.planned_steps(plans.pick_and_place(), PARAMS, start, points, DT)
+  assert plans.planned_steps(plans.pick_and_place(), PARAMS, start, points, DT,
+                             settle_time=1.0) == without + 50
+  assert plans.planned_steps(plans.Plan(()), PARAMS, start, [], DT, settle_time=3.0) == 150
+
+
+def test_the_grip_takes_its_time_in_steps_and_at_least_one():
+  assert plans.grip_steps(fsm.PickPlaceParams(grip_time=0.6), DT) == 30
+  assert plans.grip_steps(fsm.PickPlaceParams(grip_time=0.001), DT) == 1
