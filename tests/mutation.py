@@ -50,7 +50,7 @@ MODULES = {
     'cx4_suite/tasks/manipulation.py': (['tests/test_manipulation.py'], ''),
     'cx4_suite/tasks/obstacles.py': (['tests/test_obstacles_units.py', 'tests/test_obstacles.py'],
                                      ''),
-    'cx4_suite/tasks/experts.py': (['tests/test_experts.py'], ''),
+    'cx4_suite/tasks/experts.py': (['tests/test_experts_units.py', 'tests/test_experts.py'], ''),
     'cx4_suite/sweeps.py': (['tests/test_sweeps_units.py', 'tests/test_sweep.py'], 'not slow'),
 }
 MUTMUT_STATUSES = ('killed', 'timeout', 'survived', 'no tests', 'suspicious', 'segfault',
