@@ -177,3 +177,87 @@ def test_metrics_and_the_scripted_observations(pick_place):
 def test_the_chapters_plan_is_the_default():
   assert suite.load('cx4', 'pick_place', task_kwargs={'random': 0}).task.plan == (
       plans.pick_and_place())
+
+
+def test_a_placement_on_an_object_off_its_target_says_so():
+  env = suite.load('cx4', 'stack', task_kwargs={'random': 0, 'controller': 'agent', 'cubes': 3})
+  env.reset()
+  task, physics = env.task, env.physics
+  on_objects = [p for p in task.placements if p[2] is not None]
+  assert on_objects, task.placements
+  for placement in task.placements:
+    _resting(env, name=placement[0])
+  assert task.success(physics)
+  obj, _, below = on_objects[-1]
+  _resting(env, (0.02, 0.0, 0.0), name=obj)
+  assert task.failure_reason(physics).startswith(
+      f"off_goal: object {obj!r} rests 0.0200 m from its target, the top of {below!r},"
+      ' horizontally (allowed')
+
+
+def test_the_support_of_a_randomised_goal_moves_with_it():
+  env = suite.load('cx4', 'stack', task_kwargs={'random': 0, 'controller': 'agent',
+                                                'randomize': True})
+  for _ in range(3):
+    env.reset()
+    physics = env.physics
+    support = physics.object_position(env.task.support)
+    np.testing.assert_allclose(support[:2], physics.goal_position()[:2], atol=1e-9)
+    assert physics.goal_position()[2] == pytest.approx(
+        2 * physics.object_half_size(env.task.support))
+
+
+def test_each_episode_restores_the_goals_and_welds_and_draws_the_scene_again():
+  from cx4_suite import composers  # pylint: disable=import-outside-toplevel
+  from cx4_suite.distributions import Uniform  # pylint: disable=import-outside-toplevel
+  env = suite.load('cx4', 'pick_place', task_kwargs={
+      'random': 0, 'controller': 'agent',
+      'scene': [composers.set_object_mass(Uniform(0.01, 0.05))]})
+  env.reset()
+  physics, task = env.physics, env.task
+  goal = physics.goal_position()
+  masses = [task.episode_metrics(physics)['set_object_mass.mass']]
+  physics.set_goal_position(goal + [0.05, 0.0, 0.0])
+  physics.activate_weld()
+  env.reset()
+  np.testing.assert_array_equal(physics.goal_position(), goal)
+  assert not physics.weld_active()
+  masses.append(task.episode_metrics(physics)['set_object_mass.mass'])
+  assert all(0.01 <= mass <= 0.05 for mass in masses) and masses[0] != masses[1]
+  body = physics.model.name2id('target_object', 'body')
+  assert physics.model.body_mass[body] == pytest.approx(masses[1])
+  np.testing.assert_allclose(task.start_tool, physics.end_effector_position())
+  np.testing.assert_allclose(task.start_layout.object_position(), physics.object_position())
+
+
+def test_a_scripted_collision_names_the_machines_state():
+  env = suite.load('cx4', 'pick_place', task_kwargs={
+      'random': 0, 'scene': [
+          {'composer': 'add_obstacle', 'geom': 'post', 'half_size': [0.01, 0.01, 0.06],
+           'pos': [0.30, 0.45, 0.06]}]})
+  env.reset()
+  task, physics = env.task, env.physics
+  physics.set_object_pose([0.30, 0.45, 0.0075], 0.0)
+  physics.forward()
+  task.watch_obstacles(physics)
+  other = physics.model.id2name(physics.obstacle_contacts()[0][1], 'geom')
+  assert task.state == plans.APPROACH
+  assert task.failure_reason(physics) == (
+      f"collision: {other} touched obstacle 'post' in APPROACH at 0.00 s (1 control steps in"
+      ' contact)')
+
+
+def test_the_observations_are_the_physics_values_each_a_copy(pick_place):
+  task, physics = pick_place.task, pick_place.physics
+  views = physics.views
+  observed = task.scene_observations(physics)
+  for name, value in (('end_effector_position', views.end_effector_position),
+                      ('goal_position', views.goal_position),
+                      ('joint_positions', views.joint_positions),
+                      ('joint_velocities', views.joint_velocities),
+                      ('object_orientation', views.object_quaternion),
+                      ('object_position', views.object_position)):
+    np.testing.assert_array_equal(observed[name], value, err_msg=name)
+    observed[name][...] = 7.0
+    assert not np.any(task.scene_observations(physics)[name] == 7.0), name
+  assert observed['finger_opening'][0] == pytest.approx(physics.finger_opening())
