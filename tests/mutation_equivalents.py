@@ -8,6 +8,9 @@ _RESULTS = 'cx4_suite/results.py'
 _SWEEPS = 'cx4_suite/sweeps.py'
 _SUITE = 'cx4_suite/suite.py'
 _PLANS = 'cx4_suite/plans.py'
+_FSM = 'cx4_suite/fsm.py'
+_HOLD_READS_NOTHING = ('_step_hold reads nothing of the physics (its first line deletes it): it'
+                       ' makes the same command whatever it is given')
 _NO_NAME = ("'' is no task's name (register_task refuses it): a lookup of it fails either way,"
             ' the entry points then loading at the next listing or lookup instead')
 
@@ -95,4 +98,9 @@ EQUIVALENTS = (
     (_PLANS, 'from_dict', 'f\' {", ".join(fields) or "NONE"}\', entry)', _EVERY_KIND_HAS_FIELDS),
     (_PLANS, 'planned_steps', 'previous = np.asarray(start, dtype=None)', _START_AS_FLOATS),
     (_PLANS, 'planned_steps', 'previous = np.asarray(start, )', _START_AS_FLOATS),
+    (_FSM, 'Machine._step_timed', 'return self._step_hold(None)', _HOLD_READS_NOTHING),
+    (_FSM, 'Machine._step_grasp', 'return self._step_hold(None)', _HOLD_READS_NOTHING),
+    (_FSM, 'Machine._step_grasp',
+     'return self._step_hold(None)._replace(activate_weld=self.grasp.welds)', _HOLD_READS_NOTHING),
+    (_FSM, 'Machine._step_release', 'command = self._step_hold(None)', _HOLD_READS_NOTHING),
 )

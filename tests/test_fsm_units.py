@@ -1,12 +1,14 @@
 """The state machine's rules at their edges, on the kinematic stand-in: its parameters at
 each bound (the bound accepted, just past it refused by name), the lift's judgement on both
-sides of half the gripper's rise, and the release's steps counted."""
+sides of half the gripper's rise (and of a friction grasp lost in LIFT), the release's steps
+counted, and the object a pick names, on a stand-in with two cubes."""
 
 import numpy as np
 import pytest
 
 from cx4_suite import errors
 from cx4_suite import fsm
+from cx4_suite import plans
 from kinematic import DT, OPEN  # pylint: disable=wrong-import-order
 from kinematic import KinematicPhysics  # pylint: disable=wrong-import-order
 from kinematic import new_machine  # pylint: disable=wrong-import-order
@@ -128,3 +130,108 @@ def test_the_release_opens_along_the_grip_and_unwelds_at_its_first_step():
   assert all(b > a for a, b in zip(openings, openings[1:]))
   assert machine.visited[-2:] == [fsm.RELEASE, fsm.DONE]
   np.testing.assert_allclose(machine.commanded_position, machine.commanded_values)
+
+
+class _Slipping(KinematicPhysics):
+  """The stand-in under a friction grasp, both pads on the cube from the start: once `base`
+  is set (the tool's height when LIFT starts) the cube, starting at height 0, rises by `share`
+  of the tool's rise."""
+
+  def __init__(self, share):
+    super().__init__()
+    self.share = share
+    self.object[2] = 0.0
+    self.contacts = (True, True)
+    self.follows = False
+    self.base = None
+
+  def apply(self, command):
+    super().apply(command)
+    if self.base is not None:
+      self.object[2] = self.share * (self.tool[2] - self.base)
+
+
+def _lost_in_lift(share, steps=10, sink=0.0):
+  """Runs a friction grasp into LIFT and loses the cube (out from between the pads) after
+  `steps` steps of it; returns the machine and the tool's rise then (m)."""
+  machine = fsm.Machine(fsm.PickPlaceParams(grasp='friction'), DT)
+  physics = _Slipping(share)
+  machine.reset(physics, OPEN)
+  lifted = 0
+  while not machine.failed:
+    assert not machine.done
+    if machine.state == fsm.LIFT:
+      if physics.base is None:
+        physics.base = physics.tool[2]
+        physics.object[2] -= sink
+      lifted += 1
+      if lifted > steps:
+        physics.between = False
+    rise = physics.tool[2] - (physics.base or 0.0)
+    physics.apply(machine.step(physics))
+  return machine, rise
+
+
+@pytest.mark.parametrize('share, moved', [(np.nextafter(0.5, 0.0), 'rose'), (0.1, 'rose'),
+                                          (-0.1, 'sank')])
+def test_a_cube_lost_in_lift_that_rose_under_half_the_gripper_was_never_lifted(share, moved):
+  machine, rise = _lost_in_lift(share)
+  assert rise > 0.001
+  assert machine.failure_reason == (
+      f'not_lifted: the object {moved} {abs(share * rise) * 1000:.1f} mm while the gripper rose'
+      f' {rise * 1000:.1f} mm in LIFT before it left the grasp')
+
+
+def test_a_cube_lost_in_lift_that_rose_half_as_far_was_dropped():
+  machine, _ = _lost_in_lift(0.5)
+  assert machine.failure_reason.startswith('dropped: ')
+  assert machine.failure_reason.endswith(' in LIFT')
+
+
+def test_a_cube_lost_before_the_gripper_rose_was_dropped_though_it_sank():
+  machine, rise = _lost_in_lift(1.0, steps=0, sink=0.001)
+  assert rise == 0.0
+  assert machine.failure_reason.startswith('dropped: ')
+  assert machine.failure_reason.endswith(' in LIFT')
+
+
+class _TwoCubes(KinematicPhysics):
+  """The stand-in with a second cube, 'red', by name: the scene's own cube rests where it is,
+  and 'red' is the one the tool carries."""
+
+  def __init__(self):
+    super().__init__()
+    self.default = self.object.copy() + [0.05, 0.05, 0.0]
+
+  def object_position(self, name=None):
+    return self.object.copy() if name == 'red' else self.default.copy()
+
+
+def test_the_lift_judges_the_cube_being_picked_by_its_name():
+  machine = fsm.Machine(fsm.PickPlaceParams(), DT, plans.pick('red') + plans.place('red'))
+  physics = _TwoCubes()
+  machine.reset(physics, OPEN)
+  for _ in range(5000):
+    if machine.done or machine.failed:
+      break
+    physics.apply(machine.step(physics))
+  assert machine.done, machine.failure_reason
+
+
+@pytest.mark.parametrize('between', [
+    plans.Plan(()), plans.retreat(0.05), plans.wait(0.5),
+    plans.wait(0.5, until='at_rest', object='red')], ids=repr)
+def test_a_second_pick_turns_the_fingers_for_its_cube_whatever_comes_before(between):
+  """After a release, a wait or a retreat, the next pick's grasp reads the physics for the
+  fingers' axis."""
+  plan = plans.pick_and_place() + between + plans.pick('red') + plans.place('red', 'bin')
+  machine = fsm.Machine(fsm.PickPlaceParams(), DT, plan)
+  physics = KinematicPhysics()
+  machine.reset(physics, OPEN)
+  for _ in range(10000):
+    if machine.done or machine.failed:
+      break
+    physics.apply(machine.step(physics))
+  assert machine.done, machine.failure_reason
+  assert machine.grasp.object_name == 'red'
+  assert machine.visited.count(fsm.APPROACH) == 2
