@@ -240,14 +240,17 @@ def mutmut_version():
 
 def main(argv=None):
   parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-  parser.add_argument('--modules', help='comma-separated module names (default: all)')
+  parser.add_argument('--modules', help='comma-separated module names, run in that order'
+                                         ' (default: all)')
   parser.add_argument('--workers', type=int, default=os.cpu_count() or 1)
   parser.add_argument('--out', default=str(ROOT / 'TESTING.md'))
   args = parser.parse_args(argv)
-  chosen = {module: settings for module, settings in MODULES.items()
-            if not args.modules or short_name(module) in args.modules.split(',')}
-  if not chosen:
-    parser.error(f'--modules: none of {args.modules!r} is one of'
+  names = args.modules.split(',') if args.modules else [short_name(m) for m in MODULES]
+  chosen = {module: MODULES[module] for name in names for module in MODULES
+            if short_name(module) == name}  # in the order given
+  unknown = [name for name in names if name not in {short_name(m) for m in MODULES}]
+  if unknown:
+    parser.error(f'--modules: {", ".join(unknown)} is not one of'
                  f' {sorted(short_name(m) for m in MODULES)}')
   shutil.rmtree(WORK, ignore_errors=True)
   start = time.monotonic()
