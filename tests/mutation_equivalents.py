@@ -104,4 +104,6 @@ EQUIVALENTS = (
     (_FSM, 'Machine._step_grasp',
      'return self._step_hold(None)._replace(activate_weld=self.grasp.welds)', _HOLD_READS_NOTHING),
     (_FSM, 'Machine._step_release', 'command = self._step_hold(None)', _HOLD_READS_NOTHING),
+    (_PLANS, '_check_names', 'break',
+     "'on' is the last of the fields ('object', 'on'): leaving the loop there skips nothing"),
 )
