@@ -9,6 +9,8 @@ _SWEEPS = 'cx4_suite/sweeps.py'
 _SUITE = 'cx4_suite/suite.py'
 _PLANS = 'cx4_suite/plans.py'
 _FSM = 'cx4_suite/fsm.py'
+_SCENES = 'cx4_suite/tasks/scenes.py'
+_FLOOR_Z_DROPPED = 'the height is sliced off ([:2]): the floor points are the same'
 _HOLD_READS_NOTHING = ('_step_hold reads nothing of the physics (its first line deletes it): it'
                        ' makes the same command whatever it is given')
 _NO_NAME = ("'' is no task's name (register_task refuses it): a lookup of it fails either way,"
@@ -106,4 +108,13 @@ EQUIVALENTS = (
     (_FSM, 'Machine._step_release', 'command = self._step_hold(None)', _HOLD_READS_NOTHING),
     (_PLANS, '_check_names', 'break',
      "'on' is the last of the fields ('object', 'on'): leaving the loop there skips nothing"),
+    (_SCENES, '_Region.__init__', 'key=lambda entry: (entry[1], entry[1]))',
+     'the sort is stable and the points come in order of radius: points of one angle keep'
+     ' that order, as the key (angle, radius) puts them'),
+    (_SCENES, '_Region.__init__',
+     'self.grid = np.array([model.workspace_point(radius, angle, 1.0)[:2]', _FLOOR_Z_DROPPED),
+    (_SCENES, 'scene_points', 'return [model.workspace_point(radius, angle, 1.0)[:2]',
+     _FLOOR_Z_DROPPED),
+    (_SCENES, 'scene_corners', 'return [model.workspace_point(radius, angle, 1.0)[:2]',
+     _FLOOR_Z_DROPPED),
 )

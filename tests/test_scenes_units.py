@@ -67,8 +67,10 @@ def test_the_corners_and_the_points_spread_over_the_region():
   np.testing.assert_allclose(scenes.scene_points(2, 3), corners, atol=1e-15)
 
 
-@pytest.fixture(name='region', scope='module')
+@pytest.fixture(name='region')
 def region_fixture():
+  """A region of its own for each test (`scenes._region` keeps one a separation), so that
+  each test makes one."""
   return scenes._Region(0.1)  # pylint: disable=protected-access
 
 
@@ -229,3 +231,10 @@ def test_several_placements_are_checked_through_seeded_draws_of_every_object_and
         np.array(layout.goals[n][:2]) for n in ('bin', 'tray')]
     assert all(np.linalg.norm(p - q) >= 0.1 for i, p in enumerate(points) for q in points[:i])
   assert len({tuple(layout.objects['red'][0]) for layout in layouts}) == 64
+
+
+def test_several_placements_on_one_goal_are_drawn_too():
+  plan = (plans.pick('red') + plans.place('red', 'bin') + plans.pick('blue')
+          + plans.place('blue', on='red'))
+  layouts = scenes.random_layouts(_Scene(), plan, 0.1)
+  assert len(layouts) == 64 and sorted(layouts[0].objects) == ['blue', 'red']
