@@ -238,3 +238,13 @@ def test_several_placements_on_one_goal_are_drawn_too():
           + plans.place('blue', on='red'))
   layouts = scenes.random_layouts(_Scene(), plan, 0.1)
   assert len(layouts) == 64 and sorted(layouts[0].objects) == ['blue', 'red']
+
+
+def test_a_layout_draws_each_objects_start_then_its_yaw_then_each_goal():
+  random = _Recorder([0.33, -0.5, 0.1, 0.33, 0.5])
+  placed, ends = scenes.sample_layout(random, ('a',), ('x',), 0.15)
+  yaw = (-math.pi / 4, math.pi / 4)
+  assert random.calls == [(0.31, 0.36), (-0.8, 0.8), yaw, (0.31, 0.36), (-0.8, 0.8)]
+  np.testing.assert_allclose(placed['a'][0], model.workspace_point(0.33, -0.5, 0.0)[:2])
+  assert placed['a'][1] == 0.1
+  np.testing.assert_allclose(ends['x'], model.workspace_point(0.33, 0.5, 0.0)[:2])
