@@ -297,3 +297,64 @@ def test_the_reach_expert_heads_for_the_target():
   assert expert.decide({'target_position': np.array([0.1, 0.2, 0.3])}) == (
       'reach', [0.1, 0.2, 0.3], None, 0.0)
   assert experts.ReachExpert.phases == ('reach',)
+
+
+# What the expert hands on: the driver's arguments, the observation it reads, the routes
+
+class _RecordingActions:
+  """Records what a driver asks of the action mode."""
+  mode = 'ee_delta'
+  travel = TRAVEL
+
+  def __init__(self):
+    self.asked = []
+
+  def action_for(self, *arguments):
+    self.asked.append(arguments)
+    return 'action'
+
+
+def test_the_delta_driver_steps_the_reference_towards_the_waypoint():
+  actions = _RecordingActions()
+  task = type('Task', (), {'actions': actions})()
+  driver = experts._driver(task, None)  # pylint: disable=protected-access
+  observation = {'reference_position': np.array([0.2, 0.1, 0.1]),
+                 'finger_reference': np.array([0.0, 1.0])}
+  assert driver(observation, [0.3, 0.1, 0.1], (1.0, 0.0), 0.004) == 'action'
+  assert actions.asked[-1] == (experts.reference_step([0.2, 0.1, 0.1], [0.3, 0.1, 0.1]),
+                               (1.0, 0.0), 0.004, [0.2, 0.1, 0.1], (0.0, 1.0))
+  driver(observation, [0.3, 0.1, 0.1], None, 0.0)  # no axis asked for: the radial one
+  assert actions.asked[-1][1] == experts.radial_axis([0.3, 0.1, 0.1])
+
+
+def test_the_expert_reads_the_tasks_observation_and_names_its_phase():
+  actions = _RecordingActions()
+  task = _Task()
+  task.actions = actions
+  observation = dict(_at(0.05, 0.2), reference_position=np.array([0.35, 0.1, 0.2]))
+  task.get_observation = lambda physics: observation
+  expert = experts.PickPlaceExpert(task, _Physics())
+  assert expert.phase is None
+  assert expert('any time step') == 'action'
+  assert expert.phase == 'approach'
+  np.testing.assert_allclose(actions.asked[-1][0],
+                             experts.reference_step([0.35, 0.1, 0.2], [0.3, 0.1, HOVER]))
+
+
+def test_the_routes_are_the_plans_points_through_its_move_to_positions():
+  plan = (plans.pick() + plans.move_to((0.25, 0.1, 0.2)) + plans.place() + plans.retreat(0.05)
+          + plans.move_to((0.3, 0.2, 0.2)) + plans.pick('red') + plans.place('red', 'bin'))
+  layout = plans.Layout({'target_object': ([0.2, 0.3, HALF], HALF),
+                         'red': ([0.3, 0.3, HALF], HALF)},
+                        {'goal_position': [0.2, 0.0, 0.0], 'bin': [0.3, 0.0, 0.0]})
+  carries, approaches = experts.routes(plan, fsm.PickPlaceParams(), layout, (0.2, 0.3, 0.2))
+  lift = (0.2, 0.3, HALF + GRASP + 0.12)
+  route = experts._Route  # pylint: disable=protected-access
+  assert carries[0] == route(((plans.LIFT, lift), (plans.MOVE_TO, (0.25, 0.1, 0.2))),
+                             before=(0.2, 0.3, HALF + GRASP))
+  assert carries[1] is None and approaches[0] is None
+  placed = (0.2, 0.0, HALF + GRASP)
+  retreat = (0.2, 0.0, HALF + GRASP + 0.05)
+  assert approaches[1] == route(((plans.RETREAT, retreat), (plans.MOVE_TO, (0.3, 0.2, 0.2))),
+                                before=placed)
+  assert experts.route_target(None, (0.0, 0.0, 0.0)) is None
