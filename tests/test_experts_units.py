@@ -358,3 +358,57 @@ def test_the_routes_are_the_plans_points_through_its_move_to_positions():
   assert approaches[1] == route(((plans.RETREAT, retreat), (plans.MOVE_TO, (0.3, 0.2, 0.2))),
                                 before=placed)
   assert experts.route_target(None, (0.0, 0.0, 0.0)) is None
+
+
+def test_the_goal_is_judged_across_as_along():
+  """The same thresholds off the goal in y as in x, on either side."""
+  for sign in (1.0, -1.0):
+    obj = (GOAL[0], GOAL[1] + sign * (0.003 - INSIDE), CARRIED_Z)
+    phase, waypoint, _, _ = _decide(_observation((obj[0], obj[1], obj[2] + GRASP), obj,
+                                                 held=True, speed=0.05))
+    assert phase == 'lower'
+    np.testing.assert_allclose(waypoint, [0.2, 0.0, RESTING_Z + GRASP], atol=1e-8)
+    obj = (GOAL[0], GOAL[1] + sign * 0.1, CARRIED_Z)
+    phase, waypoint, _, _ = _decide(_observation((obj[0], obj[1], obj[2] + GRASP), obj,
+                                                 held=True, speed=0.05))
+    assert phase == 'carry'
+    np.testing.assert_allclose(waypoint, [0.2, 0.0, CARRIED_Z + GRASP], atol=1e-12)
+  over = _observation((0.3, 0.1 + 0.003 + EPSILON, HOVER), OBJECT)
+  assert _decide(over)[0] == 'approach'
+
+
+def test_either_finger_still_squeezing_keeps_a_friction_grasp_closing():
+  obj = (0.3, 0.1, HALF + 0.003)
+  squeezing = _observation((0.3, 0.1, obj[2] + GRASP), obj, opening=0.008,
+                           fingers=(-0.0101, 0.0), contacts=(1.0, 1.0))
+  assert _decide(squeezing, grasp='friction')[0] == 'close'
+
+
+def test_of_several_placements_the_first_not_done_is_judged_by_its_own_size():
+  task = _Task()
+  task.object_half_sizes = lambda physics: [HALF, 0.01]
+  expert = experts.PickPlaceExpert(task, _Physics())
+  resting = _lowered(0.0, 0.0025)  # 10 mm cube resting: its centre 2.5 mm above a 7.5 mm one
+  resting['objects_placed'] = np.array([1.0, 0.0])
+  assert expert.decide(resting)[0] == 'open'
+  resting['objects_placed'] = np.array([0.0, 0.0])
+  assert expert.decide(resting)[0] == 'lower'
+
+
+def test_a_carry_through_a_move_to_rises_then_passes_it():
+  task = _Task()
+  task.plan = plans.pick() + plans.move_to((0.25, 0.1, 0.2)) + plans.place()
+  task.start_layout = plans.Layout({'target_object': ([0.3, 0.1, HALF], HALF)},
+                                   {'goal_position': list(GOAL)})
+  task.start_tool = (0.3, 0.1, 0.2)
+  expert = experts.PickPlaceExpert(task, _Physics())
+  obj = (0.3, 0.1, HALF + 0.001)
+  phase, waypoint, _, opening = expert.decide(
+      _observation((0.3, 0.1, obj[2] + GRASP), obj, held=True, speed=0.05))
+  assert (phase, opening) == ('lift', 0.0)
+  np.testing.assert_allclose(waypoint, [0.3, 0.1, HALF + GRASP + 0.12])
+  obj = (0.3, 0.1, HALF + 0.12)
+  phase, waypoint, _, _ = expert.decide(
+      _observation((0.3, 0.1, obj[2] + GRASP), obj, held=True, speed=0.05))
+  assert phase == 'carry'
+  np.testing.assert_allclose(waypoint, [0.25, 0.1, 0.2])
