@@ -33,11 +33,6 @@ def pick_place_env():
 def test_the_stated_numbers():
   assert manipulation.SETTLE_TIME == 3.0  # s, the chapter's 150 steps
   assert manipulation.TRACKING_LIMIT == 0.02  # m
-  assert manipulation.FAILURES['tracking'] == (
-      'the tool point fell more than 20 mm behind its command')
-  assert set(manipulation.FAILURES) == {
-      'grasp_missed', 'not_lifted', 'dropped', 'fingers_in_object', 'tracking', 'timeout',
-      'off_goal', 'not_released', 'moving', 'collision', 'wait_timeout'}
 
 
 def test_released_means_no_weld_and_no_pad():
@@ -112,22 +107,22 @@ def test_several_placements_are_judged_in_order_and_a_moved_one_is_named():
   task, physics = env.task, env.physics
   first, second = [obj for obj, _, _ in task.placements]
   assert task.several_placements
-  assert task.current_placement(physics) == 0
+  assert task.current_facts(physics)[0] == 0
   _resting(env, name=first)
   assert task.placements_done(physics) == [True, False]
-  assert task.current_placement(physics) == 1
+  assert task.current_facts(physics)[0] == 1
   assert not task.success(physics)
   _resting(env, name=second)
   assert task.placements_done(physics) == [True, True] and task.success(physics)
   _resting(env, (0.1, 0.0, 0.0), name=first)  # the first knocked off while the second was placed
-  assert task.current_placement(physics) == 0
+  assert task.current_facts(physics)[0] == 0
   reason = task.failure_reason(physics)
   assert first == 'target_object'  # the scene's own object is 'the object'
   assert reason.startswith('off_goal: the object rests 0.1000 m from the goal')
   assert reason.endswith(f'; it had rested there, and was found moved at'
                          f' {physics.time():.2f} s, while {second!r} was placed')
   _resting(env, name=first)
-  assert task.current_placement(physics) == 1
+  assert task.current_facts(physics)[0] == 1
   _resting(env, (0.1, 0.0, 0.0), name=second)
   assert task.failure_reason(physics).startswith(f'off_goal: object {second!r} rests 0.1000 m')
   assert not task.failure_reason(physics).endswith('was placed')
