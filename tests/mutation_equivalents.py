@@ -1,0 +1,120 @@
+"""The surviving mutants of `make mutation` that are equivalent: no input tells them from
+the original. Each is (module, function, the mutated line as mutmut writes it, stripped,
+the reason); tests/mutation.py matches survivors by the first three."""
+
+_REWARDS = 'cx4_suite/tasks/rewards.py'
+_VALIDATION = 'cx4_suite/validation.py'
+_RESULTS = 'cx4_suite/results.py'
+_SWEEPS = 'cx4_suite/sweeps.py'
+_SUITE = 'cx4_suite/suite.py'
+_PLANS = 'cx4_suite/plans.py'
+_FSM = 'cx4_suite/fsm.py'
+_SCENES = 'cx4_suite/tasks/scenes.py'
+_FLOOR_Z_DROPPED = 'the height is sliced off ([:2]): the floor points are the same'
+_HOLD_READS_NOTHING = ('_step_hold reads nothing of the physics (its first line deletes it): it'
+                       ' makes the same command whatever it is given')
+_NO_NAME = ("'' is no task's name (register_task refuses it): a lookup of it fails either way,"
+            ' the entry points then loading at the next listing or lookup instead')
+
+_BATCH_DTYPE = ('batch reads its rows through .tolist(), which gives the same Python numbers'
+                ' for an array of any real dtype, and its one caller (compute_reward, through'
+                " gym's _goals) hands it float arrays already")
+_FLOAT_FAST_PATH = ('the fast path for a float: the general path after it answers the same for'
+                    ' every float')
+_IMPORT_TIME = ('it runs once, as the module is imported, before mutmut chooses the mutant a'
+                ' test process runs: no test sees it (a registry of None would fail every'
+                ' from_dict of the primitive)')
+_EVERY_KIND_HAS_FIELDS = ('every primitive has a field (pick and place an object, move_to a'
+                          ' position, retreat a height, wait seconds): the "none" is never shown')
+_START_AS_FLOATS = ('the start is only subtracted from and handed to motion.Segment with the'
+                    ' difference: an integer start gives the same floats and steps')
+_SET_ON_ENTER = ('__enter__ sets it before any use: open_output gives the descriptor and'
+                 ' whether it made the file, and _check sets the size')
+
+EQUIVALENTS = (
+    (_REWARDS, 'batch',
+     'achieved, desired = np.asarray(achieved, dtype=None), np.asarray(desired, dtype=float)',
+     _BATCH_DTYPE),
+    (_REWARDS, 'batch',
+     'achieved, desired = np.asarray(achieved, ), np.asarray(desired, dtype=float)',
+     _BATCH_DTYPE),
+    (_REWARDS, 'batch',
+     'achieved, desired = np.asarray(achieved, dtype=float), np.asarray(desired, dtype=None)',
+     _BATCH_DTYPE),
+    (_REWARDS, 'batch',
+     'achieved, desired = np.asarray(achieved, dtype=float), np.asarray(desired, )',
+     _BATCH_DTYPE),
+    (_REWARDS, 'gaussian_tolerance', 'if x < upper:',
+     'at x == upper the formula gives exp(-0) = 1.0, what the bound returns'),
+    (_VALIDATION, 'duration',
+     "nearest = ' or '.join(f'{t:g}' for t in (below, above) if (t >= 0 or allow_zero) and"
+     ' t <= high)',
+     'without allow_zero a duration under one step is refused as out of range first, so the'
+     ' nearest duration below is a whole step or more, never 0'),
+    (_VALIDATION, 'finite_number',
+     'if type(None) is float:  # the common case, without the checks below', _FLOAT_FAST_PATH),
+    (_VALIDATION, 'real_scalar',
+     'if type(None) is float:  # the common case, without the check of the type',
+     _FLOAT_FAST_PATH),
+    (_VALIDATION, 'is_real', 'return type(None) is float or (',
+     'a float is a numbers.Real and not a bool: the rest of the expression answers True for it'),
+    (_VALIDATION, 'real_array', 'array = array.astype(None, copy=False)',
+     "numpy's astype(None) is astype(float64)"),
+    (_VALIDATION, 'real_array', 'array = array.astype(np.float64, copy=None)',
+     'copy=None copies only where the dtype changes, as copy=False does'),
+    (_RESULTS, 'Writer.__enter__', 'self.path, append=True, flags=os.O_RDWR | os.O_APPEND)',
+     "'out' is open_output's default parameter name"),
+    (_RESULTS, 'Writer.__init__', 'self.path = outputs.check(path, append=True)',
+     "'out' is outputs.check's default parameter name"),
+    (_RESULTS, 'Writer.__init__', 'self._descriptor = ""', _SET_ON_ENTER),
+    (_RESULTS, 'Writer.__init__', 'self._created = None', _SET_ON_ENTER),
+    (_RESULTS, 'Writer.__init__', 'self._created = True', _SET_ON_ENTER),
+    (_RESULTS, 'Writer.__init__',
+     'self._size = None  # bytes in the file once the repairs due are made', _SET_ON_ENTER),
+    (_RESULTS, 'Writer.__init__',
+     'self._size = 1  # bytes in the file once the repairs due are made', _SET_ON_ENTER),
+    (_RESULTS, 'Writer.write',
+     "raise OSError(f'only {written} of {len(line)} bytes of the line were written')",
+     "the message is the same (_file_error takes the error's strerror, or its text where it"
+     ' has none) and its errno is None either way'),
+    (_RESULTS, '_is_torn', 'return True',
+     'an empty last line is what content ending in a newline leaves, and _parse returns'
+     ' (records, 0) for it whether or not it counts as torn'),
+    (_SWEEPS, 'stream', 'outputs.check(out, append=True)',
+     "'out' is outputs.check's default parameter name"),
+    (_SWEEPS, '_run_all',
+     'pending[pool.submit(run_one, task, run.params, run.seed, policy)] = ""',
+     "pending is a dict for its keys' order (submit order): its values are never read"),
+    (_SWEEPS, '_run_all', 'break',
+     'the done futures that the break leaves stay pending and are taken at the next wait, in'
+     ' submit order, before any run submitted after them: the same records, in the same order'),
+    (_SUITE, 'load',
+     'f\'domain {domain_name!r} does not exist; available: {"XX, XX".join(_DOMAINS)}\')',
+     '_DOMAINS holds one domain, cx4: a join of one name has no separator'),
+    (_SUITE, 'Tasks.__init__', 'self._entry_points_loaded = None',
+     'None is false, as False is: the entry points load at the first listing either way'),
+    (_SUITE, 'Tasks.__init__', 'self._adding = ""  # the name `put` is adding', _NO_NAME),
+    (_SUITE, 'Tasks.put', 'self._adding = ""', _NO_NAME),
+    (_PLANS, '_register', '_PRIMITIVES[cls.name] = None', _IMPORT_TIME),
+    (_PLANS, 'from_dict', 'f\' {", ".join(fields) or "XXnoneXX"}\', entry)',
+     _EVERY_KIND_HAS_FIELDS),
+    (_PLANS, 'from_dict', 'f\' {", ".join(fields) or "NONE"}\', entry)', _EVERY_KIND_HAS_FIELDS),
+    (_PLANS, 'planned_steps', 'previous = np.asarray(start, dtype=None)', _START_AS_FLOATS),
+    (_PLANS, 'planned_steps', 'previous = np.asarray(start, )', _START_AS_FLOATS),
+    (_FSM, 'Machine._step_timed', 'return self._step_hold(None)', _HOLD_READS_NOTHING),
+    (_FSM, 'Machine._step_grasp', 'return self._step_hold(None)', _HOLD_READS_NOTHING),
+    (_FSM, 'Machine._step_grasp',
+     'return self._step_hold(None)._replace(activate_weld=self.grasp.welds)', _HOLD_READS_NOTHING),
+    (_FSM, 'Machine._step_release', 'command = self._step_hold(None)', _HOLD_READS_NOTHING),
+    (_PLANS, '_check_names', 'break',
+     "'on' is the last of the fields ('object', 'on'): leaving the loop there skips nothing"),
+    (_SCENES, '_Region.__init__', 'key=lambda entry: (entry[1], entry[1]))',
+     'the sort is stable and the points come in order of radius: points of one angle keep'
+     ' that order, as the key (angle, radius) puts them'),
+    (_SCENES, '_Region.__init__',
+     'self.grid = np.array([model.workspace_point(radius, angle, 1.0)[:2]', _FLOOR_Z_DROPPED),
+    (_SCENES, 'scene_points', 'return [model.workspace_point(radius, angle, 1.0)[:2]',
+     _FLOOR_Z_DROPPED),
+    (_SCENES, 'scene_corners', 'return [model.workspace_point(radius, angle, 1.0)[:2]',
+     _FLOOR_Z_DROPPED),
+)

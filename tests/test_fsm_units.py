@@ -1,0 +1,237 @@
+"""The state machine's rules at their edges, on the kinematic stand-in: its parameters at
+each bound (the bound accepted, just past it refused by name), the lift's judgement on both
+sides of half the gripper's rise (and of a friction grasp lost in LIFT), the release's steps
+counted, and the object a pick names, on a stand-in with two cubes."""
+
+import numpy as np
+import pytest
+
+from cx4_suite import errors
+from cx4_suite import fsm
+from cx4_suite import plans
+from kinematic import DT, OPEN  # pylint: disable=wrong-import-order
+from kinematic import KinematicPhysics  # pylint: disable=wrong-import-order
+from kinematic import new_machine  # pylint: disable=wrong-import-order
+
+EPSILON = 1e-9
+
+# field, its bounds' text, values accepted, values refused
+BOUNDS = [
+    ('approach_height', r'in \[0, 0\.5\]', (0.0, 0.5), (-EPSILON, 0.5 + EPSILON)),
+    ('grasp_height', r'in \[-0\.1, 0\.2\]', (-0.1, 0.2), (-0.1 - EPSILON, 0.2 + EPSILON)),
+    ('lift_height', r'in \(0, 0\.5\]', (EPSILON, 0.5), (0.0, 0.5 + EPSILON)),
+    ('carry_height', r'in \(0, 0\.5\]', (EPSILON, 0.5), (0.0, 0.5 + EPSILON)),
+    ('dwell', r'in \[0, 10\]', (0.0, 10.0), (-EPSILON, 10.0 + EPSILON)),
+    ('grip_time', r'in \(0, 10\]', (EPSILON, 10.0), (0.0, 10.0 + EPSILON)),
+    ('v_max', r'in \[0\.01, 2\]', (0.01, 2.0), (0.01 - EPSILON, 2.0 + EPSILON)),
+    ('a_max', r'in \[0\.05, 50\]', (0.05, 50.0), (0.05 - EPSILON, 50.0 + EPSILON)),
+    ('j_max', r'in \[0\.5, 5000\]', (0.5, 5000.0), (0.5 - EPSILON, 5000.0 + EPSILON)),
+]
+
+
+@pytest.mark.parametrize('field, text, accepted, refused', BOUNDS, ids=[b[0] for b in BOUNDS])
+def test_each_parameter_takes_its_bounds_and_refuses_just_past_them(field, text, accepted,
+                                                                     refused):
+  assert fsm.MAX_LIFT_HEIGHT == 0.5  # m
+  for value in accepted:
+    assert getattr(fsm.PickPlaceParams(**{field: value}), field) == value
+  for value in refused:
+    with pytest.raises(errors.InvalidParameterError,
+                       match=rf'^{field} must be a finite number {text}, got') as error:
+      fsm.PickPlaceParams(**{field: value})
+    assert error.value.parameter == field
+
+
+def test_the_defaults_are_the_chapters():
+  params = fsm.PickPlaceParams()
+  assert (params.approach_height, params.grasp_height) == (0.055, 0.015)  # m
+  assert (params.lift_height, params.carry_height) == (0.12, 0.12)  # m
+  assert (params.dwell, params.grip_time) == (0.5, 0.6)  # s
+  assert params.limits == (0.07, 0.9, 5.0)  # m/s, m/s^2, m/s^3
+  assert params.profile == 'trapezoid' and params.grasp == 'weld'
+  assert params.tool_axis == (0.0, 0.0, -1.0)
+
+
+def test_the_grasp_profile_and_tool_axis_are_checked_by_name():
+  with pytest.raises(errors.InvalidParameterError, match=r"^grasp must be one of 'weld',"
+                     r" 'friction', got 'glue'"):
+    fsm.PickPlaceParams(grasp='glue')
+  with pytest.raises(errors.InvalidParameterError, match=r'^profile must be one of'):
+    fsm.PickPlaceParams(profile='jerky')
+  with pytest.raises(errors.InvalidParameterError,
+                     match=r'^a friction grasp needs a tool_axis, got None$'):
+    fsm.PickPlaceParams(grasp='friction', tool_axis=None)
+  assert fsm.PickPlaceParams(grasp='weld', tool_axis=None).tool_axis is None
+  with pytest.raises(errors.InvalidParameterError,
+                     match=r'^tool_axis must be non-zero, got \(1e-10, 0\.0, 0\.0\)$'):
+    fsm.PickPlaceParams(tool_axis=(1e-10, 0.0, 0.0))
+  assert fsm.PickPlaceParams(tool_axis=(1e-8, 0.0, 0.0)).tool_axis == (1e-8, 0.0, 0.0)
+  with pytest.raises(errors.InvalidParameterError, match=r'^tool_axis'):
+    fsm.PickPlaceParams(tool_axis=(0.0, 1.0))
+
+
+class _Lagging(KinematicPhysics):
+  """The stand-in, a held object rising by `share` of the tool's rise since the grasp; the
+  object starts at height 0, so that its rise is the very number the machine compares."""
+
+  def __init__(self, share):
+    super().__init__()
+    self.share = share
+    self.object[2] = 0.0
+    self.grasped_at = None  # (tool z, object z) when the weld came on
+
+  def apply(self, command):
+    super().apply(command)
+    if self.held and self.grasped_at is None:
+      self.grasped_at = (self.tool[2], self.object[2])
+    if self.held:
+      self.object[2] = self.grasped_at[1] + self.share * (self.tool[2] - self.grasped_at[0])
+
+
+def _lift(share):
+  machine = fsm.Machine(fsm.PickPlaceParams(), DT)
+  physics = _Lagging(share)
+  machine.reset(physics, OPEN)
+  for _ in range(5000):
+    if machine.state == fsm.DWELL_D or machine.failed:
+      break
+    physics.apply(machine.step(physics))
+  return machine
+
+
+def test_an_object_that_rises_half_as_far_as_the_gripper_came_along():
+  assert fsm.LIFT_FOLLOW_FRACTION == 0.5
+  assert _lift(0.5).state == fsm.DWELL_D
+
+
+@pytest.mark.parametrize('share, moved', [(np.nextafter(0.5, 0.0), 'rose 60.0'),
+                                          (0.49, 'rose 58.8'), (-0.01, 'sank 1.2')])
+def test_an_object_that_rises_less_is_not_lifted_by_how_far(share, moved):
+  """Judged at the lift's last command, the tool then a step short of its 120 mm."""
+  machine = _lift(share)
+  assert machine.failed and machine.visited[-2:] == [fsm.LIFT, fsm.FAILED]
+  assert machine.failure_reason == (f'not_lifted: the object {moved} mm while the gripper rose'
+                                    ' 119.9 mm in LIFT')
+
+
+def test_the_release_opens_along_the_grip_and_unwelds_at_its_first_step():
+  machine, physics = new_machine()
+  commands = []
+  while not machine.done:
+    assert not machine.failed
+    state, command = machine.state, machine.step(physics)
+    physics.apply(command)
+    if state == fsm.RELEASE:
+      commands.append(command)
+  assert len(commands) == 30
+  assert [c.release_weld for c in commands] == [True] + [False] * 29
+  openings = [c.gripper_opening for c in commands]
+  assert openings[-1] == pytest.approx(OPEN) and 0.0 < openings[0] < 0.01 * OPEN
+  assert all(b > a for a, b in zip(openings, openings[1:]))
+  assert machine.visited[-2:] == [fsm.RELEASE, fsm.DONE]
+  np.testing.assert_allclose(machine.commanded_position, machine.commanded_values)
+
+
+class _Slipping(KinematicPhysics):
+  """The stand-in under a friction grasp, both pads on the cube from the start: once `base`
+  is set (the tool's height when LIFT starts) the cube, starting at height 0, rises by `share`
+  of the tool's rise."""
+
+  def __init__(self, share):
+    super().__init__()
+    self.share = share
+    self.object[2] = 0.0
+    self.contacts = (True, True)
+    self.follows = False
+    self.base = None
+
+  def apply(self, command):
+    super().apply(command)
+    if self.base is not None:
+      self.object[2] = self.share * (self.tool[2] - self.base)
+
+
+def _lost_in_lift(share, steps=10, sink=0.0):
+  """Runs a friction grasp into LIFT and loses the cube (out from between the pads) after
+  `steps` steps of it; returns the machine and the tool's rise then (m)."""
+  machine = fsm.Machine(fsm.PickPlaceParams(grasp='friction'), DT)
+  physics = _Slipping(share)
+  machine.reset(physics, OPEN)
+  lifted = 0
+  while not machine.failed:
+    assert not machine.done
+    if machine.state == fsm.LIFT:
+      if physics.base is None:
+        physics.base = physics.tool[2]
+        physics.object[2] -= sink
+      lifted += 1
+      if lifted > steps:
+        physics.between = False
+    rise = physics.tool[2] - (physics.base or 0.0)
+    physics.apply(machine.step(physics))
+  return machine, rise
+
+
+@pytest.mark.parametrize('share, moved', [(np.nextafter(0.5, 0.0), 'rose'), (0.1, 'rose'),
+                                          (-0.1, 'sank')])
+def test_a_cube_lost_in_lift_that_rose_under_half_the_gripper_was_never_lifted(share, moved):
+  machine, rise = _lost_in_lift(share)
+  assert rise > 0.001
+  assert machine.failure_reason == (
+      f'not_lifted: the object {moved} {abs(share * rise) * 1000:.1f} mm while the gripper rose'
+      f' {rise * 1000:.1f} mm in LIFT before it left the grasp')
+
+
+def test_a_cube_lost_in_lift_that_rose_half_as_far_was_dropped():
+  machine, _ = _lost_in_lift(0.5)
+  assert machine.failure_reason.startswith('dropped: ')
+  assert machine.failure_reason.endswith(' in LIFT')
+
+
+def test_a_cube_lost_before_the_gripper_rose_was_dropped_though_it_sank():
+  machine, rise = _lost_in_lift(1.0, steps=0, sink=0.001)
+  assert rise == 0.0
+  assert machine.failure_reason.startswith('dropped: ')
+  assert machine.failure_reason.endswith(' in LIFT')
+
+
+class _TwoCubes(KinematicPhysics):
+  """The stand-in with a second cube, 'red', by name: the scene's own cube rests where it is,
+  and 'red' is the one the tool carries."""
+
+  def __init__(self):
+    super().__init__()
+    self.default = self.object.copy() + [0.05, 0.05, 0.0]
+
+  def object_position(self, name=None):
+    return self.object.copy() if name == 'red' else self.default.copy()
+
+
+def test_the_lift_judges_the_cube_being_picked_by_its_name():
+  machine = fsm.Machine(fsm.PickPlaceParams(), DT, plans.pick('red') + plans.place('red'))
+  physics = _TwoCubes()
+  machine.reset(physics, OPEN)
+  for _ in range(5000):
+    if machine.done or machine.failed:
+      break
+    physics.apply(machine.step(physics))
+  assert machine.done, machine.failure_reason
+
+
+@pytest.mark.parametrize('between', [
+    plans.Plan(()), plans.retreat(0.05), plans.wait(0.5),
+    plans.wait(0.5, until='at_rest', object='red')], ids=repr)
+def test_a_second_pick_turns_the_fingers_for_its_cube_whatever_comes_before(between):
+  """After a release, a wait or a retreat, the next pick's grasp reads the physics for the
+  fingers' axis."""
+  plan = plans.pick_and_place() + between + plans.pick('red') + plans.place('red', 'bin')
+  machine = fsm.Machine(fsm.PickPlaceParams(), DT, plan)
+  physics = KinematicPhysics()
+  machine.reset(physics, OPEN)
+  for _ in range(10000):
+    if machine.done or machine.failed:
+      break
+    physics.apply(machine.step(physics))
+  assert machine.done, machine.failure_reason
+  assert machine.grasp.object_name == 'red'
+  assert machine.visited.count(fsm.APPROACH) == 2
