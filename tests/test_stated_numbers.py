@@ -45,9 +45,7 @@ def test_the_ee_delta_step_turn_and_leads():
 # Agents: success where the object rests
 
 def test_pick_and_place_succeeds_within_three_centimetres_across_and_five_millimetres_up():
-  assert manipulation.SUCCESS_DISTANCE == 0.03  # m
-  assert manipulation.PLACE_HEIGHT_TOLERANCE == 0.005  # m
-  assert pick_place.TOLERANCE == rewards.Tolerance(xy=0.03, z=0.005)
+  assert manipulation.TOLERANCE == rewards.Tolerance(xy=0.03, z=0.005)  # m
 
 
 @pytest.mark.parametrize('offset, succeeds', [
