@@ -343,8 +343,8 @@ def _verdict(run, goal, budget):
   spread = (f' The last evaluation: {last.evaluation.success:.0%} at {last.steps} steps; the'
             f' lowest {worst.evaluation.success:.0%} at {worst.steps}.')
   if met:
-    return (f'The goal, {goal:.0%} success within {budget} steps, is met at {met[0]} steps.'
-            + spread)
+    when = 'before any training (0 steps)' if met[0] == 0 else f'at {met[0]} steps'
+    return f'The goal, {goal:.0%} success within {budget} steps, is met {when}.' + spread
   if trained < budget:
     return (f'This run trained {trained} steps, fewer than the goal\'s {budget}: it shows the'
             ' harness runs, not whether the goal is met.')
@@ -414,13 +414,15 @@ def clone_section(runs, figure):
 
 
 def demo_section(recipe, run, bc, demos, figure):
+  import demo_sac  # pylint: disable=import-outside-toplevel
   lines = [f'## Reinforcement learning from demos on `{recipe.task}`', '',
            f'`make_gym_env({recipe.task!r}, {recipe.task_kwargs}, flatten_observation=True)`,'
            f' observations standardised by the demos\' statistics; `benchmarks/demo_sac.py`:'
            f" stable-baselines3's SAC (`{recipe.sac_kwargs}`, seed {SEED}) with {demos}"
            f' demos (DART noise {recipe.noise:g}) in half of every batch (RLPD\'s symmetric'
-           f' sampling), its actor first cloned from them by maximum likelihood'
-           f' ({recipe.clone_steps} batches), its critic warmed up on them alone'
+           f' sampling), its actor first cloned from them, its mean action by mean squared'
+           f' error and its spread set to {demo_sac.CLONE_STD:g} ({recipe.clone_steps}'
+           f' batches), its critic warmed up on them alone'
            f' ({recipe.warm_up_steps} gradient steps), and a cloning term of weight'
            f' {recipe.bc_weight:g} beside the Q term (scaled to magnitude 1, as TD3+BC) in the'
            f' actor\'s loss. The row of 0 steps is that start: the cloned actor after the'
