@@ -13,6 +13,7 @@ from cx4_suite import suite
 from cx4_suite import trajectory
 from cx4_suite.results import read_records
 from cx4_suite.sweeps import sweep
+from serial_executor import SerialExecutor  # pylint: disable=wrong-import-order
 
 HEAVY = composers.set_object_mass(0.05)
 DAMPED = composers.set_joint_damping(2.0)
@@ -70,7 +71,7 @@ def test_evaluate_takes_a_scene():
 def test_a_sweep_over_scene_variants_records_them_as_dicts(tmp_path):
   out = tmp_path / 'scenes.jsonl'
   variants = [[], [DAMPED], [composers.set_joint_damping(5.0), composers.set_arm_kp(1600)]]
-  records = sweep('track', {'scene': variants}, out=str(out), executor=_Serial())
+  records = sweep('track', {'scene': variants}, out=str(out), executor=SerialExecutor())
   stored = read_records(str(out))
   assert [record['params']['scene'] for record in records] == [
       [composer.to_dict() for composer in variant] for variant in variants]
@@ -79,7 +80,7 @@ def test_a_sweep_over_scene_variants_records_them_as_dicts(tmp_path):
   assert len(set(errors_mm)) == 3
   # The same scene given as dicts is the same run: a resume finds them all.
   again = sweep('track', {'scene': [[c.to_dict() for c in v] for v in variants]}, out=str(out),
-                resume=True, executor=_Serial())
+                resume=True, executor=SerialExecutor())
   assert [r['metrics'] for r in again] == [r['metrics'] for r in records]
 
 
@@ -127,22 +128,3 @@ def test_unknown_profiles_are_refused_with_the_registry():
                      match="profile must be one of " + ", ".join(
                          repr(name) for name in trajectory.PROFILES)):
     suite.load('cx4', 'track', task_kwargs={'profile': 'bang_bang'})
-
-
-class _Serial:
-  """An executor that runs everything in this process, in order."""
-
-  def map(self, function, *iterables):
-    return map(function, *iterables)
-
-  def submit(self, function, *args):
-    import concurrent.futures  # pylint: disable=import-outside-toplevel
-    future = concurrent.futures.Future()
-    future.set_result(function(*args))
-    return future
-
-  def __enter__(self):
-    return self
-
-  def __exit__(self, *exc):
-    return False

@@ -1,7 +1,6 @@
 """Scenes that vary every episode: distributions as values, drawn from the task's random, written
 into the model as the compiler would, checked over their range at load, recorded in the metrics."""
 
-import concurrent.futures
 import hashlib
 import json
 
@@ -17,29 +16,12 @@ from cx4_suite import physics as physics_lib
 from cx4_suite import suite
 from cx4_suite.sweeps import sweep
 import conftest  # pylint: disable=wrong-import-order
+from serial_executor import SerialExecutor  # pylint: disable=wrong-import-order
 
 Uniform, LogUniform, Choice = distributions.Uniform, distributions.LogUniform, distributions.Choice
 # Two added cubes, one on the other, so a resize or a move must carry the tower.
 TOWER = [composers.add_object('red', 0.01, (0.25, 0.35)),
          composers.add_object('blue', 0.012, on='red')]
-
-
-class _Serial:
-  """An executor that runs everything in this process, in order."""
-
-  def map(self, function, *iterables):
-    return map(function, *iterables)
-
-  def submit(self, function, *args):
-    future = concurrent.futures.Future()
-    future.set_result(function(*args))
-    return future
-
-  def __enter__(self):
-    return self
-
-  def __exit__(self, *exc):
-    return False
 
 
 @pytest.mark.parametrize('value', [Uniform(0.02, 0.5), LogUniform(0.1, 3.0),
@@ -206,7 +188,7 @@ def test_a_scene_that_does_not_vary_draws_nothing():
 def test_the_values_drawn_are_in_a_sweeps_records():
   scene = [composers.set_object_mass(Uniform(0.01, 0.3)), composers.set_arm_kp(Choice([2e3, 3e3]))]
   grid = {'scene': [scene], **{key: [value] for key, value in conftest.FAST_PICK_PLACE.items()}}
-  records = sweep('pick_place', grid, episodes=2, executor=_Serial())
+  records = sweep('pick_place', grid, episodes=2, executor=SerialExecutor())
   masses = [record['metrics']['set_object_mass.mass'] for record in records]
   assert len(masses) == 2 and all(0.01 <= mass <= 0.3 for mass in masses)
   assert {record['metrics']['set_arm_kp.kp'] for record in records} <= {2000.0, 3000.0}
