@@ -13,7 +13,7 @@ closes and opens along a smoothstep. How an object is held (the chapter's
 weld, or friction) is a strategy of `cx4_suite.grasp`, one per picked object.
 
 Where each motion goes and how long every state lasts is the plan's geometry
-(`plans.motion_target`, `plans.segment`, `plans.state_steps`), which the
+(`geometry.motion_target`, `timing.segment`, `timing.state_steps`), which the
 load-time checks walk too. A motion's commands are worked out when it starts,
 from the physics then; a control step takes the next and reads from the physics
 only what can end its state early (a grasp that holds or is lost, the lift's
@@ -40,6 +40,8 @@ from cx4_suite import motion
 from cx4_suite import plans
 from cx4_suite import trajectory
 from cx4_suite import validation
+from cx4_suite.plans import geometry
+from cx4_suite.plans import timing
 from cx4_suite.plans import (APPROACH, DWELL_A, DESCEND, DWELL_B, GRASP, DWELL_C, LIFT,
                              DWELL_D, MOVE, DWELL_E, PLACE, DWELL_F, RELEASE, DONE, MOVE_TO,
                              RETREAT, WAIT)
@@ -142,7 +144,7 @@ class Machine:
     self.params = params
     self.plan = plans.pick_and_place() if plan is None else plan
     self._dt = control_timestep
-    self._grip_steps = plans.grip_steps(params, control_timestep)
+    self._grip_steps = timing.grip_steps(params, control_timestep)
     self._hold_timeout_steps = motion.steps_of(grasp_lib.GRASPS[params.grasp].hold_timeout,
                                                control_timestep)
     self._stages = []
@@ -153,7 +155,7 @@ class Machine:
         strategy = grasp_lib.make(params.grasp, primitive.object)
         self._strategies.append(strategy)
       self._stages += [_Stage(state, primitive,
-                              plans.state_steps(state, primitive, params, control_timestep),
+                              timing.state_steps(state, primitive, params, control_timestep),
                               strategy) for state in primitive.states]
     self._stages.append(_Stage(DONE, None, 0, None))
     self._first_grasp = (self._strategies[0] if self._strategies
@@ -251,12 +253,12 @@ class Machine:
 
   def _motion_commands(self, physics):
     """Returns the commands of every step of the current motion, from the tool point now to
-    its `plans.motion_target`: one that moves nothing for a segment too short to travel."""
+    its `geometry.motion_target`: one that moves nothing for a segment too short to travel."""
     stage = self._stages[self._index]
     start = physics.end_effector_position()
-    target = plans.motion_target(stage.state, stage.primitive, self.params, physics, start,
+    target = geometry.motion_target(stage.state, stage.primitive, self.params, physics, start,
                                  self._grasp_offset)
-    segment = plans.segment(start, target, self.params, self._dt)
+    segment = timing.segment(start, target, self.params, self._dt)
     axis, gripper, name = self._finger_axis, self._gripper, self.grasp.object_name
     if segment.travelled:
       self._commanded_values = [self.commanded_values]

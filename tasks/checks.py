@@ -22,6 +22,8 @@ from cx4_suite import fsm
 from cx4_suite import model
 from cx4_suite import plans
 from cx4_suite import trajectory
+from cx4_suite.plans import geometry
+from cx4_suite.plans import timing
 
 SUPPORT_TOLERANCE = 0.001  # m between the goal's height and the top of what it rests on
 FLOOR_CLEARANCE = 0.001  # m the finger tips must stay above the floor
@@ -177,7 +179,7 @@ def check_lift(params, control_timestep):
   is then decided by noise.
   """
   def lift_steps(height):
-    lift = plans.segment(np.zeros(3), height * plans.UP, params, control_timestep)
+    lift = timing.segment(np.zeros(3), height * geometry.UP, params, control_timestep)
     return 0 if lift.travelled else lift.n_steps
 
   steps = lift_steps(params.lift_height)
@@ -227,7 +229,7 @@ def check_plan_reachable(solver, params, physics, names, plan=None):
   """
   plan = plans.pick_and_place() if plan is None else plan
   joints = physics.home_arm_pose()
-  for waypoint in plans.waypoints(plan, params, plans.layout(physics, plan)):
+  for waypoint in geometry.waypoints(plan, params, geometry.layout(physics, plan)):
     result = solver.solve(joints, waypoint.point, params.tool_axis)
     if not result.converged:
       raise errors.UnreachableTargetError(_unreachable(waypoint, result, names))
@@ -269,7 +271,7 @@ def check_plan_time(params, physics, layouts, time_limit, settle_time, control_t
   Args:
     params: the `fsm.PickPlaceParams`.
     physics: the task's physics at its start pose.
-    layouts: the `plans.Layout`s to plan through: the scene itself, or the
+    layouts: the `geometry.Layout`s to plan through: the scene itself, or the
       corners of a randomised scene's region.
     time_limit, settle_time, control_timestep: s.
     plan: the `plans.Plan`.
@@ -278,8 +280,8 @@ def check_plan_time(params, physics, layouts, time_limit, settle_time, control_t
   start = physics.end_effector_position()
   longest = 0
   for where in layouts:
-    points = plans.waypoints(plan, params, where)
-    longest = max(longest, plans.planned_steps(plan, params, start, points, control_timestep,
+    points = geometry.waypoints(plan, params, where)
+    longest = max(longest, timing.planned_steps(plan, params, start, points, control_timestep,
                                                settle_time))
   needed = longest * control_timestep
   if needed > time_limit + 1e-9:

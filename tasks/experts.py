@@ -40,6 +40,7 @@ from cx4_suite import errors
 from cx4_suite import ik
 from cx4_suite import model
 from cx4_suite import plans
+from cx4_suite.plans import geometry
 from cx4_suite.tasks import common
 
 CRUISE_SPEED = 0.1  # m/s the lead law asks for; the tool overshoots it early in a motion
@@ -255,12 +256,12 @@ class _Route(NamedTuple):
 
 def routes(plan, params, layout, start):
   """Returns ([carry route of each placement], [approach route of each]) of `plan` through
-  `layout` (`plans.waypoints`) from the tool point `start` (m): a carry's LIFT and move_to
+  `layout` (`geometry.waypoints`) from the tool point `start` (m): a carry's LIFT and move_to
   positions before its MOVE, an approach's RETREAT and move_to positions before its
   APPROACH; None for one without a move_to (the expert's own phases then take it)."""
   carries, approaches = [], []
   points, before = [], tuple(start)
-  for waypoint in plans.waypoints(plan, params, layout):
+  for waypoint in geometry.waypoints(plan, params, layout):
     state, point = waypoint.state, tuple(waypoint.point.tolist())
     if state in (plans.MOVE, plans.APPROACH):
       followed = any(kind == plans.MOVE_TO for kind, _ in points)

@@ -22,6 +22,7 @@ from cx4_suite import failures
 from cx4_suite import ik
 from cx4_suite import model
 from cx4_suite import plans
+from cx4_suite.plans import geometry
 from cx4_suite.tasks import base
 from cx4_suite.tasks import common
 from cx4_suite.tasks import rewards
@@ -96,7 +97,7 @@ class PickPlaceTask(base.Task):
     self._goals = None
     self._variation = None
     self._drawn = {}  # the values the episode's variation drew, by label
-    self.start_layout = None  # the episode's `plans.Layout` as it starts
+    self.start_layout = None  # the episode's `geometry.Layout` as it starts
     self.start_tool = None  # m, the tool point as the episode starts
     self._collision = None  # (obstacle, other geom, state, time) of the first contact
     self._obstacle_steps = 0
@@ -136,7 +137,7 @@ class PickPlaceTask(base.Task):
       self._randomize(physics)
     common.start_arm(physics, physics.home_arm_pose(), self.open_width(physics))
     physics.forward()
-    self.start_layout = plans.layout(physics, self.plan)
+    self.start_layout = geometry.layout(physics, self.plan)
     self.start_tool = physics.end_effector_position()
     self._collision = None
     self._obstacle_steps = 0

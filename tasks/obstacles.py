@@ -4,7 +4,7 @@ pose, the object, the pedestal, where the object must rest, or the planned path.
 The obstacles are the geoms `composers.add_obstacle` lists (`physics.obstacle_geom_ids`),
 static axis-aligned boxes. At the start pose every robot geom, the object and a
 support body are measured against each obstacle by MuJoCo's own geom distance.
-Along the plan (`plans.waypoints`, the straight motions of the scripted machine
+Along the plan (`geometry.waypoints`, the straight motions of the scripted machine
 and of the expert) the gripper is swept as the upright cylinder about the tool
 point that bounds its geoms at the start pose, so any turn of the wrist stays
 inside it, and below it, from the grasp on, the carried object's; either
@@ -22,6 +22,7 @@ import numpy as np
 from cx4_suite import errors
 from cx4_suite import model
 from cx4_suite import plans
+from cx4_suite.plans import geometry
 
 CLEARANCE = 0.005  # m the swept gripper and object must keep from an obstacle
 SAMPLE_SPACING = 0.005  # m between the points at which a motion is swept
@@ -58,7 +59,7 @@ def check_start(physics, support=None):
 
 def check_plan(physics, params, layouts, plan=None):
   """Refuses an obstacle that `plan` (None: the chapter's) through any of `layouts`
-  (`plans.Layout`) sweeps the gripper or a carried object through, or that covers where
+  (`geometry.Layout`) sweeps the gripper or a carried object through, or that covers where
   an object rests once placed."""
   obstacles = boxes(physics)
   if not obstacles:
@@ -66,9 +67,9 @@ def check_plan(physics, params, layouts, plan=None):
   plan = plans.pick_and_place() if plan is None else plan
   gripper = gripper_extent(physics)
   start = physics.end_effector_position()
-  offset = plans.planned_grasp_offset(params)  # the held object's centre below the tool
+  offset = geometry.planned_grasp_offset(params)  # the held object's centre below the tool
   for where in layouts:
-    points = plans.waypoints(plan, params, where)
+    points = geometry.waypoints(plan, params, where)
     for waypoint in points:
       if waypoint.state != plans.PLACE:
         continue

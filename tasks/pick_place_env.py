@@ -18,6 +18,8 @@ from cx4_suite import errors
 from cx4_suite import model
 from cx4_suite import plans
 from cx4_suite import validation
+from cx4_suite.plans import geometry
+from cx4_suite.plans import scene_checks
 from cx4_suite.tasks import actions as actions_lib
 from cx4_suite.tasks import agent_place
 from cx4_suite.tasks import checks
@@ -92,7 +94,7 @@ def build(physics, params, tolerance, names, controller, action, reward, termina
   Raises:
     InfeasibleGraspError, InvalidParameterError, UnknownNameError, UnreachableTargetError:
       for a plan that cannot succeed (see `tasks.checks`, `tasks.overlaps`,
-      `tasks.obstacles`, `plans.check_in_scene`).
+      `tasks.obstacles`, `scene_checks.check_in_scene`).
   """
   plan = plans.pick_and_place() if plan is None else plan
   terminate_on_success, randomize = _check_arguments(
@@ -132,7 +134,7 @@ def _check_arguments(physics, params, plan, controller, action, reward, terminat
                       terminate_on_success=(terminate_on_success, True))
   randomize = validation.boolean('randomize', randomize)
   common.check_environment_kwargs(environment_kwargs)
-  plans.check_in_scene(plan, physics.object_names(), physics.goal_names(),
+  scene_checks.check_in_scene(plan, physics.object_names(), physics.goal_names(),
                        physics.object_starts(), common.CONTROL_TIMESTEP)
   if controller == 'agent':
     experts.check_followable(plan)
@@ -177,11 +179,11 @@ def _check_scene(physics, params, tolerance, names, origins, plan, task, randomi
 
 
 def _layouts(physics, plan, randomize, separation):
-  """The `plans.Layout`s the plan is checked through: the scene as it starts, or for a
+  """The `geometry.Layout`s the plan is checked through: the scene as it starts, or for a
   randomised one its region's (`scenes.random_layouts`)."""
   if randomize:
     return scenes.random_layouts(physics, plan, separation)
-  return [plans.layout(physics, plan)]
+  return [geometry.layout(physics, plan)]
 
 
 def _check_variation(variation, randomize):

@@ -15,7 +15,7 @@ import numpy as np
 
 from cx4_suite import errors
 from cx4_suite import model
-from cx4_suite import plans
+from cx4_suite.plans import geometry
 
 SCENE_RADIUS = (0.31, 0.36)  # m from the base axis
 SCENE_ANGLE = 0.8  # rad either side of -X
@@ -150,24 +150,24 @@ def scene_corners():
 
 
 def random_layouts(physics, plan, separation):
-  """Returns the `plans.Layout`s a randomised task's plan is checked through: for one object,
+  """Returns the `geometry.Layout`s a randomised task's plan is checked through: for one object,
   every pairing of the region's corners; for more, LAYOUT_SAMPLES layouts drawn with a fixed
   seed (corners as well)."""
-  where = plans.layout(physics, plan)
+  where = geometry.layout(physics, plan)
   goal_z = {name: position[2] for name, position in where.goals.items()}
   halves = {name: half for name, (_, half) in where.objects.items()}
   objects, goals = plan.objects(), plan.goals()
   if len(objects) == 1 and len(goals) == 1:
     (obj,), (goal,) = objects, goals
     half = halves[obj]
-    return [plans.Layout({**where.objects, obj: ([*start, half], half)},
+    return [geometry.Layout({**where.objects, obj: ([*start, half], half)},
                          {goal: [*end, goal_z[goal]]})
             for start in scene_corners() for end in scene_corners()]
   random = np.random.RandomState(_LAYOUT_SEED)
   layouts = []
   for _ in range(LAYOUT_SAMPLES):
     starts, ends = sample_layout(random, objects, goals, separation)
-    layouts.append(plans.Layout(
+    layouts.append(geometry.Layout(
         {**where.objects, **{name: ([*xy, halves[name]], halves[name])
                              for name, (xy, _) in starts.items()}},
         {name: [*xy, goal_z[name]] for name, xy in ends.items()}))

@@ -7,7 +7,9 @@ _VALIDATION = 'cx4_suite/validation.py'
 _RESULTS = 'cx4_suite/results.py'
 _SWEEPS = 'cx4_suite/sweeps.py'
 _SUITE = 'cx4_suite/suite.py'
-_PLANS = 'cx4_suite/plans.py'
+_PRIMITIVES = 'cx4_suite/plans/primitives.py'
+_TIMING = 'cx4_suite/plans/timing.py'
+_SCENE_CHECKS = 'cx4_suite/plans/scene_checks.py'
 _FSM = 'cx4_suite/fsm.py'
 _SCENES = 'cx4_suite/tasks/scenes.py'
 _FLOOR_Z_DROPPED = 'the height is sliced off ([:2]): the floor points are the same'
@@ -95,18 +97,18 @@ EQUIVALENTS = (
      'None is false, as False is: the entry points load at the first listing either way'),
     (_SUITE, 'Tasks.__init__', 'self._adding = ""  # the name `put` is adding', _NO_NAME),
     (_SUITE, 'Tasks.put', 'self._adding = ""', _NO_NAME),
-    (_PLANS, '_register', '_PRIMITIVES[cls.name] = None', _IMPORT_TIME),
-    (_PLANS, 'from_dict', 'f\' {", ".join(fields) or "XXnoneXX"}\', entry)',
+    (_PRIMITIVES, '_register', '_PRIMITIVES[cls.name] = None', _IMPORT_TIME),
+    (_PRIMITIVES, 'from_dict', 'f\' {", ".join(fields) or "XXnoneXX"}\', entry)',
      _EVERY_KIND_HAS_FIELDS),
-    (_PLANS, 'from_dict', 'f\' {", ".join(fields) or "NONE"}\', entry)', _EVERY_KIND_HAS_FIELDS),
-    (_PLANS, 'planned_steps', 'previous = np.asarray(start, dtype=None)', _START_AS_FLOATS),
-    (_PLANS, 'planned_steps', 'previous = np.asarray(start, )', _START_AS_FLOATS),
+    (_PRIMITIVES, 'from_dict', 'f\' {", ".join(fields) or "NONE"}\', entry)', _EVERY_KIND_HAS_FIELDS),
+    (_TIMING, 'planned_steps', 'previous = np.asarray(start, dtype=None)', _START_AS_FLOATS),
+    (_TIMING, 'planned_steps', 'previous = np.asarray(start, )', _START_AS_FLOATS),
     (_FSM, 'Machine._step_timed', 'return self._step_hold(None)', _HOLD_READS_NOTHING),
     (_FSM, 'Machine._step_grasp', 'return self._step_hold(None)', _HOLD_READS_NOTHING),
     (_FSM, 'Machine._step_grasp',
      'return self._step_hold(None)._replace(activate_weld=self.grasp.welds)', _HOLD_READS_NOTHING),
     (_FSM, 'Machine._step_release', 'command = self._step_hold(None)', _HOLD_READS_NOTHING),
-    (_PLANS, '_check_names', 'break',
+    (_SCENE_CHECKS, '_check_names', 'break',
      "'on' is the last of the fields ('object', 'on'): leaving the loop there skips nothing"),
     (_SCENES, '_Region.__init__', 'key=lambda entry: (entry[1], entry[1]))',
      'the sort is stable and the points come in order of radius: points of one angle keep'

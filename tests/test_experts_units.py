@@ -12,6 +12,7 @@ from cx4_suite import errors
 from cx4_suite import fsm
 from cx4_suite import model
 from cx4_suite import plans
+from cx4_suite.plans import geometry
 from cx4_suite.tasks import experts
 from cx4_suite.tasks import rewards
 
@@ -344,7 +345,7 @@ def test_the_expert_reads_the_tasks_observation_and_names_its_phase():
 def test_the_routes_are_the_plans_points_through_its_move_to_positions():
   plan = (plans.pick() + plans.move_to((0.25, 0.1, 0.2)) + plans.place() + plans.retreat(0.05)
           + plans.move_to((0.3, 0.2, 0.2)) + plans.pick('red') + plans.place('red', 'bin'))
-  layout = plans.Layout({'target_object': ([0.2, 0.3, HALF], HALF),
+  layout = geometry.Layout({'target_object': ([0.2, 0.3, HALF], HALF),
                          'red': ([0.3, 0.3, HALF], HALF)},
                         {'goal_position': [0.2, 0.0, 0.0], 'bin': [0.3, 0.0, 0.0]})
   carries, approaches = experts.routes(plan, fsm.PickPlaceParams(), layout, (0.2, 0.3, 0.2))
@@ -398,7 +399,7 @@ def test_of_several_placements_the_first_not_done_is_judged_by_its_own_size():
 def test_a_carry_through_a_move_to_rises_then_passes_it():
   task = _Task()
   task.plan = plans.pick() + plans.move_to((0.25, 0.1, 0.2)) + plans.place()
-  task.start_layout = plans.Layout({'target_object': ([0.3, 0.1, HALF], HALF)},
+  task.start_layout = geometry.Layout({'target_object': ([0.3, 0.1, HALF], HALF)},
                                    {'goal_position': list(GOAL)})
   task.start_tool = (0.3, 0.1, 0.2)
   expert = experts.PickPlaceExpert(task, _Physics())

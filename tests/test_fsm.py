@@ -14,6 +14,8 @@ from cx4_suite import grasp
 from cx4_suite import motion
 from cx4_suite import plans
 from cx4_suite import trajectory
+from cx4_suite.plans import geometry
+from cx4_suite.plans import timing
 
 from kinematic import DT, GOAL, HALF, OBJECT, OPEN, START  # pylint: disable=wrong-import-order
 from kinematic import KinematicPhysics  # pylint: disable=wrong-import-order
@@ -56,18 +58,18 @@ def test_the_fourteen_states_follow_each_other_each_for_its_time():
   grip = round(params.grip_time / DT)
   assert all(durations[state] == dwell for state in fsm.STATES if state.startswith('DWELL'))
   assert durations[fsm.GRASP] == grip and durations[fsm.RELEASE] == grip
-  approach_end = OBJECT + params.approach_height * plans.UP
-  grasp_point = OBJECT + params.grasp_height * plans.UP
+  approach_end = OBJECT + params.approach_height * geometry.UP
+  grasp_point = OBJECT + params.grasp_height * geometry.UP
   assert durations[fsm.APPROACH] == _segment_steps(START, approach_end, params)
   assert durations[fsm.DESCEND] == _segment_steps(approach_end, grasp_point, params)
-  lifted = grasp_point + params.lift_height * plans.UP
+  lifted = grasp_point + params.lift_height * geometry.UP
   assert durations[fsm.LIFT] == _segment_steps(grasp_point, lifted, params)
-  carried = GOAL + params.carry_height * plans.UP
+  carried = GOAL + params.carry_height * geometry.UP
   assert durations[fsm.MOVE] == _segment_steps(lifted, carried, params)
   plan = plans.pick_and_place()
-  where = plans.Layout({'target_object': (OBJECT, HALF)}, {'goal_position': GOAL})
-  assert len(log) == plans.planned_steps(plan, params, START,
-                                         plans.waypoints(plan, params, where), DT)
+  where = geometry.Layout({'target_object': (OBJECT, HALF)}, {'goal_position': GOAL})
+  assert len(log) == timing.planned_steps(plan, params, START,
+                                         geometry.waypoints(plan, params, where), DT)
 
 
 def test_commands_solve_only_while_moving_and_weld_once_each_way():

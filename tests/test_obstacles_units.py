@@ -13,6 +13,7 @@ from cx4_suite import fsm
 from cx4_suite import model
 from cx4_suite import plans
 from cx4_suite import suite
+from cx4_suite.plans import geometry
 from cx4_suite.tasks import obstacles
 
 # A box about the origin and a cylinder about a point: binary fractions, so that "touching"
@@ -186,7 +187,7 @@ def test_an_obstacle_overlapping_the_start_is_refused_by_how_far():
 
 HALF = 0.0075  # m, the cube's half-size
 SWEPT = HALF * math.sqrt(2.0) + 0.005  # m about the carried cube's centre, the clearance in
-LAYOUT = plans.Layout({'target_object': (np.array([0.2, 0.3, HALF]), HALF)},
+LAYOUT = geometry.Layout({'target_object': (np.array([0.2, 0.3, HALF]), HALF)},
                       {'goal_position': np.array([0.2, 0.0, 0.0225])})
 # The gripper's stand-in cylinder floats 30 to 40 mm over the tool point, clear of every box
 # below: the boxes meet the carried cube alone.

@@ -11,6 +11,9 @@ import pytest
 from cx4_suite import errors
 from cx4_suite import fsm
 from cx4_suite import plans
+from cx4_suite.plans import geometry
+from cx4_suite.plans import scene_checks
+from cx4_suite.plans import timing
 from kinematic import DT, OPEN  # pylint: disable=wrong-import-order
 from kinematic import KinematicPhysics  # pylint: disable=wrong-import-order
 
@@ -180,12 +183,12 @@ GOALS = ('bin', 'tray')
 
 def _refusal(plan, kind=errors.InvalidParameterError, starts=None):
   with pytest.raises(kind) as refused:
-    plans.check_in_scene(plan, OBJECTS, GOALS, starts or {}, DT)
+    scene_checks.check_in_scene(plan, OBJECTS, GOALS, starts or {}, DT)
   return str(refused.value)
 
 
 def _accepted(plan, starts=None):
-  plans.check_in_scene(plan, OBJECTS, GOALS, starts or {}, DT)
+  scene_checks.check_in_scene(plan, OBJECTS, GOALS, starts or {}, DT)
 
 
 def test_a_plan_naming_an_object_or_goal_the_scene_lacks_is_refused_listing_what_it_has():
@@ -224,7 +227,7 @@ def test_a_wait_of_whole_control_steps_is_accepted(wait):
 
 def test_a_wait_between_control_steps_is_refused_naming_its_step_and_the_nearest():
   with pytest.raises(errors.InvalidParameterError) as refused:
-    plans.check_in_scene(plans.pick('red') + plans.place('red', 'bin') + plans.wait(0.03),
+    scene_checks.check_in_scene(plans.pick('red') + plans.place('red', 'bin') + plans.wait(0.03),
                          OBJECTS, GOALS, {}, DT)
   assert str(refused.value) == ('plan step 2 (wait(seconds=0.03)): wait seconds must be a whole'
                                 ' number of 0.02 s control steps (for example 0.02 or 0.04),'
@@ -278,11 +281,11 @@ class _Scene:
 
 
 def test_a_layout_holds_the_objects_a_plan_picks_or_sets_things_on_and_its_goals():
-  layout = plans.layout(_Scene(), plans.pick('red') + plans.place('red', on='blue'))
+  layout = geometry.layout(_Scene(), plans.pick('red') + plans.place('red', on='blue'))
   assert sorted(layout.objects) == ['blue', 'red'] and layout.goals == {}
   np.testing.assert_array_equal(layout.objects['blue'][0], [0.2, 0.1, 0.02])
   assert layout.objects['blue'][1] == 0.02 and layout.objects['red'][1] == 0.01
-  layout = plans.layout(_Scene(), plans.pick('red') + plans.place('red', 'tray'))
+  layout = geometry.layout(_Scene(), plans.pick('red') + plans.place('red', 'tray'))
   assert list(layout.objects) == ['red'] and list(layout.goals) == ['tray']
   np.testing.assert_array_equal(layout.goals['tray'], [0.3, 0.1, 0.0])
 
@@ -380,13 +383,13 @@ def test_a_move_to_stays_over_the_floor_and_under_a_metre(position, ok):
 # The plan's geometry, on a layout of hand-set numbers
 
 PARAMS = fsm.PickPlaceParams()
-WHERE = plans.Layout({'target_object': ([0.2, 0.3, 0.0075], 0.0075),
+WHERE = geometry.Layout({'target_object': ([0.2, 0.3, 0.0075], 0.0075),
                       'red': ([0.1, 0.2, 0.01], 0.01)},
                      {'goal_position': [0.2, 0.0, 0.0], 'bin': [0.3, 0.1, 0.05]})
 
 
 def test_a_layout_answers_floats_from_any_numbers():
-  where = plans.Layout({'red': ([1, 2, 0], 0.01)}, {'bin': [3, 4, 0]})
+  where = geometry.Layout({'red': ([1, 2, 0], 0.01)}, {'bin': [3, 4, 0]})
   assert where.object_position('red').dtype == np.float64
   assert where.goal_position('bin').dtype == np.float64
 
@@ -407,27 +410,27 @@ def test_a_layout_answers_floats_from_any_numbers():
 ])
 def test_each_motion_ends_at_the_chapters_heights(state, primitive, expected):
   """From a tool point at (0.5, 0.5, 0.1), a grasp offset 1 mm off centre and 2 cm up."""
-  target = plans.motion_target(state, primitive, PARAMS, WHERE, np.array([0.5, 0.5, 0.1]),
+  target = geometry.motion_target(state, primitive, PARAMS, WHERE, np.array([0.5, 0.5, 0.1]),
                                np.array([0.001, 0.0, 0.02]))
   np.testing.assert_allclose(target, expected, atol=1e-15)
 
 
 def test_the_waypoints_name_the_primitive_of_each_motion():
   plan = plans.pick('red') + plans.place('red', 'bin') + plans.retreat(0.08)
-  points = plans.waypoints(plan, PARAMS, WHERE)
+  points = geometry.waypoints(plan, PARAMS, WHERE)
   assert [p.primitive for p in points] == [plan.primitives[0]] * 3 + [plan.primitives[1]] * 2 + [
       plan.primitives[2]]
 
 
 def test_planned_steps_add_the_settling_time():
   start = [0.2, 0.3, 0.2]
-  points = plans.waypoints(plans.pick_and_place(), PARAMS, WHERE)
-  without = plans.planned_steps(plans.pick_and_place(), PARAMS, start, points, DT)
-  assert plans.planned_steps(plans.pick_and_place(), PARAMS, start, points, DT,
+  points = geometry.waypoints(plans.pick_and_place(), PARAMS, WHERE)
+  without = timing.planned_steps(plans.pick_and_place(), PARAMS, start, points, DT)
+  assert timing.planned_steps(plans.pick_and_place(), PARAMS, start, points, DT,
                              settle_time=1.0) == without + 50
-  assert plans.planned_steps(plans.Plan(()), PARAMS, start, [], DT, settle_time=3.0) == 150
+  assert timing.planned_steps(plans.Plan(()), PARAMS, start, [], DT, settle_time=3.0) == 150
 
 
 def test_the_grip_takes_its_time_in_steps_and_at_least_one():
-  assert plans.grip_steps(fsm.PickPlaceParams(grip_time=0.6), DT) == 30
-  assert plans.grip_steps(fsm.PickPlaceParams(grip_time=0.001), DT) == 1
+  assert timing.grip_steps(fsm.PickPlaceParams(grip_time=0.6), DT) == 30
+  assert timing.grip_steps(fsm.PickPlaceParams(grip_time=0.001), DT) == 1

@@ -9,6 +9,8 @@ from cx4_suite import errors
 from cx4_suite import fsm
 from cx4_suite import motion
 from cx4_suite import plans
+from cx4_suite.plans import geometry
+from cx4_suite.plans import timing
 from kinematic import GOAL, HALF, OBJECT, OPEN  # pylint: disable=wrong-import-order
 from kinematic import KinematicPhysics  # pylint: disable=wrong-import-order
 
@@ -57,10 +59,10 @@ def test_a_plan_that_cannot_run_is_refused_with_the_step_that_cannot(build, mess
 
 
 def test_waypoints_follow_each_object_to_where_it_was_placed():
-  where = plans.Layout({'red': (np.array([0.18, 0.30, 0.0075]), 0.0075),
+  where = geometry.Layout({'red': (np.array([0.18, 0.30, 0.0075]), 0.0075),
                         'blue': (np.array([0.15, 0.15, 0.0075]), 0.0075)},
                        {'bin_a': np.array([0.18, 0.0, 0.0])})
-  points = plans.waypoints(SORT, PARAMS, where)
+  points = geometry.waypoints(SORT, PARAMS, where)
   assert [p.state for p in points] == ['APPROACH', 'DESCEND', 'LIFT', 'MOVE', 'PLACE', 'RETREAT',
                                        'APPROACH', 'DESCEND', 'LIFT', 'MOVE', 'PLACE']
   assert [p.carried for p in points] == [None, None, 'red', 'red', 'red', None, None, None,
@@ -74,20 +76,20 @@ def test_waypoints_follow_each_object_to_where_it_was_placed():
 
 def test_planned_steps_count_every_motion_dwell_grip_and_wait():
   plan = plans.pick_and_place() + plans.wait(0.5) + plans.move_to((0.3, 0.1, 0.2))
-  where = plans.Layout({'target_object': (np.array([0.18, 0.30, 0.0075]), 0.0075)},
+  where = geometry.Layout({'target_object': (np.array([0.18, 0.30, 0.0075]), 0.0075)},
                        {'goal_position': np.array([0.18, 0.0, 0.0])})
   start = np.array([0.18, 0.15, 0.20])
-  points = plans.waypoints(plan, PARAMS, where)
+  points = geometry.waypoints(plan, PARAMS, where)
   motions, previous = 0, start
   for waypoint in points:
     motions += motion.Segment(previous, waypoint.point - previous, PARAMS.profile,
                               PARAMS.limits, DT).n_steps
     previous = waypoint.point
-  assert plans.planned_steps(plan, PARAMS, start, points, DT) == motions + 6 * 25 + 2 * 30 + 25
+  assert timing.planned_steps(plan, PARAMS, start, points, DT) == motions + 6 * 25 + 2 * 30 + 25
 
 
 def test_a_layout_answers_the_scene_questions_by_the_physics_names():
-  where = plans.Layout({'target_object': (np.array([0.18, 0.30, 0.0075]), 0.0075),
+  where = geometry.Layout({'target_object': (np.array([0.18, 0.30, 0.0075]), 0.0075),
                         'red': ([0.1, 0.2, 0.01], 0.01)},
                        {'goal_position': np.array([0.18, 0.0, 0.0]), 'bin_a': [0.3, 0.0, 0.0]})
   np.testing.assert_array_equal(where.object_position(), [0.18, 0.30, 0.0075])  # None: default
@@ -114,8 +116,8 @@ def test_the_machine_ends_every_motion_where_the_checked_waypoints_lie():
     physics.apply(command)
     if state in plans.MOTIONS and machine.state != state:
       ends.append((state, command.position))
-  where = plans.Layout({'target_object': (OBJECT, HALF)}, {'goal_position': GOAL})
-  points = plans.waypoints(plan, PARAMS, where)
+  where = geometry.Layout({'target_object': (OBJECT, HALF)}, {'goal_position': GOAL})
+  points = geometry.waypoints(plan, PARAMS, where)
   assert [state for state, _ in ends] == [point.state for point in points]
   for (state, end), point in zip(ends, points):
     # The machine's grasp offset is measured (the tool less the object when the grasp
