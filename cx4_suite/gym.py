@@ -79,7 +79,7 @@ from cx4_suite import results
 from cx4_suite import suite
 from cx4_suite import validation
 from cx4_suite.tasks import common
-from cx4_suite.tasks import pick_place
+from cx4_suite.tasks import time_limits
 
 ID_FORMAT = 'cx4/{}-v0'  # Gymnasium id of each task
 ENTRY_POINT = 'cx4_suite.gym:make_gym_env'
@@ -438,21 +438,21 @@ def _default_episode_steps(task_name):
   """Returns the time limit of the task's default kwargs in control steps, or None for a
   task without the parameter; a default of None (the controller's: pick_place, stack, sort)
   is the scripted one, the longer, so the agent's own time limit ends its episodes first:
-  the factory's `default_time_limit` (s) where it has one, else `pick_place.TIME_LIMIT`."""
+  the factory's `default_time_limit` (s) where it has one, else `time_limits.TIME_LIMIT`."""
   parameters = suite.tunable_parameters(task_name)
   if 'time_limit' not in parameters:
     return None
   time_limit = parameters['time_limit']
   if time_limit is None:
-    time_limit = getattr(suite.SUITE[task_name], 'default_time_limit', pick_place.TIME_LIMIT)
+    time_limit = getattr(suite.SUITE[task_name], 'default_time_limit', time_limits.TIME_LIMIT)
   return int(round(time_limit / common.CONTROL_TIMESTEP))
 
 
 def _agent_episode_steps(task_name):
   """Returns the agent's time limit of the task's default kwargs in control steps: the
   factory's `agent_time_limit` (s) where it has one (a plan of several placements), else
-  `pick_place.AGENT_TIME_LIMIT`."""
-  time_limit = getattr(suite.SUITE[task_name], 'agent_time_limit', pick_place.AGENT_TIME_LIMIT)
+  `time_limits.AGENT_TIME_LIMIT`."""
+  time_limit = getattr(suite.SUITE[task_name], 'agent_time_limit', time_limits.AGENT_TIME_LIMIT)
   return int(round(time_limit / common.CONTROL_TIMESTEP))
 
 

@@ -19,37 +19,14 @@ from cx4_suite import plans
 from cx4_suite import validation
 from cx4_suite.tasks import checks
 from cx4_suite.tasks import common
+from cx4_suite.tasks import grasps
 from cx4_suite.tasks import manipulation
 from cx4_suite.tasks import pick_place_env
 from cx4_suite.tasks import scenes
+from cx4_suite.tasks import time_limits
 
-TIME_LIMIT = 30.0  # s, a scripted episode's default
-AGENT_TIME_LIMIT = 12.0  # s, an agent's: about twice the expert's longest episode (README)
-# s a placement, scripted, in a plan of several: a slow profile's pick and place, the retreat
-# and the fetch of the next object (a quintic sort of two needs 64 s)
-SEQUENCE_TIME_LIMIT = 40.0
-MAX_SETTLE_TIME = 60.0  # s
 CONTROLLERS = ('scripted', 'agent')
-# What the scenes of several cubes (sort, stack) share: how far the tool rises after each
-# release before it fetches the next cube, how far apart a randomised scene draws every two
-# cubes and goals, and a start for a further cube on the scene's ring about the base, 0.335 m
-# out.
-RETREAT_HEIGHT = 0.08  # m
-SEPARATION = 0.1  # m
-RING_CUBE_XY = (0.2466, 0.3903)  # m
 _PARAMS = fsm.PickPlaceParams()  # the chapter's motion parameters, the defaults below
-
-# A friction grasp needs 2 mm more than the fully closed gap (so each finger can
-# press 1 mm into the object's side: kp x 1 mm, 0.2 N per finger at the model's
-# finger kp of 200 N/m, 0.18 N measured as the soft contact lets the pad in a little;
-# pick_place_friction's 4.6 cm cube, 3 mm at 1000 N/m, is squeezed with 2.4 N) and 2 mm
-# less than the open gap (about ten times the lateral tracking error at the grasp, so the pads
-# pass around the object).
-FRICTION_CONTACTS = dict(torsional_friction=0.02, condim=4)  # pads hold against twisting
-FRICTION_SOLVER = dict(cone='elliptic', impratio=10.0)  # stiff friction, no creep
-# A weld grasp keeps the pads' contacts as the XML gives them.
-WELD_CONTACTS = dict(torsional_friction=model.PAD_FRICTION[1], condim=model.PAD_CONDIM)
-
 
 def pick_place(profile=_PARAMS.profile, grasp=_PARAMS.grasp, controller='scripted',
                action='joint', reward='dense', terminate_on_success=True, randomize=False,
@@ -97,7 +74,8 @@ def pick_place(profile=_PARAMS.profile, grasp=_PARAMS.grasp, controller='scripte
       Both are whole numbers of 0.02 s control steps.
     settle_time: time after DONE before a scripted episode ends and is judged (s).
     time_limit: episode length limit (s); a scripted plan must fit in it. None: the
-      controller's default, TIME_LIMIT (30 s) scripted, AGENT_TIME_LIMIT agent.
+      controller's default, `time_limits.TIME_LIMIT` (30 s) scripted, `AGENT_TIME_LIMIT`
+      (12 s) agent.
     random: seed or `numpy.random.RandomState`.
     environment_kwargs: passed to `control.Environment` (flat_observation, legacy_step).
 
@@ -120,19 +98,9 @@ def pick_place(profile=_PARAMS.profile, grasp=_PARAMS.grasp, controller='scripte
   return pick_place_env.build(
       physics, params, manipulation.TOLERANCE, names, controller=controller, action=action,
       reward=reward, terminate_on_success=terminate_on_success, randomize=randomize,
-      settle_time=common.duration('settle_time', settle_time, MAX_SETTLE_TIME, allow_zero=True),
-      time_limit=episode_time_limit(time_limit, controller), random=random,
+      settle_time=time_limits.settle_time(settle_time),
+      time_limit=time_limits.episode_time_limit(time_limit, controller), random=random,
       environment_kwargs=environment_kwargs, scene=user_scene)
-
-
-def episode_time_limit(time_limit, controller, placements=1):
-  """Returns `time_limit` (s) checked, or for None the controller's default for a plan of
-  `placements` objects placed."""
-  if time_limit is None:
-    if controller == 'agent':
-      return placements * AGENT_TIME_LIMIT
-    return TIME_LIMIT if placements == 1 else placements * SEQUENCE_TIME_LIMIT
-  return common.time_limit(time_limit)
 
 
 def scene_edits(grasp, object_half, object_xy, goal, finger_travel, kp, finger_kp, friction):
@@ -150,43 +118,17 @@ def scene_edits(grasp, object_half, object_xy, goal, finger_travel, kp, finger_k
     edits.append(composers.set_arm_kp(kp))
   with validation.renamed('finger_kp'):
     edits.append(composers.set_finger_kp(finger_kp))
-  contacts = FRICTION_CONTACTS if grasp == 'friction' else WELD_CONTACTS
   with validation.renamed('friction'):
-    edits.append(composers.set_grasp_contacts(friction, **contacts))
+    edits.append(composers.set_grasp_contacts(friction, **grasps.pad_contacts(grasp)))
   if grasp == 'friction':
-    edits.append(composers.set_contact_solver(**FRICTION_SOLVER))
+    edits.append(composers.set_contact_solver(**grasps.FRICTION_SOLVER))
   return edits
 
-
-# The friction grasp's scene and grasp height: a 4.6 cm cube squeezed at its centre.
-FRICTION_SETTINGS = dict(object_half=0.023, grasp_height=0.0, finger_kp=1000.0, friction=1.5)
 
 pick_place_friction = common.variant(
     pick_place, 'pick_place_friction',
     'Returns pick-and-place with a real friction grasp of a 4.6 cm cube: no weld.',
-    fixed=('grasp',), grasp='friction', **FRICTION_SETTINGS)
-
-
-def grasp_settings(grasp):
-  """Returns the object half-size, grasp height, finger kp and friction of a `grasp` task:
-  `pick_place`'s defaults, or `pick_place_friction`'s."""
-  if grasp == 'friction':
-    return dict(FRICTION_SETTINGS)
-  return dict(object_half=composers.CHAPTER_OBJECT_HALF, grasp_height=_PARAMS.grasp_height,
-              finger_kp=model.FINGER_KP, friction=model.PAD_FRICTION[0])
-
-
-def object_half(grasp):
-  """Returns the half-size (m) of the cube a `grasp` task carries."""
-  return grasp_settings(grasp)['object_half']
-
-
-def grasp_contacts(grasp):
-  """Returns the `add_object` contact arguments that make an added cube grip as the scene's
-  object does under `grasp` (friction triple, condim)."""
-  contacts = FRICTION_CONTACTS if grasp == 'friction' else WELD_CONTACTS
-  return dict(friction=(grasp_settings(grasp)['friction'], contacts['torsional_friction'],
-                        model.OBJECT_FRICTION[2]), condim=contacts['condim'])
+    fixed=('grasp',), grasp='friction', **grasps.FRICTION_SETTINGS)
 
 
 def plan_task(plan, scene=(), grasp=_PARAMS.grasp, profile=_PARAMS.profile,
@@ -211,12 +153,12 @@ def plan_task(plan, scene=(), grasp=_PARAMS.grasp, profile=_PARAMS.profile,
     grasp, profile, controller, action, reward, terminate_on_success, randomize,
       settle_time, random, environment_kwargs: as for `pick_place`.
     separation: m between every two objects and goals of a randomised scene.
-    time_limit: s; None is the controller's default (`episode_time_limit`).
+    time_limit: s; None is the controller's default (`time_limits.episode_time_limit`).
     edits: a task's own composers, applied before `scene` (which errors then name as the
       user's `scene[i]`).
   """
   validation.choice('grasp', grasp, tuple(grasp_lib.GRASPS))
-  settings = grasp_settings(grasp)
+  settings = grasps.settings(grasp)
   controller = validation.choice('controller', controller, CONTROLLERS)
   if not isinstance(plan, plans.Plan):
     plan = plans.from_dict(plan)  # a plan as a sweep's record keeps it: its to_dict() list
@@ -230,8 +172,7 @@ def plan_task(plan, scene=(), grasp=_PARAMS.grasp, profile=_PARAMS.profile,
   return pick_place_env.build(
       physics, params, manipulation.TOLERANCE, checks.origins(user_scene), controller=controller,
       action=action, reward=reward, terminate_on_success=terminate_on_success,
-      randomize=randomize, settle_time=common.duration(
-          'settle_time', settle_time, MAX_SETTLE_TIME, allow_zero=True),
-      time_limit=episode_time_limit(time_limit, controller, len(plan.placements)),
+      randomize=randomize, settle_time=time_limits.settle_time(settle_time),
+      time_limit=time_limits.episode_time_limit(time_limit, controller, len(plan.placements)),
       random=random, environment_kwargs=environment_kwargs, plan=plan, separation=separation,
       scene=user_scene)

@@ -19,27 +19,30 @@ from cx4_suite import plans
 from cx4_suite import validation
 from cx4_suite.tasks import checks
 from cx4_suite.tasks import common
+from cx4_suite.tasks import grasps
 from cx4_suite.tasks import manipulation
 from cx4_suite.tasks import pick_place
 from cx4_suite.tasks import pick_place_env
 from cx4_suite.tasks import rewards
 from cx4_suite.tasks import scenes
+from cx4_suite.tasks import several_cubes
+from cx4_suite.tasks import time_limits
 
 BASE = 'base_cube'  # the lower cube's body
 BASE_CUBE_XY = model.GOAL_XY  # m, where the lower cube stands: the scene's goal
 HEIGHT_TOLERANCE = 0.003  # m
 # Per grasp: the top cube's and the lower cube's half-sizes (m); the top cube is the one
 # `pick_place` (weld) or `pick_place_friction` carries, gripped as they grip it.
-CUBES = {grasp: (pick_place.object_half(grasp), lower)
+CUBES = {grasp: (grasps.object_half(grasp), lower)
          for grasp, lower in (('weld', 0.0125), ('friction', 0.025))}
 CARRY_HEIGHT = 0.10  # m: the lower cube raises the goal, so the carry is lower than 0.12
 MAX_CUBES = 4
 # Where the third and fourth cubes start: on the scene's ring about the base, 0.335 m out.
-EXTRA_CUBE_XY = ((0.145, 0.15), pick_place.RING_CUBE_XY)
+EXTRA_CUBE_XY = ((0.145, 0.15), several_cubes.RING_CUBE_XY)
 # m the tool rises after each release before fetching the next cube, per grasp: from
 # pick_place's 0.08 m the way down to the next 4.6 cm friction cube clipped the tower on 3 of
 # seeds 0-49 (randomised, three cubes); from 0.15 m, none.
-RETREAT_HEIGHTS = {'weld': pick_place.RETREAT_HEIGHT, 'friction': 0.15}
+RETREAT_HEIGHTS = {'weld': several_cubes.RETREAT_HEIGHT, 'friction': 0.15}
 # What the load-time checks call the scene facts the task fixes: a scene composer may change
 # them (and is then named instead); the grasp height is the task's own.
 ORIGINS = dict(object_xy="the top cube's start (place_object in scene)",
@@ -71,14 +74,14 @@ def stack(profile='trapezoid', grasp='weld', cubes=2, controller='scripted', act
   validation.choice('grasp', grasp, tuple(grasp_lib.GRASPS))
   cubes = validation.integer('cubes', cubes, 2, MAX_CUBES)
   top, lower = CUBES[grasp]
-  settings = pick_place.grasp_settings(grasp)
+  settings = grasps.settings(grasp)
   edits = pick_place.scene_edits(
       grasp, top, composers.CHAPTER_OBJECT_XY, None, composers.CHAPTER_FINGER_TRAVEL,
       composers.CHAPTER_ARM_KP, settings['finger_kp'], settings['friction'])
   edits += [composers.add_object(BASE, lower, BASE_CUBE_XY),
             composers.place_goal((*BASE_CUBE_XY, 2 * lower))]
   names = [f'cube_{k}' for k in range(3, cubes + 1)]
-  edits += [composers.add_object(name, top, xy, **pick_place.grasp_contacts(grasp))
+  edits += [composers.add_object(name, top, xy, **grasps.object_contacts(grasp))
             for name, xy in zip(names, EXTRA_CUBE_XY)]
   plan = tower_plan(names, RETREAT_HEIGHTS[grasp])
   user_scene = composers.resolve(scene)
@@ -89,13 +92,12 @@ def stack(profile='trapezoid', grasp='weld', cubes=2, controller='scripted', act
   controller = validation.choice('controller', controller, pick_place.CONTROLLERS)
   # A randomised tower of two keeps pick_place's separation of its cube and the goal; a taller
   # one needs the room of the scenes of several cubes.
-  separation = scenes.MIN_SEPARATION if cubes == 2 else pick_place.SEPARATION
+  separation = scenes.MIN_SEPARATION if cubes == 2 else several_cubes.SEPARATION
   return pick_place_env.build(
       physics, params, tolerance, checks.origins(user_scene, **ORIGINS), controller=controller,
       action=action, reward=reward, terminate_on_success=terminate_on_success,
-      randomize=randomize, settle_time=common.duration(
-          'settle_time', settle_time, pick_place.MAX_SETTLE_TIME, allow_zero=True),
-      time_limit=pick_place.episode_time_limit(time_limit, controller, cubes - 1),
+      randomize=randomize, settle_time=time_limits.settle_time(settle_time),
+      time_limit=time_limits.episode_time_limit(time_limit, controller, cubes - 1),
       random=random, environment_kwargs=environment_kwargs, support=BASE, plan=plan,
       separation=separation, scene=user_scene)
 

@@ -20,7 +20,7 @@ from cx4_suite import errors
 from cx4_suite import gym as cx4_gym
 from cx4_suite import suite
 from cx4_suite.tasks import experts
-from cx4_suite.tasks import pick_place
+from cx4_suite.tasks import time_limits
 import conftest  # pylint: disable=wrong-import-order
 
 DATASET_ID = 'cx4/pick_place/expert-v0'
@@ -82,7 +82,7 @@ def test_the_demos_command_records_expert_episodes_that_a_fresh_process_replays(
                            str(ACTION_STEPS)], capture_output=True, text=True, timeout=120,
                           check=True, cwd='/')
   assert json.loads(result.stdout) == {
-      'spec': 'cx4/pick_place-v0', 'max_steps': round(pick_place.AGENT_TIME_LIMIT / 0.02),
+      'spec': 'cx4/pick_place-v0', 'max_steps': round(time_limits.AGENT_TIME_LIMIT / 0.02),
       'same': True, 'steps': ACTION_STEPS,
       'info': ['failure_reason', 'goal_distance_xy', 'goal_height_error', 'is_success']}
 

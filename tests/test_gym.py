@@ -21,8 +21,8 @@ from cx4_suite import errors
 from cx4_suite import gym as cx4_gym
 from cx4_suite import suite
 from cx4_suite.tasks import manipulation
-from cx4_suite.tasks import pick_place
 from cx4_suite.tasks import reach
+from cx4_suite.tasks import time_limits
 import conftest  # pylint: disable=wrong-import-order
 
 SHORT = 0.5  # s
@@ -426,7 +426,7 @@ def test_render_kwargs_are_checked_when_the_environment_is_made(render_kwargs, e
 def test_registered_ids_carry_the_default_time_limit_in_steps():
   assert gymnasium.spec('cx4/reach-v0').max_episode_steps == round(reach.TIME_LIMIT / 0.02)
   assert gymnasium.spec('cx4/pick_place-v0').max_episode_steps == round(
-      pick_place.TIME_LIMIT / 0.02)  # the scripted default, longer than an agent's 12 s
+      time_limits.TIME_LIMIT / 0.02)  # the scripted default, longer than an agent's 12 s
   sort_horizon = cx4_gym.make_gym_env('sort').dm_env.task.horizon
   assert gymnasium.spec('cx4/sort-v0').max_episode_steps == round(sort_horizon / 0.02) == 4000
   env = gymnasium.make('cx4/reach-v0')

@@ -10,6 +10,7 @@ from cx4_suite import evaluation
 from cx4_suite import fsm
 from cx4_suite import plans
 from cx4_suite import suite
+from cx4_suite.tasks import grasps
 from cx4_suite.tasks import pick_place
 from cx4_suite.tasks import stack
 
@@ -93,7 +94,7 @@ UNSTACK = plans.pick('red') + plans.place('red')  # the top cube of a tower onto
 
 def _unstack(**kwargs):
   scene = [composers.add_object('red', 0.0075, on='target_object',
-                                **pick_place.grasp_contacts('weld'))]
+                                **grasps.object_contacts('weld'))]
   return pick_place.plan_task(UNSTACK, scene, **kwargs)
 
 

@@ -17,9 +17,9 @@ from cx4_suite.tasks import experts
 from cx4_suite.tasks import hold
 from cx4_suite.tasks import manipulation
 from cx4_suite.tasks import obstacles
-from cx4_suite.tasks import pick_place
 from cx4_suite.tasks import reach
 from cx4_suite.tasks import rewards
+from cx4_suite.tasks import time_limits
 
 CONTROL_STEP = 0.02  # s, one action every 10 steps of 2 ms (the chapter's)
 
@@ -104,10 +104,10 @@ def test_the_episodes_lengths():
   """README: reach 6 s (300 steps), the agent pick-and-place tasks 12 s (600 steps) an object
   placed, scripted ones 30 s, and 40 s an object in plans of several."""
   assert reach.TIME_LIMIT == 6.0 and round(reach.TIME_LIMIT / CONTROL_STEP) == 300
-  assert pick_place.AGENT_TIME_LIMIT == 12.0
-  assert round(pick_place.AGENT_TIME_LIMIT / CONTROL_STEP) == 600
-  assert pick_place.TIME_LIMIT == 30.0
-  assert pick_place.SEQUENCE_TIME_LIMIT == 40.0
+  assert time_limits.AGENT_TIME_LIMIT == 12.0
+  assert round(time_limits.AGENT_TIME_LIMIT / CONTROL_STEP) == 600
+  assert time_limits.TIME_LIMIT == 30.0
+  assert time_limits.SEQUENCE_TIME_LIMIT == 40.0
   assert hold.TIME_LIMIT == 5.0
   assert common.MAX_TIME_LIMIT == 600.0
 

@@ -1,4 +1,4 @@
-"""A plan's primitives (`pick`, `place`, `move_to`, `retreat`, `wait`) and the `Plan` they join into.
+"""The primitives (`pick`, `place`, `move_to`, `retreat`, `wait`) and the `Plan` they join into.
 
 Primitives and plans are frozen values with a readable repr; they compare by value
 and round-trip through plain JSON (`Plan.to_dict`, `from_dict`), so a sweep can
