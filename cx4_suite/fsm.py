@@ -257,7 +257,7 @@ class Machine:
     stage = self._stages[self._index]
     start = physics.end_effector_position()
     target = geometry.motion_target(stage.state, stage.primitive, self.params, physics, start,
-                                 self._grasp_offset)
+                                    self._grasp_offset)
     segment = timing.segment(start, target, self.params, self._dt)
     axis, gripper, name = self._finger_axis, self._gripper, self.grasp.object_name
     if segment.travelled:
@@ -334,26 +334,18 @@ class Machine:
 
   def _object_came_along(self, physics):
     """At the end of LIFT: True if the object rose with the gripper, else fails."""
-    tool_rise, object_rise = self._rises(physics)
-    if object_rise >= LIFT_FOLLOW_FRACTION * tool_rise:
-      return True
-    self._fail(failures.reason(
-        failures.NOT_LIFTED, f'the object {"rose" if object_rise >= 0 else "sank"}'
-                             f' {abs(object_rise) * 1000:.1f} mm while the gripper rose'
-                             f' {tool_rise * 1000:.1f} mm in LIFT'))
-    return False
+    reason = lift_shortfall(*self._rises(physics), LIFT)
+    if reason is not None:
+      self._fail(reason)
+    return reason is None
 
   def _never_lifted(self, physics):
     """Returns the not_lifted reason if the object lost from the grasp never rose with the
     gripper (it stayed on the floor: too heavy, too slippery), else None."""
     tool_rise, object_rise = self._rises(physics)
-    if tool_rise <= 0.0 or object_rise >= LIFT_FOLLOW_FRACTION * tool_rise:
+    if tool_rise <= 0.0:
       return None
-    return failures.reason(
-        failures.NOT_LIFTED, f'the object {"rose" if object_rise >= 0 else "sank"}'
-                             f' {abs(object_rise) * 1000:.1f} mm while the gripper rose'
-                             f' {tool_rise * 1000:.1f} mm in {self.state} before it left the'
-                             ' grasp')
+    return lift_shortfall(tool_rise, object_rise, f'{self.state} before it left the grasp')
 
   def _fail(self, reason):
     self.failure_reason = reason
@@ -374,3 +366,15 @@ class Machine:
       self._finger_axis = self.grasp.finger_axis(physics)
     if state in _TIMED and stage.steps == 0:
       self._advance(physics)  # a conditional wait has time: its seconds are above 0
+
+
+def lift_shortfall(tool_rise, object_rise, where):
+  """Returns the not_lifted reason of an object that rose `object_rise` (m) while the tool
+  rose `tool_rise` (m) `where` (a state, said in the reason), if that is less than
+  LIFT_FOLLOW_FRACTION of the tool's rise; else None."""
+  if object_rise >= LIFT_FOLLOW_FRACTION * tool_rise:
+    return None
+  return failures.reason(
+      failures.NOT_LIFTED, f'the object {"rose" if object_rise >= 0 else "sank"}'
+                           f' {abs(object_rise) * 1000:.1f} mm while the gripper rose'
+                           f' {tool_rise * 1000:.1f} mm in {where}')
