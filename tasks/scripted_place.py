@@ -37,7 +37,6 @@ class ScriptedPickPlace(manipulation.PickPlaceTask):
     super().__init__(params, tolerance, randomize, support, random, plan, separation)
     self._settle_steps = motion.steps_of(settle_time, common.CONTROL_TIMESTEP)
     self._machine = fsm.Machine(params, common.CONTROL_TIMESTEP, self.plan)
-    self._one_placement = len(self.placements) == 1
     self._follower = None
     self._obstacles = False  # whether the scene has obstacles to watch
     self._gripper_opening = None  # m, the fingers' target last set
@@ -125,10 +124,8 @@ class ScriptedPickPlace(manipulation.PickPlaceTask):
     return obs
 
   def get_reward(self, physics):
-    """The object on its goal (`rewards.object_on_goal`); with several placements, the mean
-    of each object's, measured from where it rests once placed."""
-    if self._one_placement:
-      return rewards.object_on_goal(physics.object_goal_distance(), manipulation.TOLERANCE.xy)
+    """The mean over the plan's placements of each object on its target
+    (`rewards.object_on_goal`), measured from where the object rests once placed."""
     total = 0.0
     for placement in self.placements:  # as `facts` finds each object and where it rests
       distance = math.dist(physics.object_position(placement[0]).tolist(),
