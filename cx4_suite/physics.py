@@ -57,6 +57,11 @@ class Physics(dm_mujoco.Physics):
 
   `variation` is the `variation.Variation` of the composers it was built from
   (`build_physics`): what of the scene each episode draws anew.
+
+  One class of named accessors, as a dm_control domain's `Physics` is: its length is
+  their number (about forty, a few lines each), with the ids they read resolved in three
+  methods at each reload and kept as attributes (`end_effector_id`, `arm_qpos_adr`, ...)
+  that the solvers, actions and checks take.
   """
 
   variation = variation_lib.Variation()
