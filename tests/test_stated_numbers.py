@@ -5,10 +5,13 @@ task answers for it without an episode, the rule on both sides of its threshold.
 the grasp's waits and limits in test_grasp_units.py, the model's facts in test_model.py.)
 """
 
+import math
+
 import numpy as np
 import pytest
 
 from cx4_suite import gym
+from cx4_suite import model
 from cx4_suite import suite
 from cx4_suite.tasks import actions
 from cx4_suite.tasks import agent_place
@@ -19,6 +22,7 @@ from cx4_suite.tasks import manipulation
 from cx4_suite.tasks import obstacles
 from cx4_suite.tasks import reach
 from cx4_suite.tasks import rewards
+from cx4_suite.tasks import several_cubes
 from cx4_suite.tasks import time_limits
 
 CONTROL_STEP = 0.02  # s, one action every 10 steps of 2 ms (the chapter's)
@@ -110,6 +114,14 @@ def test_the_episodes_lengths():
   assert time_limits.SEQUENCE_TIME_LIMIT == 40.0
   assert hold.TIME_LIMIT == 5.0
   assert common.MAX_TIME_LIMIT == 600.0
+
+
+def test_the_scenes_of_several_cubes_retreat_eight_centimetres_and_keep_ten_apart():
+  """README's own two-bins task writes what sort does: retreat(0.08), separation=0.1, the red
+  cube at (0.2466, 0.3903) on the ring 0.335 m about the base."""
+  assert several_cubes.RETREAT_HEIGHT == 0.08 and several_cubes.SEPARATION == 0.1
+  assert several_cubes.RING_CUBE_XY == (0.2466, 0.3903)
+  assert abs(math.dist(model.BASE_XY, several_cubes.RING_CUBE_XY) - 0.335) < 1e-4
 
 
 @pytest.mark.parametrize('task, kwargs, steps', [
