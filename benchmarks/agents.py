@@ -58,15 +58,16 @@ def load(mode, method):
   return env
 
 
-def timings(repeats):
+def timings(repeats, modes=MODES):
   """Returns [(label, policy, steps, episode s, physics s, ratio, ratio to joint's, gap)]:
-  medians over `repeats` repetitions, each of which times every row, an episode and then its
-  physics. The ratios are medians of each repetition's own ratio (episode / physics, and
-  that over the joint row's of the same policy and repetition), which a change in the
-  machine's load between repetitions does not move."""
+  medians over `repeats` repetitions, each of which times every row of `modes` (the joint
+  row among them), an episode and then its physics. The ratios are medians of each
+  repetition's own ratio (episode / physics, and that over the joint row's of the same
+  policy and repetition), which a change in the machine's load between repetitions does
+  not move."""
   setups = []
   for policy in POLICIES:
-    for name, mode, method in MODES:
+    for name, mode, method in modes:
       env = load(mode, method)
       act = timing.make_policy(env, policy)
       replay = timing.Replay(env, act)

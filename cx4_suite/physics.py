@@ -249,15 +249,16 @@ class Physics(dm_mujoco.Physics):
 
   def finger_gap(self):
     """Returns the net gap between the finger pads (m), measured from the finger bodies."""
-    return self._finger_separation() - 2 * self.pad_half_thickness
+    return self._finger_gap(self._xmat[self.gripper_body_id].tolist())
 
-  def _finger_separation(self):
-    """The distance (m) between the finger bodies along the gripper's Z axis."""
+  def _finger_gap(self, rotation):
+    """The net gap (m) between the pads, the gripper's rotation matrix given as nine floats."""
     left, right = self.finger_body_ids
     xpos = self._xpos
-    r = self._xmat[self.gripper_body_id].tolist()
-    dx, dy, dz = (xpos[left] - xpos[right]).tolist()
-    return abs(r[2] * dx + r[5] * dy + r[8] * dz)
+    lx, ly, lz = xpos[left].tolist()
+    rx, ry, rz = xpos[right].tolist()
+    separation = abs(rotation[2] * (lx - rx) + rotation[5] * (ly - ry) + rotation[8] * (lz - rz))
+    return separation - 2 * self.pad_half_thickness
 
   def object_names(self):
     """Returns the names of the scene's objects, the default (`target_object`) first."""
@@ -298,19 +299,29 @@ class Physics(dm_mujoco.Physics):
     overlaps the pads' extent along the tool axis and across it.
     """
     ids = self.object_ids(name)
-    r = self._xmat[self.gripper_body_id].tolist()
-    dx, dy, dz = (self._site_xpos[ids.site] - self._xpos[self.gripper_body_id]).tolist()
+    gripper = self.gripper_body_id
+    r = self._xmat[gripper].tolist()
+    sx, sy, sz = self._site_xpos[ids.site].tolist()
+    gx, gy, gz = self._xpos[gripper].tolist()
+    dx, dy, dz = sx - gx, sy - gy, sz - gz
     x = r[0] * dx + r[3] * dy + r[6] * dz  # the rotation's transpose times the offset
     y = r[1] * dx + r[4] * dy + r[7] * dz
     z = r[2] * dx + r[5] * dy + r[8] * dz
     low, high = self.pad_span
-    half = float(self._geom_size[ids.geom, 0])
+    half = self._geom_size.item(ids.geom, 0)
     return bool(low - half <= x <= high + half and abs(y) <= self.pad_half_width + half
-                and abs(z) <= self.finger_gap() / 2)
+                and abs(z) <= self._finger_gap(r) / 2)
 
   def finger_contacts(self, name=None):
     """Returns (left, right): whether each finger pad touches object `name` now."""
-    left, right, _ = self.pad_contacts(name)
+    target, (left_pad, right_pad) = self.object_ids(name).geom, self.finger_geom_ids
+    left = right = False
+    for first, second in self._raw_data.contact.geom.tolist():
+      other = second if first == target else first if second == target else None
+      if other == left_pad:
+        left = True
+      elif other == right_pad:
+        right = True
     return left, right
 
   def finger_penetration(self, name=None):
@@ -319,17 +330,18 @@ class Physics(dm_mujoco.Physics):
 
   def pad_contacts(self, name=None):
     """Returns (left touches, right touches, deepest penetration in m) of the finger pads
-    against object `name`, in one pass over the contacts."""
-    raw_data = self._raw_data
-    count = raw_data.ncon
+    against object `name`, in one pass over the contacts.
+
+    A loop over the contacts' geom pairs as plain ints: with the 4 to 16 contacts of
+    these scenes it takes a third of the time numpy's masks over `data.contact` take;
+    the distances are read only once a pad touches.
+    """
+    contact = self._raw_data.contact
+    target, (left_pad, right_pad) = self.object_ids(name).geom, self.finger_geom_ids
     left = right = False
     depth = 0.0
-    if not count:
-      return left, right, depth
-    contact = raw_data.contact
-    target, (left_pad, right_pad) = self.object_ids(name).geom, self.finger_geom_ids
-    for (first, second), distance in zip(contact.geom[:count].tolist(),
-                                         contact.dist[:count].tolist()):
+    distances = None
+    for index, (first, second) in enumerate(contact.geom.tolist()):
       other = second if first == target else first if second == target else None
       if other == left_pad:
         left = True
@@ -337,8 +349,10 @@ class Physics(dm_mujoco.Physics):
         right = True
       else:
         continue
-      if -distance > depth:
-        depth = -distance
+      if distances is None:
+        distances = contact.dist.tolist()
+      if -distances[index] > depth:
+        depth = -distances[index]
     return left, right, depth
 
   def finger_axis(self):
@@ -378,12 +392,14 @@ class Physics(dm_mujoco.Physics):
 
   def object_goal_distance(self):
     """Returns the distance from the object centre to the goal (m)."""
-    dx, dy, dz = (self._goal - self.views.object_position).tolist()
+    gx, gy, gz = self._goal.tolist()
+    ox, oy, oz = self.views.object_position.tolist()
+    dx, dy, dz = gx - ox, gy - oy, gz - oz
     return (dx * dx + dy * dy + dz * dz) ** 0.5
 
   def object_half_size(self, name=None):
     """Returns object `name`'s cube half-size (m)."""
-    return float(self._geom_size[self.object_ids(name).geom, 0])
+    return self._geom_size.item(self.object_ids(name).geom, 0)
 
   def set_object_pose(self, position, yaw, name=None):
     """Puts object `name` at `position` (m), turned by `yaw` (rad) about the vertical."""

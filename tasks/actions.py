@@ -89,6 +89,10 @@ class JointActions:
     ranges = physics.model.actuator_ctrlrange
     self._low = ranges[physics.arm_actuator_ids, 0].copy()
     self._high = ranges[physics.arm_actuator_ids, 1].copy()
+    # `_to_range`'s (high - low) / 2, once: (a + 1) / 2 (high - low) = (a + 1) ((high - low)
+    # / 2) bit for bit, halving being exact.
+    self._half_span = 0.5 * (self._high - self._low)
+    self._targets = np.empty(len(self._low))  # rad, the servo targets being written
     self.travel = float(ranges[physics.finger_actuator_ids[0], 1])
     self.spec = _spec(JOINT_NAMES)
     self.check = common.ActionCheck(self.spec)
@@ -102,8 +106,13 @@ class JointActions:
     return {}
 
   def apply(self, action, physics):
-    """Writes the servo targets of a checked `action`; returns the finger opening (m)."""
-    physics.set_arm_targets(_to_range(action[:6], self._low, self._high))
+    """Writes the servo targets of a checked `action` (`_to_range` of each value, in three
+    steps in place); returns the finger opening (m)."""
+    targets = self._targets
+    np.add(action[:6], 1.0, out=targets)
+    targets *= self._half_span
+    targets += self._low
+    physics.set_arm_targets(targets)
     opening = _to_range(float(action[6]), 0.0, self.travel)
     physics.set_gripper_opening(opening)
     return opening

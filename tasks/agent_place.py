@@ -47,7 +47,7 @@ class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
     self.reward = reward
     self.terminate_on_success = terminate_on_success
     self._reward = rewards.FUNCTIONS[reward]
-    self._step_facts = None
+    self._step_facts = None  # (time, `StepFacts`, finger opening in m) of the last step
     self._step_succeeded = False
     self._current_index = 0
     self._opening = 0.0  # m, the fingers' measured opening after the last step
@@ -64,9 +64,10 @@ class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
       for name in self._picked:
         physics.release_weld(name)
 
-  def _grasp(self, physics):
-    """Switches on the weld of a picked object the fingers closed around this step."""
-    before, self._opening = self._opening, physics.finger_opening()
+  def _grasp(self, physics, opening):
+    """Switches on the weld of a picked object the fingers closed around this step, their
+    `opening` (m) now."""
+    before, self._opening = self._opening, opening
     closed = AGENT_CLOSED_FRACTION * self._actions.travel
     if not before >= closed > self._opening:
       return
@@ -83,16 +84,17 @@ class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
 
   def reward_terms(self, physics):
     """Returns the step's `rewards.RewardTerms`."""
-    return self._terms(self.facts(physics), physics)
+    return self._terms(self.facts(physics), physics.finger_opening())
 
-  def _terms(self, facts, physics):
+  def _terms(self, facts, opening):
+    """The `rewards.RewardTerms` of `facts` with the fingers `opening` (m)."""
     ox, oy, oz = facts.object
     tx, ty, tz = facts.tool
     dz = tz - oz - self.params.grasp_height
     reach = ((tx - ox) ** 2 + (ty - oy) ** 2 + dz * dz) ** 0.5
     closure = 0.0
     if facts.between:
-      closure = max(0.0, 1.0 - physics.finger_opening() / self._actions.travel)
+      closure = max(0.0, 1.0 - opening / self._actions.travel)
     held = self._held(facts)
     return rewards.RewardTerms(reach_distance=reach, closure=closure, held=held,
                                released=facts.released, object_speed=facts.speed,
@@ -101,9 +103,10 @@ class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
   def after_step(self, physics):
     if physics.obstacle_geom_ids:
       self.watch_obstacles(physics)
+    opening = physics.finger_opening()  # the step's one reading, kept with its facts
     if self.params.grasp == 'weld':
-      self._grasp(physics)
-    self._gather(physics)
+      self._grasp(physics, opening)
+    self._gather(physics, opening)
     super().after_step(physics)
 
   def step_success(self, physics):
@@ -111,19 +114,23 @@ class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
     return self._step_succeeded
 
   def _current(self, physics):
-    """The facts `after_step` gathered, if the physics has not stepped since; else anew."""
-    if self._step_facts is None or self._step_facts[0] != physics.time():
-      self._gather(physics)
-    return self._step_facts[1]
+    """The (facts, finger opening in m) `after_step` gathered, if the physics has not stepped
+    since; else anew."""
+    step = self._step_facts
+    if step is None or step[0] != physics.time():
+      self._gather(physics, physics.finger_opening())
+      step = self._step_facts
+    return step[1], step[2]
 
-  def _gather(self, physics):
-    """Keeps the facts of the current placement now, and its index."""
+  def _gather(self, physics, opening):
+    """Keeps the facts of the current placement now, its index, whether they succeed, and
+    the fingers' `opening` (m)."""
     if len(self._placements) == 1:
       index, facts = 0, self.facts(physics, 0)
     else:
       index, facts = self.current_facts(physics)
     self._current_index = index
-    self._step_facts = (physics.time(), facts)
+    self._step_facts = (physics.time(), facts, opening)
     self._step_succeeded = self._succeeded(facts)
 
   def get_observation(self, physics):
@@ -132,8 +139,8 @@ class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
     mode's references (`ee_delta`), and whether the grasp holds: the weld's flag, or for
     a friction grasp each pad's contact."""
     views = physics.views
-    facts = self._current(physics)
-    obs = self._robot_observations(physics)
+    facts, opening = self._current(physics)
+    obs = self._robot_observations(physics, opening)
     obs['goal_xy'] = views.goal_position[:2].copy()
     obs['gripper_to_object'] = views.object_position - views.end_effector_position
     obs['object_orientation'] = views.object_quaternion.copy()
@@ -143,13 +150,14 @@ class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
 
   _observation_order = None  # the observations' names in alphabetical order, once known
 
-  def _robot_observations(self, physics):
-    """Returns the arm's and the gripper's observations, each a new array."""
+  def _robot_observations(self, physics, opening):
+    """Returns the arm's and the gripper's observations, each a new array, the fingers
+    `opening` (m)."""
     views = physics.views
     return {'end_effector_position': views.end_effector_position.copy(),
             'end_effector_velocity': physics.end_effector_velocity(),
             'finger_axis': physics.finger_axis()[:2],
-            'finger_opening': np.array([physics.finger_opening()]),
+            'finger_opening': np.array([opening]),
             'joint_positions': views.joint_positions.copy(),
             'joint_velocities': views.joint_velocities.copy()}
 
@@ -168,14 +176,16 @@ class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
     return {name: obs[name] for name in order}
 
   def get_reward(self, physics):
-    facts = self._current(physics)
+    facts, opening = self._current(physics)
     return rewards.paid_by(self._reward, facts.object, facts.desired,
-                           self._terms(facts, physics), self.tolerance,
+                           self._terms(facts, opening), self.tolerance,
                            self.terminate_on_success)
 
   def get_termination(self, physics):
-    if self.terminate_on_success and self._succeeded(self._current(physics)):
-      return 0.0
+    if self.terminate_on_success:
+      self._current(physics)  # `_step_succeeded` is of the current step's facts
+      if self._step_succeeded:
+        return 0.0
     return None
 
   def failure_reason(self, physics):
@@ -188,7 +198,7 @@ class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
   def success_measures(self, physics):
     """Returns the distances success is judged on (m): the object's centre from where it
     rests once placed, horizontally and vertically."""
-    facts = self._current(physics)
+    facts, _ = self._current(physics)
     d_xy, dz = rewards.offsets(facts.object, facts.desired)
     return {'goal_distance_xy': d_xy, 'goal_height_error': dz}
 
@@ -238,13 +248,13 @@ class AgentPlaceSequence(AgentPickPlace):
   achieved_goal = desired_goal = goal_info = compute_reward = None
 
   def get_observation(self, physics):
-    facts = self._current(physics)
+    facts, opening = self._current(physics)
     index = self._current_index
     obj = self._placements[index][0]
     position = np.array(facts.object)
     goal = np.array(facts.desired)
     goal[2] -= physics.object_half_size(obj)
-    obs = self._robot_observations(physics)
+    obs = self._robot_observations(physics, opening)
     obs.update(goal_xy=goal[:2],
                gripper_to_object=position - physics.views.end_effector_position,
                object_orientation=physics.object_quaternion(obj), object_position=position,
@@ -253,8 +263,8 @@ class AgentPlaceSequence(AgentPickPlace):
     return self._with_grasp_and_actions(obs, facts)
 
   def get_reward(self, physics):
-    facts = self._current(physics)
-    one = self._reward(facts.object, facts.desired, self._terms(facts, physics), self.tolerance)
+    facts, opening = self._current(physics)
+    one = self._reward(facts.object, facts.desired, self._terms(facts, opening), self.tolerance)
     shaping = (self._current_index + one) / len(self._placements)
     return rewards.paid(self._succeeded(facts), shaping, self.terminate_on_success)
 

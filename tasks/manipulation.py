@@ -249,7 +249,7 @@ class PickPlaceTask(base.Task):
       return self.current_facts(physics)[1]
     placement = self._placements[index]
     obj = placement[0]
-    left, right, _ = physics.pad_contacts(obj)
+    left, right = physics.finger_contacts(obj)
     return StepFacts(object=physics.object_position(obj).tolist(),
                      desired=_desired_of(physics, placement),
                      tool=physics.views.end_effector_position.tolist(), contacts=(left, right),

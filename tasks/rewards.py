@@ -200,17 +200,24 @@ def success(achieved, desired, terms, tolerance):
 
 def transport(achieved, desired):
   """Returns the transport progress in [0, 1]: 1 once the object rests where it should."""
-  d_xy, dz = offsets(achieved, desired)
+  return _transport(*offsets(achieved, desired))
+
+
+def _transport(d_xy, dz):
+  """`transport` of the offsets (d_xy, dz) of the object from where it rests."""
   still_to_climb = max(CLEARANCE - dz, 0.0) * min(d_xy / NEAR_GOAL, 1.0)
   return 1.0 - math.tanh((d_xy + abs(dz) + 2.0 * still_to_climb) / TRANSPORT_SCALE)
 
 
 def dense(achieved, desired, terms, tolerance):
   """Returns the staged dense reward in [0, 1] (see the section's head)."""
-  if success(achieved, desired, terms, tolerance):
+  d_xy, dz = offsets(achieved, desired)  # once: `success`, `placed` and `transport` in one
+  on_target = d_xy <= tolerance.xy and abs(dz) <= tolerance.z
+  if (on_target and terms.released and terms.object_speed < REST_SPEED
+      and not terms.collided):
     return 1.0
-  if terms.held or placed(achieved, desired, tolerance):
-    return HOLD_BASE + TRANSPORT_WEIGHT * transport(achieved, desired)
+  if terms.held or on_target:
+    return HOLD_BASE + TRANSPORT_WEIGHT * _transport(d_xy, dz)
   reach = 1.0 - math.tanh(REACH_SCALE * terms.reach_distance)
   return REACH_WEIGHT * reach + GRIP_WEIGHT * terms.closure
 
