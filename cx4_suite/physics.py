@@ -249,16 +249,11 @@ class Physics(dm_mujoco.Physics):
 
   def finger_gap(self):
     """Returns the net gap between the finger pads (m), measured from the finger bodies."""
-    return self._finger_gap(self._xmat[self.gripper_body_id].tolist())
-
-  def _finger_gap(self, rotation):
-    """The net gap (m) between the pads, the gripper's rotation matrix given as nine floats."""
     left, right = self.finger_body_ids
     xpos = self._xpos
-    lx, ly, lz = xpos[left].tolist()
-    rx, ry, rz = xpos[right].tolist()
-    separation = abs(rotation[2] * (lx - rx) + rotation[5] * (ly - ry) + rotation[8] * (lz - rz))
-    return separation - 2 * self.pad_half_thickness
+    r = self._xmat[self.gripper_body_id].tolist()
+    dx, dy, dz = (xpos[left] - xpos[right]).tolist()
+    return abs(r[2] * dx + r[5] * dy + r[8] * dz) - 2 * self.pad_half_thickness
 
   def object_names(self):
     """Returns the names of the scene's objects, the default (`target_object`) first."""
@@ -299,18 +294,89 @@ class Physics(dm_mujoco.Physics):
     overlaps the pads' extent along the tool axis and across it.
     """
     ids = self.object_ids(name)
+    return self._between(self._read(name, ids), self._geom_size.item(ids.geom, 0))
+
+  def grasp_state(self, name=None):
+    """Returns (object position (m, three floats), object speed (m/s), tool point (m, three
+    floats), whether the object lies between the pads (`object_between_fingers`)) of object
+    `name`, read from the data in one copy (`_read`)."""
+    ids = self.object_ids(name)
+    values = self._read(name, ids)
+    vx, vy, vz = values[3:6]
+    return (values[0:3], (vx * vx + vy * vy + vz * vz) ** 0.5, values[6:9],
+            self._between(values, self._geom_size.item(ids.geom, 0)))
+
+  def _read(self, name, ids):
+    """Returns the floats `grasp_state` reads of object `name` (its `ObjectIds` `ids`): its
+    centre, its linear velocity, the tool point, the gripper's rotation matrix, the
+    gripper's position and each finger body's, as one list.
+
+    mjData keeps all its arrays in one buffer (`mjData.buffer`), so a view of it from qpos
+    on gathers the entries of several arrays in one `take`: two numpy calls where reading
+    each array takes two of its own (each about 1 us with the caches cooled by a
+    physics step). The view and the indices are made again once the physics' `views` are
+    new (a reload).
+    """
+    cache = self.__dict__.get('_read_cache')
+    if cache is None or cache[0] is not self.views:
+      cache = self._read_cache = (self.views, self._buffer_view(), {})
+    indices = cache[2].get(name)
+    if indices is None:
+      indices = cache[2][name] = self._read_indices(ids)
+    return cache[1].take(indices).tolist()
+
+  def _buffer_view(self):
+    """Returns a float64 view of mjData's buffer from qpos to the end of the last array
+    `_read_indices` reads."""
+    raw = self._raw_data
+    end = max(self._buffer_offset(array) + array.size for array in (
+        raw.qvel, raw.xpos, raw.xmat, raw.site_xpos))
+    return np.lib.stride_tricks.as_strided(raw.qpos, shape=(end,), strides=(8,),
+                                           writeable=False)
+
+  def _buffer_offset(self, array):
+    """Returns where mjData's float64 `array` starts, in float64s from qpos."""
+    offset = (array.__array_interface__['data'][0]
+              - self._raw_data.qpos.__array_interface__['data'][0])
+    if offset < 0 or offset % 8 or offset // 8 + array.size > self._raw_data.nbuffer // 8:
+      raise ValueError(f'mjData\'s arrays are not laid out in one buffer after qpos'
+                       f' (an array at byte {offset} from qpos)')
+    return offset // 8
+
+  def _read_indices(self, ids):
+    """Returns the indices, in `_buffer_view`, of what `_read` reads of object `ids`."""
+    raw = self._raw_data
+
+    def rows(array, row, width):
+      start = self._buffer_offset(array) + row * width
+      return list(range(start, start + width))
+
+    left, right = self.finger_body_ids
     gripper = self.gripper_body_id
-    r = self._xmat[gripper].tolist()
-    sx, sy, sz = self._site_xpos[ids.site].tolist()
-    gx, gy, gz = self._xpos[gripper].tolist()
+    return np.array(rows(raw.site_xpos, ids.site, 3) + rows(raw.qvel, ids.dof, 1)
+                    + rows(raw.qvel, ids.dof + 1, 1) + rows(raw.qvel, ids.dof + 2, 1)
+                    + rows(raw.site_xpos, self.end_effector_id, 3)
+                    + rows(raw.xmat, gripper, 9) + rows(raw.xpos, gripper, 3)
+                    + rows(raw.xpos, left, 3) + rows(raw.xpos, right, 3))
+
+  def _between(self, values, half):
+    """Whether the cube of half-size `half` (m) lies between the pads, from `_read`'s
+    `values`: its centre between the pads' planes and the cube overlapping the pads'
+    extent along the tool axis and across it."""
+    sx, sy, sz = values[0:3]
+    r = values[9:18]
+    gx, gy, gz = values[18:21]
     dx, dy, dz = sx - gx, sy - gy, sz - gz
     x = r[0] * dx + r[3] * dy + r[6] * dz  # the rotation's transpose times the offset
     y = r[1] * dx + r[4] * dy + r[7] * dz
     z = r[2] * dx + r[5] * dy + r[8] * dz
     low, high = self.pad_span
-    half = self._geom_size.item(ids.geom, 0)
-    return bool(low - half <= x <= high + half and abs(y) <= self.pad_half_width + half
-                and abs(z) <= self._finger_gap(r) / 2)
+    if not (low - half <= x <= high + half and abs(y) <= self.pad_half_width + half):
+      return False
+    lx, ly, lz = values[21:24]
+    rx, ry, rz = values[24:27]
+    separation = abs(r[2] * (lx - rx) + r[5] * (ly - ry) + r[8] * (lz - rz))
+    return abs(z) <= (separation - 2 * self.pad_half_thickness) / 2
 
   def finger_contacts(self, name=None):
     """Returns (left, right): whether each finger pad touches object `name` now."""

@@ -249,12 +249,10 @@ class PickPlaceTask(base.Task):
       return self.current_facts(physics)[1]
     placement = self._placements[index]
     obj = placement[0]
-    left, right = physics.finger_contacts(obj)
-    return StepFacts(object=physics.object_position(obj).tolist(),
-                     desired=_desired_of(physics, placement),
-                     tool=physics.views.end_effector_position.tolist(), contacts=(left, right),
-                     welded=physics.weld_active(obj), speed=physics.object_speed(obj),
-                     between=physics.object_between_fingers(obj), name=obj)
+    position, speed, tool, between = physics.grasp_state(obj)
+    return StepFacts(object=position, desired=_desired_of(physics, placement), tool=tool,
+                     contacts=physics.finger_contacts(obj), welded=physics.weld_active(obj),
+                     speed=speed, between=between, name=obj)
 
   def placed(self, physics):
     """Whether the object's centre lies within the tolerance of where it rests once placed."""

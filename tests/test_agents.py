@@ -218,3 +218,30 @@ def test_tasks_without_an_expert_say_which_have_one():
     cx4_suite.expert_policy(env)
   with pytest.raises(errors.UnknownNameError, match='has no expert policy'):
     cx4_suite.expert_policy(suite.load('cx4', 'pick_place'))
+
+
+@pytest.mark.parametrize('kwargs', [{'action': 'joint'}, {'action': 'ee_delta'},
+                                    {'action': 'joint', 'grasp': 'friction'}])
+def test_a_kept_time_step_shows_its_own_steps_values_and_the_physics_then(kwargs):
+  """A user keeping time steps sees each one's values after later steps; each observation
+  is the physics' state of its step (the finger opening kept with the step's facts)."""
+  grasp = kwargs.pop('grasp', 'weld')
+  env = _load('pick_place' if grasp == 'weld' else 'pick_place_friction',
+              {'controller': 'agent', **kwargs})
+  policy = cx4_suite.expert_policy(env)
+  kept, copies = [], []
+  time_step = env.reset()
+  while not time_step.last() and len(kept) < 120:
+    time_step = env.step(policy(time_step))
+    physics = env.physics
+    observation = time_step.observation
+    assert observation['finger_opening'][0] == physics.finger_opening()
+    np.testing.assert_array_equal(observation['joint_positions'], physics.joint_positions())
+    kept.append(time_step)
+    copies.append({name: value.copy() for name, value in observation.items()})
+  assert len(kept) == 120
+  for time_step, copy in zip(kept, copies):
+    for name, value in copy.items():
+      np.testing.assert_array_equal(time_step.observation[name], value, err_msg=name)
+  assert len({kept[0].observation['joint_positions'].tobytes(),
+              kept[-1].observation['joint_positions'].tobytes()}) == 2

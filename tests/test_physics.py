@@ -1,6 +1,8 @@
 """The Physics' named accessors: the scene's parts by name, several objects and goals each with
 their own weld and site."""
 
+import pickle
+
 import numpy as np
 import pytest
 
@@ -48,3 +50,82 @@ def test_every_accessor_returns_a_copy_never_a_view(accessor):
   before = value.copy()
   value += 1.0
   np.testing.assert_array_equal(getattr(physics, accessor)(), before)
+
+
+def _between_by_numpy(physics, name=None):
+  """Whether object `name` lies between the pads, computed anew from the poses with numpy."""
+  gripper = physics.gripper_body_id
+  rotation = physics.data.xmat[gripper].reshape(3, 3)
+  x, y, z = rotation.T @ (physics.object_position(name) - physics.data.xpos[gripper])
+  left, right = physics.finger_body_ids
+  gap = abs(rotation[:, 2] @ (physics.data.xpos[left] - physics.data.xpos[right]))
+  half = physics.object_half_size(name)
+  low, high = physics.pad_span
+  return bool(low - half <= x <= high + half and abs(y) <= physics.pad_half_width + half
+              and abs(z) <= (gap - 2 * physics.pad_half_thickness) / 2)
+
+
+def test_grasp_state_reads_what_the_accessors_and_the_poses_say_over_an_episode():
+  from cx4_suite import suite  # pylint: disable=import-outside-toplevel
+  env = suite.load('cx4', 'pick_place_friction', task_kwargs={'random': 0})
+  env.reset()
+  physics, seen = env.physics, set()
+  for _ in range(400):
+    env.step(np.zeros(0))
+    position, speed, tool, between = physics.grasp_state()
+    assert position == physics.object_position().tolist()
+    assert tool == physics.end_effector_position().tolist()
+    assert speed == pytest.approx(np.linalg.norm(physics.data.qvel[
+        physics.object_ids().dof:physics.object_ids().dof + 3]), abs=1e-15)
+    assert between is _between_by_numpy(physics) is physics.object_between_fingers()
+    seen.add(between)
+  assert seen == {True, False}  # the episode grasps the cube
+
+
+@pytest.mark.parametrize('axis, edge', [(0, 'high'), (1, 'width')])
+def test_between_fingers_holds_just_inside_the_pads_extent_not_just_outside(axis, edge):
+  physics = physics_lib.build_physics()
+  physics.forward()
+  gripper = physics.gripper_body_id
+  rotation = physics.data.xmat[gripper].reshape(3, 3).copy()
+  origin = physics.data.xpos[gripper].copy()
+  half = physics.object_half_size()
+  limit = (physics.pad_span[1] if edge == 'high' else physics.pad_half_width) + half
+  centre = np.array([np.mean(physics.pad_span), 0.0, 0.0])
+  for offset, inside in ((-1e-4, True), (1e-4, False)):
+    local = centre.copy()
+    local[axis] = limit + offset
+    physics.set_object_pose(origin + rotation @ local, 0.0)
+    physics.forward()
+    assert physics.object_between_fingers() is inside, (axis, offset)
+    assert physics.grasp_state()[3] is inside
+
+
+def test_grasp_state_follows_a_copy_and_an_unpickled_physics_not_the_first_data():
+  physics = physics_lib.build_physics()
+  physics.forward()
+  first = physics.grasp_state()[0]
+  for other in (physics.copy(), pickle.loads(pickle.dumps(physics))):
+    other.set_object_pose([0.2, 0.3, 0.05], 0.0)
+    other.forward()
+    assert other.grasp_state()[0] == pytest.approx([0.2, 0.3, 0.05], abs=1e-12)
+    assert physics.grasp_state()[0] == first
+
+
+def test_pad_contacts_find_each_pad_and_the_deepest_penetration():
+  from cx4_suite import suite  # pylint: disable=import-outside-toplevel
+  env = suite.load('cx4', 'pick_place_friction', task_kwargs={'random': 0})
+  env.reset()
+  physics, target = env.physics, env.physics.object_ids().geom
+  touched = set()
+  for _ in range(400):
+    env.step(np.zeros(0))
+    pads = {pad: [-float(c.dist) for c in physics.data.contact
+                  if pad in c.geom and target in c.geom] for pad in physics.finger_geom_ids}
+    left, right, depth = physics.pad_contacts()
+    assert (left, right) == tuple(bool(pads[pad]) for pad in physics.finger_geom_ids)
+    assert (left, right) == physics.finger_contacts()
+    assert depth == max([0.0] + pads[physics.finger_geom_ids[0]]
+                        + pads[physics.finger_geom_ids[1]])
+    touched.add((left, right))
+  assert (True, True) in touched and (False, False) in touched
