@@ -164,14 +164,12 @@ class Machine:
     self._steppers.update({state: self._step_timed for state in _TIMED})
     self._steppers.update({GRASP: self._step_grasp, RELEASE: self._step_release,
                            DONE: self._step_hold, FAILED: self._step_hold})
-    self._open_width = 0.0
     self._closing = self._opening = ()
     self._clear()
 
   def reset(self, physics, open_width):
     """Starts a new episode from the current physics state, the fingers open at `open_width` (m)."""
     self._clear()
-    self._open_width = open_width
     self._gripper = open_width
     # The grip's openings, by control step into GRASP (its last repeated while it waits for
     # a hold) and into RELEASE.
@@ -195,7 +193,7 @@ class Machine:
     self.failure_reason = None
     self.commanded_position = self.commanded_values = None
     self._commanded_values = None  # of the current motion's steps, as lists
-    self._gripper = self._open_width
+    self._gripper = None  # m, the fingers' target: the open width from `reset` on
     self._watching = False  # whether a held object may be lost: from its grasp to its RELEASE
     self._grasp_offset = None
     self._grasp_heights = None

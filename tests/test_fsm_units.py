@@ -66,6 +66,9 @@ def test_the_grasp_profile_and_tool_axis_are_checked_by_name():
                      match=r'^tool_axis must be non-zero, got \(1e-10, 0\.0, 0\.0\)$'):
     fsm.PickPlaceParams(tool_axis=(1e-10, 0.0, 0.0))
   assert fsm.PickPlaceParams(tool_axis=(1e-8, 0.0, 0.0)).tool_axis == (1e-8, 0.0, 0.0)
+  assert fsm.PickPlaceParams(tool_axis=(1e-9, 0.0, 0.0)).tool_axis == (1e-9, 0.0, 0.0)
+  with pytest.raises(errors.InvalidParameterError, match=r'^tool_axis must be non-zero'):
+    fsm.PickPlaceParams(tool_axis=(np.nextafter(1e-9, 0.0), 0.0, 0.0))
   with pytest.raises(errors.InvalidParameterError, match=r'^tool_axis'):
     fsm.PickPlaceParams(tool_axis=(0.0, 1.0))
 
@@ -105,7 +108,8 @@ def test_an_object_that_rises_half_as_far_as_the_gripper_came_along():
 
 
 @pytest.mark.parametrize('share, moved', [(np.nextafter(0.5, 0.0), 'rose 60.0'),
-                                          (0.49, 'rose 58.8'), (-0.01, 'sank 1.2')])
+                                          (0.499, 'rose 59.8'), (0.49, 'rose 58.8'),
+                                          (-0.01, 'sank 1.2')])
 def test_an_object_that_rises_less_is_not_lifted_by_how_far(share, moved):
   """Judged at the lift's last command, the tool then a step short of its 120 mm."""
   machine = _lift(share)
@@ -235,3 +239,188 @@ def test_a_second_pick_turns_the_fingers_for_its_cube_whatever_comes_before(betw
   assert machine.done, machine.failure_reason
   assert machine.grasp.object_name == 'red'
   assert machine.visited.count(fsm.APPROACH) == 2
+
+
+# The commands, field by field, and the per-episode state
+
+def _run(machine, physics, until=None, limit=10000):
+  """Steps `machine` on `physics` until DONE or FAILED (or `until(machine)`); returns every
+  (state stepped, command)."""
+  stepped = []
+  for _ in range(limit):
+    if machine.done or machine.failed or (until is not None and until(machine)):
+      break
+    state, command = machine.state, machine.step(physics)
+    stepped.append((state, command))
+    physics.apply(command)
+  return stepped
+
+
+def test_a_machine_before_its_first_episode_has_commanded_nothing():
+  machine = fsm.Machine(fsm.PickPlaceParams(), DT)
+  assert machine.state == fsm.APPROACH and machine.visited == [fsm.APPROACH]
+  assert machine.commanded_position is None and machine.commanded_values is None
+  assert machine.failure_reason is None and machine.moving and not machine.done
+
+
+def test_a_reset_starts_from_the_tool_point_read_only_and_clears_a_failure():
+  machine, physics = new_machine(grasp='friction')
+  _run(machine, physics)  # no pad touches: the grasp misses
+  assert machine.failed and machine.failure_reason.startswith('grasp_missed: ')
+  physics = KinematicPhysics()
+  physics.tool = np.array([0.2, 0.1, 0.25])
+  machine.reset(physics, OPEN)
+  assert machine.failure_reason is None and machine.visited == [fsm.APPROACH]
+  assert machine.commanded_values == [0.2, 0.1, 0.25]
+  np.testing.assert_array_equal(machine.commanded_position, [0.2, 0.1, 0.25])
+  with pytest.raises(ValueError, match='read-only'):
+    machine.commanded_position[0] = 0.0
+
+
+def test_a_plan_without_a_pick_runs_to_done():
+  plan = plans.move_to((0.2, 0.1, 0.2)) + plans.wait(0.1)
+  machine = fsm.Machine(fsm.PickPlaceParams(grasp='friction'), DT, plan)
+  physics = KinematicPhysics()
+  machine.reset(physics, OPEN)
+  stepped = _run(machine, physics)
+  assert machine.done and machine.grasp.object_name is None
+  assert [state for state, _ in stepped].count(fsm.WAIT) == 5
+  np.testing.assert_allclose(physics.tool, [0.2, 0.1, 0.2])
+
+
+def test_only_motions_are_moving():
+  seen = {}
+  machine, physics = new_machine()
+  while machine.state != fsm.DWELL_D:
+    seen[machine.state] = machine.moving
+    physics.apply(machine.step(physics))
+  assert seen == {fsm.APPROACH: True, fsm.DWELL_A: False, fsm.DESCEND: True,
+                  fsm.DWELL_B: False, fsm.GRASP: False, fsm.DWELL_C: False, fsm.LIFT: True}
+
+
+class _Squeezing(KinematicPhysics):
+  """The stand-in under a friction grasp: both pads touch the cube whenever the fingers are
+  closed from their open width, and only then does the cube lie between them."""
+
+  def __init__(self):
+    super().__init__()
+    self.contacts = (True, True)
+
+  @property
+  def between(self):
+    return self.opening < OPEN
+
+  @between.setter
+  def between(self, value):
+    del value  # set by the opening
+
+
+def _friction_machine(plan=None, physics=None):
+  machine = fsm.Machine(fsm.PickPlaceParams(grasp='friction'), DT, plan)
+  physics = _Squeezing() if physics is None else physics
+  machine.reset(physics, OPEN)
+  return machine, physics
+
+
+def test_a_friction_grasp_is_watched_from_its_grasp_to_its_release_only():
+  """The cube lies between the pads only while they are closed: outside the grasp the
+  machine must not ask whether it was lost."""
+  machine, physics = _friction_machine()
+  _run(machine, physics)
+  assert machine.done, machine.failure_reason
+
+
+def test_a_lost_cube_fails_once_and_the_failure_stands():
+  machine, physics = _friction_machine()
+  _run(machine, physics, until=lambda m: m.state == fsm.MOVE)
+  physics.contacts = (False, False)
+  physics.penetration = 0.01  # a pad 10 mm in: lost while carried
+  _run(machine, physics)
+  reason = machine.failure_reason
+  assert machine.failed and reason.startswith('fingers_in_object: ')
+  for _ in range(5):
+    physics.apply(machine.step(physics))
+  assert machine.visited.count(fsm.FAILED) == 1 and machine.failure_reason == reason
+
+
+def _field(commands, name):
+  return [getattr(command, name) for command in commands]
+
+
+def test_a_motion_too_short_to_travel_holds_in_one_command_of_its_whole_segment():
+  plan = (plans.pick('red') + plans.move_to((0.2, 0.1, 0.2)) + plans.move_to((0.2, 0.1, 0.2))
+          + plans.place('red'))
+  machine, physics = _friction_machine(plan)
+  stepped = _run(machine, physics)
+  assert machine.done, machine.failure_reason
+  moves = [command for state, command in stepped if state == fsm.MOVE_TO]
+  first, still = moves[:-1], moves[-1]
+  assert _field(first, 'step') == list(range(1, len(first) + 1))
+  assert all(_field(first, 'solve')) and still.segment.n_steps == still.step
+  assert still.segment.travelled and still.segment is not first[-1].segment
+  np.testing.assert_array_equal(still.position, first[-1].position)
+  assert (still.solve, still.activate_weld, still.release_weld) == (False, False, False)
+  assert still.object_name == 'red' and still.gripper_opening == first[-1].gripper_opening
+  np.testing.assert_allclose(still.finger_axis, [0.0, 1.0, 0.0])
+
+
+def test_a_dwell_holds_the_last_target_with_the_grasps_axis_and_opening():
+  machine, physics = _friction_machine(plans.pick('red') + plans.place('red'))
+  stepped = _run(machine, physics)
+  approach = [command for state, command in stepped if state == fsm.APPROACH]
+  dwell = [command for state, command in stepped if state == fsm.DWELL_A]
+  assert len(dwell) == 25
+  for hold in dwell:
+    np.testing.assert_array_equal(hold.position, approach[-1].position)
+    assert (hold.solve, hold.segment, hold.step) == (False, None, 0)
+    assert (hold.activate_weld, hold.release_weld, hold.object_name) == (False, False, 'red')
+    assert hold.gripper_opening == OPEN
+    np.testing.assert_allclose(hold.finger_axis, [0.0, 1.0, 0.0])
+
+
+class _TurnedRed(_Squeezing):
+  """The squeezing stand-in whose cube 'red' is turned 30 degrees about the vertical."""
+
+  YAW = np.radians(30.0)
+
+  def object_rotation(self, name=None):
+    if name != 'red':
+      return np.eye(3)
+    c, s = np.cos(self.YAW), np.sin(self.YAW)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+@pytest.mark.parametrize('between', [
+    plans.Plan(()), plans.retreat(0.05), plans.wait(0.5), plans.wait(0.0),
+    plans.wait(0.5, until='at_rest')], ids=repr)
+def test_a_second_friction_pick_turns_the_fingers_to_its_cubes_faces(between):
+  """After a release, a retreat or a wait (of no steps too), the next pick's grasp reads
+  the physics: the fingers turn from the first cube's face normal to the turned cube's."""
+  plan = plans.pick_and_place() + between + plans.pick('red') + plans.place('red', 'bin')
+  machine, physics = _friction_machine(plan, _TurnedRed())
+  first_axis = machine.finger_axis.copy()
+  _run(machine, physics, until=lambda m: m.grasp.object_name == 'red')
+  assert not machine.failed, machine.failure_reason
+  np.testing.assert_allclose(first_axis, [0.0, 1.0, 0.0])
+  yaw = _TurnedRed.YAW
+  np.testing.assert_allclose(machine.finger_axis, [-np.sin(yaw), np.cos(yaw), 0.0])
+
+
+class _RedOffTheShelf(KinematicPhysics):
+  """The stand-in whose default cube rests 5 cm away on a shelf 10 cm higher, and 'red' is
+  the cube the tool carries: a machine reading the default's position for red's grasp would
+  place red 5 cm off and judge its lift by the shelf's height."""
+
+  def object_position(self, name=None):
+    if name == 'red':
+      return self.object.copy()
+    return self.object + [0.05, 0.05, 0.10]
+
+
+def test_a_grasp_measures_its_offset_and_heights_on_the_cube_it_picks():
+  machine = fsm.Machine(fsm.PickPlaceParams(), DT, plans.pick('red') + plans.place('red'))
+  physics = _RedOffTheShelf()
+  machine.reset(physics, OPEN)
+  _run(machine, physics)
+  assert machine.done, machine.failure_reason
+  np.testing.assert_allclose(physics.object[:2], physics.goal[:2], atol=1e-9)
