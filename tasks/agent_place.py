@@ -98,7 +98,7 @@ class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
     held = self._held(facts)
     return rewards.RewardTerms(reach_distance=reach, closure=closure, held=held,
                                released=facts.released, object_speed=facts.speed,
-                               collided=self._collision is not None)
+                               collided=self.obstacles.collided)
 
   def after_step(self, physics):
     if physics.obstacle_geom_ids:
@@ -190,7 +190,7 @@ class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
 
   def failure_reason(self, physics):
     reason = super().failure_reason(physics)
-    if reason and not self.steps_left(physics) and self._collision is None:
+    if reason and not self.steps_left(physics) and not self.obstacles.collided:
       return failures.reason(
           failures.TIMEOUT, f'the time limit ended the episode at {physics.time():.2f} s; {reason}')
     return reason

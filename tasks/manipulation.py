@@ -24,6 +24,7 @@ from cx4_suite import model
 from cx4_suite import plans
 from cx4_suite.plans import geometry
 from cx4_suite.tasks import base
+from cx4_suite.tasks import collisions
 from cx4_suite.tasks import common
 from cx4_suite.tasks import rewards
 from cx4_suite.tasks import scenes
@@ -99,8 +100,7 @@ class PickPlaceTask(base.Task):
     self._drawn = {}  # the values the episode's variation drew, by label
     self.start_layout = None  # the episode's `geometry.Layout` as it starts
     self.start_tool = None  # m, the tool point as the episode starts
-    self._collision = None  # (obstacle, other geom, state, time) of the first contact
-    self._obstacle_steps = 0
+    self.obstacles = collisions.ObstacleWatch()
     self._furthest = 0  # the furthest placement under way so far
     self._moved = {}  # placement index -> (s, object being placed) when found undone
     self._watched_state = None
@@ -139,8 +139,7 @@ class PickPlaceTask(base.Task):
     physics.forward()
     self.start_layout = geometry.layout(physics, self.plan)
     self.start_tool = physics.end_effector_position()
-    self._collision = None
-    self._obstacle_steps = 0
+    self.obstacles.reset()
     self._furthest, self._moved, self._watched_state = 0, {}, None
     self.start_episode(physics)
     super().initialize_episode(physics)
@@ -148,24 +147,7 @@ class PickPlaceTask(base.Task):
   def watch_obstacles(self, physics):
     """Counts a step in which the robot or the object touches an obstacle, and keeps the
     first such contact (the state named); subclasses call it after every step."""
-    touching = physics.obstacle_contacts()
-    if not touching:
-      return
-    self._obstacle_steps += 1
-    if self._collision is None:
-      obstacle, other = touching[0]
-      self._collision = (physics.model.id2name(obstacle, 'geom'),
-                         physics.model.id2name(other, 'geom'), self.state, physics.time())
-
-  def _collision_reason(self):
-    """The failure reason of the episode's first obstacle contact ('' without one)."""
-    if self._collision is None:
-      return ''
-    obstacle, other, state, time = self._collision
-    where = f' in {state}' if state is not None else ''
-    return failures.reason(
-        failures.COLLISION, f'{other} touched obstacle {obstacle!r}{where} at {time:.2f} s'
-                            f' ({self._obstacle_steps} control steps in contact)')
+    self.obstacles.step(physics, self.state)
 
   def _randomize(self, physics):
     """Draws the start and yaw of every tower of picked objects (the objects on its bottom
@@ -264,7 +246,7 @@ class PickPlaceTask(base.Task):
     return self.facts(physics).released
 
   def success(self, physics):
-    return self._collision is None and all(self.placements_done(physics))
+    return not self.obstacles.collided and all(self.placements_done(physics))
 
   def _rests(self, facts):
     """Whether the object `facts` describe rests released on its target."""
@@ -275,7 +257,7 @@ class PickPlaceTask(base.Task):
     """Whether the current placement's `facts` make the episode a success: it is the last,
     its object rests on its target (`current_facts` then says every earlier one does),
     and nothing touched an obstacle."""
-    return self._collision is None and self._rests(facts)
+    return not self.obstacles.collided and self._rests(facts)
 
   def failure_reason(self, physics):
     return self._failure(self.facts(physics))
@@ -284,8 +266,8 @@ class PickPlaceTask(base.Task):
     """Why the object, as `facts` find it, does not rest released on the goal ('' if it does)."""
     if self._succeeded(facts):
       return ''
-    if self._collision is not None:
-      return self._collision_reason()
+    if self.obstacles.collided:
+      return self.obstacles.reason()
     the = 'the object' if facts.name == model.OBJECT_BODY else f'object {facts.name!r}'
     if not facts.released:
       return failures.reason(failures.NOT_RELEASED, f'{the} is still held')
@@ -328,4 +310,4 @@ class PickPlaceTask(base.Task):
     success = bool(self.success(physics))
     return {'success': success, 'final_distance': physics.object_goal_distance(),
             'failure_reason': self.failure_reason(physics),
-            'obstacle_contacts': self._obstacle_steps, **self._drawn}
+            'obstacle_contacts': self.obstacles.steps, **self._drawn}

@@ -147,8 +147,8 @@ class ScriptedPickPlace(manipulation.PickPlaceTask):
     facts = self.facts(physics)
     if self._finished and self._succeeded(facts):
       return ''
-    if self._collision is not None:
-      return self._collision_reason()
+    if self.obstacles.collided:
+      return self.obstacles.reason()
     if machine.failed:
       return machine.failure_reason
     if self._worst_tracking > manipulation.TRACKING_LIMIT:

@@ -81,8 +81,9 @@ def test_every_reason_a_module_makes_names_a_listed_kind(path):
 
 def test_the_modules_that_report_failures_make_them_through_the_list():
   reporting = {path.name for path in SOURCES if any(_reason_calls(ast.parse(path.read_text())))}
-  assert reporting == {'fsm.py', 'grasp.py', 'manipulation.py', 'scripted_place.py',
-                       'agent_place.py', 'hold.py', 'move.py', 'track.py', 'reach.py'}
+  assert reporting == {'fsm.py', 'grasp.py', 'manipulation.py', 'collisions.py',
+                       'scripted_place.py', 'agent_place.py', 'hold.py', 'move.py', 'track.py',
+                       'reach.py'}
 
 
 def test_the_readme_lists_every_kind_as_the_module_describes_it():
