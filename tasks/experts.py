@@ -9,7 +9,8 @@ from a timer or a memory of earlier steps, so a policy that sees the same
 observations can imitate it (benchmarks/learning.py clones one). A plan with
 `move_to` positions adds the one fact it reads besides: the plan's route
 through the episode's start (`routes`), which of whose points the tool has
-passed follows from where it is (`route_target`). Called with
+passed follows from where it is (`route_target`; a route it could not stay past on is
+refused at load, `check_routes`). Called with
 anything, a dm_env `TimeStep` or a Gymnasium observation, flattened or not, it
 reads the task's observation of the current physics itself.
 
@@ -260,7 +261,7 @@ def routes(plan, params, layout, start):
   positions before its MOVE, an approach's RETREAT and move_to positions before its
   APPROACH; None for one without a move_to (the expert's own phases then take it)."""
   carries, approaches = [], []
-  points, before = [], tuple(start)
+  points, before, previous = [], None, tuple(start)
   for waypoint in geometry.waypoints(plan, params, layout):
     state, point = waypoint.state, tuple(waypoint.point.tolist())
     if state in (plans.MOVE, plans.APPROACH):
@@ -274,6 +275,54 @@ def routes(plan, params, layout, start):
       points.append((state, point))
     previous = point
   return carries, approaches
+
+
+def check_routes(plan, params, layouts, start):
+  """Refuses a plan with a route point the expert would not stay past in one of `layouts`
+  (the load-time checks', `geometry.Layout`s) from the tool point `start` (m).
+
+  Which route points the tool has passed follows from where it is (`route_target`), so the
+  leg after a point must keep the tool past it: beyond a move_to position's plane (within
+  ROUTE_REACHED), as high as a LIFT or RETREAT point (within CARRY_SLACK). A next point
+  behind that plane or below that height would turn the expert back before it got there.
+
+  Raises:
+    InvalidParameterError: naming the route point and the next one.
+  """
+  for layout in layouts:
+    ends = {plans.MOVE: [], plans.APPROACH: []}
+    for waypoint in geometry.waypoints(plan, params, layout):
+      if waypoint.state in ends:
+        ends[waypoint.state].append(tuple(waypoint.point.tolist()))
+    carries, approaches = routes(plan, params, layout, start)
+    for found, end in zip(carries + approaches, ends[plans.MOVE] + ends[plans.APPROACH]):
+      if found is not None:
+        _check_legs(found, end)
+
+
+def _check_legs(route, end):
+  """Refuses a `route` (ending at `end`, m) with a leg that leaves the tool short of the
+  point it starts from, as `route_target` judges it."""
+  sources = [route.before] + [point for _, point in route.points[:-1]]
+  targets = [point for _, point in route.points[1:]] + [end]
+  for (state, point), source, target in zip(route.points, sources, targets):
+    if state == plans.MOVE_TO:
+      way = [p - s for p, s in zip(point, source)]
+      length = math.sqrt(sum(w * w for w in way))
+      behind = -sum((t - p) * w for t, p, w in zip(target, point, way)) / length if length else 0.0
+      short, allowed = behind, ROUTE_REACHED
+      what = f'lies {behind:.3f} m behind its plane'
+    else:
+      short, allowed = point[2] - target[2], CARRY_SLACK
+      what = f'lies {short:.3f} m below it'
+    if short > allowed:
+      shown = tuple(round(v, 4) for v in target)
+      raise errors.InvalidParameterError(
+          f"the agents' expert cannot follow the plan's {state} point"
+          f' {tuple(round(v, 4) for v in point)}: the next point, {shown}, {what} (at most'
+          f' {allowed:g} m), and the expert, which judges from where the tool is which points'
+          " it has passed, would turn back to it: move the move_to positions, or leave them"
+          " out of a plan with controller='agent'", parameter='plan')
 
 
 def route_target(route, tool):

@@ -176,6 +176,8 @@ def _check_scene(physics, params, tolerance, names, origins, plan, task, randomi
     obstacles.check_region(physics, scenes.scene_points())
   obstacles.check_start(physics, support)
   obstacles.check_plan(physics, params, layouts, plan)
+  if isinstance(task, agent_place.AgentPickPlace):
+    experts.check_routes(plan, params, layouts, physics.end_effector_position())
 
 
 def _layouts(physics, plan, randomize, separation):
