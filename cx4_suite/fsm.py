@@ -174,7 +174,7 @@ class Machine:
     # The grip's openings, by control step into GRASP (its last repeated while it waits for
     # a hold) and into RELEASE.
     grip = self._grip_steps
-    self._closing = [open_width * (1.0 - trajectory.smoothstep(min(k / grip, 1.0)))
+    self._closing = [open_width * (1.0 - trajectory.smoothstep(k / grip))
                      for k in range(grip + 1)]
     self._opening = [open_width * trajectory.smoothstep(k / grip) for k in range(grip + 1)]
     position = physics.end_effector_position()

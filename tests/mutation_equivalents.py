@@ -33,6 +33,23 @@ _START_AS_FLOATS = ('the start is only subtracted from and handed to motion.Segm
 _SET_ON_ENTER = ('__enter__ sets it before any use: open_output gives the descriptor and'
                  ' whether it made the file, and _check sets the size')
 
+_NON_PICK_GRASP = ("a stage's grasp is read only as APPROACH is entered (`_advance`), a pick's"
+                   ' state, whose stage always has a strategy')
+_DONE_STEPS = ("DONE's step count is never read: DONE holds (`_step_hold`); only dwells, waits"
+               ' and grips count their steps')
+_SET_BY_RESET = ('`reset` sets it before any step reads it (a machine commands nothing before'
+                 ' its first reset)')
+_FALSY = '`_watching` is only tested for truth (`if self._watching`): None is as false as False'
+_SET_BY_GRASP = ('the GRASP step sets it before PLACE and the lift read it, and a plan places'
+                 ' nothing it has not picked (`plans.Plan` refuses it)')
+_SET_BY_MOTION = "each motion's first step sets it before the step reads it"
+_AFTER_GRASP = ('GRASP is followed by DWELL_C, which needs nothing of the physics to enter'
+                " (only a later pick's APPROACH reads it)")
+_PAST_THE_GRIP = ("an entry past the grip's last step is never read: GRASP reads"
+                  ' min(step, grip), RELEASE ends at step grip')
+_RESET_READS_NOTHING = ('neither grasp strategy reads the physics to reset (the weld has no'
+                        ' state, the friction grasp forgets its last opening)')
+
 EQUIVALENTS = (
     (_REWARDS, 'batch',
      'achieved, desired = np.asarray(achieved, dtype=None), np.asarray(desired, dtype=float)',
@@ -100,10 +117,46 @@ EQUIVALENTS = (
     (_PRIMITIVES, '_register', '_PRIMITIVES[cls.name] = None', _IMPORT_TIME),
     (_PRIMITIVES, 'from_dict', 'f\' {", ".join(fields) or "XXnoneXX"}\', entry)',
      _EVERY_KIND_HAS_FIELDS),
-    (_PRIMITIVES, 'from_dict', 'f\' {", ".join(fields) or "NONE"}\', entry)', _EVERY_KIND_HAS_FIELDS),
+    (_PRIMITIVES, 'from_dict', 'f\' {", ".join(fields) or "NONE"}\', entry)',
+     _EVERY_KIND_HAS_FIELDS),
     (_TIMING, 'planned_steps', 'previous = np.asarray(start, dtype=None)', _START_AS_FLOATS),
     (_TIMING, 'planned_steps', 'previous = np.asarray(start, )', _START_AS_FLOATS),
     (_FSM, 'Machine._step_timed', 'return self._step_hold(None)', _HOLD_READS_NOTHING),
+    (_FSM, 'Machine.__init__',
+     'strategy = ""', _NON_PICK_GRASP),
+    (_FSM, 'Machine.__init__',
+     'self._stages.append(_Stage(DONE, None, None, None))', _DONE_STEPS),
+    (_FSM, 'Machine.__init__',
+     'self._stages.append(_Stage(DONE, None, 1, None))', _DONE_STEPS),
+    (_FSM, 'Machine.__init__',
+     'self._closing = self._opening = None', _SET_BY_RESET),
+    (_FSM, 'Machine._advance',
+     'self._watching = None', _FALSY),
+    (_FSM, 'Machine._clear',
+     'self._watching = None  # whether a held object may be lost:'
+     ' from its grasp to its RELEASE', _FALSY),
+    (_FSM, 'Machine._clear',
+     'self._grasp_offset = ""', _SET_BY_GRASP),
+    (_FSM, 'Machine._clear',
+     'self._grasp_heights = ""', _SET_BY_GRASP),
+    (_FSM, 'Machine._clear',
+     'self._finger_axis = ""', _SET_BY_RESET),
+    (_FSM, 'Machine._clear',
+     'self._commanded_values = ""  # of the current motion\'s steps, as lists', _SET_BY_MOTION),
+    (_FSM, 'Machine._clear',
+     'self._gripper = ""  # m, the fingers\' target: the open'
+     ' width from `reset` on', _SET_BY_RESET),
+    (_FSM, 'Machine._enter',
+     'self._watching = None', _FALSY),
+    (_FSM, 'Machine._step_grasp',
+     'self._advance(None)', _AFTER_GRASP),
+    (_FSM, 'Machine.reset',
+     'for k in range(grip + 2)]', _PAST_THE_GRIP),
+    (_FSM, 'Machine.reset',
+     'self._opening = [open_width * trajectory.smoothstep(k /'
+     ' grip) for k in range(grip + 2)]', _PAST_THE_GRIP),
+    (_FSM, 'Machine.reset',
+     'strategy.reset(None)', _RESET_READS_NOTHING),
     (_FSM, 'Machine._step_grasp', 'return self._step_hold(None)', _HOLD_READS_NOTHING),
     (_FSM, 'Machine._step_grasp',
      'return self._step_hold(None)._replace(activate_weld=self.grasp.welds)', _HOLD_READS_NOTHING),
