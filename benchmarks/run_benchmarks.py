@@ -315,7 +315,7 @@ def main():
     print(f'  {name:<16} {mean:8.0f} {median:8.0f}')
 
   rates = scaling.report(scaling.LOAD_REPEATS)
-  for setting in ('2 workers', 'Dask LocalCluster of 2'):
+  for setting in ('2 workers', 'Dask LocalCluster of 2', 'Dask, lean workers'):
     speedup = rates[setting] / rates['1 worker']
     goals.append((f'sweep speed-up on {setting} at least {scaling.SPEEDUP_GOAL:g}x one'
                   " worker's", f'{speedup:.3f}x', speedup >= scaling.SPEEDUP_GOAL))

@@ -11,7 +11,9 @@ loads, after one load that pays the process's first imports. CPU time.
 
 Sweep: SWEEP_RUNS scripted episodes (randomised pick_place, seeds 0 ..), each loaded
 and run by `cx4_suite.sweeps.sweep`, on a warm pool of 1 and of 2 worker processes and on a
-Dask LocalCluster of 2 worker processes (one thread each). Wall time: the workers
+Dask LocalCluster of 2 worker processes (one thread each), with Dask's default worker
+settings and with LEAN_WORKERS (its stack-sampling profiler off, and no MALLOC_TRIM_THRESHOLD_
+for the nanny to give each worker). Wall time: the workers
 run in parallel, which CPU time of this process cannot see; on a shared machine
 another process's load falls on it, so the speed-up is the one measured then.
 """
@@ -38,6 +40,11 @@ SWEEP_RUNS = 64  # episodes, one a seed
 SPEEDUP_GOAL = 1.8  # on 2 workers against 1
 LOAD_REPEATS = 3  # loads of each task and variant
 WORKER_LOGGING = 'DASK_LOGGING__DISTRIBUTED'  # the level of a Dask worker's own log
+# Dask settings a cluster's workers can be started with (README, Sweeps): the profiler samples
+# every worker thread's stack each 10 ms, and the nanny's MALLOC_TRIM_THRESHOLD_ of 64 KiB has
+# glibc hand freed memory back to the system, and fault it in again, at every step.
+LEAN_WORKERS = {'distributed.worker.profile.enabled': False,
+                'distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_': None}
 
 
 def _episode_policy(env):
@@ -101,17 +108,19 @@ def local_rate(workers):
     return _timed_sweep(pool)
 
 
-def dask_rate(workers):
+def dask_rate(workers, settings=None):
   """Returns the sweep's episodes per second on a warm Dask LocalCluster of `workers`
-  processes of one thread each."""
+  processes of one thread each, started under the Dask config `settings` (None: Dask's)."""
+  import dask  # pylint: disable=import-outside-toplevel
   import distributed  # pylint: disable=import-outside-toplevel
   logger = logging.getLogger('distributed')  # the scheduler's, in this process
   level, environment = logger.level, os.environ.get(WORKER_LOGGING)
   logger.setLevel(logging.ERROR)
   os.environ[WORKER_LOGGING] = 'error'  # the workers', which they read as they start
   try:
-    with distributed.LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                                  dashboard_address=None, silence_logs=logging.ERROR) as cluster, \
+    with dask.config.set(settings or {}), \
+        distributed.LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                 dashboard_address=None, silence_logs=logging.ERROR) as cluster, \
         distributed.Client(cluster) as client:
       client.run(_warm, 0.0)
       return _timed_sweep(client.get_executor())
@@ -125,9 +134,10 @@ def dask_rate(workers):
 
 def sweep_rates():
   """Returns {setting: episodes per second} of the sweep on 1 and 2 local workers and on a
-  Dask LocalCluster of 2."""
-  return {'1 worker': local_rate(1), '2 workers': local_rate(2), 'Dask LocalCluster of 2':
-          dask_rate(2)}
+  Dask LocalCluster of 2, with Dask's worker settings and with LEAN_WORKERS."""
+  return {'1 worker': local_rate(1), '2 workers': local_rate(2),
+          'Dask LocalCluster of 2': dask_rate(2),
+          'Dask, lean workers': dask_rate(2, LEAN_WORKERS)}
 
 
 def report(repeats):
