@@ -177,3 +177,18 @@ def test_batch_takes_each_rows_own_terms():
   assert isinstance(one, float) and one == pytest.approx(0.9 - 1.0)
   assert rewards.paid_by(rewards.sparse, DESIRED, DESIRED, RESTING, TOLERANCE, True) == 0.0
   assert rewards.paid_by(rewards.sparse, DESIRED, DESIRED, RESTING, TOLERANCE, False) == 1.0
+
+
+@pytest.mark.parametrize('achieved, speed, pays', [
+    ((0.03, 0.0, 0.0), 0.0, True),  # exactly 3 cm across
+    ((0.0, 0.0, 0.005), 0.0, True),  # exactly 5 mm up
+    ((0.0, 0.0, -0.005), 0.0, True),  # exactly 5 mm down
+    ((0.0, 0.0, 0.0), np.nextafter(0.01, 0.0), True),  # just slower than 1 cm/s
+    ((0.0, 0.0, 0.0), 0.01, False),  # exactly 1 cm/s: not at rest
+    ((np.nextafter(0.03, 1.0), 0.0, 0.0), 0.0, False),
+])
+def test_dense_pays_one_at_exactly_the_tolerance_and_not_at_the_rest_speed(achieved, speed,
+                                                                           pays):
+  terms = RESTING._replace(object_speed=speed)
+  reward = rewards.dense(achieved, (0.0, 0.0, 0.0), terms, rewards.Tolerance(xy=0.03, z=0.005))
+  assert (reward == 1.0) is pays
