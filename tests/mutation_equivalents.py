@@ -12,6 +12,7 @@ _TIMING = 'cx4_suite/plans/timing.py'
 _SCENE_CHECKS = 'cx4_suite/plans/scene_checks.py'
 _FSM = 'cx4_suite/fsm.py'
 _SCENES = 'cx4_suite/tasks/scenes.py'
+_MANIPULATION = 'cx4_suite/tasks/manipulation.py'
 _FLOOR_Z_DROPPED = 'the height is sliced off ([:2]): the floor points are the same'
 _HOLD_READS_NOTHING = ('_step_hold reads nothing of the physics (its first line deletes it): it'
                        ' makes the same command whatever it is given')
@@ -49,6 +50,12 @@ _PAST_THE_GRIP = ("an entry past the grip's last step is never read: GRASP reads
                   ' min(step, grip), RELEASE ends at step grip')
 _RESET_READS_NOTHING = ('neither grasp strategy reads the physics to reset (the weld has no'
                         ' state, the friction grasp forgets its last opening)')
+
+_SET_UP_FIRST = ('`set_up` sets it before any episode: `common.environment` sets the task up'
+                 ' before it makes the environment')
+_EPISODE_FIRST = "each episode's `initialize_episode` sets it before anything reads it"
+_SYMMETRIC_FINGERS = ("the two fingers' joint ranges are the same (the gripper is symmetric:"
+                      ' both joints take one default class in the XML)')
 
 EQUIVALENTS = (
     (_REWARDS, 'batch',
@@ -172,4 +179,27 @@ EQUIVALENTS = (
      _FLOOR_Z_DROPPED),
     (_SCENES, 'scene_corners', 'return [model.workspace_point(radius, angle, 1.0)[:2]',
      _FLOOR_Z_DROPPED),
+    (_MANIPULATION, 'PickPlaceTask.__init__',
+     'self._ik = ""', _SET_UP_FIRST),
+    (_MANIPULATION, 'PickPlaceTask.__init__',
+     'self._weld_data = ""', _SET_UP_FIRST),
+    (_MANIPULATION, 'PickPlaceTask.__init__',
+     'self._goals = ""', _SET_UP_FIRST),
+    (_MANIPULATION, 'PickPlaceTask.__init__',
+     'self._variation = ""', _SET_UP_FIRST),
+    (_MANIPULATION, 'PickPlaceTask.__init__',
+     'self.start_layout = ""  # the episode\'s `geometry.Layout` as it starts', _EPISODE_FIRST),
+    (_MANIPULATION, 'PickPlaceTask.__init__',
+     'self.start_tool = ""  # m, the tool point as the episode starts', _EPISODE_FIRST),
+    (_MANIPULATION, 'PickPlaceTask.__init__',
+     'self._furthest = None  # the furthest placement under way so far', _EPISODE_FIRST),
+    (_MANIPULATION, 'PickPlaceTask.__init__',
+     'self._furthest = 1  # the furthest placement under way so far', _EPISODE_FIRST),
+    (_MANIPULATION, 'PickPlaceTask.__init__',
+     'self._moved = None  # placement index -> (s, object being placed) when found undone',
+     _EPISODE_FIRST),
+    (_MANIPULATION, 'PickPlaceTask.__init__',
+     'self._watched_state = ""', _EPISODE_FIRST),
+    (_MANIPULATION, 'PickPlaceTask.open_width',
+     'return float(physics.finger_joint_range[1][1])', _SYMMETRIC_FINGERS),
 )

@@ -82,14 +82,17 @@ def test_a_placements_facts_are_of_its_own_object(sort):
   assert second.tool == physics.end_effector_position().tolist() == first.tool
 
 
-def test_each_episode_puts_every_goal_and_weld_back_by_name(sort):
-  physics = sort.physics
+def test_each_episode_puts_every_goal_and_weld_back_by_name():
+  env = suite.load('cx4', 'sort', task_kwargs={'random': 0, 'controller': 'agent'})
+  physics = env.physics
+  welds = physics.model.eq_data.copy()  # as compiled, before any episode
+  env.reset()
   goal = physics.goal_position('goal_2')
-  welds = physics.model.eq_data.copy()
   physics.set_goal_position(goal + [0.05, 0.02, 0.0], 'goal_2')
   physics.model.eq_data[:] += 0.01
-  sort.reset()
+  env.reset()
   np.testing.assert_array_equal(physics.goal_position('goal_2'), goal)
+  assert np.isfinite(welds).all() and welds.any()
   np.testing.assert_array_equal(physics.model.eq_data, welds)
   assert not np.array_equal(physics.goal_position(), goal)
 
