@@ -12,6 +12,7 @@ _TIMING = 'cx4_suite/plans/timing.py'
 _SCENE_CHECKS = 'cx4_suite/plans/scene_checks.py'
 _FSM = 'cx4_suite/fsm.py'
 _SCENES = 'cx4_suite/tasks/scenes.py'
+_EXPERTS = 'cx4_suite/tasks/experts.py'
 _FLOOR_Z_DROPPED = 'the height is sliced off ([:2]): the floor points are the same'
 _HOLD_READS_NOTHING = ('_step_hold reads nothing of the physics (its first line deletes it): it'
                        ' makes the same command whatever it is given')
@@ -30,6 +31,13 @@ _EVERY_KIND_HAS_FIELDS = ('every primitive has a field (pick and place an object
                           ' position, retreat a height, wait seconds): the "none" is never shown')
 _START_AS_FLOATS = ('the start is only subtracted from and handed to motion.Segment with the'
                     ' difference: an integer start gives the same floats and steps')
+_SPEED_UP_NEVER_BINDS = ('the speed gained from the tool\'s own is at least ACCELERATION *'
+                         ' SPEED_UP_TIME = 0.1 m/s, CRUISE_SPEED itself: the cruise binds'
+                         ' first, with the term or without it, or with a larger one')
+_UNIT_ACCELERATION = 'ACCELERATION is 1.0 m/s^2: 2.0 / ACCELERATION is 2.0 * ACCELERATION'
+_ROUTES_RECOMPUTED = ('the routes are a function of the plan, the params, start_layout and'
+                      ' start_tool, which the task sets together as each episode starts:'
+                      ' computing them again from the same layout gives the same routes')
 _SET_ON_ENTER = ('__enter__ sets it before any use: open_output gives the descriptor and'
                  ' whether it made the file, and _check sets the size')
 
@@ -172,4 +180,24 @@ EQUIVALENTS = (
      _FLOOR_Z_DROPPED),
     (_SCENES, 'scene_corners', 'return [model.workspace_point(radius, angle, 1.0)[:2]',
      _FLOOR_Z_DROPPED),
+    (_EXPERTS, 'lead_target',
+     'wanted = min(CRUISE_SPEED, math.sqrt(2.0 * ACCELERATION * distance))',
+     _SPEED_UP_NEVER_BINDS),
+    (_EXPERTS, 'lead_target',
+     'wanted = min(CRUISE_SPEED, speed + ACCELERATION / SPEED_UP_TIME,', _SPEED_UP_NEVER_BINDS),
+    (_EXPERTS, 'lead_target', 'math.sqrt(2.0 / ACCELERATION * distance))', _UNIT_ACCELERATION),
+    (_EXPERTS, 'reference_step',
+     'step = min(REFERENCE_SPEED, math.sqrt(2.0 / ACCELERATION * distance)) *'
+     ' common.CONTROL_TIMESTEP', _UNIT_ACCELERATION),
+    (_EXPERTS, 'check_followable', 'and index >= last_place):',
+     'the primitive at last_place is a Place, never a MoveTo: index == last_place refuses'
+     ' nothing either way'),
+    (_EXPERTS, 'PickPlaceExpert.__init__', 'self._layout = self._routes = ""',
+     "start_layout is a plans.Layout, never '': the first _route computes the routes either"
+     ' way'),
+    (_EXPERTS, 'PickPlaceExpert._route', 'self._layout = None', _ROUTES_RECOMPUTED),
+    (_EXPERTS, 'PickPlaceExpert.decide',
+     "fingers = observation['joint_velocities'][6:9].tolist()",
+     'joint_velocities holds the six arm joints and the two fingers (8 entries): [6:9] is'
+     ' [6:8]'),
 )

@@ -333,8 +333,9 @@ def test_the_expert_reads_the_tasks_observation_and_names_its_phase():
   task = _Task()
   task.actions = actions
   observation = dict(_at(0.05, 0.2), reference_position=np.array([0.35, 0.1, 0.2]))
-  task.get_observation = lambda physics: observation
-  expert = experts.PickPlaceExpert(task, _Physics())
+  physics = _Physics()
+  task.get_observation = lambda observed: observation if observed is physics else None
+  expert = experts.PickPlaceExpert(task, physics)
   assert expert.phase is None
   assert expert('any time step') == 'action'
   assert expert.phase == 'approach'
@@ -387,8 +388,9 @@ def test_either_finger_still_squeezing_keeps_a_friction_grasp_closing():
 
 def test_of_several_placements_the_first_not_done_is_judged_by_its_own_size():
   task = _Task()
-  task.object_half_sizes = lambda physics: [HALF, 0.01]
-  expert = experts.PickPlaceExpert(task, _Physics())
+  physics = _Physics()
+  task.object_half_sizes = lambda asked: [HALF, 0.01] if asked is physics else None
+  expert = experts.PickPlaceExpert(task, physics)
   resting = _lowered(0.0, 0.0025)  # 10 mm cube resting: its centre 2.5 mm above a 7.5 mm one
   resting['objects_placed'] = np.array([1.0, 0.0])
   assert expert.decide(resting)[0] == 'open'
@@ -413,3 +415,302 @@ def test_a_carry_through_a_move_to_rises_then_passes_it():
       _observation((0.3, 0.1, obj[2] + GRASP), obj, held=True, speed=0.05))
   assert phase == 'carry'
   np.testing.assert_allclose(waypoint, [0.25, 0.1, 0.2])
+
+
+class _RecordingSolver:
+  """A stand-in IK solver: records each solve and answers joints made from its target."""
+
+  def __init__(self):
+    self.solved = []
+
+  def solve(self, *arguments):
+    self.solved.append(arguments)
+    return type('Result', (), {'joint_positions': np.array([7.0] * 6)})()
+
+
+class _ServoPhysics:
+  """A stand-in physics of two servos whose slowest trails by (10 + 2) / 100 = 0.12 s."""
+
+  class model:  # pylint: disable=invalid-name,too-few-public-methods
+    actuator_gainprm = np.array([[100.0], [200.0]])
+    actuator_biasprm = np.array([[0.0, -100.0, -10.0], [0.0, -200.0, -4.0]])
+    dof_damping = np.array([2.0, 2.0])
+
+  arm_actuator_ids = [0, 1]
+  arm_dof_adr = [0, 1]
+
+
+def _joint_driver(monkeypatch):
+  solver = _RecordingSolver()
+  physics = _ServoPhysics()
+  monkeypatch.setattr(experts.ik, 'arm_solver',
+                      lambda given: solver if given is physics else None)
+  actions = _RecordingActions()
+  actions.mode = 'joint'
+  task = type('Task', (), {'actions': actions})()
+  return experts._driver(task, physics), solver, actions  # pylint: disable=protected-access
+
+
+def _joint_observation(velocity=(0.0, 0.0, 0.0)):
+  return {'end_effector_position': np.array([0.3, 0.0, 0.2]),
+          'end_effector_velocity': np.array(velocity, float),
+          'finger_axis': np.array([1.0, 0.0]),
+          'joint_positions': np.array([0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.004, 0.004])}
+
+
+def test_the_joint_driver_solves_for_the_lead_target_from_the_observed_joints(monkeypatch):
+  """At rest 10 cm from the waypoint the speed wanted is what 1 m/s^2 adds in 0.1 s,
+  0.1 m/s; the 0.12 s lag puts the target 12 mm ahead. The fingers' axis turns 0.1 rad
+  towards the one asked for, the tool pointing down."""
+  driver, solver, actions = _joint_driver(monkeypatch)
+  assert driver(_joint_observation(), [0.3, 0.1, 0.2], (0.0, 1.0), 0.004) == 'action'
+  (joints, position, tool_axis, finger_axis), = solver.solved
+  np.testing.assert_array_equal(joints, [0.1, 0.2, 0.3, 0.4, 0.5, 0.6])
+  np.testing.assert_allclose(position, [0.3, 0.012, 0.2], atol=1e-12)
+  assert tool_axis == (0.0, 0.0, -1.0)
+  np.testing.assert_allclose(finger_axis, (math.cos(0.1), math.sin(0.1), 0.0), atol=1e-12)
+  (targets, opening), = actions.asked
+  np.testing.assert_array_equal(targets, [7.0] * 6)
+  assert opening == 0.004
+
+
+def test_the_joint_driver_leads_by_the_tools_speed_and_leaves_the_axis_free(monkeypatch):
+  """Moving at 0.05 m/s, the speed wanted is 0.05 + 0.1 capped at the 0.1 m/s cruise: still
+  12 mm ahead; a waypoint 5 mm off, within the lead, is the target itself. No axis asked for
+  leaves the fingers' axis to the solver."""
+  driver, solver, actions = _joint_driver(monkeypatch)
+  driver(_joint_observation((0.0, 0.05, 0.0)), [0.3, 0.2, 0.2], None, 0.0)
+  _, position, _, finger_axis = solver.solved[-1]
+  np.testing.assert_allclose(position, [0.3, 0.012, 0.2], atol=1e-12)
+  assert finger_axis is None and actions.asked[-1][1] == 0.0
+  driver(_joint_observation(), [0.3, 0.0, 0.205], None, 0.0)
+  np.testing.assert_allclose(solver.solved[-1][1], [0.3, 0.0, 0.205], atol=1e-12)
+
+
+def test_an_expert_of_joint_actions_drives_through_ik_of_its_own_physics(monkeypatch):
+  solver = _RecordingSolver()
+
+  class Physics(_ServoPhysics, _Physics):
+    pass
+
+  physics = Physics()
+  monkeypatch.setattr(experts.ik, 'arm_solver',
+                      lambda given: solver if given is physics else None)
+  task = _Task()
+  task.actions = _RecordingActions()
+  task.actions.mode = 'joint'
+  observation = dict(_at(0.05, 0.2), **_joint_observation())
+  task.get_observation = lambda observed: observation if observed is physics else None
+  expert = experts.PickPlaceExpert(task, physics)
+  assert expert(None) == 'action' and expert.phase == 'approach'
+  (joints, _, _, finger_axis), = solver.solved
+  np.testing.assert_array_equal(joints, [0.1, 0.2, 0.3, 0.4, 0.5, 0.6])
+  assert finger_axis is None  # a weld grasp leaves the fingers' axis free
+
+
+def test_the_expert_hands_the_driver_its_axis_and_opening():
+  """A friction grasp over the cube, the fingers along a face normal: down, fingers open."""
+  actions = _RecordingActions()
+  task = _Task(grasp='friction')
+  task.actions = actions
+  reference = np.array([0.3, 0.1, HOVER])
+  observation = dict(_at(0.0, HOVER, finger_axis=(0.0, 1.0)), reference_position=reference)
+  task.get_observation = lambda physics: observation
+  expert = experts.PickPlaceExpert(task, _Physics())
+  expert(None)
+  assert expert.phase == 'descend'
+  position, axis, opening, asked_reference, finger_reference = actions.asked[-1]
+  np.testing.assert_allclose(position, experts.reference_step(reference, GRASP_POINT))
+  assert axis == (0.0, 1.0) and opening == TRAVEL
+  assert asked_reference == reference.tolist() and finger_reference == (0.0, 1.0)
+
+
+def test_without_a_finger_reference_the_fingers_own_axis_is_turned():
+  """Joint actions observe no finger reference: the fingers' axis is read instead."""
+  observation = _at(0.0, HOVER)
+  del observation['finger_reference']
+  observation['finger_axis'] = np.array([0.0, 1.0])
+  phase, _, axis, _ = _decide(observation, grasp='friction')
+  assert (phase, axis) == ('descend', (0.0, 1.0))  # the face normal along the fingers
+
+
+def test_the_lead_target_slows_down_to_stop_on_the_waypoint():
+  """2 mm from the waypoint, 1 m/s^2 stops a tool from sqrt(2 * 1 * 0.002) = 0.0632 m/s:
+  a lag of 0.01 s leads by 0.632 mm, not the cruise's 1 mm."""
+  command = experts.lead_target([0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.002, 0.0, 0.0], 0.01)
+  np.testing.assert_allclose(command, [0.000632455532, 0.0, 0.0], rtol=1e-9)
+  command = experts.lead_target([0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.1, 0.0, 0.0], 0.01)
+  np.testing.assert_allclose(command, [0.001, 0.0, 0.0], rtol=1e-12)  # cruising
+
+
+def test_the_reference_step_slows_down_to_stop_on_the_waypoint():
+  """5 mm from the waypoint the speed from which 1 m/s^2 stops it is 0.1 m/s: 2 mm a step."""
+  np.testing.assert_allclose(experts.reference_step([0.0, 0.0, 0.0], [0.005, 0.0, 0.0]),
+                             [0.002, 0.0, 0.0], rtol=1e-12)
+  np.testing.assert_allclose(experts.reference_step([0.0, 0.0, 0.0], [0.1, 0.0, 0.0]),
+                             [0.003, 0.0, 0.0], rtol=1e-12)  # cruising at 0.15 m/s
+
+
+def test_the_face_normal_of_a_tilted_cube_is_horizontal_and_of_unit_length():
+  """A cube tilted 60 degrees about x and turned 30 about z: the normals are its x and y
+  axes' horizontal parts, normalised."""
+  tilt = (math.cos(math.pi / 6), math.sin(math.pi / 6), 0.0, 0.0)
+  turn = (math.cos(math.pi / 12), 0.0, 0.0, math.sin(math.pi / 12))
+  w1, x1, y1, z1 = turn
+  w2, x2, y2, z2 = tilt
+  quaternion = (w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2, w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
+                w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2, w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2)
+  y_axis = (-math.sin(math.pi / 6), math.cos(math.pi / 6))  # its y axis, shortened by the tilt
+  np.testing.assert_allclose(experts.face_normal(y_axis, quaternion), y_axis, atol=1e-12)
+  x_axis = (math.cos(math.pi / 6), math.sin(math.pi / 6))
+  np.testing.assert_allclose(experts.face_normal(x_axis, quaternion), x_axis, atol=1e-12)
+
+
+def _two_point_route():
+  """A route from (-1, 0, 0.2) through the move_to positions (0, 0, 0.2), then (0, 1, 0.2):
+  the first is reached along x, 1 m long, so passed within 1 cm of the plane x = 0."""
+  route = experts._Route  # pylint: disable=protected-access
+  return route(((plans.MOVE_TO, (0.0, 0.0, 0.2)), (plans.MOVE_TO, (0.0, 1.0, 0.2))),
+               before=(-1.0, 0.0, 0.2))
+
+
+def test_a_move_to_position_is_passed_only_beyond_1_cm_short_of_its_plane():
+  route = _two_point_route()
+  assert experts.route_target(route, (-0.01, 0.0, 0.2)) == (plans.MOVE_TO, [0.0, 0.0, 0.2])
+  assert experts.route_target(route, (-0.01 + EPSILON, 0.0, 0.2)) == (
+      plans.MOVE_TO, [0.0, 1.0, 0.2])
+
+
+def test_a_lift_point_is_passed_once_the_tool_is_within_1_cm_of_its_height():
+  route = experts._Route(((plans.LIFT, (0.0, 0.0, 0.2)), (plans.MOVE_TO, (0.3, 0.0, 0.2))),
+                         before=(0.0, 0.0, 0.05))  # pylint: disable=protected-access
+  assert experts.route_target(route, (0.0, 0.0, 0.2 - 0.01)) == (
+      plans.MOVE_TO, [0.3, 0.0, 0.2])
+  assert experts.route_target(route, (0.0, 0.0, 0.2 - 0.01 - EPSILON)) == (
+      plans.LIFT, [0.0, 0.0, 0.2])
+
+
+# Each threshold at its exact value: the cube at (0, 0) and the goal `to_goal` from it, so
+# that the distance off the goal is exactly the one given.
+
+def _exact(to_goal, z, held=True, speed=0.05, **kwargs):
+  """An observation of the cube at (0, 0, `z`), the goal `to_goal` (m) from it, the tool
+  15 mm over it."""
+  observation = _observation((0.0, 0.0, z + GRASP), (0.0, 0.0, z), held=held, speed=speed,
+                             **kwargs)
+  observation['object_to_goal'] = np.array(to_goal, float)
+  return observation
+
+
+CARRY_LEVEL = -HALF - (CARRY - GRASP)  # m: the goal this far below the cube, it is carried
+
+
+@pytest.mark.parametrize('to_goal, z, changed, phase', [
+    # over the goal at exactly 3 mm: lowered, though not yet below the carry height
+    ((0.003, 0.0, CARRY_LEVEL), 0.2, {}, 'lower'),
+    # within exactly half the tolerance (15 mm of 3 cm), resting: let go
+    ((0.03 / 2, 0.0, -HALF), HALF, {}, 'open'),
+    # stalled within exactly nine tenths of the tolerance, resting: let go
+    ((0.9 * 0.03, 0.0, -HALF), HALF, {'speed': 0.0}, 'open'),
+    # exactly 8 mm off and below the carry height: on its way down
+    ((0.008, 0.0, CARRY_LEVEL + 0.005), 0.2, {'tolerance_xy': 0.01}, 'lower'),
+    # exactly 2 mm below the carry height (these floats make the sums exact): not yet down
+    ((0.008, 0.0, -0.11049999999999999), 0.013, {'tolerance_xy': 0.01}, 'carry'),
+    # exactly 1 cm below the carry height: within the slack, carried on
+    ((0.1, 0.0, -0.10250000000000001), 0.013000000000000006, {}, 'carry'),
+    # exactly 2 mm above and below where it rests: let go
+    ((0.0, 0.0, -0.0095), HALF, {}, 'open'),
+    ((0.0, 0.0, -0.0055), HALF, {}, 'open'),
+])
+def test_a_carried_cube_at_a_threshold_exactly_is_judged_inside_it(to_goal, z, changed, phase):
+  changed = dict(changed)
+  tolerance = {'tolerance_xy': changed.pop('tolerance_xy')} if 'tolerance_xy' in changed else {}
+  assert _decide(_exact(to_goal, z, **changed), **tolerance)[0] == phase
+
+
+def test_the_exact_thresholds_premises_hold():
+  """The sums the expert makes of the floats above give the thresholds exactly."""
+  clearance = CARRY - GRASP
+  assert (0.013 - 0.11049999999999999 + HALF) + clearance - 0.013 == 0.002
+  z = 0.013000000000000006
+  assert (z - 0.10250000000000001 + HALF) + clearance - z == 0.01
+  assert HALF - ((HALF - 0.0095) + HALF) == 0.002
+  assert HALF - ((HALF - 0.0055) + HALF) == -0.002
+
+
+def test_a_friction_grasp_exactly_8_mm_off_the_goal_is_not_squeezed_further():
+  """On the floor, squeezing and settled, the grasp keeps closing only farther than 8 mm
+  from over the goal."""
+  squeezing = {'fingers': (0.0, -0.0101), 'contacts': (1.0, 1.0), 'speed': 0.0}
+  assert _decide(_exact((0.008, 0.0, 0.05), HALF + 0.001, **squeezing),
+                 grasp='friction')[0] == 'lower'
+  assert _decide(_exact((0.008 + EPSILON, 0.0, 0.05), HALF + 0.001, **squeezing),
+                 grasp='friction')[0] == 'close'
+
+
+def test_half_a_contact_or_half_a_weld_does_not_hold():
+  """Held is both pads' contacts, or the weld, over one half."""
+  for contacts in ((0.5, 1.0), (1.0, 0.5)):
+    assert _decide(_carried(0.1, contacts=contacts), grasp='friction')[0] != 'carry'
+  half_weld = _carried(0.1)
+  half_weld['weld_active'][:] = 0.5
+  assert _decide(half_weld)[0] != 'carry'
+
+
+def test_over_the_cube_is_judged_at_exactly_3_and_8_mm():
+  cube = (0.0, 0.1, HALF)
+  hover = HALF + APPROACH
+  assert _decide(_observation((0.003, 0.1, hover), cube))[0] == 'descend'
+  assert _decide(_observation((0.008, 0.1, hover - 0.02), cube))[0] == 'descend'
+
+
+def test_fingers_exactly_3_hundredths_of_a_radian_off_a_face_are_turned():
+  axis = (math.cos(0.03), math.sin(0.03))
+  assert abs(experts.turn_between(axis, (1.0, 0.0))) == 0.03  # exactly, for this float
+  assert _decide(_at(0.0, HOVER, finger_axis=axis), grasp='friction')[0] == 'descend'
+
+
+def _second_placement():
+  """An expert of a two-cube plan whose second approach leaves the first goal up, then
+  through a move_to position, with the first cube placed."""
+  task = _Task()
+  task.plan = (plans.pick() + plans.place() + plans.retreat(0.05)
+               + plans.move_to((0.3, 0.2, 0.2)) + plans.pick('red') + plans.place('red', 'bin'))
+  task.start_layout = plans.Layout({'target_object': ([0.2, 0.3, HALF], HALF),
+                                    'red': ([0.3, 0.3, HALF], HALF)},
+                                   {'goal_position': [0.2, 0.0, 0.0], 'bin': [0.3, 0.0, 0.0]})
+  task.start_tool = (0.2, 0.3, 0.2)
+  task.object_half_sizes = lambda physics: [HALF, HALF]
+  return experts.PickPlaceExpert(task, _Physics())
+
+
+def test_an_approach_through_a_move_to_rises_as_the_plan_retreats_then_passes_it():
+  expert = _second_placement()
+  red = (0.3, 0.3, HALF)
+  low = _observation((0.2, 0.0, HALF + GRASP), red)
+  low['objects_placed'] = np.array([1.0, 0.0])
+  phase, waypoint, axis, opening = expert.decide(low)
+  assert (phase, axis, opening) == ('retreat', None, TRAVEL)
+  np.testing.assert_allclose(waypoint, [0.2, 0.0, HALF + GRASP + 0.05])
+  high = _observation((0.2, 0.0, HALF + GRASP + 0.05), red)
+  high['objects_placed'] = np.array([1.0, 0.0])
+  phase, waypoint, axis, opening = expert.decide(high)
+  assert (phase, axis, opening) == ('approach', None, TRAVEL)
+  np.testing.assert_allclose(waypoint, [0.3, 0.2, 0.2])
+  beyond = _observation((0.3, 0.2, 0.2), red)
+  beyond['objects_placed'] = np.array([1.0, 0.0])
+  phase, waypoint, _, _ = expert.decide(beyond)
+  assert phase == 'approach'  # the route passed: over the red cube
+  np.testing.assert_allclose(waypoint, [0.3, 0.3, HALF + APPROACH])
+
+
+@pytest.mark.xfail(strict=True, raises=UnboundLocalError,
+                   reason='tasks/experts.py routes(): a plan that starts with move_to reads'
+                          ' `previous` before any waypoint set it')
+def test_a_plan_that_starts_with_a_move_to_has_an_approach_route_from_the_start():
+  layout = plans.Layout({'target_object': ([0.2, 0.3, HALF], HALF)},
+                        {'goal_position': [0.2, 0.0, 0.0]})
+  _, approaches = experts.routes(plans.move_to((0.25, 0.05, 0.2)) + plans.pick_and_place(),
+                                 fsm.PickPlaceParams(), layout, (0.3, 0.0, 0.2))
+  assert approaches[0] == experts._Route(  # pylint: disable=protected-access
+      ((plans.MOVE_TO, (0.25, 0.05, 0.2)),), before=(0.3, 0.0, 0.2))
