@@ -12,7 +12,15 @@ mutmut 3 mutates code inside functions only: the numbers at the top of a module 
 constants) are pinned by the module's tests, each as the number the README or a docstring
 states.
 
+Each row of TESTING.md names the commit it measured. With --merge, the rows of the modules
+not run now are kept from the file's earlier runs, where the module's source, its test files
+and the test helpers they import are unchanged since the row's commit (`git diff --quiet
+<commit> HEAD -- <files>`) and mutmut is the same version; the survivors' verdicts are read
+again from tests/mutation_equivalents.py. A row that fails the check is dropped and its
+module listed as not measured.
+
   .venv-mutation/bin/python tests/mutation.py [--modules grasp,rewards] [--out TESTING.md]
+                                              [--merge]
 """
 
 import argparse
@@ -22,6 +30,7 @@ import json
 import os
 import pathlib
 import platform
+import re
 import shutil
 import subprocess
 import sys
@@ -58,6 +67,7 @@ MODULES = {
                                    'not slow'),
     'cx4_suite/sweeps.py': (['tests/test_sweeps_units.py', 'tests/test_sweep.py'], 'not slow'),
 }
+ROWS_MARK = 'make mutation rows'  # the HTML comment of TESTING.md that holds its rows as JSON
 MUTMUT_STATUSES = ('killed', 'timeout', 'survived', 'no tests', 'suspicious', 'segfault',
                    'not checked')
 
@@ -170,21 +180,75 @@ def load_equivalents():
           for module, function, line, reason in mutation_equivalents.EQUIVALENTS}
 
 
-def summarise(module, folder, equivalents):
-  """Returns the module's counts and its survivors, each with its diff and any reason."""
+def summarise(module, folder):
+  """Returns the module's counts and its survivors, each with its diff."""
   statuses = mutant_results(folder, module)
   counts = {status: sum(1 for s in statuses.values() if s == status)
             for status in MUTMUT_STATUSES}
-  survivors = []
-  for name, status in sorted(statuses.items()):
-    if status in ('killed', 'timeout'):
-      continue
-    diff = mutant_diff(folder, module, name)
-    function = function_of(name)
-    reason = equivalents.get((module, function, changed_line(diff)))
-    survivors.append({'name': name, 'status': status, 'function': function, 'diff': diff,
-                      'equivalent': reason})
+  survivors = [{'name': name, 'status': status, 'diff': mutant_diff(folder, module, name)}
+               for name, status in sorted(statuses.items())
+               if status not in ('killed', 'timeout')]
   return counts, survivors
+
+
+def judged(module, survivors, equivalents):
+  """Returns `survivors` each with its function and its reason for being equivalent (None
+  where tests/mutation_equivalents.py gives none)."""
+  return [dict(survivor, function=function_of(survivor['name']),
+               equivalent=equivalents.get((module, function_of(survivor['name']),
+                                           changed_line(survivor['diff']))))
+          for survivor in survivors]
+
+
+def source_path(module):
+  """Returns the module's path in the repository: tasks/ for cx4_suite/tasks/."""
+  return module.replace('cx4_suite/tasks/', 'tasks/', 1)
+
+
+def watched_files(tests):
+  """Returns the test files and the helpers in tests/ they import at HEAD (conftest.py among
+  them), whose change may change which mutants are killed."""
+  helpers = {'tests/conftest.py'}
+  for test in tests:
+    text = subprocess.run(['git', 'show', f'HEAD:{test}'], cwd=ROOT, check=True,
+                          capture_output=True, text=True).stdout
+    for name in re.findall(r'^(?:from|import) (\w+)', text, flags=re.MULTILINE):
+      if (ROOT / 'tests' / f'{name}.py').exists():
+        helpers.add(f'tests/{name}.py')
+  return list(tests) + sorted(helpers - set(tests))
+
+
+def unchanged_since(commit, files):
+  """Whether `files` are the same at HEAD as at `commit` (False where git cannot tell)."""
+  return subprocess.run(['git', 'diff', '--quiet', commit, 'HEAD', '--', *files], cwd=ROOT,
+                        capture_output=True, check=False).returncode == 0
+
+
+def earlier_rows(path):
+  """Returns the rows an earlier `make mutation` kept in the file at `path` ([] if none)."""
+  if not path.exists():
+    return []
+  found = re.search(rf'<!-- {ROWS_MARK}\n(.*?)\n-->', path.read_text(encoding='utf-8'),
+                    flags=re.DOTALL)
+  return json.loads(found.group(1)) if found else []
+
+
+def kept_rows(path, running):
+  """Returns the rows of `path` of modules not in `running` that still hold: the module's
+  source and its tests the same as at the row's commit, the same tests and mutmut."""
+  kept = []
+  for row in earlier_rows(path):
+    module = row['module']
+    if module in running or module not in MODULES:
+      continue
+    tests, marks = MODULES[module]
+    if ([row['tests'], row['marks'], row['mutmut']] == [tests, marks, mutmut_version()]
+        and unchanged_since(row['commit'], [source_path(module)] + watched_files(tests))):
+      kept.append(row)
+    else:
+      print(f'{module}: the row of {row["commit"][:7]} no longer holds (its module, its tests'
+            ' or mutmut changed since): dropped', flush=True)
+  return kept
 
 
 def score(counts, survivors):
@@ -197,14 +261,23 @@ def score(counts, survivors):
   return made, killed, equivalent, survived, share
 
 
-def report(commit, rows, seconds, out, unmeasured=()):
-  """Writes TESTING.md from the modules' rows; `unmeasured` names the modules still to run."""
+def report(head, rows, out, equivalents):
+  """Writes TESTING.md from the modules' rows (dicts, each of its own commit), in MODULES'
+  order, the modules without a row named as not measured; the rows themselves, as JSON, go
+  in a comment at its end for a later --merge."""
+  rows = sorted(rows, key=lambda row: list(MODULES).index(row['module']))
+  commits = sorted({row['commit'] for row in rows})
   lines = [
       '# Mutation testing', '',
-      f'Written by `make mutation` (tests/mutation.py) on {datetime.date.today()} from commit',
-      f'`{commit}` (its `git archive`, so the run is of the committed tree), mutmut'
-      f' {mutmut_version()}, Python {platform.python_version()}, {os.cpu_count()} cores,'
-      f' in {seconds / 60:.1f} min of wall time.', '',
+      f'Written by `make mutation` (tests/mutation.py) on {datetime.date.today()} at commit'
+      f' `{head}`, mutmut {mutmut_version()}, Python {platform.python_version()},'
+      f' {os.cpu_count()} cores. Each row was measured on the `git archive` of the commit it'
+      ' names (the committed tree), in the wall time it gives; the rows together took'
+      f' {sum(row["elapsed"] for row in rows) / 60:.1f} min'
+      + (' (one run).' if len(commits) == 1 else
+         f' (runs at {len(commits)} commits, merged: a row of an earlier run is kept only'
+         ' while `git diff --quiet <its commit> HEAD` holds for its module, its test files'
+         ' and the test helpers they import).'), '',
       'Each module is mutated on its own and its mutants run against the tests that cover it'
       ' (the files in the table; of those, mutmut runs for a mutant only the tests that call'
       ' its function). A mutant is killed when a test fails or times out. Every survivor is'
@@ -214,25 +287,33 @@ def report(commit, rows, seconds, out, unmeasured=()):
       'mutmut 3 mutates code inside functions only: the numbers at the top of a module'
       ' (its constants) are pinned by the module\'s tests, each as the number the README'
       ' or a docstring states, with the rule tested just inside and just outside it.', '',
-      '| module | tests | mutants | killed | equivalent | survived | score | wall time |',
-      '|---|---|---|---|---|---|---|---|',
+      '| module | commit | tests | mutants | killed | equivalent | survived | score |'
+      ' wall time |',
+      '|---|---|---|---|---|---|---|---|---|',
   ]
-  for module, tests, marks, counts, survivors, elapsed in rows:
-    made, killed, equivalent, survived, share = score(counts, survivors)
-    names = ', '.join(pathlib.Path(t).name for t in tests) + (f' (-m {marks!r})' if marks else '')
-    lines.append(f'| {module} | {names} | {made} | {killed} | {equivalent} | {survived} |'
-                 f' {100 * share:.1f}% | {elapsed:.0f} s |')
+  judgements = {row['module']: judged(row['module'], row['survivors'], equivalents)
+                for row in rows}
+  for row in rows:
+    made, killed, equivalent, survived, share = score(row['counts'],
+                                                      judgements[row['module']])
+    names = (', '.join(pathlib.Path(t).name for t in row['tests'])
+             + (f' (-m {row["marks"]!r})' if row['marks'] else ''))
+    lines.append(f'| {row["module"]} | `{row["commit"][:7]}` | {names} | {made} | {killed} |'
+                 f' {equivalent} | {survived} | {100 * share:.1f}% | {row["elapsed"]:.0f} s |')
+  unmeasured = [short_name(m) for m in MODULES if m not in judgements]
   if unmeasured:
-    lines += ['', f'Not measured yet (the run goes on, or was cut off): {", ".join(unmeasured)}.']
-  for module, _, _, _, survivors, _ in rows:
-    if not survivors:
+    lines += ['', f'Not measured (or measured on a tree since changed): {", ".join(unmeasured)}.']
+  for row in rows:
+    if not judgements[row['module']]:
       continue
-    lines += ['', f'## {module}: survivors', '']
-    for survivor in survivors:
+    lines += ['', f'## {row["module"]}: survivors', '']
+    for survivor in judgements[row['module']]:
       verdict = (f'equivalent: {survivor["equivalent"]}' if survivor['equivalent']
                  else f'{survivor["status"]}')
       lines += [f'`{survivor["name"]}` ({survivor["function"]}), {verdict}', '', '```diff',
                 survivor['diff'], '```', '']
+  kept = json.dumps(rows, indent=1).replace('>', '\\u003e')  # no '-->' inside the comment
+  lines += ['', f'<!-- {ROWS_MARK}', kept, '-->']
   out.write_text('\n'.join(lines) + '\n', encoding='utf-8')
 
 
@@ -248,6 +329,9 @@ def main(argv=None):
                                          ' (default: all)')
   parser.add_argument('--workers', type=int, default=os.cpu_count() or 1)
   parser.add_argument('--out', default=str(ROOT / 'TESTING.md'))
+  parser.add_argument('--merge', action='store_true',
+                      help="keep --out's rows of the modules not run now where they still"
+                           ' hold (their module and tests unchanged since the row\'s commit)')
   args = parser.parse_args(argv)
   names = args.modules.split(',') if args.modules else [short_name(m) for m in MODULES]
   chosen = {module: MODULES[module] for name in names for module in MODULES
@@ -256,19 +340,20 @@ def main(argv=None):
   if unknown:
     parser.error(f'--modules: {", ".join(unknown)} is not one of'
                  f' {sorted(short_name(m) for m in MODULES)}')
+  out = pathlib.Path(args.out)
+  rows = kept_rows(out, chosen) if args.merge else []
   shutil.rmtree(WORK, ignore_errors=True)
-  start = time.monotonic()
   commit = committed_tree(WORK)
   equivalents = load_equivalents()
-  rows = []
   for module, (tests, marks) in chosen.items():
     folder, elapsed = run_module(WORK, module, tests, marks, args.workers)
-    counts, survivors = summarise(module, folder, equivalents)
-    rows.append((module, tests, marks, counts, survivors, elapsed))
-    print(f'{module}: {score(counts, survivors)} in {elapsed:.0f} s', flush=True)
-    # written after each module, so a run cut off keeps the modules it measured
-    unmeasured = [short_name(m) for m in chosen if m not in {row[0] for row in rows}]
-    report(commit, rows, time.monotonic() - start, pathlib.Path(args.out), unmeasured)
+    counts, survivors = summarise(module, folder)
+    rows.append({'module': module, 'commit': commit, 'tests': tests, 'marks': marks,
+                 'mutmut': mutmut_version(), 'elapsed': round(elapsed, 1), 'counts': counts,
+                 'survivors': survivors})
+    print(f'{module}: {score(counts, judged(module, survivors, equivalents))} in'
+          f' {elapsed:.0f} s', flush=True)
+    report(commit, rows, out, equivalents)  # after each module: a run cut off keeps its rows
 
 
 if __name__ == '__main__':

@@ -200,4 +200,10 @@ EQUIVALENTS = (
      "fingers = observation['joint_velocities'][6:9].tolist()",
      'joint_velocities holds the six arm joints and the two fingers (8 entries): [6:9] is'
      ' [6:8]'),
+    (_EXPERTS, 'PickPlaceExpert.decide',
+     'via = self._routed and route_target(self._route(index, None), tool)',
+     'None is false, as False is: _route gives the approach route either way'),
+    (_RESULTS, 'Writer.write', 'allow_nan=None).encode() + NEWLINE',
+     'json.dumps refuses NaN and the infinities unless allow_nan is true: None refuses them'
+     ' as False does'),
 )
