@@ -68,6 +68,15 @@ MODULES = {
     'cx4_suite/sweeps.py': (['tests/test_sweeps_units.py', 'tests/test_sweep.py'], 'not slow'),
 }
 ROWS_MARK = 'make mutation rows'  # the HTML comment of TESTING.md that holds its rows as JSON
+# Tests that cannot pass under mutmut's trampolines, left out of a module's run, each with why
+DESELECTED = {
+    'cx4_suite/suite.py': {
+        'tests/test_suite_units.py::test_the_first_listing_loads_the_entry_points_once_and_'
+        'warns_of_each_broken_one':
+            "it asserts the warning's stacklevel names the test's own file: a mutated function"
+            " is called through mutmut's trampoline, one frame deeper",
+    },
+}
 MUTMUT_STATUSES = ('killed', 'timeout', 'survived', 'no tests', 'suspicious', 'segfault',
                    'not checked')
 
@@ -107,7 +116,9 @@ def write_config(tree, module, tests, marks):
       'pytest_add_cli_args_test_selection': '\n' + '\n'.join(tests),
       'pytest_add_cli_args': '\n'.join(['', '-p', 'no:cacheprovider', '-p', 'no:xdist',
                                         f'--timeout={TEST_TIMEOUT}']
-                                       + (['-m', marks] if marks else [])),
+                                       + (['-m', marks] if marks else [])
+                                       + [f'--deselect={test}'
+                                          for test in DESELECTED.get(module, {})]),
       'use_git_change_detection': 'false',
   }
   with open(tree / 'setup.cfg', 'w', encoding='utf-8') as out:
@@ -242,7 +253,8 @@ def kept_rows(path, running):
     if module in running or module not in MODULES:
       continue
     tests, marks = MODULES[module]
-    if ([row['tests'], row['marks'], row['mutmut']] == [tests, marks, mutmut_version()]
+    if ([row['tests'], row['marks'], row.get('deselected', []), row['mutmut']]
+        == [tests, marks, sorted(DESELECTED.get(module, {})), mutmut_version()]
         and unchanged_since(row['commit'], [source_path(module)] + watched_files(tests))):
       kept.append(row)
     else:
@@ -300,6 +312,11 @@ def report(head, rows, out, equivalents):
              + (f' (-m {row["marks"]!r})' if row['marks'] else ''))
     lines.append(f'| {row["module"]} | `{row["commit"][:7]}` | {names} | {made} | {killed} |'
                  f' {equivalent} | {survived} | {100 * share:.1f}% | {row["elapsed"]:.0f} s |')
+  left_out = [(row['module'], test, DESELECTED.get(row['module'], {}).get(test, ''))
+              for row in rows for test in row.get('deselected', [])]
+  if left_out:
+    lines += ['', 'Left out of a module\'s run (they run in `make test`):', '']
+    lines += [f'- {module}: `{test}`: {reason}' for module, test, reason in left_out]
   unmeasured = [short_name(m) for m in MODULES if m not in judgements]
   if unmeasured:
     lines += ['', f'Not measured (or measured on a tree since changed): {", ".join(unmeasured)}.']
@@ -349,7 +366,7 @@ def main(argv=None):
     folder, elapsed = run_module(WORK, module, tests, marks, args.workers)
     counts, survivors = summarise(module, folder)
     rows.append({'module': module, 'commit': commit, 'tests': tests, 'marks': marks,
-                 'mutmut': mutmut_version(), 'elapsed': round(elapsed, 1), 'counts': counts,
+                 'deselected': sorted(DESELECTED.get(module, {})), 'mutmut': mutmut_version(), 'elapsed': round(elapsed, 1), 'counts': counts,
                  'survivors': survivors})
     print(f'{module}: {score(counts, judged(module, survivors, equivalents))} in'
           f' {elapsed:.0f} s', flush=True)
