@@ -77,6 +77,8 @@ DESELECTED = {
             " is called through mutmut's trampoline, one frame deeper",
     },
 }
+# a mutant is detected (killed) when a test fails, times out or crashes its process
+DETECTED = ('killed', 'timeout', 'segfault')
 MUTMUT_STATUSES = ('killed', 'timeout', 'survived', 'no tests', 'suspicious', 'segfault',
                    'not checked')
 
@@ -198,7 +200,7 @@ def summarise(module, folder):
             for status in MUTMUT_STATUSES}
   survivors = [{'name': name, 'status': status, 'diff': mutant_diff(folder, module, name)}
                for name, status in sorted(statuses.items())
-               if status not in ('killed', 'timeout')]
+               if status not in DETECTED]
   return counts, survivors
 
 
@@ -266,7 +268,7 @@ def kept_rows(path, running):
 def score(counts, survivors):
   """Returns (made, killed, equivalent, survived, the killed share of the non-equivalent)."""
   made = sum(counts.values())
-  killed = counts['killed'] + counts['timeout']
+  killed = sum(counts[status] for status in DETECTED)
   equivalent = sum(1 for s in survivors if s['equivalent'])
   survived = len(survivors) - equivalent
   share = killed / (made - equivalent) if made > equivalent else 1.0
@@ -292,7 +294,8 @@ def report(head, rows, out, equivalents):
          ' and the test helpers they import).'), '',
       'Each module is mutated on its own and its mutants run against the tests that cover it'
       ' (the files in the table; of those, mutmut runs for a mutant only the tests that call'
-      ' its function). A mutant is killed when a test fails or times out. Every survivor is'
+      ' its function). A mutant is killed when a test fails, times out or crashes (a segfault:'
+      ' MuJoCo handed None). Every survivor is'
       ' below: killed by a test since, or equivalent (no input can tell it from the'
       ' original), with the reason (tests/mutation_equivalents.py). The score is killed'
       ' over made less equivalent; the goal is 90% in every module.', '',
@@ -366,8 +369,8 @@ def main(argv=None):
     folder, elapsed = run_module(WORK, module, tests, marks, args.workers)
     counts, survivors = summarise(module, folder)
     rows.append({'module': module, 'commit': commit, 'tests': tests, 'marks': marks,
-                 'deselected': sorted(DESELECTED.get(module, {})), 'mutmut': mutmut_version(), 'elapsed': round(elapsed, 1), 'counts': counts,
-                 'survivors': survivors})
+                 'deselected': sorted(DESELECTED.get(module, {})), 'mutmut': mutmut_version(),
+                 'elapsed': round(elapsed, 1), 'counts': counts, 'survivors': survivors})
     print(f'{module}: {score(counts, judged(module, survivors, equivalents))} in'
           f' {elapsed:.0f} s', flush=True)
     report(commit, rows, out, equivalents)  # after each module: a run cut off keeps its rows

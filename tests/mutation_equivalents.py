@@ -13,6 +13,7 @@ _SCENE_CHECKS = 'cx4_suite/plans/scene_checks.py'
 _FSM = 'cx4_suite/fsm.py'
 _SCENES = 'cx4_suite/tasks/scenes.py'
 _EXPERTS = 'cx4_suite/tasks/experts.py'
+_OBSTACLES = 'cx4_suite/tasks/obstacles.py'
 _FLOOR_Z_DROPPED = 'the height is sliced off ([:2]): the floor points are the same'
 _HOLD_READS_NOTHING = ('_step_hold reads nothing of the physics (its first line deletes it): it'
                        ' makes the same command whatever it is given')
@@ -38,6 +39,10 @@ _UNIT_ACCELERATION = 'ACCELERATION is 1.0 m/s^2: 2.0 / ACCELERATION is 2.0 * ACC
 _ROUTES_RECOMPUTED = ('the routes are a function of the plan, the params, start_layout and'
                       ' start_tool, which the task sets together as each episode starts:'
                       ' computing them again from the same layout gives the same routes')
+_FROMTO_UNREAD = ('fromto is an output of mj_geomDistance (the nearest points) that check_start'
+                  ' never reads, and mj_geomDistance takes None for it')
+_CORNERS_SYMMETRIC = ('the corners run over every sign of each axis (+1 and -1): the set of'
+                      ' points is the same')
 _SET_ON_ENTER = ('__enter__ sets it before any use: open_output gives the descriptor and'
                  ' whether it made the file, and _check sets the size')
 
@@ -206,4 +211,17 @@ EQUIVALENTS = (
     (_RESULTS, 'Writer.write', 'allow_nan=None).encode() + NEWLINE',
      'json.dumps refuses NaN and the infinities unless allow_nan is true: None refuses them'
      ' as False does'),
+    (_OBSTACLES, 'check_start', 'fromto = None', _FROMTO_UNREAD),
+    (_OBSTACLES, 'check_start', 'None)', _FROMTO_UNREAD),
+    (_OBSTACLES, 'gripper_extent',
+     'point = raw_data.geom_xpos[geom] + rotation @ (centre_local - half_local * corner) - tool',
+     _CORNERS_SYMMETRIC),
+    (_OBSTACLES, 'gripper_extent',
+     'point = raw_data.geom_xpos[geom] + rotation @ (centre_local + half_local / corner) - tool',
+     'a corner sign is +1 or -1, by which dividing is multiplying'),
+    (_OBSTACLES, 'gripper_extent',
+     'point = raw_data.geom_xpos[geom] - rotation @ (centre_local + half_local * corner) - tool',
+     "the gripper's geoms (palm_geom and the fingers' geoms of xml/) are boxes, whose bounding"
+     ' box MuJoCo centres on the geom (geom_aabb centre 0): the corners negated are the same'
+     ' corners'),
 )

@@ -11,6 +11,7 @@ from cx4_suite import composers
 from cx4_suite import errors
 from cx4_suite import fsm
 from cx4_suite import model
+from cx4_suite import physics as physics_lib
 from cx4_suite import plans
 from cx4_suite import suite
 from cx4_suite.plans import geometry
@@ -179,6 +180,33 @@ def test_an_obstacle_overlapping_the_start_is_refused_by_how_far():
   assert str(error.value) == ("obstacle 'blk' overlaps object_geom by 5.0 mm where the task"
                               ' starts: move it clear of the arm, the pedestal and the object')
   assert error.value.parameter == 'scene' and error.value.value == 'blk'
+
+
+def test_under_a_stack_the_lower_cube_is_checked_as_well_as_the_arm_and_the_object():
+  """A box 2.5 mm into the stack's lower cube, and one 5 mm into the top cube: each named."""
+  x, y = model.GOAL_XY
+  beside_base = composers.add_obstacle('blk', half_size=(0.01,) * 3, pos=(x + 0.02, y, 0.01))
+  with pytest.raises(errors.InvalidParameterError) as error:
+    suite.load('cx4', 'stack', task_kwargs={'scene': [beside_base]})
+  assert str(error.value) == ("obstacle 'blk' overlaps base_cube_geom by 2.5 mm where the"
+                              ' task starts: move it clear of the arm, the pedestal and the'
+                              ' object')
+  beside_top = composers.add_obstacle('blk', half_size=(0.01,) * 3, pos=(0.1925, 0.3, 0.0075))
+  with pytest.raises(errors.InvalidParameterError) as error:
+    suite.load('cx4', 'stack', task_kwargs={'scene': [beside_top]})
+  assert str(error.value).startswith("obstacle 'blk' overlaps object_geom by 5.0 mm")
+
+
+def test_an_obstacle_touching_at_the_start_is_no_overlap(monkeypatch):
+  """An overlap is a negative distance: 0 is touching, accepted; the overlap's depth is told
+  to the tenth of a millimetre."""
+  block = composers.add_obstacle('blk', half_size=(0.02,) * 3, pos=(0.5, 0.5, 0.02))
+  physics = physics_lib.build_physics([block])
+  monkeypatch.setattr(obstacles.mujoco, 'mj_geomDistance', lambda *arguments: 0.0)
+  obstacles.check_start(physics)
+  monkeypatch.setattr(obstacles.mujoco, 'mj_geomDistance', lambda *arguments: -0.1)
+  with pytest.raises(errors.InvalidParameterError, match=' by 100.0 mm where'):
+    obstacles.check_start(physics)
 
 
 # The plan's sweep, on a stand-in: the chapter's plan through a layout whose carry is level
