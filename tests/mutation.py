@@ -210,7 +210,7 @@ def judged(module, survivors, equivalents):
   return [dict(survivor, function=function_of(survivor['name']),
                equivalent=equivalents.get((module, function_of(survivor['name']),
                                            changed_line(survivor['diff']))))
-          for survivor in survivors]
+          for survivor in survivors if survivor['status'] not in DETECTED]
 
 
 def source_path(module):
