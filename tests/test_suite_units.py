@@ -371,6 +371,33 @@ def test_the_first_listing_loads_the_entry_points_once_and_warns_of_each_broken_
       (errors.TaskEntryPointWarning, TWO_WORDS, __file__)]
 
 
+def test_a_listing_registers_the_good_entry_points_and_warns_once_of_each_broken_one(
+    entry_points):
+  """What the test above asserts but where the warning points (the mutation run leaves that
+  one out: mutmut's trampolines put a frame of their own between), once and again."""
+  with warnings.catch_warnings(record=True) as caught:
+    warnings.simplefilter('always')
+    list(suite.SUITE)
+  with warnings.catch_warnings(record=True) as again:
+    warnings.simplefilter('always')
+    list(suite.SUITE)
+  assert entry_points.groups == ['cx4_suite.tasks']
+  assert suite.SUITE.registered['good'] == (Factories.tagged, ('agent', 'benchmarking'))
+  assert suite.SUITE.packaged == {'good'}
+  assert suite.SUITE.broken == {'gone': GONE, 'two words': TWO_WORDS}
+  assert [(w.category, str(w.message)) for w in caught] == [
+      (errors.TaskEntryPointWarning, GONE), (errors.TaskEntryPointWarning, TWO_WORDS)]
+  assert not again
+
+
+def test_an_entry_point_without_tags_is_registered_untagged(monkeypatch):
+  fake = EntryPoints(_entry_point('plain', 'test_suite_units:short_hold', package='pkg'))
+  monkeypatch.setattr(suite.importlib.metadata, 'entry_points', fake)
+  assert 'plain' in list(suite.SUITE)
+  assert suite.SUITE.registered['plain'] == (short_hold, ())
+  assert suite.SUITE.packaged == {'plain'} and not suite.SUITE.broken
+
+
 def test_a_lookup_of_a_broken_entry_point_raises_its_reason(entry_points):
   assert str(_refusal(errors.TaskRegistrationError, suite.SUITE.__getitem__, 'gone')) == GONE
   assert suite.portable_task('good') == 'good'  # a packaged task: found by name everywhere
