@@ -34,13 +34,17 @@ run: $(VENV)/.core
 
 # One pytest-xdist worker per core, each module's tests on one worker (its module fixtures
 # made once). TEST_ARGS passes more, e.g. make test TEST_ARGS='tests/test_fsm.py -x'.
+# Bytecode is written even where PYTHONDONTWRITEBYTECODE is set (as on our machines): each
+# worker then loads the test modules pytest rewrote instead of rewriting all of them again
+# (a collection of 8 s down to 3.5 s), and each process a test starts loads cx4_suite's.
 PARALLEL := -n auto --dist loadscope
+PYTEST := PYTHONDONTWRITEBYTECODE= $(BIN)/pytest
 
 test: $(VENV)/.test
-	$(BIN)/pytest $(PARALLEL) $(TEST_ARGS)
+	$(PYTEST) $(PARALLEL) $(TEST_ARGS)
 
 test-fast: $(VENV)/.test
-	$(BIN)/pytest $(PARALLEL) -m 'not slow' $(TEST_ARGS)
+	$(PYTEST) $(PARALLEL) -m 'not slow' $(TEST_ARGS)
 
 # The golden numbers and dm_control's non-public API on the oldest versions setup.cfg
 # allows (constraints-oldest.txt), in a venv of their own; `make test` has the newest.
@@ -59,7 +63,9 @@ test-oldest: $(OLDEST)/.test
 # Not part of `make test`: mutmut 3 over the modules that hold rules, each against the tests
 # that cover it, on the committed tree (git archive HEAD); writes TESTING.md. In a venv of
 # its own, so that mutmut's dependencies stay out of the test venv. MUTATION_ARGS passes
-# options, e.g. make mutation MUTATION_ARGS='--modules grasp,rewards --out /tmp/TESTING.md'.
+# options, e.g. make mutation MUTATION_ARGS='--modules grasp,rewards --out /tmp/TESTING.md';
+# --merge keeps TESTING.md's rows of the modules not run whose module and tests are unchanged
+# since the row's commit: make mutation MUTATION_ARGS='--modules fsm --merge'.
 MUTATION := .venv-mutation
 
 $(MUTATION)/.mutation: setup.cfg pyproject.toml
