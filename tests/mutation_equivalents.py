@@ -43,6 +43,8 @@ _FROMTO_UNREAD = ('fromto is an output of mj_geomDistance (the nearest points) t
                   ' never reads, and mj_geomDistance takes None for it')
 _CORNERS_SYMMETRIC = ('the corners run over every sign of each axis (+1 and -1): the set of'
                       ' points is the same')
+_ALLOW_NAN_NONE = ('json.dumps refuses NaN and the infinities unless allow_nan is true: None'
+                   ' refuses them as False does')
 _SET_ON_ENTER = ('__enter__ sets it before any use: open_output gives the descriptor and'
                  ' whether it made the file, and _check sets the size')
 
@@ -208,9 +210,10 @@ EQUIVALENTS = (
     (_EXPERTS, 'PickPlaceExpert.decide',
      'via = self._routed and route_target(self._route(index, None), tool)',
      'None is false, as False is: _route gives the approach route either way'),
-    (_RESULTS, 'Writer.write', 'allow_nan=None).encode() + NEWLINE',
-     'json.dumps refuses NaN and the infinities unless allow_nan is true: None refuses them'
-     ' as False does'),
+    (_RESULTS, 'Writer.write', 'allow_nan=None).encode() + NEWLINE', _ALLOW_NAN_NONE),
+    (_SWEEPS, '_value_key',
+     'return json.dumps(_canonical(results.json_form(value)), sort_keys=True, allow_nan=None)',
+     _ALLOW_NAN_NONE),
     (_OBSTACLES, 'check_start', 'fromto = None', _FROMTO_UNREAD),
     (_OBSTACLES, 'check_start', 'None)', _FROMTO_UNREAD),
     (_OBSTACLES, 'gripper_extent',
