@@ -45,6 +45,11 @@ _CORNERS_SYMMETRIC = ('the corners run over every sign of each axis (+1 and -1):
                       ' points is the same')
 _ALLOW_NAN_NONE = ('json.dumps refuses NaN and the infinities unless allow_nan is true: None'
                    ' refuses them as False does')
+_SUPPORT_IS_AN_OBJECT = ("the support (the stack's base_cube, made by add_object) is one of the"
+                         " objects: its geoms are among physics.object_geom_ids, which the"
+                         ' check measures already')
+_SAMPLES_FLOATS = ('the points are made by float arithmetic (fraction * (end - start)) whatever'
+                   ' the dtype: an integer start or end gives the same points')
 _SET_ON_ENTER = ('__enter__ sets it before any use: open_output gives the descriptor and'
                  ' whether it made the file, and _check sets the size')
 
@@ -227,4 +232,18 @@ EQUIVALENTS = (
      "the gripper's geoms (palm_geom and the fingers' geoms of xml/) are boxes, whose bounding"
      ' box MuJoCo centres on the geom (geom_aabb centre 0): the corners negated are the same'
      ' corners'),
+    (_OBSTACLES, 'check_start', 'body = None', _SUPPORT_IS_AN_OBJECT),
+    (_OBSTACLES, 'check_start', 'others += [int(g) for g in np.flatnonzero(None)]',
+     _SUPPORT_IS_AN_OBJECT),
+    (_OBSTACLES, '_descends', 'while body > 1:',
+     'body 1 is base_link, the root of the arm, never the gripper asked about: its step'
+     ' answers False either way'),
+    (_OBSTACLES, '_samples', 'start, end = np.asarray(start, None), np.asarray(end, float)',
+     _SAMPLES_FLOATS),
+    (_OBSTACLES, '_samples', 'start, end = np.asarray(start, ), np.asarray(end, float)',
+     _SAMPLES_FLOATS),
+    (_OBSTACLES, '_samples', 'start, end = np.asarray(start, float), np.asarray(end, None)',
+     _SAMPLES_FLOATS),
+    (_OBSTACLES, '_samples', 'start, end = np.asarray(start, float), np.asarray(end, )',
+     _SAMPLES_FLOATS),
 )

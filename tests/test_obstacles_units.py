@@ -67,6 +67,18 @@ def test_the_swept_cylinder_is_round_by_a_boxs_corner():
   assert _near((0.125 + 0.0625, 0.05, 0.0))  # beside a face, level with it: just touching
 
 
+def test_a_box_of_unequal_sides_is_reached_by_each_sides_own_half():
+  """A box 0.125 m each way in x, 0.25 m in y: the cylinder (radius 0.0625) touches it at
+  0.1875 m in x and 0.3125 m in y."""
+  extent = np.array([0.125, 0.25, 0.125])
+  for axis, reach in ((0, 0.1875), (1, 0.3125)):
+    point = np.zeros(3)
+    point[axis] = reach
+    assert near_box(point, CYLINDER, CENTRE, extent)
+    point[axis] += TINY
+    assert not near_box(point, CYLINDER, CENTRE, extent)
+
+
 def test_a_box_off_the_origin_is_measured_from_its_own_centre():
   centre = np.array([1.0, -2.0, 0.5])
   assert near_box(centre + [0.1875, 0.0, 0.0], CYLINDER, centre, EXTENT)
@@ -132,6 +144,20 @@ def test_the_region_keeps_an_objects_half_diagonal_and_five_mm_from_a_box(one_bo
   assert error.value.parameter == 'scene' and error.value.value == 'stone'
 
 
+@pytest.mark.parametrize('axis', [0, 1])
+def test_the_region_refuses_a_point_exactly_at_the_margin(monkeypatch, axis):
+  """A box at the origin: a point exactly its half-side, the half-diagonal and 5 mm off
+  (the same sums the check makes) is refused."""
+  box = ('stone', np.array([0.0, 0.0, 0.01]), np.array([0.01, 0.02, 0.01]))
+  monkeypatch.setattr(obstacles, 'boxes', lambda physics: [box])
+  point = [0.0, 0.0]
+  point[axis] = box[2][axis] + 0.01 * math.sqrt(2.0) + 0.005
+  with pytest.raises(errors.InvalidParameterError, match="^obstacle 'stone' stands in"):
+    obstacles.check_region(_Stand(0.01), [tuple(point)])
+  point[axis] = math.nextafter(point[axis], 1.0)
+  obstacles.check_region(_Stand(0.01), [tuple(point)])
+
+
 @pytest.fixture(name='start', scope='module')
 def start_fixture():
   env = suite.load('cx4', 'pick_place')
@@ -195,6 +221,14 @@ def test_under_a_stack_the_lower_cube_is_checked_as_well_as_the_arm_and_the_obje
   with pytest.raises(errors.InvalidParameterError) as error:
     suite.load('cx4', 'stack', task_kwargs={'scene': [beside_top]})
   assert str(error.value).startswith("obstacle 'blk' overlaps object_geom by 5.0 mm")
+
+
+def test_a_stack_loads_with_an_obstacle_clear_of_it_resting_on_the_floor():
+  """Touching the floor is no overlap, and an obstacle is never measured against itself."""
+  block = composers.add_obstacle('blk', half_size=(0.01,) * 3, pos=(0.0, -0.3, 0.01))
+  env = suite.load('cx4', 'stack', task_kwargs={'scene': [block]})
+  assert [env.physics.model.id2name(g, 'geom') for g in env.physics.obstacle_geom_ids] == [
+      'blk']
 
 
 def test_an_obstacle_touching_at_the_start_is_no_overlap(monkeypatch):
@@ -301,6 +335,18 @@ def test_a_box_where_the_cube_rests_is_refused_by_the_cube_alone_without_clearan
   _in_the_way(monkeypatch, (0.2, 0.0, 0.0225 - 0.005 - 1e-6), (0.01, 0.01, 0.005), 'PLACE')
   covers((0.2, 0.0, 0.0375 + 0.003 - 1e-6), (0.01, 0.01, 0.003))  # over its top
   _in_the_way(monkeypatch, (0.2, 0.0, 0.0375 + 0.003 + 1e-6), (0.01, 0.01, 0.003), 'PLACE')
+
+
+def test_where_the_cube_rests_is_told_to_the_tenth_of_a_millimetre(monkeypatch):
+  layout = plans.Layout({'target_object': (np.array([0.2, 0.3, HALF]), HALF)},
+                        {'goal_position': np.array([0.20004, 0.0, 0.0225])})
+  box = ('box', np.array([0.20004, 0.0, 0.03]), np.array([0.001, 0.001, 0.001]))
+  monkeypatch.setattr(obstacles, 'boxes', lambda physics: [box])
+  monkeypatch.setattr(obstacles, 'gripper_extent', lambda physics: GRIPPER)
+  with pytest.raises(errors.InvalidParameterError) as error:
+    obstacles.check_plan(_Tool(), fsm.PickPlaceParams(), [layout])
+  assert str(error.value) == ("obstacle 'box' covers where 'target_object' must rest once"
+                              ' placed at [0.2, 0.0, 0.03] m: move it or the goal')
 
 
 def test_no_box_no_check(monkeypatch):
