@@ -130,6 +130,28 @@ def test_a_point_is_drawn_from_the_region_while_an_eighth_of_the_grid_is_free(re
   assert len(random.calls) == 4
 
 
+def test_a_draw_is_kept_by_its_distance_in_the_plane_not_along_one_axis(region):
+  """0.0999 m off in x and 0.05 m in y, a draw 0.112 m from the point before is far enough
+  for a separation of 0.1 m, though nearer than that along either axis."""
+  before = model.workspace_point(0.31, 0.8, 0.0)[:2]
+  random = _Recorder([0.36, 0.5])
+  point = region.next_point(random, [before], region.everywhere(), 0)
+  np.testing.assert_allclose(point, model.workspace_point(0.36, 0.5, 0.0)[:2])
+  assert max(abs(point - before)) < 0.1 <= math.dist(point, before)
+
+
+def test_a_draw_that_leaves_no_room_for_the_rest_is_drawn_again(region):
+  """Free are the grid points within 9 cm of a first draw (a third of the grid): it leaves
+  none 0.1 m from it for one more point; a second draw 0.26 m away leaves them all."""
+  first = model.workspace_point(0.33, 0.0, 0.0)[:2]
+  free = np.sum((region.grid - first) ** 2, axis=1) < 0.09 ** 2
+  assert np.count_nonzero(free) >= len(free) / 8  # drawn, not taken from the grid
+  random = _Recorder([0.33, 0.0, 0.33, 0.8])
+  point = region.next_point(random, [], free, 1)
+  np.testing.assert_allclose(point, model.workspace_point(0.33, 0.8, 0.0)[:2])
+  assert not random.values
+
+
 def test_with_less_than_an_eighth_free_the_point_comes_from_the_grid_without_draws(region):
   free = np.zeros(len(region.grid), bool)
   count = math.ceil(scenes.MIN_FREE * len(free))
