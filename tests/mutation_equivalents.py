@@ -205,7 +205,7 @@ EQUIVALENTS = (
      'the primitive at last_place is a Place, never a MoveTo: index == last_place refuses'
      ' nothing either way'),
     (_EXPERTS, 'PickPlaceExpert.__init__', 'self._layout = self._routes = ""',
-     "start_layout is a plans.Layout, never '': the first _route computes the routes either"
+     "start_layout is a geometry.Layout, never '': the first _route computes the routes either"
      ' way'),
     (_EXPERTS, 'PickPlaceExpert._route', 'self._layout = None', _ROUTES_RECOMPUTED),
     (_EXPERTS, 'PickPlaceExpert.decide',

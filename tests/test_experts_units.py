@@ -676,7 +676,7 @@ def _second_placement():
   task = _Task()
   task.plan = (plans.pick() + plans.place() + plans.retreat(0.05)
                + plans.move_to((0.3, 0.2, 0.2)) + plans.pick('red') + plans.place('red', 'bin'))
-  task.start_layout = plans.Layout({'target_object': ([0.2, 0.3, HALF], HALF),
+  task.start_layout = geometry.Layout({'target_object': ([0.2, 0.3, HALF], HALF),
                                     'red': ([0.3, 0.3, HALF], HALF)},
                                    {'goal_position': [0.2, 0.0, 0.0], 'bin': [0.3, 0.0, 0.0]})
   task.start_tool = (0.2, 0.3, 0.2)
@@ -704,11 +704,8 @@ def test_an_approach_through_a_move_to_rises_as_the_plan_retreats_then_passes_it
   np.testing.assert_allclose(waypoint, [0.3, 0.3, HALF + APPROACH])
 
 
-@pytest.mark.xfail(strict=True, raises=UnboundLocalError,
-                   reason='tasks/experts.py routes(): a plan that starts with move_to reads'
-                          ' `previous` before any waypoint set it')
 def test_a_plan_that_starts_with_a_move_to_has_an_approach_route_from_the_start():
-  layout = plans.Layout({'target_object': ([0.2, 0.3, HALF], HALF)},
+  layout = geometry.Layout({'target_object': ([0.2, 0.3, HALF], HALF)},
                         {'goal_position': [0.2, 0.0, 0.0]})
   _, approaches = experts.routes(plans.move_to((0.25, 0.05, 0.2)) + plans.pick_and_place(),
                                  fsm.PickPlaceParams(), layout, (0.3, 0.0, 0.2))

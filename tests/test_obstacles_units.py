@@ -338,7 +338,7 @@ def test_a_box_where_the_cube_rests_is_refused_by_the_cube_alone_without_clearan
 
 
 def test_where_the_cube_rests_is_told_to_the_tenth_of_a_millimetre(monkeypatch):
-  layout = plans.Layout({'target_object': (np.array([0.2, 0.3, HALF]), HALF)},
+  layout = geometry.Layout({'target_object': (np.array([0.2, 0.3, HALF]), HALF)},
                         {'goal_position': np.array([0.20004, 0.0, 0.0225])})
   box = ('box', np.array([0.20004, 0.0, 0.03]), np.array([0.001, 0.001, 0.001]))
   monkeypatch.setattr(obstacles, 'boxes', lambda physics: [box])
