@@ -13,6 +13,8 @@ _SCENE_CHECKS = 'cx4_suite/plans/scene_checks.py'
 _FSM = 'cx4_suite/fsm.py'
 _SCENES = 'cx4_suite/tasks/scenes.py'
 _MANIPULATION = 'cx4_suite/tasks/manipulation.py'
+_EXPERTS = 'cx4_suite/tasks/experts.py'
+_OBSTACLES = 'cx4_suite/tasks/obstacles.py'
 _FLOOR_Z_DROPPED = 'the height is sliced off ([:2]): the floor points are the same'
 _HOLD_READS_NOTHING = ('_step_hold reads nothing of the physics (its first line deletes it): it'
                        ' makes the same command whatever it is given')
@@ -31,6 +33,24 @@ _EVERY_KIND_HAS_FIELDS = ('every primitive has a field (pick and place an object
                           ' position, retreat a height, wait seconds): the "none" is never shown')
 _START_AS_FLOATS = ('the start is only subtracted from and handed to motion.Segment with the'
                     ' difference: an integer start gives the same floats and steps')
+_SPEED_UP_NEVER_BINDS = ('the speed gained from the tool\'s own is at least ACCELERATION *'
+                         ' SPEED_UP_TIME = 0.1 m/s, CRUISE_SPEED itself: the cruise binds'
+                         ' first, with the term or without it, or with a larger one')
+_UNIT_ACCELERATION = 'ACCELERATION is 1.0 m/s^2: 2.0 / ACCELERATION is 2.0 * ACCELERATION'
+_ROUTES_RECOMPUTED = ('the routes are a function of the plan, the params, start_layout and'
+                      ' start_tool, which the task sets together as each episode starts:'
+                      ' computing them again from the same layout gives the same routes')
+_FROMTO_UNREAD = ('fromto is an output of mj_geomDistance (the nearest points) that check_start'
+                  ' never reads, and mj_geomDistance takes None for it')
+_CORNERS_SYMMETRIC = ('the corners run over every sign of each axis (+1 and -1): the set of'
+                      ' points is the same')
+_ALLOW_NAN_NONE = ('json.dumps refuses NaN and the infinities unless allow_nan is true: None'
+                   ' refuses them as False does')
+_SUPPORT_IS_AN_OBJECT = ("the support (the stack's base_cube, made by add_object) is one of the"
+                         " objects: its geoms are among physics.object_geom_ids, which the"
+                         ' check measures already')
+_SAMPLES_FLOATS = ('the points are made by float arithmetic (fraction * (end - start)) whatever'
+                   ' the dtype: an integer start or end gives the same points')
 _SET_ON_ENTER = ('__enter__ sets it before any use: open_output gives the descriptor and'
                  ' whether it made the file, and _check sets the size')
 
@@ -202,4 +222,58 @@ EQUIVALENTS = (
      'self._watched_state = ""', _EPISODE_FIRST),
     (_MANIPULATION, 'PickPlaceTask.open_width',
      'return float(physics.finger_joint_range[1][1])', _SYMMETRIC_FINGERS),
+    (_EXPERTS, 'lead_target',
+     'wanted = min(CRUISE_SPEED, math.sqrt(2.0 * ACCELERATION * distance))',
+     _SPEED_UP_NEVER_BINDS),
+    (_EXPERTS, 'lead_target',
+     'wanted = min(CRUISE_SPEED, speed + ACCELERATION / SPEED_UP_TIME,', _SPEED_UP_NEVER_BINDS),
+    (_EXPERTS, 'lead_target', 'math.sqrt(2.0 / ACCELERATION * distance))', _UNIT_ACCELERATION),
+    (_EXPERTS, 'reference_step',
+     'step = min(REFERENCE_SPEED, math.sqrt(2.0 / ACCELERATION * distance)) *'
+     ' common.CONTROL_TIMESTEP', _UNIT_ACCELERATION),
+    (_EXPERTS, 'check_followable', 'and index >= last_place):',
+     'the primitive at last_place is a Place, never a MoveTo: index == last_place refuses'
+     ' nothing either way'),
+    (_EXPERTS, 'PickPlaceExpert.__init__', 'self._layout = self._routes = ""',
+     "start_layout is a geometry.Layout, never '': the first _route computes the routes either"
+     ' way'),
+    (_EXPERTS, 'PickPlaceExpert._route', 'self._layout = None', _ROUTES_RECOMPUTED),
+    (_EXPERTS, 'PickPlaceExpert.decide',
+     "fingers = observation['joint_velocities'][6:9].tolist()",
+     'joint_velocities holds the six arm joints and the two fingers (8 entries): [6:9] is'
+     ' [6:8]'),
+    (_EXPERTS, 'PickPlaceExpert.decide',
+     'via = self._routed and route_target(self._route(index, None), tool)',
+     'None is false, as False is: _route gives the approach route either way'),
+    (_RESULTS, 'Writer.write', 'allow_nan=None).encode() + NEWLINE', _ALLOW_NAN_NONE),
+    (_SWEEPS, '_value_key',
+     'return json.dumps(_canonical(results.json_form(value)), sort_keys=True, allow_nan=None)',
+     _ALLOW_NAN_NONE),
+    (_OBSTACLES, 'check_start', 'fromto = None', _FROMTO_UNREAD),
+    (_OBSTACLES, 'check_start', 'None)', _FROMTO_UNREAD),
+    (_OBSTACLES, 'gripper_extent',
+     'point = raw_data.geom_xpos[geom] + rotation @ (centre_local - half_local * corner) - tool',
+     _CORNERS_SYMMETRIC),
+    (_OBSTACLES, 'gripper_extent',
+     'point = raw_data.geom_xpos[geom] + rotation @ (centre_local + half_local / corner) - tool',
+     'a corner sign is +1 or -1, by which dividing is multiplying'),
+    (_OBSTACLES, 'gripper_extent',
+     'point = raw_data.geom_xpos[geom] - rotation @ (centre_local + half_local * corner) - tool',
+     "the gripper's geoms (palm_geom and the fingers' geoms of xml/) are boxes, whose bounding"
+     ' box MuJoCo centres on the geom (geom_aabb centre 0): the corners negated are the same'
+     ' corners'),
+    (_OBSTACLES, 'check_start', 'body = None', _SUPPORT_IS_AN_OBJECT),
+    (_OBSTACLES, 'check_start', 'others += [int(g) for g in np.flatnonzero(None)]',
+     _SUPPORT_IS_AN_OBJECT),
+    (_OBSTACLES, '_descends', 'while body > 1:',
+     'body 1 is base_link, the root of the arm, never the gripper asked about: its step'
+     ' answers False either way'),
+    (_OBSTACLES, '_samples', 'start, end = np.asarray(start, None), np.asarray(end, float)',
+     _SAMPLES_FLOATS),
+    (_OBSTACLES, '_samples', 'start, end = np.asarray(start, ), np.asarray(end, float)',
+     _SAMPLES_FLOATS),
+    (_OBSTACLES, '_samples', 'start, end = np.asarray(start, float), np.asarray(end, None)',
+     _SAMPLES_FLOATS),
+    (_OBSTACLES, '_samples', 'start, end = np.asarray(start, float), np.asarray(end, )',
+     _SAMPLES_FLOATS),
 )
