@@ -153,3 +153,29 @@ def test_a_randomised_goals_support_stands_square_under_it():
   env.reset()
   np.testing.assert_allclose(env.physics.object_quaternion(env.task.support), [1, 0, 0, 0],
                              atol=1e-12)
+
+
+def test_placements_are_watched_each_time_the_state_changes_and_only_then(monkeypatch):
+  env = suite.load('cx4', 'sort', task_kwargs={'random': 0, 'controller': 'agent'})
+  env.reset()
+  task, physics = env.task, env.physics
+  states = {}  # the state the task is in, set by hand
+  monkeypatch.setattr(type(task), 'state', property(lambda self: states.get(self)))
+  first, second = task.placements
+  for placement in (first, second):
+    desired = manipulation._desired_of(physics, placement)  # pylint: disable=protected-access
+    physics.set_object_pose(desired, 0.0, placement[0])
+  physics.forward()
+  states[task] = 'PLACE'
+  task.watch_placements(physics)  # a new state: it looks, and finds both placed
+  physics.set_object_pose(np.add(manipulation._desired_of(physics, first), [0.1, 0.0, 0.0]),  # pylint: disable=protected-access
+                          0.0, first[0])
+  physics.forward()
+  physics.data.time = 0.5
+  task.watch_placements(physics)  # the same state: it does not look
+  physics.data.time = 1.0
+  states[task] = 'RELEASE'
+  task.watch_placements(physics)  # a new state: it looks, and finds the first moved
+  physics.data.time = 2.0
+  assert task.failure_reason(physics).endswith(
+      "; it had rested there, and was found moved at 1.00 s, while 'cube_2' was placed")
