@@ -63,8 +63,8 @@ MODULES = {
                                          'tests/test_manipulation.py'], ''),
     'cx4_suite/tasks/obstacles.py': (['tests/test_obstacles_units.py', 'tests/test_obstacles.py'],
                                      ''),
-    'cx4_suite/tasks/experts.py': (['tests/test_experts_units.py', 'tests/test_experts.py'],
-                                   'not slow'),
+    'cx4_suite/tasks/experts.py': (['tests/test_experts_units.py', 'tests/test_expert_routes.py',
+                                    'tests/test_experts.py'], 'not slow'),
     'cx4_suite/sweeps.py': (['tests/test_sweeps_units.py', 'tests/test_sweep.py'], 'not slow'),
 }
 ROWS_MARK = 'make mutation rows'  # the HTML comment of TESTING.md that holds its rows as JSON
