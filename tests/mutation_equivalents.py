@@ -276,4 +276,7 @@ EQUIVALENTS = (
      _SAMPLES_FLOATS),
     (_OBSTACLES, '_samples', 'start, end = np.asarray(start, float), np.asarray(end, )',
      _SAMPLES_FLOATS),
+    (_SCENES, '_Region.next_point',
+     'draws = DRAWS_PER_POINT if np.count_nonzero(free) > MIN_FREE * len(free) else 0',
+     'the grid holds 325 points: an eighth of it is 40.625, which no count of points equals'),
 )

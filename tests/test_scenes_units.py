@@ -152,6 +152,32 @@ def test_a_draw_that_leaves_no_room_for_the_rest_is_drawn_again(region):
   assert not random.values
 
 
+def test_no_count_of_the_grids_325_points_is_exactly_an_eighth_of_it(region):
+  assert len(region.grid) == 325 and 325 * scenes.MIN_FREE == 40.625
+
+
+def _exactly_squared(distance_squared):
+  """Returns a separation whose square is `distance_squared` exactly, as the masks compare."""
+  separation = math.sqrt(distance_squared)
+  while separation * separation != distance_squared:
+    separation = math.nextafter(separation, 1.0 if separation ** 2 < distance_squared else 0.0)
+  return separation
+
+
+def test_points_exactly_the_separation_apart_are_far_enough():
+  """Two neighbouring grid points and two draws, each pair exactly the separation apart."""
+  grid = scenes._Region(0.1).grid  # pylint: disable=protected-access
+  separation = _exactly_squared(float(np.sum((grid[0] - grid[1]) ** 2)))
+  region = scenes._Region(separation)  # pylint: disable=protected-access
+  assert region._far[0, 1] and region.far_from(grid[0])[1]  # pylint: disable=protected-access
+  before = scenes._sample_floor_point(_Recorder([0.31, 0.8]))  # pylint: disable=protected-access
+  drawn = scenes._sample_floor_point(_Recorder([0.36, 0.5]))  # pylint: disable=protected-access
+  apart = math.hypot(drawn[0] - before[0], drawn[1] - before[1])
+  region = scenes._Region(apart)  # pylint: disable=protected-access
+  point = region.next_point(_Recorder([0.36, 0.5]), [before], region.everywhere(), 0)
+  np.testing.assert_array_equal(point, drawn)
+
+
 def test_with_less_than_an_eighth_free_the_point_comes_from_the_grid_without_draws(region):
   free = np.zeros(len(region.grid), bool)
   count = math.ceil(scenes.MIN_FREE * len(free))
