@@ -73,6 +73,19 @@ def test_the_grasp_profile_and_tool_axis_are_checked_by_name():
     fsm.PickPlaceParams(tool_axis=(0.0, 1.0))
 
 
+def _run(machine, physics, until=None, limit=10000):
+  """Steps `machine` on `physics` until DONE or FAILED (or `until(machine)`); returns every
+  (state stepped, command)."""
+  stepped = []
+  for _ in range(limit):
+    if machine.done or machine.failed or (until is not None and until(machine)):
+      break
+    state, command = machine.state, machine.step(physics)
+    stepped.append((state, command))
+    physics.apply(command)
+  return stepped
+
+
 class _Lagging(KinematicPhysics):
   """The stand-in, a held object rising by `share` of the tool's rise since the grasp; the
   object starts at height 0, so that its rise is the very number the machine compares."""
@@ -215,10 +228,7 @@ def test_the_lift_judges_the_cube_being_picked_by_its_name():
   machine = fsm.Machine(fsm.PickPlaceParams(), DT, plans.pick('red') + plans.place('red'))
   physics = _TwoCubes()
   machine.reset(physics, OPEN)
-  for _ in range(5000):
-    if machine.done or machine.failed:
-      break
-    physics.apply(machine.step(physics))
+  _run(machine, physics, limit=5000)
   assert machine.done, machine.failure_reason
 
 
@@ -232,29 +242,13 @@ def test_a_second_pick_turns_the_fingers_for_its_cube_whatever_comes_before(betw
   machine = fsm.Machine(fsm.PickPlaceParams(), DT, plan)
   physics = KinematicPhysics()
   machine.reset(physics, OPEN)
-  for _ in range(10000):
-    if machine.done or machine.failed:
-      break
-    physics.apply(machine.step(physics))
+  _run(machine, physics)
   assert machine.done, machine.failure_reason
   assert machine.grasp.object_name == 'red'
   assert machine.visited.count(fsm.APPROACH) == 2
 
 
 # The commands, field by field, and the per-episode state
-
-def _run(machine, physics, until=None, limit=10000):
-  """Steps `machine` on `physics` until DONE or FAILED (or `until(machine)`); returns every
-  (state stepped, command)."""
-  stepped = []
-  for _ in range(limit):
-    if machine.done or machine.failed or (until is not None and until(machine)):
-      break
-    state, command = machine.state, machine.step(physics)
-    stepped.append((state, command))
-    physics.apply(command)
-  return stepped
-
 
 def test_a_machine_before_its_first_episode_has_commanded_nothing():
   machine = fsm.Machine(fsm.PickPlaceParams(), DT)
