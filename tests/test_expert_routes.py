@@ -14,6 +14,10 @@ from cx4_suite.tasks import pick_place
 
 HALF = 0.0075  # m
 PARAMS = fsm.PickPlaceParams()  # approach 0.055 m, grasp 0.015 m, lift and carry 0.12 m
+# How every refusal of a route ends.
+ADVICE = (", and the expert, which judges from where the tool is which points it has passed,"
+          " would turn back to it: move the move_to positions, or leave them out of a plan with"
+          " controller='agent'")
 
 
 def _layout(object_xy, goal_xy=(0.2, -0.2)):
@@ -35,12 +39,13 @@ def test_an_approach_whose_object_lies_within_a_centimetre_behind_the_move_to_is
 
 
 def test_an_approach_whose_object_lies_past_a_centimetre_behind_the_move_to_is_refused():
-  with pytest.raises(errors.InvalidParameterError, match=(
-      r"^the agents' expert cannot follow the plan's MOVE_TO point \(0\.3, 0\.0, 0\.2\): the"
-      r' next point, \(0\.289, 0\.1, 0\.0625\), lies 0\.011 m behind its plane \(at most'
-      r' 0\.01 m\)')):
+  with pytest.raises(errors.InvalidParameterError) as refused:
     experts.check_routes(plans.move_to((0.3, 0.0, 0.2)) + plans.pick_and_place(), PARAMS,
                          [_layout((0.289, 0.1))], (0.2, 0.0, 0.2))
+  assert str(refused.value) == (
+      "the agents' expert cannot follow the plan's MOVE_TO point (0.3, 0.0, 0.2): the next"
+      ' point, (0.289, 0.1, 0.0625), lies 0.011 m behind its plane (at most 0.01 m)' + ADVICE)
+  assert refused.value.parameter == 'plan'
 
 
 def test_every_layout_is_checked():
@@ -61,10 +66,11 @@ def test_a_move_to_within_a_centimetre_below_the_lift_is_followed(height):
 
 
 def test_a_move_to_past_a_centimetre_below_the_lift_is_refused():
-  with pytest.raises(errors.InvalidParameterError, match=(
-      r"plan's LIFT point \(0\.2, 0\.2, 0\.1425\): the next point, \(0\.2, 0\.1, 0\.1315\),"
-      r' lies 0\.011 m below it \(at most 0\.01 m\)')):
+  with pytest.raises(errors.InvalidParameterError) as refused:
     experts.check_routes(_carry_over(0.1315), PARAMS, [_layout((0.2, 0.2))], (0.2, 0.2, 0.2))
+  assert str(refused.value) == (
+      "the agents' expert cannot follow the plan's LIFT point (0.2, 0.2, 0.1425): the next"
+      ' point, (0.2, 0.1, 0.1315), lies 0.011 m below it (at most 0.01 m)' + ADVICE)
 
 
 def test_an_agent_task_refuses_a_route_its_expert_would_turn_back_on_and_a_scripted_one_runs_it():
