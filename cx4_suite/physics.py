@@ -17,7 +17,9 @@ from dm_control import mujoco as dm_mujoco
 
 from cx4_suite import _dm_control
 from cx4_suite import composers as composers_lib
+from cx4_suite import contacts
 from cx4_suite import errors
+from cx4_suite import grasp_reader
 from cx4_suite import model
 from cx4_suite import variation as variation_lib
 
@@ -191,6 +193,10 @@ class Physics(dm_mujoco.Physics):
     self._goal = raw_data.site_xpos[self.goal_site_id]
     self._geom_size = self.model.ptr.geom_size
     self._site_velocity = np.zeros(6)  # mj_objectVelocity's (angular, linear) result
+    self._obstacle_movers = self.robot_geom_ids | self.object_geom_ids
+    self._grasp_reader = grasp_reader.GraspReader(raw_data, grasp_reader.Gripper(
+        self.end_effector_id, self.gripper_body_id, tuple(self.finger_body_ids),
+        self.pad_span, self.pad_half_width, self.pad_half_thickness))
     self.views = Views(
         joint_positions=self._joint_qpos, joint_velocities=self._joint_qvel,
         end_effector_position=raw_data.site_xpos[self.end_effector_id],
@@ -210,17 +216,8 @@ class Physics(dm_mujoco.Physics):
   def obstacle_contacts(self):
     """Returns the (obstacle geom, other geom) ids of the contacts between an obstacle and
     the robot or an object now."""
-    raw_data = self._raw_data
-    count = raw_data.ncon
-    if not count or not self.obstacle_geom_ids:
-      return []
-    obstacles, robot, objects = self.obstacle_geom_ids, self.robot_geom_ids, self.object_geom_ids
-    touching = []
-    for first, second in raw_data.contact.geom[:count].tolist():
-      for obstacle, other in ((first, second), (second, first)):
-        if obstacle in obstacles and (other in robot or other in objects):
-          touching.append((obstacle, other))
-    return touching
+    return contacts.obstacle_contacts(self._raw_data, self.obstacle_geom_ids,
+                                      self._obstacle_movers)
 
   def time(self):
     """Returns the simulated time (s)."""
@@ -294,101 +291,19 @@ class Physics(dm_mujoco.Physics):
     overlaps the pads' extent along the tool axis and across it.
     """
     ids = self.object_ids(name)
-    return self._between(self._read(name, ids), self._geom_size.item(ids.geom, 0))
+    return self._grasp_reader.between(ids, self._geom_size.item(ids.geom, 0))
 
   def grasp_state(self, name=None):
     """Returns (object position (m, three floats), object speed (m/s), tool point (m, three
     floats), whether the object lies between the pads (`object_between_fingers`)) of object
-    `name`, read from the data in one copy (`_read`)."""
+    `name`, read from the data in one copy (`grasp_reader.GraspReader`)."""
     ids = self.object_ids(name)
-    values = self._read(name, ids)
-    vx, vy, vz = values[3:6]
-    return (values[0:3], (vx * vx + vy * vy + vz * vz) ** 0.5, values[6:9],
-            self._between(values, self._geom_size.item(ids.geom, 0)))
-
-  def _read(self, name, ids):
-    """Returns the floats `grasp_state` reads of object `name` (its `ObjectIds` `ids`): its
-    centre, its linear velocity, the tool point, the gripper's rotation matrix, the
-    gripper's position and each finger body's, as one list.
-
-    mjData keeps all its arrays in one buffer (`mjData.buffer`), so a view of it from qpos
-    on gathers the entries of several arrays in one `take`: two numpy calls where reading
-    each array takes two of its own (each about 1 us with the caches cooled by a
-    physics step). The view and the indices are made again once the physics' `views` are
-    new (a reload).
-    """
-    cache = self.__dict__.get('_read_cache')
-    if cache is None or cache[0] is not self.views:
-      cache = self._read_cache = (self.views, self._buffer_view(), {})
-    indices = cache[2].get(name)
-    if indices is None:
-      indices = cache[2][name] = self._read_indices(ids)
-    return cache[1].take(indices).tolist()
-
-  def _buffer_view(self):
-    """Returns a float64 view of mjData's buffer from qpos to the end of the last array
-    `_read_indices` reads."""
-    raw = self._raw_data
-    end = max(self._buffer_offset(array) + array.size for array in (
-        raw.qvel, raw.xpos, raw.xmat, raw.site_xpos))
-    return np.lib.stride_tricks.as_strided(raw.qpos, shape=(end,), strides=(8,),
-                                           writeable=False)
-
-  def _buffer_offset(self, array):
-    """Returns where mjData's float64 `array` starts, in float64s from qpos."""
-    offset = (array.__array_interface__['data'][0]
-              - self._raw_data.qpos.__array_interface__['data'][0])
-    if offset < 0 or offset % 8 or offset // 8 + array.size > self._raw_data.nbuffer // 8:
-      raise ValueError(f'mjData\'s arrays are not laid out in one buffer after qpos'
-                       f' (an array at byte {offset} from qpos)')
-    return offset // 8
-
-  def _read_indices(self, ids):
-    """Returns the indices, in `_buffer_view`, of what `_read` reads of object `ids`."""
-    raw = self._raw_data
-
-    def rows(array, row, width):
-      start = self._buffer_offset(array) + row * width
-      return list(range(start, start + width))
-
-    left, right = self.finger_body_ids
-    gripper = self.gripper_body_id
-    return np.array(rows(raw.site_xpos, ids.site, 3) + rows(raw.qvel, ids.dof, 1)
-                    + rows(raw.qvel, ids.dof + 1, 1) + rows(raw.qvel, ids.dof + 2, 1)
-                    + rows(raw.site_xpos, self.end_effector_id, 3)
-                    + rows(raw.xmat, gripper, 9) + rows(raw.xpos, gripper, 3)
-                    + rows(raw.xpos, left, 3) + rows(raw.xpos, right, 3))
-
-  def _between(self, values, half):
-    """Whether the cube of half-size `half` (m) lies between the pads, from `_read`'s
-    `values`: its centre between the pads' planes and the cube overlapping the pads'
-    extent along the tool axis and across it."""
-    sx, sy, sz = values[0:3]
-    r = values[9:18]
-    gx, gy, gz = values[18:21]
-    dx, dy, dz = sx - gx, sy - gy, sz - gz
-    x = r[0] * dx + r[3] * dy + r[6] * dz  # the rotation's transpose times the offset
-    y = r[1] * dx + r[4] * dy + r[7] * dz
-    z = r[2] * dx + r[5] * dy + r[8] * dz
-    low, high = self.pad_span
-    if not (low - half <= x <= high + half and abs(y) <= self.pad_half_width + half):
-      return False
-    lx, ly, lz = values[21:24]
-    rx, ry, rz = values[24:27]
-    separation = abs(r[2] * (lx - rx) + r[5] * (ly - ry) + r[8] * (lz - rz))
-    return abs(z) <= (separation - 2 * self.pad_half_thickness) / 2
+    return self._grasp_reader.state(ids, self._geom_size.item(ids.geom, 0))
 
   def finger_contacts(self, name=None):
     """Returns (left, right): whether each finger pad touches object `name` now."""
-    target, (left_pad, right_pad) = self.object_ids(name).geom, self.finger_geom_ids
-    left = right = False
-    for first, second in self._raw_data.contact.geom.tolist():
-      other = second if first == target else first if second == target else None
-      if other == left_pad:
-        left = True
-      elif other == right_pad:
-        right = True
-    return left, right
+    return contacts.pads_touching(self._raw_data, self.object_ids(name).geom,
+                                  self.finger_geom_ids)
 
   def finger_penetration(self, name=None):
     """Returns how deep (m) a finger pad has sunk into object `name`: 0 without contact."""
@@ -396,30 +311,9 @@ class Physics(dm_mujoco.Physics):
 
   def pad_contacts(self, name=None):
     """Returns (left touches, right touches, deepest penetration in m) of the finger pads
-    against object `name`, in one pass over the contacts.
-
-    A loop over the contacts' geom pairs as plain ints: with the 4 to 16 contacts of
-    these scenes it takes a third of the time numpy's masks over `data.contact` take;
-    the distances are read only once a pad touches.
-    """
-    contact = self._raw_data.contact
-    target, (left_pad, right_pad) = self.object_ids(name).geom, self.finger_geom_ids
-    left = right = False
-    depth = 0.0
-    distances = None
-    for index, (first, second) in enumerate(contact.geom.tolist()):
-      other = second if first == target else first if second == target else None
-      if other == left_pad:
-        left = True
-      elif other == right_pad:
-        right = True
-      else:
-        continue
-      if distances is None:
-        distances = contact.dist.tolist()
-      if -distances[index] > depth:
-        depth = -distances[index]
-    return left, right, depth
+    against object `name`, in one pass over the contacts."""
+    return contacts.pad_contacts(self._raw_data, self.object_ids(name).geom,
+                                 self.finger_geom_ids)
 
   def finger_axis(self):
     """Returns the world direction along which the fingers separate (the site's Z axis)."""
