@@ -38,6 +38,7 @@ class Views(NamedTuple):
   goal_position: np.ndarray
   arm_joint_positions: np.ndarray
   arm_joint_velocities: np.ndarray
+  site_positions: np.ndarray  # every site's world position (m), a row a site id
 
 
 class ObjectIds(NamedTuple):
@@ -202,7 +203,8 @@ class Physics(dm_mujoco.Physics):
         end_effector_position=raw_data.site_xpos[self.end_effector_id],
         object_position=raw_data.site_xpos[self.object_site_id],
         object_quaternion=raw_data.xquat[self.object_body_id], goal_position=self._goal,
-        arm_joint_positions=self._arm_qpos, arm_joint_velocities=self._arm_qvel)
+        arm_joint_positions=self._arm_qpos, arm_joint_velocities=self._arm_qvel,
+        site_positions=raw_data.site_xpos)
 
   def _listed(self, text_name):
     """Returns the names in the model's custom text `text_name` (none without it)."""

@@ -54,16 +54,30 @@ class StepFacts(NamedTuple):
     return not self.welded and not (self.contacts[0] or self.contacts[1])
 
 
-def _desired_of(physics, placement):
-  """Where `placement`'s object rests once placed (m, three floats): on its goal, or on top
-  of the object it goes on."""
+class RestingPlace(NamedTuple):
+  """Where a placement's object rests once placed, by site: its target site raised by
+  `rises` (m), added in order (the support's half-size, then the object's)."""
+  object_site: int  # the object's centre
+  target_site: int  # its goal's, or the centre of the object it goes on
+  rises: tuple
+
+
+def resting_place(physics, placement):
+  """Returns the `RestingPlace` of `placement` (object, goal, object it goes on), whose sites
+  and half-sizes stay while the episode lasts."""
   obj, goal, on = placement
+  site, half = physics.object_ids(obj).site, physics.object_half_size(obj)
   if on is None:
-    desired = physics.goal_position(goal).tolist()
-  else:
-    desired = physics.object_position(on).tolist()
-    desired[2] += physics.object_half_size(on)
-  desired[2] += physics.object_half_size(obj)
+    return RestingPlace(site, physics.goal_id(goal), (half,))
+  return RestingPlace(site, physics.object_ids(on).site, (physics.object_half_size(on), half))
+
+
+def rest_position(site_positions, place):
+  """Returns where the object of `RestingPlace` `place` rests once placed (m, three floats),
+  from the sites' world positions `site_positions`."""
+  desired = site_positions[place.target_site].tolist()
+  for rise in place.rises:
+    desired[2] += rise
   return desired
 
 
@@ -100,6 +114,7 @@ class PickPlaceTask(base.Task):
     self._drawn = {}  # the values the episode's variation drew, by label
     self.start_layout = None  # the episode's `geometry.Layout` as it starts
     self.start_tool = None  # m, the tool point as the episode starts
+    self.resting = ()  # each placement's `RestingPlace` this episode, in order
     self.obstacles = collisions.ObstacleWatch()
     self._furthest = 0  # the furthest placement under way so far
     self._moved = {}  # placement index -> (s, object being placed) when found undone
@@ -138,6 +153,7 @@ class PickPlaceTask(base.Task):
     common.start_arm(physics, physics.home_arm_pose(), self.open_width(physics))
     physics.forward()
     self.start_layout = geometry.layout(physics, self.plan)
+    self.resting = [resting_place(physics, placement) for placement in self._placements]
     self.start_tool = physics.end_effector_position()
     self.obstacles.reset()
     self._furthest, self._moved, self._watched_state = 0, {}, None
@@ -229,10 +245,10 @@ class PickPlaceTask(base.Task):
     values."""
     if index is None:
       return self.current_facts(physics)[1]
-    placement = self._placements[index]
-    obj = placement[0]
+    obj = self._placements[index][0]
     position, speed, tool, between = physics.grasp_state(obj)
-    return StepFacts(object=position, desired=_desired_of(physics, placement), tool=tool,
+    desired = rest_position(physics.views.site_positions, self.resting[index])
+    return StepFacts(object=position, desired=desired, tool=tool,
                      contacts=physics.finger_contacts(obj), welded=physics.weld_active(obj),
                      speed=speed, between=between, name=obj)
 

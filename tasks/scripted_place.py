@@ -126,12 +126,13 @@ class ScriptedPickPlace(manipulation.PickPlaceTask):
   def get_reward(self, physics):
     """The mean over the plan's placements of each object on its target
     (`rewards.object_on_goal`), measured from where the object rests once placed."""
+    sites = physics.views.site_positions
     total = 0.0
-    for placement in self.placements:  # as `facts` finds each object and where it rests
-      distance = math.dist(physics.object_position(placement[0]).tolist(),
-                           manipulation._desired_of(physics, placement))  # pylint: disable=protected-access
+    for place in self.resting:
+      distance = math.dist(sites[place.object_site].tolist(),
+                           manipulation.rest_position(sites, place))
       total += rewards.object_on_goal(distance, manipulation.TOLERANCE.xy)
-    return total / len(self.placements)
+    return total / len(self.resting)
 
   def get_termination(self, physics):
     if self._machine.failed or self._finished:

@@ -16,7 +16,7 @@ def _resting(env, offset=(0.0, 0.0, 0.0), name=None, yaw=0.0):
   physics = env.physics
   index = [obj for obj, _, _ in env.task.placements].index(
       name or env.task.placements[0][0])
-  desired = manipulation._desired_of(physics, env.task.placements[index])  # pylint: disable=protected-access
+  desired = env.task.facts(physics, index).desired
   physics.set_object_pose(np.add(desired, offset), yaw, name)
   physics.data.qvel[:] = 0.0
   physics.forward()
@@ -48,9 +48,9 @@ def test_an_object_rests_on_its_goal_or_on_the_object_it_goes_on():
   env = suite.load('cx4', 'stack', task_kwargs={'random': 0})
   env.reset()
   physics = env.physics
-  for placement in env.task.placements:
+  for index, placement in enumerate(env.task.placements):
     obj, goal, on = placement
-    desired = manipulation._desired_of(physics, placement)  # pylint: disable=protected-access
+    desired = env.task.facts(physics, index).desired
     if on is None:
       expected = physics.goal_position(goal) + [0, 0, physics.object_half_size(obj)]
     else:

@@ -2,6 +2,8 @@
 a stand-in that answers by name, the task's defaults, each placement's facts read for its own
 object, the scene restored and drawn per episode by name (goals, welds, towers, a support)."""
 
+import types
+
 import numpy as np
 import pytest
 
@@ -15,30 +17,36 @@ from cx4_suite.tasks import pick_place
 
 
 class _Named:
-  """Answers the positions and half-sizes `_desired_of` reads, by name (None: the scene's)."""
+  """Answers the sites and half-sizes `resting_place` reads, by name (None: the scene's)."""
 
-  GOALS = {None: (9.0, 9.0, 0.0), 'bin': (1.0, 2.0, 0.0)}
-  OBJECTS = {None: (8.0, 8.0, 0.0075), 'base': (3.0, 4.0, 0.02), 'red': (5.0, 6.0, 0.01)}
+  GOALS = {None: 0, 'bin': 1}  # site ids
+  OBJECTS = {None: 2, 'base': 3, 'red': 4}
   HALVES = {None: 0.0075, 'base': 0.02, 'red': 0.01}
 
-  def goal_position(self, name=None):
-    return np.array(self.GOALS[name])
+  def goal_id(self, name=None):
+    return self.GOALS[name]
 
-  def object_position(self, name=None):
-    return np.array(self.OBJECTS[name])
+  def object_ids(self, name=None):
+    return types.SimpleNamespace(site=self.OBJECTS[name])
 
   def object_half_size(self, name=None):
     return self.HALVES[name]
 
 
+SITE_POSITIONS = np.array([(9.0, 9.0, 0.0), (1.0, 2.0, 0.0), (8.0, 8.0, 0.0075),
+                           (3.0, 4.0, 0.02), (5.0, 6.0, 0.01)])
+
+
 def test_an_object_rests_on_its_named_goal_its_own_half_size_up():
-  desired = manipulation._desired_of(_Named(), ('red', 'bin', None))  # pylint: disable=protected-access
-  assert desired == [1.0, 2.0, 0.01]
+  place = manipulation.resting_place(_Named(), ('red', 'bin', None))
+  assert place == (4, 1, (0.01,))
+  assert manipulation.rest_position(SITE_POSITIONS, place) == [1.0, 2.0, 0.01]
 
 
 def test_an_object_rests_on_the_named_object_below_both_half_sizes_up():
-  desired = manipulation._desired_of(_Named(), ('red', None, 'base'))  # pylint: disable=protected-access
-  assert desired == pytest.approx([3.0, 4.0, 0.02 + 0.02 + 0.01], abs=1e-15)
+  place = manipulation.resting_place(_Named(), ('red', None, 'base'))
+  assert place == (4, 3, (0.02, 0.01))
+  assert manipulation.rest_position(SITE_POSITIONS, place) == [3.0, 4.0, 0.02 + 0.02 + 0.01]
 
 
 class _Task(manipulation.PickPlaceTask):
@@ -102,13 +110,12 @@ def test_a_placement_found_moved_keeps_the_time_it_was_first_found():
   env.reset()
   task, physics = env.task, env.physics
   first, second = task.placements
-  for placement in (first, second):
-    desired = manipulation._desired_of(physics, placement)  # pylint: disable=protected-access
-    physics.set_object_pose(desired, 0.0, placement[0])
+  for index, placement in enumerate((first, second)):
+    physics.set_object_pose(task.facts(physics, index).desired, 0.0, placement[0])
   physics.forward()
   assert task.current_facts(physics)[0] == 1
-  physics.set_object_pose(np.add(manipulation._desired_of(physics, first), [0.1, 0.0, 0.0]),  # pylint: disable=protected-access
-                          0.0, first[0])
+  physics.set_object_pose(np.add(task.facts(physics, 0).desired, [0.1, 0.0, 0.0]), 0.0,
+                          first[0])
   physics.forward()
   physics.data.time = 0.5
   assert task.current_facts(physics)[0] == 0
@@ -162,14 +169,13 @@ def test_placements_are_watched_each_time_the_state_changes_and_only_then(monkey
   states = {}  # the state the task is in, set by hand
   monkeypatch.setattr(type(task), 'state', property(lambda self: states.get(self)))
   first, second = task.placements
-  for placement in (first, second):
-    desired = manipulation._desired_of(physics, placement)  # pylint: disable=protected-access
-    physics.set_object_pose(desired, 0.0, placement[0])
+  for index, placement in enumerate((first, second)):
+    physics.set_object_pose(task.facts(physics, index).desired, 0.0, placement[0])
   physics.forward()
   states[task] = 'PLACE'
   task.watch_placements(physics)  # a new state: it looks, and finds both placed
-  physics.set_object_pose(np.add(manipulation._desired_of(physics, first), [0.1, 0.0, 0.0]),  # pylint: disable=protected-access
-                          0.0, first[0])
+  physics.set_object_pose(np.add(task.facts(physics, 0).desired, [0.1, 0.0, 0.0]), 0.0,
+                          first[0])
   physics.forward()
   physics.data.time = 0.5
   task.watch_placements(physics)  # the same state: it does not look
