@@ -1,10 +1,5 @@
-"""What a grasp reads of an object each control step, in one read of MuJoCo's data.
-
-mjData keeps all its arrays in one buffer (`mjData.buffer`), so a view of that buffer from
-qpos on gathers the entries of several arrays in one numpy `take`: two numpy calls where
-reading each array takes two of its own (each about 1 us with the caches cooled by a
-physics step).
-"""
+"""What a grasp reads of an object each control step, in one take of MuJoCo's data
+(`data_buffer.DataBuffer`)."""
 
 from typing import NamedTuple
 
@@ -23,13 +18,12 @@ class Gripper(NamedTuple):
 
 class GraspReader:
   """Reads an object's centre, speed, the tool point and whether the object lies between the
-  pads from one `mujoco.MjData`, valid while that data is (until the physics reloads)."""
+  pads from a `data_buffer.DataBuffer`, valid while its data is (until the physics reloads)."""
 
-  def __init__(self, raw_data, gripper):
-    self._raw_data = raw_data
+  def __init__(self, buffer, gripper):
+    self._buffer = buffer
     self._gripper = gripper
-    self._buffer = self._buffer_view()
-    self._indices = {}  # object site id -> indices into the buffer view
+    self._indices = {}  # object site id -> indices into the buffer
 
   def state(self, ids, half):
     """Returns (centre (m, three floats), linear speed (m/s), tool point (m, three floats),
@@ -54,41 +48,15 @@ class GraspReader:
       indices = self._indices[ids.site] = self._read_indices(ids)
     return self._buffer.take(indices).tolist()
 
-  def _buffer_view(self):
-    """Returns a float64 view of mjData's buffer from qpos to the end of the last array
-    `_read_indices` reads."""
-    raw = self._raw_data
-    end = max(self._buffer_offset(array) + array.size for array in (
-        raw.qvel, raw.xpos, raw.xmat, raw.site_xpos))
-    return np.lib.stride_tricks.as_strided(raw.qpos, shape=(end,), strides=(8,),
-                                           writeable=False)
-
-  def _buffer_offset(self, array):
-    """Returns where mjData's float64 `array` starts, in float64s from qpos."""
-    offset = (array.__array_interface__['data'][0]
-              - self._raw_data.qpos.__array_interface__['data'][0])
-    if offset < 0 or offset % 8 or offset // 8 + array.size > self._raw_data.nbuffer // 8:
-      raise ValueError(f'mjData\'s arrays are not laid out in one buffer after qpos'
-                       f' (an array at byte {offset} from qpos)')
-    return offset // 8
-
   def _read_indices(self, ids):
-    """Returns the indices, in the buffer view, of what `_read` reads of object `ids`."""
-    raw, gripper = self._raw_data, self._gripper
-
-    def entries(array, first, count):
-      start = self._buffer_offset(array) + first
-      return list(range(start, start + count))
-
-    def row(array, index, width):
-      return entries(array, index * width, width)
-
+    """Returns the indices, in the buffer, of what `_read` reads of object `ids`."""
+    buffer, gripper = self._buffer, self._gripper
     left, right = gripper.finger_bodies
-    return np.array(row(raw.site_xpos, ids.site, 3) + entries(raw.qvel, ids.dof, 3)
-                    + row(raw.site_xpos, gripper.end_effector_site, 3)
-                    + row(raw.xmat, gripper.gripper_body, 9)
-                    + row(raw.xpos, gripper.gripper_body, 3)
-                    + row(raw.xpos, left, 3) + row(raw.xpos, right, 3))
+    return np.array(buffer.row('site_xpos', ids.site) + buffer.entries('qvel', ids.dof, 3)
+                    + buffer.row('site_xpos', gripper.end_effector_site)
+                    + buffer.row('xmat', gripper.gripper_body)
+                    + buffer.row('xpos', gripper.gripper_body)
+                    + buffer.row('xpos', left) + buffer.row('xpos', right))
 
   def _between(self, values, half):
     """`between` from `_read`'s `values`."""

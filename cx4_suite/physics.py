@@ -18,6 +18,7 @@ from dm_control import mujoco as dm_mujoco
 from cx4_suite import _dm_control
 from cx4_suite import composers as composers_lib
 from cx4_suite import contacts
+from cx4_suite import data_buffer
 from cx4_suite import errors
 from cx4_suite import grasp_reader
 from cx4_suite import model
@@ -195,7 +196,8 @@ class Physics(dm_mujoco.Physics):
     self._geom_size = self.model.ptr.geom_size
     self._site_velocity = np.zeros(6)  # mj_objectVelocity's (angular, linear) result
     self._obstacle_movers = self.robot_geom_ids | self.object_geom_ids
-    self._grasp_reader = grasp_reader.GraspReader(raw_data, grasp_reader.Gripper(
+    self.buffer = data_buffer.DataBuffer(raw_data)
+    self._grasp_reader = grasp_reader.GraspReader(self.buffer, grasp_reader.Gripper(
         self.end_effector_id, self.gripper_body_id, tuple(self.finger_body_ids),
         self.pad_span, self.pad_half_width, self.pad_half_thickness))
     self.views = Views(

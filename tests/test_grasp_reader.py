@@ -1,11 +1,10 @@
 """The one-take grasp reader against the same quantities read array by array from the data."""
 
-import types
-
 import numpy as np
 import pytest
 
 from cx4_suite import composers
+from cx4_suite import data_buffer
 from cx4_suite import grasp_reader
 from cx4_suite import physics as physics_lib
 
@@ -20,7 +19,7 @@ def _physics():
 
 
 def _reader(physics):
-  return grasp_reader.GraspReader(physics.data.ptr, grasp_reader.Gripper(
+  return grasp_reader.GraspReader(data_buffer.DataBuffer(physics.data.ptr), grasp_reader.Gripper(
       physics.end_effector_id, physics.gripper_body_id, tuple(physics.finger_body_ids),
       physics.pad_span, physics.pad_half_width, physics.pad_half_thickness))
 
@@ -46,11 +45,3 @@ def test_an_object_moved_into_the_pads_reads_between_and_out_again_not(physics):
     physics.forward()
     assert reader.between(ids, physics.object_half_size()) is expected
     assert reader.state(ids, physics.object_half_size())[3] is expected
-
-
-def test_data_whose_arrays_are_not_one_buffer_after_qpos_is_refused():
-  raw = types.SimpleNamespace(qpos=np.zeros(4), qvel=np.zeros(4), xpos=np.zeros(6),
-                              xmat=np.zeros(18), site_xpos=np.zeros(6), nbuffer=64)
-  gripper = grasp_reader.Gripper(0, 0, (0, 1), (0.0, 0.01), 0.01, 0.002)
-  with pytest.raises(ValueError, match='not laid out in one buffer after qpos'):
-    grasp_reader.GraspReader(raw, gripper)

@@ -1,0 +1,52 @@
+"""The one-take view of mjData's buffer: each array's rows where MuJoCo keeps them, a take
+that copies, and data that is not one buffer refused."""
+
+import types
+
+import numpy as np
+import pytest
+
+from cx4_suite import data_buffer
+from cx4_suite import physics as physics_lib
+
+
+@pytest.fixture(name='physics')
+def _physics():
+  physics = physics_lib.build_physics()
+  physics.data.qvel[:] = np.arange(physics.model.nv) * 0.1
+  physics.forward()
+  return physics
+
+
+@pytest.mark.parametrize('array', sorted(data_buffer.ARRAYS))
+def test_every_row_of_every_array_reads_as_mujoco_holds_it(physics, array):
+  buffer = data_buffer.DataBuffer(physics.data.ptr)
+  values = getattr(physics.data.ptr, array).reshape(-1, data_buffer.ARRAYS[array])
+  for index in range(len(values)):
+    np.testing.assert_array_equal(buffer.take(np.array(buffer.row(array, index))), values[index])
+
+
+def test_entries_run_across_rows_and_a_take_is_a_copy(physics):
+  buffer = data_buffer.DataBuffer(physics.data.ptr)
+  indices = np.array(buffer.entries('qvel', 2, 5) + buffer.row('site_xpos', 1))
+  taken = buffer.take(indices)
+  np.testing.assert_array_equal(taken, np.concatenate([physics.data.qvel[2:7],
+                                                       physics.data.site_xpos[1]]))
+  taken += 1.0
+  np.testing.assert_array_equal(physics.data.qvel[2:7], np.arange(2, 7) * 0.1)
+
+
+def test_the_view_follows_the_data_and_cannot_write_it(physics):
+  buffer = data_buffer.DataBuffer(physics.data.ptr)
+  index = np.array(buffer.entries('qpos', 0, 1))
+  physics.data.qpos[0] = 0.25
+  assert buffer.take(index).tolist() == [0.25]
+  with pytest.raises(ValueError, match='read-only'):
+    buffer._view[0] = 1.0  # pylint: disable=protected-access
+
+
+def test_data_whose_arrays_are_not_one_buffer_after_qpos_is_refused():
+  raw = types.SimpleNamespace(nbuffer=64, **{name: np.zeros(6 * width)
+                                             for name, width in data_buffer.ARRAYS.items()})
+  with pytest.raises(ValueError, match='not laid out in one buffer after qpos'):
+    data_buffer.DataBuffer(raw)
