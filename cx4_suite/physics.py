@@ -135,10 +135,6 @@ class Physics(dm_mujoco.Physics):
     # None names the scene's own object and goal, as a plan's primitives do.
     self._objects[None] = self._objects[model.OBJECT_BODY]
     self._goals[None] = self._goals[model.GOAL_SITE]
-    default = self._objects[None]
-    self.object_body_id, self.object_geom_id, self.object_site_id = (
-        default.body, default.geom, default.site)
-    self.weld_id, self.goal_site_id = default.weld, self._goals[None]
     self.object_geom_ids = frozenset(ids.geom for ids in self._objects.values())
     self.obstacle_geom_ids = tuple(self._id(obj.mjOBJ_GEOM, name) for name in self._listed(
         composers_lib.OBSTACLES_TEXT))
@@ -192,7 +188,8 @@ class Physics(dm_mujoco.Physics):
     self._arm_ctrl = raw_data.ctrl[self.arm_actuator_ids[0]:self.arm_actuator_ids[-1] + 1]
     self._finger_ctrl = raw_data.ctrl[
         self.finger_actuator_ids[0]:self.finger_actuator_ids[-1] + 1]
-    self._goal = raw_data.site_xpos[self.goal_site_id]
+    default = self._objects[None]
+    self._goal = raw_data.site_xpos[self._goals[None]]
     self._geom_size = self.model.ptr.geom_size
     self._site_velocity = np.zeros(6)  # mj_objectVelocity's (angular, linear) result
     self._obstacle_movers = self.robot_geom_ids | self.object_geom_ids
@@ -203,8 +200,8 @@ class Physics(dm_mujoco.Physics):
     self.views = Views(
         joint_positions=self._joint_qpos, joint_velocities=self._joint_qvel,
         end_effector_position=raw_data.site_xpos[self.end_effector_id],
-        object_position=raw_data.site_xpos[self.object_site_id],
-        object_quaternion=raw_data.xquat[self.object_body_id], goal_position=self._goal,
+        object_position=raw_data.site_xpos[default.site],
+        object_quaternion=raw_data.xquat[default.body], goal_position=self._goal,
         arm_joint_positions=self._arm_qpos, arm_joint_velocities=self._arm_qvel,
         site_positions=raw_data.site_xpos)
 

@@ -249,7 +249,7 @@ def test_a_solver_for_a_site_that_other_joints_move_is_refused():
   env = _load()
   physics = env.physics
   with pytest.raises(ValueError, match='move the site'):
-    ik.DifferentialSolver(physics.model.ptr, physics.object_site_id, physics.arm_qpos_adr,
+    ik.DifferentialSolver(physics.model.ptr, physics.object_ids().site, physics.arm_qpos_adr,
                           physics.arm_dof_adr, physics.arm_joint_range)
 
 

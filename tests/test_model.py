@@ -107,7 +107,7 @@ def test_home_keyframe_is_the_chapter_start_pose_under_both_loaders(base_physics
 
 def test_facts_are_read_from_the_compiled_model(base_physics):
   raw = base_physics.model.ptr
-  weld = base_physics.weld_id
+  weld = base_physics.object_ids().weld
   assert mujoco.mj_id2name(raw, mujoco.mjtObj.mjOBJ_EQUALITY, weld) == model.WELD
   assert raw.eq_type[weld] == mujoco.mjtEq.mjEQ_WELD
   assert [mujoco.mj_id2name(raw, mujoco.mjtObj.mjOBJ_BODY, body)

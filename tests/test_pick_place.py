@@ -63,9 +63,9 @@ def test_weld_relpose_is_computed_so_the_object_does_not_jump():
   relpose = env.physics.model.eq_data[0, 3:6]
   # The gripper's position in the object's frame, measured now, is what the weld holds.
   physics = env.physics
-  rotation = physics.data.xmat[physics.object_body_id].reshape(3, 3)
+  rotation = physics.data.xmat[physics.object_ids().body].reshape(3, 3)
   measured = rotation.T @ (physics.data.xpos[physics.gripper_body_id]
-                           - physics.data.xpos[physics.object_body_id])
+                           - physics.data.xpos[physics.object_ids().body])
   np.testing.assert_allclose(relpose, measured, atol=5e-4)
 
 
