@@ -9,8 +9,8 @@ from a timer or a memory of earlier steps, so a policy that sees the same
 observations can imitate it (benchmarks/learning.py clones one). A plan with
 `move_to` positions adds the one fact it reads besides: the plan's route
 through the episode's start (`routes`), which of whose points the tool has
-passed follows from where it is (`route_target`; a route it could not stay past on is
-refused at load, `check_routes`). Called with
+passed follows from where it is (`expert_routes`, which refuses at load a route the expert
+could not stay past on). Called with
 anything, a dm_env `TimeStep` or a Gymnasium observation, flattened or not, it
 reads the task's observation of the current physics itself.
 
@@ -33,16 +33,14 @@ the last decision's phase (`PICK_PLACE_PHASES`, `REACH_PHASES`).
 """
 
 import math
-from typing import NamedTuple
 
 import numpy as np
 
-from cx4_suite import errors
 from cx4_suite import ik
 from cx4_suite import model
 from cx4_suite import plans
-from cx4_suite.plans import geometry
 from cx4_suite.tasks import common
+from cx4_suite.tasks import expert_routes
 
 CRUISE_SPEED = 0.1  # m/s the lead law asks for; the tool overshoots it early in a motion
 REFERENCE_SPEED = 0.15  # m/s a Cartesian reference cruises at (3 mm a step)
@@ -63,10 +61,8 @@ OPEN_FRACTION = 0.9  # of the finger travel: open enough to pass around the obje
 CLOSED_FRACTION = 0.1  # of the finger travel: closed on nothing
 TURN_ALIGNED = 0.03  # rad between the finger axis and the object's face normal
 PLACED_HEIGHT = 0.002  # m from the resting height at which the object is let go
-CARRY_SLACK = 0.01  # m below the carry height at which the carry climbs again
 LIFTED = 0.003  # m: an object this far above the floor has left it
 LOWERING = 0.002  # m below the carry height: a carried object near the goal is on its way down
-ROUTE_REACHED = 0.01  # m short of a move_to position's plane at which the tool has passed it
 
 PICK_PLACE_PHASES = ('approach', 'descend', 'close', 'reopen', 'lift', 'carry', 'lower',
                      'open', 'retreat')
@@ -229,128 +225,6 @@ class _Expert:
     raise NotImplementedError
 
 
-def check_followable(plan):
-  """Refuses a plan the packaged expert cannot follow, naming the primitive: a `wait` (the
-  expert has no clock) and a `move_to` after the last `place` (the expert's episode ends
-  with its last placement).
-
-  Raises:
-    InvalidParameterError: naming the plan step.
-  """
-  last_place = max(index for index, primitive in enumerate(plan)
-                   if isinstance(primitive, plans.Place))
-  for index, primitive in enumerate(plan):
-    if isinstance(primitive, plans.Wait) or (isinstance(primitive, plans.MoveTo)
-                                             and index > last_place):
-      raise errors.InvalidParameterError(
-          f"plan step {index} ({primitive!r}) cannot be followed by the agents' expert, which"
-          ' decides from the observation without a clock and ends with the last placement:'
-          " leave it out of a plan with controller='agent'", parameter='plan', value=primitive)
-
-
-class _Route(NamedTuple):
-  """The plan's points between two of the expert's own phases, where they include a move_to:
-  each (state, point), the tool's, m, and the point the tool leaves for the first."""
-  points: tuple
-  before: tuple
-
-
-def routes(plan, params, layout, start):
-  """Returns ([carry route of each placement], [approach route of each]) of `plan` through
-  `layout` (`geometry.waypoints`) from the tool point `start` (m): a carry's LIFT and move_to
-  positions before its MOVE, an approach's RETREAT and move_to positions before its
-  APPROACH; None for one without a move_to (the expert's own phases then take it)."""
-  carries, approaches = [], []
-  points, before, previous = [], None, tuple(start)
-  for waypoint in geometry.waypoints(plan, params, layout):
-    state, point = waypoint.state, tuple(waypoint.point.tolist())
-    if state in (plans.MOVE, plans.APPROACH):
-      followed = any(kind == plans.MOVE_TO for kind, _ in points)
-      (carries if state == plans.MOVE else approaches).append(
-          _Route(tuple(points), before) if followed else None)
-      points = []
-    elif state in (plans.LIFT, plans.RETREAT, plans.MOVE_TO):
-      if not points:
-        before = previous
-      points.append((state, point))
-    previous = point
-  return carries, approaches
-
-
-def check_routes(plan, params, layouts, start):
-  """Refuses a plan with a route point the expert would not stay past in one of `layouts`
-  (the load-time checks', `geometry.Layout`s) from the tool point `start` (m).
-
-  Which route points the tool has passed follows from where it is (`route_target`), so the
-  leg after a point must keep the tool past it: beyond a move_to position's plane (within
-  ROUTE_REACHED), as high as a LIFT or RETREAT point (within CARRY_SLACK). A next point
-  behind that plane or below that height would turn the expert back before it got there.
-
-  Raises:
-    InvalidParameterError: naming the route point and the next one.
-  """
-  for layout in layouts:
-    ends = {plans.MOVE: [], plans.APPROACH: []}
-    for waypoint in geometry.waypoints(plan, params, layout):
-      if waypoint.state in ends:
-        ends[waypoint.state].append(tuple(waypoint.point.tolist()))
-    carries, approaches = routes(plan, params, layout, start)
-    for found, end in zip(carries + approaches, ends[plans.MOVE] + ends[plans.APPROACH]):
-      if found is not None:
-        _check_legs(found, end)
-
-
-def _check_legs(route, end):
-  """Refuses a `route` (ending at `end`, m) with a leg that leaves the tool short of the
-  point it starts from, as `route_target` judges it."""
-  sources = [route.before] + [point for _, point in route.points[:-1]]
-  targets = [point for _, point in route.points[1:]] + [end]
-  for (state, point), source, target in zip(route.points, sources, targets):
-    if state == plans.MOVE_TO:
-      way = [p - s for p, s in zip(point, source)]
-      length = math.sqrt(sum(w * w for w in way))
-      behind = -sum((t - p) * w for t, p, w in zip(target, point, way)) / length if length else 0.0
-      short, allowed = behind, ROUTE_REACHED
-      what = f'lies {behind:.3f} m behind its plane'
-    else:
-      short, allowed = point[2] - target[2], CARRY_SLACK
-      what = f'lies {short:.3f} m below it'
-    if short > allowed:
-      shown = tuple(round(v, 4) for v in target)
-      raise errors.InvalidParameterError(
-          f"the agents' expert cannot follow the plan's {state} point"
-          f' {tuple(round(v, 4) for v in point)}: the next point, {shown}, {what} (at most'
-          f' {allowed:g} m), and the expert, which judges from where the tool is which points'
-          " it has passed, would turn back to it: move the move_to positions, or leave them"
-          " out of a plan with controller='agent'", parameter='plan')
-
-
-def route_target(route, tool):
-  """Returns (state, tool target) of the point of `route` after the last the tool has passed,
-  or None once it has passed them all: a LIFT or RETREAT point once the tool is as high
-  (within CARRY_SLACK), a move_to position once the tool is beyond, or within ROUTE_REACHED
-  of, the plane through it across the way it is reached."""
-  if route is None:
-    return None
-  passed = -1
-  froms = [route.before] + [point for _, point in route.points[:-1]]
-  for index, ((state, point), source) in enumerate(zip(route.points, froms)):
-    if state == plans.MOVE_TO:
-      way = [p - s for p, s in zip(point, source)]
-      length = math.sqrt(sum(w * w for w in way))
-      along = sum((t - p) * w for t, p, w in zip(tool, point, way))
-      if along > -ROUTE_REACHED * length:
-        passed = index
-    elif tool[2] >= point[2] - CARRY_SLACK:
-      passed = index
-  if passed + 1 == len(route.points):
-    return None
-  state, point = route.points[passed + 1]
-  if state == plans.MOVE_TO:
-    return state, list(point)
-  return state, [tool[0], tool[1], point[2]]  # straight up, as the plan's LIFT or RETREAT
-
-
 class PickPlaceExpert(_Expert):
   """Picks the object up, carries it over the goal, sets it down and lets go.
 
@@ -364,8 +238,9 @@ class PickPlaceExpert(_Expert):
   A plan with `move_to` positions is followed through them: a carry that passes some
   first rises as the plan's LIFT does and passes each in turn (`carry`), an approach
   that passes some first rises as the plan's RETREAT does (`retreat`) and passes each
-  (`approach`); which it has passed follows from where the tool is (`route_target`),
-  the route from the plan through the episode's start (`routes`).
+  (`approach`); which it has passed follows from where the tool is
+  (`expert_routes.route_target`), the route from the plan through the episode's start
+  (`expert_routes.routes`).
   """
 
   phases = PICK_PLACE_PHASES
@@ -395,7 +270,7 @@ class PickPlaceExpert(_Expert):
     layout = self._task.start_layout
     if layout is not self._layout:
       self._layout = layout
-      self._routes = routes(self._task.plan, self._task.params, layout,
+      self._routes = expert_routes.routes(self._task.plan, self._task.params, layout,
                             self._task.start_tool)
     carries, approaches = self._routes
     return (carries if carrying else approaches)[index]
@@ -435,17 +310,17 @@ class PickPlaceExpert(_Expert):
         return 'close', tool, None, max(0.0, opening - CLOSE_STEP)  # still squeezing
       if placed:
         return 'open', tool, None, open_width
-      via = self._routed and route_target(self._route(index, True), tool)
+      via = self._routed and expert_routes.route_target(self._route(index, True), tool)
       if via:
         return ('lift' if via[0] == plans.LIFT else 'carry'), via[1], None, closed
       if off_goal <= ALIGNED or descending:
         return 'lower', [t + d - o for t, d, o in zip(tool, desired, obj)], None, closed
-      if climb > CARRY_SLACK:
+      if climb > expert_routes.CARRY_SLACK:
         return 'lift', [tool[0], tool[1], tool[2] + climb], None, closed
       return 'carry', [tool[0] + off_x, tool[1] + off_y, tool[2] + climb], None, closed
     if placed:
       return 'retreat', [tool[0], tool[1], obj[2] + self._approach], None, open_width
-    via = self._routed and route_target(self._route(index, False), tool)
+    via = self._routed and expert_routes.route_target(self._route(index, False), tool)
     if via:
       return ('retreat' if via[0] == plans.RETREAT else 'approach'), via[1], None, open_width
     return self._pick(observation, tool, obj, opening)
@@ -462,7 +337,7 @@ class PickPlaceExpert(_Expert):
       turned = abs(turn_between(current, axis)) <= TURN_ALIGNED
     to_grasp = math.dist(tool, grasp)
     hover = obj[2] + self._approach
-    lowered = tool[2] < hover - CARRY_SLACK  # on the way down: small drifts are corrected
+    lowered = tool[2] < hover - expert_routes.CARRY_SLACK  # on the way down: small drifts are corrected
     off = math.hypot(tool[0] - obj[0], tool[1] - obj[1])
     over = off <= (STILL_ALIGNED if lowered else ALIGNED)
     if over and turned:

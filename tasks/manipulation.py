@@ -306,7 +306,6 @@ class PickPlaceTask(base.Task):
     time, by = self._moved[index]
     return f'; it had rested there, and was found moved at {time:.2f} s, while {by!r} was placed'
 
-
   def scene_observations(self, physics):
     """Returns the scripted variant's observations of the scene, each a new array, in the
     alphabetical order of their names (the order every flattening keeps)."""

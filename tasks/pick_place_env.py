@@ -24,7 +24,7 @@ from cx4_suite.tasks import actions as actions_lib
 from cx4_suite.tasks import agent_place
 from cx4_suite.tasks import checks
 from cx4_suite.tasks import common
-from cx4_suite.tasks import experts
+from cx4_suite.tasks import expert_routes
 from cx4_suite.tasks import obstacles
 from cx4_suite.tasks import overlaps
 from cx4_suite.tasks import rewards
@@ -137,7 +137,7 @@ def _check_arguments(physics, params, plan, controller, action, reward, terminat
   scene_checks.check_in_scene(plan, physics.object_names(), physics.goal_names(),
                        physics.object_starts(), common.CONTROL_TIMESTEP)
   if controller == 'agent':
-    experts.check_followable(plan)
+    expert_routes.check_followable(plan)
   checks.check_lift(params, common.CONTROL_TIMESTEP)
   _check_variation(physics.variation, randomize)
   return terminate_on_success, randomize
@@ -177,7 +177,7 @@ def _check_scene(physics, params, tolerance, names, origins, plan, task, randomi
   obstacles.check_start(physics, support)
   obstacles.check_plan(physics, params, layouts, plan)
   if isinstance(task, agent_place.AgentPickPlace):
-    experts.check_routes(plan, params, layouts, physics.end_effector_position())
+    expert_routes.check_routes(plan, params, layouts, physics.end_effector_position())
 
 
 def _layouts(physics, plan, randomize, separation):

@@ -65,6 +65,9 @@ MODULES = {
                                      ''),
     'cx4_suite/tasks/experts.py': (['tests/test_experts_units.py', 'tests/test_expert_routes.py',
                                     'tests/test_experts.py'], 'not slow'),
+    'cx4_suite/tasks/expert_routes.py': (['tests/test_expert_routes.py',
+                                          'tests/test_experts_units.py', 'tests/test_experts.py'],
+                                         'not slow'),
     'cx4_suite/sweeps.py': (['tests/test_sweeps_units.py', 'tests/test_sweep.py'], 'not slow'),
 }
 ROWS_MARK = 'make mutation rows'  # the HTML comment of TESTING.md that holds its rows as JSON

@@ -14,6 +14,7 @@ _FSM = 'cx4_suite/fsm.py'
 _SCENES = 'cx4_suite/tasks/scenes.py'
 _MANIPULATION = 'cx4_suite/tasks/manipulation.py'
 _EXPERTS = 'cx4_suite/tasks/experts.py'
+_EXPERT_ROUTES = 'cx4_suite/tasks/expert_routes.py'
 _OBSTACLES = 'cx4_suite/tasks/obstacles.py'
 _FLOOR_Z_DROPPED = 'the height is sliced off ([:2]): the floor points are the same'
 _HOLD_READS_NOTHING = ('_step_hold reads nothing of the physics (its first line deletes it): it'
@@ -231,7 +232,7 @@ EQUIVALENTS = (
     (_EXPERTS, 'reference_step',
      'step = min(REFERENCE_SPEED, math.sqrt(2.0 / ACCELERATION * distance)) *'
      ' common.CONTROL_TIMESTEP', _UNIT_ACCELERATION),
-    (_EXPERTS, 'check_followable', 'and index >= last_place):',
+    (_EXPERT_ROUTES, 'check_followable', 'and index >= last_place):',
      'the primitive at last_place is a Place, never a MoveTo: index == last_place refuses'
      ' nothing either way'),
     (_EXPERTS, 'PickPlaceExpert.__init__', 'self._layout = self._routes = ""',
@@ -243,7 +244,7 @@ EQUIVALENTS = (
      'joint_velocities holds the six arm joints and the two fingers (8 entries): [6:9] is'
      ' [6:8]'),
     (_EXPERTS, 'PickPlaceExpert.decide',
-     'via = self._routed and route_target(self._route(index, None), tool)',
+     'via = self._routed and expert_routes.route_target(self._route(index, None), tool)',
      'None is false, as False is: _route gives the approach route either way'),
     (_RESULTS, 'Writer.write', 'allow_nan=None).encode() + NEWLINE', _ALLOW_NAN_NONE),
     (_SWEEPS, '_value_key',

@@ -9,7 +9,7 @@ from cx4_suite import errors
 from cx4_suite import fsm
 from cx4_suite import plans
 from cx4_suite.plans import geometry
-from cx4_suite.tasks import experts
+from cx4_suite.tasks import expert_routes
 from cx4_suite.tasks import pick_place
 
 HALF = 0.0075  # m
@@ -26,7 +26,7 @@ def _layout(object_xy, goal_xy=(0.2, -0.2)):
 
 
 def test_the_rules_are_a_centimetre():
-  assert experts.ROUTE_REACHED == 0.01 and experts.CARRY_SLACK == 0.01
+  assert expert_routes.ROUTE_REACHED == 0.01 and expert_routes.CARRY_SLACK == 0.01
 
 
 @pytest.mark.parametrize('object_x', [0.291, 0.4])
@@ -34,13 +34,13 @@ def test_an_approach_whose_object_lies_within_a_centimetre_behind_the_move_to_is
     object_x):
   """From (0.2, 0, 0.2) through move_to (0.3, 0, 0.2): the approach point over the object lies
   9 mm back along x, or 10 cm ahead."""
-  experts.check_routes(plans.move_to((0.3, 0.0, 0.2)) + plans.pick_and_place(), PARAMS,
+  expert_routes.check_routes(plans.move_to((0.3, 0.0, 0.2)) + plans.pick_and_place(), PARAMS,
                        [_layout((object_x, 0.1))], (0.2, 0.0, 0.2))
 
 
 def test_an_approach_whose_object_lies_past_a_centimetre_behind_the_move_to_is_refused():
   with pytest.raises(errors.InvalidParameterError) as refused:
-    experts.check_routes(plans.move_to((0.3, 0.0, 0.2)) + plans.pick_and_place(), PARAMS,
+    expert_routes.check_routes(plans.move_to((0.3, 0.0, 0.2)) + plans.pick_and_place(), PARAMS,
                          [_layout((0.289, 0.1))], (0.2, 0.0, 0.2))
   assert str(refused.value) == (
       "the agents' expert cannot follow the plan's MOVE_TO point (0.3, 0.0, 0.2): the next"
@@ -50,7 +50,7 @@ def test_an_approach_whose_object_lies_past_a_centimetre_behind_the_move_to_is_r
 
 def test_every_layout_is_checked():
   with pytest.raises(errors.InvalidParameterError, match='lies 0.011 m behind'):
-    experts.check_routes(plans.move_to((0.3, 0.0, 0.2)) + plans.pick_and_place(), PARAMS,
+    expert_routes.check_routes(plans.move_to((0.3, 0.0, 0.2)) + plans.pick_and_place(), PARAMS,
                          [_layout((0.4, 0.1)), _layout((0.289, 0.1))], (0.2, 0.0, 0.2))
 
 
@@ -62,12 +62,12 @@ def _carry_over(height):
 
 @pytest.mark.parametrize('height', [0.1335, 0.2])
 def test_a_move_to_within_a_centimetre_below_the_lift_is_followed(height):
-  experts.check_routes(_carry_over(height), PARAMS, [_layout((0.2, 0.2))], (0.2, 0.2, 0.2))
+  expert_routes.check_routes(_carry_over(height), PARAMS, [_layout((0.2, 0.2))], (0.2, 0.2, 0.2))
 
 
 def test_a_move_to_past_a_centimetre_below_the_lift_is_refused():
   with pytest.raises(errors.InvalidParameterError) as refused:
-    experts.check_routes(_carry_over(0.1315), PARAMS, [_layout((0.2, 0.2))], (0.2, 0.2, 0.2))
+    expert_routes.check_routes(_carry_over(0.1315), PARAMS, [_layout((0.2, 0.2))], (0.2, 0.2, 0.2))
   assert str(refused.value) == (
       "the agents' expert cannot follow the plan's LIFT point (0.2, 0.2, 0.1425): the next"
       ' point, (0.2, 0.1, 0.1315), lies 0.011 m below it (at most 0.01 m)' + ADVICE)

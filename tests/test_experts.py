@@ -15,6 +15,7 @@ from cx4_suite import evaluation
 from cx4_suite import plans
 from cx4_suite import suite
 from cx4_suite.distributions import Uniform
+from cx4_suite.tasks import expert_routes
 from cx4_suite.tasks import experts
 from cx4_suite.tasks import pick_place
 
@@ -93,7 +94,7 @@ def test_the_expert_decides_from_the_observation_alone(task_name, kwargs):
   assert phases <= set(expert.phases) and len(phases) >= (1 if task_name == 'reach' else 7)
 
 
-ROUTE = experts._Route(points=((plans.LIFT, (0.18, 0.0, 0.1425)),  # pylint: disable=protected-access
+ROUTE = expert_routes.Route(points=((plans.LIFT, (0.18, 0.0, 0.1425)),
                                (plans.MOVE_TO, (0.18, 0.2, 0.16)),
                                (plans.MOVE_TO, (0.18, 0.3, 0.16))), before=(0.18, 0.0, 0.0225))
 
@@ -107,7 +108,7 @@ ROUTE = experts._Route(points=((plans.LIFT, (0.18, 0.0, 0.1425)),  # pylint: dis
     ((0.18, 0.3, 0.13), None),  # lowering below the last via: passed, the expert's own phases
 ])
 def test_the_route_heads_for_the_point_after_the_last_one_passed(tool, target):
-  assert experts.route_target(ROUTE, list(tool)) == target
+  assert expert_routes.route_target(ROUTE, list(tool)) == target
 
 
 @pytest.mark.parametrize('plan, refused', [
@@ -118,7 +119,7 @@ def test_the_route_heads_for_the_point_after_the_last_one_passed(tool, target):
 ])
 def test_the_agents_refuse_a_plan_their_expert_cannot_follow_naming_the_step(plan, refused):
   if refused is None:
-    experts.check_followable(plan)
+    expert_routes.check_followable(plan)
     return
   with pytest.raises(errors.InvalidParameterError, match=re.escape(refused)):
     pick_place.plan_task(plan, controller='agent')

@@ -13,6 +13,7 @@ from cx4_suite import fsm
 from cx4_suite import model
 from cx4_suite import plans
 from cx4_suite.plans import geometry
+from cx4_suite.tasks import expert_routes
 from cx4_suite.tasks import experts
 from cx4_suite.tasks import rewards
 
@@ -282,15 +283,15 @@ def test_the_radial_axis_points_from_the_base_axis():
 
 def test_a_plan_the_expert_cannot_follow_is_refused_naming_its_step():
   with pytest.raises(errors.InvalidParameterError) as error:
-    experts.check_followable(plans.pick_and_place() + plans.move_to((0.2, 0.1, 0.2)))
+    expert_routes.check_followable(plans.pick_and_place() + plans.move_to((0.2, 0.1, 0.2)))
   assert str(error.value) == (
       "plan step 2 (move_to(position=(0.2, 0.1, 0.2))) cannot be followed by the agents' expert,"
       ' which decides from the observation without a clock and ends with the last placement:'
       " leave it out of a plan with controller='agent'")
   assert error.value.parameter == 'plan' and error.value.value == plans.move_to((0.2, 0.1, 0.2))
-  experts.check_followable(plans.pick() + plans.move_to((0.2, 0.1, 0.2)) + plans.place())
+  expert_routes.check_followable(plans.pick() + plans.move_to((0.2, 0.1, 0.2)) + plans.place())
   with pytest.raises(errors.InvalidParameterError, match='^plan step 0 .wait'):
-    experts.check_followable(plans.wait(0.5) + plans.pick_and_place())
+    expert_routes.check_followable(plans.wait(0.5) + plans.pick_and_place())
 
 
 def test_the_reach_expert_heads_for_the_target():
@@ -349,9 +350,9 @@ def test_the_routes_are_the_plans_points_through_its_move_to_positions():
   layout = geometry.Layout({'target_object': ([0.2, 0.3, HALF], HALF),
                          'red': ([0.3, 0.3, HALF], HALF)},
                         {'goal_position': [0.2, 0.0, 0.0], 'bin': [0.3, 0.0, 0.0]})
-  carries, approaches = experts.routes(plan, fsm.PickPlaceParams(), layout, (0.2, 0.3, 0.2))
+  carries, approaches = expert_routes.routes(plan, fsm.PickPlaceParams(), layout, (0.2, 0.3, 0.2))
   lift = (0.2, 0.3, HALF + GRASP + 0.12)
-  route = experts._Route  # pylint: disable=protected-access
+  route = expert_routes.Route
   assert carries[0] == route(((plans.LIFT, lift), (plans.MOVE_TO, (0.25, 0.1, 0.2))),
                              before=(0.2, 0.3, HALF + GRASP))
   assert carries[1] is None and approaches[0] is None
@@ -359,7 +360,7 @@ def test_the_routes_are_the_plans_points_through_its_move_to_positions():
   retreat = (0.2, 0.0, HALF + GRASP + 0.05)
   assert approaches[1] == route(((plans.RETREAT, retreat), (plans.MOVE_TO, (0.3, 0.2, 0.2))),
                                 before=placed)
-  assert experts.route_target(None, (0.0, 0.0, 0.0)) is None
+  assert expert_routes.route_target(None, (0.0, 0.0, 0.0)) is None
 
 
 def test_the_goal_is_judged_across_as_along():
@@ -569,24 +570,24 @@ def test_the_face_normal_of_a_tilted_cube_is_horizontal_and_of_unit_length():
 def _two_point_route():
   """A route from (-1, 0, 0.2) through the move_to positions (0, 0, 0.2), then (0, 1, 0.2):
   the first is reached along x, 1 m long, so passed within 1 cm of the plane x = 0."""
-  route = experts._Route  # pylint: disable=protected-access
+  route = expert_routes.Route
   return route(((plans.MOVE_TO, (0.0, 0.0, 0.2)), (plans.MOVE_TO, (0.0, 1.0, 0.2))),
                before=(-1.0, 0.0, 0.2))
 
 
 def test_a_move_to_position_is_passed_only_beyond_1_cm_short_of_its_plane():
   route = _two_point_route()
-  assert experts.route_target(route, (-0.01, 0.0, 0.2)) == (plans.MOVE_TO, [0.0, 0.0, 0.2])
-  assert experts.route_target(route, (-0.01 + EPSILON, 0.0, 0.2)) == (
+  assert expert_routes.route_target(route, (-0.01, 0.0, 0.2)) == (plans.MOVE_TO, [0.0, 0.0, 0.2])
+  assert expert_routes.route_target(route, (-0.01 + EPSILON, 0.0, 0.2)) == (
       plans.MOVE_TO, [0.0, 1.0, 0.2])
 
 
 def test_a_lift_point_is_passed_once_the_tool_is_within_1_cm_of_its_height():
-  route = experts._Route(((plans.LIFT, (0.0, 0.0, 0.2)), (plans.MOVE_TO, (0.3, 0.0, 0.2))),
-                         before=(0.0, 0.0, 0.05))  # pylint: disable=protected-access
-  assert experts.route_target(route, (0.0, 0.0, 0.2 - 0.01)) == (
+  route = expert_routes.Route(((plans.LIFT, (0.0, 0.0, 0.2)), (plans.MOVE_TO, (0.3, 0.0, 0.2))),
+                              before=(0.0, 0.0, 0.05))
+  assert expert_routes.route_target(route, (0.0, 0.0, 0.2 - 0.01)) == (
       plans.MOVE_TO, [0.3, 0.0, 0.2])
-  assert experts.route_target(route, (0.0, 0.0, 0.2 - 0.01 - EPSILON)) == (
+  assert expert_routes.route_target(route, (0.0, 0.0, 0.2 - 0.01 - EPSILON)) == (
       plans.LIFT, [0.0, 0.0, 0.2])
 
 
@@ -707,7 +708,7 @@ def test_an_approach_through_a_move_to_rises_as_the_plan_retreats_then_passes_it
 def test_a_plan_that_starts_with_a_move_to_has_an_approach_route_from_the_start():
   layout = geometry.Layout({'target_object': ([0.2, 0.3, HALF], HALF)},
                         {'goal_position': [0.2, 0.0, 0.0]})
-  _, approaches = experts.routes(plans.move_to((0.25, 0.05, 0.2)) + plans.pick_and_place(),
+  _, approaches = expert_routes.routes(plans.move_to((0.25, 0.05, 0.2)) + plans.pick_and_place(),
                                  fsm.PickPlaceParams(), layout, (0.3, 0.0, 0.2))
-  assert approaches[0] == experts._Route(  # pylint: disable=protected-access
+  assert approaches[0] == expert_routes.Route(
       ((plans.MOVE_TO, (0.25, 0.05, 0.2)),), before=(0.3, 0.0, 0.2))
