@@ -114,7 +114,7 @@ class PickPlaceTask(base.Task):
     self._drawn = {}  # the values the episode's variation drew, by label
     self.start_layout = None  # the episode's `geometry.Layout` as it starts
     self.start_tool = None  # m, the tool point as the episode starts
-    self.resting = ()  # each placement's `RestingPlace` this episode, in order
+    self.resting = ()  # each placement's `RestingPlace` (this episode's, once one runs)
     self.obstacles = collisions.ObstacleWatch()
     self._furthest = 0  # the furthest placement under way so far
     self._moved = {}  # placement index -> (s, object being placed) when found undone
@@ -126,13 +126,14 @@ class PickPlaceTask(base.Task):
   varies_scene = True
 
   def set_up(self, physics):
-    """Builds the arm's IK solver; keeps the model's pristine welds and goals, and what of the
-    scene varies."""
+    """Builds the arm's IK solver; keeps the model's pristine welds and goals, what of the
+    scene varies, and where each placement's object rests (found again every episode)."""
     super().set_up(physics)
     self._ik = ik.arm_solver(physics)
     self._weld_data = physics.model.eq_data.copy()
     self._goals = {name: physics.goal_position(name) for name in physics.goal_names()}
     self._variation = physics.variation
+    self.resting = [resting_place(physics, placement) for placement in self._placements]
 
   @property
   def solver(self):
