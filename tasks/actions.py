@@ -92,10 +92,29 @@ class JointActions:
     # `_to_range`'s (high - low) / 2, once: (a + 1) / 2 (high - low) = (a + 1) ((high - low)
     # / 2) bit for bit, halving being exact.
     self._half_span = 0.5 * (self._high - self._low)
-    self._targets = np.empty(len(self._low))  # rad, the servo targets being written
+    # The same bounds as floats, for the per-step writes.
+    self._ranges = tuple(zip(self._half_span.tolist(), self._low.tolist()))
     self.travel = float(ranges[physics.finger_actuator_ids[0], 1])
     self.spec = _spec(JOINT_NAMES)
     self.check = common.ActionCheck(self.spec)
+    self._views = self._controls = None  # see `_controls_of`
+
+  def __getstate__(self):
+    """Returns the state without the view of the physics' controls (a copy's would be a
+    detached array; it is taken again from the physics the copy steps)."""
+    state = self.__dict__.copy()
+    state['_views'] = state['_controls'] = None
+    return state
+
+  def _controls_of(self, physics):
+    """Returns a view of the controls of the arm's servos and the fingers' (contiguous, in
+    that order), taken again whenever the physics' own views are new (a reload, another
+    physics)."""
+    views = physics.views
+    if views is not self._views:
+      first, last = physics.arm_actuator_ids[0], physics.finger_actuator_ids[-1]
+      self._views, self._controls = views, physics.data.ptr.ctrl[first:last + 1]
+    return self._controls
 
   def reset(self, physics):
     """Starts an episode."""
@@ -105,16 +124,21 @@ class JointActions:
     """Returns the action mode's own observations: none (joint actions keep no state)."""
     return {}
 
+  observation_sizes = ()  # (name, size) of each of `observations`, in the order of its values
+
+  def observation_values(self):
+    """Returns the values of `observations` as floats, in the order of `observation_sizes`."""
+    return ()
+
   def apply(self, action, physics):
-    """Writes the servo targets of a checked `action` (`_to_range` of each value, in three
-    steps in place); returns the finger opening (m)."""
-    targets = self._targets
-    np.add(action[:6], 1.0, out=targets)
-    targets *= self._half_span
-    targets += self._low
-    physics.set_arm_targets(targets)
-    opening = _to_range(float(action[6]), 0.0, self.travel)
-    physics.set_gripper_opening(opening)
+    """Writes the servo targets of a checked `action` (`_to_range` of each value, as
+    floats: (a + 1) ((high - low) / 2) + low, bit for bit `_to_range`'s, halving being
+    exact) and both fingers' target in one assignment; returns the finger opening (m)."""
+    *arm, grip = action.tolist()
+    opening = _to_range(grip, 0.0, self.travel)
+    targets = [(value + 1.0) * half + low for value, (half, low) in zip(arm, self._ranges)]
+    targets += (opening, opening)
+    self._controls_of(physics)[:] = targets
     return opening
 
   def action_for(self, joint_targets, opening):
@@ -219,6 +243,13 @@ class EndEffectorDeltaActions:
     (m) and the fingers' reference axis (its horizontal x, y)."""
     return {'finger_reference': np.array(self.finger_reference[:2]),
             'reference_position': np.array(self.reference)}
+
+  observation_sizes = (('finger_reference', 2), ('reference_position', 3))
+
+  def observation_values(self):
+    """Returns the values of `observations` as floats, in the order of `observation_sizes`."""
+    x, y, _ = self.finger_reference
+    return (x, y, *self.reference)
 
   def action_for(self, position, finger_axis, opening, reference, finger_reference):
     """Returns the action that moves the references, `reference` (m) and the horizontal

@@ -9,17 +9,23 @@ Both judge success as `manipulation.PickPlaceTask` does: by where the object res
 so a cube pushed onto its goal and left there succeeds too.
 """
 
+import math
+
 import numpy as np
 
 from cx4_suite import failures
+from cx4_suite import model
 from cx4_suite.tasks import base
 from cx4_suite.tasks import experts
 from cx4_suite.tasks import manipulation
+from cx4_suite.tasks import observations
 from cx4_suite.tasks import rewards
 from cx4_suite.tasks import scenes
 
 AGENT_CLOSED_FRACTION = 0.2  # fingers closing past this fraction of the travel grasp
 AGENT_OPEN_FRACTION = 0.5  # a commanded opening above this fraction of the travel releases
+# The chapter's one placement: the scene's own object onto its own goal.
+CHAPTER_PLACEMENT = ((model.OBJECT_BODY, model.GOAL_SITE, None),)
 _FLAGS = {False: np.zeros(1), True: np.ones(1)}  # a flag's observation, copied
 
 
@@ -56,21 +62,28 @@ class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
     self._actions.reset(physics)
     self._step_facts = None
     self._opening = physics.finger_opening()
+    self._half_size = physics.object_half_size(model.OBJECT_BODY)  # m, drawn with the scene
+
+  def set_up(self, physics):
+    super().set_up(physics)
+    # m: a commanded opening above this releases the weld, and fingers closing past
+    # `_closed` grasp (never, for a friction grasp)
+    self._release_above, self._closed = math.inf, -math.inf
+    if self.params.grasp == 'weld':
+      self._release_above = AGENT_OPEN_FRACTION * self._actions.travel
+      self._closed = AGENT_CLOSED_FRACTION * self._actions.travel
+    self._chapter_placement = self._placements == CHAPTER_PLACEMENT
+    self._half_size = physics.object_half_size(model.OBJECT_BODY)  # m, again each episode
 
   def before_step(self, action, physics):
-    action = self._actions.check(action)
-    opening = self._actions.apply(action, physics)
-    if self.params.grasp == 'weld' and opening > AGENT_OPEN_FRACTION * self._actions.travel:
+    actions = self._actions
+    if actions.apply(actions.check(action), physics) > self._release_above:
       for name in self._picked:
         physics.release_weld(name)
 
-  def _grasp(self, physics, opening):
-    """Switches on the weld of a picked object the fingers closed around this step, their
-    `opening` (m) now."""
-    before, self._opening = self._opening, opening
-    closed = AGENT_CLOSED_FRACTION * self._actions.travel
-    if not before >= closed > self._opening:
-      return
+  def _grasp(self, physics):
+    """Switches on the weld of a picked object the fingers closed around this step, unless
+    one is welded already."""
     if any(physics.weld_active(name) for name in self._picked):
       return
     for name in self._picked:
@@ -104,8 +117,9 @@ class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
     if physics.obstacle_geom_ids:
       self.watch_obstacles(physics)
     opening = physics.finger_opening()  # the step's one reading, kept with its facts
-    if self.params.grasp == 'weld':
-      self._grasp(physics, opening)
+    before, self._opening = self._opening, opening
+    if before >= self._closed > opening:
+      self._grasp(physics)
     self._gather(physics, opening)
     super().after_step(physics)
 
@@ -125,7 +139,9 @@ class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
   def _gather(self, physics, opening):
     """Keeps the facts of the current placement now, its index, whether they succeed, and
     the fingers' `opening` (m)."""
-    if len(self._placements) == 1:
+    if self._chapter_placement:
+      index, facts = 0, self._chapter_facts(physics)
+    elif len(self._placements) == 1:
       index, facts = 0, self.facts(physics, 0)
     else:
       index, facts = self.current_facts(physics)
@@ -133,20 +149,41 @@ class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
     self._step_facts = (physics.time(), facts, opening)
     self._step_succeeded = self._succeeded(facts)
 
+  def _chapter_facts(self, physics):
+    """Returns `facts(physics, 0)` of the chapter's placement (the scene's object onto the
+    default goal, `physics.views`' own), its object's half-size read as the episode starts."""
+    obj = model.OBJECT_BODY
+    position, speed, tool, between = physics.grasp_state(obj)
+    gx, gy, gz = physics.views.goal_position.tolist()
+    return manipulation.StepFacts(position, [gx, gy, gz + self._half_size], tool,
+                                  physics.finger_contacts(obj), physics.weld_active(obj), speed,
+                                  between, obj)
+
   def get_observation(self, physics):
     """Returns what the agent sees, in the alphabetical order of the names: the robot, the
     object and the goal's floor position (its height is the scene's constant), the action
     mode's references (`ee_delta`), and whether the grasp holds: the weld's flag, or for
-    a friction grasp each pad's contact."""
-    views = physics.views
+    a friction grasp each pad's contact (`observations.PickPlaceObservations`)."""
     facts, opening = self._current(physics)
-    obs = self._robot_observations(physics, opening)
-    obs['goal_xy'] = views.goal_position[:2].copy()
-    obs['gripper_to_object'] = views.object_position - views.end_effector_position
-    obs['object_orientation'] = views.object_quaternion.copy()
-    obs['object_position'] = views.object_position.copy()
-    obs['object_to_goal'] = views.goal_position - views.object_position
-    return self._with_grasp_and_actions(obs, facts)
+    observer = self._observer
+    if observer is None or observer.views is not physics.views:
+      flag = 'weld_active' if self.params.grasp == 'weld' else 'finger_contacts'
+      observer = self._observer = observations.PickPlaceObservations(
+          physics, flag, self._actions.observation_sizes)
+    if self.params.grasp == 'weld':
+      flags = (1.0 if facts.welded else 0.0,)
+    else:
+      flags = facts.contacts
+    return observer.observe(opening, flags, self._actions.observation_values())
+
+  _observer = None  # the `observations.PickPlaceObservations` of the physics' data
+
+  def __getstate__(self):
+    """Returns the state without the observer, whose views of the physics' data a copy
+    would detach (it is made again for the physics the copy steps)."""
+    state = self.__dict__.copy()
+    state.pop('_observer', None)
+    return state
 
   _observation_order = None  # the observations' names in alphabetical order, once known
 

@@ -32,10 +32,6 @@ from cx4_suite.tasks import scenes
 from cx4_suite.tasks import scripted_place
 
 
-# The chapter's one placement: the scene's own object onto its own goal.
-CHAPTER_PLACEMENT = ((model.OBJECT_BODY, model.GOAL_SITE, None),)
-
-
 def _check_agent_only(**values):
   """Refuses an agent's parameter set away from its default on a scripted task."""
   for name, (value, default) in values.items():
@@ -146,7 +142,7 @@ def _check_arguments(physics, params, plan, controller, action, reward, terminat
 def _agent_task(params, tolerance, action, reward, terminate_on_success, kinds):
   """The agents' task of the plan in `kinds`: `AgentPickPlace` for the chapter's placement,
   whose observations are the scene's own object's, else `AgentPlaceSequence`."""
-  if kinds['plan'].placements == CHAPTER_PLACEMENT:
+  if kinds['plan'].placements == agent_place.CHAPTER_PLACEMENT:
     return agent_place.AgentPickPlace(params, tolerance, action, reward, terminate_on_success,
                                       **kinds)
   return agent_place.AgentPlaceSequence(params, tolerance, action, reward, terminate_on_success,

@@ -286,6 +286,25 @@ def test_joint_actions_map_onto_the_control_ranges():
   np.testing.assert_allclose(targets[6:8], ranges[6, 1])  # the fingers fully open
 
 
+def test_joint_actions_write_the_mappings_values_bit_for_bit_and_follow_a_copy():
+  """The per-step write equals `_to_range` of each value, in the physics stepped (a copy's
+  own, not the original's)."""
+  env = _agent_env('pick_place', {'controller': 'agent'})
+  env.reset()
+  action = np.random.RandomState(4).uniform(-1.0, 1.0, 7)
+  ranges = env.physics.model.actuator_ctrlrange
+  twin = copy.deepcopy(env)
+  for stepped in (env, twin):
+    before = env.physics.data.ctrl.copy()
+    stepped.step(action)
+    ctrl = stepped.physics.data.ctrl
+    np.testing.assert_array_equal(ctrl[:6], actions._to_range(action[:6], ranges[:6, 0],
+                                                               ranges[:6, 1]))
+    assert ctrl[6] == ctrl[7] == actions._to_range(action[6], 0.0, ranges[6, 1])
+    if stepped is twin:  # the original's controls stayed as its own step left them
+      np.testing.assert_array_equal(env.physics.data.ctrl, before)
+
+
 def test_a_cartesian_step_moves_the_tool_that_far_with_the_tool_down():
   env = _agent_env('reach', {'action': 'ee_delta', 'terminate_on_success': False}, random=0)
   env.reset()

@@ -117,6 +117,25 @@ def expert_episode():
   return env, trace
 
 
+@pytest.mark.parametrize('task_name', ['pick_place', 'pick_place_friction'])
+def test_the_chapter_placements_step_facts_are_the_general_facts(task_name):
+  """`after_step`'s facts of the chapter's placement (the object's half-size read as the
+  episode starts) equal `facts(physics, 0)` at every step of an expert episode, a
+  randomised scene's."""
+  env = suite.load('cx4', task_name, task_kwargs={'controller': 'agent', 'randomize': True,
+                                                  'random': 2})
+  policy = cx4_suite.expert_policy(env)
+  time_step = env.reset()
+  welded = held = 0
+  while not time_step.last():
+    time_step = env.step(policy(time_step))
+    facts, _ = env.task._current(env.physics)  # pylint: disable=protected-access
+    assert facts == env.task.facts(env.physics, 0)
+    welded += facts.welded
+    held += facts.contacts[0] and facts.contacts[1]
+  assert welded or held  # the episode grasped: the facts could tell
+
+
 def test_the_dense_reward_rises_over_every_stage_of_the_experts_episode(expert_episode):
   _, trace = expert_episode
   previous_end = -1.0

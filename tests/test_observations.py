@@ -1,0 +1,140 @@
+"""The agents' observations laid out in one array a step (`tasks.observations`)."""
+
+import copy
+
+import mujoco
+import numpy as np
+import pytest
+
+from cx4_suite import suite
+from cx4_suite.tasks import observations
+
+
+def _stepped(task='pick_place', steps=40, **kwargs):
+  env = suite.load('cx4', task, task_kwargs={'controller': 'agent', 'random': 1, **kwargs})
+  env.reset()
+  random = np.random.RandomState(0)
+  spec = env.action_spec()
+  for _ in range(steps):
+    env.step(random.uniform(spec.minimum, spec.maximum))
+  return env
+
+
+def _plain(env):
+  """The observations as the physics' accessors compute them, one array each."""
+  physics, task = env.physics, env.task
+  views = physics.views
+  obs = {'end_effector_position': physics.end_effector_position(),
+         'end_effector_velocity': physics.end_effector_velocity(),
+         'finger_axis': physics.finger_axis()[:2],
+         'finger_opening': np.array([physics.finger_opening()]),
+         'goal_xy': physics.goal_position()[:2],
+         'gripper_to_object': views.object_position - views.end_effector_position,
+         'joint_positions': physics.joint_positions(),
+         'joint_velocities': physics.joint_velocities(),
+         'object_orientation': physics.object_quaternion(),
+         'object_position': physics.object_position(),
+         'object_to_goal': views.goal_position - views.object_position}
+  if task.params.grasp == 'weld':
+    obs['weld_active'] = np.array([float(physics.weld_active())])
+  else:
+    obs['finger_contacts'] = np.array(physics.finger_contacts(), dtype=float)
+  obs.update(task.actions.observations())
+  return obs
+
+
+@pytest.mark.parametrize('task, action', [('pick_place', 'joint'), ('pick_place', 'ee_delta'),
+                                          ('pick_place_friction', 'joint')])
+def test_the_observations_equal_the_accessors_bit_for_bit(task, action):
+  env = _stepped(task, action=action)
+  observation = env.task.get_observation(env.physics)
+  plain = _plain(env)
+  assert list(observation) == sorted(plain)
+  for name, value in plain.items():
+    assert observation[name].dtype == np.float64 and observation[name].shape == value.shape
+    np.testing.assert_array_equal(observation[name], value, err_msg=name)
+
+
+def test_the_spec_is_the_observations_names_shapes_and_dtypes_in_alphabetical_order():
+  env = _stepped(steps=0)
+  spec = env.observation_spec()
+  sizes = {'end_effector_position': 3, 'end_effector_velocity': 3, 'finger_axis': 2,
+           'finger_opening': 1, 'goal_xy': 2, 'gripper_to_object': 3, 'joint_positions': 8,
+           'joint_velocities': 8, 'object_orientation': 4, 'object_position': 3,
+           'object_to_goal': 3, 'weld_active': 1}
+  assert list(spec) == sorted(sizes)
+  assert {name: s.shape for name, s in spec.items()} == {n: (k,) for n, k in sizes.items()}
+  assert all(s.dtype == np.float64 for s in spec.values())
+
+
+def test_every_step_gives_new_arrays_that_later_steps_leave_alone():
+  env = _stepped(steps=5)
+  first = env.step(np.zeros(7)).observation
+  kept = {name: value.copy() for name, value in first.items()}
+  again = env.task.get_observation(env.physics)
+  for _ in range(5):
+    env.step(np.ones(7) * 0.5)
+  again['joint_positions'][:] = 7.0  # an agent's own writes reach no other observation
+  for name, value in kept.items():
+    np.testing.assert_array_equal(first[name], value, err_msg=name)
+  assert not np.shares_memory(first['joint_positions'], again['joint_positions'])
+
+
+def test_a_copied_environment_observes_its_own_physics():
+  env = _stepped(steps=5)
+  env.task.get_observation(env.physics)
+  twin = copy.deepcopy(env)
+  twin.step(np.ones(7))
+  np.testing.assert_array_equal(twin.task.get_observation(twin.physics)['joint_positions'],
+                                twin.physics.joint_positions())
+  assert not np.array_equal(env.task.get_observation(env.physics)['joint_positions'],
+                            twin.physics.joint_positions())
+
+
+def test_the_reader_indexes_the_views_entries():
+  env = _stepped(steps=3)
+  raw = env.physics.data.ptr
+  reader = observations.BufferReader(raw, (raw.qpos, raw.qvel, raw.site_xpos, raw.site_xmat))
+  for view in (env.physics.views.joint_velocities, env.physics.views.end_effector_position,
+               raw.site_xmat[env.physics.end_effector_id][2::3]):
+    np.testing.assert_array_equal(reader.source.take(reader.indices_of(view)), view)
+
+
+def test_the_reader_refuses_what_is_not_float64_after_qpos():
+  raw = _stepped(steps=0).physics.data.ptr
+  with pytest.raises(ValueError, match='float64 arrays must lie in one buffer'):
+    observations.BufferReader(raw, (raw.qpos, raw.eq_active))
+  with pytest.raises(ValueError, match='float64 arrays must lie in one buffer'):
+    observations.BufferReader(raw, (raw.qpos, np.zeros(3)))
+  reader = observations.BufferReader(raw, (raw.qpos, raw.site_xmat))
+  with pytest.raises(ValueError, match='one row of float64s'):
+    reader.indices_of(raw.site_xmat[:2])
+
+
+def test_a_layout_puts_read_then_computed_entries_and_names_them_in_order():
+  layout = observations.Layout(read=(('b', [2, 0]), (None, [1]), ('a', [3])),
+                               computed=(('c', 2),))
+  values = layout.read(np.array([10.0, 11.0, 12.0, 13.0]))
+  observation = layout.observation(values, [5.0, 6.0])
+  assert list(observation) == ['a', 'b', 'c']
+  assert [observation[name].tolist() for name in 'abc'] == [[13.0], [12.0, 10.0], [5.0, 6.0]]
+
+
+@pytest.mark.parametrize('read, computed, message', [
+    ((('a', [0]),), (('a', 1),), 'named once'),
+    ((('a', [0]),), (('b', 0),), 'has a size'),
+])
+def test_a_layout_refuses_a_name_twice_or_an_empty_entry(read, computed, message):
+  with pytest.raises(ValueError, match=message):
+    observations.Layout(read, computed)
+
+
+def test_the_velocity_is_mujocos_of_the_tool_site():
+  env = _stepped(steps=30)
+  physics = env.physics
+  velocity = np.zeros(6)
+  mujoco.mj_objectVelocity(physics.model.ptr, physics.data.ptr, mujoco.mjtObj.mjOBJ_SITE,
+                           physics.end_effector_id, velocity, 0)
+  observed = env.task.get_observation(physics)['end_effector_velocity']
+  assert np.linalg.norm(velocity[3:]) > 1e-3  # moving: the test could tell a wrong value
+  np.testing.assert_array_equal(observed, velocity[3:])
