@@ -17,20 +17,21 @@ class DataBuffer:
   last of `ARRAYS`, and where each of them lies in it; valid while that data is."""
 
   def __init__(self, raw_data):
-    base = raw_data.qpos.__array_interface__['data'][0]
-    self._offsets = {name: self._offset(raw_data, getattr(raw_data, name), base)
-                     for name in ARRAYS}
+    self._raw_data = raw_data
+    self._base = raw_data.qpos.__array_interface__['data'][0]
+    self._offsets = {name: self._offset(getattr(raw_data, name)) for name in ARRAYS}
     end = max(self._offsets[name] + getattr(raw_data, name).size for name in ARRAYS)
     self._view = np.lib.stride_tricks.as_strided(raw_data.qpos, shape=(end,), strides=(8,),
                                                  writeable=False)
 
-  @staticmethod
-  def _offset(raw_data, array, base):
-    """Returns where mjData's float64 `array` starts, in float64s from qpos at `base`."""
-    offset = array.__array_interface__['data'][0] - base
-    if offset < 0 or offset % 8 or offset // 8 + array.size > raw_data.nbuffer // 8:
-      raise ValueError(f'mjData\'s arrays are not laid out in one buffer after qpos'
-                       f' (an array at byte {offset} from qpos)')
+  def _offset(self, array):
+    """Returns where mjData's float64 `array` (or a view of one) starts, in float64s from
+    qpos."""
+    offset = array.__array_interface__['data'][0] - self._base
+    if (array.dtype != np.float64 or offset < 0 or offset % 8
+        or offset // 8 + array.size > self._raw_data.nbuffer // 8):
+      raise ValueError(f'mjData\'s float64 arrays must lie in one buffer after qpos; got an'
+                       f' array of {array.dtype} at byte {offset} from qpos')
     return offset // 8
 
   def entries(self, array, first, count):
@@ -43,6 +44,16 @@ class DataBuffer:
     """Returns the buffer indices of row `index` of mjData's `array` (a name of `ARRAYS`)."""
     width = ARRAYS[array]
     return self.entries(array, index * width, width)
+
+  def indices_of(self, view):
+    """Returns the buffer indices of the entries of `view`, a one-dimensional view of one of
+    `ARRAYS` (a row of `physics.views`, or a strided slice of one)."""
+    start = self._offset(view)
+    step, remainder = divmod(view.strides[0], 8)
+    if view.ndim != 1 or remainder:
+      raise ValueError(f'a view of one row of float64s is read; got shape {view.shape},'
+                       f' strides {view.strides}')
+    return [start + index * step for index in range(view.size)]
 
   def take(self, indices):
     """Returns a new array of the buffer's entries at `indices` (an integer array)."""

@@ -62,7 +62,6 @@ class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
     self._actions.reset(physics)
     self._step_facts = None
     self._opening = physics.finger_opening()
-    self._half_size = physics.object_half_size(model.OBJECT_BODY)  # m, drawn with the scene
 
   def set_up(self, physics):
     super().set_up(physics)
@@ -72,8 +71,6 @@ class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
     if self.params.grasp == 'weld':
       self._release_above = AGENT_OPEN_FRACTION * self._actions.travel
       self._closed = AGENT_CLOSED_FRACTION * self._actions.travel
-    self._chapter_placement = self._placements == CHAPTER_PLACEMENT
-    self._half_size = physics.object_half_size(model.OBJECT_BODY)  # m, again each episode
 
   def before_step(self, action, physics):
     actions = self._actions
@@ -139,25 +136,13 @@ class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
   def _gather(self, physics, opening):
     """Keeps the facts of the current placement now, its index, whether they succeed, and
     the fingers' `opening` (m)."""
-    if self._chapter_placement:
-      index, facts = 0, self._chapter_facts(physics)
-    elif len(self._placements) == 1:
+    if len(self._placements) == 1:
       index, facts = 0, self.facts(physics, 0)
     else:
       index, facts = self.current_facts(physics)
     self._current_index = index
     self._step_facts = (physics.time(), facts, opening)
     self._step_succeeded = self._succeeded(facts)
-
-  def _chapter_facts(self, physics):
-    """Returns `facts(physics, 0)` of the chapter's placement (the scene's object onto the
-    default goal, `physics.views`' own), its object's half-size read as the episode starts."""
-    obj = model.OBJECT_BODY
-    position, speed, tool, between = physics.grasp_state(obj)
-    gx, gy, gz = physics.views.goal_position.tolist()
-    return manipulation.StepFacts(position, [gx, gy, gz + self._half_size], tool,
-                                  physics.finger_contacts(obj), physics.weld_active(obj), speed,
-                                  between, obj)
 
   def get_observation(self, physics):
     """Returns what the agent sees, in the alphabetical order of the names: the robot, the

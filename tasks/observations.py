@@ -4,8 +4,8 @@ Copying about fourteen small arrays from the physics one by one and sorting thei
 dict by name every step cost the agent's step as much as its reward, its
 termination and its action together. `Layout` fixes, once, where each observation
 lies in one float64 array: the entries read straight from MuJoCo's data are
-gathered by one `take` from a float64 view of mjData's buffer (`BufferReader`),
-which also makes the step's new array; the task writes the entries it computes in
+gathered by one `take` from a float64 view of mjData's buffer (`physics.buffer`, a
+`data_buffer.DataBuffer`), which also makes the step's new array; the task writes the entries it computes in
 one slice assignment after them; and the observation dict is the array's views
 under their names, in the alphabetical order every flattening keeps. Every step's
 arrays are new (the views of a new array), so an observation kept by the agent
@@ -16,51 +16,10 @@ import mujoco
 import numpy as np
 
 
-class BufferReader:
-  """Reads floats of mjData's arrays by their place in its one buffer.
-
-  mjData keeps its arrays in one buffer (`mjData.buffer`), so a float64 view of it
-  from qpos on reaches the entries of several arrays in one `take` (`source`), a new
-  array; `indices_of` names the entries of a view of them.
-  """
-
-  def __init__(self, raw_data, arrays):
-    """`raw_data`: a `mujoco.MjData`; `arrays`: its float64 arrays the views read lie in.
-
-    Raises:
-      ValueError: where one of `arrays` does not lie in the buffer after qpos.
-    """
-    self._raw_data = raw_data
-    self._start = raw_data.qpos.__array_interface__['data'][0]
-    end = max(self.offset(array) + array.size for array in arrays)
-    self.source = np.lib.stride_tricks.as_strided(raw_data.qpos, shape=(end,), strides=(8,),
-                                                  writeable=False)
-
-  def offset(self, array):
-    """Returns where mjData's float64 `array` (or a view of one) starts, in float64s from
-    qpos."""
-    offset = array.__array_interface__['data'][0] - self._start
-    if (array.dtype != np.float64 or offset < 0 or offset % 8
-        or offset // 8 + array.size > self._raw_data.nbuffer // 8):
-      raise ValueError(f'mjData\'s float64 arrays must lie in one buffer after qpos; got an'
-                       f' array of {array.dtype} at byte {offset} from qpos')
-    return offset // 8
-
-  def indices_of(self, view):
-    """Returns the buffer indices of the entries of `view`, a one-dimensional view of one
-    of the reader's arrays (a row of `physics.views`, or a strided slice of one)."""
-    step, remainder = divmod(view.strides[0], 8)
-    if view.ndim != 1 or remainder:
-      raise ValueError(f'a view of one row of float64s is read; got shape {view.shape},'
-                       f' strides {view.strides}')
-    start = self.offset(view)
-    return [start + index * step for index in range(view.size)]
-
-
 class Layout:
   """Where each observation lies in a step's one float64 array.
 
-  `read` entries come first, gathered from a `BufferReader`'s indices; `computed`
+  `read` entries come first, gathered from a `data_buffer.DataBuffer`'s indices; `computed`
   entries follow, in the order the task gives their values. An entry named None is
   read but not observed (a value the computed ones need).
   """
@@ -88,10 +47,10 @@ class Layout:
     self.names = tuple(sorted(names))
     self._slices = tuple(slices[name] for name in self.names)
 
-  def read(self, source):
-    """Returns the step's new array: the read entries gathered from `source` (a
-    `BufferReader.source`), the computed ones still to be written."""
-    return source.take(self.indices)
+  def read(self, buffer):
+    """Returns the step's new array: the read entries gathered from `buffer` (a
+    `data_buffer.DataBuffer`), the computed ones still to be written."""
+    return buffer.take(self.indices)
 
   def observation(self, values, computed):
     """Writes the `computed` values (floats, in the layout's order) into the step's array
@@ -119,18 +78,17 @@ class PickPlaceObservations:
     raw = physics.data.ptr
     views = self.views = physics.views
     self._model, self._data, self._site = physics.model.ptr, raw, physics.end_effector_id
-    reader = BufferReader(raw, (raw.qpos, raw.qvel, raw.site_xpos, raw.site_xmat, raw.xquat))
-    self._source = reader.source
-    goal = reader.indices_of(views.goal_position)
+    buffer = self._buffer = physics.buffer
+    goal = buffer.indices_of(views.goal_position)
     # The first nine entries are the positions the computed ones are differences of.
     self._layout = Layout(
-        read=(('end_effector_position', reader.indices_of(views.end_effector_position)),
-              ('object_position', reader.indices_of(views.object_position)),
+        read=(('end_effector_position', buffer.indices_of(views.end_effector_position)),
+              ('object_position', buffer.indices_of(views.object_position)),
               ('goal_xy', goal[:2]), (None, goal[2:]),
-              ('finger_axis', reader.indices_of(raw.site_xmat[self._site][2::3][:2])),
-              ('joint_positions', reader.indices_of(views.joint_positions)),
-              ('joint_velocities', reader.indices_of(views.joint_velocities)),
-              ('object_orientation', reader.indices_of(views.object_quaternion))),
+              ('finger_axis', buffer.indices_of(raw.site_xmat[self._site][2::3][:2])),
+              ('joint_positions', buffer.indices_of(views.joint_positions)),
+              ('joint_velocities', buffer.indices_of(views.joint_velocities)),
+              ('object_orientation', buffer.indices_of(views.object_quaternion))),
         computed=(('end_effector_velocity', 3), ('finger_opening', 1), ('gripper_to_object', 3),
                   ('object_to_goal', 3), (flag, FLAG_SIZES[flag]), *action_sizes))
     self._velocity = np.zeros(6)  # mj_objectVelocity's (angular, linear) result
@@ -143,7 +101,7 @@ class PickPlaceObservations:
   def observe(self, opening, flags, action_values):
     """Returns the observation dict now, the fingers `opening` (m), the grasp's `flags` and
     the action mode's `action_values` (floats) given."""
-    values = self._layout.read(self._source)
+    values = self._layout.read(self._buffer)
     ex, ey, ez, ox, oy, oz, gx, gy, gz = values[:9].tolist()
     velocity = self._velocity
     mujoco.mj_objectVelocity(self._model, self._data, _SITE, self._site, velocity, 0)

@@ -48,5 +48,22 @@ def test_the_view_follows_the_data_and_cannot_write_it(physics):
 def test_data_whose_arrays_are_not_one_buffer_after_qpos_is_refused():
   raw = types.SimpleNamespace(nbuffer=64, **{name: np.zeros(6 * width)
                                              for name, width in data_buffer.ARRAYS.items()})
-  with pytest.raises(ValueError, match='not laid out in one buffer after qpos'):
+  with pytest.raises(ValueError, match='float64 arrays must lie in one buffer after qpos'):
     data_buffer.DataBuffer(raw)
+
+
+def test_the_indices_of_a_view_read_its_entries_strided_ones_too(physics):
+  buffer, raw = data_buffer.DataBuffer(physics.data.ptr), physics.data.ptr
+  for view in (physics.views.joint_velocities, physics.views.end_effector_position,
+               raw.site_xmat[physics.end_effector_id][2::3]):
+    np.testing.assert_array_equal(buffer.take(np.array(buffer.indices_of(view))), view)
+
+
+def test_a_view_that_is_not_one_row_of_float64s_in_the_buffer_is_refused(physics):
+  buffer, raw = data_buffer.DataBuffer(physics.data.ptr), physics.data.ptr
+  with pytest.raises(ValueError, match='float64 arrays must lie in one buffer'):
+    buffer.indices_of(raw.eq_active)
+  with pytest.raises(ValueError, match='float64 arrays must lie in one buffer'):
+    buffer.indices_of(np.zeros(3))
+  with pytest.raises(ValueError, match='one row of float64s'):
+    buffer.indices_of(raw.site_xmat[:2])

@@ -91,26 +91,6 @@ def test_a_copied_environment_observes_its_own_physics():
                             twin.physics.joint_positions())
 
 
-def test_the_reader_indexes_the_views_entries():
-  env = _stepped(steps=3)
-  raw = env.physics.data.ptr
-  reader = observations.BufferReader(raw, (raw.qpos, raw.qvel, raw.site_xpos, raw.site_xmat))
-  for view in (env.physics.views.joint_velocities, env.physics.views.end_effector_position,
-               raw.site_xmat[env.physics.end_effector_id][2::3]):
-    np.testing.assert_array_equal(reader.source.take(reader.indices_of(view)), view)
-
-
-def test_the_reader_refuses_what_is_not_float64_after_qpos():
-  raw = _stepped(steps=0).physics.data.ptr
-  with pytest.raises(ValueError, match='float64 arrays must lie in one buffer'):
-    observations.BufferReader(raw, (raw.qpos, raw.eq_active))
-  with pytest.raises(ValueError, match='float64 arrays must lie in one buffer'):
-    observations.BufferReader(raw, (raw.qpos, np.zeros(3)))
-  reader = observations.BufferReader(raw, (raw.qpos, raw.site_xmat))
-  with pytest.raises(ValueError, match='one row of float64s'):
-    reader.indices_of(raw.site_xmat[:2])
-
-
 def test_a_layout_puts_read_then_computed_entries_and_names_them_in_order():
   layout = observations.Layout(read=(('b', [2, 0]), (None, [1]), ('a', [3])),
                                computed=(('c', 2),))
