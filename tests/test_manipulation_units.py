@@ -185,3 +185,15 @@ def test_placements_are_watched_each_time_the_state_changes_and_only_then(monkey
   physics.data.time = 2.0
   assert task.failure_reason(physics).endswith(
       "; it had rested there, and was found moved at 1.00 s, while 'cube_2' was placed")
+
+
+def test_where_each_object_rests_is_known_before_the_first_episode():
+  env = suite.load('cx4', 'stack', task_kwargs={'random': 0, 'cubes': 3})  # set up, never reset
+  task, physics = env.task, env.physics
+  bottom, top = task.placements
+  physics.forward()
+  np.testing.assert_allclose(task.facts(physics, 0).desired, physics.goal_position(bottom[1])
+                             + [0, 0, physics.object_half_size(bottom[0])], atol=1e-12)
+  np.testing.assert_allclose(task.facts(physics, 1).desired, physics.object_position(top[2])
+                             + [0, 0, physics.object_half_size(top[2])
+                                + physics.object_half_size(top[0])], atol=1e-12)
