@@ -95,8 +95,8 @@ def test_the_expert_decides_from_the_observation_alone(task_name, kwargs):
 
 
 ROUTE = expert_routes.Route(points=((plans.LIFT, (0.18, 0.0, 0.1425)),
-                               (plans.MOVE_TO, (0.18, 0.2, 0.16)),
-                               (plans.MOVE_TO, (0.18, 0.3, 0.16))), before=(0.18, 0.0, 0.0225))
+                                    (plans.MOVE_TO, (0.18, 0.2, 0.16)),
+                                    (plans.MOVE_TO, (0.18, 0.3, 0.16))), before=(0.18, 0.0, 0.0225))
 
 
 @pytest.mark.parametrize('tool, target', [

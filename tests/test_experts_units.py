@@ -709,6 +709,6 @@ def test_a_plan_that_starts_with_a_move_to_has_an_approach_route_from_the_start(
   layout = geometry.Layout({'target_object': ([0.2, 0.3, HALF], HALF)},
                         {'goal_position': [0.2, 0.0, 0.0]})
   _, approaches = expert_routes.routes(plans.move_to((0.25, 0.05, 0.2)) + plans.pick_and_place(),
-                                 fsm.PickPlaceParams(), layout, (0.3, 0.0, 0.2))
+                                       fsm.PickPlaceParams(), layout, (0.3, 0.0, 0.2))
   assert approaches[0] == expert_routes.Route(
       ((plans.MOVE_TO, (0.25, 0.05, 0.2)),), before=(0.3, 0.0, 0.2))
