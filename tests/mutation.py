@@ -69,6 +69,10 @@ MODULES = {
                                           'tests/test_experts_units.py', 'tests/test_experts.py'],
                                          'not slow'),
     'cx4_suite/sweeps.py': (['tests/test_sweeps_units.py', 'tests/test_sweep.py'], 'not slow'),
+    'cx4_suite/data_buffer.py': (['tests/test_data_buffer.py', 'tests/test_grasp_reader.py'], ''),
+    'cx4_suite/grasp_reader.py': (['tests/test_grasp_reader.py', 'tests/test_physics.py'], ''),
+    'cx4_suite/contacts.py': (['tests/test_contacts.py', 'tests/test_physics.py'], ''),
+    'cx4_suite/tasks/observations.py': (['tests/test_observations.py'], ''),
 }
 ROWS_MARK = 'make mutation rows'  # the HTML comment of TESTING.md that holds its rows as JSON
 # Tests that cannot pass under mutmut's trampolines, left out of a module's run, each with why
