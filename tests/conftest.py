@@ -7,11 +7,13 @@ import typing
 
 os.environ.setdefault('MUJOCO_GL', 'egl')
 
+import mujoco  # pylint: disable=wrong-import-position
 import numpy as np  # pylint: disable=wrong-import-position
 import pytest  # pylint: disable=wrong-import-position
 
 from cx4_suite import composers  # pylint: disable=wrong-import-position
 from cx4_suite import evaluation  # pylint: disable=wrong-import-position
+from cx4_suite import model  # pylint: disable=wrong-import-position
 from cx4_suite import physics as physics_lib  # pylint: disable=wrong-import-position
 from cx4_suite import suite  # pylint: disable=wrong-import-position
 
@@ -29,14 +31,17 @@ def chapter_physics():
 HOME_POSE = (0.0, 0.52, 0.26, 0.0, 0.79, 0.0)  # rad, the chapter's start pose: the home keyframe
 
 
-def home_action(physics):
-  """Returns the joint-mode action that holds the home pose with the fingers closed."""
-  ranges = physics.model.actuator_ctrlrange
+def home_action(mj_model):
+  """Returns the joint-mode action that holds the home pose with the fingers closed, for the
+  actuators of `mj_model` (an `MjModel`, or dm_control's wrapper of one)."""
+  ranges = mj_model.actuator_ctrlrange
   low, high = ranges[:6, 0], ranges[:6, 1]
   return np.append(2.0 * (np.array(HOME_POSE) - low) / (high - low) - 1.0, -1.0)
 
 
-HOME_ACTION = home_action(physics_lib.build_physics())  # for the base scene's hold task
+# For the base scene's hold task; from the compiled XML, not a `Physics`, so that importing
+# the tests runs none of cx4_suite's per-step code (a mutation run forces all of it to fail).
+HOME_ACTION = home_action(mujoco.MjModel.from_xml_path(model.xml_path()))
 
 # A quick scripted pick_place: fast motions, no dwells or settling; 111 control steps, a success.
 FAST_PICK_PLACE = {'v_max': 0.5, 'a_max': 5.0, 'dwell': 0.0, 'grip_time': 0.1, 'settle_time': 0.0,

@@ -391,7 +391,7 @@ def test_an_object_set_down_on_the_goal_succeeds_for_every_size_the_task_accepts
   physics.set_object_pose(task.desired_position(physics), 0.3)
   physics.forward()
   assert task.success(physics) and task.failure_reason(physics) == ''
-  hold_open = conftest.home_action(physics)
+  hold_open = conftest.home_action(physics.model)
   hold_open[6] = 1.0
   for _ in range(50):  # the object settles into its soft contact with the floor
     env.step(hold_open)

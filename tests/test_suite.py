@@ -119,7 +119,7 @@ def _start_action(env):
   if env.action_spec().shape == (0,):
     return np.zeros(0)
   if env.task.action == 'joint':
-    return conftest.home_action(env.physics)
+    return conftest.home_action(env.physics.model)
   return np.zeros(env.action_spec().shape)
 
 
@@ -150,7 +150,7 @@ def test_visualize_reward_colours_follow_the_reward(task):
 def test_hold_task_rewards_holding_the_start_pose():
   env = suite.load('cx4', 'hold', task_kwargs={'time_limit': 1.0})
   time_step = env.reset()
-  action = conftest.home_action(env.physics)
+  action = conftest.home_action(env.physics.model)
   rewards = []
   while not time_step.last():
     time_step = env.step(action)
