@@ -33,11 +33,12 @@ run: $(VENV)/.core
 	$(BIN)/cx4-suite eval pick_place
 
 # One pytest-xdist worker per core, each module's tests on one worker (its module fixtures
-# made once). TEST_ARGS passes more, e.g. make test TEST_ARGS='tests/test_fsm.py -x'.
+# made once), the modules that hold slow tests handed out first (tests/conftest.py orders
+# them; xdist's own order, by test count, left a 32 s one-test module for last). TEST_ARGS passes more, e.g. make test TEST_ARGS='tests/test_fsm.py -x'.
 # Bytecode is written even where PYTHONDONTWRITEBYTECODE is set (as on our machines): each
 # worker then loads the test modules pytest rewrote instead of rewriting all of them again
 # (a collection of 8 s down to 3.5 s), and each process a test starts loads cx4_suite's.
-PARALLEL := -n auto --dist loadscope
+PARALLEL := -n auto --dist loadscope --no-loadscope-reorder
 PYTEST := PYTHONDONTWRITEBYTECODE= $(BIN)/pytest
 
 test: $(VENV)/.test

@@ -77,3 +77,19 @@ def default_pick_place():
 
   env.step = traced_step
   return DefaultEpisode(env, evaluation.run_episode(env), trace)
+
+
+def pytest_collection_modifyitems(config, items):
+  """On an xdist worker, puts the modules that hold a `slow` test first, the larger first,
+  each module's tests in their own order: `--dist loadscope --no-loadscope-reorder` then
+  hands the long modules out first, so that no worker is left to finish a long module alone
+  (as a one-test module such as test_packaging.py, last in xdist's own order, was).
+
+  Runs before `-m` deselects, so `make test-fast` orders its modules the same way."""
+  if not hasattr(config, 'workerinput'):
+    return
+  modules = {}
+  for item in items:
+    count, slow = modules.get(item.path, (0, False))
+    modules[item.path] = (count + 1, slow or item.get_closest_marker('slow') is not None)
+  items.sort(key=lambda item: (not modules[item.path][1], -modules[item.path][0]))
