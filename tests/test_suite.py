@@ -31,6 +31,13 @@ def _trajectory(task, seed, episodes=2):
       yield time_step
 
 
+@pytest.fixture(scope='module', params=TASKS)
+def loaded(request):
+  """(task name, the task loaded with its defaults), once for the tests that read its
+  model and specs or reset it before they step it."""
+  return request.param, suite.load('cx4', request.param)
+
+
 def test_task_tables():
   assert set(TASKS) == {'pick_place', 'pick_place_friction', 'stack', 'sort', 'move', 'move_step',
                         'move_linear', 'move_trapezoid', 'track', 'hold', 'reach',
@@ -56,9 +63,8 @@ def test_unknown_kwarg_lists_the_valid_ones():
     suite.load('cx4', 'pick_place', task_kwargs={'speed': 0.1})
 
 
-@pytest.mark.parametrize('task', TASKS)
-def test_components_have_names(task):
-  raw = suite.load('cx4', task).physics.model.ptr
+def test_components_have_names(loaded):
+  raw = loaded[1].physics.model.ptr
   import mujoco  # pylint: disable=import-outside-toplevel
   kinds = [(mujoco.mjtObj.mjOBJ_BODY, raw.nbody), (mujoco.mjtObj.mjOBJ_JOINT, raw.njnt),
            (mujoco.mjtObj.mjOBJ_GEOM, raw.ngeom), (mujoco.mjtObj.mjOBJ_SITE, raw.nsite),
@@ -72,9 +78,8 @@ def test_components_have_names(task):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize('task', TASKS)
-def test_time_steps_conform_to_specs(task):
-  env = suite.load('cx4', task)
+def test_time_steps_conform_to_specs(loaded):
+  task, env = loaded
   observation_spec = env.observation_spec()
   for time_step in _trajectory(task, seed=1):
     assert set(time_step.observation) == set(observation_spec)
@@ -105,9 +110,8 @@ def test_environment_kwargs_are_passed_through(task):
   assert env.reset().observation[control.FLAT_OBSERVATION_KEY].ndim == 1
 
 
-@pytest.mark.parametrize('task', TASKS)
-def test_observations_do_not_share_memory(task):
-  env = suite.load('cx4', task)
+def test_observations_do_not_share_memory(loaded):
+  env = loaded[1]
   first = env.reset()
   second = env.step(_start_action(env))
   for name, array in first.observation.items():
