@@ -7,6 +7,7 @@ cost microseconds each, and the accessors run several times per control step.
 Every accessor returns a copy, never a view.
 """
 
+import collections
 import copy
 from typing import NamedTuple
 
@@ -14,6 +15,7 @@ import numpy as np
 
 import mujoco
 from dm_control import mujoco as dm_mujoco
+from dm_control.mujoco import wrapper
 
 from cx4_suite import _dm_control
 from cx4_suite import composers as composers_lib
@@ -474,13 +476,54 @@ def build_physics(composers=()):
   """Returns `Physics` of the base scene changed by `composers`, applied in order, with
   the `variation.Variation` of those that vary per episode as its `variation`.
 
+  A scene built again from equal composers (`composers.Composer` values) is not composed
+  and compiled again: each physics gets its own copy of the model compiled the first time
+  (`COMPILED_SCENES` kept, the least recently built dropped first), which is what
+  compiling the same XML again would give.
+
   Raises:
     InvalidParameterError: if the composed scene does not compile (MuJoCo's reason
       and the composers are named).
   """
+  composers = tuple(composers)
+  key = _scene_key(composers)
+  compiled = _COMPILED.get(key) if key is not None else None
+  if compiled is None:
+    compiled = _compile(composers)
+    if key is not None:
+      _COMPILED[key] = compiled
+      while len(_COMPILED) > COMPILED_SCENES:
+        _COMPILED.popitem(last=False)
+  else:
+    _COMPILED.move_to_end(key)
+  mj_model, variation = compiled
+  physics = Physics.from_model(copy.copy(mj_model))
+  physics.variation = variation
+  return physics
+
+
+COMPILED_SCENES = 64  # compiled scenes `build_physics` keeps, by their composers
+_COMPILED = collections.OrderedDict()  # composers -> (dm_control MjModel, Variation)
+
+
+def _scene_key(composers):
+  """Returns `composers` as a key of the compiled scenes, or None where one is not a
+  hashable `composers.Composer` value (its scene is then compiled every time)."""
+  if not all(isinstance(composer, composers_lib.Composer) for composer in composers):
+    return None
+  try:
+    hash(composers)
+  except TypeError:
+    return None
+  return composers
+
+
+def _compile(composers):
+  """Returns (the compiled model, its `variation.Variation`) of the base scene changed by
+  `composers`."""
   try:
     root = composers_lib.compose(model.load_scene(), composers)
-    physics = Physics.from_xml_string(root.to_xml_string(), root.get_assets())
+    mj_model = wrapper.MjModel.from_xml_string(root.to_xml_string(), assets=root.get_assets())
   except errors.Cx4Error:
     raise
   except ValueError as error:
@@ -488,5 +531,4 @@ def build_physics(composers=()):
     raise errors.InvalidParameterError(
         f'the scene does not compile ({message}); its composers:'
         f' {", ".join(map(repr, composers)) or "none"}') from None
-  physics.variation = variation_lib.Variation(composers, root)
-  return physics
+  return mj_model, variation_lib.Variation(composers, root)

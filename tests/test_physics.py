@@ -1,13 +1,16 @@
 """The Physics' named accessors: the scene's parts by name, several objects and goals each with
 their own weld and site."""
 
+import collections
 import pickle
 
+import mujoco
 import numpy as np
 import pytest
 
 from cx4_suite import composers
 from cx4_suite import errors
+from cx4_suite import model
 from cx4_suite import physics as physics_lib
 
 
@@ -129,3 +132,70 @@ def test_pad_contacts_find_each_pad_and_the_deepest_penetration():
                         + pads[physics.finger_geom_ids[1]])
     touched.add((left, right))
   assert (True, True) in touched and (False, False) in touched
+
+
+def _model_bytes(physics):
+  """The compiled model as MuJoCo saves it (MJB), every array of it."""
+  size = mujoco.mj_sizeModel(physics.model.ptr)
+  buffer = np.empty(size, dtype=np.uint8)
+  mujoco.mj_saveModel(physics.model.ptr, None, buffer)
+  return buffer.tobytes()
+
+
+def test_a_scene_built_again_is_the_scene_compiled_anew_in_a_model_of_its_own():
+  scene = (composers.set_object_mass(0.137), composers.add_object('red', 0.01, (0.2, 0.35)))
+  first, second = physics_lib.build_physics(scene), physics_lib.build_physics(list(scene))
+  root = composers.compose(model.load_scene(), scene)
+  fresh = physics_lib.Physics.from_xml_string(root.to_xml_string(), root.get_assets())
+  assert _model_bytes(first) == _model_bytes(second) == _model_bytes(fresh)
+  assert first.model.ptr is not second.model.ptr
+  second.model.geom_size[second.object_ids('red').geom, 0] = 0.02
+  assert first.object_half_size('red') == 0.01
+  assert physics_lib.build_physics(scene).object_half_size('red') == 0.01
+
+
+def test_the_compiled_scenes_kept_are_the_latest_built_and_no_more_than_64(monkeypatch):
+  monkeypatch.setattr(physics_lib, '_COMPILED', collections.OrderedDict())
+  compiled, compile_scene = [], physics_lib._compile  # pylint: disable=protected-access
+  monkeypatch.setattr(physics_lib, '_compile',
+                      lambda scene: compiled.append(scene) or compile_scene(scene))
+  masses = [0.05 + 0.001 * index for index in range(65)]
+  for mass in masses:
+    physics_lib.build_physics([composers.set_object_mass(mass)])
+  assert physics_lib.COMPILED_SCENES == 64 and len(physics_lib._COMPILED) == 64  # pylint: disable=protected-access
+  physics_lib.build_physics([composers.set_object_mass(masses[-1])])
+  physics_lib.build_physics([composers.set_object_mass(masses[1])])
+  assert len(compiled) == 65  # both kept: no compile again
+  physics_lib.build_physics([composers.set_object_mass(masses[0])])  # the first, dropped
+  assert len(compiled) == 66
+
+
+class _Unhashable(composers.Composer):
+  """A composer value holding a list: built, never kept."""
+
+  def __init__(self):  # pylint: disable=super-init-not-called
+    object.__setattr__(self, 'masses', [0.2])
+
+  def __hash__(self):
+    raise TypeError('unhashable')
+
+  def __call__(self, root):
+    return composers.set_object_mass(self.masses[0])(root)
+
+
+def test_a_scene_of_an_unhashable_composer_is_compiled_every_time(monkeypatch):
+  compiled, compile_scene = [], physics_lib._compile  # pylint: disable=protected-access
+  monkeypatch.setattr(physics_lib, '_compile',
+                      lambda scene: compiled.append(scene) or compile_scene(scene))
+  built = [physics_lib.build_physics([_Unhashable()]) for _ in range(2)]
+  assert [physics.model.body_mass[physics.object_ids().body] for physics in built] == [
+      pytest.approx(0.2)] * 2
+  assert len(compiled) == 2
+
+
+def test_a_scene_that_does_not_compile_is_refused_every_time_it_is_built():
+  scene = [composers.add_object('red', 0.01, (0.2, 0.35)), composers.add_object('red', 0.01,
+                                                                                 (0.3, 0.35))]
+  for _ in range(2):
+    with pytest.raises(errors.Cx4Error):
+      physics_lib.build_physics(scene)
