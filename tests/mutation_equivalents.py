@@ -16,6 +16,18 @@ _MANIPULATION = 'cx4_suite/tasks/manipulation.py'
 _EXPERTS = 'cx4_suite/tasks/experts.py'
 _EXPERT_ROUTES = 'cx4_suite/tasks/expert_routes.py'
 _OBSTACLES = 'cx4_suite/tasks/obstacles.py'
+_DATA_BUFFER = 'cx4_suite/data_buffer.py'
+_GRASP_READER = 'cx4_suite/grasp_reader.py'
+_CONTACTS = 'cx4_suite/contacts.py'
+_OBSERVATIONS = 'cx4_suite/tasks/observations.py'
+_QPOS_STRIDES = "qpos is a contiguous float64 array: as_strided's default strides are its (8,)"
+_WHOLE_FLOATS = ('mjData\'s float64 arrays start on float64 boundaries and nbuffer is a whole'
+                 ' number of them: / 8 and // 8 give the same number')
+_INDICES_RECOMPUTED = ('the indices kept per object are the indices worked out again: not'
+                       ' finding them computes the same ones')
+_READ_LENGTH = ('_read returns 27 floats: a slice past its end ends there, and r[9] is never'
+                ' read')
+_INT_INDICES = 'a list of Python ints makes an int64 array, numpy.intp on the 64-bit platforms'
 _FLOOR_Z_DROPPED = 'the height is sliced off ([:2]): the floor points are the same'
 _HOLD_READS_NOTHING = ('_step_hold reads nothing of the physics (its first line deletes it): it'
                        ' makes the same command whatever it is given')
@@ -283,4 +295,31 @@ EQUIVALENTS = (
     (_SCENES, '_Region.next_point',
      'draws = DRAWS_PER_POINT if np.count_nonzero(free) > MIN_FREE * len(free) else 0',
      'the grid holds 325 points: an eighth of it is 40.625, which no count of points equals'),
+    (_DATA_BUFFER, 'DataBuffer.__init__',
+     'self._view = np.lib.stride_tricks.as_strided(raw_data.qpos, shape=(end,), strides=None,',
+     _QPOS_STRIDES),
+    (_DATA_BUFFER, 'DataBuffer.__init__',
+     'self._view = np.lib.stride_tricks.as_strided(raw_data.qpos, shape=(end,), writeable=False)',
+     _QPOS_STRIDES),
+    (_DATA_BUFFER, 'DataBuffer.__init__', 'writeable=None)',
+     'as_strided makes the view read-only when writeable is false, and None is false'),
+    (_DATA_BUFFER, 'DataBuffer._offset',
+     'or offset / 8 + array.size > self._raw_data.nbuffer // 8):', _WHOLE_FLOATS),
+    (_DATA_BUFFER, 'DataBuffer._offset',
+     'or offset // 8 + array.size > self._raw_data.nbuffer / 8):', _WHOLE_FLOATS),
+    (_GRASP_READER, 'GraspReader._between', 'rx, ry, rz = values[24:28]', _READ_LENGTH),
+    (_GRASP_READER, 'GraspReader._between', 'r = values[9:19]', _READ_LENGTH),
+    (_GRASP_READER, 'GraspReader._read', 'indices = None', _INDICES_RECOMPUTED),
+    (_GRASP_READER, 'GraspReader._read', 'indices = self._indices.get(None)',
+     _INDICES_RECOMPUTED),
+    (_CONTACTS, 'obstacle_contacts', 'if not count and not obstacles:',
+     'the early return saves the loop only: with no contacts, or no obstacles for a contact to'
+     ' be with, the loop finds none either'),
+    (_CONTACTS, 'pad_contacts', 'if -distances[index] >= depth:',
+     'a penetration equal to the deepest so far leaves the deepest as it is'),
+    (_OBSERVATIONS, 'Layout.__init__', 'dtype=None)', _INT_INDICES),
+    (_OBSERVATIONS, 'Layout.__init__', ')', _INT_INDICES),
+    (_OBSERVATIONS, 'Layout.__init__',
+     '+ [1] * (offset - sum(len(indices) for _, indices in read)),',
+     'the computed entries are written over whatever the take put there'),
 )

@@ -67,3 +67,31 @@ def test_a_view_that_is_not_one_row_of_float64s_in_the_buffer_is_refused(physics
     buffer.indices_of(np.zeros(3))
   with pytest.raises(ValueError, match='one row of float64s'):
     buffer.indices_of(raw.site_xmat[:2])
+
+
+def _laid_out(floats, nbuffer, misaligned=None):
+  """A stand-in mjData whose arrays lie in one buffer of `floats` float64s (each of ARRAYS
+  six entries long, in turn), stating `nbuffer` bytes; `misaligned` names an array moved
+  4 bytes on."""
+  memory = np.zeros(floats * 8 + 8, dtype=np.uint8)
+  arrays, start = {}, 0
+  for name in data_buffer.ARRAYS:
+    shift = 4 if name == misaligned else 0
+    arrays[name] = np.frombuffer(memory.data, dtype=np.float64, count=6, offset=start + shift)
+    start += 48
+  return types.SimpleNamespace(nbuffer=nbuffer, **arrays)
+
+
+def test_arrays_that_end_exactly_at_the_buffers_end_are_read_one_float_beyond_refused():
+  floats = 6 * len(data_buffer.ARRAYS)
+  buffer = data_buffer.DataBuffer(_laid_out(floats, floats * 8))
+  last = list(data_buffer.ARRAYS)[-1]
+  assert buffer.entries(last, 5, 1) == [floats - 1]
+  with pytest.raises(ValueError, match='float64 arrays must lie in one buffer'):
+    data_buffer.DataBuffer(_laid_out(floats, floats * 8 - 8))
+
+
+def test_an_array_not_on_a_float64_boundary_of_the_buffer_is_refused():
+  floats = 6 * len(data_buffer.ARRAYS) + 1
+  with pytest.raises(ValueError, match='at byte 100 from qpos'):
+    data_buffer.DataBuffer(_laid_out(floats, floats * 8, misaligned='xpos'))

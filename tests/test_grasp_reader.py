@@ -1,5 +1,6 @@
 """The one-take grasp reader against the same quantities read array by array from the data."""
 
+import mujoco
 import numpy as np
 import pytest
 
@@ -45,3 +46,58 @@ def test_an_object_moved_into_the_pads_reads_between_and_out_again_not(physics):
     physics.forward()
     assert reader.between(ids, physics.object_half_size()) is expected
     assert reader.state(ids, physics.object_half_size())[3] is expected
+
+
+GRIPPER = grasp_reader.Gripper(0, 0, (0, 1), (0.01, 0.05), 0.012, 0.002)  # pads' facts, m
+
+
+def _values(rotation, cube, gripper_origin, left, right):
+  """What `GraspReader._read` returns, laid out as it lays it out (velocity and tool point
+  zero): the cube's centre, the gripper's rotation (row-major) and origin, each finger's."""
+  return np.concatenate([cube, np.zeros(6), np.ravel(rotation), gripper_origin, left,
+                         right]).tolist()
+
+
+def _between_by_numpy(rotation, cube, gripper_origin, left, right, half):
+  x, y, z = rotation.T @ (np.subtract(cube, gripper_origin))
+  gap = abs(rotation[:, 2] @ np.subtract(left, right)) - 2 * GRIPPER.pad_half_thickness
+  low, high = GRIPPER.pad_span
+  return bool(low - half <= x <= high + half and abs(y) <= GRIPPER.pad_half_width + half
+              and abs(z) <= gap / 2)
+
+
+def test_between_agrees_with_the_rotation_worked_out_by_numpy_in_any_orientation():
+  random, reader, seen = np.random.RandomState(5), _reader_on_nothing(), []
+  for _ in range(3000):
+    quaternion = random.normal(size=4)
+    rotation = np.empty(9)
+    mujoco.mju_quat2Mat(rotation, quaternion / np.linalg.norm(quaternion))
+    rotation = rotation.reshape(3, 3)
+    origin = random.uniform(-0.5, 0.5, 3)
+    local = random.uniform([-0.01, -0.04, -0.04], [0.08, 0.04, 0.04])
+    opening = random.uniform(0.0, 0.06)
+    fingers = [origin + rotation @ [0.03, 0.0, side * opening / 2] for side in (1, -1)]
+    case = (rotation, origin + rotation @ local, origin, *fingers)
+    expected = _between_by_numpy(*case, half=0.0075)
+    assert reader._between(_values(*case), 0.0075) is expected  # pylint: disable=protected-access
+    seen.append(expected)
+  assert 300 < sum(seen) < 2700  # both answers, often
+
+
+@pytest.mark.parametrize('axis, edge', [(0, 'low'), (0, 'high'), (1, 'width'), (2, 'gap')])
+def test_between_holds_exactly_on_each_edge_and_not_a_hair_beyond(axis, edge):
+  half, reader = 0.0075, _reader_on_nothing()
+  left, right = (0.0, 0.0, 0.013), (0.0, 0.0, -0.013)
+  limits = {'low': GRIPPER.pad_span[0] - half, 'high': GRIPPER.pad_span[1] + half,
+            'width': GRIPPER.pad_half_width + half,
+            'gap': (abs(left[2] - right[2]) - 2 * GRIPPER.pad_half_thickness) / 2}
+  for beyond, inside in ((0.0, True), (1e-12, False)):
+    cube = [0.03, 0.0, 0.0]
+    cube[axis] = limits[edge] + (-beyond if edge == 'low' else beyond)
+    values = _values(np.eye(3), cube, (0.0, 0.0, 0.0), left, right)
+    assert reader._between(values, half) is inside, (edge, beyond)  # pylint: disable=protected-access
+
+
+def _reader_on_nothing():
+  """A reader of `GRIPPER` whose `_between` is called on hand-made values."""
+  return grasp_reader.GraspReader(None, GRIPPER)
