@@ -7,7 +7,9 @@ Load: `suite.load` of every built-in task, with its defaults and, where it takes
 objects randomised (MORE_VARIANTS), each timed
 against one episode of the environment it made (scripted tasks alone, agent tasks
 under their packaged expert, or zero actions without one). Medians of `repeats`
-loads, after one load that pays the process's first imports. CPU time.
+loads, after one load that pays the process's first imports: a first load, which composes
+and compiles the scene (`physics.forget_compiled_scenes` before it), and a load again of
+the same scene, which copies the model compiled before. CPU time.
 
 Sweep: SWEEP_RUNS scripted episodes (randomised pick_place, seeds 0 ..), each loaded
 and run by `cx4_suite.sweeps.sweep`, on a warm pool of 1 and of 2 worker processes and on a
@@ -26,6 +28,7 @@ import time
 
 from cx4_suite import episodes
 from cx4_suite import errors
+from cx4_suite import physics as physics_lib
 from cx4_suite import suite
 from cx4_suite.sweeps import local_executor
 from cx4_suite.sweeps import sweep
@@ -59,7 +62,8 @@ def _episode_policy(env):
 
 
 def load_times(repeats):
-  """Returns rows (task, variant, load s, episode s, steps) of every built-in task."""
+  """Returns rows (task, variant, first load s, load again s, episode s, steps) of every
+  built-in task."""
   suite.load('cx4', 'pick_place')  # the process's first imports and parses
   rows = []
   for _, name in suite.ALL_TASKS:
@@ -68,17 +72,28 @@ def load_times(repeats):
       variants.append(('randomised', {'randomize': True}))
     variants += MORE_VARIANTS.get(name, ())
     for variant, kwargs in variants:
-      loads, runs, steps = [], [], 0
+      firsts, agains, runs, steps = [], [], [], 0
       for seed in range(repeats):
+        task_kwargs = {**kwargs, 'random': seed}
+        physics_lib.forget_compiled_scenes()
+        firsts.append(_load_time(name, task_kwargs))
         start = time.process_time()
-        env = suite.load('cx4', name, task_kwargs={**kwargs, 'random': seed})
-        loads.append(time.process_time() - start)
+        env = suite.load('cx4', name, task_kwargs=task_kwargs)
+        agains.append(time.process_time() - start)
         policy = _episode_policy(env)
         start = time.process_time()
         steps = sum(1 for _ in episodes.steps(env, policy)) - 1
         runs.append(time.process_time() - start)
-      rows.append((name, variant, statistics.median(loads), statistics.median(runs), steps))
+      rows.append((name, variant, statistics.median(firsts), statistics.median(agains),
+                   statistics.median(runs), steps))
   return rows
+
+
+def _load_time(name, task_kwargs):
+  """Returns the CPU time (s) `suite.load` of task `name` takes."""
+  start = time.process_time()
+  suite.load('cx4', name, task_kwargs=task_kwargs)
+  return time.process_time() - start
 
 
 def _warm(delay):
@@ -143,12 +158,13 @@ def sweep_rates():
 def report(repeats):
   """Prints the load times and the sweep's scaling, each goal beside its figure."""
   print(f'load against episode: suite.load of every built-in task, median of {repeats} loads'
-        ' (randomised: seeds 0 ..), against one episode of what it loaded; CPU time')
-  print(f'  {"task":<22} {"variant":<13} {"load":>9} {"episode":>9} {"steps":>6}'
-        f' {"load/episode":>13}')
-  for name, variant, load, run, steps in load_times(repeats):
-    print(f'  {name:<22} {variant:<13} {load * 1000:7.0f}ms {run * 1000:7.0f}ms {steps:>6}'
-          f' {load / run:12.2f}x')
+        ' (randomised: seeds 0 ..): the first (composing and compiling the scene) and again'
+        ' (the compiled scene copied), against one episode of what it loaded; CPU time')
+  print(f'  {"task":<22} {"variant":<13} {"first":>9} {"again":>9} {"episode":>9} {"steps":>6}'
+        f' {"first/episode":>14}')
+  for name, variant, first, again, run, steps in load_times(repeats):
+    print(f'  {name:<22} {variant:<13} {first * 1000:7.0f}ms {again * 1000:7.0f}ms'
+          f' {run * 1000:7.0f}ms {steps:>6} {first / run:13.2f}x')
   rates = sweep_rates()
   one = rates['1 worker']
   print(f'sweep of {SWEEP_RUNS} scripted episodes ({SWEEP_TASK} {SWEEP_GRID}, one load and'

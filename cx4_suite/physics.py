@@ -506,6 +506,12 @@ COMPILED_SCENES = 64  # compiled scenes `build_physics` keeps, by their composer
 _COMPILED = collections.OrderedDict()  # composers -> (dm_control MjModel, Variation)
 
 
+def forget_compiled_scenes():
+  """Drops the compiled scenes `build_physics` keeps: the next build of each compiles it
+  again (a first load, as a new process makes it)."""
+  _COMPILED.clear()
+
+
 def _scene_key(composers):
   """Returns `composers` as a key of the compiled scenes, or None where one is not a
   hashable `composers.Composer` value (its scene is then compiled every time)."""

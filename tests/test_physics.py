@@ -199,3 +199,16 @@ def test_a_scene_that_does_not_compile_is_refused_every_time_it_is_built():
   for _ in range(2):
     with pytest.raises(errors.Cx4Error):
       physics_lib.build_physics(scene)
+
+
+def test_a_scene_forgotten_is_compiled_again(monkeypatch):
+  compiled, compile_scene = [], physics_lib._compile  # pylint: disable=protected-access
+  monkeypatch.setattr(physics_lib, '_compile',
+                      lambda scene: compiled.append(scene) or compile_scene(scene))
+  scene = [composers.set_object_mass(0.1234)]  # a mass no other test builds
+  physics_lib.build_physics(scene)
+  physics_lib.build_physics(scene)
+  assert len(compiled) == 1
+  physics_lib.forget_compiled_scenes()
+  physics_lib.build_physics(scene)
+  assert compiled == [tuple(scene)] * 2
