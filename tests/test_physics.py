@@ -205,7 +205,8 @@ def test_a_scene_forgotten_is_compiled_again(monkeypatch):
   compiled, compile_scene = [], physics_lib._compile  # pylint: disable=protected-access
   monkeypatch.setattr(physics_lib, '_compile',
                       lambda scene: compiled.append(scene) or compile_scene(scene))
-  scene = [composers.set_object_mass(0.1234)]  # a mass no other test builds
+  scene = [composers.set_object_mass(0.1234)]
+  physics_lib.forget_compiled_scenes()  # whatever this process built before
   physics_lib.build_physics(scene)
   physics_lib.build_physics(scene)
   assert len(compiled) == 1
