@@ -156,9 +156,9 @@ def test_a_scene_built_again_is_the_scene_compiled_anew_in_a_model_of_its_own():
 
 def test_the_compiled_scenes_kept_are_the_latest_built_and_no_more_than_64(monkeypatch):
   monkeypatch.setattr(physics_lib, '_COMPILED', collections.OrderedDict())
-  compiled, compile_scene = [], physics_lib._compile  # pylint: disable=protected-access
-  monkeypatch.setattr(physics_lib, '_compile',
-                      lambda scene: compiled.append(scene) or compile_scene(scene))
+  base = physics_lib._compile(())  # pylint: disable=protected-access
+  compiled = []  # each scene compiled, all given the base scene's model: only keys matter here
+  monkeypatch.setattr(physics_lib, '_compile', lambda scene: compiled.append(scene) or base)
   masses = [0.05 + 0.001 * index for index in range(65)]
   for mass in masses:
     physics_lib.build_physics([composers.set_object_mass(mass)])
