@@ -9,6 +9,7 @@ Every accessor returns a copy, never a view.
 
 import collections
 import copy
+import threading
 from typing import NamedTuple
 
 import numpy as np
@@ -487,15 +488,17 @@ def build_physics(composers=()):
   """
   composers = tuple(composers)
   key = _scene_key(composers)
-  compiled = _COMPILED.get(key) if key is not None else None
+  with _COMPILED_LOCK:  # threads of one process (a Dask worker's) share the scenes kept
+    compiled = _COMPILED.get(key) if key is not None else None
+    if compiled is not None:
+      _COMPILED.move_to_end(key)
   if compiled is None:
     compiled = _compile(composers)
     if key is not None:
-      _COMPILED[key] = compiled
-      while len(_COMPILED) > COMPILED_SCENES:
-        _COMPILED.popitem(last=False)
-  else:
-    _COMPILED.move_to_end(key)
+      with _COMPILED_LOCK:
+        _COMPILED[key] = compiled
+        while len(_COMPILED) > COMPILED_SCENES:
+          _COMPILED.popitem(last=False)
   mj_model, variation = compiled
   physics = Physics.from_model(copy.copy(mj_model))
   physics.variation = variation
@@ -504,12 +507,14 @@ def build_physics(composers=()):
 
 COMPILED_SCENES = 64  # compiled scenes `build_physics` keeps, by their composers
 _COMPILED = collections.OrderedDict()  # composers -> (dm_control MjModel, Variation)
+_COMPILED_LOCK = threading.Lock()
 
 
 def forget_compiled_scenes():
   """Drops the compiled scenes `build_physics` keeps: the next build of each compiles it
   again (a first load, as a new process makes it)."""
-  _COMPILED.clear()
+  with _COMPILED_LOCK:
+    _COMPILED.clear()
 
 
 def _scene_key(composers):

@@ -2,6 +2,7 @@
 their own weld and site."""
 
 import collections
+import concurrent.futures
 import pickle
 
 import mujoco
@@ -213,3 +214,13 @@ def test_a_scene_forgotten_is_compiled_again(monkeypatch):
   physics_lib.forget_compiled_scenes()
   physics_lib.build_physics(scene)
   assert compiled == [tuple(scene)] * 2
+
+
+def test_threads_building_scenes_at_once_each_get_their_scene():
+  masses = [0.3 + 0.001 * index for index in range(8)]
+  scenes = [[composers.set_object_mass(mass)] for mass in masses] * 4
+  with concurrent.futures.ThreadPoolExecutor(4) as pool:
+    built = list(pool.map(physics_lib.build_physics, scenes))
+  assert [float(physics.model.body_mass[physics.object_ids().body]) for physics in built] == (
+      pytest.approx(masses * 4))
+  assert len({id(physics.model.ptr) for physics in built}) == len(built)
