@@ -26,7 +26,6 @@ AGENT_CLOSED_FRACTION = 0.2  # fingers closing past this fraction of the travel 
 AGENT_OPEN_FRACTION = 0.5  # a commanded opening above this fraction of the travel releases
 # The chapter's one placement: the scene's own object onto its own goal.
 CHAPTER_PLACEMENT = ((model.OBJECT_BODY, model.GOAL_SITE, None),)
-_FLAGS = {False: np.zeros(1), True: np.ones(1)}  # a flag's observation, copied
 
 
 class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
@@ -150,17 +149,24 @@ class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
     mode's references (`ee_delta`), and whether the grasp holds: the weld's flag, or for
     a friction grasp each pad's contact (`observations.PickPlaceObservations`)."""
     facts, opening = self._current(physics)
+    return self._observe(physics, facts, opening, physics.views.goal_position.tolist())
+
+  def _observe(self, physics, facts, opening, goal, more_values=()):
+    """The observations of the object `facts` are of, its `goal` (m) and the task's
+    `more_values` (`more_sizes`) given."""
     observer = self._observer
     if observer is None or observer.views is not physics.views:
       flag = 'weld_active' if self.params.grasp == 'weld' else 'finger_contacts'
       observer = self._observer = observations.PickPlaceObservations(
-          physics, flag, self._actions.observation_sizes)
+          physics, flag, self._actions.observation_sizes, self.more_sizes)
     if self.params.grasp == 'weld':
       flags = (1.0 if facts.welded else 0.0,)
     else:
       flags = facts.contacts
-    return observer.observe(opening, flags, self._actions.observation_values())
+    return observer.observe(facts.name, goal, opening, flags, self._actions.observation_values(),
+                            more_values)
 
+  more_sizes = ()  # (name, size) of the observations a subclass adds
   _observer = None  # the `observations.PickPlaceObservations` of the physics' data
 
   def __getstate__(self):
@@ -169,33 +175,6 @@ class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
     state = self.__dict__.copy()
     state.pop('_observer', None)
     return state
-
-  _observation_order = None  # the observations' names in alphabetical order, once known
-
-  def _robot_observations(self, physics, opening):
-    """Returns the arm's and the gripper's observations, each a new array, the fingers
-    `opening` (m)."""
-    views = physics.views
-    return {'end_effector_position': views.end_effector_position.copy(),
-            'end_effector_velocity': physics.end_effector_velocity(),
-            'finger_axis': physics.finger_axis()[:2],
-            'finger_opening': np.array([opening]),
-            'joint_positions': views.joint_positions.copy(),
-            'joint_velocities': views.joint_velocities.copy()}
-
-  def _with_grasp_and_actions(self, obs, facts):
-    """Returns `obs` with whether the grasp holds (the weld's flag, or for a friction grasp
-    each pad's contact) and the action mode's references, in the alphabetical order of the
-    names."""
-    if self.params.grasp == 'weld':
-      obs['weld_active'] = _FLAGS[facts.welded].copy()
-    else:
-      obs['finger_contacts'] = np.array(facts.contacts, dtype=float)
-    obs.update(self._actions.observations())
-    order = self._observation_order
-    if order is None:  # the names are the same every step: sorted once
-      order = self._observation_order = tuple(sorted(obs))
-    return {name: obs[name] for name in order}
 
   def get_reward(self, physics):
     facts, opening = self._current(physics)
@@ -269,20 +248,18 @@ class AgentPlaceSequence(AgentPickPlace):
 
   achieved_goal = desired_goal = goal_info = compute_reward = None
 
+  @property
+  def more_sizes(self):
+    """One `objects_placed` flag a placement."""
+    return (('objects_placed', len(self._placements)),)
+
   def get_observation(self, physics):
     facts, opening = self._current(physics)
     index = self._current_index
-    obj = self._placements[index][0]
-    position = np.array(facts.object)
-    goal = np.array(facts.desired)
-    goal[2] -= physics.object_half_size(obj)
-    obs = self._robot_observations(physics, opening)
-    obs.update(goal_xy=goal[:2],
-               gripper_to_object=position - physics.views.end_effector_position,
-               object_orientation=physics.object_quaternion(obj), object_position=position,
-               object_to_goal=goal - position,
-               objects_placed=np.array([float(index > i) for i in range(len(self._placements))]))
-    return self._with_grasp_and_actions(obs, facts)
+    goal = list(facts.desired)
+    goal[2] -= physics.object_half_size(facts.name)
+    placed = [float(index > i) for i in range(len(self._placements))]
+    return self._observe(physics, facts, opening, goal, placed)
 
   def get_reward(self, physics):
     facts, opening = self._current(physics)

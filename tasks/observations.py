@@ -64,48 +64,62 @@ _SITE = mujoco.mjtObj.mjOBJ_SITE
 
 
 class PickPlaceObservations:
-  """The agent pick-and-place's observations of the scene's own object and goal.
+  """The agent pick-and-place's observations, of the object whose turn it is.
 
   The robot (joint positions and velocities, the tool point's position and velocity,
   the fingers' horizontal axis and opening), the object (its centre, its orientation,
-  the tool point to it, it to the goal), the goal's floor position, the grasp's
-  `flag` (FLAG_SIZES) and the action mode's observations (`action_sizes`, (name, size)
-  pairs). Made for one physics' data: `views` is the `physics.views` it reads, which
-  a reload replaces.
+  the tool point to it, it to its goal), the goal's floor position, the grasp's `flag`
+  (FLAG_SIZES), the action mode's observations (`action_sizes`, (name, size) pairs) and
+  the task's `more_sizes` ((name, size) pairs, e.g. a sequence's `objects_placed`). Made
+  for one physics' data: `views` is the `physics.views` it reads, which a reload replaces.
   """
 
-  def __init__(self, physics, flag, action_sizes):
+  def __init__(self, physics, flag, action_sizes, more_sizes=()):
     raw = physics.data.ptr
-    views = self.views = physics.views
+    self.views = physics.views
     self._model, self._data, self._site = physics.model.ptr, raw, physics.end_effector_id
-    buffer = self._buffer = physics.buffer
-    goal = buffer.indices_of(views.goal_position)
-    # The first nine entries are the positions the computed ones are differences of.
-    self._layout = Layout(
-        read=(('end_effector_position', buffer.indices_of(views.end_effector_position)),
-              ('object_position', buffer.indices_of(views.object_position)),
-              ('goal_xy', goal[:2]), (None, goal[2:]),
-              ('finger_axis', buffer.indices_of(raw.site_xmat[self._site][2::3][:2])),
-              ('joint_positions', buffer.indices_of(views.joint_positions)),
-              ('joint_velocities', buffer.indices_of(views.joint_velocities)),
-              ('object_orientation', buffer.indices_of(views.object_quaternion))),
-        computed=(('end_effector_velocity', 3), ('finger_opening', 1), ('gripper_to_object', 3),
-                  ('object_to_goal', 3), (flag, FLAG_SIZES[flag]), *action_sizes))
+    self._buffer = physics.buffer
+    self._object_ids = physics.object_ids
+    self._finger_axis = self._buffer.indices_of(raw.site_xmat[self._site][2::3][:2])
+    self._computed = (('end_effector_velocity', 3), ('finger_opening', 1), ('goal_xy', 2),
+                      ('gripper_to_object', 3), ('object_to_goal', 3), (flag, FLAG_SIZES[flag]),
+                      *action_sizes, *more_sizes)
+    self._layouts = {}  # object name -> its `Layout`
     self._velocity = np.zeros(6)  # mj_objectVelocity's (angular, linear) result
 
   @property
   def names(self):
     """The observations' names, in the order of the dict `observe` returns."""
-    return self._layout.names
+    return self._layout(None).names
 
-  def observe(self, opening, flags, action_values):
-    """Returns the observation dict now, the fingers `opening` (m), the grasp's `flags` and
-    the action mode's `action_values` (floats) given."""
-    values = self._layout.read(self._buffer)
-    ex, ey, ez, ox, oy, oz, gx, gy, gz = values[:9].tolist()
+  def _layout(self, name):
+    """Returns the `Layout` of the observations of object `name` (None: the scene's)."""
+    layout = self._layouts.get(name)
+    if layout is None:
+      buffer, views, ids = self._buffer, self.views, self._object_ids(name)
+      # The first six entries are the positions the computed ones are differences of.
+      layout = self._layouts[name] = Layout(
+          read=(('end_effector_position', buffer.indices_of(views.end_effector_position)),
+                ('object_position', buffer.row('site_xpos', ids.site)),
+                ('finger_axis', self._finger_axis),
+                ('joint_positions', buffer.indices_of(views.joint_positions)),
+                ('joint_velocities', buffer.indices_of(views.joint_velocities)),
+                ('object_orientation', buffer.row('xquat', ids.body))),
+          computed=self._computed)
+    return layout
+
+  def observe(self, name, goal, opening, flags, action_values, more_values=()):
+    """Returns the observation dict now of object `name` (None: the scene's) and its `goal`
+    (m, three floats: the goal's floor position, or the top of the object it goes on), the
+    fingers `opening` (m), the grasp's `flags`, the action mode's `action_values` and the
+    task's `more_values` (floats) given."""
+    layout = self._layout(name)
+    values = layout.read(self._buffer)
+    ex, ey, ez, ox, oy, oz = values[:6].tolist()
+    gx, gy, gz = goal
     velocity = self._velocity
     mujoco.mj_objectVelocity(self._model, self._data, _SITE, self._site, velocity, 0)
     _, _, _, vx, vy, vz = velocity.tolist()
-    return self._layout.observation(
-        values, [vx, vy, vz, opening, ox - ex, oy - ey, oz - ez, gx - ox, gy - oy, gz - oz,
-                 *flags, *action_values])
+    return layout.observation(
+        values, [vx, vy, vz, opening, gx, gy, ox - ex, oy - ey, oz - ez, gx - ox, gy - oy,
+                 gz - oz, *flags, *action_values, *more_values])

@@ -55,6 +55,46 @@ def test_the_observations_equal_the_accessors_bit_for_bit(task, action):
     np.testing.assert_array_equal(observation[name], value, err_msg=name)
 
 
+def _plain_of_turn(env, index):
+  """The observations of a sequence's placement `index`, computed accessor by accessor."""
+  physics, task = env.physics, env.task
+  obj, goal_name, on = task.placements[index]
+  position = physics.object_position(obj)
+  if on is None:
+    goal = physics.goal_position(goal_name)
+  else:
+    goal = physics.object_position(on) + [0.0, 0.0, physics.object_half_size(on)]
+  plain = _plain(env)
+  plain.update(goal_xy=goal[:2], gripper_to_object=position - physics.end_effector_position(),
+               object_orientation=physics.object_quaternion(obj), object_position=position,
+               object_to_goal=goal - position,
+               objects_placed=np.array([float(index > i) for i in range(len(task.placements))]))
+  if task.params.grasp == 'weld':
+    plain['weld_active'] = np.array([float(physics.weld_active(obj))])
+  else:
+    plain['finger_contacts'] = np.array(physics.finger_contacts(obj), dtype=float)
+  return plain
+
+
+@pytest.mark.parametrize('task, kwargs', [('sort', {}), ('stack', {'cubes': 3}),
+                                          ('sort', {'grasp': 'friction', 'action': 'ee_delta'})])
+def test_a_sequence_observes_the_object_whose_turn_it_is_and_its_target(task, kwargs):
+  env = suite.load('cx4', task, task_kwargs={'controller': 'agent', 'random': 2, **kwargs})
+  time_step, policy, turns = env.reset(), None, set()
+  from cx4_suite import episodes  # pylint: disable=import-outside-toplevel
+  policy = episodes.expert_policy(env)
+  while not time_step.last():
+    index = int(sum(time_step.observation['objects_placed']))
+    turns.add(index)
+    plain = _plain_of_turn(env, index)
+    assert list(time_step.observation) == sorted(plain)
+    for name, value in plain.items():
+      np.testing.assert_allclose(time_step.observation[name], value, rtol=0, atol=1e-15,
+                                 err_msg=name)
+    time_step = env.step(policy(time_step))
+  assert turns == set(range(len(env.task.placements)))  # every object had its turn
+
+
 def test_the_spec_is_the_observations_names_shapes_and_dtypes_in_alphabetical_order():
   env = _stepped(steps=0)
   spec = env.observation_spec()
