@@ -87,11 +87,6 @@ class PickPlaceObservations:
     self._layouts = {}  # object name -> its `Layout`
     self._velocity = np.zeros(6)  # mj_objectVelocity's (angular, linear) result
 
-  @property
-  def names(self):
-    """The observations' names, in the order of the dict `observe` returns."""
-    return self._layout(None).names
-
   def _layout(self, name):
     """Returns the `Layout` of the observations of object `name` (None: the scene's)."""
     layout = self._layouts.get(name)

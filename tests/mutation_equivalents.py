@@ -27,6 +27,8 @@ _INDICES_RECOMPUTED = ('the indices kept per object are the indices worked out a
                        ' finding them computes the same ones')
 _READ_LENGTH = ('_read returns 27 floats: a slice past its end ends there, and r[9] is never'
                 ' read')
+_LAYOUT_RECOMPUTED = ("a layout not found is made again from the object's ids: the same"
+                      ' layout')
 _INT_INDICES = 'a list of Python ints makes an int64 array, numpy.intp on the 64-bit platforms'
 _FLOOR_Z_DROPPED = 'the height is sliced off ([:2]): the floor points are the same'
 _HOLD_READS_NOTHING = ('_step_hold reads nothing of the physics (its first line deletes it): it'
@@ -317,6 +319,9 @@ EQUIVALENTS = (
      ' be with, the loop finds none either'),
     (_CONTACTS, 'pad_contacts', 'if -distances[index] >= depth:',
      'a penetration equal to the deepest so far leaves the deepest as it is'),
+    (_OBSERVATIONS, 'PickPlaceObservations._layout', 'layout = None', _LAYOUT_RECOMPUTED),
+    (_OBSERVATIONS, 'PickPlaceObservations._layout', 'layout = self._layouts.get(None)',
+     _LAYOUT_RECOMPUTED + ' (observe is always given a name: facts.name)'),
     (_OBSERVATIONS, 'Layout.__init__', 'dtype=None)', _INT_INDICES),
     (_OBSERVATIONS, 'Layout.__init__', ')', _INT_INDICES),
     (_OBSERVATIONS, 'Layout.__init__',
