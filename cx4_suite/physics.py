@@ -43,6 +43,7 @@ class Views(NamedTuple):
   arm_joint_positions: np.ndarray
   arm_joint_velocities: np.ndarray
   site_positions: np.ndarray  # every site's world position (m), a row a site id
+  finger_axis: np.ndarray  # the world direction the fingers separate along (the tool site's Z)
 
 
 class ObjectIds(NamedTuple):
@@ -191,6 +192,7 @@ class Physics(dm_mujoco.Physics):
     self._arm_ctrl = raw_data.ctrl[self.arm_actuator_ids[0]:self.arm_actuator_ids[-1] + 1]
     self._finger_ctrl = raw_data.ctrl[
         self.finger_actuator_ids[0]:self.finger_actuator_ids[-1] + 1]
+    self._robot_ctrl = raw_data.ctrl[actuators[0]:actuators[-1] + 1]
     default = self._objects[None]
     self._goal = raw_data.site_xpos[self._goals[None]]
     self._geom_size = self.model.ptr.geom_size
@@ -206,7 +208,8 @@ class Physics(dm_mujoco.Physics):
         object_position=raw_data.site_xpos[default.site],
         object_quaternion=raw_data.xquat[default.body], goal_position=self._goal,
         arm_joint_positions=self._arm_qpos, arm_joint_velocities=self._arm_qvel,
-        site_positions=raw_data.site_xpos)
+        site_positions=raw_data.site_xpos,
+        finger_axis=raw_data.site_xmat[self.end_effector_id][2::3])
 
   def _listed(self, text_name):
     """Returns the names in the model's custom text `text_name` (none without it)."""
@@ -321,7 +324,7 @@ class Physics(dm_mujoco.Physics):
 
   def finger_axis(self):
     """Returns the world direction along which the fingers separate (the site's Z axis)."""
-    return self._site_xmat[self.end_effector_id][2::3].copy()
+    return self.views.finger_axis.copy()
 
   def object_rotation(self, name=None):
     """Returns object `name`'s 3x3 rotation matrix in world coordinates."""
@@ -460,6 +463,11 @@ class Physics(dm_mujoco.Physics):
   def set_arm_targets(self, joint_targets):
     """Sets the six arm servos' target angles (rad)."""
     np.copyto(self._arm_ctrl, joint_targets)
+
+  def set_robot_targets(self, targets):
+    """Sets the six arm servos' target angles (rad) and the two fingers' target openings
+    (m), eight values in one write."""
+    self._robot_ctrl[:] = targets
 
   def set_gripper_opening(self, opening):
     """Sets both fingers' target opening (m)."""

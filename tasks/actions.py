@@ -97,24 +97,6 @@ class JointActions:
     self.travel = float(ranges[physics.finger_actuator_ids[0], 1])
     self.spec = _spec(JOINT_NAMES)
     self.check = common.ActionCheck(self.spec)
-    self._views = self._controls = None  # see `_controls_of`
-
-  def __getstate__(self):
-    """Returns the state without the view of the physics' controls (a copy's would be a
-    detached array; it is taken again from the physics the copy steps)."""
-    state = self.__dict__.copy()
-    state['_views'] = state['_controls'] = None
-    return state
-
-  def _controls_of(self, physics):
-    """Returns a view of the controls of the arm's servos and the fingers' (contiguous, in
-    that order), taken again whenever the physics' own views are new (a reload, another
-    physics)."""
-    views = physics.views
-    if views is not self._views:
-      first, last = physics.arm_actuator_ids[0], physics.finger_actuator_ids[-1]
-      self._views, self._controls = views, physics.data.ptr.ctrl[first:last + 1]
-    return self._controls
 
   def reset(self, physics):
     """Starts an episode."""
@@ -138,7 +120,7 @@ class JointActions:
     opening = _to_range(grip, 0.0, self.travel)
     targets = [(value + 1.0) * half + low for value, (half, low) in zip(arm, self._ranges)]
     targets += (opening, opening)
-    self._controls_of(physics)[:] = targets
+    physics.set_robot_targets(targets)
     return opening
 
   def action_for(self, joint_targets, opening):
@@ -182,25 +164,6 @@ class EndEffectorDeltaActions:
     self.reference = [0.0, 0.0, 0.0]
     self.finger_reference = (1.0, 0.0, 0.0)
     self._unsolved = True
-    self._views = self._site_matrix = None  # see `_finger_axis`
-
-  def __getstate__(self):
-    """Returns the state without the view of the physics' data (a copy's would be a
-    detached array; it is taken again from the physics the copy steps)."""
-    state = self.__dict__.copy()
-    state['_views'] = state['_site_matrix'] = None
-    return state
-
-  def _finger_axis(self, physics):
-    """Returns the fingers' axis (x, y, z floats; the tool site's Z), read through a view
-    of `physics`'s site matrices, taken again whenever the physics' own views are new (a
-    reload, another physics)."""
-    views = physics.views
-    if views is not self._views:
-      self._views = views
-      self._site_matrix = physics.data.ptr.site_xmat[physics.end_effector_id]
-    _, _, x, _, _, y, _, _, z = self._site_matrix.tolist()
-    return x, y, z
 
   def reset(self, physics):
     """Starts an episode: the references where the tool point and the fingers' axis are."""
@@ -223,7 +186,8 @@ class EndEffectorDeltaActions:
       shrink = MAX_LEAD / distance
       rx, ry, rz = tx + lx * shrink, ty + ly * shrink, tz + lz * shrink
     reference = [rx, ry, rz]
-    finger = _led(_turned(self.finger_reference, turn * MAX_YAW), self._finger_axis(physics))
+    fx, fy, fz = physics.views.finger_axis.tolist()
+    finger = _led(_turned(self.finger_reference, turn * MAX_YAW), (fx, fy, fz))
     if self.ik_method == 'differential':
       self.reference, self.finger_reference = reference, finger
       physics.set_arm_targets(self.solver.step(reference, model.TOP_DOWN_AXIS, finger))

@@ -80,7 +80,7 @@ class PickPlaceObservations:
     self._model, self._data, self._site = physics.model.ptr, raw, physics.end_effector_id
     self._buffer = physics.buffer
     self._object_ids = physics.object_ids
-    self._finger_axis = self._buffer.indices_of(raw.site_xmat[self._site][2::3][:2])
+    self._finger_axis = self._buffer.indices_of(self.views.finger_axis[:2])
     self._computed = (('end_effector_velocity', 3), ('finger_opening', 1), ('goal_xy', 2),
                       ('gripper_to_object', 3), ('object_to_goal', 3), (flag, FLAG_SIZES[flag]),
                       *action_sizes, *more_sizes)

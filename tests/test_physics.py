@@ -224,3 +224,15 @@ def test_threads_building_scenes_at_once_each_get_their_scene():
   assert [float(physics.model.body_mass[physics.object_ids().body]) for physics in built] == (
       pytest.approx(masses * 4))
   assert len({id(physics.model.ptr) for physics in built}) == len(built)
+
+
+def test_the_robot_targets_are_the_six_arm_servos_then_the_two_fingers_in_one_write():
+  physics = physics_lib.build_physics()
+  targets = [0.1, -0.2, 0.3, -0.4, 0.5, -0.6, 0.011, 0.012]
+  physics.set_robot_targets(targets)
+  np.testing.assert_array_equal(physics.data.ctrl[physics.arm_actuator_ids], targets[:6])
+  np.testing.assert_array_equal(physics.data.ctrl[physics.finger_actuator_ids], targets[6:])
+  copy = pickle.loads(pickle.dumps(physics))
+  copy.set_robot_targets([0.0] * 8)
+  np.testing.assert_array_equal(physics.data.ctrl[physics.arm_actuator_ids], targets[:6])
+  assert not copy.data.ctrl.any()
