@@ -8,8 +8,8 @@ each array takes two of its own (each about 1 us with the caches cooled by a phy
 import numpy as np
 
 # The float64 arrays of mjData a read may reach, each with the width of its rows.
-ARRAYS = {'qpos': 1, 'qvel': 1, 'xpos': 3, 'xquat': 4, 'xmat': 9, 'site_xpos': 3,
-          'site_xmat': 9}
+ARRAYS = {'qpos': 1, 'qvel': 1, 'xpos': 3, 'xquat': 4, 'xmat': 9, 'geom_xpos': 3,
+          'site_xpos': 3, 'site_xmat': 9, 'subtree_com': 3, 'cvel': 6}
 
 
 class DataBuffer:

@@ -199,9 +199,11 @@ class Physics(dm_mujoco.Physics):
     self._site_velocity = np.zeros(6)  # mj_objectVelocity's (angular, linear) result
     self._obstacle_movers = self.robot_geom_ids | self.object_geom_ids
     self.buffer = data_buffer.DataBuffer(raw_data)
-    self._grasp_reader = grasp_reader.GraspReader(self.buffer, grasp_reader.Gripper(
-        self.end_effector_id, self.gripper_body_id, tuple(self.finger_body_ids),
-        self.pad_span, self.pad_half_width, self.pad_half_thickness))
+    self._grasp_reader = grasp_reader.GraspReader(
+        self._raw_model, raw_data, self.buffer, grasp_reader.Gripper(
+            self.end_effector_id, self.gripper_body_id, tuple(self.finger_body_ids),
+            tuple(self.finger_geom_ids), self.pad_span, self.pad_half_width,
+            self.pad_half_thickness))
     self.views = Views(
         joint_positions=self._joint_qpos, joint_velocities=self._joint_qvel,
         end_effector_position=raw_data.site_xpos[self.end_effector_id],
@@ -301,11 +303,22 @@ class Physics(dm_mujoco.Physics):
     return self._grasp_reader.between(ids, self._geom_size.item(ids.geom, 0))
 
   def grasp_state(self, name=None):
-    """Returns (object position (m, three floats), object speed (m/s), tool point (m, three
-    floats), whether the object lies between the pads (`object_between_fingers`)) of object
-    `name`, read from the data in one copy (`grasp_reader.GraspReader`)."""
+    """Returns the `grasp_reader.GraspState` of object `name` now: its centre (m), its speed
+    (m/s), the tool point (m), whether it lies between the pads (`object_between_fingers`)
+    and which pads touch it (`finger_contacts`), read from the data in one copy."""
     ids = self.object_ids(name)
     return self._grasp_reader.state(ids, self._geom_size.item(ids.geom, 0))
+
+  def grasp_indices(self, name=None):
+    """Returns the indices into `buffer` (an integer array) of the entries `grasp_state_of`
+    reads of object `name`, for a caller that takes them with entries of its own."""
+    return self._grasp_reader.indices(self.object_ids(name))
+
+  def grasp_state_of(self, values, name=None):
+    """Returns `grasp_state(name)` from `values`: floats whose first entries are those of
+    `grasp_indices(name)`, taken from `buffer` since the physics last stepped."""
+    ids = self.object_ids(name)
+    return self._grasp_reader.state_of(values, ids, self._geom_size.item(ids.geom, 0))
 
   def finger_contacts(self, name=None):
     """Returns (left, right): whether each finger pad touches object `name` now."""

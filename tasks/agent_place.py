@@ -10,6 +10,7 @@ so a cube pushed onto its goal and left there succeeds too.
 """
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
@@ -26,6 +27,15 @@ AGENT_CLOSED_FRACTION = 0.2  # fingers closing past this fraction of the travel 
 AGENT_OPEN_FRACTION = 0.5  # a commanded opening above this fraction of the travel releases
 # The chapter's one placement: the scene's own object onto its own goal.
 CHAPTER_PLACEMENT = ((model.OBJECT_BODY, model.GOAL_SITE, None),)
+
+
+class StepReading(NamedTuple):
+  """What a step's reward, observation and termination are made of, read once."""
+  time: float  # s, the physics' when it was read
+  facts: manipulation.StepFacts  # of the current placement
+  opening: float  # m, the fingers' measured opening
+  values: np.ndarray  # the step's observation array (`observations.PickPlaceObservations`)
+  floats: list  # its read entries, as floats
 
 
 class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
@@ -52,14 +62,14 @@ class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
     self.reward = reward
     self.terminate_on_success = terminate_on_success
     self._reward = rewards.FUNCTIONS[reward]
-    self._step_facts = None  # (time, `StepFacts`, finger opening in m) of the last step
+    self._step = None  # the `StepReading` of the last step
     self._step_succeeded = False
     self._current_index = 0
     self._opening = 0.0  # m, the fingers' measured opening after the last step
 
   def start_episode(self, physics):
     self._actions.reset(physics)
-    self._step_facts = None
+    self._step = None
     self._opening = physics.finger_opening()
 
   def set_up(self, physics):
@@ -124,23 +134,30 @@ class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
     return self._step_succeeded
 
   def _current(self, physics):
-    """The (facts, finger opening in m) `after_step` gathered, if the physics has not stepped
-    since; else anew."""
-    step = self._step_facts
-    if step is None or step[0] != physics.time():
+    """The `StepReading` `after_step` gathered, if the physics has not stepped since; else
+    anew."""
+    step = self._step
+    if step is None or step.time != physics.time():
       self._gather(physics, physics.finger_opening())
-      step = self._step_facts
-    return step[1], step[2]
+      step = self._step
+    return step
 
   def _gather(self, physics, opening):
-    """Keeps the facts of the current placement now, its index, whether they succeed, and
-    the fingers' `opening` (m)."""
+    """Keeps the `StepReading` of the current placement now (the fingers `opening`, m), its
+    index and whether its facts succeed."""
+    observer = self._observer
+    if observer is None or observer.views is not physics.views:
+      flag = 'weld_active' if self.params.grasp == 'weld' else 'finger_contacts'
+      observer = self._observer = observations.PickPlaceObservations(
+          physics, flag, self._actions.observation_sizes, self.more_sizes)
     if len(self._placements) == 1:
-      index, facts = 0, self.facts(physics, 0)
+      values, floats = observer.read(self._placements[0][0])
+      index, facts = 0, self.facts(physics, 0, floats)
     else:
       index, facts = self.current_facts(physics)
+      values, floats = observer.read(facts.name)
     self._current_index = index
-    self._step_facts = (physics.time(), facts, opening)
+    self._step = StepReading(physics.time(), facts, opening, values, floats)
     self._step_succeeded = self._succeeded(facts)
 
   def get_observation(self, physics):
@@ -148,26 +165,25 @@ class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
     object and the goal's floor position (its height is the scene's constant), the action
     mode's references (`ee_delta`), and whether the grasp holds: the weld's flag, or for
     a friction grasp each pad's contact (`observations.PickPlaceObservations`)."""
-    facts, opening = self._current(physics)
-    return self._observe(physics, facts, opening, physics.views.goal_position.tolist())
+    return self._observe(self._current(physics), physics.views.goal_position.tolist())
 
-  def _observe(self, physics, facts, opening, goal, more_values=()):
-    """The observations of the object `facts` are of, its `goal` (m) and the task's
+  def _observe(self, step, goal, more_values=()):
+    """The observations of the `StepReading` `step`, its object's `goal` (m) and the task's
     `more_values` (`more_sizes`) given."""
-    observer = self._observer
-    if observer is None or observer.views is not physics.views:
-      flag = 'weld_active' if self.params.grasp == 'weld' else 'finger_contacts'
-      observer = self._observer = observations.PickPlaceObservations(
-          physics, flag, self._actions.observation_sizes, self.more_sizes)
+    facts, values = step.facts, step.values
+    if step is self._observed:
+      values = values.copy()  # the first observation's arrays stay its own
+    self._observed = step
     if self.params.grasp == 'weld':
       flags = (1.0 if facts.welded else 0.0,)
     else:
       flags = facts.contacts
-    return observer.observe(facts.name, goal, opening, flags, self._actions.observation_values(),
-                            more_values)
+    return self._observer.observe(facts, values, step.floats, goal, step.opening, flags,
+                                  self._actions.observation_values(), more_values)
 
   more_sizes = ()  # (name, size) of the observations a subclass adds
   _observer = None  # the `observations.PickPlaceObservations` of the physics' data
+  _observed = None  # the `StepReading` whose array an observation was last made of
 
   def __getstate__(self):
     """Returns the state without the observer, whose views of the physics' data a copy
@@ -177,9 +193,10 @@ class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
     return state
 
   def get_reward(self, physics):
-    facts, opening = self._current(physics)
+    step = self._current(physics)
+    facts = step.facts
     return rewards.paid_by(self._reward, facts.object, facts.desired,
-                           self._terms(facts, opening), self.tolerance,
+                           self._terms(facts, step.opening), self.tolerance,
                            self.terminate_on_success)
 
   def get_termination(self, physics):
@@ -199,7 +216,7 @@ class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
   def success_measures(self, physics):
     """Returns the distances success is judged on (m): the object's centre from where it
     rests once placed, horizontally and vertically."""
-    facts, _ = self._current(physics)
+    facts = self._current(physics).facts
     d_xy, dz = rewards.offsets(facts.object, facts.desired)
     return {'goal_distance_xy': d_xy, 'goal_height_error': dz}
 
@@ -254,16 +271,18 @@ class AgentPlaceSequence(AgentPickPlace):
     return (('objects_placed', len(self._placements)),)
 
   def get_observation(self, physics):
-    facts, opening = self._current(physics)
+    step = self._current(physics)
     index = self._current_index
-    goal = list(facts.desired)
-    goal[2] -= physics.object_half_size(facts.name)
+    goal = list(step.facts.desired)
+    goal[2] -= physics.object_half_size(step.facts.name)
     placed = [float(index > i) for i in range(len(self._placements))]
-    return self._observe(physics, facts, opening, goal, placed)
+    return self._observe(step, goal, placed)
 
   def get_reward(self, physics):
-    facts, opening = self._current(physics)
-    one = self._reward(facts.object, facts.desired, self._terms(facts, opening), self.tolerance)
+    step = self._current(physics)
+    facts = step.facts
+    one = self._reward(facts.object, facts.desired, self._terms(facts, step.opening),
+                       self.tolerance)
     shaping = (self._current_index + one) / len(self._placements)
     return rewards.paid(self._succeeded(facts), shaping, self.terminate_on_success)
 

@@ -241,17 +241,19 @@ class PickPlaceTask(base.Task):
     (of the current placement)."""
     return np.array(self.facts(physics).desired)
 
-  def facts(self, physics, index=None):
+  def facts(self, physics, index=None, values=None):
     """Returns the `StepFacts` of placement `index` (None: the current one) now, as plain
-    values."""
+    values; of its object's `values` (`physics.grasp_state_of`'s) where given."""
     if index is None:
       return self.current_facts(physics)[1]
     obj = self._placements[index][0]
-    position, speed, tool, between = physics.grasp_state(obj)
+    if values is None:
+      state = physics.grasp_state(obj)
+    else:
+      state = physics.grasp_state_of(values, obj)
     desired = rest_position(physics.views.site_positions, self.resting[index])
-    return StepFacts(object=position, desired=desired, tool=tool,
-                     contacts=physics.finger_contacts(obj), welded=physics.weld_active(obj),
-                     speed=speed, between=between, name=obj)
+    return StepFacts(state.position, desired, state.tool, state.contacts,
+                     physics.weld_active(obj), state.speed, state.between, obj)
 
   def placed(self, physics):
     """Whether the object's centre lies within the tolerance of where it rests once placed."""

@@ -129,7 +129,7 @@ def test_the_chapter_placements_step_facts_are_the_general_facts(task_name):
   welded = held = 0
   while not time_step.last():
     time_step = env.step(policy(time_step))
-    facts, _ = env.task._current(env.physics)  # pylint: disable=protected-access
+    facts = env.task._current(env.physics).facts  # pylint: disable=protected-access
     assert facts == env.task.facts(env.physics, 0)
     welded += facts.welded
     held += facts.contacts[0] and facts.contacts[1]

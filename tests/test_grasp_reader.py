@@ -1,10 +1,13 @@
 """The one-take grasp reader against the same quantities read array by array from the data."""
 
+import types
+
 import mujoco
 import numpy as np
 import pytest
 
 from cx4_suite import composers
+from cx4_suite import contacts
 from cx4_suite import data_buffer
 from cx4_suite import grasp_reader
 from cx4_suite import physics as physics_lib
@@ -19,21 +22,116 @@ def _physics():
   return physics
 
 
-def _reader(physics):
-  return grasp_reader.GraspReader(data_buffer.DataBuffer(physics.data.ptr), grasp_reader.Gripper(
+def _gripper(physics):
+  return grasp_reader.Gripper(
       physics.end_effector_id, physics.gripper_body_id, tuple(physics.finger_body_ids),
-      physics.pad_span, physics.pad_half_width, physics.pad_half_thickness))
+      tuple(physics.finger_geom_ids), physics.pad_span, physics.pad_half_width,
+      physics.pad_half_thickness)
+
+
+def _reader(physics, data=None):
+  raw = physics.data.ptr
+  return grasp_reader.GraspReader(physics.model.ptr, raw if data is None else data,
+                                  data_buffer.DataBuffer(raw), _gripper(physics))
 
 
 @pytest.mark.parametrize('name, speed', [(None, 1.3), ('red', 0.5)])
 def test_the_state_of_each_object_is_its_centre_speed_and_the_tool_point(physics, name, speed):
   reader, ids = _reader(physics), physics.object_ids(name)
   for _ in range(2):  # the second read from the indices kept for the object
-    centre, measured, tool, between = reader.state(ids, physics.object_half_size(name))
-    assert centre == physics.data.site_xpos[ids.site].tolist()
-    assert measured == pytest.approx(speed, abs=1e-12)
-    assert tool == physics.data.site_xpos[physics.end_effector_id].tolist()
-    assert between is False
+    state = reader.state(ids, physics.object_half_size(name))
+    assert state.position == physics.data.site_xpos[ids.site].tolist()
+    assert state.speed == pytest.approx(speed, abs=1e-12)
+    assert state.tool == physics.data.site_xpos[physics.end_effector_id].tolist()
+    assert state.between is False and state.contacts == (False, False)
+  assert len(reader.indices(ids)) == grasp_reader.READ_SIZE == 36
+  values = physics.buffer.take(reader.indices(ids)).tolist() + [9.0]  # entries after its own
+  assert reader.state_of(values, ids, physics.object_half_size(name)) == state
+
+
+class _ContactList:
+  """A stand-in mjData whose contact list is the real one's, counting each time it is read."""
+
+  def __init__(self, data):
+    self._data, self.reads = data, 0
+
+  @property
+  def contact(self):
+    self.reads += 1
+    return self._data.contact
+
+
+def test_a_pad_pressed_into_the_object_reads_the_contact_list_and_touches_it(physics):
+  ids, half = physics.object_ids(), physics.object_half_size()
+  left_pad = physics.finger_geom_ids[0]
+  axis = physics.data.geom_xmat[left_pad].reshape(3, 3)[:, 2]  # across the pad's thickness
+  for side in (1.0, -1.0):  # one face of the pad or the other, whichever faces the cube
+    centre = physics.data.geom_xpos[left_pad] + side * axis * (
+        physics.pad_half_thickness + half - 0.001)
+    physics.set_object_pose(centre, 0.0)
+    physics.forward()
+    if physics.finger_contacts()[0]:
+      break
+  data = _ContactList(physics.data.ptr)
+  state = _reader(physics, data).state(ids, half)
+  assert state.contacts == physics.finger_contacts() and state.contacts[0] is True
+  assert data.reads == 1
+
+
+def test_pads_beyond_their_reach_of_the_object_leave_the_contact_list_unread(physics):
+  data = _ContactList(physics.data.ptr)
+  state = _reader(physics, data).state(physics.object_ids(), physics.object_half_size())
+  assert state.contacts == (False, False) and data.reads == 0
+
+
+@pytest.mark.parametrize('pad', [0, 1])
+def test_the_contact_list_is_read_from_each_pads_reach_on_and_not_a_hair_beyond(physics, pad):
+  ids, half = physics.object_ids(), physics.object_half_size()
+  pad_geom = physics.finger_geom_ids[pad]
+  reach = contacts.contact_reach(physics.model.ptr, ids.geom, pad_geom)
+  other = physics.finger_geom_ids[1 - pad]
+  outward = physics.data.geom_xpos[pad_geom] - physics.data.geom_xpos[other]
+  outward /= np.linalg.norm(outward)  # away from the other pad, which stays out of reach
+  for beyond, read in ((-1e-9, 1), (1e-9, 0)):
+    physics.set_object_pose(physics.data.geom_xpos[pad_geom] + outward * (reach + beyond), 0.0)
+    physics.forward()
+    assert np.linalg.norm(physics.data.geom_xpos[ids.geom] - physics.data.geom_xpos[pad_geom]
+                          ) == pytest.approx(reach + beyond, abs=1e-12)
+    data = _ContactList(physics.data.ptr)
+    _reader(physics, data).state(ids, half)
+    assert data.reads == read, beyond
+
+
+def test_the_reach_follows_an_object_whose_size_the_episode_drew(physics):
+  ids, half = physics.object_ids(), physics.object_half_size()
+  pad_geom = physics.finger_geom_ids[0]
+  reader = _reader(physics, _ContactList(physics.data.ptr))
+  reach = contacts.contact_reach(physics.model.ptr, ids.geom, pad_geom)
+  physics.set_object_pose(physics.data.geom_xpos[pad_geom] + [0.0, 0.0, reach + 0.005], 0.0)
+  physics.forward()
+  reader.state(ids, half)
+  physics.model.geom_rbound[ids.geom] += 0.01  # as a drawn half-size writes it
+  reader.state(ids, half)
+  assert reader._data.reads == 1  # pylint: disable=protected-access
+
+
+def test_the_pads_contacts_equal_the_full_scan_at_every_step_of_grasps_and_pushes():
+  from cx4_suite import episodes, suite  # pylint: disable=import-outside-toplevel
+  seen = set()
+  for task, policy in (('pick_place', 'expert'), ('pick_place_friction', 'expert'),
+                       ('pick_place', 'random')):
+    env = suite.load('cx4', task, task_kwargs={'controller': 'agent', 'random': 4,
+                                               'randomize': True})
+    physics, random = env.physics, np.random.RandomState(2)
+    act = episodes.expert_policy(env) if policy == 'expert' else (
+        lambda _: random.uniform(-1, 1, 7))
+    time_step = env.reset()
+    while not time_step.last():
+      state = physics.grasp_state()
+      assert state.contacts == physics.finger_contacts()
+      seen.add(state.contacts)
+      time_step = env.step(act(time_step))
+  assert {(False, False), (True, True)} <= seen
 
 
 def test_an_object_moved_into_the_pads_reads_between_and_out_again_not(physics):
@@ -45,17 +143,18 @@ def test_an_object_moved_into_the_pads_reads_between_and_out_again_not(physics):
     physics.set_object_pose(position, 0.0)
     physics.forward()
     assert reader.between(ids, physics.object_half_size()) is expected
-    assert reader.state(ids, physics.object_half_size())[3] is expected
+    assert reader.state(ids, physics.object_half_size()).between is expected
 
 
-GRIPPER = grasp_reader.Gripper(0, 0, (0, 1), (0.01, 0.05), 0.012, 0.002)  # pads' facts, m
+GRIPPER = grasp_reader.Gripper(0, 0, (0, 1), (2, 3), (0.01, 0.05), 0.012, 0.002)  # pads' facts, m
 
 
 def _values(rotation, cube, gripper_origin, left, right):
-  """What `GraspReader._read` returns, laid out as it lays it out (velocity and tool point
-  zero): the cube's centre, the gripper's rotation (row-major) and origin, each finger's."""
+  """What `GraspReader.indices` lists, laid out as it lays it out (velocity, tool point and
+  geom centres zero): the cube's centre, the gripper's rotation (row-major) and origin,
+  each finger's."""
   return np.concatenate([cube, np.zeros(6), np.ravel(rotation), gripper_origin, left,
-                         right]).tolist()
+                         right, np.zeros(9)]).tolist()
 
 
 def _between_by_numpy(rotation, cube, gripper_origin, left, right, half):
@@ -100,4 +199,7 @@ def test_between_holds_exactly_on_each_edge_and_not_a_hair_beyond(axis, edge):
 
 def _reader_on_nothing():
   """A reader of `GRIPPER` whose `_between` is called on hand-made values."""
-  return grasp_reader.GraspReader(None, GRIPPER)
+  model = types.SimpleNamespace(geom_rbound=np.full(4, 0.01), geom_margin=np.zeros(4),
+                                pair_margin=np.zeros(0), opt=types.SimpleNamespace(
+                                    enableflags=0, o_margin=0.0))
+  return grasp_reader.GraspReader(model, None, None, GRIPPER)

@@ -76,14 +76,15 @@ def test_grasp_state_reads_what_the_accessors_and_the_poses_say_over_an_episode(
   physics, seen = env.physics, set()
   for _ in range(400):
     env.step(np.zeros(0))
-    position, speed, tool, between = physics.grasp_state()
+    position, speed, tool, between, touching = physics.grasp_state()
+    assert touching == physics.finger_contacts()
     assert position == physics.object_position().tolist()
     assert tool == physics.end_effector_position().tolist()
     assert speed == pytest.approx(np.linalg.norm(physics.data.qvel[
         physics.object_ids().dof:physics.object_ids().dof + 3]), abs=1e-15)
     assert between is _between_by_numpy(physics) is physics.object_between_fingers()
-    seen.add(between)
-  assert seen == {True, False}  # the episode grasps the cube
+    seen.add((between, touching))
+  assert {(True, (True, True)), (False, (False, False))} <= seen  # the episode grasps the cube
 
 
 @pytest.mark.parametrize('axis, edge', [(0, 'high'), (1, 'width')])
@@ -102,18 +103,18 @@ def test_between_fingers_holds_just_inside_the_pads_extent_not_just_outside(axis
     physics.set_object_pose(origin + rotation @ local, 0.0)
     physics.forward()
     assert physics.object_between_fingers() is inside, (axis, offset)
-    assert physics.grasp_state()[3] is inside
+    assert physics.grasp_state().between is inside
 
 
 def test_grasp_state_follows_a_copy_and_an_unpickled_physics_not_the_first_data():
   physics = physics_lib.build_physics()
   physics.forward()
-  first = physics.grasp_state()[0]
+  first = physics.grasp_state().position
   for other in (physics.copy(), pickle.loads(pickle.dumps(physics))):
     other.set_object_pose([0.2, 0.3, 0.05], 0.0)
     other.forward()
-    assert other.grasp_state()[0] == pytest.approx([0.2, 0.3, 0.05], abs=1e-12)
-    assert physics.grasp_state()[0] == first
+    assert other.grasp_state().position == pytest.approx([0.2, 0.3, 0.05], abs=1e-12)
+    assert physics.grasp_state().position == first
 
 
 def test_pad_contacts_find_each_pad_and_the_deepest_penetration():
