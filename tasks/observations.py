@@ -112,8 +112,8 @@ class PickPlaceObservations:
     return layout
 
   def read(self, name):
-    """Returns (the step's new array, its read entries as floats) of the observations of
-    object `name` (None: the scene's): the floats open with the entries of
+    """Returns (the step's new array, its entries as floats) of the observations of object
+    `name` (None: the scene's): the floats open with the entries of
     `physics.grasp_indices(name)`, for `physics.grasp_state_of`."""
     layout = self._layout(name)
     values = layout.read(self._buffer)

@@ -72,6 +72,7 @@ MODULES = {
     'cx4_suite/data_buffer.py': (['tests/test_data_buffer.py', 'tests/test_grasp_reader.py'], ''),
     'cx4_suite/grasp_reader.py': (['tests/test_grasp_reader.py', 'tests/test_physics.py'], ''),
     'cx4_suite/contacts.py': (['tests/test_contacts.py', 'tests/test_physics.py'], ''),
+    'cx4_suite/spatial.py': (['tests/test_spatial.py'], ''),
     'cx4_suite/tasks/observations.py': (['tests/test_observations.py'], ''),
 }
 ROWS_MARK = 'make mutation rows'  # the HTML comment of TESTING.md that holds its rows as JSON

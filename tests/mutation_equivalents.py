@@ -25,8 +25,7 @@ _WHOLE_FLOATS = ('mjData\'s float64 arrays start on float64 boundaries and nbuff
                  ' number of them: / 8 and // 8 give the same number')
 _INDICES_RECOMPUTED = ('the indices kept per object are the indices worked out again: not'
                        ' finding them computes the same ones')
-_READ_LENGTH = ('_read returns 27 floats: a slice past its end ends there, and r[9] is never'
-                ' read')
+_READ_LENGTH = ('the rotation is nine floats, r[0] to r[8]: a tenth, r[9], is never read')
 _LAYOUT_RECOMPUTED = ("a layout not found is made again from the object's ids: the same"
                       ' layout')
 _INT_INDICES = 'a list of Python ints makes an int64 array, numpy.intp on the 64-bit platforms'
@@ -309,10 +308,9 @@ EQUIVALENTS = (
      'or offset / 8 + array.size > self._raw_data.nbuffer // 8):', _WHOLE_FLOATS),
     (_DATA_BUFFER, 'DataBuffer._offset',
      'or offset // 8 + array.size > self._raw_data.nbuffer / 8):', _WHOLE_FLOATS),
-    (_GRASP_READER, 'GraspReader._between', 'rx, ry, rz = values[24:28]', _READ_LENGTH),
     (_GRASP_READER, 'GraspReader._between', 'r = values[9:19]', _READ_LENGTH),
-    (_GRASP_READER, 'GraspReader._read', 'indices = None', _INDICES_RECOMPUTED),
-    (_GRASP_READER, 'GraspReader._read', 'indices = self._indices.get(None)',
+    (_GRASP_READER, 'GraspReader.indices', 'indices = None', _INDICES_RECOMPUTED),
+    (_GRASP_READER, 'GraspReader.indices', 'indices = self._indices.get(None)',
      _INDICES_RECOMPUTED),
     (_CONTACTS, 'obstacle_contacts', 'if not count and not obstacles:',
      'the early return saves the loop only: with no contacts, or no obstacles for a contact to'
