@@ -115,9 +115,8 @@ class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
     if facts.between:
       closure = max(0.0, 1.0 - opening / self._actions.travel)
     held = self._held(facts)
-    return rewards.RewardTerms(reach_distance=reach, closure=closure, held=held,
-                               released=facts.released, object_speed=facts.speed,
-                               collided=self.obstacles.collided)
+    return rewards.RewardTerms(reach, closure, held, facts.released, facts.speed,
+                               self.obstacles.collided)
 
   def after_step(self, physics):
     if physics.obstacle_geom_ids:

@@ -84,22 +84,44 @@ def test_pads_beyond_their_reach_of_the_object_leave_the_contact_list_unread(phy
   assert state.contacts == (False, False) and data.reads == 0
 
 
-@pytest.mark.parametrize('pad', [0, 1])
-def test_the_contact_list_is_read_from_each_pads_reach_on_and_not_a_hair_beyond(physics, pad):
+@pytest.mark.parametrize('pad, margin', [(0, 0.0), (1, 0.0), (0, 0.004)])
+def test_the_contact_list_is_read_from_each_pads_reach_on_and_not_a_hair_beyond(
+    physics, pad, margin):
   ids, half = physics.object_ids(), physics.object_half_size()
+  physics.model.geom_margin[ids.geom] = margin  # a margin of the object's widens the reach
   pad_geom = physics.finger_geom_ids[pad]
   reach = contacts.contact_reach(physics.model.ptr, ids.geom, pad_geom)
   other = physics.finger_geom_ids[1 - pad]
   outward = physics.data.geom_xpos[pad_geom] - physics.data.geom_xpos[other]
   outward /= np.linalg.norm(outward)  # away from the other pad, which stays out of reach
+  slanted = outward + [0.3, -0.4, 0.5]  # along no world axis: every coordinate counts
+  slanted /= np.linalg.norm(slanted)
+  assert slanted @ outward > 0.5 and np.all(np.abs(slanted) > 0.1)
   for beyond, read in ((-1e-9, 1), (1e-9, 0)):
-    physics.set_object_pose(physics.data.geom_xpos[pad_geom] + outward * (reach + beyond), 0.0)
+    physics.set_object_pose(physics.data.geom_xpos[pad_geom] + slanted * (reach + beyond), 0.0)
     physics.forward()
     assert np.linalg.norm(physics.data.geom_xpos[ids.geom] - physics.data.geom_xpos[pad_geom]
                           ) == pytest.approx(reach + beyond, abs=1e-12)
     data = _ContactList(physics.data.ptr)
     _reader(physics, data).state(ids, half)
     assert data.reads == read, beyond
+
+
+@pytest.mark.parametrize('geom', [0, 2])  # the object's, a pad's
+def test_a_geom_without_a_bounding_radius_has_the_contact_list_read_from_anywhere(geom):
+  radii = np.full(4, 0.01)
+  radii[geom] = 0.0  # a plane's or a height field's
+  model = types.SimpleNamespace(geom_rbound=radii, geom_margin=np.zeros(4),
+                                pair_margin=np.zeros(0),
+                                opt=types.SimpleNamespace(enableflags=0, o_margin=0.0))
+  data = types.SimpleNamespace(contact=types.SimpleNamespace(
+      geom=np.array([[0, 2]], dtype=np.int32)), ncon=1)
+  reader = grasp_reader.GraspReader(model, data, None, GRIPPER)
+  far = [0.0] * 27 + [0.0, 0.0, 0.0] + [5.0, 5.0, 5.0] + [-5.0, 5.0, 5.0]  # pads 8.7 m off
+  assert reader._touching(far, 0) == (True, False)  # pylint: disable=protected-access
+  radii[geom] = 0.01
+  assert grasp_reader.GraspReader(model, data, None, GRIPPER)._touching(  # pylint: disable=protected-access
+      far, 0) == (False, False)
 
 
 def test_the_reach_follows_an_object_whose_size_the_episode_drew(physics):

@@ -90,6 +90,15 @@ def test_a_placements_facts_are_of_its_own_object(sort):
   assert second.tool == physics.end_effector_position().tolist() == first.tool
 
 
+def test_a_placements_facts_from_values_read_for_it_are_its_own_objects(sort):
+  task, physics = sort.task, sort.physics
+  physics.set_object_pose(physics.end_effector_position(), 0.0, 'cube_2')
+  physics.forward()
+  values = physics.buffer.take(physics.grasp_indices('cube_2')).tolist()
+  assert task.facts(physics, 1, values) == task.facts(physics, 1)
+  assert task.facts(physics, 1).between is True  # cube_2's own half-size and contacts
+
+
 def test_each_episode_puts_every_goal_and_weld_back_by_name():
   env = suite.load('cx4', 'sort', task_kwargs={'random': 0, 'controller': 'agent'})
   physics = env.physics

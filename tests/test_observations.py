@@ -158,3 +158,13 @@ def test_the_velocity_is_mujocos_of_the_tool_site():
   observed = env.task.get_observation(physics)['end_effector_velocity']
   assert np.linalg.norm(velocity[3:]) > 1e-3  # moving: the test could tell a wrong value
   np.testing.assert_array_equal(observed, velocity[3:])
+
+
+def test_a_read_of_an_object_opens_with_that_objects_grasp_entries():
+  env = _stepped('sort', steps=3)
+  physics, observer = env.physics, env.task._observer  # pylint: disable=protected-access
+  for name in env.task.plan.objects():
+    _, floats = observer.read(name)
+    grasp = physics.buffer.take(physics.grasp_indices(name)).tolist()
+    assert floats[:len(grasp)] == grasp
+    assert physics.grasp_state_of(floats, name) == physics.grasp_state(name)
