@@ -93,10 +93,11 @@ def test_a_placements_facts_are_of_its_own_object(sort):
 def test_a_placements_facts_from_values_read_for_it_are_its_own_objects(sort):
   task, physics = sort.task, sort.physics
   physics.set_object_pose(physics.end_effector_position(), 0.0, 'cube_2')
+  common.start_arm(physics, physics.home_arm_pose(), 0.0)  # the pads closed on cube_2
   physics.forward()
   values = physics.buffer.take(physics.grasp_indices('cube_2')).tolist()
   assert task.facts(physics, 1, values) == task.facts(physics, 1)
-  assert task.facts(physics, 1).between is True  # cube_2's own half-size and contacts
+  assert task.facts(physics, 1).contacts == (True, True)  # cube_2's own, not the scene's cube
 
 
 def test_each_episode_puts_every_goal_and_weld_back_by_name():
