@@ -62,7 +62,6 @@ class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
     self.reward = reward
     self.terminate_on_success = terminate_on_success
     self._reward = rewards.FUNCTIONS[reward]
-    self._step = None  # the `StepReading` of the last step
     self._step_succeeded = False
     self._current_index = 0
     self._opening = 0.0  # m, the fingers' measured opening after the last step
@@ -183,12 +182,14 @@ class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
   more_sizes = ()  # (name, size) of the observations a subclass adds
   _observer = None  # the `observations.PickPlaceObservations` of the physics' data
   _observed = None  # the `StepReading` whose array an observation was last made of
+  _step = None  # the `StepReading` of the last step (a copy has none: it reads again)
 
   def __getstate__(self):
     """Returns the state without the observer, whose views of the physics' data a copy
-    would detach (it is made again for the physics the copy steps)."""
+    would detach, and without the step it read: a copy reads its own physics again."""
     state = self.__dict__.copy()
-    state.pop('_observer', None)
+    for name in ('_observer', '_step', '_observed'):
+      state.pop(name, None)
     return state
 
   def get_reward(self, physics):

@@ -122,8 +122,10 @@ def test_every_step_gives_new_arrays_that_later_steps_leave_alone():
 
 def test_a_copied_environment_observes_its_own_physics():
   env = _stepped(steps=5)
-  env.task.get_observation(env.physics)
+  observed = env.task.get_observation(env.physics)
   twin = copy.deepcopy(env)
+  for name, value in twin.task.get_observation(twin.physics).items():  # before it steps
+    np.testing.assert_array_equal(value, observed[name], err_msg=name)
   twin.step(np.ones(7))
   np.testing.assert_array_equal(twin.task.get_observation(twin.physics)['joint_positions'],
                                 twin.physics.joint_positions())
