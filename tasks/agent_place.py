@@ -163,20 +163,28 @@ class AgentPickPlace(manipulation.PickPlaceTask, base.AgentTask):
     object and the goal's floor position (its height is the scene's constant), the action
     mode's references (`ee_delta`), and whether the grasp holds: the weld's flag, or for
     a friction grasp each pad's contact (`observations.PickPlaceObservations`)."""
-    return self._observe(self._current(physics), physics.views.goal_position.tolist())
+    return self._observe(self._to_observe(physics), physics.views.goal_position.tolist())
+
+  def _to_observe(self, physics):
+    """Returns the `StepReading` an observation is made of: the step's own, the first time;
+    read anew after that (the physics may have changed, and each observation's arrays are
+    its own)."""
+    step = self._current(physics)
+    if step is self._observed:
+      self._gather(physics, physics.finger_opening())
+      step = self._step
+    self._observed = step
+    return step
 
   def _observe(self, step, goal, more_values=()):
     """The observations of the `StepReading` `step`, its object's `goal` (m) and the task's
     `more_values` (`more_sizes`) given."""
-    facts, values = step.facts, step.values
-    if step is self._observed:
-      values = values.copy()  # the first observation's arrays stay its own
-    self._observed = step
+    facts = step.facts
     if self.params.grasp == 'weld':
       flags = (1.0 if facts.welded else 0.0,)
     else:
       flags = facts.contacts
-    return self._observer.observe(facts, values, step.floats, goal, step.opening, flags,
+    return self._observer.observe(facts, step.values, step.floats, goal, step.opening, flags,
                                   self._actions.observation_values(), more_values)
 
   more_sizes = ()  # (name, size) of the observations a subclass adds
@@ -271,7 +279,7 @@ class AgentPlaceSequence(AgentPickPlace):
     return (('objects_placed', len(self._placements)),)
 
   def get_observation(self, physics):
-    step = self._current(physics)
+    step = self._to_observe(physics)
     index = self._current_index
     goal = list(step.facts.desired)
     goal[2] -= physics.object_half_size(step.facts.name)

@@ -120,6 +120,18 @@ def test_every_step_gives_new_arrays_that_later_steps_leave_alone():
   assert not np.shares_memory(first['joint_positions'], again['joint_positions'])
 
 
+def test_an_observation_after_the_steps_own_reads_the_physics_as_it_is_now():
+  env = _stepped(steps=5)
+  physics = env.physics
+  env.task.get_observation(physics)  # the step's own, as env.step takes it
+  physics.set_object_pose([0.3, 0.1, 0.2], 0.0)
+  physics.forward()
+  again = env.task.get_observation(physics)
+  np.testing.assert_array_equal(again['object_position'], [0.3, 0.1, 0.2])
+  np.testing.assert_array_equal(again['gripper_to_object'],
+                                np.subtract([0.3, 0.1, 0.2], physics.end_effector_position()))
+
+
 def test_a_copied_environment_observes_its_own_physics():
   env = _stepped(steps=5)
   observed = env.task.get_observation(env.physics)
