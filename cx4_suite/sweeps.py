@@ -60,6 +60,11 @@ PARENT_POLL_INTERVAL = 1.0  # s between a worker's checks that its parent is ali
 ORPHAN_EXIT_STATUS = 1  # a worker's exit status when its parent has died
 EXECUTOR_METHODS = ('submit', 'map')  # what a sweep uses of its executor
 IN_FLIGHT = 256  # runs handed to the executor ahead of their results: memory stays flat
+# A Dask task costs the scheduler, client and worker about 15 ms of CPU between them on a
+# 2-core machine (BENCHMARKS.md), a tenth of a scripted episode: runs go to a Dask executor
+# several to a task.
+DASK_RUNS_PER_TASK = 4  # runs a Dask task carries at most
+DASK_TASK_SPLIT = 8  # a Dask task carries at most 1/DASK_TASK_SPLIT of the runs not yet sent
 
 
 @dataclasses.dataclass(frozen=True)
@@ -262,6 +267,25 @@ def run_one(task, params, seed, policy=None):
   result = evaluation.run_episode(env, policy)
   return _record(task_name, params, seed, policy, evaluation.json_ready(result.metrics),
                  result.wall_time, result.error, result.episode_return)
+
+
+def run_runs(task, runs, policy=None):
+  """Runs `runs`, (params, seed) pairs of `task`, one after another, and returns their
+  records: all of them, or those of the runs before the first that raised.
+
+  The first run's exception propagates, as from `run_one`; a later run's stops the task,
+  and the sweep sends that run and those after it out again, so it is raised from a task
+  of its own runs, where the first.
+  """
+  records = []
+  for params, seed in runs:
+    try:
+      records.append(run_one(task, params, seed, policy))
+    except Exception:  # pylint: disable=broad-except
+      if not records:
+        raise
+      break
+  return records
 
 
 def local_executor(workers=None):
@@ -478,38 +502,37 @@ def _executor_or_local(executor):
 
 def _run_all(pool, task, runs, total, policy, progress):
   """Yields the record of each of the `total` runs of the iterator `runs` as it finishes,
-  handing at most `IN_FLIGHT` of them to `pool` at a time.
+  handing at most `IN_FLIGHT` of them to `pool` at a time, in tasks of `_task_size` runs.
 
   A run whose worker died is skipped, and once every other run has finished,
   errors.SweepInterruptedError reports it, with the runs that a pool broken by
-  the death could not take. Any other exception from a run propagates at once,
-  and the runs not started are cancelled.
+  the death could not take. Any other exception from a run propagates, and the
+  runs not started are cancelled: at once from a task of one run; a task of
+  several yields the records of the runs before the one that raised, and its
+  other runs go out again, the one that raised first (`run_runs`).
   """
   bar = progress(total=total) if progress is not None else None
-  runs, pending, lost, finished = iter(runs), {}, [], 0  # pending: futures in submit order
+  runs, pending, lost, finished = iter(runs), {}, [], 0  # pending: future -> its runs, in submit order
   try:
     while True:
-      for run in itertools.islice(runs, IN_FLIGHT - len(pending)):
-        try:
-          pending[pool.submit(run_one, task, run.params, run.seed, policy)] = None
-        except _worker_lost_errors() as error:  # a pool that a dead worker broke
-          lost.append(error)
-          runs = iter(())
-          break
+      runs = _hand_out(pool, task, runs, total - finished, pending, policy, lost)
       if not pending:
         break
       done, _ = concurrent.futures.wait(pending, return_when=concurrent.futures.FIRST_COMPLETED)
       for future in [future for future in pending if future in done]:
-        del pending[future]
+        task_runs = pending.pop(future)
         try:
-          record = future.result()
+          records = _records(future, task_runs)
         except _worker_lost_errors() as error:
           lost.append(error)
           continue
-        finished += 1
-        yield record
-        if bar is not None:
-          bar.update(1)
+        if len(records) < len(task_runs):  # a run raised: it and those after it go out again
+          runs = itertools.chain(task_runs[len(records):], runs)
+        for record in records:
+          finished += 1
+          yield record
+          if bar is not None:
+            bar.update(1)
   finally:
     for future in pending:
       future.cancel()
@@ -520,6 +543,58 @@ def _run_all(pool, task, runs, total, policy, progress):
         f'{total - finished} of {total} runs lost their worker'
         f' ({type(lost[0]).__name__}: {str(lost[0]) or "no reason given"});'
         ' the finished runs are saved: resume the sweep to run the others')
+
+
+def _hand_out(pool, task, runs, unfinished, pending, policy, lost):
+  """Submits runs of the iterator `runs` to `pool`, in tasks of `_task_size` runs, until
+  `IN_FLIGHT` runs are pending (`pending`: future -> its runs) or none is left, and returns
+  the iterator of the runs not handed out (empty once `pool` broke, the error in `lost`).
+
+  `unfinished` is the number of runs not finished, pending ones included.
+  """
+  in_flight = sum(len(task_runs) for task_runs in pending.values())
+  while in_flight < IN_FLIGHT:
+    size = min(_task_size(pool, unfinished - in_flight), IN_FLIGHT - in_flight)
+    task_runs = list(itertools.islice(runs, size))
+    if not task_runs:
+      break
+    try:
+      pending[_submit(pool, task, task_runs, policy)] = task_runs
+    except _worker_lost_errors() as error:  # a pool that a dead worker broke
+      lost.append(error)
+      return iter(())
+    in_flight += len(task_runs)
+  return runs
+
+
+def _task_size(pool, unsent):
+  """Returns how many runs the next task handed to `pool` carries, of the `unsent` runs not
+  handed out yet: one for any executor but Dask's; on Dask's, up to DASK_RUNS_PER_TASK, and
+  no more than 1/DASK_TASK_SPLIT of the runs not handed out, so that the last tasks are of
+  one run each and no worker waits long at the end for another's task."""
+  if not _is_dask(pool):
+    return 1
+  return max(1, min(DASK_RUNS_PER_TASK, unsent // DASK_TASK_SPLIT))
+
+
+def _is_dask(pool):
+  """Returns whether `pool` is a Dask client's executor (`distributed.Client.get_executor`)."""
+  return ('distributed' in sys.modules
+          and isinstance(pool, sys.modules['distributed'].cfexecutor.ClientExecutor))
+
+
+def _submit(pool, task, task_runs, policy):
+  """Hands the `Run`s `task_runs` to `pool` as one task and returns its future: one run as
+  `run_one`, several as `run_runs`."""
+  if len(task_runs) == 1:
+    return pool.submit(run_one, task, task_runs[0].params, task_runs[0].seed, policy)
+  return pool.submit(run_runs, task, [(run.params, run.seed) for run in task_runs], policy)
+
+
+def _records(future, task_runs):
+  """Returns the records of the done `future` of the runs `task_runs` (see `_submit`)."""
+  result = future.result()
+  return [result] if len(task_runs) == 1 else result
 
 
 def _worker_lost_errors():

@@ -142,12 +142,6 @@ EQUIVALENTS = (
      ' (records, 0) for it whether or not it counts as torn'),
     (_SWEEPS, 'stream', 'outputs.check(out, append=True)',
      "'out' is outputs.check's default parameter name"),
-    (_SWEEPS, '_run_all',
-     'pending[pool.submit(run_one, task, run.params, run.seed, policy)] = ""',
-     "pending is a dict for its keys' order (submit order): its values are never read"),
-    (_SWEEPS, '_run_all', 'break',
-     'the done futures that the break leaves stay pending and are taken at the next wait, in'
-     ' submit order, before any run submitted after them: the same records, in the same order'),
     (_SUITE, 'load',
      'f\'domain {domain_name!r} does not exist; available: {"XX, XX".join(_DOMAINS)}\')',
      '_DOMAINS holds one domain, cx4: a join of one name has no separator'),

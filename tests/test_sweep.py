@@ -217,6 +217,22 @@ def test_dask_local_cluster_gives_the_same_records(reference, tmp_path, capsys):
   assert '2 runs (0 with an error)' in capsys.readouterr().out
 
 
+@pytest.mark.slow
+def test_dask_tasks_of_several_runs_give_the_records_of_one_process(tmp_path):
+  """24 runs: the first Dask tasks carry 3 and 2 runs (sweeps.DASK_TASK_SPLIT)."""
+  distributed = pytest.importorskip('distributed')
+  grid = {'kp': [400.0, 500.0, 600.0, 700.0, 800.0, 900.0, 1000.0, 1100.0]}
+  with concurrent.futures.ThreadPoolExecutor(max_workers=1) as executor:
+    alone = sweep('track', grid, episodes=3, executor=executor)
+  with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                host='127.0.0.1', dashboard_address=None) as cluster:
+    with distributed.Client(cluster) as client:
+      records = sweep('track', grid, episodes=3, executor=client.get_executor(),
+                      out=str(tmp_path / 'dask.jsonl'))
+  assert _without_wall_time(records) == _without_wall_time(alone)
+  assert sorted(_keys(read_records(str(tmp_path / 'dask.jsonl')))) == sorted(_keys(alone))
+
+
 @pytest.mark.parametrize('grid, error, message', [
     ({'speed': [1.0]}, errors.UnknownParameterError,
      r"no parameter 'speed'; tunable parameters: profile, grasp, controller"),

@@ -324,6 +324,114 @@ def test_the_errors_of_a_lost_worker(monkeypatch):
   assert sweeps._worker_lost_errors() == lost[:2]  # pylint: disable=protected-access
 
 
+# Runs handed to a Dask executor several to a task
+
+def _dask_outcomes(outcome):
+  """A Dask client's executor (for `sweeps`) whose tasks are done at once, in this process:
+  a task's runs by `outcome(i)` for the i-th run submitted (a record, or an exception)."""
+  distributed = pytest.importorskip('distributed')
+
+  class DaskOutcomes(distributed.cfexecutor.ClientExecutor):
+    """Runs `run_one` and `run_runs` as submitted, each run's outcome made up."""
+
+    def __init__(self):
+      super().__init__(client=None)
+      self.tasks, self.resent = [], []
+
+    def submit(self, fn, *args, **kwargs):
+      del kwargs
+      task, pairs = (args[0], [args[1:3]]) if fn is sweeps.run_one else args[:2]
+      self.tasks.append([params['kp'] for params, _ in pairs])
+      future = concurrent.futures.Future()
+      try:
+        future.set_result(fn(*args))
+      except Exception as failure:  # pylint: disable=broad-except
+        future.set_exception(failure)
+      del task
+      return future
+
+  def made_up(task, params, seed, policy=None):
+    del task, seed, policy
+    result = outcome(int(params['kp']))
+    if isinstance(result, BaseException):
+      raise result
+    return result
+
+  return DaskOutcomes(), made_up
+
+
+def test_a_dask_executor_gets_tasks_of_four_runs_then_fewer_down_to_one(monkeypatch):
+  """64 runs: tasks of up to 4 runs while 32 or more are unsent, down to 1 below 16."""
+  pool, made_up = _dask_outcomes(lambda i: {'run': i})
+  monkeypatch.setattr(sweeps, 'run_one', made_up)
+  records = list(sweeps._run_all(pool, 'track', iter(_runs(64)), 64, None, None))  # pylint: disable=protected-access
+  assert [record['run'] for record in records] == list(range(64))
+  assert [len(task) for task in pool.tasks] == [4] * 9 + [3] * 2 + [2] * 4 + [1] * 14
+  assert [kp for task in pool.tasks for kp in task] == [float(i) for i in range(64)]
+
+
+def test_any_other_executor_gets_one_run_a_task():
+  pool = Outcomes(lambda i: {'run': i})
+  list(sweeps._run_all(pool, 'track', iter(_runs(64)), 64, None, None))  # pylint: disable=protected-access
+  assert len(pool.submitted) == 64
+
+
+@pytest.mark.parametrize('unsent, size', [
+    (10**6, 4), (33, 4), (32, 4), (31, 3), (24, 3), (23, 2), (16, 2), (15, 1), (1, 1), (0, 1)])
+def test_a_dask_task_carries_an_eighth_of_the_unsent_runs_at_most_four(unsent, size):
+  pool, _ = _dask_outcomes(lambda i: {})
+  assert sweeps._task_size(pool, unsent) == size  # pylint: disable=protected-access
+  assert sweeps._task_size(Outcomes(lambda i: {}), unsent) == 1  # pylint: disable=protected-access
+
+
+def test_a_dask_executor_is_known_only_with_distributed_loaded(monkeypatch):
+  pool, _ = _dask_outcomes(lambda i: {})
+  assert sweeps._is_dask(pool)  # pylint: disable=protected-access
+  assert not sweeps._is_dask(InProcess())  # pylint: disable=protected-access
+  monkeypatch.delitem(sys.modules, 'distributed')
+  assert not sweeps._is_dask(pool)  # pylint: disable=protected-access
+
+
+def test_a_run_that_raises_within_a_task_keeps_the_runs_before_it_and_raises_alone(monkeypatch):
+  """Run 2 of the task of runs 0-3 raises: runs 0 and 1 are yielded, then runs 2 and 3 go
+  out again (in tasks of one: 2 runs are unsent), and run 2's error propagates."""
+  pool, made_up = _dask_outcomes(lambda i: ValueError('a bug') if i == 2 else {'run': i})
+  monkeypatch.setattr(sweeps, 'run_one', made_up)
+  bars = []
+  progress = lambda total: bars.append(Bar(total)) or bars[-1]  # pylint: disable=unnecessary-lambda-assignment
+  records = []
+  with pytest.raises(ValueError, match='a bug'):
+    for record in sweeps._run_all(pool, 'track', iter(_runs(40)), 40, None, progress):  # pylint: disable=protected-access
+      records.append(record)
+  assert [record['run'] for record in records] == [0, 1] + list(range(4, 40))
+  assert pool.tasks[0] == [0.0, 1.0, 2.0, 3.0]
+  assert pool.tasks[-2:] == [[2.0], [3.0]]
+  assert (bars[0].updates, bars[0].closed) == (len(records), True)
+
+
+def test_run_runs_returns_the_records_before_a_run_that_raises_and_raises_for_the_first(
+    monkeypatch):
+  monkeypatch.setattr(sweeps, 'run_one', lambda task, params, seed, policy=None: (
+      (_ for _ in ()).throw(ValueError('a bug')) if seed == 7 else {'seed': seed}))
+  assert sweeps.run_runs('track', [({}, 5), ({}, 6)]) == [{'seed': 5}, {'seed': 6}]
+  assert sweeps.run_runs('track', [({}, 5), ({}, 7), ({}, 8)]) == [{'seed': 5}]
+  with pytest.raises(ValueError, match='a bug'):
+    sweeps.run_runs('track', [({}, 7), ({}, 8)])
+
+
+def test_the_runs_of_a_dask_task_that_lost_its_worker_are_counted_lost(monkeypatch):
+  """Task 0 (runs 0-3) loses its worker: 4 of the 40 runs are lost, the others finish."""
+  pool, made_up = _dask_outcomes(
+      lambda i: concurrent.futures.CancelledError('gone') if i == 0 else {'run': i})
+  monkeypatch.setattr(sweeps, 'run_one', made_up)
+  records = []
+  with pytest.raises(errors.SweepInterruptedError, match=r'^4 of 40 runs lost their worker'
+                     r' \(CancelledError: gone\)'):
+    for record in sweeps._run_all(pool, 'track', iter(_runs(40)), 40, None, None):  # pylint: disable=protected-access
+      records.append(record)
+  assert [record['run'] for record in records] == list(range(4, 40))
+
+
 # What is refused before any run, by name
 
 @pytest.mark.parametrize('kwargs, text', [
