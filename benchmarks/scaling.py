@@ -14,9 +14,9 @@ the same scene, which copies the model compiled before. CPU time.
 Sweep: SWEEP_RUNS scripted episodes (randomised pick_place, seeds 0 ..), each loaded
 and run by `cx4_suite.sweeps.sweep`, on a warm pool of 1 and of 2 worker processes and on a
 Dask LocalCluster of 2 worker processes (one thread each), with Dask's default worker
-settings and with LEAN_WORKERS (its stack-sampling profiler off, and no MALLOC_TRIM_THRESHOLD_
-for the nanny to give each worker). Wall time: the workers
-run in parallel, which CPU time of this process cannot see; on a shared machine
+settings and with LEAN_WORKERS (its stack-sampling profiler off, no MALLOC_TRIM_THRESHOLD_
+for the nanny to give each worker, and its servers' periodic checks made rarer). Wall time:
+the workers run in parallel, which CPU time of this process cannot see; on a shared machine
 another process's load falls on it, so the speed-up is the one measured then.
 """
 
@@ -43,11 +43,17 @@ SWEEP_RUNS = 64  # episodes, one a seed
 SPEEDUP_GOAL = 1.8  # on 2 workers against 1
 LOAD_REPEATS = 3  # loads of each task and variant
 WORKER_LOGGING = 'DASK_LOGGING__DISTRIBUTED'  # the level of a Dask worker's own log
-# Dask settings a cluster's workers can be started with (README, Sweeps): the profiler samples
-# every worker thread's stack each 10 ms, and the nanny's MALLOC_TRIM_THRESHOLD_ of 64 KiB has
-# glibc hand freed memory back to the system, and fault it in again, at every step.
+# Dask settings a cluster can be started with (README, Sweeps): the profiler samples every
+# worker thread's stack each 10 ms, and the nanny's MALLOC_TRIM_THRESHOLD_ of 64 KiB has glibc
+# hand freed memory back to the system, and fault it in again, at every step; every server's
+# event loop wakes each 20 ms to check its own health (tick), each 500 ms to read the system's
+# counters (system monitor), and a worker's and nanny's each 100 ms to read its memory. Idle,
+# a LocalCluster of 2 took 12% and 16% of a core with Dask's defaults, 1.9% and 2.0% with these.
 LEAN_WORKERS = {'distributed.worker.profile.enabled': False,
-                'distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_': None}
+                'distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_': None,
+                'distributed.admin.tick.interval': '1s',
+                'distributed.admin.system-monitor.interval': '5s',
+                'distributed.worker.memory.monitor-interval': '1s'}
 
 
 def _episode_policy(env):
