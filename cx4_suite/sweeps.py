@@ -60,9 +60,9 @@ PARENT_POLL_INTERVAL = 1.0  # s between a worker's checks that its parent is ali
 ORPHAN_EXIT_STATUS = 1  # a worker's exit status when its parent has died
 EXECUTOR_METHODS = ('submit', 'map')  # what a sweep uses of its executor
 IN_FLIGHT = 256  # runs handed to the executor ahead of their results: memory stays flat
-# A Dask task costs the scheduler, client and worker about 15 ms of CPU between them on a
-# 2-core machine (BENCHMARKS.md), a tenth of a scripted episode: runs go to a Dask executor
-# several to a task.
+# A Dask task costs its client, scheduler and worker about 6 ms of CPU between them and a
+# round trip on a 2-core machine, more when it is loaded (BENCHMARKS.md, Dask's overhead on
+# 2 cores): runs go to a Dask executor several to a task.
 DASK_RUNS_PER_TASK = 4  # runs a Dask task carries at most
 DASK_TASK_SPLIT = 8  # a Dask task carries at most 1/DASK_TASK_SPLIT of the runs not yet sent
 
@@ -512,7 +512,7 @@ def _run_all(pool, task, runs, total, policy, progress):
   other runs go out again, the one that raised first (`run_runs`).
   """
   bar = progress(total=total) if progress is not None else None
-  runs, pending, lost, finished = iter(runs), {}, [], 0  # pending: future -> its runs, in submit order
+  runs, pending, lost, finished = iter(runs), {}, [], 0  # pending: future -> its runs, submit order
   try:
     while True:
       runs = _hand_out(pool, task, runs, total - finished, pending, policy, lost)
