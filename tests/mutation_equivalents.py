@@ -140,6 +140,16 @@ EQUIVALENTS = (
     (_RESULTS, '_is_torn', 'return True',
      'an empty last line is what content ending in a newline leaves, and _parse returns'
      ' (records, 0) for it whether or not it counts as torn'),
+    (_SWEEPS, '_hand_out', 'while in_flight <= IN_FLIGHT:',
+     'with IN_FLIGHT runs in flight the next task may carry none (min(..., IN_FLIGHT -'
+     ' in_flight) is 0): its islice is empty and the loop ends there either way'),
+    (_SWEEPS, '_run_all', 'break',
+     "a lost task's future is popped either way; the done futures after it are found done"
+     ' again by the next wait, in the same submit order, before any submitted since'),
+    (_SWEEPS, '_run_all',
+     'if len(records) <= len(task_runs):  # a run raised: it and those after it go out again',
+     'with every record back, the runs sent again are task_runs[len(records):], none: the'
+     ' chain is the same runs'),
     (_SWEEPS, 'stream', 'outputs.check(out, append=True)',
      "'out' is outputs.check's default parameter name"),
     (_SUITE, 'load',

@@ -419,6 +419,45 @@ def test_run_runs_returns_the_records_before_a_run_that_raises_and_raises_for_th
     sweeps.run_runs('track', [({}, 7), ({}, 8)])
 
 
+def test_each_run_of_a_dask_task_gets_the_sweeps_task_and_policy(monkeypatch):
+  pool, _ = _dask_outcomes(lambda i: {})
+  monkeypatch.setattr(sweeps, 'run_one', lambda task, params, seed, policy=None: {
+      'run': int(params['kp']), 'task': task, 'policy': policy})
+  records = list(sweeps._run_all(pool, 'track', iter(_runs(64)), 64, 'a policy', None))  # pylint: disable=protected-access
+  assert len(pool.tasks[0]) == 4
+  assert {(record['task'], record['policy']) for record in records} == {('track', 'a policy')}
+
+
+def test_dask_tasks_keep_at_most_in_flight_runs_pending(monkeypatch):
+  pool, made_up = _dask_outcomes(lambda i: {'run': i})
+  monkeypatch.setattr(sweeps, 'run_one', made_up)
+  monkeypatch.setattr(sweeps, 'IN_FLIGHT', 6)
+  yielded = 0
+  for _ in sweeps._run_all(pool, 'track', iter(_runs(64)), 64, None, None):  # pylint: disable=protected-access
+    assert sum(len(task) for task in pool.tasks) - yielded <= 6
+    yielded += 1
+  assert [len(task) for task in pool.tasks[:2]] == [4, 2]  # the second cut to the limit
+
+
+def test_a_run_that_raised_once_within_a_task_runs_again_and_the_sweep_goes_on(monkeypatch):
+  """Run 2 raises the first time only (a passing fault): sent again, it and every run after
+  it, those not yet handed out included, finish."""
+  raised = []
+
+  def outcome(i):
+    if i == 2 and not raised:
+      raised.append(i)
+      return OSError('a passing fault')
+    return {'run': i}
+
+  pool, made_up = _dask_outcomes(outcome)
+  monkeypatch.setattr(sweeps, 'run_one', made_up)
+  monkeypatch.setattr(sweeps, 'IN_FLIGHT', 8)  # runs 8 and after are not out when 2 raises
+  records = list(sweeps._run_all(pool, 'track', iter(_runs(40)), 40, None, None))  # pylint: disable=protected-access
+  assert sorted(record['run'] for record in records) == list(range(40))
+  assert raised == [2]
+
+
 def test_the_runs_of_a_dask_task_that_lost_its_worker_are_counted_lost(monkeypatch):
   """Task 0 (runs 0-3) loses its worker: 4 of the 40 runs are lost, the others finish."""
   pool, made_up = _dask_outcomes(
