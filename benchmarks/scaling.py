@@ -82,10 +82,9 @@ def load_times(repeats):
       for seed in range(repeats):
         task_kwargs = {**kwargs, 'random': seed}
         physics_lib.forget_compiled_scenes()
-        firsts.append(_load_time(name, task_kwargs))
-        start = time.process_time()
-        env = suite.load('cx4', name, task_kwargs=task_kwargs)
-        agains.append(time.process_time() - start)
+        firsts.append(_timed_load(name, task_kwargs)[1])
+        env, seconds = _timed_load(name, task_kwargs)
+        agains.append(seconds)
         policy = _episode_policy(env)
         start = time.process_time()
         steps = sum(1 for _ in episodes.steps(env, policy)) - 1
@@ -95,11 +94,11 @@ def load_times(repeats):
   return rows
 
 
-def _load_time(name, task_kwargs):
-  """Returns the CPU time (s) `suite.load` of task `name` takes."""
+def _timed_load(name, task_kwargs):
+  """Returns (the environment `suite.load` of task `name` makes, the CPU time it took, s)."""
   start = time.process_time()
-  suite.load('cx4', name, task_kwargs=task_kwargs)
-  return time.process_time() - start
+  env = suite.load('cx4', name, task_kwargs=task_kwargs)
+  return env, time.process_time() - start
 
 
 def _warm(delay):

@@ -70,6 +70,16 @@ def _spec(names):
                             name='\t'.join(names))
 
 
+def _observations(sizes, values):
+  """Returns an action mode's observations, a new array each: `values` (floats) laid out by
+  `sizes`, its (name, size) pairs in order."""
+  observations, start = {}, 0
+  for name, size in sizes:
+    observations[name] = np.array(values[start:start + size])
+    start += size
+  return observations
+
+
 def _to_range(action, low, high):
   """Maps action values in [-1, 1] onto [low, high]."""
   return low + (action + 1.0) * 0.5 * (high - low)
@@ -104,7 +114,7 @@ class JointActions:
 
   def observations(self):
     """Returns the action mode's own observations: none (joint actions keep no state)."""
-    return {}
+    return _observations(self.observation_sizes, self.observation_values())
 
   observation_sizes = ()  # (name, size) of each of `observations`, in the order of its values
 
@@ -205,8 +215,7 @@ class EndEffectorDeltaActions:
   def observations(self):
     """Returns the action mode's own observations, new arrays: the tool point's reference
     (m) and the fingers' reference axis (its horizontal x, y)."""
-    return {'finger_reference': np.array(self.finger_reference[:2]),
-            'reference_position': np.array(self.reference)}
+    return _observations(self.observation_sizes, self.observation_values())
 
   observation_sizes = (('finger_reference', 2), ('reference_position', 3))
 

@@ -93,13 +93,11 @@ def check_routes(plan, params, layouts, start):
 def _check_legs(route, end):
   """Refuses a `route` (ending at `end`, m) with a leg that leaves the tool short of the
   point it starts from, as `route_target` judges it."""
-  sources = [route.before] + [point for _, point in route.points[:-1]]
   targets = [point for _, point in route.points[1:]] + [end]
-  for (state, point), source, target in zip(route.points, sources, targets):
+  for (state, point), source, target in zip(route.points, _sources(route), targets):
     if state == plans.MOVE_TO:
-      way = [p - s for p, s in zip(point, source)]
-      length = math.sqrt(sum(w * w for w in way))
-      behind = -sum((t - p) * w for t, p, w in zip(target, point, way)) / length if length else 0.0
+      along, length = _along(point, source, target)
+      behind = -along / length if length else 0.0
       short, allowed = behind, ROUTE_REACHED
       what = f'lies {behind:.3f} m behind its plane'
     else:
@@ -123,12 +121,9 @@ def route_target(route, tool):
   if route is None:
     return None
   passed = -1
-  froms = [route.before] + [point for _, point in route.points[:-1]]
-  for index, ((state, point), source) in enumerate(zip(route.points, froms)):
+  for index, ((state, point), source) in enumerate(zip(route.points, _sources(route))):
     if state == plans.MOVE_TO:
-      way = [p - s for p, s in zip(point, source)]
-      length = math.sqrt(sum(w * w for w in way))
-      along = sum((t - p) * w for t, p, w in zip(tool, point, way))
+      along, length = _along(point, source, tool)
       if along > -ROUTE_REACHED * length:
         passed = index
     elif tool[2] >= point[2] - CARRY_SLACK:
@@ -139,3 +134,17 @@ def route_target(route, tool):
   if state == plans.MOVE_TO:
     return state, list(point)
   return state, [tool[0], tool[1], point[2]]  # straight up, as the plan's LIFT or RETREAT
+
+
+def _sources(route):
+  """Returns the point each of `route`'s points is reached from, in order (m)."""
+  return [route.before] + [point for _, point in route.points[:-1]]
+
+
+def _along(point, source, where):
+  """Returns (how far `where` lies past `point` along the way from `source` to it, times the
+  way's length, m^2; that length, m): `where` is beyond the plane through `point` across the
+  way where the first is positive."""
+  way = [p - s for p, s in zip(point, source)]
+  return (sum((w - p) * d for w, p, d in zip(where, point, way)),
+          math.sqrt(sum(d * d for d in way)))
