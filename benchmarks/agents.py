@@ -11,9 +11,11 @@ episode is timed against its own physics (its recorded controls replayed through
 `mj_step`), all of them interleaved in each repetition so that a change in the machine's
 load falls on all alike. An episode's time is its `env.step` calls' alone: the policy's
 recorded actions are replayed (the same episode, bit for bit), so neither the joint
-expert's own IK nor a random policy's sampling counts as the environment's. The ratio
-episode / physics of each `ee_delta` row is then set against the `joint` row's under the
-same policy; joint mode's step is then timed in its parts (each of the task's hooks and
+expert's own IK nor a random policy's sampling counts as the environment's. Each episode
+is also set against dm_control's floor: its recorded inputs written by a task that observes
+nothing, through dm_control's own `control.Environment` (`timing.floor_environment`),
+what every task's hooks are paid on top of. The ratio episode / physics of each `ee_delta`
+row is then set against the `joint` row's under the same policy; joint mode's step is then timed in its parts (each of the task's hooks and
 the physics step, the least of the repetitions). Then, in one more episode of each
 `ee_delta` row: the IK's iterations per control step and its CPU time per control step
 (the episode's IK calls, recorded, replayed alone on a copy of the solver), how far the
@@ -25,6 +27,7 @@ import argparse
 import copy
 import statistics
 import time
+from typing import NamedTuple
 
 import mujoco
 import numpy as np
@@ -58,31 +61,47 @@ def load(mode, method):
   return env
 
 
+class Row(NamedTuple):
+  """One row of `timings`: medians over the repetitions."""
+  label: str
+  policy: str
+  steps: int
+  episode: float  # s, env.step's
+  physics: float  # s, the replay through bare mj_step
+  floor: float  # s, the replay through dm_control's loop (`timing.floor_environment`)
+  ratio: float  # episode / physics
+  floor_ratio: float  # floor / physics
+  to_joint: float  # ratio / the joint row's, of the same policy
+  gap: float  # m, the largest qpos difference of either replay's end from the episode's
+
+
 def timings(repeats, modes=MODES):
-  """Returns [(label, policy, steps, episode s, physics s, ratio, ratio to joint's, gap)]:
-  medians over `repeats` repetitions, each of which times every row of `modes` (the joint
-  row among them), an episode and then its physics. The ratios are medians of each
-  repetition's own ratio (episode / physics, and that over the joint row's of the same
-  policy and repetition), which a change in the machine's load between repetitions does
-  not move."""
+  """Returns a `Row` of each of `modes` under each policy: medians over `repeats`
+  repetitions, each of which times every row (the joint row among them): an episode, its
+  physics and its floor. The ratios are medians of each repetition's own ratio (over its
+  physics, and over the joint row's ratio of the same policy and repetition), which a change
+  in the machine's load between repetitions does not move."""
   setups = []
   for policy in POLICIES:
     for name, mode, method in modes:
       env = load(mode, method)
-      act = timing.make_policy(env, policy)
-      replay = timing.Replay(env, act)
-      setups.append((name, policy, env, act, replay, replay.gap()))
-  times = [([], []) for _ in setups]
+      replay = timing.Replay(env, timing.make_policy(env, policy))
+      floor = timing.floor_environment(env, replay)
+      floor_gap = float(np.abs(timing.run_floor(floor) - replay.final_qpos).max())
+      setups.append((name, policy, env, replay, floor, max(replay.gap(), floor_gap)))
+  times = [([], [], []) for _ in setups]
   for _ in range(repeats):
-    for (_, _, env, _, replay, _), (episode, physics) in zip(setups, times):
+    for (_, _, env, replay, floor, _), (episode, physics, floored) in zip(setups, times):
       episode.append(timing.timed(timing.steps_of(env, replay.actions)))
       physics.append(timing.timed(replay.physics_only))
-  ratios = [[e / p for e, p in zip(*pair)] for pair in times]
+      floored.append(timing.timed(timing.steps_of(floor, [None] * len(replay.inputs))))
+  ratios = [[e / p for e, p, _ in zip(*triple)] for triple in times]
   joint = {policy: ratios[i] for i, (name, policy, *_) in enumerate(setups) if name == 'joint'}
-  return [(name, policy, len(replay.inputs), statistics.median(times[i][0]),
-           statistics.median(times[i][1]), statistics.median(ratios[i]),
-           statistics.median(r / j for r, j in zip(ratios[i], joint[policy])), gap)
-          for i, (name, policy, _, _, replay, gap) in enumerate(setups)]
+  return [Row(name, policy, len(replay.inputs), *(statistics.median(t) for t in times[i]),
+              statistics.median(ratios[i]),
+              statistics.median(f / p for _, p, f in zip(*times[i])),
+              statistics.median(r / j for r, j in zip(ratios[i], joint[policy])), gap)
+          for i, (name, policy, _, replay, _, gap) in enumerate(setups)]
 
 
 PARTS = ('before_step', 'physics step', 'after_step', 'get_reward', 'get_observation',
@@ -203,16 +222,18 @@ def report(repeats):
         ' (replayed within the printed gap), the medians of the times and of each'
         ' repetition\'s ratios')
   print(f'  {"mode":<28} {"policy":<7} {"steps":>5} {"episode":>9} {"physics":>9}'
-        f' {"episode/physics":>16} {"vs joint":>9} {"gap":>8}   goal')
-  for name, policy, steps, episode, physics, ratio, to_joint, gap in rows:
+        f' {"floor":>9} {"episode/physics":>16} {"floor/physics":>14} {"vs joint":>9}'
+        f' {"gap":>8}   goal')
+  for row in rows:
     goal = ''
-    if name == 'joint':
-      goal = f'<= {JOINT_GOAL:g}x physics: {"met" if ratio <= JOINT_GOAL else "NOT met"}'
-    elif name == 'ee_delta':
+    if row.label == 'joint':
+      goal = f'<= {JOINT_GOAL:g}x physics: {"met" if row.ratio <= JOINT_GOAL else "NOT met"}'
+    elif row.label == 'ee_delta':
       goal = (f'<= {EE_DELTA_GOAL:g}x joint\'s: '
-              f'{"met" if to_joint <= EE_DELTA_GOAL else "NOT met"}')
-    print(f'  {name:<28} {policy:<7} {steps:>5} {episode * 1000:>7.1f}ms {physics * 1000:>7.1f}ms'
-          f' {ratio:>15.2f}x {to_joint:>8.2f}x {gap:>8.1g}   {goal}')
+              f'{"met" if row.to_joint <= EE_DELTA_GOAL else "NOT met"}')
+    print(f'  {row.label:<28} {row.policy:<7} {row.steps:>5} {row.episode * 1000:>7.1f}ms'
+          f' {row.physics * 1000:>7.1f}ms {row.floor * 1000:>7.1f}ms {row.ratio:>15.2f}x'
+          f' {row.floor_ratio:>13.2f}x {row.to_joint:>8.2f}x {row.gap:>8.1g}   {goal}')
   print(f'  joint mode\'s step in parts: us per control step (wall time), the least of'
         f' {repeats} episodes (the recorded actions replayed), each part timed on its own')
   print(f'  {"policy":<8}' + ''.join(f' {part:>16}' for part in PARTS))

@@ -33,7 +33,6 @@ import tracemalloc
 
 import mujoco
 import numpy as np
-from dm_control.rl import control
 
 from cx4_suite import episodes
 from cx4_suite import follower
@@ -47,7 +46,7 @@ sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 import agents
 import chapter_baseline
 import scaling
-from timing import Replay, SUBSTEPS, machine, make_policy, run, timed
+from timing import Replay, SUBSTEPS, floor_environment, machine, make_policy, run, run_floor, timed
 # pylint: enable=wrong-import-position
 
 TASKS = [
@@ -68,51 +67,6 @@ DEVIATION_PROFILES = ('trapezoid', 'scurve', 'quintic', 'smoothstep', 'linear')
 def label(task, kwargs, policy=None):
   name = task + (' ' + ' '.join(f'{k}={v}' for k, v in kwargs.items()) if kwargs else '')
   return name + ' (random policy)' if policy == 'random' else name
-
-
-class ReplayTask(control.Task):
-  """A dm_control task that writes the recorded inputs and observes nothing."""
-
-  def __init__(self, replay):
-    self._replay = replay
-    self._step = 0
-
-  def initialize_episode(self, physics):
-    mujoco.mj_setState(physics.model.ptr, physics.data.ptr, self._replay.start,
-                       mujoco.mjtState.mjSTATE_INTEGRATION)
-    self._step = 0
-
-  def before_step(self, action, physics):
-    ctrl, eq_active = self._replay.inputs[self._step]
-    physics.data.ctrl[:] = ctrl
-    physics.data.eq_active[:] = eq_active
-    self._step += 1
-
-  def get_observation(self, physics):
-    return collections.OrderedDict()
-
-  def get_reward(self, physics):
-    return 0.0
-
-  def get_termination(self, physics):
-    return 0.0 if self._step == len(self._replay.inputs) else None
-
-  def action_spec(self, physics):
-    return common.NO_ACTION
-
-
-def floor_environment(env, replay):
-  """Returns a `control.Environment` replaying `replay` on a copy of `env`'s physics."""
-  physics = env.physics.copy(share_model=True)
-  return control.Environment(physics, ReplayTask(replay),
-                             control_timestep=common.CONTROL_TIMESTEP)
-
-
-def run_floor(env):
-  time_step = env.reset()
-  while not time_step.last():
-    time_step = env.step(common.NO_ACTION.generate_value())
-  return env.physics.data.qpos.copy()
 
 
 def task_timings(repeats):
@@ -290,13 +244,13 @@ def main():
   print(machine())
   timings = task_timings(args.repeats)
   goals = report_scripted(timings, args.repeats)
-  for label_, policy, _, _, _, ratio, to_joint, _ in agents.report(args.repeats):
-    if label_ == 'joint':
-      goals.append((f'agent joint mode, {policy} policy, at most {agents.JOINT_GOAL:g}x its'
-                    ' physics', f'{ratio:.3f}x', ratio <= agents.JOINT_GOAL))
-    elif label_ == 'ee_delta':
-      goals.append((f'ee_delta, {policy} policy, at most {agents.EE_DELTA_GOAL:g}x joint'
-                    " mode's ratio", f'{to_joint:.3f}x', to_joint <= agents.EE_DELTA_GOAL))
+  for row in agents.report(args.repeats):
+    if row.label == 'joint':
+      goals.append((f'agent joint mode, {row.policy} policy, at most {agents.JOINT_GOAL:g}x its'
+                    ' physics', f'{row.ratio:.3f}x', row.ratio <= agents.JOINT_GOAL))
+    elif row.label == 'ee_delta':
+      goals.append((f'ee_delta, {row.policy} policy, at most {agents.EE_DELTA_GOAL:g}x joint'
+                    " mode's ratio", f'{row.to_joint:.3f}x', row.to_joint <= agents.EE_DELTA_GOAL))
 
   report_chapter(timings['pick_place'][1])
 

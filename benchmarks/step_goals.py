@@ -1,5 +1,6 @@
 """The per-step goals alone: the scripted tasks against dm_control's floor, and the agent
-`pick_place` in joint mode against its physics, with its step in parts.
+`pick_place` in joint mode against its physics and dm_control's floor, with its step in
+parts.
 
     nice -n 5 .venv/bin/python benchmarks/step_goals.py [--repeats 7] [--tasks pick_place sort]
 
@@ -26,10 +27,13 @@ def report_agent(repeats):
   """Prints joint mode's rows against their goal, and its step in parts."""
   print(f'agent {agents.TASK} in joint mode: CPU time of env.step alone against its physics,'
         f' medians of {repeats} interleaved repetitions')
-  for _, policy, steps, episode, physics, ratio, _, gap in agents.timings(repeats, JOINT_ONLY):
-    met = 'met' if ratio <= agents.JOINT_GOAL else 'NOT met'
-    print(f'  {policy:<7} {steps:>5} steps {episode * 1000:>7.1f}ms {physics * 1000:>7.1f}ms'
-          f' {ratio:>7.3f}x   gap {gap:.1g}   goal <= {agents.JOINT_GOAL:g}x: {met}')
+  print(f'  {"policy":<7} {"steps":>5} {"episode":>9} {"physics":>9} {"floor":>9}'
+        f' {"episode/physics":>16} {"floor/physics":>14} {"gap":>8}')
+  for row in agents.timings(repeats, JOINT_ONLY):
+    met = 'met' if row.ratio <= agents.JOINT_GOAL else 'NOT met'
+    print(f'  {row.policy:<7} {row.steps:>5} {row.episode * 1000:>7.1f}ms'
+          f' {row.physics * 1000:>7.1f}ms {row.floor * 1000:>7.1f}ms {row.ratio:>15.3f}x'
+          f' {row.floor_ratio:>13.3f}x {row.gap:>8.1g}   goal <= {agents.JOINT_GOAL:g}x: {met}')
   print(f'  in parts, us per control step (wall time), the least of {repeats} episodes')
   print(f'  {"policy":<8}' + ''.join(f' {part:>16}' for part in agents.PARTS))
   for policy in agents.POLICIES:

@@ -5,17 +5,22 @@ Times are CPU times of the measuring process (`timed`). An agent's episode is ti
 its `env.step` calls alone: its recorded actions replayed (`steps_of`), so the policy's own
 cost (the joint expert's IK, a random policy's sampling) is not the environment's. An
 episode's cost is read against its own physics: the same start state and every control
-step's `ctrl` and `eq_active`, replayed through `mj_step` alone (`Replay.physics_only`).
+step's `ctrl` and `eq_active`, replayed through `mj_step` alone (`Replay.physics_only`),
+and against dm_control's floor: the same replay through dm_control's `control.Environment`
+with a task that only writes the recorded inputs and observes nothing (`floor_environment`).
 """
 
+import collections
 import os
 import platform
 import time
 
 import mujoco
 import numpy as np
+from dm_control.rl import control
 
 from cx4_suite import episodes
+from cx4_suite.tasks import common
 
 import machine_info
 
@@ -75,6 +80,51 @@ class Replay:
   def gap(self):
     """The largest qpos difference between the replay's end and the episode's."""
     return float(np.abs(self.physics_only() - self.final_qpos).max())
+
+
+class ReplayTask(control.Task):
+  """A dm_control task that writes the recorded inputs and observes nothing."""
+
+  def __init__(self, replay):
+    self._replay = replay
+    self._step = 0
+
+  def initialize_episode(self, physics):
+    mujoco.mj_setState(physics.model.ptr, physics.data.ptr, self._replay.start,
+                       mujoco.mjtState.mjSTATE_INTEGRATION)
+    self._step = 0
+
+  def before_step(self, action, physics):
+    ctrl, eq_active = self._replay.inputs[self._step]
+    physics.data.ctrl[:] = ctrl
+    physics.data.eq_active[:] = eq_active
+    self._step += 1
+
+  def get_observation(self, physics):
+    return collections.OrderedDict()
+
+  def get_reward(self, physics):
+    return 0.0
+
+  def get_termination(self, physics):
+    return 0.0 if self._step == len(self._replay.inputs) else None
+
+  def action_spec(self, physics):
+    return common.NO_ACTION
+
+
+def floor_environment(env, replay):
+  """Returns a `control.Environment` replaying `replay` on a copy of `env`'s physics."""
+  physics = env.physics.copy(share_model=True)
+  return control.Environment(physics, ReplayTask(replay),
+                             control_timestep=common.CONTROL_TIMESTEP)
+
+
+def run_floor(env):
+  time_step = env.reset()
+  while not time_step.last():
+    time_step = env.step(common.NO_ACTION.generate_value())
+  return env.physics.data.qpos.copy()
 
 
 def _recorded(policy, actions):
