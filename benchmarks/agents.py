@@ -73,6 +73,8 @@ class Row(NamedTuple):
   floor_ratio: float  # floor / physics
   to_joint: float  # ratio / the joint row's, of the same policy
   gap: float  # m, the largest qpos difference of either replay's end from the episode's
+  ratio_range: tuple  # (least, most) of the repetitions' own ratios
+  to_joint_range: tuple  # (least, most) of the repetitions' own ratios to the joint row's
 
 
 def timings(repeats, modes=MODES):
@@ -97,11 +99,15 @@ def timings(repeats, modes=MODES):
       floored.append(timing.timed(timing.steps_of(floor, [None] * len(replay.inputs))))
   ratios = [[e / p for e, p, _ in zip(*triple)] for triple in times]
   joint = {policy: ratios[i] for i, (name, policy, *_) in enumerate(setups) if name == 'joint'}
-  return [Row(name, policy, len(replay.inputs), *(statistics.median(t) for t in times[i]),
-              statistics.median(ratios[i]),
-              statistics.median(f / p for _, p, f in zip(*times[i])),
-              statistics.median(r / j for r, j in zip(ratios[i], joint[policy])), gap)
-          for i, (name, policy, _, replay, _, gap) in enumerate(setups)]
+  rows = []
+  for i, (name, policy, _, replay, _, gap) in enumerate(setups):
+    to_joint = [r / j for r, j in zip(ratios[i], joint[policy])]
+    rows.append(Row(name, policy, len(replay.inputs), *(statistics.median(t) for t in times[i]),
+                    statistics.median(ratios[i]),
+                    statistics.median(f / p for _, p, f in zip(*times[i])),
+                    statistics.median(to_joint), gap, (min(ratios[i]), max(ratios[i])),
+                    (min(to_joint), max(to_joint))))
+  return rows
 
 
 PARTS = ('before_step', 'physics step', 'after_step', 'get_reward', 'get_observation',

@@ -70,8 +70,9 @@ def label(task, kwargs, policy=None):
 
 
 def task_timings(repeats):
-  """Returns {label: (steps, episode s, physics s, floor s, episode / floor, replay gap m)},
-  interleaved: the times' medians, and the median of each repetition's own ratio."""
+  """Returns {label: (steps, episode s, physics s, floor s, episode / floor, (least, most)
+  episode / floor, replay gap m)}, interleaved: the times' medians, the median of each
+  repetition's own ratio, and the range of those ratios."""
   setups = []
   for task, kwargs, policy in TASKS:
     env = suite.load('cx4', task, task_kwargs=kwargs)
@@ -88,8 +89,9 @@ def task_timings(repeats):
       episode.append(timed(lambda: run(env, act)))
       physics.append(timed(replay.physics_only))
       floored.append(timed(lambda: run_floor(floor)))
+  ratios = {name: [e / f for e, _, f in zip(*times[name])] for name in times}
   return {name: (len(replay.inputs), *(statistics.median(t) for t in times[name]),
-                 statistics.median(e / f for e, _, f in zip(*times[name])), gap)
+                 statistics.median(ratios[name]), (min(ratios[name]), max(ratios[name])), gap)
           for name, env, act, replay, floor, gap in setups}
 
 
@@ -208,18 +210,20 @@ def memory():
 def report_scripted(timings, repeats):
   """Prints the scripted tasks' timings (`task_timings`); returns their goals as (goal,
   figure, met)."""
-  print(f'medians of {repeats} interleaved runs; each replay ends within the printed'
-        ' gap (largest qpos difference) of its episode')
+  print(f'medians of {repeats} interleaved runs (episode/floor: the median of each run\'s own'
+        ' ratio, and their range); each replay ends within the printed gap (largest qpos'
+        ' difference) of its episode')
   print(f'  {"task":<22} {"steps":>5} {"episode":>9} {"physics":>9} {"floor":>9}'
-        f' {"episode/physics":>16} {"floor/physics":>14} {"episode/floor":>14} {"gap":>8}'
-        f'   goal <= {FLOOR_GOAL:g}x floor')
+        f' {"episode/physics":>16} {"floor/physics":>14} {"episode/floor":>14} {"range":>13}'
+        f' {"gap":>8}   goal <= {FLOOR_GOAL:g}x floor')
   goals = []
-  for name, (steps, episode, physics, floor, ratio, gap) in timings.items():
+  for name, (steps, episode, physics, floor, ratio, spread, gap) in timings.items():
     met = ratio <= FLOOR_GOAL
-    goals.append((f'scripted {name} at most {FLOOR_GOAL:g}x the floor', f'{ratio:.3f}x', met))
+    goals.append((f'scripted {name} at most {FLOOR_GOAL:g}x the floor', ratio, spread, met))
     print(f'  {name:<22} {steps:>5} {episode * 1000:>7.1f}ms {physics * 1000:>7.1f}ms'
           f' {floor * 1000:>7.1f}ms {episode / physics:>15.2f}x {floor / physics:>13.2f}x'
-          f' {ratio:>13.3f}x {gap:>8.1g}   {"met" if met else "NOT met"}')
+          f' {ratio:>13.3f}x {spread[0]:>6.3f}-{spread[1]:.3f} {gap:>8.1g}'
+          f'   {"met" if met else "NOT met"}')
   return goals
 
 
@@ -247,10 +251,11 @@ def main():
   for row in agents.report(args.repeats):
     if row.label == 'joint':
       goals.append((f'agent joint mode, {row.policy} policy, at most {agents.JOINT_GOAL:g}x its'
-                    ' physics', f'{row.ratio:.3f}x', row.ratio <= agents.JOINT_GOAL))
+                    ' physics', row.ratio, row.ratio_range, row.ratio <= agents.JOINT_GOAL))
     elif row.label == 'ee_delta':
       goals.append((f'ee_delta, {row.policy} policy, at most {agents.EE_DELTA_GOAL:g}x joint'
-                    " mode's ratio", f'{row.to_joint:.3f}x', row.to_joint <= agents.EE_DELTA_GOAL))
+                    " mode's ratio", row.to_joint, row.to_joint_range,
+                    row.to_joint <= agents.EE_DELTA_GOAL))
 
   report_chapter(timings['pick_place'][1])
 
@@ -272,14 +277,16 @@ def main():
   for setting in ('2 workers', 'Dask LocalCluster of 2', 'Dask, lean workers'):
     speedup = rates[setting] / rates['1 worker']
     goals.append((f'sweep speed-up on {setting} at least {scaling.SPEEDUP_GOAL:g}x one'
-                  " worker's", f'{speedup:.3f}x', speedup >= scaling.SPEEDUP_GOAL))
+                  " worker's", speedup, None, speedup >= scaling.SPEEDUP_GOAL))
   base, each, growth = memory()
   print(f'memory: {base:.0f} MB resident after one pick_place episode; each further'
         f' environment adds {each:.1f} MB; {MEMORY_ENVIRONMENTS} of them grow by {growth:.1f} MB'
         f' over {MEMORY_EPISODES} more episodes each')
-  print('goals, on this machine:')
-  for goal, figure, met in goals:
-    print(f'  {goal:<68} {figure:>7}   {"met" if met else "NOT met"}')
+  print('goals, on this machine (the figure; in parentheses the range of the repetitions\''
+        ' own ratios, of which the figure is the median; a sweep runs once a setting):')
+  for goal, figure, spread, met in goals:
+    within = '' if spread is None else f'({spread[0]:.3f}-{spread[1]:.3f})'
+    print(f'  {goal:<68} {figure:>6.3f}x {within:>13}   {"met" if met else "NOT met"}')
 
 
 if __name__ == '__main__':

@@ -28,12 +28,14 @@ def report_agent(repeats):
   print(f'agent {agents.TASK} in joint mode: CPU time of env.step alone against its physics,'
         f' medians of {repeats} interleaved repetitions')
   print(f'  {"policy":<7} {"steps":>5} {"episode":>9} {"physics":>9} {"floor":>9}'
-        f' {"episode/physics":>16} {"floor/physics":>14} {"gap":>8}')
+        f' {"episode/physics":>16} {"range":>13} {"floor/physics":>14} {"gap":>8}')
   for row in agents.timings(repeats, JOINT_ONLY):
     met = 'met' if row.ratio <= agents.JOINT_GOAL else 'NOT met'
+    low, high = row.ratio_range
     print(f'  {row.policy:<7} {row.steps:>5} {row.episode * 1000:>7.1f}ms'
           f' {row.physics * 1000:>7.1f}ms {row.floor * 1000:>7.1f}ms {row.ratio:>15.3f}x'
-          f' {row.floor_ratio:>13.3f}x {row.gap:>8.1g}   goal <= {agents.JOINT_GOAL:g}x: {met}')
+          f' {low:>6.3f}-{high:.3f} {row.floor_ratio:>13.3f}x {row.gap:>8.1g}'
+          f'   goal <= {agents.JOINT_GOAL:g}x: {met}')
   print(f'  in parts, us per control step (wall time), the least of {repeats} episodes')
   print(f'  {"policy":<8}' + ''.join(f' {part:>16}' for part in agents.PARTS))
   for policy in agents.POLICIES:
