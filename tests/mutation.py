@@ -74,6 +74,15 @@ MODULES = {
     'cx4_suite/contacts.py': (['tests/test_contacts.py', 'tests/test_physics.py'], ''),
     'cx4_suite/spatial.py': (['tests/test_spatial.py'], ''),
     'cx4_suite/tasks/observations.py': (['tests/test_observations.py'], ''),
+    'cx4_suite/tasks/agent_place.py': (['tests/test_agents.py', 'tests/test_success_pays_best.py',
+                                        'tests/test_observations.py', 'tests/test_actions.py',
+                                        'tests/test_gym.py'], 'not slow'),
+    'cx4_suite/tasks/actions.py': (['tests/test_actions.py', 'tests/test_fuzz_actions.py',
+                                    'tests/test_agents.py'], 'not slow'),
+    'cx4_suite/follower.py': (['tests/test_follower.py', 'tests/test_move.py',
+                               'tests/test_track.py'], 'not slow'),
+    'cx4_suite/profiles.py': (['tests/test_profiles.py', 'tests/test_scurve.py',
+                               'tests/test_trajectory.py'], 'not slow'),
 }
 ROWS_MARK = 'make mutation rows'  # the HTML comment of TESTING.md that holds its rows as JSON
 # Tests that cannot pass under mutmut's trampolines, left out of a module's run, each with why
