@@ -393,3 +393,143 @@ def test_a_masked_action_is_refused_not_read_past_its_mask():
   masked = np.ma.array([5.0, 0, 0, 0, 0, 0, 0], mask=[1, 0, 0, 0, 0, 0, 0])
   with pytest.raises(errors.InvalidActionError, match='masked array'):
     env.step(masked)
+
+
+# ---- ee_delta's geometry, one rule at a time -----------------------------------------------
+
+def _turn(angle):
+  return (math.cos(angle), math.sin(angle), 0.0)
+
+
+def _angle(vector):
+  return math.atan2(vector[1], vector[0])
+
+
+def test_the_finger_reference_starts_along_the_fingers_horizontal_axis():
+  env = _load()
+  env.reset()
+  physics = env.physics
+  physics.data.qpos[3:6] = (0.4, -0.4, 0.9)  # the wrist turned and the tool tilted
+  physics.forward()
+  axis = physics.finger_axis()
+  assert abs(axis[2]) > 0.1 and abs(axis[1]) > 0.1  # out of the plane, off the x axis
+  mode = env.task.actions
+  mode.reset(physics)
+  norm = math.hypot(axis[0], axis[1])
+  np.testing.assert_allclose(mode.finger_reference, (axis[0] / norm, axis[1] / norm, 0.0),
+                             rtol=0, atol=1e-15)
+  np.testing.assert_array_equal(mode.reference, physics.end_effector_position())
+
+
+@pytest.mark.parametrize('lead', [0.5, -0.5, 2.5, -2.5])
+def test_a_finger_reference_too_far_ahead_is_held_max_yaw_lead_from_the_fingers(lead):
+  fingers = (0.48, 0.64, 0.6)  # tilted: its horizontal part (0.6, 0.8) is 0.8 long
+  heading = _angle(fingers)
+  held = actions._led(_turn(heading + lead), fingers)
+  np.testing.assert_allclose(held, _turn(heading + math.copysign(actions.MAX_YAW_LEAD, lead)),
+                             rtol=0, atol=1e-15)
+
+
+@pytest.mark.parametrize('lead', [0.0, 0.29, -0.29])
+def test_a_finger_reference_within_its_lead_is_kept_as_it_is(lead):
+  fingers = (0.48, 0.64, 0.6)
+  reference = _turn(_angle(fingers) + lead)
+  assert actions._led(reference, fingers) is reference
+
+
+@pytest.mark.parametrize('turn, expected', [
+    (0.4, 0.4), (-0.4, -0.4), (1.2, 1.2), (-1.2, -1.2),  # within a quarter turn: as it is
+    (2.0, 2.0 - math.pi), (-2.0, -2.0 + math.pi),  # beyond: the opposite axis grips alike
+])
+def test_the_yaw_between_two_axes_is_the_smaller_turn_of_a_symmetric_grip(turn, expected):
+  start = 0.7
+  direction, target = _turn(start), _turn(start + turn)
+  assert actions._yaw_between(direction, target) == pytest.approx(expected, abs=1e-12)
+  # Lengths do not matter, only directions.
+  assert actions._yaw_between([2 * v for v in direction], [3 * v for v in target]) == (
+      pytest.approx(expected, abs=1e-12))
+
+
+def test_a_quarter_turn_exactly_is_taken_as_it_is():
+  assert actions._yaw_between((1.0, 0.0), (0.0, 1.0)) == math.pi / 2
+  assert actions._yaw_between((1.0, 0.0), (0.0, -1.0)) == -math.pi / 2
+
+
+def test_the_experts_ee_delta_action_turns_by_the_yaw_over_max_yaw_and_not_without_an_axis():
+  env = _load()
+  env.reset()
+  mode = env.task.actions
+  reference = list(env.physics.end_effector_position())
+  position = [reference[0] + 0.5 * mode.max_step, reference[1], reference[2] - 2 * mode.max_step]
+  unturned = mode.action_for(position, None, 0.0, reference, (1.0, 0.0))
+  np.testing.assert_allclose(unturned, [0.5, 0.0, -1.0, 0.0, -1.0], rtol=0, atol=1e-12)
+  assert unturned[3] == 0.0
+  half = mode.action_for(position, _turn(0.5 * actions.MAX_YAW)[:2], 0.0, reference, (1.0, 0.0))
+  assert half[3] == pytest.approx(0.5, abs=1e-12)
+  far = mode.action_for(position, _turn(1.0)[:2], 0.0, reference, (1.0, 0.0))
+  assert far[3] == 1.0  # 1 rad is many steps: one full turn of MAX_YAW now
+
+
+def test_a_reference_that_led_too_far_sideways_is_drawn_back_to_max_lead():
+  env = _load()
+  env.reset()
+  mode = env.task.actions
+  tool = env.physics.end_effector_position().tolist()
+  mode.reference = [tool[0] + 0.03, tool[1] + 0.2, tool[2] - 0.01]  # 0.2 m ahead, mostly in y
+  mode.apply(np.zeros(5), env.physics)
+  lead = np.subtract(mode.reference, tool)
+  assert np.linalg.norm(lead) == pytest.approx(actions.MAX_LEAD, abs=1e-12)
+  np.testing.assert_allclose(lead / actions.MAX_LEAD, np.array([0.03, 0.2, -0.01]) / math.sqrt(
+      0.03 ** 2 + 0.2 ** 2 + 0.01 ** 2), rtol=0, atol=1e-12)
+
+
+def test_ee_deltas_finger_opening_maps_minus_one_to_one_onto_the_travel():
+  env = _load()
+  env.reset()
+  mode = env.task.actions
+  for grip, fraction in ((-1.0, 0.0), (0.5, 0.75), (1.0, 1.0)):
+    opening = mode.apply(np.array([0.0, 0.0, 0.0, 0.0, grip]), env.physics)
+    assert opening == pytest.approx(fraction * mode.travel, abs=1e-15)
+    np.testing.assert_array_equal(env.physics.data.ctrl[6:8], [opening, opening])
+
+
+def test_a_converged_ee_delta_solves_its_first_step_and_each_moved_reference_only(monkeypatch):
+  env = _load(method='converged')
+  env.reset()
+  solver = env.task.actions.solver
+  solves = []
+  solve = solver.solve
+  monkeypatch.setattr(solver, 'solve', lambda *args: solves.append(args) or solve(*args))
+  still = np.array([0.0, 0.0, 0.0, 0.0, -1.0])
+  env.step(still)
+  assert len(solves) == 1  # the first step solves, though its reference has not moved
+  env.step(still)
+  assert len(solves) == 1  # a standing reference keeps its solution
+  env.step(np.array([0.0, 0.0, 0.0, 0.5, -1.0]))  # the finger reference turns
+  env.step(np.array([0.4, 0.0, 0.0, 0.0, -1.0]))  # the point moves
+  assert len(solves) == 3
+  env.reset()
+  env.step(still)
+  assert len(solves) == 4  # and the first step of the next episode
+
+
+def test_joint_mode_asks_for_targets_beyond_the_limits_at_the_bounds():
+  env = _agent_env('pick_place', {'controller': 'agent'}, random=0)
+  mode = env.task.actions
+  low, high = env.physics.arm_joint_range.T
+  action = mode.action_for(np.where(np.arange(6) % 2, high + 0.5, low - 0.5), 0.0)
+  np.testing.assert_array_equal(action[:6], [-1.0, 1.0] * 3)
+
+
+def test_an_action_modes_options_reach_it_and_its_spec_names_its_entries():
+  physics = _load().physics
+  assert actions.make('ee_delta', physics, max_step=0.01).max_step == 0.01
+  assert actions.make('ee_delta', physics).spec.name.split('\t') == list(actions.EE_DELTA_NAMES)
+  assert actions.make('joint', physics).spec.name.split('\t') == list(actions.JOINT_NAMES)
+
+
+def test_an_action_modes_observations_are_laid_out_by_their_sizes():
+  laid = actions._observations((('a', 1), ('b', 2), ('c', 3)), (1.0, 2.0, 3.0, 4.0, 5.0, 6.0))
+  assert list(laid) == ['a', 'b', 'c']
+  for name, values in (('a', [1.0]), ('b', [2.0, 3.0]), ('c', [4.0, 5.0, 6.0])):
+    np.testing.assert_array_equal(laid[name], values)
