@@ -20,6 +20,10 @@ _DATA_BUFFER = 'cx4_suite/data_buffer.py'
 _GRASP_READER = 'cx4_suite/grasp_reader.py'
 _CONTACTS = 'cx4_suite/contacts.py'
 _OBSERVATIONS = 'cx4_suite/tasks/observations.py'
+_FOLLOWER = 'cx4_suite/follower.py'
+_ACTIONS = 'cx4_suite/tasks/actions.py'
+_AGENT_PLACE = 'cx4_suite/tasks/agent_place.py'
+_PROFILES = 'cx4_suite/profiles.py'
 _QPOS_STRIDES = "qpos is a contiguous float64 array: as_strided's default strides are its (8,)"
 _WHOLE_FLOATS = ('mjData\'s float64 arrays start on float64 boundaries and nbuffer is a whole'
                  ' number of them: / 8 and // 8 give the same number')
@@ -34,6 +38,63 @@ _HOLD_READS_NOTHING = ('_step_hold reads nothing of the physics (its first line 
                        ' makes the same command whatever it is given')
 _NO_NAME = ("'' is no task's name (register_task refuses it): a lookup of it fails either way,"
             ' the entry points then loading at the next listing or lookup instead')
+
+_SET_BY_FOLLOW_SEGMENT = ('follow_segment sets it before anything reads it (ik_failures and'
+                          ' worst_ik_error read the segment\'s entries only once there is one)')
+_TRAILING_ENTRY = ('one entry more at the end, which no step reaches: the counts up to each'
+                   ' step are the same')
+_FLOAT_POSE = ('a pose of floats makes a float64 array either way; a pose of integers gives'
+               ' targets of the same values, which every reader turns into floats')
+_SET_BY_FIRST_KNOT = ('the first `_next_knot` sets it before `fill` reads it: the knot ahead,'
+                      ' and the fractions behind and ahead (the first of them is not read)')
+_FLAT_LENGTH = ('the length of an interval of no length only keeps the division finite:'
+                ' its weights are set to 1 after it')
+
+_LEAD_BOUND = ('at exactly MAX_YAW_LEAD either branch gives the reference at that angle'
+               ' from the fingers: kept as it is, or turned there from them, to rounding')
+_TURNED_DROPS_Z = '_turned reads x and y of the direction and returns its own 0.0 height'
+_FLOAT64_DEFAULT = "a spec's dtype None is numpy's default, float64"
+_CLIP_BOUND = 'a value of exactly -1 or 1 is returned as -1.0 or 1.0 by either branch'
+_PREDICT_DEFAULT = "TrackingSolver's predict defaults to True"
+_SET_BY_ACTIONS_RESET = ('`reset` sets it before any step or observation reads it (the'
+                         ' task resets its action mode as every episode starts)')
+_FINGERS_ALIKE = ("both fingers' actuators are of one class, and the finger-travel composer"
+                  ' sets both: their control ranges are equal')
+_LEAD_EXACT = ('a reference exactly MAX_LEAD ahead is drawn back by a factor of 1: it stays'
+               ' where it is, to rounding')
+_TRUTH_ONLY = 'it is only tested for truth: None is as false as False'
+_NO_JOINT_OBSERVATIONS = ('joint mode has no observations of its own: with no sizes the'
+                          ' values are never read')
+
+_COPY_READS_AGAIN = ("a copy's observer would hold copies of the original's views, never its"
+                     " own physics' (a copied physics makes its views anew), so `_gather` makes"
+                     ' a new one either way; a kept reading is of the same state: leaving them'
+                     ' out spares copying them')
+_SET_AT_EPISODE_START = ('the episode\'s start sets it before anything reads it'
+                         ' (`base.Task.initialize_episode` runs `after_step` once, which gathers'
+                         ' the reading; `start_episode` measures the opening)')
+_READ_AGAIN = ('the reading is taken again, of the same state: the same facts, observation and'
+               ' reward, only later')
+_NEVER_CLOSED = ('for a friction grasp no opening passes below -inf or from at or above +inf:'
+                 ' the fingers weld nothing either way')
+_SHAPING_ONE_ON_SUCCESS = ("the shaping (k + r) / n is 1 exactly when the sequence succeeds: r,"
+                           " the last object's reward, is 1 only on its success, and k is n - 1"
+                           ' only with every earlier object placed')
+
+_TIES_ALIKE = ('equal times give equal samples: whichever order a sort leaves them in, the'
+               ' arrays are the same')
+_LEFT_DEFAULT = "searchsorted's side defaults to 'left'"
+_PHASES_OVERWRITE = ('the phase loop after it writes every slot between the first and the last'
+                     ' bound: only the slots before the first and after the last keep these')
+_TRIANGLE_BOUNDARY = ('at distance = 2 d_acc the trapezoid of no cruise and the triangle are one'
+                      ' profile: t_acc = v_max / a_max = sqrt(distance / a_max), v_peak = v_max')
+_TRIANGLE_OF_NOTHING = ('the triangle blend serves only a zero distance stretched to a duration'
+                        ' (a_max 0): its velocity and acceleration are these times the'
+                        ' distance, 0')
+_MIDPOINT = ('at the midpoint both halves give the blend\'s middle, start + change / 2 or'
+             ' end - change / 2, equal to rounding; smoothstep gives 0.5 exactly either way')
+_SCALAR_PIECEWISE = ('_piecewise answers a scalar with the same Python floats: only the path'
+                     ' to them differs')
 
 _BATCH_DTYPE = ('batch reads its rows through .tolist(), which gives the same Python numbers'
                 ' for an array of any real dtype, and its one caller (compute_reward, through'
@@ -337,4 +398,205 @@ EQUIVALENTS = (
     (_OBSERVATIONS, 'Layout.__init__',
      '+ [1] * (offset - sum(len(indices) for _, indices in read)),',
      'the computed entries are written over whatever the take put there'),
+    (_FOLLOWER, 'IkFollower.__init__',
+     'self._rows = ""  # the current segment\'s joint targets, a row (a view) for each step',
+     _SET_BY_FOLLOW_SEGMENT),
+    (_FOLLOWER, 'IkFollower.__init__',
+     'self._failures = ""  # of its solves that did not converge, up to each step',
+     _SET_BY_FOLLOW_SEGMENT),
+    (_FOLLOWER, 'IkFollower.__init__',
+     'self._worst = ""  # of its solves\' remaining position errors (m), up to each step',
+     _SET_BY_FOLLOW_SEGMENT),
+    (_FOLLOWER, 'IkFollower.__init__', 'self._reached = None  # the last step of it commanded',
+     _SET_BY_FOLLOW_SEGMENT),
+    (_FOLLOWER, 'IkFollower.__init__', 'self._reached = 1  # the last step of it commanded',
+     _SET_BY_FOLLOW_SEGMENT),
+    (_FOLLOWER, 'IkFollower.follow_segment',
+     'failures = np.zeros(segment.n_steps + 2, dtype=int)', _TRAILING_ENTRY),
+    (_FOLLOWER, 'IkFollower.follow_segment', 'errors = np.zeros(segment.n_steps + 2)',
+     _TRAILING_ENTRY),
+    (_FOLLOWER, 'IkFollower.reset', 'self.joints = np.array(joints, dtype=None)', _FLOAT_POSE),
+    (_FOLLOWER, 'IkFollower.reset', 'self.joints = np.array(joints, )', _FLOAT_POSE),
+    (_FOLLOWER, '_Knots.__init__', 'self._knot = None', _SET_BY_FIRST_KNOT),
+    (_FOLLOWER, '_Knots.__init__', 'self._knot = 1', _SET_BY_FIRST_KNOT),
+    (_FOLLOWER, '_Knots.__init__',
+     'self._fractions = (1.0, 0.0)  # of the knots behind and ahead', _SET_BY_FIRST_KNOT),
+    (_FOLLOWER, '_Knots.fill', 'length[flat] = None', _FLAT_LENGTH),
+    (_FOLLOWER, '_Knots.fill', 'length[flat] = 2.0', _FLAT_LENGTH),
+    (_ACTIONS, '_led',
+     'if -MAX_YAW_LEAD < angle <= MAX_YAW_LEAD:',
+     _LEAD_BOUND),
+    (_ACTIONS, '_led',
+     'if -MAX_YAW_LEAD <= angle < MAX_YAW_LEAD:',
+     _LEAD_BOUND),
+    (_ACTIONS, '_led',
+     'return _turned((ax / norm, ay / norm, 1.0), math.copysign(MAX_YAW_LEAD, angle))',
+     _TURNED_DROPS_Z),
+    (_ACTIONS, '_spec',
+     'return specs.BoundedArray((size,), None, -np.ones(size), np.ones(size),',
+     _FLOAT64_DEFAULT),
+    (_ACTIONS, '_unit_clip',
+     'return -1.0 if value < -1.0 else 1.0 if value >= 1.0 else value',
+     _CLIP_BOUND),
+    (_ACTIONS, '_unit_clip',
+     'return -1.0 if value <= -1.0 else 1.0 if value > 1.0 else value',
+     _CLIP_BOUND),
+    (_ACTIONS, 'EndEffectorDeltaActions.__init__',
+     ')',
+     _PREDICT_DEFAULT),
+    (_ACTIONS, 'EndEffectorDeltaActions.__init__',
+     'self.reference = None',
+     _SET_BY_ACTIONS_RESET),
+    (_ACTIONS, 'EndEffectorDeltaActions.__init__',
+     'self.reference = [1.0, 0.0, 0.0]',
+     _SET_BY_ACTIONS_RESET),
+    (_ACTIONS, 'EndEffectorDeltaActions.__init__',
+     'self.reference = [0.0, 1.0, 0.0]',
+     _SET_BY_ACTIONS_RESET),
+    (_ACTIONS, 'EndEffectorDeltaActions.__init__',
+     'self.reference = [0.0, 0.0, 1.0]',
+     _SET_BY_ACTIONS_RESET),
+    (_ACTIONS, 'EndEffectorDeltaActions.__init__',
+     'self.finger_reference = None',
+     _SET_BY_ACTIONS_RESET),
+    (_ACTIONS, 'EndEffectorDeltaActions.__init__',
+     'self.finger_reference = (2.0, 0.0, 0.0)',
+     _SET_BY_ACTIONS_RESET),
+    (_ACTIONS, 'EndEffectorDeltaActions.__init__',
+     'self.finger_reference = (1.0, 1.0, 0.0)',
+     _SET_BY_ACTIONS_RESET),
+    (_ACTIONS, 'EndEffectorDeltaActions.__init__',
+     'self.finger_reference = (1.0, 0.0, 1.0)',
+     _SET_BY_ACTIONS_RESET),
+    (_ACTIONS, 'EndEffectorDeltaActions.__init__',
+     'self._unsolved = None',
+     _SET_BY_ACTIONS_RESET),
+    (_ACTIONS, 'EndEffectorDeltaActions.__init__',
+     'self._unsolved = False',
+     _SET_BY_ACTIONS_RESET),
+    (_ACTIONS, 'EndEffectorDeltaActions.__init__',
+     'self.travel = float(physics.model.actuator_ctrlrange[physics.finger_actuator_ids[1], 1])',
+     _FINGERS_ALIKE),
+    (_ACTIONS, 'EndEffectorDeltaActions.apply',
+     'if distance >= MAX_LEAD:',
+     _LEAD_EXACT),
+    (_ACTIONS, 'EndEffectorDeltaActions.apply',
+     'self._unsolved = None',
+     _TRUTH_ONLY),
+    (_ACTIONS, 'JointActions.__init__',
+     'self.travel = float(ranges[physics.finger_actuator_ids[1], 1])',
+     _FINGERS_ALIKE),
+    (_ACTIONS, 'JointActions.observations',
+     'return _observations(self.observation_sizes, None)',
+     _NO_JOINT_OBSERVATIONS),
+    (_AGENT_PLACE, 'AgentPickPlace.__getstate__',
+     "for name in ('XX_observerXX', '_step', '_observed'):",
+     _COPY_READS_AGAIN),
+    (_AGENT_PLACE, 'AgentPickPlace.__getstate__',
+     "for name in ('_OBSERVER', '_step', '_observed'):",
+     _COPY_READS_AGAIN),
+    (_AGENT_PLACE, 'AgentPickPlace.__getstate__',
+     "for name in ('_observer', '_step', 'XX_observedXX'):",
+     _COPY_READS_AGAIN),
+    (_AGENT_PLACE, 'AgentPickPlace.__getstate__',
+     "for name in ('_observer', '_step', '_OBSERVED'):",
+     _COPY_READS_AGAIN),
+    (_AGENT_PLACE, 'AgentPickPlace.__getstate__',
+     'state.pop(None, None)',
+     _COPY_READS_AGAIN),
+    (_AGENT_PLACE, 'AgentPickPlace.__init__',
+     'self._step_succeeded = None',
+     _SET_AT_EPISODE_START),
+    (_AGENT_PLACE, 'AgentPickPlace.__init__',
+     'self._step_succeeded = True',
+     _SET_AT_EPISODE_START),
+    (_AGENT_PLACE, 'AgentPickPlace.__init__',
+     'self._current_index = None',
+     _SET_AT_EPISODE_START),
+    (_AGENT_PLACE, 'AgentPickPlace.__init__',
+     'self._current_index = 1',
+     _SET_AT_EPISODE_START),
+    (_AGENT_PLACE, 'AgentPickPlace.__init__',
+     "self._opening = None  # m, the fingers' measured opening after the last step",
+     _SET_AT_EPISODE_START),
+    (_AGENT_PLACE, 'AgentPickPlace.__init__',
+     "self._opening = 1.0  # m, the fingers' measured opening after the last step",
+     _SET_AT_EPISODE_START),
+    (_AGENT_PLACE, 'AgentPickPlace.start_episode',
+     'self._step = ""',
+     _SET_AT_EPISODE_START),
+    (_AGENT_PLACE, 'AgentPickPlace._current',
+     'step = None',
+     _READ_AGAIN),
+    (_AGENT_PLACE, 'AgentPickPlace._gather',
+     'observer = None',
+     _READ_AGAIN + ' (a new observer lays out the same'
+     ' observations)'),
+    (_AGENT_PLACE, 'AgentPickPlace._gather',
+     'index, facts = 1, self.facts(physics, 0, floats)',
+     'a single placement\'s index is read by no one: only a sequence observes and pays by it'),
+    (_AGENT_PLACE, 'AgentPickPlace._gather',
+     'index, facts = 0, self.facts(physics, None, floats)',
+     _READ_AGAIN),
+    (_AGENT_PLACE, 'AgentPickPlace._gather',
+     'index, facts = 0, self.facts(physics, 0, None)',
+     _READ_AGAIN),
+    (_AGENT_PLACE, 'AgentPickPlace._gather',
+     'index, facts = 0, self.facts(physics, 0, )',
+     _READ_AGAIN),
+    (_AGENT_PLACE, 'AgentPickPlace._gather',
+     'self._step = StepReading(None, facts, opening, values, floats)',
+     _READ_AGAIN + ' (a reading of no time is never'
+     ' current)'),
+    (_AGENT_PLACE, 'AgentPickPlace.set_up',
+     'self._release_above, self._closed = math.inf, +math.inf',
+     _NEVER_CLOSED),
+    (_AGENT_PLACE, 'AgentPlaceSequence.get_reward',
+     'return rewards.paid(None, shaping, self.terminate_on_success)',
+     _SHAPING_ONE_ON_SUCCESS),
+    (_PROFILES, '_piecewise',
+     "order = np.argsort(times, axis=None, kind=None)",
+     _TIES_ALIKE),
+    (_PROFILES, '_piecewise',
+     "order = np.argsort(times, axis=None, )",
+     _TIES_ALIKE),
+    (_PROFILES, '_piecewise',
+     "order = np.argsort(times, axis=None, kind='STABLE')",
+     _TIES_ALIKE),
+    (_PROFILES, '_piecewise',
+     'bounds = np.searchsorted(ordered, (0.0,) + tuple(phase_ends), ).tolist()',
+     _LEFT_DEFAULT),
+    (_PROFILES, '_piecewise',
+     'state[:bounds[1]] = not_started',
+     _PHASES_OVERWRITE),
+    (_PROFILES, '_piecewise',
+     'state[bounds[+1]:] = finished',
+     _PHASES_OVERWRITE),
+    (_PROFILES, '_piecewise',
+     'state[bounds[-2]:] = finished',
+     _PHASES_OVERWRITE),
+    (_PROFILES, '_shortest_trapezoid',
+     'if 2.0 * d_acc < distance:',
+     _TRIANGLE_BOUNDARY),
+    (_PROFILES, '_triangle',
+     'return 2.0 * u * u, 5.0 * u, 4.0',
+     _TRIANGLE_OF_NOTHING),
+    (_PROFILES, '_triangle',
+     'return 2.0 * u * u, 4.0 * u, 5.0',
+     _TRIANGLE_OF_NOTHING),
+    (_PROFILES, 'quintic_interpolation',
+     'return np.where(s <= BLEND_MIDPOINT,',
+     _MIDPOINT),
+    (_PROFILES, 'smoothstep',
+     'if value <= BLEND_MIDPOINT:',
+     _MIDPOINT),
+    (_PROFILES, 'smoothstep',
+     'return np.where(values <= BLEND_MIDPOINT,',
+     _MIDPOINT),
+    (_PROFILES, 'TrapezoidProfile.sample',
+     'time = None',
+     _SCALAR_PIECEWISE),
+    (_PROFILES, 'TrapezoidProfile.sample',
+     "time = validation.real_scalar('t', None)",
+     _SCALAR_PIECEWISE),
 )

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 import cx4_suite
+from cx4_suite import composers
 from cx4_suite import failures
 from cx4_suite import suite
 from cx4_suite.tasks import agent_place
@@ -220,3 +221,41 @@ def test_a_sequences_reward_is_the_placed_count_and_the_current_objects_reward_o
   task.after_step(physics)
   assert task.get_reward(physics) == 0.0  # success, with termination: 1 less
   assert task.get_termination(physics) == 0.0
+
+
+def test_a_stacks_randomised_goal_carries_its_support_cube_along():
+  env = _load('stack', randomize=True, random=2)
+  env.reset()
+  task, physics = env.task, env.physics
+  np.testing.assert_allclose(physics.object_position(task.support)[:2],
+                             physics.goal_position()[:2], rtol=0, atol=1e-12)
+
+
+def test_the_reward_colours_follow_an_agents_reward():
+  env = suite.load('cx4', 'pick_place',
+                   task_kwargs={'controller': 'agent', 'terminate_on_success': False},
+                   visualize_reward=True)
+  env.reset()
+  rgba = env.physics.model.mat_rgba.copy()
+  env.physics.activate_weld()  # held: the reward rises past its hold stage
+  closed = STILL.copy()
+  closed[6] = -1.0
+  time_step = env.step(closed)
+  assert time_step.reward >= rewards.HOLD_BASE
+  assert not np.array_equal(env.physics.model.mat_rgba, rgba)
+
+
+def test_a_sequence_of_cubes_of_two_sizes_observes_the_current_ones_goal_and_sizes():
+  env = _load('sort', scene=[composers.resize_object(0.02, object='cube_2')])
+  env.reset()
+  task, physics = env.task, env.physics
+  assert task.object_half_sizes(physics) == [physics.object_half_size(), 0.02]
+  first_place = manipulation.rest_position(physics.views.site_positions, task.resting[0])
+  physics.set_object_pose(first_place, 0.0)  # the first cube rests on its goal
+  physics.forward()
+  observation = env.task.get_observation(physics)
+  np.testing.assert_array_equal(observation['objects_placed'], [1.0, 0.0])
+  goal = physics.goal_position('goal_2')
+  np.testing.assert_allclose(observation['goal_xy'], goal[:2], rtol=0, atol=1e-15)
+  np.testing.assert_allclose(observation['object_to_goal'],
+                             goal - physics.object_position('cube_2'), rtol=0, atol=1e-15)

@@ -3,6 +3,7 @@ kinematic stand-in for the physics and a linear stand-in for the IK, and with th
 IK: the axes it holds and where each solve starts."""
 
 import math
+import types
 
 import numpy as np
 import pytest
@@ -271,13 +272,25 @@ def test_knots_that_do_not_move_hold_their_solution(monkeypatch):
   monkeypatch.setitem(trajectory.PROFILES, 'delayed_step', DelayedStep)
   solver = RecordingSolver(ik.arm_solver(_ARM))
   ik_follower = follower.IkFollower(solver, model.TOP_DOWN_AXIS)
-  ik_follower.reset(_start_joints())
+  ik_follower.reset(conftest.HOME_POSE)  # away from the segment's start: its first knot moves
   segment = motion.Segment(_FROM, _TO - _FROM, 'delayed_step', (0.07, 0.9, 5.0), 0.02, 0.2)
   table = ik_follower.follow_segment(segment, None)
   assert segment.fractions() == [0.0] * 6 + [1.0] * 5
   assert np.isfinite(table).all()
   first, last = (result.joint_positions for _, _, result in solver.solves[::len(solver.solves) - 1])
-  for step in range(1, 6):
-    np.testing.assert_array_equal(table[step], first)  # the knot at the start, solved
-  for step in range(6, 11):
-    np.testing.assert_array_equal(table[step], last)  # the knot at the end
+  assert np.abs(first - conftest.HOME_POSE).max() > 0.1
+  for step in range(1, 6):  # the knot at the start, solved (to the interpolation's rounding)
+    np.testing.assert_allclose(table[step], first, rtol=0, atol=1e-15)
+  for step in range(6, 11):  # the knot at the end
+    np.testing.assert_allclose(table[step], last, rtol=0, atol=1e-15)
+
+
+def test_a_command_that_starts_a_segment_solves_it_with_the_commands_finger_axis():
+  solver = RecordingSolver(ik.arm_solver(_ARM))
+  ik_follower = follower.IkFollower(solver, model.TOP_DOWN_AXIS)
+  ik_follower.reset(_start_joints())
+  segment = motion.Segment(_FROM, _TO - _FROM, 'trapezoid', (0.07, 0.9, 5.0), 0.02)
+  command = types.SimpleNamespace(solve=True, segment=segment, finger_axis=_FINGERS,
+                                  step=segment.n_steps)
+  _, _, finger_axis = _pose(ik_follower.follow(command))
+  assert np.linalg.norm(np.cross(finger_axis, _FINGERS)) < ik.AXIS_TOLERANCE

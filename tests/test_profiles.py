@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from cx4_suite import profiles
+from cx4_suite import trajectory
 
 from profile_cases import acceleration_limits
 from profile_cases import distances
@@ -344,3 +345,34 @@ def test_bad_arguments_raise_value_error_naming_them(call, message):
 def test_error_messages_give_value_and_allowed_range(call, message):
   with pytest.raises(ValueError, match=f'^{re.escape(message)}$'):
     call()
+
+
+# What mutation found unpinned.
+
+
+@pytest.mark.parametrize('name', ['step', 'linear', 'trapezoid', 'quintic', 'smoothstep',
+                                  'scurve'])
+@pytest.mark.parametrize('t', [math.nan, [0.1, math.nan]])
+def test_every_profiles_sample_names_a_bad_t(name, t):
+  profile = trajectory.make_profile(name, 0.3, REFERENCE_V_MAX, REFERENCE_A_MAX, 5.0)
+  with pytest.raises(ValueError, match='^t must be a real number'):
+    profile.sample(t)
+
+
+def test_smoothsteps_array_path_gives_the_scalar_paths_floats():
+  x = np.linspace(0.001, 0.999, 999)
+  np.testing.assert_array_equal(profiles.smoothstep(x), [profiles.smoothstep(v) for v in x])
+
+
+def test_a_zero_distance_stretched_to_a_duration_is_a_triangle_of_no_speed():
+  profile = trajectory.make_profile('trapezoid', 0.0, REFERENCE_V_MAX, REFERENCE_A_MAX, 5.0,
+                                    duration=2.0)
+  assert profile == profiles.TrapezoidProfile(0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 2.0)
+  assert profile.is_triangle
+  assert profile.sample(0.5) == (0.125, 0.0, 0.0)  # 2 u^2 of its normalised time, u = 1/4
+
+
+def test_a_triangle_keeps_the_speed_limit_it_is_the_shortest_for():
+  profile = trajectory.make_profile('trapezoid', 0.01, 0.5, 0.5, 1.0)
+  assert profile.is_triangle and profile.v_max == 0.5
+  assert profile.v_peak == pytest.approx(math.sqrt(0.01 * 0.5), abs=1e-15)
