@@ -86,6 +86,10 @@ MODULES = {
                                'tests/test_track.py'], 'not slow'),
     'cx4_suite/profiles.py': (['tests/test_profiles.py', 'tests/test_scurve.py',
                                'tests/test_trajectory.py'], 'not slow'),
+    'cx4_suite/ik.py': (['tests/test_ik.py', 'tests/test_follower.py', 'tests/test_actions.py'],
+                        'not slow'),
+    'cx4_suite/motion.py': (['tests/test_follower.py', 'tests/test_fsm.py', 'tests/test_plans.py'],
+                            'not slow'),
 }
 ROWS_MARK = 'make mutation rows'  # the HTML comment of TESTING.md that holds its rows as JSON
 # Tests that cannot pass under mutmut's trampolines, left out of a module's run, each with why
