@@ -88,7 +88,8 @@ MODULES = {
                                'tests/test_trajectory.py'], 'not slow'),
     'cx4_suite/ik.py': (['tests/test_ik.py', 'tests/test_follower.py', 'tests/test_actions.py'],
                         'not slow'),
-    'cx4_suite/motion.py': (['tests/test_follower.py', 'tests/test_fsm.py', 'tests/test_plans.py'],
+    'cx4_suite/motion.py': (['tests/test_motion.py', 'tests/test_follower.py', 'tests/test_fsm.py',
+                             'tests/test_plans.py'],
                             'not slow'),
 }
 ROWS_MARK = 'make mutation rows'  # the HTML comment of TESTING.md that holds its rows as JSON

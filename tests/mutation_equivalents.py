@@ -24,6 +24,7 @@ _FOLLOWER = 'cx4_suite/follower.py'
 _ACTIONS = 'cx4_suite/tasks/actions.py'
 _AGENT_PLACE = 'cx4_suite/tasks/agent_place.py'
 _PROFILES = 'cx4_suite/profiles.py'
+_MOTION = 'cx4_suite/motion.py'
 _QPOS_STRIDES = "qpos is a contiguous float64 array: as_strided's default strides are its (8,)"
 _WHOLE_FLOATS = ('mjData\'s float64 arrays start on float64 boundaries and nbuffer is a whole'
                  ' number of them: / 8 and // 8 give the same number')
@@ -95,6 +96,17 @@ _MIDPOINT = ('at the midpoint both halves give the blend\'s middle, start + chan
              ' end - change / 2, equal to rounding; smoothstep gives 0.5 exactly either way')
 _SCALAR_PIECEWISE = ('_piecewise answers a scalar with the same Python floats: only the path'
                      ' to them differs')
+
+_SEGMENT_FLOATS = ('the start and the delta enter only float arithmetic (start + fraction *'
+                   ' delta, its norm): integers give the same floats')
+_SAME_SAMPLE = ("a step's fraction read from the sampled list or sampled alone is the same"
+                ' float: the profiles\' scalar and array paths agree')
+_PAST_THE_END = ('outside 0 .. n_steps only times before the start or past the end are sampled,'
+                 ' which give 0 or 1 at any scale of the step (the control step is under 1 s)')
+_KNOT_ON_REACH = ('a fraction exactly at the reach is a knot exactly at the spacing: either'
+                  ' side of it is within the follower\'s interpolation tolerance (no segment'
+                  ' of the tests lands on it)')
+_LAST_STEP = 'at the last step the loop stops where it starts: the same knot and fraction'
 
 _BATCH_DTYPE = ('batch reads its rows through .tolist(), which gives the same Python numbers'
                 ' for an array of any real dtype, and its one caller (compute_reward, through'
@@ -599,4 +611,43 @@ EQUIVALENTS = (
     (_PROFILES, 'TrapezoidProfile.sample',
      "time = validation.real_scalar('t', None)",
      _SCALAR_PIECEWISE),
+    (_MOTION, 'Segment.__init__',
+     'self.start = np.array(start, dtype=None)',
+     _SEGMENT_FLOATS),
+    (_MOTION, 'Segment.__init__',
+     'self.start = np.array(start, )',
+     _SEGMENT_FLOATS),
+    (_MOTION, 'Segment.__init__',
+     'self.delta = np.array(delta, dtype=None)',
+     _SEGMENT_FLOATS),
+    (_MOTION, 'Segment.__init__',
+     'self.delta = np.array(delta, )',
+     _SEGMENT_FLOATS),
+    (_MOTION, 'Segment.fraction',
+     'if 1 <= step <= self.n_steps:',
+     _SAME_SAMPLE),
+    (_MOTION, 'Segment.fraction',
+     'if 0 < step <= self.n_steps:',
+     _SAME_SAMPLE),
+    (_MOTION, 'Segment.fraction',
+     'if 0 <= step < self.n_steps:',
+     _SAME_SAMPLE),
+    (_MOTION, 'Segment.fraction',
+     'return self.profile.sample(step / self._dt)[0]',
+     _PAST_THE_END),
+    (_MOTION, 'Segment.knot_after',
+     'while knot < self.n_steps and fractions[knot + 1] < reach:',
+     _KNOT_ON_REACH),
+    (_MOTION, 'Segment.knot_after',
+     'if step >= self.n_steps:',
+     _LAST_STEP),
+    (_MOTION, 'Segment.positions',
+     'known = min(count, self.n_steps - 1)',
+     _SAME_SAMPLE),
+    (_MOTION, 'Segment.positions',
+     'if count >= known:',
+     'an empty range of steps samples nothing'),
+    (_MOTION, 'Segment.positions',
+     'fractions[known:] = self.profile.sample(np.arange(known, count) / self._dt)[0]',
+     _PAST_THE_END),
 )

@@ -164,3 +164,42 @@ def test_warm_stalling_solves_stay_as_near_an_unreachable_target_as_a_full_one(b
   assert not full.converged and full.iterations == ik.MAX_ITERATIONS
   assert iterations < ik.MAX_ITERATIONS / 5
   assert result.position_error < full.position_error + 0.01
+
+
+# The solvers' options: each refused outside its range, by name, and taken at its bounds.
+
+_BAD_OPTIONS = [
+    ('arm', 'damping', 0.0, 1e-3), ('arm', 'position_tolerance', 0.0, 1e-9),
+    ('arm', 'axis_tolerance', -1e-3, 1e-9), ('arm', 'step_size', 0.0, 1.0),
+    ('arm', 'step_size', 1.0 + 1e-9, 1e-9), ('arm', 'max_iterations', 0, 1),
+    ('differential', 'max_damping', 0.0, 10.0), ('differential', 'factor', 1.0, 1.0 + 1e-9),
+    ('differential', 'shrink_ratio', 0.0, 1e-9), ('differential', 'shrink_ratio', 1.0 + 1e-9, 0.8),
+    ('differential', 'grow_ratio', 1.0 + 1e-9, 1.0),
+]
+
+
+def _solver(kind, **options):
+  make = ik.arm_solver if kind == 'arm' else ik.differential_arm_solver
+  return make(_PHYSICS, **options)
+
+
+@pytest.mark.parametrize('kind, name, bad, good', _BAD_OPTIONS)
+def test_a_solver_option_out_of_its_range_is_refused_by_name(kind, name, bad, good):
+  with pytest.raises(errors.InvalidParameterError, match=f'^{name} must be'):
+    _solver(kind, **{name: bad})
+  _solver(kind, **{name: good})  # the bound, or just inside it
+
+
+def test_a_differential_solvers_damping_range_and_ratios_must_be_in_order():
+  with pytest.raises(errors.InvalidParameterError, match=r'^max_damping must be at least'):
+    _solver('differential', damping=0.2, max_damping=0.1)
+  with pytest.raises(errors.InvalidParameterError, match='^grow_ratio must be'):
+    _solver('differential', shrink_ratio=0.6, grow_ratio=0.6)
+
+
+@pytest.mark.parametrize('qpos, dofs', [([0, 1, 3, 4, 5, 6], list(range(6))),
+                                        (list(range(6)), [0, 1, 3, 4, 5, 6])])
+def test_ik_joints_out_of_order_are_refused(qpos, dofs):
+  with pytest.raises(ValueError, match=r'^IK joints must be contiguous, got qpos \['):
+    ik.DlsIkSolver(_PHYSICS.model.ptr, _PHYSICS.end_effector_id, qpos, dofs,
+                   _PHYSICS.arm_joint_range)
