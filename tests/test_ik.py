@@ -2,6 +2,7 @@
 
 import tracemalloc
 
+import mujoco
 import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
@@ -203,3 +204,118 @@ def test_ik_joints_out_of_order_are_refused(qpos, dofs):
   with pytest.raises(ValueError, match=r'^IK joints must be contiguous, got qpos \['):
     ik.DlsIkSolver(_PHYSICS.model.ptr, _PHYSICS.end_effector_id, qpos, dofs,
                    _PHYSICS.arm_joint_range)
+
+
+# The differential step against the same arithmetic in numpy, from random states.
+
+def _unit_vector(random):
+  vector = random.normal(size=3)
+  return vector / np.linalg.norm(vector)
+
+
+def _oracle_step(joints, target, tool_axis, finger_axis, lambda2, lower, upper):
+  """Returns (position error, axis error, joints after) of one damped step, in numpy."""
+  model = _PHYSICS.model.ptr
+  data = mujoco.MjData(model)
+  data.qpos[:6] = joints
+  mujoco.mj_forward(model, data)
+  site = _PHYSICS.end_effector_id
+  position, rotation = data.site_xpos[site].copy(), data.site_xmat[site].reshape(3, 3)
+  tool_axis = np.asarray(tool_axis) / np.linalg.norm(tool_axis)
+  finger_axis = np.asarray(finger_axis) / np.linalg.norm(finger_axis)
+  tool_error = np.cross(tool_axis, rotation[:, 0])  # the tool axis is the site's -X
+  finger_error = np.cross(rotation[:, 2], finger_axis)
+  error = np.concatenate([target - position, tool_error + finger_error])
+  jacobian = np.zeros((6, model.nv))
+  mujoco.mj_jacSite(model, data, jacobian[:3], jacobian[3:], site)
+  arm = jacobian[:, :6]
+  step = arm.T @ np.linalg.solve(arm @ arm.T + lambda2 * np.eye(6), error)
+  return (np.linalg.norm(target - position),
+          max(np.linalg.norm(tool_error), np.linalg.norm(finger_error)),
+          np.clip(joints + step, lower, upper))
+
+
+@pytest.mark.parametrize('seed', range(8))
+def test_a_differential_step_is_the_damped_least_squares_step_of_both_axes(seed):
+  random = np.random.RandomState(seed)
+  solver = ik.differential_arm_solver(_PHYSICS)
+  lower, upper = _PHYSICS.arm_joint_range.T
+  joints = random.uniform(lower, upper)
+  solver.reset(joints)
+  tool_axis = tuple(2.0 * _unit_vector(random))  # not unit: the solver normalises both
+  finger_axis = tuple(3.0 * _unit_vector(random))
+  target = _PHYSICS.end_effector_position() + random.uniform(-0.05, 0.05, 3)
+  position_error, axis_error, after = _oracle_step(joints, target, tool_axis, finger_axis,
+                                                   solver.lambda2, lower, upper)
+  stepped = solver.step(target, tool_axis, finger_axis).copy()
+  assert solver.stepped
+  assert solver.position_error == pytest.approx(position_error, abs=1e-12)
+  assert solver.axis_error == pytest.approx(axis_error, abs=1e-12)
+  np.testing.assert_allclose(stepped, after, rtol=0, atol=1e-9)
+
+
+def test_a_differential_step_within_both_tolerances_keeps_the_joints():
+  solver = ik.differential_arm_solver(_PHYSICS)
+  solver.reset(conftest.HOME_POSE)
+  _PHYSICS.data.qpos[:6] = conftest.HOME_POSE
+  _PHYSICS.forward()
+  here = tuple(_PHYSICS.end_effector_position())
+  tool_axis, finger_axis = tuple(_PHYSICS.tool_axis()), tuple(_PHYSICS.finger_axis())
+  np.testing.assert_array_equal(solver.step(here, tool_axis, finger_axis), conftest.HOME_POSE)
+  assert not solver.stepped and solver.position_error < ik.POSITION_TOLERANCE
+  shifted = (here[0] + 2 * ik.POSITION_TOLERANCE, here[1], here[2])
+  solver.step(shifted, tool_axis, finger_axis)
+  assert solver.stepped
+
+
+# The push away from a joint limit: LIMIT_WEIGHT 0.3 at the limit, falling as the square of
+# the distance to nothing at LIMIT_MARGIN, 15% of the range, from it.
+
+@pytest.mark.parametrize('fraction, push', [
+    (0.0, 0.3), (0.05, 0.3 * (0.10 / 0.15) ** 2), (0.15, 0.0), (0.5, 0.0), (0.85, 0.0),
+    (0.95, -0.3 * (0.10 / 0.15) ** 2), (1.0, -0.3)])
+def test_a_joint_near_a_limit_is_pushed_away_from_it(fraction, push):
+  solver = ik.arm_solver(_PHYSICS)
+  lower, upper = _PHYSICS.arm_joint_range.T
+  middle = (lower + upper) / 2
+  for joint in range(6):
+    solver._qpos[:] = middle
+    solver._qpos[joint] = lower[joint] + fraction * (upper[joint] - lower[joint])
+    bias = np.full(6, 0.25)
+    solver._add_limit_push(bias)
+    expected = np.full(6, 0.25)
+    expected[joint] += push
+    np.testing.assert_allclose(bias, expected, rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize('seed', range(4))
+def test_a_solve_to_a_tilted_tool_and_turned_fingers_holds_both_axes(seed):
+  random = np.random.RandomState(seed)
+  start = np.array(conftest.HOME_POSE) + random.uniform(-0.2, 0.2, 6)
+  joints = start + random.uniform(-0.3, 0.3, 6)  # a reachable pose: its point and axes
+  _PHYSICS.data.qpos[:6] = joints
+  _PHYSICS.forward()
+  target, tool_axis = _PHYSICS.end_effector_position(), _PHYSICS.tool_axis()
+  finger_axis = _PHYSICS.finger_axis()
+  assert abs(tool_axis[2]) < 0.99 and abs(finger_axis[2]) > 0.05  # tilted, not top-down
+  result = _SOLVER.solve(start, target, tuple(tool_axis), tuple(finger_axis))
+  assert result.converged, result
+  position, axis = _tool_point(_PHYSICS, result.joint_positions)
+  fingers = _PHYSICS.finger_axis()
+  assert result.position_error == pytest.approx(np.linalg.norm(position - target), abs=1e-12)
+  assert result.axis_error == pytest.approx(
+      max(np.linalg.norm(np.cross(axis, tool_axis)), np.linalg.norm(np.cross(fingers, finger_axis))),
+      abs=1e-12)
+
+
+def test_a_differential_reset_keeps_the_joints_within_their_limits_and_forgets_the_step():
+  solver = ik.differential_arm_solver(_PHYSICS)
+  lower, upper = _PHYSICS.arm_joint_range.T
+  solver.reset(conftest.HOME_POSE)
+  solver.step(tuple(_PHYSICS.end_effector_position() + [0.01, 0.0, 0.0]), DOWN, (1.0, 0.0, 0.0))
+  assert solver.stepped and solver.position_error > 0.0
+  wide = np.where(np.arange(6) % 2, upper + 0.5, lower - 0.5)
+  solver.reset(wide)
+  np.testing.assert_array_equal(solver.joints, np.where(np.arange(6) % 2, upper, lower))
+  assert solver.stepped is False
+  assert solver.position_error == solver.axis_error == 0.0
