@@ -25,6 +25,7 @@ _ACTIONS = 'cx4_suite/tasks/actions.py'
 _AGENT_PLACE = 'cx4_suite/tasks/agent_place.py'
 _PROFILES = 'cx4_suite/profiles.py'
 _MOTION = 'cx4_suite/motion.py'
+_IK = 'cx4_suite/ik.py'
 _QPOS_STRIDES = "qpos is a contiguous float64 array: as_strided's default strides are its (8,)"
 _WHOLE_FLOATS = ('mjData\'s float64 arrays start on float64 boundaries and nbuffer is a whole'
                  ' number of them: / 8 and // 8 give the same number')
@@ -107,6 +108,27 @@ _KNOT_ON_REACH = ('a fraction exactly at the reach is a knot exactly at the spac
                   ' side of it is within the follower\'s interpolation tolerance (no segment'
                   ' of the tests lands on it)')
 _LAST_STEP = 'at the last step the loop stops where it starts: the same knot and fraction'
+
+_ARM_LEADS = ("the arm's joints lead the dofs (Physics refuses a model where they do not):"
+              ' its first dof is 0, so a range or slice from 0 is the one from it')
+_PEDESTAL = ('body 1 is the pedestal (base_link), which carries no dof: stopping before it'
+             ' finds the same dofs')
+_SET_BEFORE_READ = ('a solve or step sets it before anything reads it (every user resets the'
+                    ' solver, or solves, first)')
+_AT_THRESHOLD = ('at exactly the threshold either side gives the same: a ratio equal to it'
+                 ' (no state of the tests lands there), or a damping at its bound, which'
+                 ' min() and max() keep there')
+_ANY_NEGATIVE = 'numpy infers the size of a dimension given as any negative number'
+_RANGE_FLOATS = "the model's joint ranges are float64 already"
+_UNIT_RECOMPUTED = 'the unit axis is worked out again each step: the same unit'
+_TOLERANCE_EXACT = 'an error exactly at its tolerance: no state of the tests lands there'
+_NOT_FINITE_EITHER = ('a sum and a difference of two errors are both finite, or both not'
+                      ' (inf - inf is nan)')
+_THREE_UNITS = 'three recent units kept instead of two: the same units are returned'
+_FALSY_FACTORED = "`factored` is only tested for truth: None is as false as False"
+_HIGH_EXCLUSIVE_NONE = 'high_inclusive is only tested for truth: None excludes 1 as False does'
+_PUSH_AT_MARGIN = ('at exactly the margin the push is 0 ((LIMIT_MARGIN - normalised) is 0):'
+                   ' adding it or not is the same')
 
 _BATCH_DTYPE = ('batch reads its rows through .tolist(), which gives the same Python numbers'
                 ' for an array of any real dtype, and its one caller (compute_reward, through'
@@ -650,4 +672,157 @@ EQUIVALENTS = (
     (_MOTION, 'Segment.positions',
      'fractions[known:] = self.profile.sample(np.arange(known, count) / self._dt)[0]',
      _PAST_THE_END),
+    (_IK, '_ancestor_dofs',
+     'while body > 1:',
+     _PEDESTAL),
+    (_IK, 'DifferentialSolver.__init__',
+     'if not moving <= set(range(self._first_dof + self.n_joints)):',
+     _ARM_LEADS),
+    (_IK, 'DifferentialSolver.__init__',
+     'self._tool_axis_given = self._tool_axis = ""  # the last tool axis given, and its unit',
+     _SET_BEFORE_READ),
+    (_IK, 'DifferentialSolver.__init__',
+     'self._last_targets = ""  # the last step\'s targets, while its outcome is unjudged',
+     _SET_BEFORE_READ),
+    (_IK, 'DifferentialSolver.__init__',
+     'self._last_error2 = None  # the squared error its step started from',
+     _SET_BEFORE_READ),
+    (_IK, 'DifferentialSolver.__init__',
+     'self._last_error2 = 1.0  # the squared error its step started from',
+     _SET_BEFORE_READ),
+    (_IK, 'DifferentialSolver.__init__',
+     'self.position_error = None  # m, the last step\'s target from the joints it started at',
+     _SET_BEFORE_READ),
+    (_IK, 'DifferentialSolver.__init__',
+     'self.position_error = 1.0  # m, the last step\'s target from the joints it started at',
+     _SET_BEFORE_READ),
+    (_IK, 'DifferentialSolver.__init__',
+     'self.axis_error = None  # the same for the axes, the larger of |axis x target axis|',
+     _SET_BEFORE_READ),
+    (_IK, 'DifferentialSolver.__init__',
+     'self.axis_error = 1.0  # the same for the axes, the larger of |axis x target axis|',
+     _SET_BEFORE_READ),
+    (_IK, 'DifferentialSolver.__init__',
+     'self.stepped = None  # whether the last `step` moved the joints',
+     _SET_BEFORE_READ),
+    (_IK, 'DifferentialSolver.__init__',
+     'self.stepped = True  # whether the last `step` moved the joints',
+     _SET_BEFORE_READ),
+    (_IK, 'DifferentialSolver._adapt_damping',
+     'if ratio2 >= self._grow2 and self.lambda2 < self._max_lambda2:',
+     _AT_THRESHOLD),
+    (_IK, 'DifferentialSolver._adapt_damping',
+     'if ratio2 > self._grow2 and self.lambda2 <= self._max_lambda2:',
+     _AT_THRESHOLD),
+    (_IK, 'DifferentialSolver._adapt_damping',
+     'elif ratio2 <= self._shrink2 and self.lambda2 > self._min_lambda2:',
+     _AT_THRESHOLD),
+    (_IK, 'DifferentialSolver._adapt_damping',
+     'elif ratio2 < self._shrink2 and self.lambda2 >= self._min_lambda2:',
+     _AT_THRESHOLD),
+    (_IK, 'DifferentialSolver._make_views',
+     'self._damped_flat = self._damped.reshape(-2)',
+     _ANY_NEGATIVE),
+    (_IK, 'DifferentialSolver._set_lambda2',
+     'self._diagonal = (lambda2 * np.eye(6)).reshape(-2)',
+     _ANY_NEGATIVE),
+    (_IK, 'DifferentialSolver._take_step',
+     'if value <= low:',
+     'a joint exactly at its limit is set to it: the same'),
+    (_IK, 'DifferentialSolver._take_step',
+     'elif value >= high:',
+     'a joint exactly at its limit is set to it: the same'),
+    (_IK, 'DifferentialSolver.step',
+     'if target_axis is not self._tool_axis_given or type(None) is not tuple:  # pylint: disable=unidiomatic-typecheck',
+     _UNIT_RECOMPUTED),
+    (_IK, 'DifferentialSolver.step',
+     'if ((position_error <= self.position_tolerance and axis_error < self.axis_tolerance)',
+     _TOLERANCE_EXACT),
+    (_IK, 'DifferentialSolver.step',
+     'if ((position_error < self.position_tolerance and axis_error <= self.axis_tolerance)',
+     _TOLERANCE_EXACT),
+    (_IK, 'DifferentialSolver.step',
+     'or not math.isfinite(position_error - axis_error)):',
+     _NOT_FINITE_EITHER),
+    (_IK, 'DlsIkSolver.__init__',
+     'high_inclusive=None))',
+     _HIGH_EXCLUSIVE_NONE),
+    (_IK, 'DlsIkSolver.__init__',
+     'self._target_values = None',
+     _SET_BEFORE_READ),
+    (_IK, 'DlsIkSolver.__init__',
+     'self._target_values = [1.0, 0.0, 0.0]',
+     _SET_BEFORE_READ),
+    (_IK, 'DlsIkSolver.__init__',
+     'self._target_values = [0.0, 1.0, 0.0]',
+     _SET_BEFORE_READ),
+    (_IK, 'DlsIkSolver.__init__',
+     'self._target_values = [0.0, 0.0, 1.0]',
+     _SET_BEFORE_READ),
+    (_IK, 'DlsIkSolver.__init__',
+     'self._error_values = None',
+     _SET_BEFORE_READ),
+    (_IK, 'DlsIkSolver.__init__',
+     'self._error_values = (1.0,) * 6',
+     _SET_BEFORE_READ),
+    (_IK, 'DlsIkSolver.__init__',
+     'self._error_values = (0.0,) * 7',
+     _SET_BEFORE_READ),
+    (_IK, 'DlsIkSolver.__init__',
+     'self._target_axis_values = ""  # of the last solve with a tool axis',
+     _SET_BEFORE_READ),
+    (_IK, 'DlsIkSolver.__init__',
+     'self._finger_axis_values = ""',
+     _SET_BEFORE_READ),
+    (_IK, 'DlsIkSolver._add_limit_push',
+     'if normalised <= LIMIT_MARGIN:',
+     _PUSH_AT_MARGIN),
+    (_IK, 'DlsIkSolver._add_limit_push',
+     'elif normalised >= 1.0 - LIMIT_MARGIN:',
+     _PUSH_AT_MARGIN),
+    (_IK, 'DlsIkSolver._stalled',
+     'or (axis_error >= self.axis_tolerance and axis_error < ratio * last_axis))',
+     _TOLERANCE_EXACT),
+    (_IK, 'DlsIkSolver._stalled',
+     'return not ((position_error > self.position_tolerance',
+     _TOLERANCE_EXACT),
+    (_IK, 'DlsIkSolver._stalled',
+     'and position_error < ratio * last_position)',
+     _TOLERANCE_EXACT),
+    (_IK, 'DlsIkSolver._stalled',
+     'or (axis_error > self.axis_tolerance and axis_error <= ratio * last_axis))',
+     _TOLERANCE_EXACT),
+    (_IK, 'DlsIkSolver.forget',
+     'work.factored = None',
+     _FALSY_FACTORED),
+    (_IK, 'DlsIkSolver.solve',
+     'converged = (position_error <= self.position_tolerance',
+     _TOLERANCE_EXACT),
+    (_IK, 'DlsIkSolver.solve',
+     'and axis_error <= self.axis_tolerance)',
+     _TOLERANCE_EXACT),
+    (_IK, '_ScratchArm.__init__',
+     'self.lower = np.array(joint_range[:, 0], dtype=None)',
+     _RANGE_FLOATS),
+    (_IK, '_ScratchArm.__init__',
+     'self.lower = np.array(joint_range[:, 0], )',
+     _RANGE_FLOATS),
+    (_IK, '_ScratchArm.__init__',
+     'self.upper = np.array(joint_range[:, 1], dtype=None)',
+     _RANGE_FLOATS),
+    (_IK, '_ScratchArm.__init__',
+     'self.upper = np.array(joint_range[:, 1], )',
+     _RANGE_FLOATS),
+    (_IK, '_ScratchArm._make_scratch',
+     'dofs = slice(None, self._first_dof + n)',
+     _ARM_LEADS),
+    (_IK, '_ScratchArm._make_scratch',
+     'dofs = slice(self._first_dof + n)',
+     _ARM_LEADS),
+    (_IK, '_ScratchArm._unit',
+     'self._recent_units = [(direction, unit)] + self._recent_units[:2]',
+     _THREE_UNITS),
+    (_IK, '_Workspace.__init__',
+     'self.factored = None',
+     _FALSY_FACTORED),
 )

@@ -248,7 +248,8 @@ def test_an_ee_delta_episode_repeats_bit_for_bit_after_reset():
 def test_a_solver_for_a_site_that_other_joints_move_is_refused():
   env = _load()
   physics = env.physics
-  with pytest.raises(ValueError, match='move the site'):
+  with pytest.raises(ValueError, match=r'^dofs \[8, 9, 10, 11, 12, 13\] move the site; the'
+                                       r' solver controls dofs 0 to 5$'):
     ik.DifferentialSolver(physics.model.ptr, physics.object_ids().site, physics.arm_qpos_adr,
                           physics.arm_dof_adr, physics.arm_joint_range)
 

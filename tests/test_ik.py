@@ -138,7 +138,7 @@ def test_a_position_step_uses_the_last_position_only_jacobian(base_physics, solv
 
 @pytest.mark.parametrize('ratio', [0.0, 1.0, -0.5, 'high', float('nan')])
 def test_a_stall_ratio_outside_0_to_1_is_refused(base_physics, ratio):
-  with pytest.raises(errors.InvalidParameterError, match='stall_ratio'):
+  with pytest.raises(errors.InvalidParameterError, match='^stall_ratio must be'):
     ik.arm_solver(base_physics, stall_ratio=ratio)
 
 
@@ -262,7 +262,7 @@ def test_a_differential_step_within_both_tolerances_keeps_the_joints():
   here = tuple(_PHYSICS.end_effector_position())
   tool_axis, finger_axis = tuple(_PHYSICS.tool_axis()), tuple(_PHYSICS.finger_axis())
   np.testing.assert_array_equal(solver.step(here, tool_axis, finger_axis), conftest.HOME_POSE)
-  assert not solver.stepped and solver.position_error < ik.POSITION_TOLERANCE
+  assert solver.stepped is False and solver.position_error < ik.POSITION_TOLERANCE
   shifted = (here[0] + 2 * ik.POSITION_TOLERANCE, here[1], here[2])
   solver.step(shifted, tool_axis, finger_axis)
   assert solver.stepped
@@ -319,3 +319,90 @@ def test_a_differential_reset_keeps_the_joints_within_their_limits_and_forgets_t
   np.testing.assert_array_equal(solver.joints, np.where(np.arange(6) % 2, upper, lower))
   assert solver.stepped is False
   assert solver.position_error == solver.axis_error == 0.0
+
+
+def test_a_tool_axis_changed_in_place_is_read_again():
+  solver = ik.differential_arm_solver(_PHYSICS)
+  solver.reset(conftest.HOME_POSE)
+  target = tuple(_PHYSICS.end_effector_position() + [0.01, 0.0, 0.0])
+  axis = list(DOWN)
+  solver.step(target, axis, (1.0, 0.0, 0.0))
+  down = solver.axis_error
+  solver.reset(conftest.HOME_POSE)
+  axis[:] = (0.0, 0.6, -0.8)  # the same list, now tilted
+  solver.step(target, axis, (1.0, 0.0, 0.0))
+  assert solver.axis_error > down + 0.3
+
+
+def test_a_solve_starts_from_its_initial_joints_kept_within_the_limits():
+  lower, upper = _PHYSICS.arm_joint_range.T
+  inside = np.where(np.arange(6) % 2, upper, lower)
+  _PHYSICS.data.qpos[:6] = inside
+  _PHYSICS.forward()
+  target = _PHYSICS.end_effector_position()
+  result = _SOLVER.solve(np.where(np.arange(6) % 2, upper + 0.5, lower - 0.5), target)
+  assert result.converged and result.iterations == 0  # at the limits it is there already
+  np.testing.assert_array_equal(result.joint_positions, inside)
+
+
+def test_a_tracking_solver_predicts_by_default_and_a_fresh_solver_steps_nowhere():
+  assert ik.TrackingSolver(ik.arm_solver(_PHYSICS)).predict is True
+  step = np.full(6, 7.0)
+  ik.arm_solver(_PHYSICS).position_step(np.array([0.01, 0.0, 0.0]), step)
+  np.testing.assert_array_equal(step, np.zeros(6))  # no Jacobian yet: no step
+
+
+def _combined_error(joints, target, tool_axis, finger_axis):
+  """The squared error the differential solver judges a step by: the position's and the sum
+  of both axes' turns, in numpy."""
+  model = _PHYSICS.model.ptr
+  data = mujoco.MjData(model)
+  data.qpos[:6] = joints
+  mujoco.mj_kinematics(model, data)
+  site = _PHYSICS.end_effector_id
+  rotation = data.site_xmat[site].reshape(3, 3)
+  turn = np.cross(tool_axis, rotation[:, 0]) + np.cross(rotation[:, 2], finger_axis)
+  return float(np.sum((target - data.site_xpos[site]) ** 2) + np.sum(turn ** 2))
+
+
+def test_the_damping_grows_fourfold_past_81_percent_left_and_falls_fourfold_below_25():
+  least, most = ik.DIFFERENTIAL_DAMPING ** 2, ik.DIFFERENTIAL_MAX_DAMPING ** 2
+  seen = set()
+  for seed in range(30):
+    random = np.random.RandomState(seed)
+    solver = ik.differential_arm_solver(_PHYSICS)
+    lower, upper = _PHYSICS.arm_joint_range.T
+    joints = random.uniform(lower, upper)
+    solver.reset(joints)
+    tool_axis, finger_axis = _unit_vector(random), _unit_vector(random)
+    target = _PHYSICS.end_effector_position() + random.uniform(-0.3, 0.3, 3)
+    expected = least
+    for _ in range(6):
+      before = _combined_error(joints, target, tool_axis, finger_axis)
+      joints = solver.step(tuple(target), tuple(tool_axis), tuple(finger_axis)).copy()
+      assert solver.lambda2 == pytest.approx(expected, rel=1e-12), seed  # judged the step before
+      ratio2 = _combined_error(joints, target, tool_axis, finger_axis) / before
+      if ratio2 > 0.9 ** 2 and expected < most:
+        expected, change = min(most, 4.0 * expected), 'grows'
+      elif ratio2 < 0.5 ** 2 and expected > least:
+        expected, change = max(least, expected / 4.0), 'falls'
+      else:
+        change = 'stays'
+      seen.add(change)
+  assert seen == {'grows', 'falls', 'stays'}
+
+
+def test_a_position_only_solve_is_drawn_towards_the_joints_centres(monkeypatch):
+  lower, upper = _PHYSICS.arm_joint_range.T
+  centres = (lower + upper) / 2
+  start = centres + np.where(np.arange(6) % 2, 0.3, -0.3)
+  _PHYSICS.data.qpos[:6] = start
+  _PHYSICS.forward()
+  target = _PHYSICS.end_effector_position() + [0.03, -0.02, 0.01]
+  drawn = ik.arm_solver(_PHYSICS).solve(start, target)
+  monkeypatch.setattr(ik, 'CENTER_WEIGHT', 0.0)
+  free = ik.arm_solver(_PHYSICS).solve(start, target)
+  assert drawn.converged and free.converged
+  # The redundant joints move towards the middle of their ranges as the point is reached.
+  assert (np.linalg.norm(drawn.joint_positions - centres)
+          < np.linalg.norm(free.joint_positions - centres) - 0.01)
