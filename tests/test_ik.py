@@ -1,5 +1,6 @@
 """Damped-least-squares IK: reaches what is reachable, reports what is not, touches nothing."""
 
+import math
 import tracemalloc
 
 import mujoco
@@ -406,3 +407,46 @@ def test_a_position_only_solve_is_drawn_towards_the_joints_centres(monkeypatch):
   # The redundant joints move towards the middle of their ranges as the point is reached.
   assert (np.linalg.norm(drawn.joint_positions - centres)
           < np.linalg.norm(free.joint_positions - centres) - 0.01)
+
+
+@pytest.mark.parametrize('seed', range(4))
+def test_one_position_only_iteration_is_the_damped_step_plus_the_projected_pull(seed):
+  random = np.random.RandomState(seed)
+  lower, upper = _PHYSICS.arm_joint_range.T
+  centres = (lower + upper) / 2
+  start = centres + random.uniform(-0.3, 0.3, 6) * (upper - lower)  # clear of the limits' push
+  model = _PHYSICS.model.ptr
+  data = mujoco.MjData(model)
+  data.qpos[:6] = start
+  mujoco.mj_forward(model, data)
+  site = _PHYSICS.end_effector_id
+  target = data.site_xpos[site] + random.uniform(-0.03, 0.03, 3)
+  jacobian = np.zeros((3, model.nv))
+  mujoco.mj_jacSite(model, data, jacobian, None, site)
+  arm = jacobian[:, :6]
+  damped = np.linalg.inv(arm @ arm.T + ik.DAMPING ** 2 * np.eye(3))
+  step = ik.STEP_SIZE * arm.T @ damped @ (target - data.site_xpos[site])
+  pull = ik.CENTER_WEIGHT * (centres - start)
+  for _ in range(2):  # the damped projector, twice
+    pull = pull - arm.T @ damped @ arm @ pull
+  result = ik.arm_solver(_PHYSICS, max_iterations=1).solve(start, target)
+  assert result.iterations == 1
+  np.testing.assert_allclose(result.joint_positions, np.clip(start + step + pull, lower, upper),
+                             rtol=0, atol=1e-12)
+
+
+def test_a_solve_that_goes_non_finite_stops_where_it_was():
+  result = _SOLVER.solve(conftest.HOME_POSE, (math.nan, 0.2, 0.1))
+  assert not result.converged and result.iterations == 0
+  np.testing.assert_array_equal(result.joint_positions, conftest.HOME_POSE)
+
+
+def test_a_tool_axis_out_of_reach_stalls_the_solve_early():
+  _PHYSICS.data.qpos[:6] = conftest.HOME_POSE
+  _PHYSICS.forward()
+  here = _PHYSICS.end_effector_position()
+  up = (0.0, 0.6, 0.8)  # the tool cannot point so far up from where it is
+  stalling = ik.arm_solver(_PHYSICS, stall_ratio=0.99).solve(conftest.HOME_POSE, here, up)
+  full = _SOLVER.solve(conftest.HOME_POSE, here, up)
+  assert not stalling.converged and not full.converged
+  assert full.iterations == ik.MAX_ITERATIONS and stalling.iterations < ik.MAX_ITERATIONS / 3
