@@ -46,7 +46,10 @@ class IkResult(NamedTuple):
   joint_positions: np.ndarray  # rad, the solution (or the best iterate if not converged)
   converged: bool
   position_error: float  # m, remaining distance to the target
-  axis_error: float  # largest |axis x target axis| (tool, finger); 0 for position-only
+  # the larger of the tool's and the fingers' axis errors, |axis x target axis| (the tool's
+  # 2 - |axis x target axis| more than a quarter turn from its target, so that an opposite
+  # tool axis reads 2, not 0); 0 for position-only
+  axis_error: float
   iterations: int
 
 
@@ -270,7 +273,8 @@ class DlsIkSolver(_ScratchArm):
     matrix = self._site_matrix.tolist()  # row-major: the site's axes are its columns
     xx, xy, xz = matrix[0], matrix[3], matrix[6]
     ax, ay, az = by * xz - bz * xy, bz * xx - bx * xz, bx * xy - by * xx
-    axis_error = math.sqrt(ax * ax + ay * ay + az * az)
+    axis_error = _tool_axis_error(math.sqrt(ax * ax + ay * ay + az * az),
+                                  bx * xx + by * xy + bz * xz)
     if self._finger_axis_values is not None:
       # The finger axis c = z_site turns towards d by the rotation c x d.
       dx, dy, dz = self._finger_axis_values
@@ -548,8 +552,9 @@ class DifferentialSolver(_ScratchArm):
     fx, fy, fz = zy * dz - zz * dy, zz * dx - zx * dz, zx * dy - zy * dx
     error2 = ex * ex + ey * ey + ez * ez
     self.position_error = position_error = math.sqrt(error2)
-    self.axis_error = axis_error = math.sqrt(max(ax * ax + ay * ay + az * az,
-                                                 fx * fx + fy * fy + fz * fz))
+    self.axis_error = axis_error = max(
+        _tool_axis_error(math.sqrt(ax * ax + ay * ay + az * az), bx * xx + by * xy + bz * xz),
+        math.sqrt(fx * fx + fy * fy + fz * fz))
     self._last_targets = None
     self.stepped = False
     if ((position_error < self.position_tolerance and axis_error < self.axis_tolerance)
@@ -604,6 +609,17 @@ class DifferentialSolver(_ScratchArm):
       i += 1
     self.stepped = True
     return qpos
+
+
+def _tool_axis_error(turn, along_x):
+  """Returns the tool axis's error from the norm `turn` of the rotation b x x_site that turns
+  it (-x_site) towards its target b, and b . x_site (`along_x`): `turn`, sin of the angle
+  between them, within a quarter turn, and 2 - `turn` beyond, so that the error grows with
+  the angle all the way to an opposite axis (2), where the rotation vanishes.
+
+  The finger axis needs no such care: the fingers grip alike either way round.
+  """
+  return 2.0 - turn if along_x > 0.0 else turn
 
 
 def _ancestor_dofs(mj_model, body):

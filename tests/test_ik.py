@@ -231,8 +231,9 @@ def _oracle_step(joints, target, tool_axis, finger_axis, lambda2, lower, upper):
   mujoco.mj_jacSite(model, data, jacobian[:3], jacobian[3:], site)
   arm = jacobian[:, :6]
   step = arm.T @ np.linalg.solve(arm @ arm.T + lambda2 * np.eye(6), error)
-  return (np.linalg.norm(target - position),
-          max(np.linalg.norm(tool_error), np.linalg.norm(finger_error)),
+  turn = np.linalg.norm(tool_error)  # 2 - it beyond a quarter turn: the tool points away
+  tool = 2.0 - turn if np.dot(tool_axis, rotation[:, 0]) > 0.0 else turn
+  return (np.linalg.norm(target - position), max(tool, np.linalg.norm(finger_error)),
           np.clip(joints + step, lower, upper))
 
 
@@ -450,3 +451,32 @@ def test_a_tool_axis_out_of_reach_stalls_the_solve_early():
   full = _SOLVER.solve(conftest.HOME_POSE, here, up)
   assert not stalling.converged and not full.converged
   assert full.iterations == ik.MAX_ITERATIONS and stalling.iterations < ik.MAX_ITERATIONS / 3
+
+
+def test_a_tool_axis_opposite_its_target_is_no_solution_and_reads_the_largest_error():
+  _PHYSICS.data.qpos[:6] = conftest.HOME_POSE
+  _PHYSICS.forward()
+  here, down = _PHYSICS.end_effector_position(), _PHYSICS.tool_axis()
+  assert down[2] < -0.99
+  up = tuple(-down)  # |axis x target| is 0 here, as it is on target
+  result = _SOLVER.solve(conftest.HOME_POSE, here, up)
+  assert not result.converged and result.iterations == ik.MAX_ITERATIONS
+  solver = ik.differential_arm_solver(_PHYSICS)
+  solver.reset(conftest.HOME_POSE)
+  solver.step(tuple(here), up, tuple(_PHYSICS.finger_axis()))
+  assert solver.stepped and solver.axis_error == pytest.approx(2.0, abs=1e-12)
+
+
+@pytest.mark.parametrize('angle', [0.3, 1.2, 1.9, 2.8])
+def test_the_tool_axis_error_grows_with_the_angle_past_a_quarter_turn(angle):
+  _PHYSICS.data.qpos[:6] = conftest.HOME_POSE
+  _PHYSICS.forward()
+  here, down = _PHYSICS.end_effector_position(), _PHYSICS.tool_axis()
+  side = np.cross(down, [1.0, 0.0, 0.0])
+  side /= np.linalg.norm(side)
+  target = math.cos(angle) * down + math.sin(angle) * side  # `angle` from the tool's axis
+  solver = ik.differential_arm_solver(_PHYSICS)
+  solver.reset(conftest.HOME_POSE)
+  solver.step(tuple(here), tuple(target), tuple(_PHYSICS.finger_axis()))
+  expected = math.sin(angle) if angle <= math.pi / 2 else 2.0 - math.sin(angle)
+  assert solver.axis_error == pytest.approx(expected, abs=1e-9)
