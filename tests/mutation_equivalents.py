@@ -825,4 +825,7 @@ EQUIVALENTS = (
     (_IK, '_Workspace.__init__',
      'self.factored = None',
      _FALSY_FACTORED),
+    (_IK, '_tool_axis_error',
+     'return 2.0 - turn if along_x >= 0.0 else turn',
+     'at exactly a quarter turn the rotation\'s norm is 1: 2 - 1 and 1 are the same'),
 )

@@ -237,7 +237,7 @@ def _oracle_step(joints, target, tool_axis, finger_axis, lambda2, lower, upper):
           np.clip(joints + step, lower, upper))
 
 
-@pytest.mark.parametrize('seed', range(8))
+@pytest.mark.parametrize('seed', range(40))
 def test_a_differential_step_is_the_damped_least_squares_step_of_both_axes(seed):
   random = np.random.RandomState(seed)
   solver = ik.differential_arm_solver(_PHYSICS)
@@ -480,3 +480,21 @@ def test_the_tool_axis_error_grows_with_the_angle_past_a_quarter_turn(angle):
   solver.step(tuple(here), tuple(target), tuple(_PHYSICS.finger_axis()))
   expected = math.sin(angle) if angle <= math.pi / 2 else 2.0 - math.sin(angle)
   assert solver.axis_error == pytest.approx(expected, abs=1e-9)
+
+
+def test_a_solves_reported_errors_are_those_of_its_joints_whatever_the_axes():
+  lower, upper = _PHYSICS.arm_joint_range.T
+  solver = ik.arm_solver(_PHYSICS, max_iterations=1)
+  beyond = 0
+  for seed in range(40):
+    random = np.random.RandomState(seed)
+    start = random.uniform(lower, upper)
+    tool_axis, finger_axis = 2.0 * _unit_vector(random), 3.0 * _unit_vector(random)
+    target = random.uniform(-0.3, 0.3, 3) + [0.2, 0.3, 0.2]
+    result = solver.solve(start, target, tuple(tool_axis), tuple(finger_axis))
+    position_error, axis_error, _ = _oracle_step(result.joint_positions, target, tool_axis,
+                                                 finger_axis, 1.0, lower, upper)
+    assert result.position_error == pytest.approx(position_error, abs=1e-12), seed
+    assert result.axis_error == pytest.approx(axis_error, abs=1e-12), seed
+    beyond += axis_error > 1.0
+  assert 5 <= beyond <= 35  # tool axes on both sides of a quarter turn from their targets
