@@ -118,10 +118,12 @@ class GraspReader:
     and, where a pad's centre is within `contacts.contact_reach` of the geom's, the
     contact list."""
     radius = self._radii.item(geom) * contacts.REACH_SLACK
+    if radius <= 0.0:  # a plane or a height field: it can touch from anywhere
+      return contacts.pads_touching(self._data, geom, self._gripper.pad_geoms)
     ox, oy, oz = values[27:30]
     for start, pad_reach in zip((30, 33), self._pad_reach):
       px, py, pz = values[start:start + 3]
       reach = radius + pad_reach
-      if (px - ox) ** 2 + (py - oy) ** 2 + (pz - oz) ** 2 <= reach * reach or radius <= 0.0:
+      if (px - ox) ** 2 + (py - oy) ** 2 + (pz - oz) ** 2 <= reach * reach:
         return contacts.pads_touching(self._data, geom, self._gripper.pad_geoms)
     return (False, False)

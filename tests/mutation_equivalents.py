@@ -413,7 +413,7 @@ EQUIVALENTS = (
     (_GRASP_READER, 'GraspReader._read_indices', '+ buffer.row(\'geom_xpos\', right_pad), )',
      _INT_INDICES),
     (_GRASP_READER, 'GraspReader._touching',
-     'if (px - ox) ** 2 + (py - oy) ** 2 + (pz - oz) ** 2 < reach * reach or radius <= 0.0:',
+     'if (px - ox) ** 2 + (py - oy) ** 2 + (pz - oz) ** 2 < reach * reach:',
      'the reach has REACH_SLACK in it: a pad exactly at it is 1% beyond where any contact'
      ' can come from, so reading the contact list there or not gives the same answer'),
     (_GRASP_READER, 'GraspReader.indices', 'indices = None', _INDICES_RECOMPUTED),

@@ -195,7 +195,6 @@ def test_an_episode_that_ran_out_of_time_says_so_and_one_that_succeeded_says_not
   while not time_step.last():
     time_step = env.step(expert(time_step))
   assert env.task.failure_reason(env.physics) == ''  # it rests on its goal at the time limit
-  env.reset()
   time_step = env.reset()
   while not time_step.last():
     time_step = env.step(STILL)
